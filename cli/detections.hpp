@@ -1,0 +1,27 @@
+#pragma once
+// Pictures of what a detector finds: binary masks, and overlays with the detection drawn in red over
+// the input, as in the thesis' figures.
+
+#include <filesystem>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+#include "cgpip/genome/phenotype.hpp"
+
+namespace cgpip {
+
+// The detector's binary mask (CV_8UC1, 0/255) for one frame's planes.
+cv::Mat detect(const Phenotype& program, const std::vector<cv::Mat>& planes, bool inverted);
+
+// The frame (BGR or grey) with the mask tinted red and outlined.
+cv::Mat overlay(const cv::Mat& frame, const cv::Mat& mask);
+
+// Writes DIR/masks/NAME.png and DIR/overlays/NAME.png.
+void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,
+                     const cv::Mat& mask);
+
+// Type A: writes DIR/outputs/NAME.png, the output saturated to 8 bit.
+void write_filtered(const std::filesystem::path& dir, const std::string& name, const cv::Mat& output);
+
+}  // namespace cgpip

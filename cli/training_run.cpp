@@ -1,0 +1,182 @@
+#include "training_run.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "detections.hpp"
+
+namespace cgpip {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+void on_interrupt(int) { g_interrupted = true; }
+
+std::string clock_text(double seconds) {
+  const auto s = static_cast<long>(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+std::string progress_line(const JobSnapshot& s, FitnessType type, double rate) {
+  std::ostringstream o;
+  o << "evals " << s.evaluations << "  " << std::fixed << std::setprecision(0) << rate << "/s  best "
+    << std::setprecision(4) << s.training.fitness;
+  if (type == FitnessType::mcc)
+    o << "  train MCC " << std::setprecision(3) << s.training.mcc() << "  val MCC " << s.validation.mcc();
+  else
+    o << "  val MAE " << std::setprecision(3) << s.validation.mean_abs_error;
+  o << "  " << clock_text(s.seconds);
+  return o.str();
+}
+
+}  // namespace
+
+TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) {
+  TrainResult result;
+  result.fitness = settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae);
+  if ((result.fitness == FitnessType::mcc) != (dataset.kind == TargetKind::mask))
+    throw std::invalid_argument(std::string("fitness ") + std::string(to_string(result.fitness)) +
+                                " does not fit this dataset: mcc needs masks/, mae needs targets/");
+  JobCoordinator job(dataset.train, dataset.validation, result.fitness, settings.stop);
+
+  ArchipelagoSettings a;
+  a.islands = settings.islands;
+  a.seed = settings.seed;
+  a.island.graph_length = settings.graph_length;
+  a.evaluator.cache = settings.cache_mb > 0;
+  a.evaluator.cache_bytes = (settings.cache_mb << 20) / static_cast<std::size_t>(std::max(1, settings.islands));
+
+  std::atomic<bool> done{false};
+  std::exception_ptr failure;
+  std::thread runner([&] {
+    try {
+      result.islands = run_archipelago(dataset.train, result.fitness, job, a);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    done = true;
+  });
+
+  g_interrupted = false;
+  auto previous = std::signal(SIGINT, on_interrupt);
+  const bool tty = isatty(STDERR_FILENO);
+  auto last_print = std::chrono::steady_clock::now();
+  std::uint64_t last_evals = 0;
+  double last_seconds = 0;
+  while (!done) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (g_interrupted) job.cancel("interrupted");
+    const auto now = std::chrono::steady_clock::now();
+    if (!settings.progress || now - last_print < std::chrono::milliseconds(tty ? 500 : 5000)) continue;
+    const JobSnapshot s = job.snapshot();
+    const double dt = s.seconds - last_seconds;
+    const double rate = dt > 0 ? static_cast<double>(s.evaluations - last_evals) / dt : 0;
+    last_evals = s.evaluations, last_seconds = s.seconds, last_print = now;
+    std::cerr << (tty ? "\r\033[K" : "") << progress_line(s, result.fitness, rate) << (tty ? "" : "\n") << std::flush;
+  }
+  runner.join();
+  std::signal(SIGINT, previous);
+  if (failure) std::rethrow_exception(failure);
+  result.best = job.snapshot();
+  result.history = job.history();
+  if (settings.progress) {
+    const double rate = result.best.seconds > 0 ? static_cast<double>(result.best.evaluations) / result.best.seconds : 0;
+    std::cerr << (tty ? "\r\033[K" : "") << progress_line(result.best, result.fitness, rate) << "  ("
+              << result.best.stop_reason << ")\n";
+  }
+  return result;
+}
+
+namespace {
+
+nlohmann::json scores_json(const Scores& s, FitnessType type) {
+  if (type == FitnessType::mae) return {{"mean_abs_error", s.mean_abs_error}};
+  return {{"fitness", s.fitness},       {"mcc", s.mcc()},
+          {"accuracy", s.confusion.accuracy()}, {"precision", s.confusion.precision()},
+          {"recall", s.confusion.recall()},     {"tp", s.confusion.tp}, {"fp", s.confusion.fp},
+          {"tn", s.confusion.tn},               {"fn", s.confusion.fn}};
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
+                            const TrainResult& r) {
+  std::filesystem::create_directories(dir);
+  const JobSnapshot& b = r.best;
+  if (!b.has_best) throw std::runtime_error("the run ended before any individual was evaluated");
+  // Only what the seed and settings determine goes into best.json, so one island and one seed give the
+  // same file byte for byte; times go to summary.json.
+  nlohmann::json meta = {{"fitness_type", std::string(to_string(r.fitness))},
+                         {"training_fitness", b.training.fitness},
+                         {"inverted", b.inverted},
+                         {"dataset", dataset.name},
+                         {"seed", settings.seed}};
+  save_genome(dir / "best.json", b.best, meta);
+
+  std::ostringstream csv;
+  csv << "seconds,evaluations,island,claimed_fitness,best_fitness,validation_" << to_string(r.fitness) << ",improved\n";
+  csv << std::setprecision(10);
+  for (const SyncRecord& h : r.history)
+    csv << h.seconds << ',' << h.evaluations << ',' << h.island << ',' << h.claimed_fitness << ',' << h.best_fitness
+        << ',' << h.validation << ',' << (h.improved ? 1 : 0) << '\n';
+  write_text(dir / "history.csv", csv.str());
+
+  const Phenotype program = decode(b.best);
+  const auto& shown = dataset.validation.empty() ? dataset.train : dataset.validation;
+  for (const Sample& s : shown) {
+    if (r.fitness == FitnessType::mcc)
+      write_detection(dir, s.name, s.frame, detect(program, s.planes, b.inverted));
+    else
+      write_filtered(dir, s.name, run_program(program, s.planes));
+  }
+
+  const ArchipelagoReport& isl = r.islands;
+  nlohmann::json summary = {
+      {"dataset", {{"name", dataset.name}, {"root", dataset.root.string()}, {"training_images", dataset.train.size()},
+                   {"validation_images", dataset.validation.size()}, {"planes", dataset.plane_count()}}},
+      {"fitness_type", std::string(to_string(r.fitness))},
+      {"training", scores_json(b.training, r.fitness)},
+      {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(b.validation, r.fitness)},
+      {"inverted", b.inverted},
+      {"evaluations", b.evaluations},
+      {"evaluations_at_best", b.evaluations_at_best},
+      {"seconds", b.seconds},
+      {"seconds_at_best", b.seconds_at_best},
+      {"evaluations_per_second", b.seconds > 0 ? static_cast<double>(b.evaluations) / b.seconds : 0.0},
+      {"stop_reason", b.stop_reason},
+      {"syncs", b.syncs},
+      {"rejected_claims", b.rejected_claims},
+      {"active_nodes", program.active_nodes.size()},
+      {"operations", program.ops.size()},
+      {"settings", {{"islands", settings.islands}, {"graph_length", settings.graph_length}, {"seed", settings.seed},
+                    {"max_evaluations", settings.stop.max_evaluations}, {"target_fitness", settings.stop.target_fitness},
+                    {"time_limit_seconds", settings.stop.time_limit_seconds}, {"cache_mb", settings.cache_mb}}},
+      {"evaluator", {{"programs_run", isl.stats.evaluations}, {"operations_computed", isl.stats.operations_computed},
+                     {"operations_reused", isl.stats.operations_reused},
+                     {"peak_cache_bytes", isl.peak_cache_bytes}}},
+      {"warnings", dataset.warnings}};
+  write_text(dir / "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace cgpip

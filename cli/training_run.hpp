@@ -1,0 +1,42 @@
+#pragma once
+// A whole training run in one process: the job coordinator and N local islands, with a live progress
+// line, and the run's outputs written to a folder.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <opencv2/core/types.hpp>
+
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/island/archipelago.hpp"
+#include "cgpip/server/job_coordinator.hpp"
+
+namespace cgpip {
+
+struct TrainSettings {
+  int islands = 8;
+  StopCriteria stop;
+  std::optional<FitnessType> fitness;  // default: mcc for masks, mae for target images
+  int graph_length = kDefaultGraphLength;
+  std::uint64_t seed = 1;
+  std::size_t cache_mb = 1024;  // node cache for all islands together
+  bool progress = true;
+};
+
+struct TrainResult {
+  JobSnapshot best;
+  std::vector<SyncRecord> history;
+  ArchipelagoReport islands;
+  FitnessType fitness = FitnessType::mcc;
+};
+
+TrainResult run_training(const Dataset& dataset, const TrainSettings& settings);
+
+// best.json, history.csv, summary.json and the validation (or, without one, training) masks/ and
+// overlays/ (Type B) or outputs/ (Type A).
+void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
+                            const TrainResult& result);
+
+}  // namespace cgpip

@@ -1,0 +1,74 @@
+#pragma once
+// Image/mask folders -> training and validation samples (spec "Images and inputs" and "Fitness").
+//
+// Folder layout:
+//   <dir>/images/<stem>.<ext>          the input images
+//   <dir>/masks/<stem>.<ext>           Type B (binary classification): any non-zero pixel is foreground
+//   <dir>/targets/<stem>.<ext>         Type A (image filtering), instead of masks/: the wanted output, read as grey
+//   <dir>/validation/images, validation/masks (or validation/targets)   optional, same layout
+// <ext> is .png .jpg .jpeg .bmp .tif .tiff in any case; an image and its mask are paired by stem, so they may have
+// different extensions. Other files (index.csv, README, hidden files) are ignored.
+//
+// Validation split when there is no validation/ folder and validation_count > 0: see split.hpp.
+
+#include <opencv2/core.hpp>
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cgpip {
+
+enum class TargetKind { mask, image };  // masks/ -> Type B (binary classification); targets/ -> Type A (filtering)
+
+struct Sample {
+  std::string name;  // file stem
+  std::filesystem::path image_path;
+  // The image as read, brought to 8 bit (CV_8UC3 BGR or CV_8UC1; see to_8bit_frame), after the optional resize.
+  // For a multi-page TIFF it is the first page.
+  cv::Mat frame;
+  // CV_32FC1 input planes: 7 colour planes (frame_to_planes), or one grey plane per page of a multi-page TIFF.
+  std::vector<cv::Mat> planes;
+  // mask: CV_8UC1 with 0/255 (any non-zero pixel of the file is foreground); image: CV_32FC1 grey 0..255.
+  // Empty when the sample was loaded without a target.
+  cv::Mat target;
+};
+
+struct Dataset {
+  std::string name;  // the folder's name
+  std::filesystem::path root;
+  TargetKind kind = TargetKind::mask;
+  std::vector<Sample> train, validation;
+  std::vector<std::string> warnings;  // human-readable, each naming the file or folder concerned
+  std::size_t plane_count() const;    // 0 for a dataset without samples
+};
+
+struct LoadOptions {
+  std::optional<cv::Size> resize;     // resize frames and Type A targets (INTER_AREA) and masks (INTER_NEAREST)
+  std::string name_prefix;            // keep only files whose stem starts with this (e.g. "stain_")
+  std::size_t train_count = 0;        // 0 = all
+  std::size_t validation_count = 0;   // used only when the folder has no validation/ subfolder
+};
+
+// Every loading failure: the message starts with the offending file or folder and says what is wrong.
+class DatasetError : public std::runtime_error {
+ public:
+  using runtime_error::runtime_error;
+};
+
+// Reads a dataset folder. Throws DatasetError for a missing folder, no images/ folder, no masks/ or targets/
+// folder, no images, an image without a mask, two files with the same stem, an unreadable or corrupt file, an
+// image/mask size mismatch (checked before resizing), samples with different plane counts, or an empty training
+// set. Masks without an image, non-binary masks and masks without foreground are warnings.
+// With a validation/ folder, train_count keeps the first images by name and validation/ is used whole.
+Dataset load_dataset(const std::filesystem::path& dir, const LoadOptions& options = {});
+
+// Reads one image and (when target is not null) its mask or target image. Throws DatasetError as above.
+// Mask warnings go to *warnings when it is given.
+Sample load_sample(const std::filesystem::path& image, const std::filesystem::path* target, TargetKind kind,
+                   const std::optional<cv::Size>& resize, std::vector<std::string>* warnings = nullptr);
+
+}  // namespace cgpip

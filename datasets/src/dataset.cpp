@@ -1,0 +1,164 @@
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/datasets/split.hpp"
+#include "image_io.hpp"
+
+#include <map>
+#include <system_error>
+
+namespace cgpip {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Layout {
+  fs::path images, targets;
+  TargetKind kind = TargetKind::mask;
+};
+
+struct Pair {
+  std::string stem;
+  fs::path image, target;
+};
+
+bool is_folder(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+Layout find_layout(const fs::path& dir, std::vector<std::string>& warnings) {
+  Layout layout;
+  layout.images = dir / "images";
+  if (!is_folder(layout.images)) throw DatasetError(layout.images.string() + ": no images/ folder in the dataset");
+  const bool masks = is_folder(dir / "masks"), targets = is_folder(dir / "targets");
+  if (!masks && !targets) throw DatasetError(dir.string() + ": no masks/ or targets/ folder beside images/");
+  if (masks && targets) {
+    warnings.push_back(dir.string() + ": has both masks/ and targets/; using masks/ (binary classification)");
+  }
+  layout.kind = masks ? TargetKind::mask : TargetKind::image;
+  layout.targets = dir / (masks ? "masks" : "targets");
+  return layout;
+}
+
+// Stem -> file, sorted by stem; two files with one stem would make the pairing ambiguous.
+std::map<std::string, fs::path> list_by_stem(const fs::path& folder, const std::string& prefix) {
+  std::map<std::string, fs::path> files;
+  std::error_code ec;
+  fs::directory_iterator it(folder, ec);
+  if (ec) throw DatasetError(folder.string() + ": cannot list folder: " + ec.message());
+  for (const fs::directory_entry& entry : it) {
+    const fs::path& path = entry.path();
+    const std::string stem = path.stem().string();
+    if (stem.empty() || stem.front() == '.' || !detail::has_image_extension(path)) continue;
+    if (stem.compare(0, prefix.size(), prefix) != 0) continue;
+    if (!entry.is_regular_file(ec)) continue;
+    const auto [where, inserted] = files.emplace(stem, path);
+    if (!inserted) {
+      throw DatasetError(path.string() + ": same name as " + where->second.string() + "; which one is meant?");
+    }
+  }
+  return files;
+}
+
+std::vector<Pair> pair_files(const Layout& layout, const std::string& prefix, std::vector<std::string>& warnings) {
+  const auto images = list_by_stem(layout.images, prefix);
+  const auto targets = list_by_stem(layout.targets, prefix);
+  const char* what = layout.kind == TargetKind::mask ? "mask" : "target image";
+  if (images.empty()) {
+    throw DatasetError(layout.images.string() + ": no images" +
+                       (prefix.empty() ? std::string() : " whose name starts with \"" + prefix + "\"") +
+                       " (.png .jpg .jpeg .bmp .tif .tiff)");
+  }
+  std::vector<Pair> pairs;
+  for (const auto& [stem, image] : images) {
+    const auto target = targets.find(stem);
+    if (target == targets.end()) {
+      throw DatasetError(image.string() + ": no " + what + " with the same name in " + layout.targets.string());
+    }
+    pairs.push_back({stem, image, target->second});
+  }
+  for (const auto& [stem, target] : targets) {
+    if (!images.contains(stem)) warnings.push_back(target.string() + ": " + what + " without an image; ignored");
+  }
+  return pairs;
+}
+
+std::vector<Sample> load_pairs(const std::vector<Pair>& pairs, const std::vector<std::size_t>& indices,
+                               TargetKind kind, const LoadOptions& options, std::vector<std::string>& warnings) {
+  std::vector<Sample> samples;
+  for (std::size_t index : indices) {
+    const Pair& pair = pairs[index];
+    samples.push_back(load_sample(pair.image, &pair.target, kind, options.resize, &warnings));
+  }
+  return samples;
+}
+
+void check_plane_counts(const Dataset& dataset) {
+  const Sample* first = nullptr;
+  for (const auto* set : {&dataset.train, &dataset.validation}) {
+    for (const Sample& sample : *set) {
+      if (!first) first = &sample;
+      if (sample.planes.size() != first->planes.size()) {
+        throw DatasetError(sample.image_path.string() + ": gives " + std::to_string(sample.planes.size()) +
+                           " input planes but " + first->image_path.string() + " gives " +
+                           std::to_string(first->planes.size()) + "; every image of a dataset needs the same number");
+      }
+    }
+  }
+}
+
+std::string folder_name(const fs::path& dir) {
+  const fs::path normal = dir.lexically_normal();
+  return normal.has_filename() ? normal.filename().string() : normal.parent_path().filename().string();
+}
+
+}  // namespace
+
+std::size_t Dataset::plane_count() const {
+  if (!train.empty()) return train.front().planes.size();
+  return validation.empty() ? 0 : validation.front().planes.size();
+}
+
+Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw DatasetError(dir.string() + ": dataset folder does not exist");
+  if (!is_folder(dir)) throw DatasetError(dir.string() + ": not a folder");
+  Dataset dataset;
+  dataset.name = folder_name(dir);
+  dataset.root = dir;
+  const Layout layout = find_layout(dir, dataset.warnings);
+  dataset.kind = layout.kind;
+  const std::vector<Pair> pairs = pair_files(layout, options.name_prefix, dataset.warnings);
+
+  const fs::path validation_dir = dir / "validation";
+  if (is_folder(validation_dir)) {
+    const Layout validation = find_layout(validation_dir, dataset.warnings);
+    if (validation.kind != layout.kind) {
+      throw DatasetError(validation.targets.string() + ": validation uses " + validation.targets.filename().string() +
+                         "/ but training uses " + layout.targets.filename().string() + "/");
+    }
+    const std::vector<Pair> validation_pairs = pair_files(validation, options.name_prefix, dataset.warnings);
+    const SplitIndices train = split_indices(pairs.size(), options.train_count, 0);
+    std::vector<std::size_t> all(validation_pairs.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    dataset.train = load_pairs(pairs, train.train, layout.kind, options, dataset.warnings);
+    dataset.validation = load_pairs(validation_pairs, all, layout.kind, options, dataset.warnings);
+  } else {
+    const SplitIndices split = split_indices(pairs.size(), options.train_count, options.validation_count);
+    dataset.train = load_pairs(pairs, split.train, layout.kind, options, dataset.warnings);
+    dataset.validation = load_pairs(pairs, split.validation, layout.kind, options, dataset.warnings);
+  }
+  const std::size_t asked = options.train_count + (is_folder(validation_dir) ? 0 : options.validation_count);
+  if (options.train_count > 0 && asked > pairs.size()) {
+    dataset.warnings.push_back(layout.images.string() + ": asked for " + std::to_string(asked) + " images but it holds " +
+                               std::to_string(pairs.size()) + "; using " + std::to_string(dataset.train.size()) +
+                               " for training and " + std::to_string(dataset.validation.size()) + " for validation");
+  }
+  if (dataset.train.empty()) {
+    throw DatasetError(layout.images.string() + ": no image left for training (" + std::to_string(pairs.size()) +
+                       " images, validation_count " + std::to_string(options.validation_count) + ")");
+  }
+  check_plane_counts(dataset);
+  return dataset;
+}
+
+}  // namespace cgpip

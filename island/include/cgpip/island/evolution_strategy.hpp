@@ -1,0 +1,46 @@
+#pragma once
+// The (1 + lambda) evolution strategy of CGP (spec "Search"): one parent, lambda offspring by mutation
+// alone, and the best offspring replaces the parent when it is at least as fit. Accepting equal
+// fitness lets the genotype drift through neutral changes.
+
+#include <cstdint>
+
+#include "cgpip/genome/mutation.hpp"
+#include "cgpip/genome/rng.hpp"
+#include "cgpip/island/individual.hpp"
+
+namespace cgpip {
+
+struct StrategySettings {
+  int lambda = 4;
+  MutationSettings mutation;
+};
+
+struct StrategyCounters {
+  std::uint64_t generations = 0;
+  std::uint64_t offspring = 0;   // every offspring has a fitness: these are the evaluations
+  std::uint64_t computed = 0;    // offspring whose program differed from the parent's and ran
+  std::uint64_t improvements = 0;
+};
+
+class EvolutionStrategy {
+ public:
+  EvolutionStrategy(Evaluator& evaluator, Rng rng, StrategySettings settings = {});
+
+  void set_parent(Individual parent) { parent_ = std::move(parent); }
+  const Individual& parent() const { return parent_; }
+  // One generation; returns true when the parent's fitness improved.
+  bool step();
+
+  const StrategyCounters& counters() const { return counters_; }
+  Rng& rng() { return rng_; }
+
+ private:
+  Evaluator& evaluator_;
+  Rng rng_;
+  StrategySettings settings_;
+  Individual parent_;
+  StrategyCounters counters_;
+};
+
+}  // namespace cgpip

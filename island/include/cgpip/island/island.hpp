@@ -1,0 +1,52 @@
+#pragma once
+// One island: a 1+4 evolution strategy that syncs with a coordinator every few generations.
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "cgpip/genome/genome.hpp"
+#include "cgpip/island/coordinator.hpp"
+#include "cgpip/island/evolution_strategy.hpp"
+
+namespace cgpip {
+
+struct IslandSettings {
+  int graph_length = kDefaultGraphLength;
+  int sync_interval = 10;  // generations between syncs
+  StrategySettings strategy;
+  // A ceiling on generations, as a safety net when no coordinator ever says stop (0 = none).
+  std::uint64_t max_generations = 0;
+};
+
+struct IslandReport {
+  std::uint64_t generations = 0;
+  std::uint64_t evaluations = 0;
+  std::uint64_t computed = 0;
+  std::uint64_t adopted = 0;  // times the coordinator's individual replaced the island's
+  double fitness = 1.0;
+};
+
+class Island {
+ public:
+  Island(std::string id, Evaluator& evaluator, Coordinator& coordinator, Rng rng, IslandSettings settings);
+
+  // Evolves until the coordinator says stop or `cancel` becomes true. Starts from a random genome,
+  // or from `start` when given; the first sync happens before the first generation, so an island that
+  // joins late starts from the job's best.
+  IslandReport run(const std::atomic<bool>* cancel = nullptr, const std::optional<Genome>& start = std::nullopt);
+
+  const Individual& best() const { return strategy_.parent(); }
+
+ private:
+  bool sync(IslandReport& report);
+
+  std::string id_;
+  Evaluator& evaluator_;
+  Coordinator& coordinator_;
+  IslandSettings settings_;
+  EvolutionStrategy strategy_;
+  std::uint64_t synced_evaluations_ = 0;
+};
+
+}  // namespace cgpip

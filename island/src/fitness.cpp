@@ -1,0 +1,85 @@
+#include "cgpip/island/fitness.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+namespace cgpip {
+
+std::string_view to_string(FitnessType type) { return type == FitnessType::mcc ? "mcc" : "mae"; }
+
+std::optional<FitnessType> parse_fitness_type(std::string_view name) {
+  if (name == "mcc") return FitnessType::mcc;
+  if (name == "mae") return FitnessType::mae;
+  return std::nullopt;
+}
+
+double Confusion::mcc() const {
+  const double tp_ = static_cast<double>(tp), fp_ = static_cast<double>(fp);
+  const double tn_ = static_cast<double>(tn), fn_ = static_cast<double>(fn);
+  const double denominator = (tp_ + fp_) * (tp_ + fn_) * (tn_ + fp_) * (tn_ + fn_);
+  if (denominator == 0.0) return 0.0;
+  return (tp_ * tn_ - fp_ * fn_) / std::sqrt(denominator);
+}
+
+double Confusion::accuracy() const {
+  return total() ? static_cast<double>(tp + tn) / static_cast<double>(total()) : 0.0;
+}
+double Confusion::precision() const { return tp + fp ? static_cast<double>(tp) / static_cast<double>(tp + fp) : 0.0; }
+double Confusion::recall() const { return tp + fn ? static_cast<double>(tp) / static_cast<double>(tp + fn) : 0.0; }
+
+namespace {
+
+void check_pair(const cv::Mat& a, int type_a, const cv::Mat& mask) {
+  if (a.type() != type_a || mask.type() != CV_8UC1 || a.size() != mask.size())
+    throw std::invalid_argument("confusion: output and mask must have the same size (mask CV_8UC1)");
+}
+
+}  // namespace
+
+Confusion confusion(const cv::Mat& output, const cv::Mat& mask, double threshold) {
+  check_pair(output, CV_32FC1, mask);
+  // Counted in one pass: this runs for every pixel of every training image of every offspring.
+  std::uint64_t predicted = 0, hits = 0, foreground = 0;
+  // The threshold is compared as a float, exactly as ops::binarize (and so generated code) does.
+  const float t = static_cast<float>(threshold);
+  for (int r = 0; r < output.rows; ++r) {
+    const float* o = output.ptr<float>(r);
+    const unsigned char* m = mask.ptr<unsigned char>(r);
+    unsigned p = 0, h = 0, f = 0;
+    for (int c = 0; c < output.cols; ++c) {
+      const unsigned pi = o[c] > t, mi = m[c] != 0;
+      p += pi, h += pi & mi, f += mi;
+    }
+    predicted += p, hits += h, foreground += f;
+  }
+  Confusion c;
+  c.tp = hits;
+  c.fp = predicted - hits;
+  c.fn = foreground - hits;
+  c.tn = static_cast<std::uint64_t>(output.total()) - c.tp - c.fp - c.fn;
+  return c;
+}
+
+Confusion confusion_of_masks(const cv::Mat& predicted, const cv::Mat& mask) {
+  check_pair(predicted, CV_8UC1, mask);
+  cv::Mat p = predicted != 0, m = mask != 0;
+  Confusion c;
+  c.tp = static_cast<std::uint64_t>(cv::countNonZero(p & m));
+  const auto pp = static_cast<std::uint64_t>(cv::countNonZero(p));
+  const auto mm = static_cast<std::uint64_t>(cv::countNonZero(m));
+  c.fp = pp - c.tp;
+  c.fn = mm - c.tp;
+  c.tn = static_cast<std::uint64_t>(mask.total()) - c.tp - c.fp - c.fn;
+  return c;
+}
+
+double absolute_error_sum(const cv::Mat& output, const cv::Mat& target8) {
+  check_pair(output, CV_32FC1, target8);
+  cv::Mat out8;
+  output.convertTo(out8, CV_8U);  // rounds and saturates to 0..255
+  return cv::norm(out8, target8, cv::NORM_L1);
+}
+
+}  // namespace cgpip

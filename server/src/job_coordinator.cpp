@@ -1,0 +1,143 @@
+#include "cgpip/server/job_coordinator.hpp"
+
+#include <cmath>
+#include <iostream>
+
+#include "cgpip/genome/phenotype.hpp"
+
+namespace cgpip {
+
+namespace {
+
+// Claims are re-evaluated with the same code on the same images, so they agree to the last bit on one
+// machine; the slack allows for OpenCV picking other SIMD paths on another CPU.
+constexpr double kClaimTolerance = 1e-6;
+constexpr std::size_t kVerifierCacheBytes = std::size_t{64} << 20;
+
+Scores scores_of(const Evaluation& e, FitnessType type, bool inverted) {
+  Scores s;
+  s.fitness = e.fitness;
+  s.mean_abs_error = e.mean_abs_error;
+  s.confusion = inverted ? e.confusion.inverted() : e.confusion;
+  if (type == FitnessType::mae) s.fitness = e.mean_abs_error;
+  return s;
+}
+
+}  // namespace
+
+JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation,
+                               FitnessType type, StopCriteria stop)
+    : training_(training),
+      validation_(validation),
+      type_(type),
+      stop_(stop),
+      start_(std::chrono::steady_clock::now()),
+      verifier_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}) {
+  if (!validation_.empty()) validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});
+}
+
+double JobCoordinator::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+Scores JobCoordinator::score_training(const Genome& genome, bool* inverted) {
+  std::lock_guard lock(mutex_);
+  const Evaluation e = verifier_.evaluate(decode(genome));
+  const bool flip = type_ == FitnessType::mcc && e.confusion.mcc() < 0;
+  if (inverted) *inverted = flip;
+  return scores_of(e, type_, flip);
+}
+
+Scores JobCoordinator::score_validation(const Genome& genome, bool inverted) {
+  std::lock_guard lock(mutex_);
+  if (!validator_) return {};
+  const Evaluation e = validator_->evaluate(decode(genome));
+  Scores s = scores_of(e, type_, inverted);
+  // On validation the polarity is fixed by training, so the fitness is what the exported code scores.
+  if (type_ == FitnessType::mcc) s.fitness = 1.0 - s.confusion.mcc();
+  return s;
+}
+
+std::optional<std::string> JobCoordinator::stop_reason_locked() const {
+  if (cancelled_) return cancelled_;
+  if (state_.has_best && state_.training.fitness <= stop_.target_fitness) return std::string("target fitness reached");
+  if (stop_.max_evaluations && state_.evaluations >= stop_.max_evaluations) return std::string("evaluation budget spent");
+  if (stop_.time_limit_seconds > 0 && elapsed() >= stop_.time_limit_seconds) return std::string("time limit reached");
+  return std::nullopt;
+}
+
+SyncReply JobCoordinator::sync(const SyncRequest& request) {
+  SyncReply reply;
+  SyncRecord record;
+  {
+    std::lock_guard lock(mutex_);
+    state_.evaluations += request.new_evaluations;
+    ++state_.syncs;
+    const bool better_claim = !state_.has_best || request.fitness < state_.training.fitness;
+    if (better_claim && validate(request.best).empty()) {
+      const Phenotype program = decode(request.best);
+      const Evaluation truth = verifier_.evaluate(program);
+      if (truth.fitness > request.fitness + kClaimTolerance) {
+        ++state_.rejected_claims;
+        std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed "
+                  << request.fitness << ", measured " << truth.fitness << "\n";
+      } else if (!state_.has_best || truth.fitness < state_.training.fitness) {
+        const bool flip = type_ == FitnessType::mcc && truth.confusion.mcc() < 0;
+        state_.has_best = true;
+        state_.best = request.best;
+        state_.inverted = flip;
+        state_.training = scores_of(truth, type_, flip);
+        if (validator_) {
+          Scores v = scores_of(validator_->evaluate(program), type_, flip);
+          if (type_ == FitnessType::mcc) v.fitness = 1.0 - v.confusion.mcc();
+          state_.validation = v;
+        }
+        state_.evaluations_at_best = state_.evaluations;
+        state_.seconds_at_best = elapsed();
+        record.improved = true;
+      }
+    } else if (better_claim) {
+      ++state_.rejected_claims;
+      std::cerr << "cgpip: rejected a malformed genome from " << request.island << "\n";
+    }
+    if (state_.has_best && state_.training.fitness < request.fitness) {
+      reply.better = state_.best;
+      reply.better_fitness = state_.training.fitness;
+    }
+    const auto reason = stop_reason_locked();
+    if (reason) {
+      reply.stop = true;
+      if (!state_.stopped) state_.stop_reason = *reason;
+      state_.stopped = true;
+    }
+    state_.seconds = elapsed();
+    record.seconds = state_.seconds;
+    record.evaluations = state_.evaluations;
+    record.island = request.island;
+    record.claimed_fitness = request.fitness;
+    record.best_fitness = state_.training.fitness;
+    record.validation = type_ == FitnessType::mcc ? state_.validation.mcc() : state_.validation.mean_abs_error;
+    history_.push_back(record);
+  }
+  if (on_sync_) on_sync_(record);
+  return reply;
+}
+
+void JobCoordinator::cancel(const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  if (!cancelled_) cancelled_ = reason;
+}
+
+JobSnapshot JobCoordinator::snapshot() const {
+  std::lock_guard lock(mutex_);
+  JobSnapshot s = state_;
+  s.seconds = elapsed();
+  return s;
+}
+
+std::vector<SyncRecord> JobCoordinator::history() const {
+  std::lock_guard lock(mutex_);
+  return history_;
+}
+
+}  // namespace cgpip

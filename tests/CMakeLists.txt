@@ -1,0 +1,31 @@
+include(Catch)
+
+# One Catch2 main, compiled once.
+add_library(cgpip_catch_main STATIC catch_main.cpp)
+target_link_libraries(cgpip_catch_main PUBLIC Catch2::Catch2)
+
+# Tests may read the real datasets and fixtures beside the repository; they never copy them.
+get_filename_component(CGPIP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+# One executable per part, from tests/<part>/*.cpp, so each part's tests build on their own.
+function(cgpip_test_suite part)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${part} ${sources})
+  target_link_libraries(test_${part} PRIVATE cgpip_catch_main ${ARGN})
+  target_include_directories(test_${part} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_${part} PRIVATE
+    CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}"
+    CGPIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CGPIP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(test_${part} TEST_PREFIX "${part}: " PROPERTIES TIMEOUT 600)
+endfunction()
+
+cgpip_test_suite(functions cgpip_functions)
+cgpip_test_suite(genome cgpip_genome)
+cgpip_test_suite(datasets cgpip_datasets)
+cgpip_test_suite(island cgpip_island cgpip_datasets)
+cgpip_test_suite(server cgpip_server cgpip_datasets)
+cgpip_test_suite(cli cgpip_datasets)

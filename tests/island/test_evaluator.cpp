@@ -1,0 +1,87 @@
+#include <catch2/catch.hpp>
+
+#include "../genome/genome_builder.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/genome/mutation.hpp"
+#include "cgpip/island/evaluator.hpp"
+#include "island/synthetic.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+
+TEST_CASE("the evaluator's fitness equals the interpreter's output scored pixel by pixel") {
+  const auto samples = synthetic_samples(3, {40, 30}, 1);
+  Evaluator ev(samples, FitnessType::mcc);
+  Rng rng(2);
+  for (int t = 0; t < 40; ++t) {
+    const Genome g = random_genome(20, 7, rng);
+    const Phenotype p = decode(g);
+    const Evaluation e = ev.evaluate(p);
+    Confusion ref;
+    for (const Sample& s : samples) ref += confusion(run_program(p, s.planes), s.target, p.threshold);
+    REQUIRE(e.confusion.tp == ref.tp);
+    REQUIRE(e.confusion.fp == ref.fp);
+    REQUIRE(e.fitness == Approx(1.0 - std::abs(ref.mcc())));
+  }
+}
+
+TEST_CASE("cached and uncached evaluation agree bit for bit along a lineage") {
+  const auto samples = synthetic_samples(4, {32, 24}, 3);
+  Evaluator cached(samples, FitnessType::mcc, {true, std::size_t{64} << 20});
+  Evaluator plain(samples, FitnessType::mcc, {false, 0});
+  Rng rng(4);
+  Genome g = random_genome(50, 7, rng);
+  for (int t = 0; t < 300; ++t) {
+    const Phenotype p = decode(g);
+    const Evaluation a = cached.evaluate(p), b = plain.evaluate(p);
+    REQUIRE(a.fitness == b.fitness);
+    REQUIRE(a.confusion.tp == b.confusion.tp);
+    g = mutate(g, rng);
+  }
+  CHECK(cached.stats().operations_reused > 0);
+  CHECK(plain.stats().operations_reused == 0);
+  CHECK(cached.stats().operations_computed < plain.stats().operations_computed);
+}
+
+TEST_CASE("a changed output node recomputes that node alone; the rest comes from the cache") {
+  const auto samples = synthetic_samples(2, {16, 16}, 5);
+  Evaluator ev(samples, FitnessType::mcc);
+  const Genome g = genome({node("INP"), node("gauss", 1), node("sqrt", 1), node("add", 1, 2)});
+  ev.evaluate(decode(g));
+  REQUIRE(ev.stats().operations_computed == 3);
+  Genome h = g;
+  h.nodes[3].function = fn("max");
+  ev.evaluate(decode(h));
+  CHECK(ev.stats().operations_computed == 4);
+  // Only the threshold changed: nothing to compute.
+  Genome k = h;
+  k.threshold = 3;
+  ev.evaluate(decode(k));
+  CHECK(ev.stats().operations_computed == 4);
+}
+
+TEST_CASE("a node used twice is computed once per evaluation, even without the cache") {
+  const auto samples = synthetic_samples(2, {16, 16}, 6);
+  Evaluator ev(samples, FitnessType::mcc, {false, 0});
+  const Genome g = genome({node("INP"), node("gauss", 1), node("mul", 1, 1), node("add", 1, 2)});
+  ev.evaluate(decode(g));
+  CHECK(ev.stats().operations_computed == 3);
+}
+
+TEST_CASE("Type A fitness is the mean absolute 8-bit error") {
+  auto samples = synthetic_samples(2, {20, 10}, 7);
+  for (Sample& s : samples) s.target = s.planes[0] + 10.0f;  // the task: add 10 to plane 0
+  Evaluator ev(samples, FitnessType::mae);
+  const Genome exact = genome({node("INP"), node("addc", 1, 1, NodeParams{10, 0, 0, 0, 0})});
+  CHECK(ev.evaluate(decode(exact)).fitness == Approx(0.0).margin(1e-9));
+  const Genome off = genome({node("INP"), node("addc", 1, 1, NodeParams{13, 0, 0, 0, 0})});
+  // Rounding both sides to 8 bit makes each pixel's error 3 (values stay below 255).
+  CHECK(ev.evaluate(decode(off)).fitness == Approx(3.0).margin(0.02));
+}
+
+TEST_CASE("the evaluator refuses targets that do not fit") {
+  auto samples = synthetic_samples(1, {8, 8}, 8);
+  samples[0].target = cv::Mat(4, 4, CV_8UC1, cv::Scalar(0));
+  CHECK_THROWS_WITH(Evaluator(samples, FitnessType::mcc), Catch::Contains("target of 0"));
+  CHECK_THROWS(Evaluator(std::span<const Sample>{}, FitnessType::mcc));
+}

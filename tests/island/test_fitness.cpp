@@ -1,0 +1,63 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "cgpip/island/fitness.hpp"
+
+using namespace cgpip;
+
+TEST_CASE("MCC follows the formula and is 0 where the denominator vanishes") {
+  Confusion c{40, 10, 45, 5};
+  const double expected = (40.0 * 45 - 10.0 * 5) / std::sqrt(50.0 * 45 * 55 * 50);
+  CHECK(c.mcc() == Approx(expected));
+  CHECK(c.accuracy() == Approx(85.0 / 100));
+  CHECK(c.precision() == Approx(40.0 / 50));
+  CHECK(c.recall() == Approx(40.0 / 45));
+  CHECK(Confusion{0, 0, 10, 5}.mcc() == 0.0);   // nothing predicted
+  CHECK(Confusion{10, 5, 0, 0}.mcc() == 0.0);   // everything predicted
+  CHECK(Confusion{7, 0, 9, 0}.mcc() == Approx(1.0));
+  CHECK(Confusion{0, 9, 0, 7}.mcc() == Approx(-1.0));
+  CHECK(mcc_fitness(Confusion{0, 9, 0, 7}) == Approx(0.0).margin(1e-12));
+  CHECK(c.inverted().mcc() == Approx(-c.mcc()));
+}
+
+TEST_CASE("the confusion counts match a per-pixel count, pixel > threshold being foreground") {
+  cv::RNG rng(12);
+  for (int t = 0; t < 20; ++t) {
+    const int w = rng.uniform(1, 70), h = rng.uniform(1, 50);
+    cv::Mat out(h, w, CV_32FC1), mask(h, w, CV_8UC1);
+    rng.fill(out, cv::RNG::UNIFORM, -50, 300);
+    rng.fill(mask, cv::RNG::UNIFORM, 0, 3);  // values 0, 1, 2: non-zero is foreground
+    // Some pixels exactly at the threshold, which are background.
+    out.at<float>(0, 0) = 100.0f;
+    const Confusion c = confusion(out, mask, 100.0);
+    Confusion ref;
+    for (int r = 0; r < h; ++r)
+      for (int col = 0; col < w; ++col) {
+        const bool p = out.at<float>(r, col) > 100.0f, m = mask.at<unsigned char>(r, col) != 0;
+        (p && m ? ref.tp : p ? ref.fp : m ? ref.fn : ref.tn)++;
+      }
+    REQUIRE(c.tp == ref.tp);
+    REQUIRE(c.fp == ref.fp);
+    REQUIRE(c.tn == ref.tn);
+    REQUIRE(c.fn == ref.fn);
+    const Confusion cm = confusion_of_masks(out > 100.0f, mask);
+    REQUIRE(cm.tp == ref.tp);
+    REQUIRE(cm.tn == ref.tn);
+  }
+}
+
+TEST_CASE("Type A error saturates the output to 8 bit before comparing") {
+  cv::Mat out = (cv::Mat_<float>(1, 4) << -20.0f, 10.4f, 10.6f, 400.0f);
+  cv::Mat target = (cv::Mat_<unsigned char>(1, 4) << 0, 10, 10, 250);
+  // |0-0| + |10-10| + |11-10| + |255-250|
+  CHECK(absolute_error_sum(out, target) == Approx(6.0));
+}
+
+TEST_CASE("fitness names parse") {
+  CHECK(parse_fitness_type("mcc") == FitnessType::mcc);
+  CHECK(parse_fitness_type("mae") == FitnessType::mae);
+  CHECK_FALSE(parse_fitness_type("f1"));
+}

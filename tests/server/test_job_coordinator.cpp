@@ -1,0 +1,106 @@
+#include <catch2/catch.hpp>
+
+#include "../island/synthetic.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/island/archipelago.hpp"
+#include "cgpip/server/job_coordinator.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+
+TEST_CASE("the coordinator keeps the better individual and hands it to worse islands") {
+  const auto train = synthetic_samples(2, {24, 24}, 1), val = synthetic_samples(2, {24, 24}, 2);
+  JobCoordinator job(train, val, FitnessType::mcc, StopCriteria{0.0, 0, 0});
+  Evaluator ev(train, FitnessType::mcc);
+  Rng rng(3);
+  // Two random genomes of different fitness (many random programs score MCC 0).
+  Genome a = random_genome(20, 7, rng), b;
+  double fa = ev.evaluate(decode(a)).fitness, fb = fa;
+  while (fb == fa) {
+    b = random_genome(20, 7, rng);
+    fb = ev.evaluate(decode(b)).fitness;
+  }
+  if (fb < fa) std::swap(a, b), std::swap(fa, fb);  // a is the better one
+  REQUIRE(fa < fb);
+
+  SyncReply r1 = job.sync({"i1", a, fa, 40});
+  CHECK_FALSE(r1.better);
+  SyncReply r2 = job.sync({"i2", b, fb, 40});
+  REQUIRE(r2.better);
+  CHECK(*r2.better == a);
+  CHECK(r2.better_fitness == fa);
+  const JobSnapshot s = job.snapshot();
+  CHECK(s.best == a);
+  CHECK(s.evaluations == 80);
+  CHECK(s.syncs == 2);
+  CHECK(job.history().size() == 2);
+}
+
+TEST_CASE("a false fitness claim is rejected and counted, and the best does not change") {
+  const auto train = synthetic_samples(2, {24, 24}, 4);
+  JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{0.0, 0, 0});
+  Evaluator ev(train, FitnessType::mcc);
+  Rng rng(5);
+  const Genome honest = random_genome(20, 7, rng);
+  const double f = ev.evaluate(decode(honest)).fitness;
+  job.sync({"good", honest, f, 1});
+  const Genome liar = random_genome(20, 7, rng);
+  const double true_f = ev.evaluate(decode(liar)).fitness;
+  const double claim = std::max(0.0, std::min(f, true_f) - 0.1);
+  job.sync({"liar", liar, claim, 1});
+  const JobSnapshot s = job.snapshot();
+  CHECK(s.rejected_claims == 1);
+  CHECK(s.best == honest);
+  CHECK(s.training.fitness == f);
+
+  Genome broken = honest;
+  broken.nodes[0].connections[0] = 0;
+  job.sync({"broken", broken, 0.0, 1});
+  CHECK(job.snapshot().rejected_claims == 2);
+  CHECK(job.snapshot().best == honest);
+}
+
+TEST_CASE("an archipelago run stops at its budget, and its stored best never gets worse") {
+  const auto train = synthetic_samples(3, {32, 24}, 6), val = synthetic_samples(2, {32, 24}, 7);
+  JobCoordinator job(train, val, FitnessType::mcc, StopCriteria{-1.0, 2000, 0});  // an unreachable target
+  std::vector<double> bests;
+  std::mutex m;
+  job.on_sync([&](const SyncRecord& r) {
+    std::lock_guard lock(m);
+    bests.push_back(r.best_fitness);
+  });
+  ArchipelagoSettings a;
+  a.islands = 2;
+  a.island.graph_length = 30;
+  const ArchipelagoReport report = run_archipelago(train, FitnessType::mcc, job, a);
+  const JobSnapshot s = job.snapshot();
+  CHECK(s.stopped);
+  CHECK(s.stop_reason == "evaluation budget spent");
+  CHECK(s.evaluations >= 2000);
+  // Each island may finish the sync interval it is in: 10 generations of 4, plus one adoption.
+  CHECK(s.evaluations <= 2000 + 2 * 41 + 2);
+  CHECK(report.evaluations() == s.evaluations);
+  REQUIRE(bests.size() > 10);
+  for (std::size_t i = 1; i < bests.size(); ++i) REQUIRE(bests[i] <= bests[i - 1]);
+  CHECK(s.validation.confusion.total() == 2u * 32 * 24);
+}
+
+TEST_CASE("one island with the same seed gives the same best genome; the target stops a run") {
+  const auto train = synthetic_samples(2, {24, 24}, 8);
+  auto run = [&](std::uint64_t seed, double target) {
+    JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{target, 1200, 0});
+    ArchipelagoSettings a;
+    a.islands = 1;
+    a.seed = seed;
+    a.island.graph_length = 30;
+    run_archipelago(train, FitnessType::mcc, job, a);
+    return job.snapshot();
+  };
+  const JobSnapshot x = run(9, 0.0), y = run(9, 0.0);
+  CHECK(genome_to_json(x.best).dump() == genome_to_json(y.best).dump());
+  CHECK(x.evaluations == y.evaluations);
+  const JobSnapshot easy = run(9, 0.9);
+  CHECK(easy.stop_reason == "target fitness reached");
+  CHECK(easy.training.fitness <= 0.9);
+  CHECK(easy.evaluations < 1200);
+}

@@ -1,1 +1,9 @@
-# filled in as the part is written
+# Benchmarks print figures measured side by side in one run; they assert nothing about speed.
+get_filename_component(CGPIP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_executable(bench_evaluator evaluator_bench.cpp)
+target_link_libraries(bench_evaluator PRIVATE cgpip_island CLI11::CLI11)
+target_compile_definitions(bench_evaluator PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
+
+add_executable(bench_functions functions_bench.cpp)
+target_link_libraries(bench_functions PRIVATE cgpip_functions)

@@ -25,9 +25,10 @@ struct SceneObject {
   int handle_side = 1;   // cup: -1 handle on the left, +1 on the right
 };
 
-// light_x: horizontal direction towards the light, -1 (left) .. 1 (right); the light is also above the camera.
+// The pixel rectangle the object covers (a pixel of margin included), for placement without overlaps.
 cv::Rect object_bounds(const SceneObject& object);
 
+// light_x: horizontal direction towards the light, -1 (left) .. 1 (right); the light is also above the camera.
 // Paints the object over image (CV_32FC3) and writes id into ids (CV_8UC1) wherever it is visible. Pixels
 // outside the image are clipped.
 void draw_object(const SceneObject& object, double light_x, cv::Mat& image, cv::Mat& ids, std::uint8_t id);

@@ -7,7 +7,9 @@
 // blocks, marbles, a pen) that are not part of the mask. Positions, sizes, counts, lighting (gain 0.6..1.3, a
 // brightness gradient, vignetting, a slight colour cast), sensor noise and occasional partial occlusion vary from
 // scene to scene. The mask is drawn from the same geometry as the cups, not thresholded from the image.
-// The scenes depend only on the options and on the scene index: the same options give the same pixels.
+// The scenes depend only on the options and on the scene index: the same options give the same pixels and PNG
+// bytes. All randomness comes from our own seeded generator (no std:: distributions, which differ between standard
+// libraries); only a different libm or OpenCV build could still move a rare pixel by one level.
 
 #include <opencv2/core.hpp>
 

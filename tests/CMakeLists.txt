@@ -29,3 +29,9 @@ cgpip_test_suite(datasets cgpip_datasets)
 cgpip_test_suite(island cgpip_island cgpip_datasets)
 cgpip_test_suite(server cgpip_server cgpip_datasets)
 cgpip_test_suite(cli cgpip_datasets)
+
+# The command-line tests run the real binary.
+if(TARGET test_cli)
+  add_dependencies(test_cli cgpip)
+  target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+endif()

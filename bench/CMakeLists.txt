@@ -7,3 +7,7 @@ target_compile_definitions(bench_evaluator PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHA
 
 add_executable(bench_functions functions_bench.cpp)
 target_link_libraries(bench_functions PRIVATE cgpip_functions)
+
+add_executable(bench_segmentation segmentation_table.cpp)
+target_link_libraries(bench_segmentation PRIVATE cgpip_runs CLI11::CLI11)
+target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

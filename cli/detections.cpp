@@ -22,12 +22,38 @@ cv::Mat overlay(const cv::Mat& frame, const cv::Mat& mask) {
     bgr = frame.clone();
   cv::Mat red(bgr.size(), bgr.type(), cv::Scalar(0, 0, 255));
   cv::Mat tinted;
-  cv::addWeighted(bgr, 0.45, red, 0.55, 0.0, tinted);
+  cv::addWeighted(bgr, 0.3, red, 0.7, 0.0, tinted);
   tinted.copyTo(bgr, mask);
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::drawContours(bgr, contours, -1, cv::Scalar(0, 0, 255), 1, cv::LINE_8);
+  cv::drawContours(bgr, contours, -1, cv::Scalar(0, 0, 255), 2, cv::LINE_8);
   return bgr;
+}
+
+cv::Mat contact_sheet(const std::vector<std::pair<std::string, cv::Mat>>& images, int columns, int tile_width) {
+  if (images.empty()) return {};
+  int tile_height = 0;
+  for (const auto& [name, image] : images)
+    tile_height = std::max(tile_height, image.rows * tile_width / std::max(1, image.cols));
+  const int label = 18;
+  const int n = static_cast<int>(images.size());
+  const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
+  cv::Mat sheet(rows * (tile_height + label), cols * tile_width, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int i = 0; i < n; ++i) {
+    const auto& [name, image] = images[static_cast<std::size_t>(i)];
+    cv::Mat bgr, scaled;
+    if (image.channels() == 1)
+      cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+    else
+      bgr = image;
+    const int h = image.rows * tile_width / std::max(1, image.cols);
+    cv::resize(bgr, scaled, cv::Size(tile_width, std::max(1, h)), 0, 0, cv::INTER_AREA);
+    const cv::Point origin((i % cols) * tile_width, (i / cols) * (tile_height + label));
+    scaled.copyTo(sheet(cv::Rect(origin.x, origin.y + label, scaled.cols, scaled.rows)));
+    cv::putText(sheet, name, origin + cv::Point(4, label - 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  }
+  return sheet;
 }
 
 namespace {

@@ -16,7 +16,10 @@
 
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/functions/ops.hpp"
 #include "detections.hpp"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace cgpip {
 
@@ -144,12 +147,21 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
 
   const Phenotype program = decode(b.best);
   const auto& shown = dataset.validation.empty() ? dataset.train : dataset.validation;
+  std::vector<std::pair<std::string, cv::Mat>> sheet;
   for (const Sample& s : shown) {
-    if (r.fitness == FitnessType::mcc)
-      write_detection(dir, s.name, s.frame, detect(program, s.planes, b.inverted));
-    else
-      write_filtered(dir, s.name, run_program(program, s.planes));
+    if (r.fitness == FitnessType::mcc) {
+      const cv::Mat mask = detect(program, s.planes, b.inverted);
+      write_detection(dir, s.name, s.frame, mask);
+      sheet.emplace_back(s.name, overlay(s.frame, mask));
+    } else {
+      const cv::Mat out = run_program(program, s.planes);
+      write_filtered(dir, s.name, out);
+      sheet.emplace_back(s.name, ops::saturate8(out));
+    }
   }
+  // All detections in one picture, to be looked at first.
+  if (!sheet.empty() && !cv::imwrite((dir / "overview.png").string(), contact_sheet(sheet)))
+    throw std::runtime_error("cannot write " + (dir / "overview.png").string());
 
   const ArchipelagoReport& isl = r.islands;
   nlohmann::json summary = {

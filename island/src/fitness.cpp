@@ -44,15 +44,19 @@ Confusion confusion(const cv::Mat& output, const cv::Mat& mask, double threshold
   std::uint64_t predicted = 0, hits = 0, foreground = 0;
   // The threshold is compared as a float, exactly as ops::binarize (and so generated code) does.
   const float t = static_cast<float>(threshold);
-  for (int r = 0; r < output.rows; ++r) {
+  const bool flat = output.isContinuous() && mask.isContinuous();
+  const int rows = flat ? 1 : output.rows, cols = flat ? static_cast<int>(output.total()) : output.cols;
+  for (int r = 0; r < rows; ++r) {
     const float* o = output.ptr<float>(r);
     const unsigned char* m = mask.ptr<unsigned char>(r);
-    unsigned p = 0, h = 0, f = 0;
-    for (int c = 0; c < output.cols; ++c) {
-      const unsigned pi = o[c] > t, mi = m[c] != 0;
+    // Plain int32 lanes let the compiler vectorise the loop; a row holds far fewer than 2^31 pixels.
+    std::int32_t p = 0, h = 0, f = 0;
+    for (int c = 0; c < cols; ++c) {
+      const std::int32_t pi = o[c] > t, mi = m[c] != 0;
       p += pi, h += pi & mi, f += mi;
     }
-    predicted += p, hits += h, foreground += f;
+    predicted += static_cast<std::uint64_t>(p), hits += static_cast<std::uint64_t>(h),
+        foreground += static_cast<std::uint64_t>(f);
   }
   Confusion c;
   c.tp = hits;

@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "cgpip/functions/ops.hpp"
+
 namespace cgpip {
 
 std::string_view to_string(FitnessType type) { return type == FitnessType::mcc ? "mcc" : "mae"; }
@@ -42,8 +44,8 @@ Confusion confusion(const cv::Mat& output, const cv::Mat& mask, double threshold
   check_pair(output, CV_32FC1, mask);
   // Counted in one pass: this runs for every pixel of every training image of every offspring.
   std::uint64_t predicted = 0, hits = 0, foreground = 0;
-  // The threshold is compared as a float, exactly as ops::binarize (and so generated code) does.
-  const float t = static_cast<float>(threshold);
+  // Compared exactly as ops::binarize (and so generated code) compares.
+  const float t = ops::threshold_float(threshold);
   const bool flat = output.isContinuous() && mask.isContinuous();
   const int rows = flat ? 1 : output.rows, cols = flat ? static_cast<int>(output.total()) : output.cols;
   for (int r = 0; r < rows; ++r) {

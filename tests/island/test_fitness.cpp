@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "cgpip/functions/ops.hpp"
 #include "cgpip/island/fitness.hpp"
 
 using namespace cgpip;
@@ -60,4 +61,17 @@ TEST_CASE("fitness names parse") {
   CHECK(parse_fitness_type("mcc") == FitnessType::mcc);
   CHECK(parse_fitness_type("mae") == FitnessType::mae);
   CHECK_FALSE(parse_fitness_type("f1"));
+}
+
+TEST_CASE("the engine's foreground is exactly ops::binarize's, for thresholds between floats too") {
+  cv::RNG rng(5);
+  cv::Mat out(30, 30, CV_32FC1), mask(30, 30, CV_8UC1, cv::Scalar(255));
+  rng.fill(out, cv::RNG::UNIFORM, 99.0, 101.0);
+  out.at<float>(0, 0) = 100.0f;
+  out.at<float>(0, 1) = std::nextafter(100.0f, 200.0f);
+  for (const double t : {100.0, 100.0 + 1e-9, 100.0 - 1e-9, 99.99999999, 100.5}) {
+    const cv::Mat predicted = ops::binarize(out, t, false);
+    const Confusion c = confusion(out, mask, t);
+    REQUIRE(c.tp == static_cast<std::uint64_t>(cv::countNonZero(predicted)));
+  }
 }

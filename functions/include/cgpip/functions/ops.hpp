@@ -6,9 +6,10 @@
 // the interpreter therefore run the very same implementation and agree pixel for pixel.
 //
 // Contract of every image function below:
-//   * inputs are non-empty CV_32FC1 images whose pixels are finite (every function here keeps its output
-//     within [-kLimit, kLimit], up to one float rounding step for the interpolating ones, so chained
-//     calls stay in that domain);
+//   * inputs are non-empty CV_32FC1 images whose pixels are finite; every function keeps its output
+//     within [-kLimit, kLimit] (functions that can grow clamp to it; the smoothing and interpolating
+//     ones, which cannot leave the range of their inputs, may exceed it by float rounding only, a few
+//     ulps), so chained calls stay in that domain;
 //   * the result is a NEW CV_32FC1 image of the size of the first input, every pixel finite;
 //   * any parameter value is accepted: parameters are sanitised by the rules documented on each function
 //     (the gene ranges are P0 -255..255, P1/P2 -16..16, frequency 0..16, orientation -8..8, but values
@@ -185,8 +186,100 @@ inline cv::Mat clamp(cv::Mat m) {
   return m;
 }
 
-/// A new image of a's size, every pixel v.
-inline cv::Mat filled(const cv::Mat& a, float v) { return cv::Mat(a.size(), CV_32FC1, cv::Scalar(v)); }
+/// A new image of a's size, every pixel v (std::fill: much faster than cv::Mat's Scalar constructor).
+inline cv::Mat filled(const cv::Mat& a, float v) {
+  cv::Mat dst(a.size(), CV_32FC1);
+  std::fill_n(dst.ptr<float>(), dst.total(), v);
+  return dst;
+}
+
+/// Minimum and maximum of a (one pass, eight independent lanes so that it vectorises).
+inline void min_max(const cv::Mat& a, float& mn, float& mx) {
+  float lo[8], hi[8];
+  const float first = a.ptr<float>(0)[0];
+  for (int k = 0; k < 8; ++k) lo[k] = hi[k] = first;
+  int rows = a.rows, cols = a.cols;
+  if (a.isContinuous()) {
+    cols *= rows;
+    rows = 1;
+  }
+  for (int r = 0; r < rows; ++r) {
+    const float* s = a.ptr<float>(r);
+    int c = 0;
+    for (; c + 8 <= cols; c += 8) {
+      for (int k = 0; k < 8; ++k) {
+        const float v = s[c + k];
+        lo[k] = v < lo[k] ? v : lo[k];
+        hi[k] = v > hi[k] ? v : hi[k];
+      }
+    }
+    for (; c < cols; ++c) {
+      lo[0] = s[c] < lo[0] ? s[c] : lo[0];
+      hi[0] = s[c] > hi[0] ? s[c] : hi[0];
+    }
+  }
+  mn = lo[0];
+  mx = hi[0];
+  for (int k = 1; k < 8; ++k) {
+    mn = lo[k] < mn ? lo[k] : mn;
+    mx = hi[k] > mx ? hi[k] : mx;
+  }
+}
+
+/// Mean over the w×h box around each pixel (BORDER_REFLECT_101). Small boxes (w + h <= 14) use a
+/// separable float filter with taps 1/w and 1/h, larger ones cv::boxFilter's running sums (which cost the
+/// same for any size); both give the box mean up to float rounding, the choice only depends on (w, h).
+inline cv::Mat box_mean(const cv::Mat& a, int w, int h) {
+  cv::Mat dst;
+  if (w + h <= 14) {
+    const cv::Mat kx(1, w, CV_32F, cv::Scalar(1.0 / w)), ky(h, 1, CV_32F, cv::Scalar(1.0 / h));
+    cv::sepFilter2D(a, dst, CV_32F, kx, ky);
+  } else {
+    cv::boxFilter(a, dst, CV_32F, cv::Size(w, h));
+  }
+  return dst;
+}
+
+/// Mean of a² over the w×h box around each pixel (BORDER_REFLECT_101), split like box_mean.
+inline cv::Mat box_mean_sq(const cv::Mat& a, int w, int h) {
+  if (w + h <= 14) return box_mean(a.mul(a), w, h);
+  cv::Mat dst;
+  cv::sqrBoxFilter(a, dst, CV_32F, cv::Size(w, h));
+  return dst;
+}
+
+/// Largest kernel area that cv::filter2D still computes directly (above ~130 taps it switches to a DFT,
+/// which is 2-3x slower on frame-sized images).
+inline constexpr int kMaxDirectTaps = 129;
+
+/// Same as cv::filter2D(a, dst, CV_32F, k) (correlation, anchor at the kernel centre, BORDER_REFLECT_101),
+/// but always computed directly: a kernel larger than kMaxDirectTaps is split into strips of rows, each
+/// applied to a reflect-101-padded copy of a, and the strips' results are summed in order.
+inline cv::Mat filter(const cv::Mat& a, const cv::Mat& k) {
+  cv::Mat dst;
+  const int strip = std::max(1, kMaxDirectTaps / k.cols);
+  if (k.rows <= strip) {
+    cv::filter2D(a, dst, CV_32F, k);
+    return dst;
+  }
+  const int ax = k.cols / 2, ay = k.rows / 2;
+  cv::Mat ext;
+  cv::copyMakeBorder(a, ext, ay, k.rows - 1 - ay, ax, k.cols - 1 - ax, cv::BORDER_REFLECT_101);
+  for (int r0 = 0; r0 < k.rows; r0 += strip) {
+    const int n = std::min(strip, k.rows - r0);
+    // A ROI of ext: the filter reads the pixels it needs beyond the ROI from ext itself (no
+    // BORDER_ISOLATED), so with anchor (0, 0) it sums exactly rows r0..r0+n-1 of the kernel.
+    const cv::Mat src = ext(cv::Rect(0, r0, a.cols, a.rows));
+    cv::Mat part;
+    cv::filter2D(src, part, CV_32F, k.rowRange(r0, r0 + n), cv::Point(0, 0));
+    if (dst.empty()) {
+      dst = part;
+    } else {
+      dst += part;
+    }
+  }
+  return dst;
+}
 
 }  // namespace detail
 
@@ -303,11 +396,10 @@ inline cv::Mat thresholdbw(const cv::Mat& a) {
 /// normalize: min-max normalisation to 0..255: 255·(a − min)/(max − min), computed as (a − min)·s so
 /// that huge offsets do not cancel, and clamped to [0, 255] against rounding. A constant image gives 0.
 inline cv::Mat normalize(const cv::Mat& a) {
-  double mn = 0.0, mx = 0.0;
-  cv::minMaxLoc(a, &mn, &mx);
-  if (!(mx > mn)) return detail::filled(a, 0.0f);
-  const float lo = static_cast<float>(mn);
-  const float s = static_cast<float>(255.0 / (mx - mn));
+  float lo = 0.0f, hi = 0.0f;
+  detail::min_max(a, lo, hi);
+  if (!(hi > lo)) return detail::filled(a, 0.0f);
+  const float s = static_cast<float>(255.0 / (static_cast<double>(hi) - static_cast<double>(lo)));
   return detail::map1(a, [lo, s](float x) { return std::min(std::max((x - lo) * s, 0.0f), 255.0f); });
 }
 
@@ -326,28 +418,31 @@ inline cv::Mat maxc(const cv::Mat& a, double p0) {
 }
 
 /// localNormalize: 128 + 64·(a − μ)/(σ + 1), where μ and σ are the mean and standard deviation of a over
-/// the odd_size(P1)×odd_size(P2) box around each pixel (BORDER_REFLECT_101); σ² = E[a²] − μ² is clamped
-/// at 0 against rounding. Result clamped to ±kLimit.
+/// the odd_size(P1)×odd_size(P2) box around each pixel (detail::box_mean, BORDER_REFLECT_101);
+/// σ² = E[a²] − μ² is clamped at 0 against rounding. Result clamped to ±kLimit.
 inline cv::Mat localNormalize(const cv::Mat& a, int p1, int p2) {
-  const cv::Size k(odd_size(p1), odd_size(p2));
-  cv::Mat mu, mu2;
-  cv::boxFilter(a, mu, CV_32F, k);
-  cv::sqrBoxFilter(a, mu2, CV_32F, k);
-  cv::Mat dst(a.size(), CV_32FC1);
-  int rows = a.rows, cols = a.cols;
-  if (a.isContinuous()) {
-    cols *= rows;
-    rows = 1;
+  const int w = odd_size(p1), h = odd_size(p2);
+  const cv::Mat mu = detail::box_mean(a, w, h);
+  cv::Mat sd = detail::box_mean_sq(a, w, h);
+  // sd = sqrt(max(E[a²] − μ², 0)) in place; the variance is formed in double, where μ·μ is exact, so the
+  // result does not depend on whether the compiler contracts it into an FMA.
+  for (int r = 0; r < a.rows; ++r) {
+    const float* m = mu.ptr<float>(r);
+    float* v = sd.ptr<float>(r);
+    for (int c = 0; c < a.cols; ++c) {
+      const double mean = m[c];
+      const float var = static_cast<float>(static_cast<double>(v[c]) - mean * mean);
+      v[c] = var > 0.0f ? var : 0.0f;
+    }
   }
-  for (int r = 0; r < rows; ++r) {
+  cv::sqrt(sd, sd);
+  cv::Mat dst(a.size(), CV_32FC1);
+  for (int r = 0; r < a.rows; ++r) {
     const float* x = a.ptr<float>(r);
     const float* m = mu.ptr<float>(r);
-    const float* m2 = mu2.ptr<float>(r);
+    const float* s = sd.ptr<float>(r);
     float* d = dst.ptr<float>(r);
-    for (int c = 0; c < cols; ++c) {
-      const float var = std::max(m2[c] - m[c] * m[c], 0.0f);
-      d[c] = clamp_value(128.0f + 64.0f * (x[c] - m[c]) / (std::sqrt(var) + 1.0f));
-    }
+    for (int c = 0; c < a.cols; ++c) d[c] = clamp_value(128.0f + 64.0f * (x[c] - m[c]) / (s[c] + 1.0f));
   }
   return dst;
 }
@@ -393,8 +488,8 @@ inline cv::Mat sobely(const cv::Mat& a) {
   return detail::clamp(std::move(dst));
 }
 
-/// sobel: cv::Sobel with ksize 3, x order |P1| mod 3, y order |P2| mod 3 (0..2, which ksize 3 supports);
-/// if both are 0 the x order becomes 1. Clamped to ±kLimit.
+/// sobel: cv::Sobel with ksize 3, x order |P1| mod 3, y order |P2| mod 3 (0..2, which ksize 3 supports;
+/// computed as |P % 3|, safe for any int); if both are 0 the x order becomes 1. Clamped to ±kLimit.
 inline cv::Mat sobel(const cv::Mat& a, int p1, int p2) {
   int dx = std::abs(p1 % 3), dy = std::abs(p2 % 3);
   if (dx == 0 && dy == 0) dx = 1;
@@ -403,8 +498,8 @@ inline cv::Mat sobel(const cv::Mat& a, int p1, int p2) {
   return detail::clamp(std::move(dst));
 }
 
-/// smoothMedian: median filter (cv::medianBlur, edge pixels replicated), 5×5 if |P1| >= 4 else 3×3:
-/// OpenCV's float median supports only these two sizes.
+/// smoothMedian: median filter (cv::medianBlur, edge pixels replicated), 5×5 if |P1| >= 4 else 3×3 (any
+/// int): OpenCV's float median supports only these two sizes, so odd_size(P1) cannot be used here.
 inline cv::Mat smoothMedian(const cv::Mat& a, int p1) {
   cv::Mat dst;
   cv::medianBlur(a, dst, (p1 >= 4 || p1 <= -4) ? 5 : 3);
@@ -421,12 +516,8 @@ inline cv::Mat smoothBilateral(const cv::Mat& a) {
   return dst;
 }
 
-/// smoothBlur: normalised 5×5 box blur.
-inline cv::Mat smoothBlur(const cv::Mat& a) {
-  cv::Mat dst;
-  cv::blur(a, dst, cv::Size(5, 5));
-  return dst;
-}
+/// smoothBlur: normalised 5×5 box blur (detail::box_mean, BORDER_REFLECT_101).
+inline cv::Mat smoothBlur(const cv::Mat& a) { return detail::box_mean(a, 5, 5); }
 
 /// unsharpen: 2·a − gauss(a) (unsharp mask with the 5×5 Gaussian of gauss), clamped to ±kLimit.
 inline cv::Mat unsharpen(const cv::Mat& a) {
@@ -500,17 +591,14 @@ inline cv::Mat gabor_kernel(int orientation, int frequency, int width, int heigh
 /// gabor: a filtered with gabor_kernel(O, F, 11, 11) (cv::filter2D, BORDER_REFLECT_101), clamped to
 /// ±kLimit.
 inline cv::Mat gabor(const cv::Mat& a, int orientation, int frequency) {
-  cv::Mat dst;
-  cv::filter2D(a, dst, CV_32F, gabor_kernel(orientation, frequency, kGaborSize, kGaborSize));
-  return detail::clamp(std::move(dst));
+  return detail::clamp(detail::filter(a, gabor_kernel(orientation, frequency, kGaborSize, kGaborSize)));
 }
 
 /// gabor2: a filtered with gabor_kernel(O, F, odd_size(P1), odd_size(P2)) (width from P1, height from P2;
-/// cv::filter2D, BORDER_REFLECT_101), clamped to ±kLimit.
+/// detail::filter, i.e. cv::filter2D computed directly even for kernels above 129 taps,
+/// BORDER_REFLECT_101), clamped to ±kLimit.
 inline cv::Mat gabor2(const cv::Mat& a, int orientation, int frequency, int p1, int p2) {
-  cv::Mat dst;
-  cv::filter2D(a, dst, CV_32F, gabor_kernel(orientation, frequency, odd_size(p1), odd_size(p2)));
-  return detail::clamp(std::move(dst));
+  return detail::clamp(detail::filter(a, gabor_kernel(orientation, frequency, odd_size(p1), odd_size(p2))));
 }
 
 /// gaborDown: down-sample a by f = scale_factor(P0) (cv::resize INTER_AREA to down_size(size, f)), filter
@@ -519,9 +607,9 @@ inline cv::Mat gabor2(const cv::Mat& a, int orientation, int frequency, int p1, 
 inline cv::Mat gaborDown(const cv::Mat& a, int orientation, int frequency, double p0) {
   const int f = scale_factor(p0);
   if (f == 1) return gabor(a, orientation, frequency);
-  cv::Mat small, filtered, dst;
+  cv::Mat small, dst;
   cv::resize(a, small, down_size(a.size(), f), 0, 0, cv::INTER_AREA);
-  cv::filter2D(small, filtered, CV_32F, gabor_kernel(orientation, frequency, kGaborSize, kGaborSize));
+  const cv::Mat filtered = detail::filter(small, gabor_kernel(orientation, frequency, kGaborSize, kGaborSize));
   cv::resize(filtered, dst, a.size(), 0, 0, cv::INTER_LINEAR);
   return detail::clamp(std::move(dst));
 }
@@ -532,16 +620,16 @@ inline cv::Mat gaborDown(const cv::Mat& a, int orientation, int frequency, doubl
 
 /// minValue: every pixel is the minimum of a.
 inline cv::Mat minValue(const cv::Mat& a) {
-  double mn = 0.0;
-  cv::minMaxLoc(a, &mn, nullptr);
-  return detail::filled(a, static_cast<float>(mn));
+  float mn = 0.0f, mx = 0.0f;
+  detail::min_max(a, mn, mx);
+  return detail::filled(a, mn);
 }
 
 /// maxValue: every pixel is the maximum of a.
 inline cv::Mat maxValue(const cv::Mat& a) {
-  double mx = 0.0;
-  cv::minMaxLoc(a, nullptr, &mx);
-  return detail::filled(a, static_cast<float>(mx));
+  float mn = 0.0f, mx = 0.0f;
+  detail::min_max(a, mn, mx);
+  return detail::filled(a, mx);
 }
 
 /// avgValue: every pixel is the mean of a (accumulated in double, rounded to float).
@@ -578,11 +666,10 @@ inline cv::Mat localMax(const cv::Mat& a, int p1, int p2) {
   return dst;
 }
 
-/// localAvg: mean over the odd_size(P1)×odd_size(P2) box around each pixel (cv::blur, BORDER_REFLECT_101).
+/// localAvg: mean over the odd_size(P1)×odd_size(P2) box around each pixel (detail::box_mean,
+/// BORDER_REFLECT_101).
 inline cv::Mat localAvg(const cv::Mat& a, int p1, int p2) {
-  cv::Mat dst;
-  cv::blur(a, dst, cv::Size(odd_size(p1), odd_size(p2)));
-  return dst;
+  return detail::box_mean(a, odd_size(p1), odd_size(p2));
 }
 
 /// erode: cv::erode with an odd_size(P1)×odd_size(P2) MORPH_ELLIPSE structuring element (pixels outside

@@ -16,10 +16,13 @@
 #include <mutex>
 #include <thread>
 
+#include <algorithm>
+
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include "cgpip/datasets/dataset.hpp"
+#include "cgpip/functions/function_set.hpp"
 #include "cgpip/island/island.hpp"
 
 using namespace cgpip;
@@ -53,9 +56,9 @@ struct Measure {
 };
 
 Measure run_island(std::span<const Sample> train, int index, std::uint64_t seed, std::uint64_t budget, bool cache,
-                   std::size_t cache_mb) {
+                   std::size_t cache_mb, bool profile = false) {
   BudgetCoordinator coordinator(budget);
-  Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{cache, cache_mb << 20});
+  Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{cache, cache_mb << 20, profile});
   Island island("island-" + std::to_string(index), evaluator, coordinator,
                 Rng::derive(seed, static_cast<std::uint64_t>(index)), IslandSettings{});
   const auto t0 = std::chrono::steady_clock::now();
@@ -116,6 +119,24 @@ int main(int argc, char** argv) {
               100.0 * static_cast<double>(on.stats.operations_reused) /
                   static_cast<double>(on.stats.operations_reused + on.stats.operations_computed));
   std::printf("  peak cache memory: %.1f MiB\n\n", static_cast<double>(on.peak_cache) / (1 << 20));
+
+  // Where the time goes: the same lineage again, timing each function.
+  const Measure prof = run_island(d.train, 0, seed, evaluations, true, cache_mb, true);
+  std::vector<std::pair<double, std::size_t>> cost;
+  double total = 0;
+  for (std::size_t f = 0; f < prof.stats.function_seconds.size(); ++f) {
+    cost.emplace_back(prof.stats.function_seconds[f], f);
+    total += prof.stats.function_seconds[f];
+  }
+  std::sort(cost.rbegin(), cost.rend());
+  std::printf("time in functions: %.2f s of %.2f s; the most expensive:\n", total, prof.seconds);
+  for (std::size_t i = 0; i < 8 && i < cost.size(); ++i) {
+    const auto [sec, f] = cost[i];
+    std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n", std::string(function_info(static_cast<int>(f)).name).c_str(),
+                100 * sec / prof.seconds, static_cast<unsigned long long>(prof.stats.function_calls[f]),
+                1e6 * sec / std::max<double>(1, static_cast<double>(prof.stats.function_calls[f])));
+  }
+  std::printf("\n");
 
   // Two islands one after the other, then the same two at once.
   const Measure a = on;

@@ -4,6 +4,8 @@
 
 #include "cgpip/functions/function_set.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -17,6 +19,44 @@ namespace {
 #define CGPIP_IMPL(expr)                                                                          \
   +[]([[maybe_unused]] const cv::Mat& a, [[maybe_unused]] const cv::Mat& b,                        \
       [[maybe_unused]] const NodeParams& p) -> cv::Mat { return (expr); }
+
+// Canonical genes (FunctionInfo::canonical): one representative of each class of genes that the
+// sanitising rules of ops.hpp map to the same computation.
+NodeParams canonical_sizes(const NodeParams& p) {
+  NodeParams c = p;
+  c.p1 = ops::odd_size(p.p1);
+  c.p2 = ops::odd_size(p.p2);
+  return c;
+}
+NodeParams canonical_median(const NodeParams& p) {
+  NodeParams c = p;
+  c.p1 = (p.p1 >= 4 || p.p1 <= -4) ? 5 : 3;
+  return c;
+}
+NodeParams canonical_sobel(const NodeParams& p) {
+  NodeParams c = p;
+  c.p1 = std::abs(p.p1 % 3);
+  c.p2 = std::abs(p.p2 % 3);
+  if (c.p1 == 0 && c.p2 == 0) c.p1 = 1;
+  return c;
+}
+// P0 only matters through scale_factor; 32·(f − 1) is the smallest |P0| with factor f.
+double canonical_scale_p0(double p0) { return 32.0 * (ops::scale_factor(p0) - 1); }
+// theta = O·pi/8 and psi = 0 make the kernel even in x', so O and O ± 8 give the same kernel.
+int canonical_orientation(int o) { return ((std::clamp(o, -8, 8) % 8) + 8) % 8; }
+NodeParams canonical_rescale(const NodeParams& p) {
+  NodeParams c = p;
+  c.p0 = canonical_scale_p0(p.p0);
+  return c;
+}
+NodeParams canonical_gabor(const NodeParams& p) {
+  NodeParams c = p;
+  c.orientation = canonical_orientation(p.orientation);
+  c.frequency = std::clamp(p.frequency, 0, 16);
+  return c;
+}
+NodeParams canonical_gabor2(const NodeParams& p) { return canonical_sizes(canonical_gabor(p)); }
+NodeParams canonical_gabor_down(const NodeParams& p) { return canonical_rescale(canonical_gabor(p)); }
 
 constexpr std::uint8_t kGeneP1P2 = kGeneP1 | kGeneP2;
 constexpr std::uint8_t kGeneOF = kGeneOrientation | kGeneFrequency;
@@ -76,7 +116,7 @@ constexpr FunctionInfo kTable[] = {
      .call = "cgpip::ops::maxc({0}, {p0})", .doc = "max(a, P0) (P0: NaN -> 0, clamped to +-kLimit)."},
     {.name = "localNormalize", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::localNormalize(a, p.p1, p.p2)),
      .call = "cgpip::ops::localNormalize({0}, {p1}, {p2})",
-     .doc = "128 + 64(a - mean)/(stddev + 1) over an odd_size(P1) x odd_size(P2) box, clamped to +-kLimit."},
+     .doc = "128 + 64(a - mean)/(stddev + 1) over an odd_size(P1) x odd_size(P2) box, clamped to +-kLimit.", .canonical = canonical_sizes},
 
     // ---- filters ----
     {.name = "laplace", .arity = 1, .impl = CGPIP_IMPL(ops::laplace(a)), .call = "cgpip::ops::laplace({0})",
@@ -85,16 +125,16 @@ constexpr FunctionInfo kTable[] = {
      .doc = "Gaussian blur 5x5, sigma 1.1 (from the size)."},
     {.name = "gauss2", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::gauss2(a, p.p1, p.p2)),
      .call = "cgpip::ops::gauss2({0}, {p1}, {p2})",
-     .doc = "Gaussian blur odd_size(P1) x odd_size(P2) (3..17), sigma from each size."},
+     .doc = "Gaussian blur odd_size(P1) x odd_size(P2) (3..17), sigma from each size.", .canonical = canonical_sizes},
     {.name = "sobelx", .arity = 1, .impl = CGPIP_IMPL(ops::sobelx(a)), .call = "cgpip::ops::sobelx({0})",
      .doc = "Sobel d/dx, ksize 3, clamped to +-kLimit."},
     {.name = "sobely", .arity = 1, .impl = CGPIP_IMPL(ops::sobely(a)), .call = "cgpip::ops::sobely({0})",
      .doc = "Sobel d/dy, ksize 3, clamped to +-kLimit."},
     {.name = "sobel", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::sobel(a, p.p1, p.p2)),
      .call = "cgpip::ops::sobel({0}, {p1}, {p2})",
-     .doc = "Sobel ksize 3, orders |P1| mod 3 and |P2| mod 3 (both 0 -> dx 1), clamped to +-kLimit."},
+     .doc = "Sobel ksize 3, orders |P1| mod 3 and |P2| mod 3 (both 0 -> dx 1), clamped to +-kLimit.", .canonical = canonical_sobel},
     {.name = "smoothMedian", .arity = 1, .genes = kGeneP1, .impl = CGPIP_IMPL(ops::smoothMedian(a, p.p1)),
-     .call = "cgpip::ops::smoothMedian({0}, {p1})", .doc = "Median filter, 5x5 if |P1| >= 4 else 3x3."},
+     .call = "cgpip::ops::smoothMedian({0}, {p1})", .doc = "Median filter, 5x5 if |P1| >= 4 else 3x3.", .canonical = canonical_median},
     {.name = "smoothBilateral", .arity = 1, .impl = CGPIP_IMPL(ops::smoothBilateral(a)),
      .call = "cgpip::ops::smoothBilateral({0})", .doc = "Bilateral filter, d 5, sigmaColor 25, sigmaSpace 5."},
     {.name = "smoothBlur", .arity = 1, .impl = CGPIP_IMPL(ops::smoothBlur(a)),
@@ -121,15 +161,15 @@ constexpr FunctionInfo kTable[] = {
     // ---- Gabor ----
     {.name = "gabor", .arity = 1, .genes = kGeneOF,
      .impl = CGPIP_IMPL(ops::gabor(a, p.orientation, p.frequency)), .call = "cgpip::ops::gabor({0}, {o}, {f})",
-     .doc = "Gabor 11x11: theta O*pi/8 (O in -8..8), lambda 2+F (F in 0..16), sigma 0.56 lambda, gamma 0.5; clamped."},
+     .doc = "Gabor 11x11: theta O*pi/8 (O in -8..8), lambda 2+F (F in 0..16), sigma 0.56 lambda, gamma 0.5; clamped.", .canonical = canonical_gabor},
     {.name = "gabor2", .arity = 1, .genes = kGeneOF | kGeneP1P2,
      .impl = CGPIP_IMPL(ops::gabor2(a, p.orientation, p.frequency, p.p1, p.p2)),
      .call = "cgpip::ops::gabor2({0}, {o}, {f}, {p1}, {p2})",
-     .doc = "Gabor as gabor with an odd_size(P1) x odd_size(P2) kernel; clamped."},
+     .doc = "Gabor as gabor with an odd_size(P1) x odd_size(P2) kernel; clamped.", .canonical = canonical_gabor2},
     {.name = "gaborDown", .arity = 1, .genes = kGeneOF | kGeneP0,
      .impl = CGPIP_IMPL(ops::gaborDown(a, p.orientation, p.frequency, p.p0)),
      .call = "cgpip::ops::gaborDown({0}, {o}, {f}, {p0})",
-     .doc = "Down-sample by scale_factor(P0) (1..8), Gabor 11x11, back to full size; clamped."},
+     .doc = "Down-sample by scale_factor(P0) (1..8), Gabor 11x11, back to full size; clamped.", .canonical = canonical_gabor_down},
 
     // ---- whole-image statistics ----
     {.name = "minValue", .arity = 1, .impl = CGPIP_IMPL(ops::minValue(a)), .call = "cgpip::ops::minValue({0})",
@@ -142,17 +182,17 @@ constexpr FunctionInfo kTable[] = {
     // ---- scale, morphology, edges ----
     {.name = "reScale", .arity = 1, .genes = kGeneP0, .impl = CGPIP_IMPL(ops::reScale(a, p.p0)),
      .call = "cgpip::ops::reScale({0}, {p0})",
-     .doc = "Down-sample by scale_factor(P0) (1..8, INTER_AREA) and back up (INTER_LINEAR)."},
+     .doc = "Down-sample by scale_factor(P0) (1..8, INTER_AREA) and back up (INTER_LINEAR).", .canonical = canonical_rescale},
     {.name = "localMin", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::localMin(a, p.p1, p.p2)),
-     .call = "cgpip::ops::localMin({0}, {p1}, {p2})", .doc = "Minimum over an odd_size(P1) x odd_size(P2) rectangle."},
+     .call = "cgpip::ops::localMin({0}, {p1}, {p2})", .doc = "Minimum over an odd_size(P1) x odd_size(P2) rectangle.", .canonical = canonical_sizes},
     {.name = "localMax", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::localMax(a, p.p1, p.p2)),
-     .call = "cgpip::ops::localMax({0}, {p1}, {p2})", .doc = "Maximum over an odd_size(P1) x odd_size(P2) rectangle."},
+     .call = "cgpip::ops::localMax({0}, {p1}, {p2})", .doc = "Maximum over an odd_size(P1) x odd_size(P2) rectangle.", .canonical = canonical_sizes},
     {.name = "localAvg", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::localAvg(a, p.p1, p.p2)),
-     .call = "cgpip::ops::localAvg({0}, {p1}, {p2})", .doc = "Mean over an odd_size(P1) x odd_size(P2) box."},
+     .call = "cgpip::ops::localAvg({0}, {p1}, {p2})", .doc = "Mean over an odd_size(P1) x odd_size(P2) box.", .canonical = canonical_sizes},
     {.name = "erode", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::erode(a, p.p1, p.p2)),
-     .call = "cgpip::ops::erode({0}, {p1}, {p2})", .doc = "Erosion with an odd_size(P1) x odd_size(P2) ellipse."},
+     .call = "cgpip::ops::erode({0}, {p1}, {p2})", .doc = "Erosion with an odd_size(P1) x odd_size(P2) ellipse.", .canonical = canonical_sizes},
     {.name = "dilate", .arity = 1, .genes = kGeneP1P2, .impl = CGPIP_IMPL(ops::dilate(a, p.p1, p.p2)),
-     .call = "cgpip::ops::dilate({0}, {p1}, {p2})", .doc = "Dilation with an odd_size(P1) x odd_size(P2) ellipse."},
+     .call = "cgpip::ops::dilate({0}, {p1}, {p2})", .doc = "Dilation with an odd_size(P1) x odd_size(P2) ellipse.", .canonical = canonical_sizes},
     {.name = "canny", .arity = 1, .impl = CGPIP_IMPL(ops::canny(a)), .call = "cgpip::ops::canny({0})",
      .doc = "Canny edges (50/150, aperture 3) of the 8-bit saturated input: 0 or 255."},
 };

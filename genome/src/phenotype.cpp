@@ -106,6 +106,7 @@ Phenotype decode(const Genome& genome) {
     Operation op;
     op.function = n.function;
     op.params = genes_read(n.params, f.genes);
+    if (f.canonical) op.params = f.canonical(op.params);
     op.inputs = std::move(inputs);
     op.genome_node = i;
     std::vector<StructureKey> input_keys;

@@ -1,8 +1,10 @@
 #include "cgpip/island/evaluator.hpp"
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
+#include "cgpip/functions/function_set.hpp"
 #include "cgpip/genome/interpreter.hpp"
 
 namespace cgpip {
@@ -25,6 +27,8 @@ Evaluator::Evaluator(std::span<const Sample> samples, FitnessType type, Evaluato
       targets8_.push_back(t8);
     }
   }
+  stats_.function_calls.assign(function_set().size(), 0);
+  stats_.function_seconds.assign(function_set().size(), 0.0);
   for (int k = 0; k < plane_count_; ++k) {
     auto set = std::make_shared<ImageSet>();
     for (const Sample& s : samples_) set->push_back(s.planes[static_cast<std::size_t>(k)]);
@@ -54,7 +58,13 @@ SharedImageSet Evaluator::compute(const Phenotype& program, int index, std::vect
   const SharedImageSet in1 = op.inputs.size() > 1 ? image_set(program, op.inputs[1], memo) : in0;
   auto out = std::make_shared<ImageSet>();
   out->reserve(samples_.size());
+  const auto t0 = options_.profile ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   for (std::size_t s = 0; s < samples_.size(); ++s) out->push_back(compute_operation(op, (*in0)[s], (*in1)[s]));
+  if (options_.profile) {
+    const auto f = static_cast<std::size_t>(op.function);
+    stats_.function_calls[f] += samples_.size();
+    stats_.function_seconds[f] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   ++stats_.operations_computed;
   if (options_.cache) cache_.insert(op.key, out);
   return slot = std::move(out);

@@ -107,3 +107,17 @@ TEST_CASE("decoding an all-input genome gives a program without operations") {
   // Node 0 is inactive, so it does not move the pointer: the active INP reads plane 0.
   CHECK(p.output == Operand::plane(0));
 }
+
+TEST_CASE("genes that the sanitising rules merge give the same phenotype") {
+  NodeParams a, b;
+  a.p1 = 2;   // odd_size(2) = 3
+  b.p1 = -3;  // odd_size(-3) = 3
+  a.p2 = b.p2 = 6;
+  const Genome g1 = genome({node("INP"), node("localMin", 1, 1, a)});
+  const Genome g2 = genome({node("INP"), node("localMin", 1, 1, b)});
+  CHECK(decode(g1) == decode(g2));
+  CHECK(decode(g1).ops[0].params.p1 == 3);
+  Genome g3 = g2;
+  g3.nodes[1].params.p1 = 4;  // a 5-pixel neighbourhood
+  CHECK_FALSE(decode(g1) == decode(g3));
+}

@@ -45,6 +45,12 @@ struct FunctionInfo {
   // "{f}" and "{o}" the gene values. Calls name functions of cgpip::ops (ops.hpp).
   std::string_view call;
   std::string_view doc;         // one line: what it computes and how it sanitises its genes
+  // The genes as impl effectively uses them (e.g. P1 = -4 and 5 both give a 5-pixel kernel):
+  // impl(canonical(p)) == impl(p), bit for bit except for Gabor orientations O and O ± 8, whose kernels
+  // agree up to float rounding. Decoding stores these, so genomes that differ only in such genes have
+  // the same phenotype and share cache entries, and every path (interpreter, evaluator, generated code)
+  // computes with the canonical genes. Null: the genes are used as they are.
+  NodeParams (*canonical)(const NodeParams&) = nullptr;
 };
 
 std::span<const FunctionInfo> function_set();

@@ -18,6 +18,7 @@ namespace cgpip {
 struct EvaluatorOptions {
   bool cache = true;
   std::size_t cache_bytes = std::size_t{256} << 20;
+  bool profile = false;  // time every function (EvaluatorStats::function_seconds)
 };
 
 struct Evaluation {
@@ -31,6 +32,9 @@ struct EvaluatorStats {
   std::uint64_t operations_computed = 0;  // one per operation per image set
   std::uint64_t operations_reused = 0;    // found in the cache
   std::uint64_t active_operations = 0;    // summed over evaluations, for the mean program size
+  // With EvaluatorOptions::profile: calls and seconds per function index, over all images.
+  std::vector<std::uint64_t> function_calls;
+  std::vector<double> function_seconds;
 };
 
 class Evaluator {

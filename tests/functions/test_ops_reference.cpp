@@ -629,23 +629,26 @@ TEST_CASE("smoothBilateral: d 5 (disc of radius 2), sigmaColor 25, sigmaSpace 5"
   cv::Mat a = random_image(rng, 18, 21, 0, 255);
   for (int r = 0; r < 9; ++r)
     for (int c = 0; c < 10; ++c) a.at<float>(r, c) = 30.0f + (r + c) % 3;  // a nearly flat patch
+  // The filter runs on the input rounded to 8 bit and its result is rounded again.
   const Ref A = to_ref(a);
+  auto a8 = [&](int r, int c) { return std::clamp(std::nearbyint(A(r, c)), 0.0, 255.0); };
   const Ref want = make_ref(a.rows, a.cols, [&](int r, int c) {
     double s = 0.0, ws = 0.0;
     for (int i = -2; i <= 2; ++i)
       for (int j = -2; j <= 2; ++j) {
         if (i * i + j * j > 4) continue;
-        const double v = A(reflect101(r + i, a.rows), reflect101(c + j, a.cols));
-        const double d = v - A(r, c);
+        const double v = a8(reflect101(r + i, a.rows), reflect101(c + j, a.cols));
+        const double d = v - a8(r, c);
         const double w = std::exp(-(i * i + j * j) / (2.0 * 5 * 5)) * std::exp(-d * d / (2.0 * 25 * 25));
         s += w * v;
         ws += w;
       }
     return s / ws;
   });
-  check_image(ops::smoothBilateral(a), want, 1e-2, 1e-4);
-  // A constant image is unchanged.
-  check_image(ops::smoothBilateral(filled(7, 6, 9.5f)), make_ref(7, 6, [](int, int) { return 9.5; }), 0.0);
+  check_image(ops::smoothBilateral(a), want, 0.51, 0.0);
+  // A constant image keeps its (rounded) value; values outside 0..255 saturate.
+  check_image(ops::smoothBilateral(filled(7, 6, 9.5f)), make_ref(7, 6, [](int, int) { return 10.0; }), 0.0);
+  check_image(ops::smoothBilateral(filled(7, 6, -40.0f)), make_ref(7, 6, [](int, int) { return 0.0; }), 0.0);
 }
 
 TEST_CASE("smoothBlur: 5x5 box mean", "[functions][reference]") {

@@ -80,8 +80,12 @@ TEST_CASE("an archipelago run stops at its budget, and its stored best never get
   // Each island may finish the sync interval it is in: 10 generations of 4, plus one adoption.
   CHECK(s.evaluations <= 2000 + 2 * 41 + 2);
   CHECK(report.evaluations() == s.evaluations);
-  REQUIRE(bests.size() > 10);
-  for (std::size_t i = 1; i < bests.size(); ++i) REQUIRE(bests[i] <= bests[i - 1]);
+  // The callback runs outside the coordinator's lock, so its calls may come out of order; the
+  // history is kept in sync order.
+  const auto history = job.history();
+  REQUIRE(history.size() > 10);
+  CHECK(bests.size() == history.size());
+  for (std::size_t i = 1; i < history.size(); ++i) REQUIRE(history[i].best_fitness <= history[i - 1].best_fitness);
   CHECK(s.validation.confusion.total() == 2u * 32 * 24);
 }
 

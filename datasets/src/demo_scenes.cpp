@@ -99,7 +99,7 @@ void write_readme(const fs::path& file, const DemoSceneOptions& o) {
   out << "cgpip demo scenes: toy table scenes drawn by cgpip::write_demo_scenes (no external data)\n"
          "=========================================================================================\n"
          "What: coloured toy blocks and cups on a textured table (wood, linen or gingham cloth), seen from slightly\n"
-         "      above. Other toys are red, green and yellow cups and blocks, and small blue distractors (dice-sized\n"
+         "      above. Other toys are orange, green and yellow cups and blocks, and small blue distractors (dice-sized\n"
          "      blocks, marbles, a thin pen) that are NOT part of the target.\n"
          "Target: the blue cup(s), 1 or 2 per scene: body, rim, inside and handle. Type B (binary classification).\n"
          "      masks/ are exact (drawn from the same geometry as the cups, not thresholded): 255 = blue cup.\n"

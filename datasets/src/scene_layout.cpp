@@ -5,10 +5,12 @@
 namespace cgpip::detail {
 namespace {
 
-// BGR colours in full light. The blue is far in hue from the toys' red, green and yellow and from the warm or
-// muted table tops, under every lighting of the scenes.
+// BGR colours in full light. The blue is far in hue from the toys' orange, green and yellow and from the warm
+// or muted table tops, under every lighting of the scenes. No toy is red or purple: their hues would wrap
+// around next to the blue's, and the demo is meant to be learnt in minutes, by colour and by size (the blue
+// distractors), not to be a hue puzzle.
 const cv::Vec3d kBlue(200, 92, 30);
-const cv::Vec3d kOthers[] = {{45, 45, 200}, {60, 165, 55}, {45, 200, 228}};
+const cv::Vec3d kOthers[] = {{30, 120, 230}, {60, 165, 55}, {45, 200, 228}};
 
 cv::Vec3d vary(SceneRng& rng, const cv::Vec3d& colour) {
   cv::Vec3d c;

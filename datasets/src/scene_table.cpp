@@ -41,7 +41,7 @@ TableStyle pick_style(SceneRng& rng) {
   } else {
     style.surface = Surface::gingham;
     style.light = jitter(rng, cv::Vec3d(200, 224, 236), 0.03);
-    style.dark = rng.chance(0.7) ? cv::Vec3d(46, 50, 186) : cv::Vec3d(70, 132, 56);
+    style.dark = rng.chance(0.7) ? cv::Vec3d(40, 112, 196) : cv::Vec3d(70, 132, 56);  // ochre or green checks
     style.period = rng.uniform(20, 30);
   }
   return style;

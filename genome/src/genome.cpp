@@ -21,7 +21,10 @@ Genome random_genome(int graph_length, int input_count, Rng& rng) {
     n.params.frequency = rng.uniform_int(0, GeneRanges::kFrequencyMax);
     n.params.orientation = rng.uniform_int(-GeneRanges::kOrientationMax, GeneRanges::kOrientationMax);
   }
-  g.threshold = rng.uniform_real(0.0, GeneRanges::kThresholdMax);
+  // The threshold starts in the middle of its range rather than anywhere in it: images are nominally
+  // 0..255, and since the threshold barely moves (1% of offspring, by up to 10%), a start near either end
+  // would make every program rescale its output before it could score at all.
+  g.threshold = kInitialThreshold;
   return g;
 }
 

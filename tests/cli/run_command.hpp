@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/temp_dir.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,15 +43,5 @@ inline std::string read_file(const std::filesystem::path& file) {
   return s.str();
 }
 
-// A fresh temporary folder, removed with its contents at the end of the scope.
-struct TempDir {
-  std::filesystem::path path;
-  explicit TempDir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() / ("cgpip_" + name + "_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-};
 
 }  // namespace cgpip::test

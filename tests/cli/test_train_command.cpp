@@ -26,18 +26,18 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
   scenes.train = 3;
   scenes.validation = 2;
   scenes.size = {160, 120};
-  write_demo_scenes(tmp.path / "scenes", scenes);
-  const std::string common = "train '" + (tmp.path / "scenes").string() + "' --islands 1 --max-evals 400 --seed 3 --no-progress";
-  const CommandResult a = run_cgpip(common + " --out '" + (tmp.path / "a").string() + "'");
+  write_demo_scenes(tmp.path() / "scenes", scenes);
+  const std::string common = "train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals 400 --seed 3 --no-progress";
+  const CommandResult a = run_cgpip(common + " --out '" + (tmp.path() / "a").string() + "'");
   REQUIRE(a.status == 0);
   CHECK_THAT(a.output, Catch::Contains("results: "));
-  const CommandResult b = run_cgpip(common + " --out '" + (tmp.path / "b").string() + "'");
+  const CommandResult b = run_cgpip(common + " --out '" + (tmp.path() / "b").string() + "'");
   REQUIRE(b.status == 0);
-  const std::string best = read_file(tmp.path / "a" / "best.json");
+  const std::string best = read_file(tmp.path() / "a" / "best.json");
   REQUIRE_FALSE(best.empty());
-  CHECK(best == read_file(tmp.path / "b" / "best.json"));
+  CHECK(best == read_file(tmp.path() / "b" / "best.json"));
 
-  const auto summary = nlohmann::json::parse(read_file(tmp.path / "a" / "summary.json"));
+  const auto summary = nlohmann::json::parse(read_file(tmp.path() / "a" / "summary.json"));
   CHECK(summary["evaluations"].get<int>() >= 400);
   CHECK(summary["dataset"]["training_images"] == 3);
   CHECK(summary["dataset"]["validation_images"] == 2);
@@ -48,20 +48,20 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
   CHECK(t["tp"].get<long>() + t["fp"].get<long>() + t["tn"].get<long>() + t["fn"].get<long>() == 2 * 160 * 120);
   CHECK(summary["training"]["fitness"].get<double>() == Approx(1.0 - std::abs(summary["training"]["mcc"].get<double>())));
 
-  const std::string history = read_file(tmp.path / "a" / "history.csv");
+  const std::string history = read_file(tmp.path() / "a" / "history.csv");
   CHECK(std::count(history.begin(), history.end(), '\n') >= 10);  // a sync every 40 evaluations
-  CHECK(files_in(tmp.path / "a" / "masks") == 2);
-  CHECK(files_in(tmp.path / "a" / "overlays") == 2);
-  const cv::Mat mask = cv::imread((tmp.path / "a" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
+  CHECK(files_in(tmp.path() / "a" / "masks") == 2);
+  CHECK(files_in(tmp.path() / "a" / "overlays") == 2);
+  const cv::Mat mask = cv::imread((tmp.path() / "a" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
   REQUIRE(mask.type() == CV_8UC1);
   CHECK(cv::countNonZero((mask != 0) & (mask != 255)) == 0);
 
   SECTION("cgpip apply reproduces the validation masks of the run") {
-    const fs::path image = tmp.path / "scenes" / "validation" / "images" / "scene_03.png";
-    const CommandResult r = run_cgpip("apply '" + (tmp.path / "a" / "best.json").string() + "' '" + image.string() +
-                                      "' --out '" + (tmp.path / "applied").string() + "'");
+    const fs::path image = tmp.path() / "scenes" / "validation" / "images" / "scene_03.png";
+    const CommandResult r = run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" + image.string() +
+                                      "' --out '" + (tmp.path() / "applied").string() + "'");
     REQUIRE(r.status == 0);
-    const cv::Mat applied = cv::imread((tmp.path / "applied" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat applied = cv::imread((tmp.path() / "applied" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
     REQUIRE(applied.size() == mask.size());
     CHECK(cv::countNonZero(applied != mask) == 0);
   }
@@ -70,7 +70,7 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
 TEST_CASE("cgpip refuses bad input with a message naming the cause") {
   TempDir tmp("bad");
   SECTION("a missing dataset folder") {
-    const CommandResult r = run_cgpip("train '" + (tmp.path / "nothing").string() + "'");
+    const CommandResult r = run_cgpip("train '" + (tmp.path() / "nothing").string() + "'");
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("nothing"));
   }
@@ -79,17 +79,17 @@ TEST_CASE("cgpip refuses bad input with a message naming the cause") {
     scenes.train = 2;
     scenes.validation = 0;
     scenes.size = {64, 48};
-    write_demo_scenes(tmp.path / "s", scenes);
-    fs::remove(tmp.path / "s" / "masks" / "scene_01.png");
-    const CommandResult r = run_cgpip("train '" + (tmp.path / "s").string() + "' --max-evals 10 --no-progress");
+    write_demo_scenes(tmp.path() / "s", scenes);
+    fs::remove(tmp.path() / "s" / "masks" / "scene_01.png");
+    const CommandResult r = run_cgpip("train '" + (tmp.path() / "s").string() + "' --max-evals 10 --no-progress");
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("scene_01"));
   }
   SECTION("a corrupt genome") {
-    std::ofstream(tmp.path / "g.json") << R"({"format":"cgpip-genome","version":1,"input_count":7,"threshold":5,)"
+    std::ofstream(tmp.path() / "g.json") << R"({"format":"cgpip-genome","version":1,"input_count":7,"threshold":5,)"
                                        << R"("nodes":[{"function":"nope","connections":[1,1],"p0":0,"p1":0,"p2":0,"frequency":0,"orientation":0}]})";
-    cv::imwrite((tmp.path / "x.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
-    const CommandResult r = run_cgpip("apply '" + (tmp.path / "g.json").string() + "' '" + (tmp.path / "x.png").string() + "'");
+    cv::imwrite((tmp.path() / "x.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
+    const CommandResult r = run_cgpip("apply '" + (tmp.path() / "g.json").string() + "' '" + (tmp.path() / "x.png").string() + "'");
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("nodes[0].function") && Catch::Contains("nope"));
   }

@@ -2,6 +2,8 @@
 #include "cgpip/datasets/demo_scenes.hpp"
 
 #include <catch2/catch.hpp>
+
+#include "support/temp_dir.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
@@ -11,29 +13,9 @@
 #include <iterator>
 
 namespace fs = std::filesystem;
+using cgpip::test::TempDir;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("cgpip_test_demo_scenes_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;

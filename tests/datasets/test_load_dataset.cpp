@@ -1,6 +1,8 @@
 #include "cgpip/datasets/dataset.hpp"
 
 #include <catch2/catch.hpp>
+
+#include "support/temp_dir.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -9,30 +11,9 @@
 #include <fstream>
 
 namespace fs = std::filesystem;
+using cgpip::test::TempDir;
 
 namespace {
-
-// A fresh folder under the system temp directory, removed with everything in it at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("cgpip_test_datasets_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 void write_image(const fs::path& file, const cv::Mat& image) {
   fs::create_directories(file.parent_path());

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "functions/test_images.hpp"
+
 #include <climits>
 #include <cstring>
 #include <functional>
@@ -23,6 +25,9 @@
 using cgpip::FunctionInfo;
 using cgpip::InputMove;
 using cgpip::NodeParams;
+
+using cgpip::test::constant_image;
+using cgpip::test::random_image;
 
 namespace {
 
@@ -186,14 +191,6 @@ cv::Mat evaluate_call(std::string_view call, const cv::Mat& in0, const cv::Mat& 
   if (it == bindings().end()) throw std::runtime_error("no binding for " + fn);
   if (it->second.first != args.size()) throw std::runtime_error("wrong argument count for " + fn);
   return it->second.second(args);
-}
-
-cv::Mat random_image(std::mt19937& rng, int rows, int cols, float lo, float hi) {
-  std::uniform_real_distribution<float> u(lo, hi);
-  cv::Mat m(rows, cols, CV_32FC1);
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) m.at<float>(r, c) = u(rng);
-  return m;
 }
 
 }  // namespace

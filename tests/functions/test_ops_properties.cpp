@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "functions/test_images.hpp"
+
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -23,6 +25,9 @@
 using cgpip::NodeParams;
 using cgpip::ops::kLimit;
 
+using cgpip::test::constant_image;
+using cgpip::test::random_image;
+
 namespace {
 
 struct Image {
@@ -30,21 +35,6 @@ struct Image {
   cv::Mat a;  // first input
   cv::Mat b;  // second input, same size
 };
-
-cv::Mat random_image(std::mt19937& rng, int rows, int cols, float lo, float hi) {
-  std::uniform_real_distribution<float> u(lo, hi);
-  cv::Mat m(rows, cols, CV_32FC1);
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) m.at<float>(r, c) = u(rng);
-  return m;
-}
-
-cv::Mat constant_image(int rows, int cols, float v) {
-  cv::Mat m(rows, cols, CV_32FC1);
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) m.at<float>(r, c) = v;
-  return m;
-}
 
 cv::Mat checkerboard(int rows, int cols, float v) {
   cv::Mat m(rows, cols, CV_32FC1);

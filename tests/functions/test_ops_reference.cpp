@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "functions/test_images.hpp"
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -21,6 +23,9 @@
 namespace ops = cgpip::ops;
 using cgpip::ops::kLimit;
 
+using cgpip::test::constant_image;
+using cgpip::test::random_image;
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -28,14 +33,6 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
 // ---- images -----------------------------------------------------------------------------------------
-
-cv::Mat random_image(std::mt19937& rng, int rows, int cols, float lo, float hi) {
-  std::uniform_real_distribution<float> u(lo, hi);
-  cv::Mat m(rows, cols, CV_32FC1);
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) m.at<float>(r, c) = u(rng);
-  return m;
-}
 
 cv::Mat filled(int rows, int cols, float v) {
   cv::Mat m(rows, cols, CV_32FC1);

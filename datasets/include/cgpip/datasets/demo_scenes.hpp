@@ -3,7 +3,7 @@
 //
 // Each scene shows coloured toy blocks and cups on a textured table (wood, linen or gingham) seen from slightly
 // above. The target is "the blue cup" (body, elliptical rim, inside and handle), 1 or 2 per scene. The other toys
-// are red, green and yellow cups and blocks, plus blue distractors much smaller or thinner than a cup (dice-sized
+// are orange, green and yellow cups and blocks, plus blue distractors much smaller or thinner than a cup (dice-sized
 // blocks, marbles, a pen) that are not part of the mask. Positions, sizes, counts, lighting (gain 0.6..1.3, a
 // brightness gradient, vignetting, a slight colour cast), sensor noise and occasional partial occlusion vary from
 // scene to scene. The mask is drawn from the same geometry as the cups, not thresholded from the image.

@@ -22,6 +22,7 @@ struct GeneRanges {
 };
 
 inline constexpr int kDefaultGraphLength = 50;
+inline constexpr double kInitialThreshold = 127.5;
 inline constexpr int kGenesPerNode = 8;  // function, 2 connections, p0, p1, p2, frequency, orientation
 
 struct Node {
@@ -40,7 +41,7 @@ struct Genome {
   bool operator==(const Genome&) const = default;
 };
 
-// Every gene uniform in its range.
+// Every node gene uniform in its range; the threshold at kInitialThreshold.
 Genome random_genome(int graph_length, int input_count, Rng& rng);
 
 // Empty when the genome is well-formed, else a message naming the first bad field, e.g.

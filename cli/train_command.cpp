@@ -71,6 +71,8 @@ void add_train_command(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
   TrainSettings& s = args->settings;
   auto* cmd = app.add_subcommand("train", "Evolve a detector (or filter) on a dataset folder and write its results");
+  // A later option wins, so scripts can set defaults that a user's arguments override.
+  cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cmd->add_option("DATASET", args->dataset, "Folder with images/ and masks/ (or targets/), optionally validation/")
       ->required()
       ->check(CLI::ExistingDirectory);

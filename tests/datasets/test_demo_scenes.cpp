@@ -137,7 +137,7 @@ TEST_CASE("write_demo_scenes writes a dataset that load_dataset reads") {
 }
 
 TEST_CASE("demo scenes are solvable by colour plus size, not by colour alone") {
-  const cgpip::DemoSceneOptions options;  // the default set: validation scenes 8..15
+  const cgpip::DemoSceneOptions options;  // the default set: the validation scenes follow the training ones
   std::vector<cgpip::DemoScene> scenes;
   for (std::size_t k = options.train; k < options.train + options.validation; ++k) {
     scenes.push_back(cgpip::render_demo_scene(k, options));

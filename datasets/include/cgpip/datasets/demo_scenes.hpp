@@ -20,7 +20,7 @@
 namespace cgpip {
 
 struct DemoSceneOptions {
-  std::size_t train = 8;
+  std::size_t train = 12;
   std::size_t validation = 8;
   cv::Size size{320, 240};
   std::uint64_t seed = 1;

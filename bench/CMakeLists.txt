@@ -11,3 +11,7 @@ target_link_libraries(bench_functions PRIVATE cgpip_functions)
 add_executable(bench_segmentation segmentation_table.cpp)
 target_link_libraries(bench_segmentation PRIVATE cgpip_runs CLI11::CLI11)
 target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
+
+add_executable(bench_export export_bench.cpp)
+target_link_libraries(bench_export PRIVATE cgpip_runs cgpip_codegen CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(bench_export PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

@@ -16,5 +16,6 @@ class UsageError : public std::runtime_error {
 void add_train_command(CLI::App& app);
 void add_apply_command(CLI::App& app);
 void add_demo_scenes_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace cgpip

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "cgpip 0.1.0");
   cgpip::add_train_command(app);
   cgpip::add_apply_command(app);
+  cgpip::add_export_command(app);
   cgpip::add_demo_scenes_command(app);
   try {
     app.parse(argc, argv);

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cgpip/codegen/export_detector.hpp"
+#include "cgpip/codegen/training_images.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/functions/ops.hpp"
@@ -135,6 +137,7 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
                          {"inverted", b.inverted},
                          {"dataset", dataset.name},
                          {"seed", settings.seed}};
+  meta.update(training_images_meta(dataset));
   save_genome(dir / "best.json", b.best, meta);
 
   std::ostringstream csv;
@@ -163,6 +166,31 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
   if (!sheet.empty() && !cv::imwrite((dir / "overview.png").string(), contact_sheet(sheet)))
     throw std::runtime_error("cannot write " + (dir / "overview.png").string());
 
+  // Every trained detector leaves with its code, graph and report. A failure here must not lose the run's
+  // results, which are written already, so it is reported and the run goes on.
+  nlohmann::json exported = nullptr;
+  if (settings.export_code) {
+    try {
+      ExportRequest request;
+      request.genome = b.best;
+      request.meta = meta;
+      request.source = (dir / "best.json").string();
+      request.dataset = &dataset;
+      const ExportSummary e = export_detector(request, dir / "export");
+      if (settings.progress) std::cerr << "cgpip: " << describe(e, dir / "export");
+      exported = {{"folder", (dir / "export").string()}, {"class", e.class_name}, {"active_nodes", e.active_nodes},
+                  {"operations", e.operations}, {"inverted", e.inverted}, {"notes", e.notes}};
+      if (e.pruning)
+        exported["pruning"] = {{"active_nodes_before", e.pruning->active_before},
+                               {"operations_before", e.pruning->operations_before},
+                               {"fitness_before", e.pruning->fitness_before},
+                               {"fitness_after", e.pruning->fitness_after}};
+    } catch (const std::exception& e) {
+      std::cerr << "cgpip: warning: the export of the detector failed: " << e.what() << "\n";
+      exported = {{"error", e.what()}};
+    }
+  }
+
   const ArchipelagoReport& isl = r.islands;
   nlohmann::json summary = {
       {"dataset", {{"name", dataset.name}, {"root", dataset.root.string()}, {"training_images", dataset.train.size()},
@@ -187,7 +215,8 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
       {"evaluator", {{"programs_run", isl.stats.evaluations}, {"operations_computed", isl.stats.operations_computed},
                      {"operations_reused", isl.stats.operations_reused},
                      {"peak_cache_bytes", isl.peak_cache_bytes}}},
-      {"warnings", dataset.warnings}};
+      {"warnings", dataset.warnings},
+      {"export", exported}};
   write_text(dir / "summary.json", summary.dump(2) + "\n");
 }
 

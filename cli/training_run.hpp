@@ -23,6 +23,8 @@ struct TrainSettings {
   std::uint64_t seed = 1;
   std::size_t cache_mb = 1024;  // node cache for all islands together
   bool progress = true;
+  // Export the best detector at the end (write_training_outputs: DIR/export/, see codegen/export_detector.hpp).
+  bool export_code = true;
 };
 
 struct TrainResult {
@@ -35,7 +37,9 @@ struct TrainResult {
 TrainResult run_training(const Dataset& dataset, const TrainSettings& settings);
 
 // best.json, history.csv, summary.json and the validation (or, without one, training) masks/ and
-// overlays/ (Type B) or outputs/ (Type A).
+// overlays/ (Type B) or outputs/ (Type A); with settings.export_code also export/, the pruned detector as
+// C++ with its graph and report. best.json records the training and validation images
+// (codegen/training_images.hpp), so that `cgpip export` can prune against them later.
 void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
                             const TrainResult& result);
 

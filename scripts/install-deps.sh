@@ -5,7 +5,8 @@ PKGS=(build-essential cmake pkg-config
       libopencv-dev libeigen3-dev
       cyclonedds-dev cyclonedds-tools
       libsqlite3-dev sqlite3
-      catch2 nlohmann-json3-dev libcli11-dev)
+      catch2 nlohmann-json3-dev libcli11-dev
+      graphviz)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -35,3 +35,7 @@ if(TARGET test_cli)
   add_dependencies(test_cli cgpip)
   target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 endif()
+cgpip_test_suite(codegen cgpip_codegen cgpip_datasets ${CMAKE_DL_LIBS})
+if(TARGET test_codegen)  # the export tests compile generated code, and run `cgpip export`
+  add_dependencies(test_codegen cgpip)
+endif()

@@ -1,0 +1,57 @@
+#pragma once
+// Readable C++ from a decoded program (spec "Generated code"; thesis listings 3.1 to 3.5).
+//
+// The generated filter is one class, <Name>Filter, with one statement per operation, named after its genome
+// node (`const cv::Mat node12 = cgpip::ops::gauss2(node7, 5, 3);`) and commented with the function, its
+// genes and its documentation, reading the named input planes and ending with the threshold. It depends only
+// on OpenCV (core, imgproc) and on the runtime header written next to it, which is functions/ops.hpp itself
+// (runtime_header.hpp): the generated code and the interpreter call the same functions with the same
+// (canonical) genes, so they compute the same pixels. Genes are printed exactly: P0 and the threshold as the
+// shortest decimal that reads back as the same double, the others as ints.
+//
+// Targets:
+//   plain     <Name>Filter.hpp/.cpp: static apply(frame) -> mask, applyPlanes(planes) -> mask,
+//             output(planes) -> the unthresholded output, planesFromFrame(frame) -> the 7 planes;
+//   icvision  <Name>Filter.h/.cpp: the same class deriving from icVision's EvolvedFilterModule, whose
+//             runFilter() reads InputImages (ROBOT-INTERFACES.md 2a) and returns the mask as a 32F image.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cgpip/genome/phenotype.hpp"
+
+namespace cgpip {
+
+enum class ExportTarget { plain, icvision };
+
+struct EmitOptions {
+  std::string name = "Evolved";  // the class is <camel-cased name>Filter
+  bool binary = true;            // Type B (mask) or Type A (filtered image)
+  bool inverted = false;         // the detector's training MCC is negative: invert the threshold
+  std::vector<std::string> description;  // comment lines at the top of each file (origin, scores)
+};
+
+struct GeneratedFile {
+  std::string name;  // file name, no folder
+  std::string text;
+};
+
+struct GeneratedCode {
+  std::string class_name;
+  std::vector<GeneratedFile> files;  // the header, the source and the runtime header
+  const GeneratedFile& source() const { return files.at(1); }
+  const GeneratedFile& header() const { return files.at(0); }
+};
+
+// "blue cup" -> "BlueCupFilter" (a valid C++ identifier ending in "Filter").
+std::string filter_class_name(std::string_view name);
+
+// Throws std::invalid_argument for an icVision filter of a program that does not read 7 colour planes.
+GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, ExportTarget target);
+
+// Writes every file into dir (created if needed).
+void write_generated(const GeneratedCode& code, const std::filesystem::path& dir);
+
+}  // namespace cgpip

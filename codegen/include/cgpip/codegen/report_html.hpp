@@ -1,0 +1,44 @@
+#pragma once
+// report.html of an export: one self-contained file (the SVG inline, pictures as data: URIs) with the
+// filter's graph, its code, its training and validation scores before and after pruning, overlays of its
+// detections and its time per frame.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "cgpip/codegen/detector_scores.hpp"
+#include "cgpip/codegen/frame_timing.hpp"
+#include "cgpip/codegen/prune.hpp"
+
+namespace cgpip {
+
+struct ReportTiming {
+  FrameTiming pruned, unpruned;
+};
+
+struct ReportData {
+  std::string class_name;
+  std::string source;       // the genome file exported
+  std::string dataset;      // name and root, or empty
+  FitnessType type = FitnessType::mcc;
+  double threshold = 0;
+  bool inverted = false;
+  std::optional<PruneResult> pruning;
+  std::optional<DetectorScores> before, after;  // scores of the unpruned and the pruned program
+  int active_nodes = 0, operations = 0;          // of the exported program
+  std::vector<ReportTiming> timings;
+  std::string timing_note;
+  std::string svg;          // empty: svg_problem says why
+  std::string svg_problem;
+  std::vector<std::pair<std::string, cv::Mat>> overlays;  // name, BGR picture
+  std::vector<std::pair<std::string, std::string>> code;  // file name, text
+  std::vector<std::string> notes;
+};
+
+std::string report_html(const ReportData& data);
+
+}  // namespace cgpip

@@ -1,0 +1,77 @@
+#include "cgpip/codegen/emit_cpp.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+#include "cgpip/codegen/runtime_header.hpp"
+#include "cpp_text.hpp"
+#include "emit_icvision.hpp"
+#include "program_listing.hpp"
+
+namespace cgpip {
+
+using namespace codegen;
+
+namespace {
+
+std::string preamble(const std::string& class_name, const EmitOptions& options) {
+  std::vector<std::string> lines = {
+      class_name + ": " + (options.binary ? "an object detector" : "an image filter") +
+          " evolved by cgpip (Cartesian Genetic Programming for Image Processing)",
+      "and exported by `cgpip export`."};
+  if (!options.description.empty()) lines.emplace_back("");
+  for (const std::string& d : options.description) lines.push_back(d);
+  lines.insert(lines.end(),
+               {"", "It depends only on OpenCV (core, imgproc) and on " + std::string(kRuntimeHeaderName) +
+                        ", written next to it: the very functions",
+                "cgpip trained it with, so it computes the same pixels. C++17."});
+  return comment_lines(lines);
+}
+
+std::vector<GeneratedFile> plain_files(const FilterShape& shape, const std::string& top) {
+  const std::string& c = shape.class_name;
+  std::string header = top + "\n#pragma once\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n";
+  header += "class " + c + " {\n public:\n" + public_member_declarations(shape) + "\n private:\n" +
+            private_member_declarations(shape) + "};\n";
+  std::string source = top + "\n#include \"" + c + ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
+                       "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n#include \"" +
+                       std::string(kRuntimeHeaderName) + "\"\n\n" + member_definitions(shape);
+  return {{c + ".hpp", std::move(header)}, {c + ".cpp", std::move(source)}};
+}
+
+}  // namespace
+
+std::string filter_class_name(std::string_view name) {
+  std::string c = camel_identifier(name);
+  const std::string suffix = "Filter";
+  if (c.size() < suffix.size() || c.compare(c.size() - suffix.size(), suffix.size(), suffix) != 0) c += suffix;
+  return c;
+}
+
+GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, ExportTarget target) {
+  GeneratedCode code;
+  code.class_name = filter_class_name(options.name);
+  FilterShape shape{code.class_name, &program, options.binary, options.inverted};
+  const std::string top = preamble(code.class_name, options);
+  if (target == ExportTarget::icvision) {
+    if (!shape.frame_entry())
+      throw std::invalid_argument("an icVision filter reads the 7 colour planes; this program reads " +
+                                  std::to_string(program.input_count));
+    code.files = icvision_files(shape, top);
+  } else {
+    code.files = plain_files(shape, top);
+  }
+  code.files.push_back({std::string(kRuntimeHeaderName), std::string(runtime_header_text())});
+  return code;
+}
+
+void write_generated(const GeneratedCode& code, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  for (const GeneratedFile& f : code.files) {
+    std::ofstream out(dir / f.name, std::ios::binary | std::ios::trunc);
+    out << f.text;
+    if (!out) throw std::runtime_error("cannot write " + (dir / f.name).string());
+  }
+}
+
+}  // namespace cgpip

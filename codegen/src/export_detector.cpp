@@ -1,0 +1,248 @@
+#include "cgpip/codegen/export_detector.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "cgpip/codegen/frame_timing.hpp"
+#include "cgpip/codegen/graph_svg.hpp"
+#include "cgpip/codegen/report_html.hpp"
+#include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/island/evaluator.hpp"
+#include "thumbnails.hpp"
+
+namespace cgpip {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace codegen;
+
+namespace {
+
+std::string num(double v, const char* format = "%.4f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string count(int n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+FitnessType fitness_type_of(const ExportRequest& r) {
+  if (const auto it = r.meta.find("fitness_type"); it != r.meta.end() && it->is_string()) {
+    const auto t = parse_fitness_type(it->get<std::string>());
+    if (!t) throw std::invalid_argument(r.source + ": meta.fitness_type: expected \"mcc\" or \"mae\", got " + it->dump());
+    return *t;
+  }
+  if (r.dataset) return r.dataset->kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae;
+  return FitnessType::mcc;
+}
+
+std::string scores_line(const DetectorScores& s, FitnessType type) {
+  if (type == FitnessType::mae)
+    return "training mean absolute error " + num(s.training.mean_abs_error) +
+           (s.validation ? ", validation " + num(s.validation->mean_abs_error) : std::string());
+  return "training fitness " + num(s.training.fitness) + " (MCC " + num(s.training.mcc()) + ")" +
+         (s.validation ? ", validation MCC " + num(s.validation->mcc()) : std::string());
+}
+
+std::string default_name(const ExportRequest& r) {
+  if (!r.name.empty()) return r.name;
+  if (r.dataset && !r.dataset->name.empty()) return r.dataset->name;
+  if (const auto it = r.meta.find("dataset"); it != r.meta.end() && it->is_string()) return it->get<std::string>();
+  return "Evolved";
+}
+
+const Sample* sample_to_show(const Dataset* d) {
+  if (!d) return nullptr;
+  if (!d->validation.empty()) return &d->validation.front();
+  return d->train.empty() ? nullptr : &d->train.front();
+}
+
+std::vector<ReportTiming> measure_times(const Phenotype& pruned, const Phenotype& unpruned, const Sample* sample,
+                                        double seconds, std::string& note) {
+  std::vector<cv::Size> sizes;
+  if (sample) sizes.push_back(sample->frame.size());
+  for (const cv::Size s : {cv::Size(320, 240), cv::Size(640, 480)})
+    if (std::find(sizes.begin(), sizes.end(), s) == sizes.end()) sizes.push_back(s);
+  std::vector<ReportTiming> out;
+  const bool colour = pruned.input_count == 7;
+  if (!colour && !sample) {
+    note = "No timing: the program reads " + std::to_string(pruned.input_count) + " planes and no sample images were given.";
+    return out;
+  }
+  cv::Mat frame;
+  if (colour) frame = sample ? sample->frame : render_demo_scene(0, DemoSceneOptions{.size = {640, 480}}).frame;
+  // When pruning removed nothing, both columns are one measurement.
+  const bool same = pruned.key == unpruned.key;
+  std::vector<const Phenotype*> programs = {&pruned};
+  if (!same) programs.push_back(&unpruned);
+  for (const cv::Size s : sizes) {
+    const std::vector<FrameTiming> t =
+        colour ? time_per_frame(programs, frame, s, seconds) : time_per_frame_on_planes(programs, sample->planes, s, seconds);
+    out.push_back({t[0], t[same ? 0 : 1]});
+  }
+  note = std::string("Median over repeated runs on one core, measured by `cgpip export` on ") +
+         (sample ? "the sample image " + sample->name + " (resized)" : "a demo scene") +
+         ". The program time runs the same cgpip::ops calls as the generated code, in its order, plus the "
+         "threshold; 'planes' converts the frame to all 7 planes (the generated apply() converts only the "
+         "planes it reads). bench_export measures the compiled generated code.";
+  return out;
+}
+
+}  // namespace
+
+ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
+  if (const std::string problem = validate(r.genome); !problem.empty())
+    throw std::invalid_argument(r.source + ": " + problem);
+  ExportSummary s;
+  s.type = fitness_type_of(r);
+  const Dataset* data = r.dataset;
+  if (data) {
+    if (data->train.empty()) throw std::invalid_argument("the dataset has no training images");
+    if ((s.type == FitnessType::mcc) != (data->kind == TargetKind::mask))
+      throw std::invalid_argument(r.source + ": a " + std::string(to_string(s.type)) + " genome needs a dataset with " +
+                                  (s.type == FitnessType::mcc ? "masks/" : "targets/"));
+    if (static_cast<int>(data->plane_count()) != r.genome.input_count)
+      throw std::invalid_argument(r.source + ": the genome reads " + std::to_string(r.genome.input_count) +
+                                  " planes, the dataset's images give " + std::to_string(data->plane_count()));
+  }
+
+  Genome exported = r.genome;
+  const Phenotype unpruned = decode(r.genome);
+  s.inverted = r.meta.value("inverted", false);
+  if (data) {
+    s.before = score_detector(unpruned, s.type, data->train, data->validation);
+    if (const auto it = r.meta.find("training_fitness"); it != r.meta.end() && it->is_number() &&
+                                                       it->get<double>() != s.before->training.fitness)
+      s.notes.push_back("The training fitness on these images is " + num(s.before->training.fitness, "%.17g") + ", best.json says " +
+                        num(it->get<double>(), "%.17g") + ": the images differ from the ones it was trained on.");
+    if (r.prune) {
+      Evaluator evaluator(data->train, s.type, EvaluatorOptions{});
+      s.pruning = prune(r.genome, evaluator);
+      exported = s.pruning->genome;
+    } else {
+      s.notes.push_back("Not pruned (--no-prune).");
+    }
+    s.after = score_detector(decode(exported), s.type, data->train, data->validation);
+    // Pruning keeps |MCC| but may flip its sign; the polarity of the exported program is its own.
+    s.inverted = s.after->inverted;
+  } else {
+    s.notes.push_back("No dataset: not pruned, no scores, no thumbnails; the polarity (" +
+                      std::string(s.inverted ? "inverted" : "not inverted") + ") comes from best.json's meta.");
+  }
+  const Phenotype program = decode(exported);
+  s.active_nodes = static_cast<int>(program.active_nodes.size());
+  s.operations = static_cast<int>(program.ops.size());
+
+  EmitOptions emit;
+  emit.name = default_name(r);
+  emit.binary = s.type == FitnessType::mcc;
+  emit.inverted = s.inverted;
+  emit.description.push_back("From " + fs::path(r.source).filename().string() +
+                             (data ? ", trained on " + data->name : std::string()) + "; " + count(s.active_nodes, "active node") +
+                             " of " + std::to_string(r.genome.graph_length()) + ", " + count(s.operations, "operation") + ".");
+  if (s.pruning)
+    emit.description.push_back("Pruned from " + count(s.pruning->active_before, "active node") + " (" +
+                               count(s.pruning->operations_before, "operation") + "); training fitness " +
+                               num(s.pruning->fitness_before) + " before, " + num(s.pruning->fitness_after) + " after.");
+  if (s.after) emit.description.push_back("Scores: " + scores_line(*s.after, s.type) + ".");
+  const GeneratedCode code = emit_filter(program, emit, r.target);
+  s.class_name = code.class_name;
+  write_generated(code, out_dir);
+  for (const GeneratedFile& f : code.files) s.files.push_back(out_dir / f.name);
+
+  json meta = r.meta.is_object() ? r.meta : json::object();
+  meta["inverted"] = s.inverted;
+  meta["exported_from"] = r.source;
+  if (s.pruning) {
+    meta["training_fitness"] = s.pruning->fitness_after;
+    meta["pruning"] = {{"active_nodes_before", s.pruning->active_before}, {"active_nodes_after", s.pruning->active_after},
+                       {"operations_before", s.pruning->operations_before}, {"operations_after", s.pruning->operations_after},
+                       {"fitness_before", s.pruning->fitness_before}, {"fitness_after", s.pruning->fitness_after}};
+  } else {
+    meta["pruning"] = nullptr;
+  }
+  save_genome(out_dir / "pruned.json", exported, meta);
+  s.files.push_back(out_dir / "pruned.json");
+
+  const Sample* sample = sample_to_show(data);
+  GraphSvg graph;
+  if (r.graph) {
+    GraphOptions g;
+    g.binary = emit.binary;
+    g.inverted = s.inverted;
+    graph = draw_graph(program, sample ? sample->planes : std::vector<cv::Mat>{}, g);
+    if (!graph.svg.empty()) {
+      write_text(out_dir / "graph.svg", graph.svg);
+      s.files.push_back(out_dir / "graph.svg");
+    } else {
+      s.notes.push_back("No graph.svg: " + graph.problem);
+    }
+  }
+
+  if (r.report) {
+    ReportData d;
+    d.class_name = code.class_name;
+    d.source = r.source;
+    if (data) d.dataset = data->name + " (" + data->root.string() + ")";
+    d.type = s.type;
+    d.threshold = program.threshold;
+    d.inverted = s.inverted;
+    d.pruning = s.pruning;
+    d.before = s.before;
+    d.after = s.after;
+    d.active_nodes = s.active_nodes;
+    d.operations = s.operations;
+    if (r.timing_seconds > 0) d.timings = measure_times(program, unpruned, sample, r.timing_seconds, d.timing_note);
+    d.svg = graph.svg;
+    d.svg_problem = r.graph ? graph.problem : "not drawn (--no-graph)";
+    if (data) {
+      const auto& shown = data->validation.empty() ? data->train : data->validation;
+      for (std::size_t i = 0; i < shown.size() && i < 12; ++i) {
+        const cv::Mat out = run_program(program, shown[i].planes);
+        const cv::Mat picture = emit.binary
+                                    ? detection_overlay(shown[i].frame, ops::binarize(out, program.threshold, s.inverted))
+                                    : ops::saturate8(out);
+        d.overlays.emplace_back(shown[i].name, scaled_to_width(picture, std::min(320, picture.cols)));
+      }
+    }
+    d.code = {{code.header().name, code.header().text}, {code.source().name, code.source().text}};
+    d.notes = s.notes;
+    write_text(out_dir / "report.html", report_html(d));
+    s.files.push_back(out_dir / "report.html");
+  }
+  return s;
+}
+
+std::string describe(const ExportSummary& s, const fs::path& out_dir) {
+  std::ostringstream o;
+  o << "exported " << s.class_name << " to " << out_dir.string() << ":";
+  for (const fs::path& f : s.files) o << " " << f.filename().string();
+  o << "\n";
+  if (s.pruning) {
+    int by[3] = {0, 0, 0};
+    for (const PruneStep& step : s.pruning->steps) ++by[static_cast<int>(step.replacement)];
+    // Active nodes count pass-through NOPs too; the operations are what the exported code runs.
+    o << "pruning: " << s.pruning->active_before << " -> " << s.pruning->active_after << " active nodes, "
+      << s.pruning->operations_before << " -> " << s.pruning->operations_after << " operations (" << by[0] << " NOP, "
+      << by[1] << " black, " << by[2] << " white of " << s.pruning->tried << " nodes tried); training fitness "
+      << num(s.pruning->fitness_before) << " -> " << num(s.pruning->fitness_after) << "\n";
+  }
+  else
+    o << "not pruned: " << s.active_nodes << " active nodes, " << s.operations << " operations\n";
+  if (s.after) o << "scores: " << scores_line(*s.after, s.type) << (s.inverted ? " (inverted)" : "") << "\n";
+  for (const std::string& n : s.notes) o << "note: " << n << "\n";
+  return o.str();
+}
+
+}  // namespace cgpip

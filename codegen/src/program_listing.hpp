@@ -1,0 +1,37 @@
+#pragma once
+// The parts of a generated filter that the plain and the icVision targets share: the program as one C++
+// statement per operation, the plane conversion of cgpip's frame_to_planes, and the entry points.
+
+#include <string>
+#include <vector>
+
+#include "cgpip/genome/phenotype.hpp"
+
+namespace cgpip::codegen {
+
+// Variable of input plane k: grey, red, green, blue, hue, saturation, value for 7 planes, else planeK.
+std::string plane_variable(int plane, int plane_count);
+// Variable of an operation's result: node<first genome node that computes it>.
+std::string node_variable(const Operation& op);
+// "gauss2, P1 = 5, P2 = 3: Gaussian blur ...": the function, the genes it reads and its table doc.
+std::string operation_comment(const Operation& op);
+// The planes the program reads, ascending. An arity-0 operation reads plane 0 for its size, as the
+// interpreter does.
+std::vector<int> planes_read(const Phenotype& program);
+
+struct FilterShape {
+  std::string class_name;
+  const Phenotype* program = nullptr;
+  bool binary = true;    // Type B: a mask; Type A: the output saturated to 8 bit
+  bool inverted = false;
+  bool frame_entry() const { return program->input_count == 7; }
+};
+
+// The public static members, as declared in the class body (indented by two spaces).
+std::string public_member_declarations(const FilterShape& shape);
+// The private static members.
+std::string private_member_declarations(const FilterShape& shape);
+// The definitions of all of them, for the .cpp file.
+std::string member_definitions(const FilterShape& shape);
+
+}  // namespace cgpip::codegen

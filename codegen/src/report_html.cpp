@@ -1,0 +1,135 @@
+#include "cgpip/codegen/report_html.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "cgpip/functions/function_set.hpp"
+#include "thumbnails.hpp"
+
+namespace cgpip {
+
+using namespace codegen;
+
+namespace {
+
+std::string esc(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string num(double v, const char* format = "%.4f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// The SVG without its XML prolog and DOCTYPE, which are not allowed inside HTML.
+std::string inline_svg(const std::string& svg) {
+  const std::size_t at = svg.find("<svg");
+  return at == std::string::npos ? svg : svg.substr(at);
+}
+
+std::string score_cells(const std::optional<DetectorScores>& s, FitnessType type) {
+  if (!s) return "<td>–</td><td>–</td>";
+  std::ostringstream o;
+  if (type == FitnessType::mcc) {
+    o << "<td>fitness " << num(s->training.fitness) << ", MCC " << num(s->training.mcc()) << ", accuracy "
+      << num(100 * s->training.confusion.accuracy(), "%.2f") << "%</td>";
+    if (s->validation)
+      o << "<td>MCC " << num(s->validation->mcc()) << ", accuracy " << num(100 * s->validation->confusion.accuracy(), "%.2f")
+        << "%</td>";
+    else
+      o << "<td>no validation images</td>";
+  } else {
+    o << "<td>mean abs. error " << num(s->training.mean_abs_error) << "</td>";
+    o << "<td>" << (s->validation ? "mean abs. error " + num(s->validation->mean_abs_error) : "no validation images") << "</td>";
+  }
+  return o.str();
+}
+
+constexpr const char* kStyle = R"(body{font-family:Helvetica,Arial,sans-serif;margin:2em;max-width:1200px;color:#222}
+h1{font-size:1.5em}h2{font-size:1.2em;margin-top:1.8em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;text-align:left;vertical-align:top}
+pre{background:#f6f6f6;border:1px solid #ddd;padding:8px;overflow-x:auto;font-size:12px}
+.graph svg{max-width:100%;height:auto}.overlays figure{display:inline-block;margin:4px}
+.overlays figcaption{font-size:11px}.note{color:#8a5300})";
+
+}  // namespace
+
+std::string report_html(const ReportData& d) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << esc(d.class_name)
+    << "</title>\n<style>" << kStyle << "</style></head><body>\n";
+  o << "<h1>" << esc(d.class_name) << ": " << (d.type == FitnessType::mcc ? "object detector" : "image filter")
+    << " evolved by cgpip</h1>\n";
+  o << "<p>Exported from <code>" << esc(d.source) << "</code>"
+    << (d.dataset.empty() ? std::string() : ", trained on " + esc(d.dataset)) << ".</p>\n";
+  for (const std::string& n : d.notes) o << "<p class=\"note\">" << esc(n) << "</p>\n";
+
+  o << "<h2>Scores</h2>\n<table><tr><th></th><th>training</th><th>validation</th><th>active nodes</th><th>operations</th></tr>\n";
+  if (d.pruning) {
+    o << "<tr><th>as evolved</th>" << score_cells(d.before, d.type) << "<td>" << d.pruning->active_before << "</td><td>"
+      << d.pruning->operations_before << "</td></tr>\n";
+    o << "<tr><th>pruned (exported)</th>" << score_cells(d.after, d.type) << "<td>" << d.pruning->active_after << "</td><td>"
+      << d.pruning->operations_after << "</td></tr>\n";
+  } else {
+    o << "<tr><th>exported (not pruned)</th>" << score_cells(d.after, d.type) << "<td>" << d.active_nodes << "</td><td>"
+      << d.operations << "</td></tr>\n";
+  }
+  o << "</table>\n<p>Active nodes are the genome's (Algorithm 1), pass-through NOPs included; operations are the "
+       "statements of the exported code.</p>\n";
+  if (d.type == FitnessType::mcc)
+    o << "<p>Threshold: a pixel is the object when the output is " << (d.inverted ? "at or below " : "above ")
+      << esc(num(d.threshold, "%.17g")) << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "")
+      << ".</p>\n";
+  if (d.pruning && !d.pruning->steps.empty()) {
+    o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";
+    for (const PruneStep& s : d.pruning->steps)
+      o << "<li>node" << s.node << " (" << esc(function_info(s.original_function).name) << ") &rarr; " << to_string(s.replacement)
+        << ", fitness " << num(s.fitness) << "</li>\n";
+    o << "</ul>\n";
+  }
+
+  o << "<h2>Time per frame</h2>\n";
+  if (!d.timings.empty()) {
+    o << "<table><tr><th>frame size</th><th>planes</th><th>pruned program</th><th>pruned total</th><th>unpruned program</th>"
+         "<th>unpruned total</th></tr>\n";
+    for (const ReportTiming& t : d.timings)
+      o << "<tr><td>" << t.pruned.size.width << "&times;" << t.pruned.size.height << "</td><td>" << num(t.pruned.planes_ms, "%.3f")
+        << " ms</td><td>" << num(t.pruned.program_ms, "%.3f") << " ms</td><td>" << num(t.pruned.total_ms(), "%.3f")
+        << " ms</td><td>" << num(t.unpruned.program_ms, "%.3f") << " ms</td><td>" << num(t.unpruned.total_ms(), "%.3f")
+        << " ms</td></tr>\n";
+    o << "</table>\n";
+  }
+  if (!d.timing_note.empty()) o << "<p>" << esc(d.timing_note) << "</p>\n";
+
+  o << "<h2>Graph</h2>\n";
+  if (!d.svg.empty())
+    o << "<div class=\"graph\">" << inline_svg(d.svg) << "</div>\n";
+  else
+    o << "<p class=\"note\">No graph: " << esc(d.svg_problem) << "</p>\n";
+
+  if (!d.overlays.empty()) {
+    o << "<h2>Detections</h2>\n<div class=\"overlays\">\n";
+    for (const auto& [name, picture] : d.overlays)
+      o << "<figure><img alt=\"" << esc(name) << "\" src=\"" << jpeg_data_uri(picture) << "\"><figcaption>" << esc(name)
+        << "</figcaption></figure>\n";
+    o << "</div>\n";
+  }
+
+  o << "<h2>Code</h2>\n";
+  for (const auto& [name, text] : d.code) o << "<h3>" << esc(name) << "</h3>\n<pre>" << esc(text) << "</pre>\n";
+  o << "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace cgpip

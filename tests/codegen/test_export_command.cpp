@@ -1,0 +1,179 @@
+// `cgpip export` and the export at the end of `cgpip train`, through the real binary.
+
+#include <catch2/catch.hpp>
+
+#include <regex>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/codegen/prune.hpp"
+#include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cli/run_command.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string q(const fs::path& p) { return std::string("'").append(p.string()).append("'"); }
+
+// Every src= and href= of a self-contained page is a data: URI (or an anchor).
+std::vector<std::string> external_references(const std::string& html) {
+  std::vector<std::string> refs;
+  const std::regex ref(R"re((?:src|href)\s*=\s*"([^"]*)")re");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator(); ++it) {
+    const std::string target = (*it)[1];
+    if (target.rfind("data:", 0) != 0 && target.rfind("#", 0) != 0) refs.push_back(target);
+  }
+  return refs;
+}
+
+// A small trained run, shared by the sections of a test case (they re-enter it, the run stays).
+struct Run {
+  TempDir dir{"export_cli"};
+  fs::path scenes = dir.path() / "scenes", run = dir.path() / "run";
+  CommandResult train;
+  Run() {
+    DemoSceneOptions o;
+    o.train = 3;
+    o.validation = 2;
+    o.size = {160, 120};
+    write_demo_scenes(scenes, o);
+    train = run_cgpip("train " + q(scenes) + " --islands 1 --max-evals 300 --seed 4 --no-progress --out " + q(run));
+  }
+};
+
+Run& trained() {
+  static const std::unique_ptr<Run> r = std::make_unique<Run>();
+  return *r;
+}
+
+}  // namespace
+
+TEST_CASE("cgpip train exports its detector, and cgpip export writes code, pruned.json, graph.svg and report.html") {
+  Run& r = trained();
+  INFO(r.train.output);
+  REQUIRE(r.train.status == 0);
+
+  SECTION("the run's export/ folder") {
+    for (const char* f : {"ScenesFilter.hpp", "ScenesFilter.cpp", "cgpip_ops.hpp", "pruned.json", "graph.svg", "report.html"})
+      CHECK(fs::is_regular_file(r.run / "export" / f));
+    const auto summary = nlohmann::json::parse(read_file(r.run / "summary.json"));
+    CHECK(summary["export"]["class"] == "ScenesFilter");
+    CHECK(summary["export"]["pruning"]["fitness_after"].get<double>() <= summary["export"]["pruning"]["fitness_before"].get<double>());
+    const auto meta = load_genome_meta(r.run / "best.json");
+    CHECK(meta["images"]["train"].size() == 3);
+    CHECK(meta["images"]["validation"].size() == 2);
+    CHECK(meta["dataset_root"] == fs::absolute(r.scenes).lexically_normal().generic_string());
+  }
+
+  SECTION("cgpip export best.json --name BlueCup, pruning against the images recorded in best.json") {
+    const fs::path out = r.dir.path() / "bluecup";
+    const CommandResult e = run_cgpip("export " + q(r.run / "best.json") + " --name BlueCup --out " + q(out));
+    INFO(e.output);
+    REQUIRE(e.status == 0);
+    CHECK_THAT(e.output, Catch::Contains("pruning: "));
+    CHECK_THAT(e.output, Catch::Contains("active nodes"));
+    const std::string cpp = read_file(out / "BlueCupFilter.cpp");
+    CHECK_THAT(cpp, Catch::Contains("cv::Mat BlueCupFilter::output(const std::vector<cv::Mat>& planes)"));
+    CHECK(read_file(out / "cgpip_ops.hpp") == read_file(fs::path(CGPIP_SOURCE_DIR) / "functions/include/cgpip/functions/ops.hpp"));
+
+    // pruned.json is a valid genome, not worse on the training images than best.json.
+    const Genome pruned = load_genome(out / "pruned.json");
+    const auto pruned_meta = load_genome_meta(out / "pruned.json");
+    const auto best_meta = load_genome_meta(r.run / "best.json");
+    CHECK(pruned_meta["training_fitness"].get<double>() <= best_meta["training_fitness"].get<double>());
+    CHECK(pruned_meta["pruning"]["active_nodes_after"].get<int>() == static_cast<int>(decode(pruned).active_nodes.size()));
+
+    const std::string svg = read_file(out / "graph.svg");
+    CHECK_THAT(svg, Catch::Contains("<svg"));
+    CHECK_THAT(svg, Catch::Contains("data:image/png;base64,"));
+    CHECK(external_references(svg).empty());
+    for (const Operation& op : decode(pruned).ops) CHECK_THAT(svg, Catch::Contains("node" + std::to_string(op.genome_node)));
+
+    const std::string html = read_file(out / "report.html");
+    CHECK_THAT(html, Catch::Contains("<svg"));
+    CHECK_THAT(html, Catch::Contains("Time per frame"));
+    CHECK_THAT(html, Catch::Contains("BlueCupFilter::output"));
+    CHECK_THAT(html, Catch::Contains("data:image/jpeg;base64,"));  // the overlays
+    const auto refs = external_references(html);
+    INFO("external references: " << (refs.empty() ? "" : refs.front()));
+    CHECK(refs.empty());
+  }
+
+  SECTION("--target icvision writes an EvolvedFilterModule") {
+    const fs::path out = r.dir.path() / "icv";
+    const CommandResult e = run_cgpip("export " + q(r.run / "best.json") + " --name BlueCup --target icvision --out " + q(out));
+    INFO(e.output);
+    REQUIRE(e.status == 0);
+    CHECK_THAT(read_file(out / "BlueCupFilter.h"), Catch::Contains("class BlueCupFilter : public EvolvedFilterModule"));
+  }
+
+  SECTION("without a dataset it says it does not prune, and still writes the code and the graph") {
+    const fs::path out = r.dir.path() / "nodata";
+    const CommandResult e = run_cgpip("export " + q(r.run / "best.json") + " --no-dataset --out " + q(out));
+    INFO(e.output);
+    REQUIRE(e.status == 0);
+    CHECK_THAT(e.output, Catch::Contains("not pruned"));
+    CHECK_THAT(e.output, Catch::Contains("No dataset"));
+    CHECK(fs::is_regular_file(out / "ScenesFilter.cpp"));
+    CHECK(fs::is_regular_file(out / "graph.svg"));
+    CHECK(load_genome(out / "pruned.json") == load_genome(r.run / "best.json"));
+  }
+
+  SECTION("a dataset that has moved is named, with what to do") {
+    const fs::path moved = r.dir.path() / "moved.json";
+    auto j = nlohmann::json::parse(read_file(r.run / "best.json"));
+    j["meta"]["dataset_root"] = (r.dir.path() / "gone").string();
+    std::ofstream(moved) << j.dump(2);
+    const CommandResult e = run_cgpip("export " + q(moved) + " --out " + q(r.dir.path() / "x"));
+    CHECK(e.status != 0);
+    CHECK_THAT(e.output, Catch::Contains("gone"));
+    CHECK_THAT(e.output, Catch::Contains("--dataset"));
+    const CommandResult ok = run_cgpip("export " + q(moved) + " --dataset " + q(r.scenes) + " --out " + q(r.dir.path() / "x"));
+    INFO(ok.output);
+    CHECK(ok.status == 0);
+    CHECK_THAT(ok.output, Catch::Contains("pruning: "));
+  }
+}
+
+TEST_CASE("cgpip export refuses a corrupt genome with a message naming the field") {
+  TempDir dir("export_bad");
+  const fs::path file = dir.path() / "best.json";
+  auto write_with = [&](const std::function<void(nlohmann::json&)>& corrupt) {
+    Genome g;
+    g.nodes.resize(3);
+    nlohmann::json j = genome_to_json(g);
+    corrupt(j);
+    std::ofstream(file) << j.dump();
+  };
+  SECTION("an unknown function") {
+    write_with([](nlohmann::json& j) { j["nodes"][2]["function"] = "blur9"; });
+    const CommandResult e = run_cgpip("export " + q(file) + " --out " + q(dir.path() / "o"));
+    CHECK(e.status != 0);
+    CHECK_THAT(e.output, Catch::Contains("nodes[2].function"));
+    CHECK_THAT(e.output, Catch::Contains("blur9"));
+  }
+  SECTION("a connection out of range") {
+    write_with([](nlohmann::json& j) { j["nodes"][1]["connections"][0] = 9; });
+    const CommandResult e = run_cgpip("export " + q(file) + " --out " + q(dir.path() / "o"));
+    CHECK(e.status != 0);
+    CHECK_THAT(e.output, Catch::Contains("nodes[1].connections[0]"));
+  }
+  SECTION("a missing threshold") {
+    write_with([](nlohmann::json& j) { j.erase("threshold"); });
+    const CommandResult e = run_cgpip("export " + q(file) + " --out " + q(dir.path() / "o"));
+    CHECK(e.status != 0);
+    CHECK_THAT(e.output, Catch::Contains("threshold"));
+    CHECK_THAT(e.output, Catch::Contains("missing"));
+  }
+  SECTION("not JSON at all") {
+    std::ofstream(file) << "{\"format\": \"cgpip-genome\", ";
+    const CommandResult e = run_cgpip("export " + q(file) + " --out " + q(dir.path() / "o"));
+    CHECK(e.status != 0);
+    CHECK_THAT(e.output, Catch::Contains("not valid JSON"));
+  }
+  CHECK_FALSE(fs::exists(dir.path() / "o"));
+}

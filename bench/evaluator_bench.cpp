@@ -86,12 +86,14 @@ void print(const char* label, const Measure& m) {
 int main(int argc, char** argv) {
   CLI::App app{"Evaluator throughput on the weizmann_horse workload: cache on/off and 1 against 2 islands"};
   std::string dataset = std::string(CGPIP_SHARED_DIR) + "/datasets/weizmann_horse";
-  std::uint64_t evaluations = 10000, seed = 2024;
+  std::uint64_t evaluations = 5000, seed = 2;
   std::size_t cache_mb = 512;
+  int repeats = 3;
   app.add_option("--dataset", dataset, "Dataset folder")->capture_default_str();
   app.add_option("--evals", evaluations, "Evaluations per island and run")->capture_default_str();
   app.add_option("--seed", seed, "Seed")->capture_default_str();
   app.add_option("--cache-mb", cache_mb, "Node cache per island")->capture_default_str();
+  app.add_option("--repeats", repeats, "Runs of each configuration, the fastest kept")->capture_default_str()->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -104,10 +106,16 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(evaluations));
   std::printf("machine: %u hardware threads\n\n", std::thread::hardware_concurrency());
 
-  const Measure on = run_island(d.train, 0, seed, evaluations, true, cache_mb);
-  print("1 island, cache on", on);
-  const Measure off = run_island(d.train, 0, seed, evaluations, false, cache_mb);
-  print("1 island, cache off", off);
+  // The machine is shared and noisy: the two configurations run in turn, and each keeps its fastest run.
+  Measure on, off;
+  for (int r = 0; r < repeats; ++r) {
+    const Measure a = run_island(d.train, 0, seed, evaluations, true, cache_mb);
+    const Measure b = run_island(d.train, 0, seed, evaluations, false, cache_mb);
+    if (r == 0 || a.seconds < on.seconds) on = a;
+    if (r == 0 || b.seconds < off.seconds) off = b;
+  }
+  print("1 island, cache on (fastest run)", on);
+  print("1 island, cache off (fastest run)", off);
   std::printf("  same lineage: %s (best fitness %.6f vs %.6f)\n", on.fitness == off.fitness ? "yes" : "NO",
               on.fitness, off.fitness);
   std::printf("  cache on/off throughput ratio: %.2f\n", (on.evaluations / on.seconds) / (off.evaluations / off.seconds));
@@ -138,22 +146,25 @@ int main(int argc, char** argv) {
   }
   std::printf("\n");
 
-  // Two islands one after the other, then the same two at once.
-  const Measure a = on;
-  const Measure b = run_island(d.train, 1, seed, evaluations, true, cache_mb);
-  const double serial_seconds = a.seconds + b.seconds;
+  // The same island alone, then twice at once on two threads: the same work, so the ratio is the
+  // parallel scaling of this machine alone, not a difference between two lineages.
   Measure pa, pb;
-  const auto t0 = std::chrono::steady_clock::now();
-  std::thread ta([&] { pa = run_island(d.train, 0, seed, evaluations, true, cache_mb); });
-  std::thread tb([&] { pb = run_island(d.train, 1, seed, evaluations, true, cache_mb); });
-  ta.join();
-  tb.join();
-  const double parallel_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double serial_rate = static_cast<double>(a.evaluations + b.evaluations) / serial_seconds;
+  double parallel_seconds = 0;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::thread ta([&] { pa = run_island(d.train, 0, seed, evaluations, true, cache_mb); });
+    std::thread tb([&] { pb = run_island(d.train, 0, seed, evaluations, true, cache_mb); });
+    ta.join();
+    tb.join();
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r == 0 || t < parallel_seconds) parallel_seconds = t;
+  }
+  const double single_rate = static_cast<double>(on.evaluations) / on.seconds;
   const double parallel_rate = static_cast<double>(pa.evaluations + pb.evaluations) / parallel_seconds;
-  std::printf("islands 0 and 1, one after the other: %8.1f evals/s (%.2f s)\n", serial_rate, serial_seconds);
-  std::printf("islands 0 and 1 on two threads:       %8.1f evals/s (%.2f s)\n", parallel_rate, parallel_seconds);
-  std::printf("  2-island/1-island throughput ratio: %.2f\n", parallel_rate / serial_rate);
+  std::printf("1 island on one thread:               %8.1f evals/s (%.2f s)\n", single_rate, on.seconds);
+  std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s, fastest of %d)\n", parallel_rate, parallel_seconds,
+              repeats);
+  std::printf("  2-island/1-island throughput ratio: %.2f\n", parallel_rate / single_rate);
   std::printf("  per core: %.1f evals/s\n", parallel_rate / 2.0);
 
   rusage usage{};

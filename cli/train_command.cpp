@@ -101,6 +101,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--validation-count", args->validation_count,
                   "Without a validation/ folder, hold out this many images for validation (default: half)");
   cmd->add_flag("!--no-progress", s.progress, "Do not print the progress line");
+  cmd->add_flag("!--no-export", s.export_code, "Do not prune and export the detector as C++ into OUT/export");
   cmd->callback([args] { run(*args); });
 }
 

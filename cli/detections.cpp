@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cgpip/codegen/overlay.hpp"
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/interpreter.hpp"
 
@@ -12,22 +13,6 @@ namespace cgpip {
 
 cv::Mat detect(const Phenotype& program, const std::vector<cv::Mat>& planes, bool inverted) {
   return ops::binarize(run_program(program, planes), program.threshold, inverted);
-}
-
-cv::Mat overlay(const cv::Mat& frame, const cv::Mat& mask) {
-  cv::Mat bgr;
-  if (frame.channels() == 1)
-    cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
-  else
-    bgr = frame.clone();
-  cv::Mat red(bgr.size(), bgr.type(), cv::Scalar(0, 0, 255));
-  cv::Mat tinted;
-  cv::addWeighted(bgr, 0.3, red, 0.7, 0.0, tinted);
-  tinted.copyTo(bgr, mask);
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::drawContours(bgr, contours, -1, cv::Scalar(0, 0, 255), 2, cv::LINE_8);
-  return bgr;
 }
 
 cv::Mat contact_sheet(const std::vector<std::pair<std::string, cv::Mat>>& images, int columns, int tile_width) {
@@ -68,7 +53,7 @@ void write_png(const std::filesystem::path& file, const cv::Mat& image) {
 void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,
                      const cv::Mat& mask) {
   write_png(dir / "masks" / (name + ".png"), mask);
-  write_png(dir / "overlays" / (name + ".png"), overlay(frame, mask));
+  write_png(dir / "overlays" / (name + ".png"), detection_overlay(frame, mask));
 }
 
 void write_filtered(const std::filesystem::path& dir, const std::string& name, const cv::Mat& output) {

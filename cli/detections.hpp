@@ -14,9 +14,6 @@ namespace cgpip {
 // The detector's binary mask (CV_8UC1, 0/255) for one frame's planes.
 cv::Mat detect(const Phenotype& program, const std::vector<cv::Mat>& planes, bool inverted);
 
-// The frame (BGR or grey) with the mask tinted red and outlined.
-cv::Mat overlay(const cv::Mat& frame, const cv::Mat& mask);
-
 // Writes DIR/masks/NAME.png and DIR/overlays/NAME.png.
 void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,
                      const cv::Mat& mask);

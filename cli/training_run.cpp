@@ -18,6 +18,7 @@
 #include "cgpip/codegen/training_images.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/codegen/overlay.hpp"
 #include "cgpip/functions/ops.hpp"
 #include "detections.hpp"
 
@@ -155,7 +156,7 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
     if (r.fitness == FitnessType::mcc) {
       const cv::Mat mask = detect(program, s.planes, b.inverted);
       write_detection(dir, s.name, s.frame, mask);
-      sheet.emplace_back(s.name, overlay(s.frame, mask));
+      sheet.emplace_back(s.name, detection_overlay(s.frame, mask));
     } else {
       const cv::Mat out = run_program(program, s.planes);
       write_filtered(dir, s.name, out);

@@ -24,6 +24,7 @@ add_library(cgpip_codegen
   src/base64.cpp
   src/process.cpp
   src/thumbnails.cpp
+  src/overlay.cpp
   src/graph_svg.cpp
   src/frame_timing.cpp
   src/report_html.cpp

@@ -13,6 +13,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/codegen/overlay.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip {

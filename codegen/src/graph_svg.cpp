@@ -18,6 +18,7 @@
 #include "cpp_text.hpp"
 #include "process.hpp"
 #include "program_listing.hpp"
+#include "markup.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip {
@@ -26,20 +27,6 @@ using namespace codegen;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string html_escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // The genes a function reads, as "P1=5 P2=3".
 std::string genes_text(const Operation& op) {

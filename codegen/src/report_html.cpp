@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cgpip/functions/function_set.hpp"
+#include "markup.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip {
@@ -11,20 +12,6 @@ namespace cgpip {
 using namespace codegen;
 
 namespace {
-
-std::string esc(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double v, const char* format = "%.4f") {
   char buf[64];
@@ -67,13 +54,13 @@ pre{background:#f6f6f6;border:1px solid #ddd;padding:8px;overflow-x:auto;font-si
 
 std::string report_html(const ReportData& d) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << esc(d.class_name)
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(d.class_name)
     << "</title>\n<style>" << kStyle << "</style></head><body>\n";
-  o << "<h1>" << esc(d.class_name) << ": " << (d.type == FitnessType::mcc ? "object detector" : "image filter")
+  o << "<h1>" << html_escape(d.class_name) << ": " << (d.type == FitnessType::mcc ? "object detector" : "image filter")
     << " evolved by cgpip</h1>\n";
-  o << "<p>Exported from <code>" << esc(d.source) << "</code>"
-    << (d.dataset.empty() ? std::string() : ", trained on " + esc(d.dataset)) << ".</p>\n";
-  for (const std::string& n : d.notes) o << "<p class=\"note\">" << esc(n) << "</p>\n";
+  o << "<p>Exported from <code>" << html_escape(d.source) << "</code>"
+    << (d.dataset.empty() ? std::string() : ", trained on " + html_escape(d.dataset)) << ".</p>\n";
+  for (const std::string& n : d.notes) o << "<p class=\"note\">" << html_escape(n) << "</p>\n";
 
   o << "<h2>Scores</h2>\n<table><tr><th></th><th>training</th><th>validation</th><th>active nodes</th><th>operations</th></tr>\n";
   if (d.pruning) {
@@ -89,12 +76,12 @@ std::string report_html(const ReportData& d) {
        "statements of the exported code.</p>\n";
   if (d.type == FitnessType::mcc)
     o << "<p>Threshold: a pixel is the object when the output is " << (d.inverted ? "at or below " : "above ")
-      << esc(num(d.threshold, "%.17g")) << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "")
+      << html_escape(num(d.threshold, "%.17g")) << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "")
       << ".</p>\n";
   if (d.pruning && !d.pruning->steps.empty()) {
     o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";
     for (const PruneStep& s : d.pruning->steps)
-      o << "<li>node" << s.node << " (" << esc(function_info(s.original_function).name) << ") &rarr; " << to_string(s.replacement)
+      o << "<li>node" << s.node << " (" << html_escape(function_info(s.original_function).name) << ") &rarr; " << to_string(s.replacement)
         << ", fitness " << num(s.fitness) << "</li>\n";
     o << "</ul>\n";
   }
@@ -110,24 +97,24 @@ std::string report_html(const ReportData& d) {
         << " ms</td></tr>\n";
     o << "</table>\n";
   }
-  if (!d.timing_note.empty()) o << "<p>" << esc(d.timing_note) << "</p>\n";
+  if (!d.timing_note.empty()) o << "<p>" << html_escape(d.timing_note) << "</p>\n";
 
   o << "<h2>Graph</h2>\n";
   if (!d.svg.empty())
     o << "<div class=\"graph\">" << inline_svg(d.svg) << "</div>\n";
   else
-    o << "<p class=\"note\">No graph: " << esc(d.svg_problem) << "</p>\n";
+    o << "<p class=\"note\">No graph: " << html_escape(d.svg_problem) << "</p>\n";
 
   if (!d.overlays.empty()) {
     o << "<h2>Detections</h2>\n<div class=\"overlays\">\n";
     for (const auto& [name, picture] : d.overlays)
-      o << "<figure><img alt=\"" << esc(name) << "\" src=\"" << jpeg_data_uri(picture) << "\"><figcaption>" << esc(name)
+      o << "<figure><img alt=\"" << html_escape(name) << "\" src=\"" << jpeg_data_uri(picture) << "\"><figcaption>" << html_escape(name)
         << "</figcaption></figure>\n";
     o << "</div>\n";
   }
 
   o << "<h2>Code</h2>\n";
-  for (const auto& [name, text] : d.code) o << "<h3>" << esc(name) << "</h3>\n<pre>" << esc(text) << "</pre>\n";
+  for (const auto& [name, text] : d.code) o << "<h3>" << html_escape(name) << "</h3>\n<pre>" << html_escape(text) << "</pre>\n";
   o << "</body></html>\n";
   return o.str();
 }

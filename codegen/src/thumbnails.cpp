@@ -34,18 +34,6 @@ cv::Mat thumbnail(const cv::Mat& image, int width, std::string* range) {
   return scaled_to_width(eight, width);
 }
 
-cv::Mat detection_overlay(const cv::Mat& frame, const cv::Mat& mask) {
-  cv::Mat bgr;
-  if (frame.channels() == 1)
-    cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
-  else
-    bgr = frame.clone();
-  cv::Mat tinted;
-  cv::addWeighted(bgr, 0.35, cv::Mat(bgr.size(), bgr.type(), cv::Scalar(0, 0, 255)), 0.65, 0.0, tinted);
-  tinted.copyTo(bgr, mask);
-  return bgr;
-}
-
 std::string png_bytes(const cv::Mat& image) {
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", image, buf)) throw std::runtime_error("cannot encode a PNG image");

@@ -15,9 +15,6 @@ cv::Mat thumbnail(const cv::Mat& image, int width, std::string* range = nullptr)
 // An image (8-bit, 1 or 3 channels) resized to `width` pixels wide.
 cv::Mat scaled_to_width(const cv::Mat& image, int width);
 
-// The frame (BGR or grey) with the mask tinted red, as the run's overlays/ show detections.
-cv::Mat detection_overlay(const cv::Mat& frame, const cv::Mat& mask);
-
 // PNG bytes of an 8-bit image.
 std::string png_bytes(const cv::Mat& image);
 // "data:image/png;base64,..."

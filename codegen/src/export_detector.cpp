@@ -14,6 +14,7 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "cgpip/codegen/overlay.hpp"
+#include "markup.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip {
@@ -23,12 +24,6 @@ using nlohmann::json;
 using namespace codegen;
 
 namespace {
-
-std::string num(double v, const char* format = "%.4f") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 std::string count(int n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Text for SVG and HTML.
+// Text for SVG, HTML and the messages of an export.
 
+#include <cstdio>
 #include <string>
 #include <string_view>
 
@@ -18,6 +19,13 @@ inline std::string html_escape(std::string_view text) {
     }
   }
   return out;
+}
+
+// A number for people to read: fixed decimals by default.
+inline std::string num(double v, const char* format = "%.4f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
 }
 
 }  // namespace cgpip::codegen

@@ -13,12 +13,6 @@ using namespace codegen;
 
 namespace {
 
-std::string num(double v, const char* format = "%.4f") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 // The SVG without its XML prolog and DOCTYPE, which are not allowed inside HTML.
 std::string inline_svg(const std::string& svg) {
   const std::size_t at = svg.find("<svg");

@@ -1,0 +1,72 @@
+#pragma once
+// The server's durable state in one SQLite file (WAL mode, so `sqlite3 jobs.db` can read it while the
+// server runs): jobs with their settings, their dataset as shards (one PNG-encoded image and its target
+// each), and every improvement of each job's best individual. A best is only ever replaced by a better
+// one, inside a transaction, so a killed server loses no accepted best.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/genome/genome.hpp"
+
+struct sqlite3;
+
+namespace cgpip {
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct JobRecord {
+  std::int64_t id = 0;
+  std::string name;
+  std::string state;  // "queued", "running", "done", "cancelled"
+  nlohmann::json settings;
+  std::size_t shards = 0;
+};
+
+struct StoredBest {
+  Genome genome;
+  double fitness = 1.0;
+  std::uint64_t evaluations = 0;
+  double seconds = 0;
+};
+
+class JobStore {
+ public:
+  // Opens or creates the database; the schema is created when missing.
+  explicit JobStore(const std::filesystem::path& file);
+  ~JobStore();
+  JobStore(const JobStore&) = delete;
+  JobStore& operator=(const JobStore&) = delete;
+
+  // Stores the job and its dataset (training and validation images with their targets) in one
+  // transaction; returns the new job's id.
+  std::int64_t create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset);
+  std::vector<JobRecord> jobs() const;
+  std::optional<JobRecord> job(std::int64_t id) const;
+  void set_state(std::int64_t id, const std::string& state);
+
+  // The job's images rebuilt from its shards: frames, 7 planes and targets, as load_dataset gives them.
+  Dataset load_dataset(std::int64_t id) const;
+
+  // Stores `best` when the job has no best yet or `best` is strictly better; returns whether it did.
+  bool record_best(std::int64_t id, const StoredBest& best);
+  std::optional<StoredBest> best(std::int64_t id) const;
+  // Every accepted best of the job, oldest first.
+  std::vector<StoredBest> best_history(std::int64_t id) const;
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::filesystem::path file_;
+};
+
+}  // namespace cgpip

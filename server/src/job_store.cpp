@@ -1,0 +1,284 @@
+#include "cgpip/server/job_store.hpp"
+
+#include <sqlite3.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cgpip/datasets/planes.hpp"
+#include "cgpip/genome/genome_json.hpp"
+
+namespace cgpip {
+
+namespace {
+
+constexpr const char* kSchema = R"sql(
+  CREATE TABLE IF NOT EXISTS jobs (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    name TEXT NOT NULL,
+    state TEXT NOT NULL DEFAULT 'queued',
+    settings TEXT NOT NULL,
+    dataset_kind TEXT NOT NULL,
+    created TEXT NOT NULL DEFAULT (datetime('now')));
+  CREATE TABLE IF NOT EXISTS shards (
+    job_id INTEGER NOT NULL REFERENCES jobs(id),
+    idx INTEGER NOT NULL,
+    role TEXT NOT NULL CHECK (role IN ('train', 'validation')),
+    name TEXT NOT NULL,
+    image_png BLOB NOT NULL,
+    target_png BLOB NOT NULL,
+    PRIMARY KEY (job_id, idx));
+  CREATE TABLE IF NOT EXISTS bests (
+    job_id INTEGER NOT NULL REFERENCES jobs(id),
+    seq INTEGER NOT NULL,
+    genome TEXT NOT NULL,
+    fitness REAL NOT NULL,
+    evaluations INTEGER NOT NULL,
+    seconds REAL NOT NULL,
+    recorded TEXT NOT NULL DEFAULT (datetime('now')),
+    PRIMARY KEY (job_id, seq));
+)sql";
+
+// A prepared statement that finalises itself; errors name the database file and SQLite's message.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::filesystem::path& file, const char* sql) : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
+  Statement& bind(int i, const std::string& v) {
+    return check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& bind_blob(int i, const std::vector<unsigned char>& v) {
+    return check(sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  // True while there is a row.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+  }
+  std::int64_t integer(int c) const { return sqlite3_column_int64(stmt_, c); }
+  double real(int c) const { return sqlite3_column_double(stmt_, c); }
+  std::string text(int c) const {
+    const auto* p = sqlite3_column_text(stmt_, c);
+    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
+             : std::string();
+  }
+  std::vector<unsigned char> blob(int c) const {
+    const auto* p = static_cast<const unsigned char*>(sqlite3_column_blob(stmt_, c));
+    return p ? std::vector<unsigned char>(p, p + sqlite3_column_bytes(stmt_, c)) : std::vector<unsigned char>();
+  }
+
+ private:
+  Statement& check(int rc) {
+    if (rc != SQLITE_OK) fail("bind");
+    return *this;
+  }
+  [[noreturn]] void fail(const char* what) const {
+    throw StoreError(file_.string() + ": SQLite " + what + " failed: " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  const std::filesystem::path& file_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+void exec(sqlite3* db, const std::filesystem::path& file, const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message ? message : sqlite3_errmsg(db);
+    sqlite3_free(message);
+    throw StoreError(file.string() + ": " + text);
+  }
+}
+
+// Commits at the end of the scope unless an exception is on its way, then rolls back.
+class Transaction {
+ public:
+  Transaction(sqlite3* db, const std::filesystem::path& file) : db_(db), file_(file) {
+    exec(db, file, "BEGIN IMMEDIATE");
+  }
+  void commit() {
+    exec(db_, file_, "COMMIT");
+    done_ = true;
+  }
+  ~Transaction() {
+    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+
+ private:
+  sqlite3* db_;
+  const std::filesystem::path& file_;
+  bool done_ = false;
+};
+
+std::vector<unsigned char> png_of(const cv::Mat& image, const std::string& what) {
+  std::vector<unsigned char> bytes;
+  if (image.empty() || !cv::imencode(".png", image, bytes)) throw StoreError("cannot encode " + what + " as PNG");
+  return bytes;
+}
+
+cv::Mat target8(const Sample& s, TargetKind kind) {
+  if (kind == TargetKind::mask) return s.target;
+  cv::Mat t;
+  s.target.convertTo(t, CV_8U);  // Type A targets were read from 8-bit files
+  return t;
+}
+
+JobRecord record_of(const Statement& q) {
+  JobRecord r;
+  r.id = q.integer(0);
+  r.name = q.text(1);
+  r.state = q.text(2);
+  r.settings = nlohmann::json::parse(q.text(3), nullptr, false);
+  r.shards = static_cast<std::size_t>(q.integer(4));
+  return r;
+}
+
+constexpr const char* kJobColumns =
+    "SELECT id, name, state, settings, (SELECT COUNT(*) FROM shards WHERE job_id = jobs.id) FROM jobs";
+
+}  // namespace
+
+JobStore::JobStore(const std::filesystem::path& file) : file_(file) {
+  if (sqlite3_open_v2(file.string().c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw StoreError(file.string() + ": cannot open the database: " + message);
+  }
+  try {
+    sqlite3_busy_timeout(db_, 5000);
+    exec(db_, file_, "PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON; PRAGMA synchronous=NORMAL;");
+    exec(db_, file_, kSchema);
+  } catch (...) {
+    sqlite3_close(db_);
+    throw;
+  }
+}
+
+JobStore::~JobStore() { sqlite3_close(db_); }
+
+std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset) {
+  Transaction tx(db_, file_);
+  Statement insert(db_, file_, "INSERT INTO jobs (name, settings, dataset_kind) VALUES (?, ?, ?)");
+  insert.bind(1, name).bind(2, settings.dump()).bind(3, std::string(dataset.kind == TargetKind::mask ? "mask" : "image"));
+  insert.step();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  std::int64_t index = 0;
+  for (const auto* part : {&dataset.train, &dataset.validation}) {
+    const std::string role = part == &dataset.train ? "train" : "validation";
+    for (const Sample& s : *part) {
+      Statement row(db_, file_, "INSERT INTO shards VALUES (?, ?, ?, ?, ?, ?)");
+      row.bind(1, id).bind(2, index++).bind(3, role).bind(4, s.name);
+      row.bind_blob(5, png_of(s.frame, s.name + " (image)")).bind_blob(6, png_of(target8(s, dataset.kind), s.name + " (target)"));
+      row.step();
+    }
+  }
+  tx.commit();
+  return id;
+}
+
+std::vector<JobRecord> JobStore::jobs() const {
+  Statement q(db_, file_, (std::string(kJobColumns) + " ORDER BY id").c_str());
+  std::vector<JobRecord> out;
+  while (q.step()) out.push_back(record_of(q));
+  return out;
+}
+
+std::optional<JobRecord> JobStore::job(std::int64_t id) const {
+  Statement q(db_, file_, (std::string(kJobColumns) + " WHERE id = ?").c_str());
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return record_of(q);
+}
+
+void JobStore::set_state(std::int64_t id, const std::string& state) {
+  Statement q(db_, file_, "UPDATE jobs SET state = ? WHERE id = ?");
+  q.bind(1, state).bind(2, id);
+  q.step();
+  if (sqlite3_changes(db_) != 1) throw StoreError(file_.string() + ": no job " + std::to_string(id));
+}
+
+Dataset JobStore::load_dataset(std::int64_t id) const {
+  const auto record = job(id);
+  if (!record) throw StoreError(file_.string() + ": no job " + std::to_string(id));
+  Dataset d;
+  d.name = record->name;
+  Statement kind(db_, file_, "SELECT dataset_kind FROM jobs WHERE id = ?");
+  kind.bind(1, id);
+  kind.step();
+  d.kind = kind.text(0) == "mask" ? TargetKind::mask : TargetKind::image;
+  Statement q(db_, file_, "SELECT role, name, image_png, target_png FROM shards WHERE job_id = ? ORDER BY idx");
+  q.bind(1, id);
+  while (q.step()) {
+    Sample s;
+    s.name = q.text(1);
+    s.frame = cv::imdecode(q.blob(2), cv::IMREAD_UNCHANGED);
+    cv::Mat target = cv::imdecode(q.blob(3), cv::IMREAD_UNCHANGED);
+    if (s.frame.empty() || target.empty() || target.type() != CV_8UC1 || target.size() != s.frame.size())
+      throw StoreError(file_.string() + ": job " + std::to_string(id) + ": shard " + s.name + " is corrupt");
+    s.planes = frame_to_planes(s.frame);
+    if (d.kind == TargetKind::mask)
+      s.target = target;
+    else
+      target.convertTo(s.target, CV_32F);
+    (q.text(0) == "train" ? d.train : d.validation).push_back(std::move(s));
+  }
+  return d;
+}
+
+bool JobStore::record_best(std::int64_t id, const StoredBest& best) {
+  Transaction tx(db_, file_);
+  Statement last(db_, file_, "SELECT fitness, seq FROM bests WHERE job_id = ? ORDER BY seq DESC LIMIT 1");
+  last.bind(1, id);
+  std::int64_t seq = 0;
+  if (last.step()) {
+    if (!(best.fitness < last.real(0))) return false;
+    seq = last.integer(1) + 1;
+  }
+  Statement insert(db_, file_, "INSERT INTO bests (job_id, seq, genome, fitness, evaluations, seconds) VALUES (?, ?, ?, ?, ?, ?)");
+  insert.bind(1, id).bind(2, seq).bind(3, genome_to_json(best.genome).dump()).bind(4, best.fitness);
+  insert.bind(5, static_cast<std::int64_t>(best.evaluations)).bind(6, best.seconds);
+  insert.step();
+  tx.commit();
+  return true;
+}
+
+namespace {
+
+StoredBest best_of(const Statement& q, const std::filesystem::path& file) {
+  StoredBest b;
+  try {
+    b.genome = genome_from_json(nlohmann::json::parse(q.text(0)));
+  } catch (const std::exception& e) {
+    throw StoreError(file.string() + ": a stored genome is corrupt: " + e.what());
+  }
+  b.fitness = q.real(1);
+  b.evaluations = static_cast<std::uint64_t>(q.integer(2));
+  b.seconds = q.real(3);
+  return b;
+}
+
+}  // namespace
+
+std::optional<StoredBest> JobStore::best(std::int64_t id) const {
+  Statement q(db_, file_, "SELECT genome, fitness, evaluations, seconds FROM bests WHERE job_id = ? ORDER BY seq DESC LIMIT 1");
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return best_of(q, file_);
+}
+
+std::vector<StoredBest> JobStore::best_history(std::int64_t id) const {
+  Statement q(db_, file_, "SELECT genome, fitness, evaluations, seconds FROM bests WHERE job_id = ? ORDER BY seq");
+  q.bind(1, id);
+  std::vector<StoredBest> out;
+  while (q.step()) out.push_back(best_of(q, file_));
+  return out;
+}
+
+}  // namespace cgpip

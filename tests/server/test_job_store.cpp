@@ -1,0 +1,105 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "../island/synthetic.hpp"
+#include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/datasets/planes.hpp"
+#include "cgpip/server/job_store.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+
+namespace {
+
+Dataset demo_dataset(std::size_t train, std::size_t validation) {
+  DemoSceneOptions o;
+  o.size = {64, 48};
+  Dataset d;
+  d.name = "demo";
+  for (std::size_t k = 0; k < train + validation; ++k) {
+    const DemoScene scene = render_demo_scene(k, o);
+    Sample s;
+    s.name = "scene_" + std::to_string(k);
+    s.frame = scene.frame;
+    s.planes = frame_to_planes(scene.frame);
+    s.target = scene.mask;
+    (k < train ? d.train : d.validation).push_back(std::move(s));
+  }
+  return d;
+}
+
+bool same(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("a job and its shards survive closing and reopening the database, pixel for pixel") {
+  TempDir tmp("store");
+  const auto file = tmp.path() / "jobs.db";
+  const Dataset d = demo_dataset(3, 2);
+  std::int64_t id = 0;
+  {
+    JobStore store(file);
+    id = store.create_job("blue cup", {{"max_evaluations", 20000}}, d);
+    CHECK(store.jobs().size() == 1);
+    // WAL mode: readers such as the sqlite3 shell can look while the server writes.
+    CHECK(std::filesystem::exists(file.string() + "-wal"));
+  }
+  JobStore store(file);
+  const auto job = store.job(id);
+  REQUIRE(job);
+  CHECK(job->name == "blue cup");
+  CHECK(job->state == "queued");
+  CHECK(job->settings["max_evaluations"] == 20000);
+  CHECK(job->shards == 5);
+  const Dataset back = store.load_dataset(id);
+  REQUIRE(back.train.size() == 3);
+  REQUIRE(back.validation.size() == 2);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(back.train[i].name == d.train[i].name);
+    CHECK(same(back.train[i].frame, d.train[i].frame));
+    CHECK(same(back.train[i].target, d.train[i].target));
+    for (int k = 0; k < kColourPlanes; ++k) CHECK(same(back.train[i].planes[static_cast<std::size_t>(k)], d.train[i].planes[static_cast<std::size_t>(k)]));
+  }
+  store.set_state(id, "running");
+  CHECK(store.job(id)->state == "running");
+  CHECK_THROWS_AS(store.set_state(id + 1, "running"), StoreError);
+  CHECK_FALSE(store.job(id + 1));
+}
+
+TEST_CASE("the stored best only ever gets better, and every accepted best is kept") {
+  TempDir tmp("store_best");
+  JobStore store(tmp.path() / "jobs.db");
+  const std::int64_t id = store.create_job("j", nlohmann::json::object(), demo_dataset(1, 0));
+  Rng rng(5);
+  const Genome a = random_genome(20, 7, rng), b = random_genome(20, 7, rng), c = random_genome(20, 7, rng);
+  CHECK_FALSE(store.best(id));
+  CHECK(store.record_best(id, {a, 0.5, 100, 1.0}));
+  CHECK_FALSE(store.record_best(id, {b, 0.6, 200, 2.0}));  // worse
+  CHECK_FALSE(store.record_best(id, {b, 0.5, 200, 2.0}));  // not strictly better
+  CHECK(store.record_best(id, {c, 0.25, 300, 3.0}));
+  const auto best = store.best(id);
+  REQUIRE(best);
+  CHECK(best->genome == c);
+  CHECK(best->fitness == 0.25);
+  CHECK(best->evaluations == 300);
+  const auto history = store.best_history(id);
+  REQUIRE(history.size() == 2);
+  CHECK(history[0].genome == a);
+  CHECK(history[1].genome == c);
+}
+
+TEST_CASE("a file that is not a database is refused with its name") {
+  TempDir tmp("store_bad");
+  const auto file = tmp.path() / "not-a-db.db";
+  std::ofstream(file) << "this is not an SQLite database, just some text that is long enough to be read";
+  try {
+    JobStore store(file);
+    FAIL("a text file was accepted as a database");
+  } catch (const StoreError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("not-a-db.db"));
+  }
+}

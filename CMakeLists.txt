@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(cgpip VERSION 0.1.0 LANGUAGES CXX)
+project(cgpip VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +24,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)
 
 # The layers, in dependency order: each folder only links the ones above it.
 add_subdirectory(functions)
@@ -31,6 +32,7 @@ add_subdirectory(genome)
 add_subdirectory(datasets)
 add_subdirectory(island)
 add_subdirectory(server)
+add_subdirectory(transport)
 add_subdirectory(codegen)
 add_subdirectory(cli)
 if(CGPIP_BUILD_BENCH)

@@ -1,0 +1,137 @@
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include <dds/dds.h>
+
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/transport/messages.hpp"
+
+using namespace cgpip;
+using namespace cgpip::transport;
+
+namespace {
+
+SyncRequest some_request(std::uint64_t seed) {
+  Rng rng(seed);
+  SyncRequest r;
+  r.island = "host-a/island-3";
+  r.best = random_genome(50, 7, rng);
+  r.fitness = 0.125;
+  r.new_evaluations = 40;
+  return r;
+}
+
+// A DDS domain on the loopback interface only, without multicast: tests never send to the network.
+constexpr const char* kLoopbackConfig =
+    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
+
+}  // namespace
+
+TEST_CASE("a sync request round-trips through the message type") {
+  const SyncRequest r = some_request(1);
+  MessageText text;
+  cgpip_msg_SyncRequest m;
+  to_message(r, 7, text, m);
+  const ReceivedRequest back = from_message(m);
+  CHECK(back.job == 7);
+  CHECK(back.request.island == r.island);
+  CHECK(back.request.best == r.best);
+  CHECK(back.request.fitness == r.fitness);
+  CHECK(back.request.new_evaluations == 40);
+}
+
+TEST_CASE("malformed and forged messages are refused with the cause named") {
+  const SyncRequest r = some_request(2);
+  MessageText text;
+  cgpip_msg_SyncRequest m;
+  to_message(r, 1, text, m);
+
+  cgpip_msg_SyncRequest bad = m;
+  bad.version = 2;
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("protocol version 2"));
+
+  bad = m;
+  std::string junk = "{\"format\": \"cgpip-genome\", \"nodes\": [";
+  bad.genome = junk.data();
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("not valid JSON"));
+
+  bad = m;
+  std::string huge(kMaxGenomeBytes + 10, ' ');
+  bad.genome = huge.data();
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("longer than"));
+
+  bad = m;
+  Genome out_of_range = r.best;
+  out_of_range.nodes[3].params.p1 = 99;
+  std::string forged = genome_to_json(out_of_range).dump();
+  bad.genome = forged.data();
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("nodes[3].p1"));
+
+  bad = m;
+  bad.fitness = -0.5;
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("fitness"));
+  bad.fitness = std::nan("");
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("fitness"));
+
+  bad = m;
+  std::string long_id(kMaxIdBytes + 1, 'x');
+  bad.island = long_id.data();
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("island"));
+  bad.island = nullptr;
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("island"));
+}
+
+TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
+  const dds_domainid_t domain = 37;
+  const dds_entity_t dom = dds_create_domain(domain, kLoopbackConfig);
+  REQUIRE(dom > 0);
+  const dds_entity_t server = dds_create_participant(domain, nullptr, nullptr);
+  const dds_entity_t island = dds_create_participant(domain, nullptr, nullptr);
+  REQUIRE(server > 0);
+  REQUIRE(island > 0);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t server_topic = dds_create_topic(server, &cgpip_msg_SyncRequest_desc, "cgpip_test_sync", nullptr, nullptr);
+  const dds_entity_t island_topic = dds_create_topic(island, &cgpip_msg_SyncRequest_desc, "cgpip_test_sync", nullptr, nullptr);
+  const dds_entity_t reader = dds_create_reader(server, server_topic, qos, nullptr);
+  const dds_entity_t writer = dds_create_writer(island, island_topic, qos, nullptr);
+  dds_delete_qos(qos);
+  REQUIRE(reader > 0);
+  REQUIRE(writer > 0);
+
+  // Wait for discovery, bounded.
+  dds_publication_matched_status_t matched{};
+  for (int i = 0; i < 200 && matched.current_count == 0; ++i) {
+    dds_get_publication_matched_status(writer, &matched);
+    if (matched.current_count == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(matched.current_count == 1);
+
+  const SyncRequest sent = some_request(3);
+  MessageText text;
+  cgpip_msg_SyncRequest m;
+  to_message(sent, 11, text, m);
+  REQUIRE(dds_write(writer, &m) == DDS_RETCODE_OK);
+
+  void* samples[1] = {nullptr};
+  dds_sample_info_t infos[1];
+  dds_return_t n = 0;
+  for (int i = 0; i < 200 && n <= 0; ++i) {
+    n = dds_take(reader, samples, infos, 1, 1);
+    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(n == 1);
+  REQUIRE(infos[0].valid_data);
+  const ReceivedRequest got = from_message(*static_cast<const cgpip_msg_SyncRequest*>(samples[0]));
+  dds_return_loan(reader, samples, n);
+  CHECK(got.job == 11);
+  CHECK(got.request.island == sent.island);
+  CHECK(got.request.best == sent.best);
+  CHECK(got.request.fitness == sent.fitness);
+  dds_delete(dom);
+}

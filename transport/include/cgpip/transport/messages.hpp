@@ -1,0 +1,42 @@
+#pragma once
+// Conversions between the DDS message types (generated from idl/cgpip_messages.idl) and the island's
+// SyncRequest/SyncReply. A received message is never trusted: the version, every size and every gene are
+// checked, and a bad message is refused with a MessageError that names what is wrong.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "cgpip/island/coordinator.hpp"
+#include "cgpip_messages.h"
+
+namespace cgpip::transport {
+
+inline constexpr std::uint32_t kProtocolVersion = 1;
+inline constexpr std::size_t kMaxGenomeBytes = std::size_t{256} << 10;
+inline constexpr std::size_t kMaxIdBytes = 64;
+
+class MessageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The text a DDS message points into; it must outlive the message that is written from it.
+struct MessageText {
+  std::string island, genome;
+};
+
+// Fills `out` for writing; its strings point into `text`.
+void to_message(const SyncRequest& request, std::int64_t job, MessageText& text, cgpip_msg_SyncRequest& out);
+void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, MessageText& text,
+                cgpip_msg_SyncReply& out);
+
+// Validated contents of a received message.
+struct ReceivedRequest {
+  std::int64_t job = 0;
+  SyncRequest request;
+};
+ReceivedRequest from_message(const cgpip_msg_SyncRequest& message);
+SyncReply from_message(const cgpip_msg_SyncReply& message);
+
+}  // namespace cgpip::transport

@@ -1,0 +1,94 @@
+#include "cgpip/transport/messages.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "cgpip/genome/genome_json.hpp"
+
+namespace cgpip::transport {
+
+namespace {
+
+char* c_text(std::string& s) { return s.data(); }
+
+void check_version(std::uint32_t version) {
+  if (version != kProtocolVersion)
+    throw MessageError("protocol version " + std::to_string(version) + ", this build speaks " +
+                       std::to_string(kProtocolVersion));
+}
+
+std::string bounded(const char* text, std::size_t limit, const char* field) {
+  if (!text) throw MessageError(std::string(field) + ": missing");
+  const std::size_t n = strnlen(text, limit + 1);
+  if (n > limit) throw MessageError(std::string(field) + ": longer than " + std::to_string(limit) + " bytes");
+  return std::string(text, n);
+}
+
+Genome genome_of(const char* text) {
+  const std::string json = bounded(text, kMaxGenomeBytes, "genome");
+  try {
+    return genome_from_json(nlohmann::json::parse(json));
+  } catch (const nlohmann::json::exception& e) {
+    throw MessageError(std::string("genome: not valid JSON (") + e.what() + ")");
+  } catch (const GenomeFormatError& e) {
+    throw MessageError(e.what());
+  }
+}
+
+double fitness_of(double f) {
+  if (!std::isfinite(f) || f < 0.0) throw MessageError("fitness " + std::to_string(f) + " is not a finite value >= 0");
+  return f;
+}
+
+}  // namespace
+
+void to_message(const SyncRequest& request, std::int64_t job, MessageText& text, cgpip_msg_SyncRequest& out) {
+  text.island = request.island;
+  text.genome = genome_to_json(request.best).dump();
+  out = {};
+  out.version = kProtocolVersion;
+  out.job = job;
+  out.island = c_text(text.island);
+  out.genome = c_text(text.genome);
+  out.fitness = request.fitness;
+  out.new_evaluations = request.new_evaluations;
+}
+
+void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, MessageText& text,
+                cgpip_msg_SyncReply& out) {
+  text.island = island;
+  text.genome = reply.better ? genome_to_json(*reply.better).dump() : std::string();
+  out = {};
+  out.version = kProtocolVersion;
+  out.job = job;
+  out.island = c_text(text.island);
+  out.has_better = reply.better.has_value();
+  out.genome = c_text(text.genome);
+  out.fitness = reply.better_fitness;
+  out.stop = reply.stop;
+}
+
+ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
+  check_version(m.version);
+  ReceivedRequest r;
+  r.job = m.job;
+  r.request.island = bounded(m.island, kMaxIdBytes, "island");
+  r.request.best = genome_of(m.genome);
+  r.request.fitness = fitness_of(m.fitness);
+  r.request.new_evaluations = m.new_evaluations;
+  return r;
+}
+
+SyncReply from_message(const cgpip_msg_SyncReply& m) {
+  check_version(m.version);
+  bounded(m.island, kMaxIdBytes, "island");
+  SyncReply r;
+  r.stop = m.stop;
+  if (m.has_better) {
+    r.better = genome_of(m.genome);
+    r.better_fitness = fitness_of(m.fitness);
+  }
+  return r;
+}
+
+}  // namespace cgpip::transport

@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/demo_samples.hpp"
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/datasets/planes.hpp"
@@ -36,20 +37,6 @@ inline std::vector<TestFrame> unseen_frames() {
 }
 
 // Training samples for the evolved test genomes: the first demo scenes, small.
-inline std::vector<Sample> demo_training(std::size_t count, cv::Size size) {
-  std::vector<Sample> samples;
-  DemoSceneOptions o;
-  o.size = size;
-  for (std::size_t i = 0; i < count; ++i) {
-    const DemoScene scene = render_demo_scene(i, o);
-    Sample s;
-    s.name = "scene" + std::to_string(i);
-    s.frame = scene.frame;
-    s.planes = frame_to_planes(scene.frame);
-    s.target = scene.mask;
-    samples.push_back(std::move(s));
-  }
-  return samples;
-}
+inline std::vector<Sample> demo_training(std::size_t count, cv::Size size) { return demo_samples(0, count, size); }
 
 }  // namespace cgpip::test

@@ -3,9 +3,9 @@
 #include <fstream>
 
 #include "../island/synthetic.hpp"
-#include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/server/job_store.hpp"
+#include "support/demo_samples.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -14,19 +14,10 @@ using namespace cgpip::test;
 namespace {
 
 Dataset demo_dataset(std::size_t train, std::size_t validation) {
-  DemoSceneOptions o;
-  o.size = {64, 48};
   Dataset d;
   d.name = "demo";
-  for (std::size_t k = 0; k < train + validation; ++k) {
-    const DemoScene scene = render_demo_scene(k, o);
-    Sample s;
-    s.name = "scene_" + std::to_string(k);
-    s.frame = scene.frame;
-    s.planes = frame_to_planes(scene.frame);
-    s.target = scene.mask;
-    (k < train ? d.train : d.validation).push_back(std::move(s));
-  }
+  d.train = demo_samples(0, train, {64, 48});
+  d.validation = demo_samples(train, validation, {64, 48});
   return d;
 }
 

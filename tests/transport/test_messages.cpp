@@ -36,9 +36,10 @@ TEST_CASE("a sync request round-trips through the message type") {
   const SyncRequest r = some_request(1);
   MessageText text;
   cgpip_msg_SyncRequest m;
-  to_message(r, 7, text, m);
+  to_message(r, 7, 5, text, m);
   const ReceivedRequest back = from_message(m);
   CHECK(back.job == 7);
+  CHECK(back.seq == 5);
   CHECK(back.request.island == r.island);
   CHECK(back.request.best == r.best);
   CHECK(back.request.fitness == r.fitness);
@@ -49,7 +50,7 @@ TEST_CASE("malformed and forged messages are refused with the cause named") {
   const SyncRequest r = some_request(2);
   MessageText text;
   cgpip_msg_SyncRequest m;
-  to_message(r, 1, text, m);
+  to_message(r, 1, 1, text, m);
 
   cgpip_msg_SyncRequest bad = m;
   bad.version = 2;
@@ -115,7 +116,7 @@ TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
   const SyncRequest sent = some_request(3);
   MessageText text;
   cgpip_msg_SyncRequest m;
-  to_message(sent, 11, text, m);
+  to_message(sent, 11, 1, text, m);
   REQUIRE(dds_write(writer, &m) == DDS_RETCODE_OK);
 
   void* samples[1] = {nullptr};

@@ -42,26 +42,29 @@ double fitness_of(double f) {
 
 }  // namespace
 
-void to_message(const SyncRequest& request, std::int64_t job, MessageText& text, cgpip_msg_SyncRequest& out) {
+void to_message(const SyncRequest& request, std::int64_t job, std::uint64_t seq, MessageText& text,
+                cgpip_msg_SyncRequest& out) {
   text.island = request.island;
   text.genome = genome_to_json(request.best).dump();
   out = {};
   out.version = kProtocolVersion;
   out.job = job;
   out.island = c_text(text.island);
+  out.seq = seq;
   out.genome = c_text(text.genome);
   out.fitness = request.fitness;
   out.new_evaluations = request.new_evaluations;
 }
 
-void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, MessageText& text,
-                cgpip_msg_SyncReply& out) {
+void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, std::uint64_t seq,
+                MessageText& text, cgpip_msg_SyncReply& out) {
   text.island = island;
   text.genome = reply.better ? genome_to_json(*reply.better).dump() : std::string();
   out = {};
   out.version = kProtocolVersion;
   out.job = job;
   out.island = c_text(text.island);
+  out.seq = seq;
   out.has_better = reply.better.has_value();
   out.genome = c_text(text.genome);
   out.fitness = reply.better_fitness;
@@ -72,6 +75,7 @@ ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
   check_version(m.version);
   ReceivedRequest r;
   r.job = m.job;
+  r.seq = m.seq;
   r.request.island = bounded(m.island, kMaxIdBytes, "island");
   r.request.best = genome_of(m.genome);
   r.request.fitness = fitness_of(m.fitness);
@@ -79,14 +83,16 @@ ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
   return r;
 }
 
-SyncReply from_message(const cgpip_msg_SyncReply& m) {
+ReceivedReply from_message(const cgpip_msg_SyncReply& m) {
   check_version(m.version);
-  bounded(m.island, kMaxIdBytes, "island");
-  SyncReply r;
-  r.stop = m.stop;
+  ReceivedReply r;
+  r.job = m.job;
+  r.island = bounded(m.island, kMaxIdBytes, "island");
+  r.seq = m.seq;
+  r.reply.stop = m.stop;
   if (m.has_better) {
-    r.better = genome_of(m.genome);
-    r.better_fitness = fitness_of(m.fitness);
+    r.reply.better = genome_of(m.genome);
+    r.reply.better_fitness = fitness_of(m.fitness);
   }
   return r;
 }

@@ -27,16 +27,24 @@ struct MessageText {
 };
 
 // Fills `out` for writing; its strings point into `text`.
-void to_message(const SyncRequest& request, std::int64_t job, MessageText& text, cgpip_msg_SyncRequest& out);
-void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, MessageText& text,
-                cgpip_msg_SyncReply& out);
+void to_message(const SyncRequest& request, std::int64_t job, std::uint64_t seq, MessageText& text,
+                cgpip_msg_SyncRequest& out);
+void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, std::uint64_t seq,
+                MessageText& text, cgpip_msg_SyncReply& out);
 
 // Validated contents of a received message.
 struct ReceivedRequest {
   std::int64_t job = 0;
+  std::uint64_t seq = 0;
   SyncRequest request;
 };
+struct ReceivedReply {
+  std::int64_t job = 0;
+  std::string island;
+  std::uint64_t seq = 0;
+  SyncReply reply;
+};
 ReceivedRequest from_message(const cgpip_msg_SyncRequest& message);
-SyncReply from_message(const cgpip_msg_SyncReply& message);
+ReceivedReply from_message(const cgpip_msg_SyncReply& message);
 
 }  // namespace cgpip::transport

@@ -1,0 +1,111 @@
+#include <catch2/catch.hpp>
+
+#include <dds/dds.h>
+
+#include "../island/synthetic.hpp"
+#include "cgpip/island/archipelago.hpp"
+#include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/transport/dds_sync.hpp"
+#include "cgpip/transport/messages.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+using namespace cgpip::transport;
+
+namespace {
+
+// A DDS domain on the loopback interface only, without multicast: tests never send to the network.
+constexpr const char* kLoopbackConfig =
+    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
+
+struct Domain {
+  dds_entity_t domain, server, islands;
+  explicit Domain(dds_domainid_t id)
+      : domain(dds_create_domain(id, kLoopbackConfig)),
+        server(dds_create_participant(id, nullptr, nullptr)),
+        islands(dds_create_participant(id, nullptr, nullptr)) {}
+  ~Domain() { dds_delete(domain); }
+};
+
+}  // namespace
+
+TEST_CASE("islands evolve a job through a DDS server exactly as through a local coordinator") {
+  Domain dds(38);
+  REQUIRE(dds.server > 0);
+  REQUIRE(dds.islands > 0);
+  const auto train = synthetic_samples(3, {32, 24}, 6);
+  JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{-1.0, 1500, 0});
+  DdsSyncServer server(dds.server, [&](std::int64_t id) -> Coordinator* { return id == 5 ? &job : nullptr; });
+  DdsSyncClient client(dds.islands, 5, std::chrono::milliseconds(3000));
+  REQUIRE(client.wait_for_server(std::chrono::seconds(5)));
+
+  ArchipelagoSettings a;
+  a.islands = 2;
+  a.island.graph_length = 30;
+  const ArchipelagoReport report = run_archipelago(train, FitnessType::mcc, client, a);
+  const JobSnapshot s = job.snapshot();
+  CHECK(s.stopped);
+  CHECK(s.evaluations >= 1500);
+  CHECK(report.evaluations() == s.evaluations);
+  CHECK(server.served() == s.syncs);
+  CHECK(client.timeouts() == 0);
+  CHECK(server.rejected() == 0);
+  // The best the server keeps is the best of the islands.
+  double best_island = 1.0;
+  for (const IslandReport& r : report.islands) best_island = std::min(best_island, r.fitness);
+  CHECK(s.training.fitness == best_island);
+}
+
+TEST_CASE("the DDS server counts forged requests and applies none of them") {
+  Domain dds(39);
+  const auto train = synthetic_samples(2, {24, 24}, 7);
+  JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{-1.0, 0, 0});
+  DdsSyncServer server(dds.server, [&](std::int64_t id) -> Coordinator* { return id == 1 ? &job : nullptr; });
+
+  dds_entity_t topic = dds_create_topic(dds.islands, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  const dds_entity_t writer = dds_create_writer(dds.islands, topic, qos, nullptr);
+  dds_delete_qos(qos);
+  dds_publication_matched_status_t matched{};
+  for (int i = 0; i < 500 && matched.current_count == 0; ++i) {
+    dds_get_publication_matched_status(writer, &matched);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(matched.current_count == 1);
+
+  Rng rng(3);
+  SyncRequest honest{"forger", random_genome(20, 7, rng), 0.0, 10};
+  MessageText text;
+  cgpip_msg_SyncRequest m;
+  // Each forgery under its own island key, so none replaces another in the reader's history.
+  auto send = [&](cgpip_msg_SyncRequest msg, const std::string& island) {
+    std::string id = island;
+    msg.island = id.data();
+    REQUIRE(dds_write(writer, &msg) == DDS_RETCODE_OK);
+  };
+  to_message(honest, 1, 1, text, m);
+  cgpip_msg_SyncRequest wrong_version = m;
+  wrong_version.version = 99;
+  send(wrong_version, "f1");
+  std::string truncated = text.genome.substr(0, text.genome.size() / 2);
+  cgpip_msg_SyncRequest cut = m;
+  cut.genome = truncated.data();
+  send(cut, "f2");
+  cgpip_msg_SyncRequest unknown_job = m;
+  unknown_job.job = 42;
+  send(unknown_job, "f3");
+  // A fitness claim better than the truth reaches the coordinator, which rejects it by re-evaluating.
+  send(m, "f4");
+
+  for (int i = 0; i < 500 && server.rejected() + server.served() < 4; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  CHECK(server.rejected() == 3);
+  CHECK(server.served() == 1);
+  const JobSnapshot s = job.snapshot();
+  CHECK(s.rejected_claims == 1);
+  CHECK_FALSE(s.has_best);
+}

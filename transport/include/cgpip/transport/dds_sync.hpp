@@ -1,0 +1,68 @@
+#pragma once
+// The thesis' sync over Cyclone DDS. DdsSyncClient is a Coordinator for islands in another process: it
+// publishes each SyncRequest and waits for the server's matching reply. DdsSyncServer takes requests,
+// validates them, hands them to the job's coordinator and publishes the replies. The island code is the
+// same as with a local coordinator: only this edge knows DDS.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <dds/dds.h>
+
+#include "cgpip/island/coordinator.hpp"
+
+namespace cgpip::transport {
+
+inline constexpr const char* kSyncRequestTopic = "cgpip_sync_request";
+inline constexpr const char* kSyncReplyTopic = "cgpip_sync_reply";
+
+class DdsSyncClient : public Coordinator {
+ public:
+  // Islands that use this client sync with job `job` through `participant`. A sync that gets no reply
+  // within `timeout` (a dead or restarting server) returns "go on": the island keeps evolving and
+  // offers its best again at its next sync.
+  DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout);
+  ~DdsSyncClient() override;
+
+  SyncReply sync(const SyncRequest& request) override;
+
+  std::uint64_t timeouts() const { return timeouts_; }
+  std::uint64_t rejected_replies() const { return rejected_; }
+  // Blocks until a server's reader is matched, or the timeout passes; returns whether one is.
+  bool wait_for_server(std::chrono::milliseconds timeout) const;
+
+ private:
+  std::int64_t job_;
+  std::chrono::milliseconds timeout_;
+  dds_entity_t request_topic_, reply_topic_, writer_, reader_;
+  std::mutex mutex_;  // one round trip at a time: syncs are rare, and replies then need no demultiplexing
+  std::uint64_t seq_ = 0;
+  std::atomic<std::uint64_t> timeouts_{0}, rejected_{0};
+};
+
+class DdsSyncServer {
+ public:
+  // `coordinator_of(job)` gives the job's coordinator, or null for an unknown job.
+  DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t job)> coordinator_of);
+  ~DdsSyncServer();
+
+  std::uint64_t served() const { return served_; }
+  // Malformed or forged requests, and requests for unknown jobs: counted, logged, never applied.
+  std::uint64_t rejected() const { return rejected_; }
+
+ private:
+  void serve();
+
+  std::function<Coordinator*(std::int64_t)> coordinator_of_;
+  dds_entity_t request_topic_, reply_topic_, reader_, writer_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> served_{0}, rejected_{0};
+  std::thread thread_;
+};
+
+}  // namespace cgpip::transport

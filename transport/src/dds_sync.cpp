@@ -1,0 +1,137 @@
+#include "cgpip/transport/dds_sync.hpp"
+
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+
+#include "cgpip/transport/messages.hpp"
+
+namespace cgpip::transport {
+
+namespace {
+
+dds_entity_t checked(dds_entity_t e, const char* what) {
+  if (e < 0) throw std::runtime_error(std::string("DDS: cannot create the ") + what + ": " + dds_strretcode(e));
+  return e;
+}
+
+dds_qos_t* reliable_qos() {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 4);
+  return q;
+}
+
+}  // namespace
+
+DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout)
+    : job_(job), timeout_(timeout) {
+  request_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr), "request topic");
+  reply_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic, nullptr, nullptr), "reply topic");
+  dds_qos_t* qos = reliable_qos();
+  writer_ = checked(dds_create_writer(participant, request_topic_, qos, nullptr), "request writer");
+  reader_ = checked(dds_create_reader(participant, reply_topic_, qos, nullptr), "reply reader");
+  dds_delete_qos(qos);
+}
+
+DdsSyncClient::~DdsSyncClient() {
+  dds_delete(reader_);
+  dds_delete(writer_);
+}
+
+bool DdsSyncClient::wait_for_server(std::chrono::milliseconds timeout) const {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  dds_publication_matched_status_t status{};
+  do {
+    dds_get_publication_matched_status(writer_, &status);
+    if (status.current_count > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < end);
+  return false;
+}
+
+SyncReply DdsSyncClient::sync(const SyncRequest& request) {
+  std::lock_guard lock(mutex_);
+  const std::uint64_t seq = ++seq_;
+  MessageText text;
+  cgpip_msg_SyncRequest message;
+  to_message(request, job_, seq, text, message);
+  if (dds_write(writer_, &message) != DDS_RETCODE_OK) {
+    ++timeouts_;
+    return {};
+  }
+  const auto end = std::chrono::steady_clock::now() + timeout_;
+  while (std::chrono::steady_clock::now() < end) {
+    void* samples[4] = {};
+    dds_sample_info_t infos[4];
+    const dds_return_t n = dds_take(reader_, samples, infos, 4, 4);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto& m = *static_cast<const cgpip_msg_SyncReply*>(samples[i]);
+      try {
+        ReceivedReply r = from_message(m);
+        if (r.job == job_ && r.island == request.island && r.seq == seq) {
+          dds_return_loan(reader_, samples, n);
+          return std::move(r.reply);
+        }
+      } catch (const MessageError& e) {
+        ++rejected_;
+        std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
+      }
+    }
+    if (n > 0) dds_return_loan(reader_, samples, n);
+    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ++timeouts_;
+  return {};
+}
+
+DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of)
+    : coordinator_of_(std::move(coordinator_of)) {
+  request_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr), "request topic");
+  reply_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic, nullptr, nullptr), "reply topic");
+  dds_qos_t* qos = reliable_qos();
+  reader_ = checked(dds_create_reader(participant, request_topic_, qos, nullptr), "request reader");
+  writer_ = checked(dds_create_writer(participant, reply_topic_, qos, nullptr), "reply writer");
+  dds_delete_qos(qos);
+  thread_ = std::thread([this] { serve(); });
+}
+
+DdsSyncServer::~DdsSyncServer() {
+  stop_ = true;
+  thread_.join();
+  dds_delete(writer_);
+  dds_delete(reader_);
+}
+
+void DdsSyncServer::serve() {
+  while (!stop_) {
+    void* samples[8] = {};
+    dds_sample_info_t infos[8];
+    const dds_return_t n = dds_take(reader_, samples, infos, 8, 8);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto& m = *static_cast<const cgpip_msg_SyncRequest*>(samples[i]);
+      try {
+        const ReceivedRequest r = from_message(m);
+        Coordinator* job = coordinator_of_(r.job);
+        if (!job) throw MessageError("unknown job " + std::to_string(r.job));
+        const SyncReply reply = job->sync(r.request);
+        MessageText text;
+        cgpip_msg_SyncReply out;
+        to_message(reply, r.job, r.request.island, r.seq, text, out);
+        dds_write(writer_, &out);
+        ++served_;
+      } catch (const MessageError& e) {
+        ++rejected_;
+        // The sender's id as it claims it, cut to the longest a valid id can be.
+        const std::string sender = m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?";
+        std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
+      }
+    }
+    if (n > 0) dds_return_loan(reader_, samples, n);
+    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+}  // namespace cgpip::transport

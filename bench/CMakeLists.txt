@@ -15,3 +15,7 @@ target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_
 add_executable(bench_export export_bench.cpp)
 target_link_libraries(bench_export PRIVATE cgpip_runs cgpip_codegen CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_compile_definitions(bench_export PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
+
+add_executable(bench_sync sync_bench.cpp)
+target_link_libraries(bench_sync PRIVATE cgpip_transport cgpip_server CLI11::CLI11)
+target_compile_definitions(bench_sync PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

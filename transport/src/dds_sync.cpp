@@ -15,6 +15,14 @@ dds_entity_t checked(dds_entity_t e, const char* what) {
   return e;
 }
 
+// A waitset that wakes when `reader` has data, so a reply or request is handled as soon as it arrives.
+dds_entity_t data_waitset(dds_entity_t participant, dds_entity_t reader) {
+  const dds_entity_t ws = checked(dds_create_waitset(participant), "waitset");
+  const dds_entity_t cond = checked(dds_create_readcondition(reader, DDS_ANY_STATE), "read condition");
+  if (dds_waitset_attach(ws, cond, reader) < 0) throw std::runtime_error("DDS: cannot attach the read condition");
+  return ws;
+}
+
 dds_qos_t* reliable_qos() {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
@@ -32,9 +40,11 @@ DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::ch
   writer_ = checked(dds_create_writer(participant, request_topic_, qos, nullptr), "request writer");
   reader_ = checked(dds_create_reader(participant, reply_topic_, qos, nullptr), "reply reader");
   dds_delete_qos(qos);
+  waitset_ = data_waitset(participant, reader_);
 }
 
 DdsSyncClient::~DdsSyncClient() {
+  dds_delete(waitset_);
   dds_delete(reader_);
   dds_delete(writer_);
 }
@@ -80,7 +90,8 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
       }
     }
     if (n > 0) dds_return_loan(reader_, samples, n);
-    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now());
+    if (n <= 0 && left.count() > 0) dds_waitset_wait(waitset_, nullptr, 0, left.count());
   }
   ++timeouts_;
   return {};
@@ -94,12 +105,14 @@ DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator
   reader_ = checked(dds_create_reader(participant, request_topic_, qos, nullptr), "request reader");
   writer_ = checked(dds_create_writer(participant, reply_topic_, qos, nullptr), "reply writer");
   dds_delete_qos(qos);
+  waitset_ = data_waitset(participant, reader_);
   thread_ = std::thread([this] { serve(); });
 }
 
 DdsSyncServer::~DdsSyncServer() {
   stop_ = true;
   thread_.join();
+  dds_delete(waitset_);
   dds_delete(writer_);
   dds_delete(reader_);
 }
@@ -130,7 +143,8 @@ void DdsSyncServer::serve() {
       }
     }
     if (n > 0) dds_return_loan(reader_, samples, n);
-    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    // Wakes on data, and every 50 ms to notice a stop.
+    if (n <= 0) dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(50));
   }
 }
 

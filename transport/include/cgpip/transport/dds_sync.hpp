@@ -39,7 +39,7 @@ class DdsSyncClient : public Coordinator {
  private:
   std::int64_t job_;
   std::chrono::milliseconds timeout_;
-  dds_entity_t request_topic_, reply_topic_, writer_, reader_;
+  dds_entity_t request_topic_, reply_topic_, writer_, reader_, waitset_;
   std::mutex mutex_;  // one round trip at a time: syncs are rare, and replies then need no demultiplexing
   std::uint64_t seq_ = 0;
   std::atomic<std::uint64_t> timeouts_{0}, rejected_{0};
@@ -59,7 +59,7 @@ class DdsSyncServer {
   void serve();
 
   std::function<Coordinator*(std::int64_t)> coordinator_of_;
-  dds_entity_t request_topic_, reply_topic_, reader_, writer_;
+  dds_entity_t request_topic_, reply_topic_, reader_, writer_, waitset_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> served_{0}, rejected_{0};
   std::thread thread_;

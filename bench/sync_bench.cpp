@@ -1,0 +1,114 @@
+// The cost of the thesis' sync (every 10 generations) on the engine's workload: one island, one seed, the
+// same number of generations, run three ways in one process:
+//   - never syncing;
+//   - syncing with a local job coordinator (which re-evaluates each claimed improvement);
+//   - syncing with the same coordinator behind a DDS server, over Cyclone DDS on the loopback interface.
+// With one island the server never holds a better individual, so all three follow the same lineage and
+// the differences are the sync's alone.
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <dds/dds.h>
+#include <opencv2/core/utility.hpp>
+
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/island/island.hpp"
+#include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/transport/dds_sync.hpp"
+
+using namespace cgpip;
+
+namespace {
+
+class NeverSync : public Coordinator {
+ public:
+  SyncReply sync(const SyncRequest&) override { return {}; }
+};
+
+constexpr const char* kLoopbackConfig =
+    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
+
+struct Run {
+  double seconds = 0;
+  IslandReport report;
+};
+
+Run run(std::span<const Sample> train, Coordinator& c, std::uint64_t seed, std::uint64_t generations, bool syncs) {
+  Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{true, std::size_t{512} << 20});
+  IslandSettings s;
+  if (!syncs) {
+    s.sync_interval = static_cast<int>(generations) + 1;
+    s.max_generations = generations;
+  }
+  Island island("island-0", evaluator, c, Rng::derive(seed, 0), s);
+  const auto t0 = std::chrono::steady_clock::now();
+  Run r;
+  r.report = island.run();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Sync overhead: one island never syncing, syncing locally, and syncing over DDS"};
+  std::string dataset = std::string(CGPIP_SHARED_DIR) + "/datasets/weizmann_horse";
+  std::uint64_t generations = 500, seed = 2;
+  int domain = 71;
+  app.add_option("--dataset", dataset, "Dataset folder")->capture_default_str();
+  app.add_option("--generations", generations, "Generations per run (a multiple of 10)")->capture_default_str();
+  app.add_option("--seed", seed, "Seed")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id for the loopback run")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  generations = std::max<std::uint64_t>(10, generations / 10 * 10);
+  cv::setNumThreads(1);
+  LoadOptions load;
+  load.resize = cv::Size(320, 240);
+  load.train_count = 10;
+  const Dataset d = load_dataset(dataset, load);
+  const std::uint64_t budget = 1 + 4 * generations;  // the evaluations of `generations` generations
+  std::printf("workload: %s, 10 images at 320x240, graph length 50, MCC, seed %llu, %llu generations\n\n",
+              dataset.c_str(), static_cast<unsigned long long>(seed), static_cast<unsigned long long>(generations));
+
+  NeverSync never;
+  const Run a = run(d.train, never, seed, generations, false);
+  JobCoordinator local(d.train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});
+  const Run b = run(d.train, local, seed, generations, true);
+
+  const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), kLoopbackConfig);
+  const dds_entity_t server_side = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  const dds_entity_t island_side = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  JobCoordinator remote(d.train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});
+  Run c;
+  std::uint64_t served = 0, timeouts = 0;
+  {
+    transport::DdsSyncServer server(server_side, [&](std::int64_t) -> Coordinator* { return &remote; });
+    transport::DdsSyncClient client(island_side, 1, std::chrono::milliseconds(5000));
+    client.wait_for_server(std::chrono::seconds(5));
+    c = run(d.train, client, seed, generations, true);
+    served = server.served();
+    timeouts = client.timeouts();
+  }
+  dds_delete(dom);
+
+  auto line = [&](const char* label, const Run& r) {
+    std::printf("%-34s %6llu evals %7.2f s %8.1f evals/s  best %.4f\n", label,
+                static_cast<unsigned long long>(r.report.evaluations), r.seconds, r.report.evaluations / r.seconds,
+                r.report.fitness);
+  };
+  line("never syncs", a);
+  line("syncs every 10 generations, local", b);
+  line("syncs every 10 generations, DDS", c);
+  std::printf("  same lineage: %s\n", a.report.fitness == b.report.fitness && b.report.fitness == c.report.fitness ? "yes" : "NO");
+  std::printf("  local sync throughput / never: %.3f   (%llu syncs)\n", (b.report.evaluations / b.seconds) / (a.report.evaluations / a.seconds),
+              static_cast<unsigned long long>(local.snapshot().syncs));
+  std::printf("  DDS sync throughput / never:   %.3f   (%llu syncs served, %llu timeouts)\n",
+              (c.report.evaluations / c.seconds) / (a.report.evaluations / a.seconds), static_cast<unsigned long long>(served),
+              static_cast<unsigned long long>(timeouts));
+  return 0;
+}

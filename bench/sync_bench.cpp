@@ -18,6 +18,7 @@
 #include "cgpip/island/island.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/transport/dds_sync.hpp"
+#include "cgpip/transport/loopback_domain.hpp"
 
 using namespace cgpip;
 
@@ -27,11 +28,6 @@ class NeverSync : public Coordinator {
  public:
   SyncReply sync(const SyncRequest&) override { return {}; }
 };
-
-constexpr const char* kLoopbackConfig =
-    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
 
 struct Run {
   double seconds = 0;
@@ -80,7 +76,7 @@ int main(int argc, char** argv) {
   JobCoordinator local(d.train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});
   const Run b = run(d.train, local, seed, generations, true);
 
-  const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), kLoopbackConfig);
+  const dds_entity_t dom = transport::create_loopback_domain(static_cast<dds_domainid_t>(domain));
   const dds_entity_t server_side = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   const dds_entity_t island_side = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   JobCoordinator remote(d.train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});

@@ -6,6 +6,7 @@
 #include "cgpip/island/archipelago.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/transport/dds_sync.hpp"
+#include "cgpip/transport/loopback_domain.hpp"
 #include "cgpip/transport/messages.hpp"
 
 using namespace cgpip;
@@ -14,16 +15,10 @@ using namespace cgpip::transport;
 
 namespace {
 
-// A DDS domain on the loopback interface only, without multicast: tests never send to the network.
-constexpr const char* kLoopbackConfig =
-    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
-
 struct Domain {
   dds_entity_t domain, server, islands;
   explicit Domain(dds_domainid_t id)
-      : domain(dds_create_domain(id, kLoopbackConfig)),
+      : domain(create_loopback_domain(id)),
         server(dds_create_participant(id, nullptr, nullptr)),
         islands(dds_create_participant(id, nullptr, nullptr)) {}
   ~Domain() { dds_delete(domain); }

@@ -7,6 +7,7 @@
 #include <dds/dds.h>
 
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/transport/loopback_domain.hpp"
 #include "cgpip/transport/messages.hpp"
 
 using namespace cgpip;
@@ -23,12 +24,6 @@ SyncRequest some_request(std::uint64_t seed) {
   r.new_evaluations = 40;
   return r;
 }
-
-// A DDS domain on the loopback interface only, without multicast: tests never send to the network.
-constexpr const char* kLoopbackConfig =
-    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
 
 }  // namespace
 
@@ -89,7 +84,7 @@ TEST_CASE("malformed and forged messages are refused with the cause named") {
 
 TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
   const dds_domainid_t domain = 37;
-  const dds_entity_t dom = dds_create_domain(domain, kLoopbackConfig);
+  const dds_entity_t dom = create_loopback_domain(domain);
   REQUIRE(dom > 0);
   const dds_entity_t server = dds_create_participant(domain, nullptr, nullptr);
   const dds_entity_t island = dds_create_participant(domain, nullptr, nullptr);

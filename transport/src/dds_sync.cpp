@@ -30,30 +30,39 @@ dds_qos_t* reliable_qos() {
   return q;
 }
 
+// Reliable, and a few samples deep per island: a sync has at most one message in flight per island.
+SyncEndpoint make_endpoint(dds_entity_t participant, bool server) {
+  const dds_entity_t requests =
+      checked(dds_create_topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr), "request topic");
+  const dds_entity_t replies =
+      checked(dds_create_topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic, nullptr, nullptr), "reply topic");
+  dds_qos_t* qos = reliable_qos();
+  SyncEndpoint e;
+  e.reader = checked(dds_create_reader(participant, server ? requests : replies, qos, nullptr), "reader");
+  e.writer = checked(dds_create_writer(participant, server ? replies : requests, qos, nullptr), "writer");
+  dds_delete_qos(qos);
+  e.waitset = data_waitset(participant, e.reader);
+  return e;
+}
+
+void delete_endpoint(const SyncEndpoint& e) {
+  dds_delete(e.waitset);
+  dds_delete(e.reader);
+  dds_delete(e.writer);
+}
+
 }  // namespace
 
 DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout)
-    : job_(job), timeout_(timeout) {
-  request_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr), "request topic");
-  reply_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic, nullptr, nullptr), "reply topic");
-  dds_qos_t* qos = reliable_qos();
-  writer_ = checked(dds_create_writer(participant, request_topic_, qos, nullptr), "request writer");
-  reader_ = checked(dds_create_reader(participant, reply_topic_, qos, nullptr), "reply reader");
-  dds_delete_qos(qos);
-  waitset_ = data_waitset(participant, reader_);
-}
+    : job_(job), timeout_(timeout), dds_(make_endpoint(participant, false)) {}
 
-DdsSyncClient::~DdsSyncClient() {
-  dds_delete(waitset_);
-  dds_delete(reader_);
-  dds_delete(writer_);
-}
+DdsSyncClient::~DdsSyncClient() { delete_endpoint(dds_); }
 
 bool DdsSyncClient::wait_for_server(std::chrono::milliseconds timeout) const {
   const auto end = std::chrono::steady_clock::now() + timeout;
   dds_publication_matched_status_t status{};
   do {
-    dds_get_publication_matched_status(writer_, &status);
+    dds_get_publication_matched_status(dds_.writer, &status);
     if (status.current_count > 0) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   } while (std::chrono::steady_clock::now() < end);
@@ -66,7 +75,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   MessageText text;
   cgpip_msg_SyncRequest message;
   to_message(request, job_, seq, text, message);
-  if (dds_write(writer_, &message) != DDS_RETCODE_OK) {
+  if (dds_write(dds_.writer, &message) != DDS_RETCODE_OK) {
     ++timeouts_;
     return {};
   }
@@ -74,14 +83,14 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   while (std::chrono::steady_clock::now() < end) {
     void* samples[4] = {};
     dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(reader_, samples, infos, 4, 4);
+    const dds_return_t n = dds_take(dds_.reader, samples, infos, 4, 4);
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const auto& m = *static_cast<const cgpip_msg_SyncReply*>(samples[i]);
       try {
         ReceivedReply r = from_message(m);
         if (r.job == job_ && r.island == request.island && r.seq == seq) {
-          dds_return_loan(reader_, samples, n);
+          dds_return_loan(dds_.reader, samples, n);
           return std::move(r.reply);
         }
       } catch (const MessageError& e) {
@@ -89,39 +98,30 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
         std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
       }
     }
-    if (n > 0) dds_return_loan(reader_, samples, n);
+    if (n > 0) dds_return_loan(dds_.reader, samples, n);
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now());
-    if (n <= 0 && left.count() > 0) dds_waitset_wait(waitset_, nullptr, 0, left.count());
+    if (n <= 0 && left.count() > 0) dds_waitset_wait(dds_.waitset, nullptr, 0, left.count());
   }
   ++timeouts_;
   return {};
 }
 
 DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of)
-    : coordinator_of_(std::move(coordinator_of)) {
-  request_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr), "request topic");
-  reply_topic_ = checked(dds_create_topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic, nullptr, nullptr), "reply topic");
-  dds_qos_t* qos = reliable_qos();
-  reader_ = checked(dds_create_reader(participant, request_topic_, qos, nullptr), "request reader");
-  writer_ = checked(dds_create_writer(participant, reply_topic_, qos, nullptr), "reply writer");
-  dds_delete_qos(qos);
-  waitset_ = data_waitset(participant, reader_);
+    : coordinator_of_(std::move(coordinator_of)), dds_(make_endpoint(participant, true)) {
   thread_ = std::thread([this] { serve(); });
 }
 
 DdsSyncServer::~DdsSyncServer() {
   stop_ = true;
   thread_.join();
-  dds_delete(waitset_);
-  dds_delete(writer_);
-  dds_delete(reader_);
+  delete_endpoint(dds_);
 }
 
 void DdsSyncServer::serve() {
   while (!stop_) {
     void* samples[8] = {};
     dds_sample_info_t infos[8];
-    const dds_return_t n = dds_take(reader_, samples, infos, 8, 8);
+    const dds_return_t n = dds_take(dds_.reader, samples, infos, 8, 8);
     for (dds_return_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const auto& m = *static_cast<const cgpip_msg_SyncRequest*>(samples[i]);
@@ -133,7 +133,7 @@ void DdsSyncServer::serve() {
         MessageText text;
         cgpip_msg_SyncReply out;
         to_message(reply, r.job, r.request.island, r.seq, text, out);
-        dds_write(writer_, &out);
+        dds_write(dds_.writer, &out);
         ++served_;
       } catch (const MessageError& e) {
         ++rejected_;
@@ -142,9 +142,9 @@ void DdsSyncServer::serve() {
         std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
       }
     }
-    if (n > 0) dds_return_loan(reader_, samples, n);
+    if (n > 0) dds_return_loan(dds_.reader, samples, n);
     // Wakes on data, and every 50 ms to notice a stop.
-    if (n <= 0) dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(50));
+    if (n <= 0) dds_waitset_wait(dds_.waitset, nullptr, 0, DDS_MSECS(50));
   }
 }
 

@@ -21,6 +21,11 @@ namespace cgpip::transport {
 inline constexpr const char* kSyncRequestTopic = "cgpip_sync_request";
 inline constexpr const char* kSyncReplyTopic = "cgpip_sync_reply";
 
+// One side of the sync: a reader of one topic, a writer of the other, and a waitset that wakes on data.
+struct SyncEndpoint {
+  dds_entity_t reader = 0, writer = 0, waitset = 0;
+};
+
 class DdsSyncClient : public Coordinator {
  public:
   // Islands that use this client sync with job `job` through `participant`. A sync that gets no reply
@@ -39,7 +44,7 @@ class DdsSyncClient : public Coordinator {
  private:
   std::int64_t job_;
   std::chrono::milliseconds timeout_;
-  dds_entity_t request_topic_, reply_topic_, writer_, reader_, waitset_;
+  SyncEndpoint dds_;
   std::mutex mutex_;  // one round trip at a time: syncs are rare, and replies then need no demultiplexing
   std::uint64_t seq_ = 0;
   std::atomic<std::uint64_t> timeouts_{0}, rejected_{0};
@@ -59,7 +64,7 @@ class DdsSyncServer {
   void serve();
 
   std::function<Coordinator*(std::int64_t)> coordinator_of_;
-  dds_entity_t request_topic_, reply_topic_, reader_, writer_, waitset_;
+  SyncEndpoint dds_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> served_{0}, rejected_{0};
   std::thread thread_;

@@ -28,19 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The genes a function reads, as "P1=5 P2=3".
-std::string genes_text(const Operation& op) {
-  const FunctionInfo& f = function_info(op.function);
-  std::string s;
-  auto add = [&](const std::string& g) { s += (s.empty() ? "" : " ") + g; };
-  if (f.genes & kGeneP0) add("P0=" + cpp_double(op.params.p0));
-  if (f.genes & kGeneP1) add("P1=" + std::to_string(op.params.p1));
-  if (f.genes & kGeneP2) add("P2=" + std::to_string(op.params.p2));
-  if (f.genes & kGeneFrequency) add("F=" + std::to_string(op.params.frequency));
-  if (f.genes & kGeneOrientation) add("O=" + std::to_string(op.params.orientation));
-  return s;
-}
-
 // Labels are for reading; the code has the exact values.
 std::string short_number(double v) {
   char buf[32];
@@ -137,7 +124,7 @@ GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& planes
     const Operation& op = program.ops[i];
     const std::string id = node_id('n', op.genome_node);
     std::string subtitle(function_info(op.function).name);
-    if (const std::string genes = genes_text(op); !genes.empty()) subtitle += "  " + genes;
+    if (const std::string genes = genes_read_text(op, " ", "="); !genes.empty()) subtitle += "  " + genes;
     Label l{node_variable(op), subtitle, "", "", "#ffffff"};
     if (pictures) l.image = picture(id, results[i], &l.range, false);
     dot << "  " << id << " [label=" << label_html(l) << "];\n";

@@ -104,15 +104,23 @@ std::string plane_variable(int plane, int plane_count) {
 
 std::string node_variable(const Operation& op) { return "node" + std::to_string(op.genome_node); }
 
-std::string operation_comment(const Operation& op) {
+std::string genes_read_text(const Operation& op, const std::string& separator, const std::string& equals) {
   const FunctionInfo& f = function_info(op.function);
   std::string genes;
-  auto add = [&](const std::string& g) { genes += (genes.empty() ? "" : ", ") + g; };
-  if (f.genes & kGeneP0) add("P0 = " + cpp_double(op.params.p0));
-  if (f.genes & kGeneP1) add("P1 = " + std::to_string(op.params.p1));
-  if (f.genes & kGeneP2) add("P2 = " + std::to_string(op.params.p2));
-  if (f.genes & kGeneFrequency) add("F = " + std::to_string(op.params.frequency));
-  if (f.genes & kGeneOrientation) add("O = " + std::to_string(op.params.orientation));
+  auto add = [&](const char* name, const std::string& value) {
+    genes += (genes.empty() ? "" : separator) + name + equals + value;
+  };
+  if (f.genes & kGeneP0) add("P0", cpp_double(op.params.p0));
+  if (f.genes & kGeneP1) add("P1", std::to_string(op.params.p1));
+  if (f.genes & kGeneP2) add("P2", std::to_string(op.params.p2));
+  if (f.genes & kGeneFrequency) add("F", std::to_string(op.params.frequency));
+  if (f.genes & kGeneOrientation) add("O", std::to_string(op.params.orientation));
+  return genes;
+}
+
+std::string operation_comment(const Operation& op) {
+  const FunctionInfo& f = function_info(op.function);
+  const std::string genes = genes_read_text(op, ", ", " = ");
   std::string text(f.name);
   if (!genes.empty()) text += ", " + genes;
   return text + ": " + std::string(f.doc);

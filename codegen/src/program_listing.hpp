@@ -13,6 +13,8 @@ namespace cgpip::codegen {
 std::string plane_variable(int plane, int plane_count);
 // Variable of an operation's result: node<first genome node that computes it>.
 std::string node_variable(const Operation& op);
+// The genes the operation's function reads, e.g. "P1 = 5, P2 = 3" with separator ", " and equals " = ".
+std::string genes_read_text(const Operation& op, const std::string& separator, const std::string& equals);
 // "gauss2, P1 = 5, P2 = 3: Gaussian blur ...": the function, the genes it reads and its table doc.
 std::string operation_comment(const Operation& op);
 // The planes the program reads, ascending. An arity-0 operation reads plane 0 for its size, as the

@@ -20,6 +20,8 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/codegen/overlay.hpp"
 #include "cgpip/functions/ops.hpp"
+#include "cgpip/island/island_pool.hpp"
+#include "cgpip/server/cluster.hpp"
 #include "detections.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -55,27 +57,30 @@ std::string progress_line(const JobSnapshot& s, FitnessType type, double rate) {
 TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) {
   TrainResult result;
   result.fitness = settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae);
-  if ((result.fitness == FitnessType::mcc) != (dataset.kind == TargetKind::mask))
-    throw std::invalid_argument(std::string("fitness ") + std::string(to_string(result.fitness)) +
-                                " does not fit this dataset: mcc needs masks/, mae needs targets/");
-  JobCoordinator job(dataset.train, dataset.validation, result.fitness, settings.stop);
+  // The same server and island code as `cgpip server` and `cgpip island`, joined by function calls
+  // instead of DDS, and with the store in memory.
+  JobStore store(":memory:");
+  Cluster cluster(store);
+  JobSettings job;
+  job.fitness = result.fitness;
+  job.graph_length = settings.graph_length;
+  job.seed = settings.seed;
+  job.stop = settings.stop;
+  const std::int64_t id = cluster.submit(dataset.name, job, dataset);
 
-  ArchipelagoSettings a;
-  a.islands = settings.islands;
-  a.seed = settings.seed;
-  a.island.graph_length = settings.graph_length;
-  a.evaluator.cache = settings.cache_mb > 0;
-  a.evaluator.cache_bytes = (settings.cache_mb << 20) / static_cast<std::size_t>(std::max(1, settings.islands));
-
-  std::atomic<bool> done{false};
+  IslandPoolSettings pool;
+  pool.islands = settings.islands;
+  pool.evaluator.cache = settings.cache_mb > 0;
+  pool.evaluator.cache_bytes = (settings.cache_mb << 20) / static_cast<std::size_t>(std::max(1, settings.islands));
+  std::atomic<bool> stop_islands{false};
   std::exception_ptr failure;
+  IslandPoolReport islands;
   std::thread runner([&] {
     try {
-      result.islands = run_archipelago(dataset.train, result.fitness, job, a);
+      islands = run_island_pool(cluster, pool, stop_islands);
     } catch (...) {
       failure = std::current_exception();
     }
-    done = true;
   });
 
   g_interrupted = false;
@@ -84,22 +89,34 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) 
   auto last_print = std::chrono::steady_clock::now();
   std::uint64_t last_evals = 0;
   double last_seconds = 0;
-  while (!done) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    if (g_interrupted) job.cancel("interrupted");
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (g_interrupted) {
+      g_interrupted = false;
+      try {
+        cluster.cancel(id, "interrupted");
+      } catch (const ClusterError&) {
+      }  // it ended meanwhile
+    }
+    cluster.tick();
+    if (!cluster.is_running(id) || failure) break;
+    const std::optional<JobSnapshot> s = cluster.snapshot(id);
     const auto now = std::chrono::steady_clock::now();
-    if (!settings.progress || now - last_print < std::chrono::milliseconds(tty ? 500 : 5000)) continue;
-    const JobSnapshot s = job.snapshot();
-    const double dt = s.seconds - last_seconds;
-    const double rate = dt > 0 ? static_cast<double>(s.evaluations - last_evals) / dt : 0;
-    last_evals = s.evaluations, last_seconds = s.seconds, last_print = now;
-    std::cerr << (tty ? "\r\033[K" : "") << progress_line(s, result.fitness, rate) << (tty ? "" : "\n") << std::flush;
+    if (!s || !settings.progress || now - last_print < std::chrono::milliseconds(tty ? 500 : 5000)) continue;
+    const double dt = s->seconds - last_seconds;
+    const double rate = dt > 0 ? static_cast<double>(s->evaluations - last_evals) / dt : 0;
+    last_evals = s->evaluations, last_seconds = s->seconds, last_print = now;
+    std::cerr << (tty ? "\r\033[K" : "") << progress_line(*s, result.fitness, rate) << (tty ? "" : "\n") << std::flush;
   }
+  stop_islands = true;
   runner.join();
   std::signal(SIGINT, previous);
   if (failure) std::rethrow_exception(failure);
-  result.best = job.snapshot();
-  result.history = job.history();
+  result.best = *cluster.snapshot(id);
+  result.history = store.sync_history(id);
+  result.islands.islands = islands.runs;
+  result.islands.stats = islands.stats;
+  result.islands.peak_cache_bytes = islands.peak_cache_bytes;
   if (settings.progress) {
     const double rate = result.best.seconds > 0 ? static_cast<double>(result.best.evaluations) / result.best.seconds : 0;
     std::cerr << (tty ? "\r\033[K" : "") << progress_line(result.best, result.fitness, rate) << "  ("

@@ -32,11 +32,15 @@ bool Island::sync(IslandReport& report) {
 }
 
 IslandReport Island::run(const std::atomic<bool>* cancel, const std::optional<Genome>& start) {
+  return run([cancel] { return cancel && cancel->load(std::memory_order_relaxed); }, start);
+}
+
+IslandReport Island::run(const std::function<bool()>& cancelled, const std::optional<Genome>& start) {
   IslandReport report;
   Genome first = start ? *start : random_genome(settings_.graph_length, evaluator_.plane_count(), strategy_.rng());
   strategy_.set_parent(make_individual(std::move(first), evaluator_));
   bool stop = sync(report);
-  while (!stop && !(cancel && cancel->load(std::memory_order_relaxed))) {
+  while (!stop && !cancelled()) {
     strategy_.step();
     const std::uint64_t generation = strategy_.counters().generations;
     if (settings_.max_generations && generation >= settings_.max_generations) break;

@@ -58,6 +58,19 @@ Scores JobCoordinator::score_validation(const Genome& genome, bool inverted) {
   return s;
 }
 
+void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth) {
+  const bool flip = type_ == FitnessType::mcc && truth.confusion.mcc() < 0;
+  state_.has_best = true;
+  state_.best = best;
+  state_.inverted = flip;
+  state_.training = scores_of(truth, type_, flip);
+  if (validator_) {
+    Scores v = scores_of(validator_->evaluate(program), type_, flip);
+    if (type_ == FitnessType::mcc) v.fitness = 1.0 - v.confusion.mcc();
+    state_.validation = v;
+  }
+}
+
 std::optional<std::string> JobCoordinator::stop_reason_locked() const {
   if (cancelled_) return cancelled_;
   if (state_.has_best && state_.training.fitness <= stop_.target_fitness) return std::string("target fitness reached");
@@ -82,16 +95,7 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
         std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed "
                   << request.fitness << ", measured " << truth.fitness << "\n";
       } else if (!state_.has_best || truth.fitness < state_.training.fitness) {
-        const bool flip = type_ == FitnessType::mcc && truth.confusion.mcc() < 0;
-        state_.has_best = true;
-        state_.best = request.best;
-        state_.inverted = flip;
-        state_.training = scores_of(truth, type_, flip);
-        if (validator_) {
-          Scores v = scores_of(validator_->evaluate(program), type_, flip);
-          if (type_ == FitnessType::mcc) v.fitness = 1.0 - v.confusion.mcc();
-          state_.validation = v;
-        }
+        adopt_locked(request.best, program, truth);
         state_.evaluations_at_best = state_.evaluations;
         state_.seconds_at_best = elapsed();
         record.improved = true;
@@ -121,6 +125,38 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
   }
   if (on_sync_) on_sync_(record);
   return reply;
+}
+
+void JobCoordinator::resume(const std::optional<Genome>& best, std::uint64_t evaluations, double seconds,
+                            std::uint64_t rejected_claims) {
+  std::lock_guard lock(mutex_);
+  start_ = std::chrono::steady_clock::now() -
+           std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+  state_.evaluations = evaluations;
+  state_.rejected_claims = rejected_claims;
+  if (!best || !validate(*best).empty()) return;
+  const Phenotype program = decode(*best);
+  const Evaluation truth = verifier_.evaluate(program);
+  adopt_locked(*best, program, truth);
+  state_.evaluations_at_best = evaluations;
+  state_.seconds_at_best = seconds;
+}
+
+bool JobCoordinator::check_stop() {
+  std::lock_guard lock(mutex_);
+  if (!state_.stopped) {
+    if (const auto reason = stop_reason_locked()) {
+      state_.stopped = true;
+      state_.stop_reason = *reason;
+    }
+  }
+  return state_.stopped;
+}
+
+std::vector<SyncRecord> JobCoordinator::history_since(std::size_t from) const {
+  std::lock_guard lock(mutex_);
+  if (from >= history_.size()) return {};
+  return {history_.begin() + static_cast<std::ptrdiff_t>(from), history_.end()};
 }
 
 void JobCoordinator::cancel(const std::string& reason) {

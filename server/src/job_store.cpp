@@ -36,6 +36,25 @@ constexpr const char* kSchema = R"sql(
     seconds REAL NOT NULL,
     recorded TEXT NOT NULL DEFAULT (datetime('now')),
     PRIMARY KEY (job_id, seq));
+  CREATE TABLE IF NOT EXISTS progress (
+    job_id INTEGER PRIMARY KEY REFERENCES jobs(id),
+    evaluations INTEGER NOT NULL,
+    seconds REAL NOT NULL,
+    rejected_claims INTEGER NOT NULL,
+    stop_reason TEXT NOT NULL,
+    training_score REAL NOT NULL,
+    validation_score REAL NOT NULL);
+  CREATE TABLE IF NOT EXISTS syncs (
+    job_id INTEGER NOT NULL REFERENCES jobs(id),
+    seq INTEGER NOT NULL,
+    seconds REAL NOT NULL,
+    evaluations INTEGER NOT NULL,
+    island TEXT NOT NULL,
+    claimed_fitness REAL NOT NULL,
+    best_fitness REAL NOT NULL,
+    validation REAL NOT NULL,
+    improved INTEGER NOT NULL,
+    PRIMARY KEY (job_id, seq));
 )sql";
 
 // A prepared statement that finalises itself; errors name the database file and SQLite's message.
@@ -204,15 +223,27 @@ void JobStore::set_state(std::int64_t id, const std::string& state) {
   if (sqlite3_changes(db_) != 1) throw StoreError(file_.string() + ": no job " + std::to_string(id));
 }
 
+TargetKind JobStore::dataset_kind(std::int64_t id) const {
+  Statement kind(db_, file_, "SELECT dataset_kind FROM jobs WHERE id = ?");
+  kind.bind(1, id);
+  if (!kind.step()) throw StoreError(file_.string() + ": no job " + std::to_string(id));
+  return kind.text(0) == "mask" ? TargetKind::mask : TargetKind::image;
+}
+
+std::vector<EncodedShard> JobStore::shards(std::int64_t id) const {
+  Statement q(db_, file_, "SELECT idx, role, name, image_png, target_png FROM shards WHERE job_id = ? ORDER BY idx");
+  q.bind(1, id);
+  std::vector<EncodedShard> out;
+  while (q.step()) out.push_back({q.integer(0), q.text(1) == "validation", q.text(2), q.blob(3), q.blob(4)});
+  return out;
+}
+
 Dataset JobStore::load_dataset(std::int64_t id) const {
   const auto record = job(id);
   if (!record) throw StoreError(file_.string() + ": no job " + std::to_string(id));
   Dataset d;
   d.name = record->name;
-  Statement kind(db_, file_, "SELECT dataset_kind FROM jobs WHERE id = ?");
-  kind.bind(1, id);
-  kind.step();
-  d.kind = kind.text(0) == "mask" ? TargetKind::mask : TargetKind::image;
+  d.kind = dataset_kind(id);
   Statement q(db_, file_, "SELECT role, name, image_png, target_png FROM shards WHERE job_id = ? ORDER BY idx");
   q.bind(1, id);
   while (q.step()) {
@@ -278,6 +309,53 @@ std::vector<StoredBest> JobStore::best_history(std::int64_t id) const {
   q.bind(1, id);
   std::vector<StoredBest> out;
   while (q.step()) out.push_back(best_of(q, file_));
+  return out;
+}
+
+void JobStore::save_progress(std::int64_t id, const JobProgress& p, const std::vector<SyncRecord>& new_syncs) {
+  Transaction tx(db_, file_);
+  Statement save(db_, file_, "INSERT OR REPLACE INTO progress VALUES (?, ?, ?, ?, ?, ?, ?)");
+  save.bind(1, id).bind(2, static_cast<std::int64_t>(p.evaluations)).bind(3, p.seconds);
+  save.bind(4, static_cast<std::int64_t>(p.rejected_claims)).bind(5, p.stop_reason);
+  save.bind(6, p.training_score).bind(7, p.validation_score);
+  save.step();
+  Statement next(db_, file_, "SELECT COALESCE(MAX(seq) + 1, 0) FROM syncs WHERE job_id = ?");
+  next.bind(1, id);
+  next.step();
+  std::int64_t seq = next.integer(0);
+  for (const SyncRecord& r : new_syncs) {
+    Statement row(db_, file_, "INSERT INTO syncs VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    row.bind(1, id).bind(2, seq++).bind(3, r.seconds).bind(4, static_cast<std::int64_t>(r.evaluations)).bind(5, r.island);
+    row.bind(6, r.claimed_fitness).bind(7, r.best_fitness).bind(8, r.validation).bind(9, std::int64_t{r.improved});
+    row.step();
+  }
+  tx.commit();
+}
+
+JobProgress JobStore::progress(std::int64_t id) const {
+  Statement q(db_, file_, "SELECT evaluations, seconds, rejected_claims, stop_reason, training_score, validation_score FROM progress "
+                         "WHERE job_id = ?");
+  q.bind(1, id);
+  JobProgress p;
+  if (!q.step()) return p;
+  p.evaluations = static_cast<std::uint64_t>(q.integer(0));
+  p.seconds = q.real(1);
+  p.rejected_claims = static_cast<std::uint64_t>(q.integer(2));
+  p.stop_reason = q.text(3);
+  p.training_score = q.real(4);
+  p.validation_score = q.real(5);
+  return p;
+}
+
+std::vector<SyncRecord> JobStore::sync_history(std::int64_t id) const {
+  Statement q(db_, file_,
+              "SELECT seconds, evaluations, island, claimed_fitness, best_fitness, validation, improved FROM syncs "
+              "WHERE job_id = ? ORDER BY seq");
+  q.bind(1, id);
+  std::vector<SyncRecord> out;
+  while (q.step())
+    out.push_back({q.real(0), static_cast<std::uint64_t>(q.integer(1)), q.text(2), q.real(3), q.real(4), q.real(5),
+                   q.integer(6) != 0});
   return out;
 }
 

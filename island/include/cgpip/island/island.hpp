@@ -2,6 +2,7 @@
 // One island: a 1+4 evolution strategy that syncs with a coordinator every few generations.
 
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -35,6 +36,8 @@ class Island {
   // or from `start` when given; the first sync happens before the first generation, so an island that
   // joins late starts from the job's best.
   IslandReport run(const std::atomic<bool>* cancel = nullptr, const std::optional<Genome>& start = std::nullopt);
+  // The same, with `cancelled` asked once every generation.
+  IslandReport run(const std::function<bool()>& cancelled, const std::optional<Genome>& start = std::nullopt);
 
   const Individual& best() const { return strategy_.parent(); }
 

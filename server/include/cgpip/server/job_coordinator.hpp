@@ -18,6 +18,7 @@
 #include "cgpip/island/coordinator.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "cgpip/server/stop_criteria.hpp"
+#include "cgpip/server/sync_record.hpp"
 
 namespace cgpip {
 
@@ -27,16 +28,6 @@ struct Scores {
   Confusion confusion;         // Type B, after inversion when the detector is inverted
   double mean_abs_error = 0;   // Type A
   double mcc() const { return confusion.mcc(); }
-};
-
-struct SyncRecord {
-  double seconds = 0;
-  std::uint64_t evaluations = 0;  // job total after this sync
-  std::string island;
-  double claimed_fitness = 1.0;
-  double best_fitness = 1.0;
-  double validation = 0;  // validation MCC (Type B) or mean absolute error (Type A) of the best
-  bool improved = false;
 };
 
 struct JobSnapshot {
@@ -61,10 +52,20 @@ class JobCoordinator : public Coordinator {
 
   SyncReply sync(const SyncRequest& request) override;
 
+  // Continues a job from its stored state (no best: counters only), e.g. after a server restart or from another job's best
+  // (`--seed-from`): `best` becomes the best after it is scored here, and the counters and the clock
+  // go on from `evaluations` and `seconds`.
+  void resume(const std::optional<Genome>& best, std::uint64_t evaluations, double seconds,
+              std::uint64_t rejected_claims = 0);
   // Stops the job at the next sync of each island.
   void cancel(const std::string& reason = "cancelled");
+  // Applies the stop criteria now, also between syncs (a time limit passes while no island syncs);
+  // returns whether the job has stopped.
+  bool check_stop();
   JobSnapshot snapshot() const;
   std::vector<SyncRecord> history() const;
+  // The records from index `from` on.
+  std::vector<SyncRecord> history_since(std::size_t from) const;
   // Called after each sync, under no lock, with that sync's record.
   void on_sync(std::function<void(const SyncRecord&)> callback) { on_sync_ = std::move(callback); }
 
@@ -75,6 +76,8 @@ class JobCoordinator : public Coordinator {
  private:
   double elapsed() const;
   std::optional<std::string> stop_reason_locked() const;
+  // Makes `best`, measured as `truth`, the job's best, with its polarity and validation scores.
+  void adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth);
 
   std::span<const Sample> training_, validation_;
   FitnessType type_;

@@ -15,6 +15,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/genome.hpp"
+#include "cgpip/server/sync_record.hpp"
 
 struct sqlite3;
 
@@ -31,6 +32,23 @@ struct JobRecord {
   std::string state;  // "queued", "running", "done", "cancelled"
   nlohmann::json settings;
   std::size_t shards = 0;
+};
+
+// A job's counters, saved as it runs so that a restarted server continues the budget and the clock.
+struct JobProgress {
+  std::uint64_t evaluations = 0;
+  double seconds = 0;
+  std::uint64_t rejected_claims = 0;
+  std::string stop_reason;
+  double training_score = 0, validation_score = 0;  // MCC (Type B) or mean absolute error (Type A) of the best
+};
+
+// One shard as stored: the encoded image and target, as the network carries them.
+struct EncodedShard {
+  std::int64_t index = 0;
+  bool validation = false;
+  std::string name;
+  std::vector<unsigned char> image_png, target_png;
 };
 
 struct StoredBest {
@@ -57,6 +75,13 @@ class JobStore {
 
   // The job's images rebuilt from its shards: frames, 7 planes and targets, as load_dataset gives them.
   Dataset load_dataset(std::int64_t id) const;
+  std::vector<EncodedShard> shards(std::int64_t id) const;
+  TargetKind dataset_kind(std::int64_t id) const;
+
+  // Saves the counters and appends `new_syncs` to the job's sync history, in one transaction.
+  void save_progress(std::int64_t id, const JobProgress& progress, const std::vector<SyncRecord>& new_syncs);
+  JobProgress progress(std::int64_t id) const;
+  std::vector<SyncRecord> sync_history(std::int64_t id) const;
 
   // Stores `best` when the job has no best yet or `best` is strictly better; returns whether it did.
   bool record_best(std::int64_t id, const StoredBest& best);

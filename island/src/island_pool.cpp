@@ -1,0 +1,120 @@
+#include "cgpip/island/island_pool.hpp"
+
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include <opencv2/core/utility.hpp>
+
+namespace cgpip {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr auto kReportEvery = std::chrono::milliseconds(500);
+constexpr auto kIdlePoll = std::chrono::milliseconds(50);
+
+struct IslandTotals {
+  std::vector<IslandReport> runs;
+  EvaluatorStats stats;
+  std::size_t peak_cache_bytes = 0;
+};
+
+void add(EvaluatorStats& to, const EvaluatorStats& s) {
+  to.evaluations += s.evaluations;
+  to.operations_computed += s.operations_computed;
+  to.operations_reused += s.operations_reused;
+  to.active_operations += s.active_operations;
+}
+
+// One island's life: wait for a job, evolve it until it ends or the island is moved, and again.
+void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, const std::atomic<bool>& stop,
+                 IslandTotals& totals) {
+  const std::string id = settings.id_prefix + std::to_string(k);
+  auto last_report = Clock::now() - kReportEvery;
+  auto report = [&](std::int64_t job, std::uint64_t evaluations, double fitness) {
+    const auto now = Clock::now();
+    if (now - last_report < kReportEvery) return;
+    last_report = now;
+    source.report({id, job, evaluations, fitness});
+  };
+  while (!stop) {
+    report(0, 0, 1.0);
+    const std::optional<JobBrief> brief = source.assigned(id);
+    if (!brief) {
+      std::this_thread::sleep_for(kIdlePoll);
+      continue;
+    }
+    Evaluator evaluator(*brief->training, brief->fitness, settings.evaluator);
+    IslandSettings is;
+    is.graph_length = brief->graph_length;
+    is.sync_interval = brief->sync_interval;
+    is.max_generations = settings.max_generations;
+    Island island(id, evaluator, source.coordinator(brief->id),
+                  Rng::derive(brief->seed, settings.first_stream + static_cast<std::uint64_t>(k)), is);
+    bool moved = false;
+    const IslandReport run = island.run([&] {
+      report(brief->id, evaluator.stats().evaluations, island.best().fitness());
+      moved = !source.still_assigned(id, brief->id);
+      return stop || moved;
+    });
+    totals.runs.push_back(run);
+    add(totals.stats, evaluator.stats());
+    totals.peak_cache_bytes = std::max(totals.peak_cache_bytes, evaluator.cache().peak_bytes());
+    // The job told this island to stop, but the server may not have moved it yet: do not start the
+    // same job over, wait for the move.
+    while (!stop && !moved && source.still_assigned(id, brief->id)) {
+      report(brief->id, evaluator.stats().evaluations, run.fitness);
+      std::this_thread::sleep_for(kIdlePoll);
+    }
+  }
+}
+
+}  // namespace
+
+std::uint64_t IslandPoolReport::evaluations() const {
+  std::uint64_t n = 0;
+  for (const IslandReport& r : runs) n += r.evaluations;
+  return n;
+}
+
+IslandPoolReport run_island_pool(JobSource& source, const IslandPoolSettings& settings, const std::atomic<bool>& stop) {
+  // Parallelism comes from islands, one thread each (see run_archipelago).
+  cv::setNumThreads(1);
+  const int n = settings.islands < 1 ? 1 : settings.islands;
+  std::vector<IslandTotals> totals(static_cast<std::size_t>(n));
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  std::atomic<bool> abort{false};
+  std::atomic<bool> any_stop{false};
+  std::vector<std::thread> threads;
+  // One flag for the islands: the caller's stop, or another island's failure.
+  std::thread watcher([&] {
+    while (!stop && !abort) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    any_stop = true;
+  });
+  for (int k = 0; k < n; ++k)
+    threads.emplace_back([&, k] {
+      try {
+        island_loop(source, settings, k, any_stop, totals[static_cast<std::size_t>(k)]);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        abort = true;
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  abort = true;
+  watcher.join();
+  if (failure) std::rethrow_exception(failure);
+  IslandPoolReport report;
+  for (const IslandTotals& t : totals) {
+    report.runs.insert(report.runs.end(), t.runs.begin(), t.runs.end());
+    add(report.stats, t.stats);
+    report.peak_cache_bytes += t.peak_cache_bytes;
+  }
+  return report;
+}
+
+}  // namespace cgpip

@@ -1,0 +1,373 @@
+#include "cgpip/server/cluster.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace cgpip {
+
+struct Cluster::Job {
+  std::int64_t id = 0;
+  std::string name;
+  JobSettings settings;
+  std::shared_ptr<const Dataset> dataset;
+  std::shared_ptr<const std::vector<Sample>> training;  // points into dataset
+  std::unique_ptr<JobCoordinator> coordinator;
+  std::size_t saved_syncs = 0;  // history records already in the store
+};
+
+// What islands sync with. A job's coordinator goes away when the job ends, while an island may still
+// be about to sync with it; the gate outlives it and answers "stop" from then on.
+class Cluster::Gate : public Coordinator {
+ public:
+  Gate(const Cluster& cluster, std::int64_t id) : cluster_(cluster), id_(id) {}
+  SyncReply sync(const SyncRequest& request) override {
+    const std::shared_ptr<Job> job = cluster_.running(id_);
+    if (!job) {
+      SyncReply over;
+      over.stop = true;
+      return over;
+    }
+    return job->coordinator->sync(request);
+  }
+
+ private:
+  const Cluster& cluster_;
+  std::int64_t id_;
+};
+
+namespace {
+
+double score_of(const Scores& s, FitnessType type) { return type == FitnessType::mcc ? s.mcc() : s.mean_abs_error; }
+
+JobProgress progress_of(const JobSnapshot& s, FitnessType type) {
+  JobProgress p;
+  p.evaluations = s.evaluations;
+  p.seconds = s.seconds;
+  p.rejected_claims = s.rejected_claims;
+  p.stop_reason = s.stop_reason;
+  p.training_score = score_of(s.training, type);
+  p.validation_score = score_of(s.validation, type);
+  return p;
+}
+
+void check_dataset(const JobSettings& settings, const Dataset& dataset) {
+  if (dataset.train.empty()) throw ClusterError("the dataset has no training images");
+  if ((settings.fitness == FitnessType::mcc) != (dataset.kind == TargetKind::mask))
+    throw ClusterError(std::string("fitness ") + std::string(to_string(settings.fitness)) +
+                       " does not fit this dataset: mcc needs masks, mae needs target images");
+  const std::size_t planes = dataset.train.front().planes.size();
+  for (const auto* part : {&dataset.train, &dataset.validation})
+    for (const Sample& s : *part)
+      if (planes == 0 || s.planes.size() != planes || s.target.empty() || s.target.size() != s.planes.front().size())
+        throw ClusterError("image " + s.name + " does not match the others (planes or target size)");
+}
+
+}  // namespace
+
+Cluster::Cluster(JobStore& store, ClusterOptions options) : store_(store), options_(std::move(options)) {
+  std::lock_guard lock(mutex_);
+  for (const JobRecord& r : store_.jobs()) {
+    if (r.state != "queued" && r.state != "running") continue;
+    JobSettings settings;
+    try {
+      settings = job_settings_from_json(r.settings);
+    } catch (const SettingsError& e) {
+      store_.set_state(r.id, "failed");
+      log("job " + std::to_string(r.id) + " cannot resume: " + e.what());
+      continue;
+    }
+    const JobProgress progress = store_.progress(r.id);
+    const std::optional<StoredBest> best = store_.best(r.id);
+    start_job_locked(r.id, r.name, settings, store_.load_dataset(r.id), best, progress);
+    std::ostringstream line;
+    line << "job " << r.id << " (" << r.name << ") resumed after " << progress.evaluations << " evaluations";
+    if (best) line << " from its stored best, fitness " << best->fitness;
+    log(line.str());
+  }
+}
+
+Cluster::~Cluster() = default;
+
+void Cluster::log(const std::string& line) const {
+  if (options_.log) options_.log(line);
+}
+
+std::shared_ptr<Cluster::Job> Cluster::running(std::int64_t id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = jobs_.find(id);
+  return it == jobs_.end() ? nullptr : it->second;
+}
+
+void Cluster::start_job_locked(std::int64_t id, const std::string& name, const JobSettings& settings, Dataset dataset,
+                               const std::optional<StoredBest>& resume_best, const JobProgress& progress) {
+  auto job = std::make_shared<Job>();
+  job->id = id;
+  job->name = name;
+  job->settings = settings;
+  auto data = std::make_shared<const Dataset>(std::move(dataset));
+  job->training = std::shared_ptr<const std::vector<Sample>>(data, &data->train);
+  job->dataset = data;
+  job->coordinator =
+      std::make_unique<JobCoordinator>(data->train, data->validation, settings.fitness, settings.stop);
+  job->coordinator->resume(resume_best ? std::optional<Genome>(resume_best->genome) : std::nullopt, progress.evaluations,
+                           progress.seconds, progress.rejected_claims);
+  // Every accepted best is stored before the island hears of it, so a killed server loses none.
+  JobCoordinator* coordinator = job->coordinator.get();
+  coordinator->on_sync([this, id, coordinator](const SyncRecord& record) {
+    if (!record.improved) return;
+    const JobSnapshot s = coordinator->snapshot();
+    std::lock_guard lock(mutex_);
+    store_.record_best(id, {s.best, s.training.fitness, s.evaluations_at_best, s.seconds_at_best});
+  });
+  if (!gates_.count(id)) gates_.emplace(id, std::make_unique<Gate>(*this, id));
+  store_.set_state(id, "running");
+  jobs_[id] = std::move(job);
+  ++generation_;
+  rebalance_locked();
+}
+
+std::int64_t Cluster::submit(const std::string& name, const JobSettings& settings, const Dataset& dataset,
+                             std::optional<std::int64_t> seed_from) {
+  check_dataset(settings, dataset);
+  std::lock_guard lock(mutex_);
+  std::optional<StoredBest> seed;
+  if (seed_from) {
+    seed = store_.best(*seed_from);
+    if (!seed) throw ClusterError("job " + std::to_string(*seed_from) + " has no best individual to start from");
+    if (seed->genome.input_count != static_cast<int>(dataset.train.front().planes.size()))
+      throw ClusterError("job " + std::to_string(*seed_from) + "'s best reads " + std::to_string(seed->genome.input_count) +
+                         " planes, these images have " + std::to_string(dataset.train.front().planes.size()));
+  }
+  const std::int64_t id = store_.create_job(name, to_json(settings), dataset);
+  start_job_locked(id, name, settings, dataset, seed, JobProgress{});
+  if (seed) {
+    // The seed is scored on the new images, and that score is the new job's first stored best.
+    const JobSnapshot s = jobs_.at(id)->coordinator->snapshot();
+    if (s.has_best) store_.record_best(id, {s.best, s.training.fitness, 0, 0});
+  }
+  log("job " + std::to_string(id) + " (" + name + ") submitted: " + std::to_string(dataset.train.size()) + " training, " +
+      std::to_string(dataset.validation.size()) + " validation images" +
+      (seed_from ? ", seeded from job " + std::to_string(*seed_from) : std::string()));
+  return id;
+}
+
+void Cluster::save_locked(Job& job) {
+  const JobSnapshot s = job.coordinator->snapshot();
+  std::vector<SyncRecord> rows = job.coordinator->history_since(job.saved_syncs);
+  store_.save_progress(job.id, progress_of(s, job.settings.fitness), rows);
+  job.saved_syncs += rows.size();
+}
+
+void Cluster::finish_job_locked(Job& job, const std::string& state) {
+  save_locked(job);
+  store_.set_state(job.id, state);
+  const JobSnapshot s = job.coordinator->snapshot();
+  ended_[job.id] = s;
+  std::ostringstream line;
+  line << "job " << job.id << " (" << job.name << ") " << state << ": " << s.stop_reason << "; best fitness "
+       << s.training.fitness << " after " << s.evaluations << " evaluations";
+  jobs_.erase(job.id);  // `job` dies here unless a sync still holds it
+  ++generation_;
+  rebalance_locked();
+  log(line.str());
+}
+
+void Cluster::cancel(std::int64_t id, const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end()) {
+    const auto record = store_.job(id);
+    if (!record) throw ClusterError("no job " + std::to_string(id));
+    throw ClusterError("job " + std::to_string(id) + " is not running (" + record->state + ")");
+  }
+  const std::shared_ptr<Job> job = it->second;
+  job->coordinator->cancel(reason);
+  job->coordinator->check_stop();
+  finish_job_locked(*job, "cancelled");
+}
+
+void Cluster::tick() {
+  std::lock_guard lock(mutex_);
+  std::vector<std::shared_ptr<Job>> jobs;
+  for (const auto& [id, job] : jobs_) jobs.push_back(job);
+  for (const auto& job : jobs) {
+    if (job->coordinator->check_stop())
+      finish_job_locked(*job, "done");
+    else
+      save_locked(*job);
+  }
+  const auto now = std::chrono::steady_clock::now();
+  const auto timeout = std::chrono::duration<double>(options_.island_timeout_seconds);
+  bool lost = false;
+  for (auto it = islands_.begin(); it != islands_.end();) {
+    if (now - it->second.last_seen > timeout) {
+      log("island " + it->first + " silent for " + std::to_string(options_.island_timeout_seconds) + " s: taken for dead");
+      it = islands_.erase(it);
+      lost = true;
+    } else {
+      ++it;
+    }
+  }
+  if (lost) rebalance_locked();
+}
+
+void Cluster::rebalance_locked() {
+  const std::size_t n_jobs = jobs_.size();
+  std::map<std::int64_t, std::size_t> quota, count;
+  std::size_t rank = 0;
+  for (const auto& [id, job] : jobs_) {
+    quota[id] = islands_.size() / n_jobs + (rank++ < islands_.size() % n_jobs ? 1 : 0);
+    count[id] = 0;
+  }
+  // An island stays where it is (as assigned, or as it says after a server restart) while the quota
+  // allows; the others fill the jobs that are short of islands, oldest job first.
+  std::vector<IslandState*> free;
+  bool changed = false;
+  for (auto& [name, island] : islands_) {
+    std::int64_t keep = 0;
+    for (const std::int64_t candidate : {island.job, island.reported_job})
+      if (!keep && quota.count(candidate) && count[candidate] < quota[candidate]) keep = candidate;
+    if (keep) {
+      ++count[keep];
+      changed |= island.job != keep;
+      island.job = keep;
+    } else {
+      free.push_back(&island);
+    }
+  }
+  for (IslandState* island : free) {
+    std::int64_t to = 0;
+    for (const auto& [id, q] : quota)
+      if (count[id] < q) {
+        to = id;
+        break;
+      }
+    if (to) ++count[to];
+    changed |= island->job != to;
+    island->job = to;
+  }
+  if (changed) ++generation_;
+}
+
+void Cluster::report(const IslandHeartbeat& heartbeat) {
+  if (heartbeat.island.empty()) return;
+  std::lock_guard lock(mutex_);
+  auto [it, fresh] = islands_.try_emplace(heartbeat.island);
+  it->second.last_seen = std::chrono::steady_clock::now();
+  it->second.reported_job = heartbeat.job;
+  if (fresh) {
+    log("island " + heartbeat.island + " joined");
+    rebalance_locked();
+  }
+}
+
+void Cluster::island_lost(const std::string& island) {
+  std::lock_guard lock(mutex_);
+  if (!islands_.erase(island)) return;
+  log("island " + island + " lost");
+  rebalance_locked();
+}
+
+std::optional<JobBrief> Cluster::assigned(const std::string& island) {
+  std::lock_guard lock(mutex_);
+  const auto it = islands_.find(island);
+  if (it == islands_.end() || !it->second.job) return std::nullopt;
+  const Job& job = *jobs_.at(it->second.job);
+  JobBrief brief;
+  brief.id = job.id;
+  brief.fitness = job.settings.fitness;
+  brief.graph_length = job.settings.graph_length;
+  brief.sync_interval = job.settings.sync_interval;
+  brief.seed = job.settings.seed;
+  brief.training = job.training;
+  return brief;
+}
+
+bool Cluster::still_assigned(const std::string& island, std::int64_t job) {
+  std::lock_guard lock(mutex_);
+  const auto it = islands_.find(island);
+  return it != islands_.end() && it->second.job == job;
+}
+
+Coordinator& Cluster::coordinator(std::int64_t job) {
+  std::lock_guard lock(mutex_);
+  auto& gate = gates_[job];
+  if (!gate) gate = std::make_unique<Gate>(*this, job);
+  return *gate;
+}
+
+Coordinator* Cluster::find_coordinator(std::int64_t job) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!gates_.count(job) && !store_.job(job)) return nullptr;
+  }
+  return &coordinator(job);
+}
+
+std::optional<JobSnapshot> Cluster::snapshot(std::int64_t id) const {
+  if (const auto job = running(id)) return job->coordinator->snapshot();
+  std::lock_guard lock(mutex_);
+  const auto it = ended_.find(id);
+  if (it == ended_.end()) return std::nullopt;
+  return it->second;
+}
+
+nlohmann::json Cluster::status(std::optional<std::int64_t> only) const {
+  std::lock_guard lock(mutex_);
+  std::vector<JobRecord> records;
+  if (only) {
+    auto r = store_.job(*only);
+    if (!r) throw ClusterError("no job " + std::to_string(*only));
+    records.push_back(std::move(*r));
+  } else {
+    records = store_.jobs();
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (const JobRecord& r : records) {
+    nlohmann::json j = {{"id", r.id}, {"name", r.name}, {"state", r.state}, {"settings", r.settings}, {"shards", r.shards}};
+    const auto it = jobs_.find(r.id);
+    JobProgress p = it != jobs_.end() ? progress_of(it->second->coordinator->snapshot(), it->second->settings.fitness)
+                                      : store_.progress(r.id);
+    const std::optional<StoredBest> best = store_.best(r.id);
+    j["evaluations"] = p.evaluations;
+    j["seconds"] = p.seconds;
+    j["best_fitness"] = best ? nlohmann::json(best->fitness) : nlohmann::json(nullptr);
+    j["training_score"] = p.training_score;
+    j["validation_score"] = p.validation_score;
+    j["rejected_claims"] = p.rejected_claims;
+    j["stop_reason"] = p.stop_reason;
+    nlohmann::json islands = nlohmann::json::array();
+    for (const auto& [name, island] : islands_)
+      if (island.job == r.id) islands.push_back(name);
+    j["islands"] = islands;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+JobResult Cluster::result(std::int64_t job) const {
+  std::lock_guard lock(mutex_);
+  if (!store_.job(job)) throw ClusterError("no job " + std::to_string(job));
+  return load_job_result(store_, job);
+}
+
+std::vector<Cluster::RunningJob> Cluster::running_jobs() const {
+  std::lock_guard lock(mutex_);
+  std::vector<RunningJob> out;
+  for (const auto& [id, job] : jobs_) out.push_back({id, job->name, job->settings});
+  return out;
+}
+
+std::map<std::string, std::int64_t> Cluster::assignments() const {
+  std::lock_guard lock(mutex_);
+  std::map<std::string, std::int64_t> out;
+  for (const auto& [name, island] : islands_) out[name] = island.job;
+  return out;
+}
+
+std::uint64_t Cluster::generation() const {
+  std::lock_guard lock(mutex_);
+  return generation_;
+}
+
+}  // namespace cgpip

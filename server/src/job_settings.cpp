@@ -1,0 +1,69 @@
+#include "cgpip/server/job_settings.hpp"
+
+#include <cmath>
+
+namespace cgpip {
+
+nlohmann::json to_json(const JobSettings& s) {
+  return {{"fitness", std::string(to_string(s.fitness))},
+          {"graph_length", s.graph_length},
+          {"seed", s.seed},
+          {"sync_interval", s.sync_interval},
+          {"max_evaluations", s.stop.max_evaluations},
+          {"target_fitness", s.stop.target_fitness},
+          {"time_limit_seconds", s.stop.time_limit_seconds}};
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& why) {
+  throw SettingsError("settings: " + field + ": " + why);
+}
+
+template <typename T>
+T integer_field(const nlohmann::json& j, const char* field, T fallback, T low, T high) {
+  if (!j.contains(field)) return fallback;
+  const auto& v = j.at(field);
+  if (!v.is_number_integer()) bad(field, "expected an integer, got " + v.dump());
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(high)) bad(field, std::to_string(u) + " is above " + std::to_string(high));
+    if (static_cast<T>(u) < low) bad(field, std::to_string(u) + " is below " + std::to_string(low));
+    return static_cast<T>(u);
+  }
+  const auto i = v.get<std::int64_t>();
+  if (i < static_cast<std::int64_t>(low) || static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(high))
+    bad(field, std::to_string(i) + " is outside " + std::to_string(low) + ".." + std::to_string(high));
+  return static_cast<T>(i);
+}
+
+double real_field(const nlohmann::json& j, const char* field, double fallback, double low, double high) {
+  if (!j.contains(field)) return fallback;
+  const auto& v = j.at(field);
+  if (!v.is_number()) bad(field, "expected a number, got " + v.dump());
+  const double d = v.get<double>();
+  if (!std::isfinite(d) || d < low || d > high) bad(field, v.dump() + " is outside " + std::to_string(low) + ".." + std::to_string(high));
+  return d;
+}
+
+}  // namespace
+
+JobSettings job_settings_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw SettingsError("settings: expected a JSON object");
+  JobSettings s;
+  if (j.contains("fitness")) {
+    const auto& f = j.at("fitness");
+    const auto type = f.is_string() ? parse_fitness_type(f.get<std::string>()) : std::nullopt;
+    if (!type) bad("fitness", "expected \"mcc\" or \"mae\", got " + f.dump());
+    s.fitness = *type;
+  }
+  s.graph_length = integer_field<int>(j, "graph_length", s.graph_length, 1, 10000);
+  s.seed = integer_field<std::uint64_t>(j, "seed", s.seed, 0, UINT64_MAX);
+  s.sync_interval = integer_field<int>(j, "sync_interval", s.sync_interval, 1, 1000000);
+  s.stop.max_evaluations = integer_field<std::uint64_t>(j, "max_evaluations", s.stop.max_evaluations, 0, UINT64_MAX);
+  s.stop.target_fitness = real_field(j, "target_fitness", s.stop.target_fitness, 0.0, 1e9);
+  s.stop.time_limit_seconds = real_field(j, "time_limit_seconds", s.stop.time_limit_seconds, 0.0, 1e9);
+  return s;
+}
+
+}  // namespace cgpip

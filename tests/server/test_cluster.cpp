@@ -1,0 +1,219 @@
+#include <catch2/catch.hpp>
+
+#include <thread>
+
+#include "cgpip/genome/genome.hpp"
+#include "cgpip/island/island_pool.hpp"
+#include "cgpip/server/cluster.hpp"
+#include "support/demo_samples.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace cgpip;
+
+namespace {
+
+Dataset small_dataset(std::size_t first = 0) {
+  Dataset d;
+  d.name = "demo";
+  d.kind = TargetKind::mask;
+  d.train = test::demo_samples(first, 3, {64, 48});
+  d.validation = test::demo_samples(first + 3, 2, {64, 48});
+  return d;
+}
+
+JobSettings small_job(std::uint64_t budget) {
+  JobSettings s;
+  s.graph_length = 20;
+  s.stop.max_evaluations = budget;
+  return s;
+}
+
+std::map<std::int64_t, int> islands_per_job(const Cluster& c) {
+  std::map<std::int64_t, int> n;
+  for (const auto& [island, job] : c.assignments()) ++n[job];
+  return n;
+}
+
+// Runs `islands` islands on the cluster until `done` says so, ticking the cluster as a server does.
+template <typename Done>
+IslandPoolReport run_islands(Cluster& cluster, int islands, Done done) {
+  IslandPoolSettings pool;
+  pool.islands = islands;
+  pool.evaluator.cache_bytes = std::size_t{16} << 20;
+  std::atomic<bool> stop{false};
+  IslandPoolReport report;
+  std::thread runner([&] { report = run_island_pool(cluster, pool, stop); });
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!done() && std::chrono::steady_clock::now() < end) {
+    cluster.tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stop = true;
+  runner.join();
+  return report;
+}
+
+}  // namespace
+
+TEST_CASE("islands are split fairly over the running jobs, and a cancelled job frees its islands at once") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  for (int k = 0; k < 5; ++k) cluster.report({"i" + std::to_string(k), 0, 0, 1.0});
+  CHECK(islands_per_job(cluster) == std::map<std::int64_t, int>{{0, 5}});
+
+  const std::int64_t a = cluster.submit("a", small_job(0), small_dataset());
+  CHECK(islands_per_job(cluster) == std::map<std::int64_t, int>{{a, 5}});
+  const std::int64_t b = cluster.submit("b", small_job(0), small_dataset());
+  const auto split = islands_per_job(cluster);
+  CHECK(split.at(a) + split.at(b) == 5);
+  CHECK(std::abs(split.at(a) - split.at(b)) <= 1);
+  // A brief reaches exactly the islands of its job.
+  for (const auto& [island, job] : cluster.assignments()) {
+    const auto brief = cluster.assigned(island);
+    REQUIRE(brief);
+    CHECK(brief->id == job);
+    CHECK(brief->training->size() == 3);
+    CHECK(cluster.still_assigned(island, job));
+  }
+
+  // Islands that stay on their job are not moved when another joins.
+  const auto before = cluster.assignments();
+  cluster.report({"i5", 0, 0, 1.0});
+  const auto after = cluster.assignments();
+  for (const auto& [island, job] : before) CHECK(after.at(island) == job);
+  CHECK(islands_per_job(cluster).at(a) == 3);
+  CHECK(islands_per_job(cluster).at(b) == 3);
+
+  cluster.cancel(a);
+  CHECK(islands_per_job(cluster) == std::map<std::int64_t, int>{{b, 6}});
+  CHECK(store.job(a)->state == "cancelled");
+  CHECK_THROWS_WITH(cluster.cancel(a), Catch::Contains("not running (cancelled)"));
+  CHECK_THROWS_WITH(cluster.cancel(99), Catch::Contains("no job 99"));
+  // An island still holding the cancelled job's coordinator is told to stop.
+  Rng rng(1);
+  CHECK(cluster.coordinator(a).sync({"i0", random_genome(20, 7, rng), 0.5, 10}).stop);
+
+  cluster.island_lost("i0");
+  CHECK(cluster.assignments().count("i0") == 0);
+  cluster.cancel(b);
+  CHECK(islands_per_job(cluster) == std::map<std::int64_t, int>{{0, 5}});
+}
+
+TEST_CASE("an island silent for longer than the timeout is taken for dead and its job goes on") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  ClusterOptions options;
+  options.island_timeout_seconds = 0.3;
+  Cluster cluster(store, options);
+  const std::int64_t job = cluster.submit("a", small_job(0), small_dataset());
+  cluster.report({"quiet", 0, 0, 1.0});
+  cluster.report({"talker", 0, 0, 1.0});
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(800);
+  while (std::chrono::steady_clock::now() < end) {
+    cluster.report({"talker", job, 0, 1.0});
+    cluster.tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const auto a = cluster.assignments();
+  CHECK(a.count("quiet") == 0);
+  CHECK(a.at("talker") == job);
+  CHECK(cluster.status(job)[0]["state"] == "running");
+}
+
+TEST_CASE("two jobs run side by side to their budgets; a restarted cluster resumes from the stored state") {
+  test::TempDir dir("cluster");
+  const auto db = dir.path() / "jobs.db";
+  std::int64_t a = 0, b = 0;
+  double stored_a = 0;
+  {
+    JobStore store(db);
+    Cluster cluster(store);
+    a = cluster.submit("a", small_job(600), small_dataset(0));
+    b = cluster.submit("b", small_job(1000000), small_dataset(5));
+    run_islands(cluster, 3, [&] { return !cluster.is_running(a); });
+    CHECK(store.job(a)->state == "done");
+    CHECK(store.job(b)->state == "running");
+    const JobProgress p = store.progress(a);
+    CHECK(p.evaluations >= 600);
+    CHECK(p.stop_reason == "evaluation budget spent");
+    const auto history = store.best_history(a);
+    REQUIRE(!history.empty());
+    for (std::size_t i = 1; i < history.size(); ++i) CHECK(history[i].fitness < history[i - 1].fitness);
+    stored_a = history.back().fitness;
+    CHECK(store.sync_history(a).size() == cluster.snapshot(a)->syncs);
+    CHECK(cluster.snapshot(a)->training.fitness == Approx(stored_a).margin(1e-12));
+  }
+  // The cluster was "killed" with job b running: a new one on the same file continues b.
+  JobStore store(db);
+  const JobProgress before = store.progress(b);
+  const auto best_before = store.best(b);
+  REQUIRE(best_before);
+  Cluster cluster(store);
+  CHECK(cluster.running_jobs().size() == 1);
+  const auto resumed = cluster.snapshot(b);
+  REQUIRE(resumed);
+  CHECK(resumed->has_best);
+  CHECK(resumed->training.fitness == Approx(best_before->fitness).margin(1e-12));
+  CHECK(resumed->evaluations == before.evaluations);
+  cluster.cancel(b);
+  CHECK(store.best(b)->fitness <= best_before->fitness);
+  CHECK(store.best(a)->fitness == stored_a);
+}
+
+TEST_CASE("a job seeded from another starts from that job's best, scored on its own images") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  const std::int64_t first = cluster.submit("first", small_job(400), small_dataset(0));
+  run_islands(cluster, 2, [&] { return !cluster.is_running(first); });
+  const auto seed = store.best(first);
+  REQUIRE(seed);
+  const std::int64_t second = cluster.submit("second", small_job(0), small_dataset(7), first);
+  const auto s = cluster.snapshot(second);
+  REQUIRE(s->has_best);
+  CHECK(s->best.nodes.size() == seed->genome.nodes.size());
+  CHECK(store.best(second)->fitness == Approx(s->training.fitness));
+  CHECK(store.best(second)->evaluations == 0);
+  CHECK_THROWS_WITH(cluster.submit("x", small_job(0), small_dataset(), 77), Catch::Contains("job 77 has no best"));
+  cluster.cancel(second);
+}
+
+TEST_CASE("a dataset that does not fit its job is refused before anything is stored") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  Dataset empty;
+  CHECK_THROWS_WITH(cluster.submit("e", small_job(0), empty), Catch::Contains("no training images"));
+  JobSettings mae = small_job(0);
+  mae.fitness = FitnessType::mae;
+  CHECK_THROWS_WITH(cluster.submit("m", mae, small_dataset()), Catch::Contains("mcc needs masks"));
+  Dataset odd = small_dataset();
+  odd.train[1].target = cv::Mat::zeros(10, 10, CV_8UC1);
+  CHECK_THROWS_WITH(cluster.submit("o", small_job(0), odd), Catch::Contains(odd.train[1].name));
+  CHECK(store.jobs().empty());
+}
+
+TEST_CASE("job settings survive JSON, and bad settings name their field") {
+  JobSettings s;
+  s.fitness = FitnessType::mae;
+  s.graph_length = 33;
+  s.seed = 1234567890123ULL;
+  s.sync_interval = 7;
+  s.stop = {0.25, 999, 12.5};
+  const JobSettings back = job_settings_from_json(to_json(s));
+  CHECK(back.fitness == s.fitness);
+  CHECK(back.graph_length == 33);
+  CHECK(back.seed == s.seed);
+  CHECK(back.sync_interval == 7);
+  CHECK(back.stop.target_fitness == 0.25);
+  CHECK(back.stop.max_evaluations == 999);
+  CHECK(back.stop.time_limit_seconds == 12.5);
+  CHECK(job_settings_from_json(nlohmann::json::object()).graph_length == kDefaultGraphLength);
+  CHECK_THROWS_WITH(job_settings_from_json({{"graph_length", 0}}), Catch::Contains("graph_length"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"graph_length", "50"}}), Catch::Contains("graph_length: expected an integer"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"fitness", "rmse"}}), Catch::Contains("fitness"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"sync_interval", -3}}), Catch::Contains("sync_interval"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"target_fitness", -1.0}}), Catch::Contains("target_fitness"));
+  CHECK_THROWS_WITH(job_settings_from_json(nlohmann::json::array()), Catch::Contains("object"));
+}

@@ -1,7 +1,9 @@
 # The `cgpip` command. cgpip_runs holds what commands share: a whole local training run and its outputs.
-add_library(cgpip_runs training_run.cpp detections.cpp)
+add_library(cgpip_runs training_run.cpp detections.cpp job_options.cpp)
 target_include_directories(cgpip_runs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cgpip_runs PUBLIC cgpip_server cgpip_codegen)
+target_link_libraries(cgpip_runs PUBLIC cgpip_server cgpip_codegen CLI11::CLI11)
 
-add_executable(cgpip main.cpp train_command.cpp apply_command.cpp demo_scenes_command.cpp export_command.cpp)
-target_link_libraries(cgpip PRIVATE cgpip_runs CLI11::CLI11)
+add_executable(cgpip main.cpp train_command.cpp apply_command.cpp demo_scenes_command.cpp export_command.cpp
+                     server_command.cpp island_command.cpp submit_command.cpp job_state_commands.cpp
+                     results_command.cpp dds_options.cpp event_log.cpp stop_signal.cpp)
+target_link_libraries(cgpip PRIVATE cgpip_runs cgpip_transport CLI11::CLI11)

@@ -13,7 +13,17 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Ends the command with this exit code, quietly (e.g. `cgpip wait` for a cancelled job).
+struct ExitStatus {
+  int code;
+};
+
 void add_train_command(CLI::App& app);
+void add_server_command(CLI::App& app);
+void add_island_command(CLI::App& app);
+void add_submit_command(CLI::App& app);
+void add_job_state_commands(CLI::App& app);  // status, wait, cancel
+void add_results_command(CLI::App& app);
 void add_apply_command(CLI::App& app);
 void add_demo_scenes_command(CLI::App& app);
 void add_export_command(CLI::App& app);

@@ -10,6 +10,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "cgpip 0.1.0");
   cgpip::add_train_command(app);
+  cgpip::add_server_command(app);
+  cgpip::add_island_command(app);
+  cgpip::add_submit_command(app);
+  cgpip::add_job_state_commands(app);
+  cgpip::add_results_command(app);
   cgpip::add_apply_command(app);
   cgpip::add_export_command(app);
   cgpip::add_demo_scenes_command(app);
@@ -17,6 +22,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const cgpip::ExitStatus& e) {
+    return e.code;
   } catch (const std::exception& e) {
     std::cerr << "cgpip: error: " << e.what() << "\n";
     return 1;

@@ -12,6 +12,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/island/archipelago.hpp"
 #include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/server/job_result.hpp"
 
 namespace cgpip {
 
@@ -42,5 +43,9 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings);
 // (codegen/training_images.hpp), so that `cgpip export` can prune against them later.
 void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
                             const TrainResult& result);
+
+// The same outputs for a job of the cluster (`cgpip results`): its best is scored again on the job's
+// images, exactly as the server scored it.
+void write_job_results(const std::filesystem::path& dir, const JobResult& job, bool export_code, bool progress);
 
 }  // namespace cgpip

@@ -40,3 +40,15 @@ cgpip_test_suite(codegen cgpip_codegen cgpip_datasets ${CMAKE_DL_LIBS})
 if(TARGET test_codegen)  # the export tests compile generated code, and run `cgpip export`
   add_dependencies(test_codegen cgpip)
 endif()
+
+# The cluster's tests run real processes: a server, islands and clients of the cgpip binary.
+cgpip_test_suite(cluster cgpip_datasets SQLite::SQLite3 nlohmann_json::nlohmann_json)
+if(TARGET test_cluster)
+  add_dependencies(test_cluster cgpip)
+endif()
+# Across hosts: network namespaces made by the script itself; it skips (77) where they are not permitted.
+if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
+  add_test(NAME "cluster: a job crosses four hosts in network namespaces"
+           COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
+  set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -50,11 +50,7 @@ ArchipelagoReport run_archipelago(std::span<const Sample> training, FitnessType 
   if (failure) std::rethrow_exception(failure);
 
   for (int k = 0; k < n; ++k) {
-    const EvaluatorStats& s = stats[static_cast<std::size_t>(k)];
-    report.stats.evaluations += s.evaluations;
-    report.stats.operations_computed += s.operations_computed;
-    report.stats.operations_reused += s.operations_reused;
-    report.stats.active_operations += s.active_operations;
+    add_counters(report.stats, stats[static_cast<std::size_t>(k)]);
     report.peak_cache_bytes += peaks[static_cast<std::size_t>(k)];
   }
   return report;

@@ -96,4 +96,11 @@ Evaluation Evaluator::evaluate(const Phenotype& program) {
   return e;
 }
 
+void add_counters(EvaluatorStats& into, const EvaluatorStats& s) {
+  into.evaluations += s.evaluations;
+  into.operations_computed += s.operations_computed;
+  into.operations_reused += s.operations_reused;
+  into.active_operations += s.active_operations;
+}
+
 }  // namespace cgpip

@@ -21,13 +21,6 @@ struct IslandTotals {
   std::size_t peak_cache_bytes = 0;
 };
 
-void add(EvaluatorStats& to, const EvaluatorStats& s) {
-  to.evaluations += s.evaluations;
-  to.operations_computed += s.operations_computed;
-  to.operations_reused += s.operations_reused;
-  to.active_operations += s.active_operations;
-}
-
 // One island's life: wait for a job, evolve it until it ends or the island is moved, and again.
 void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, const std::atomic<bool>& stop,
                  IslandTotals& totals) {
@@ -51,7 +44,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     is.graph_length = brief->graph_length;
     is.sync_interval = brief->sync_interval;
     is.max_generations = settings.max_generations;
-    Island island(id, evaluator, source.coordinator(brief->id),
+    Island island(id, evaluator, source.coordinator(id, brief->id),
                   Rng::derive(brief->seed, settings.first_stream + static_cast<std::uint64_t>(k)), is);
     bool moved = false;
     const IslandReport run = island.run([&] {
@@ -60,7 +53,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
       return stop || moved;
     });
     totals.runs.push_back(run);
-    add(totals.stats, evaluator.stats());
+    add_counters(totals.stats, evaluator.stats());
     totals.peak_cache_bytes = std::max(totals.peak_cache_bytes, evaluator.cache().peak_bytes());
     // The job told this island to stop, but the server may not have moved it yet: do not start the
     // same job over, wait for the move.
@@ -111,7 +104,7 @@ IslandPoolReport run_island_pool(JobSource& source, const IslandPoolSettings& se
   IslandPoolReport report;
   for (const IslandTotals& t : totals) {
     report.runs.insert(report.runs.end(), t.runs.begin(), t.runs.end());
-    add(report.stats, t.stats);
+    add_counters(report.stats, t.stats);
     report.peak_cache_bytes += t.peak_cache_bytes;
   }
   return report;

@@ -208,7 +208,10 @@ void Cluster::tick() {
       ++it;
     }
   }
-  if (lost) rebalance_locked();
+  if (lost) {
+    ++generation_;
+    rebalance_locked();
+  }
 }
 
 void Cluster::rebalance_locked() {
@@ -257,6 +260,7 @@ void Cluster::report(const IslandHeartbeat& heartbeat) {
   it->second.reported_job = heartbeat.job;
   if (fresh) {
     log("island " + heartbeat.island + " joined");
+    ++generation_;
     rebalance_locked();
   }
 }
@@ -264,6 +268,7 @@ void Cluster::report(const IslandHeartbeat& heartbeat) {
 void Cluster::island_lost(const std::string& island) {
   std::lock_guard lock(mutex_);
   if (!islands_.erase(island)) return;
+  ++generation_;
   log("island " + island + " lost");
   rebalance_locked();
 }
@@ -288,6 +293,8 @@ bool Cluster::still_assigned(const std::string& island, std::int64_t job) {
   const auto it = islands_.find(island);
   return it != islands_.end() && it->second.job == job;
 }
+
+Coordinator& Cluster::coordinator(const std::string&, std::int64_t job) { return coordinator(job); }
 
 Coordinator& Cluster::coordinator(std::int64_t job) {
   std::lock_guard lock(mutex_);
@@ -345,10 +352,16 @@ nlohmann::json Cluster::status(std::optional<std::int64_t> only) const {
   return out;
 }
 
-JobResult Cluster::result(std::int64_t job) const {
+JobResult Cluster::result(std::int64_t job, bool with_images) const {
   std::lock_guard lock(mutex_);
   if (!store_.job(job)) throw ClusterError("no job " + std::to_string(job));
-  return load_job_result(store_, job);
+  return load_job_result(store_, job, with_images);
+}
+
+std::vector<EncodedShard> Cluster::shards(std::int64_t job) const {
+  std::lock_guard lock(mutex_);
+  if (!store_.job(job)) throw ClusterError("no job " + std::to_string(job));
+  return store_.shards(job);
 }
 
 std::vector<Cluster::RunningJob> Cluster::running_jobs() const {

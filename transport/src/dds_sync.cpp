@@ -2,46 +2,26 @@
 
 #include <cstring>
 #include <iostream>
-#include <stdexcept>
 
 #include "cgpip/transport/messages.hpp"
+#include "dds_entities.hpp"
+#include "qos.hpp"
 
 namespace cgpip::transport {
 
 namespace {
 
-dds_entity_t checked(dds_entity_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("DDS: cannot create the ") + what + ": " + dds_strretcode(e));
-  return e;
-}
-
-// A waitset that wakes when `reader` has data, so a reply or request is handled as soon as it arrives.
-dds_entity_t data_waitset(dds_entity_t participant, dds_entity_t reader) {
-  const dds_entity_t ws = checked(dds_create_waitset(participant), "waitset");
-  const dds_entity_t cond = checked(dds_create_readcondition(reader, DDS_ANY_STATE), "read condition");
-  if (dds_waitset_attach(ws, cond, reader) < 0) throw std::runtime_error("DDS: cannot attach the read condition");
-  return ws;
-}
-
-dds_qos_t* reliable_qos() {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 4);
-  return q;
-}
+using detail::checked;
 
 // Reliable, and a few samples deep per island: a sync has at most one message in flight per island.
 SyncEndpoint make_endpoint(dds_entity_t participant, bool server) {
-  const dds_entity_t requests =
-      checked(dds_create_topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic, nullptr, nullptr), "request topic");
-  const dds_entity_t replies =
-      checked(dds_create_topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic, nullptr, nullptr), "reply topic");
-  dds_qos_t* qos = reliable_qos();
+  const dds_entity_t requests = detail::topic(participant, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic);
+  const dds_entity_t replies = detail::topic(participant, &cgpip_msg_SyncReply_desc, kSyncReplyTopic);
+  const detail::Qos qos = detail::request_reply_qos();
   SyncEndpoint e;
-  e.reader = checked(dds_create_reader(participant, server ? requests : replies, qos, nullptr), "reader");
-  e.writer = checked(dds_create_writer(participant, server ? replies : requests, qos, nullptr), "writer");
-  dds_delete_qos(qos);
-  e.waitset = data_waitset(participant, e.reader);
+  e.reader = checked(dds_create_reader(participant, server ? requests : replies, qos.get(), nullptr), "reader");
+  e.writer = checked(dds_create_writer(participant, server ? replies : requests, qos.get(), nullptr), "writer");
+  e.waitset = detail::data_waitset(participant, {e.reader});
   return e;
 }
 
@@ -58,19 +38,26 @@ DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::ch
 
 DdsSyncClient::~DdsSyncClient() { delete_endpoint(dds_); }
 
+// Both directions, as far as this side can see: a reply sent before the server has found this reader
+// would be lost.
 bool DdsSyncClient::wait_for_server(std::chrono::milliseconds timeout) const {
   const auto end = std::chrono::steady_clock::now() + timeout;
-  dds_publication_matched_status_t status{};
-  do {
-    dds_get_publication_matched_status(dds_.writer, &status);
-    if (status.current_count > 0) return true;
+  while (!detail::matched_both_ways(dds_.writer, dds_.reader)) {
+    if (std::chrono::steady_clock::now() >= end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  } while (std::chrono::steady_clock::now() < end);
-  return false;
+  }
+  return true;
 }
 
 SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   std::lock_guard lock(mutex_);
+  // With no server in sight, or after a sync that got no answer, the island should evolve rather than
+  // wait: no wait at all, or a short one until the server answers again.
+  if (!detail::matched_both_ways(dds_.writer, dds_.reader)) {
+    away_ = true;
+    ++timeouts_;
+    return {};
+  }
   const std::uint64_t seq = ++seq_;
   MessageText text;
   cgpip_msg_SyncRequest message;
@@ -79,7 +66,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
     ++timeouts_;
     return {};
   }
-  const auto end = std::chrono::steady_clock::now() + timeout_;
+  const auto end = std::chrono::steady_clock::now() + (away_ ? std::min(timeout_, kAwayTimeout) : timeout_);
   while (std::chrono::steady_clock::now() < end) {
     void* samples[4] = {};
     dds_sample_info_t infos[4];
@@ -91,6 +78,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
         ReceivedReply r = from_message(m);
         if (r.job == job_ && r.island == request.island && r.seq == seq) {
           dds_return_loan(dds_.reader, samples, n);
+          away_ = false;
           return std::move(r.reply);
         }
       } catch (const MessageError& e) {
@@ -103,6 +91,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
     if (n <= 0 && left.count() > 0) dds_waitset_wait(dds_.waitset, nullptr, 0, left.count());
   }
   ++timeouts_;
+  away_ = true;
   return {};
 }
 

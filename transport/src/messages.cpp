@@ -1,46 +1,15 @@
 #include "cgpip/transport/messages.hpp"
 
-#include <cmath>
-#include <cstring>
-
 #include "cgpip/genome/genome_json.hpp"
+#include "message_checks.hpp"
 
 namespace cgpip::transport {
 
-namespace {
-
-char* c_text(std::string& s) { return s.data(); }
-
-void check_version(std::uint32_t version) {
-  if (version != kProtocolVersion)
-    throw MessageError("protocol version " + std::to_string(version) + ", this build speaks " +
-                       std::to_string(kProtocolVersion));
-}
-
-std::string bounded(const char* text, std::size_t limit, const char* field) {
-  if (!text) throw MessageError(std::string(field) + ": missing");
-  const std::size_t n = strnlen(text, limit + 1);
-  if (n > limit) throw MessageError(std::string(field) + ": longer than " + std::to_string(limit) + " bytes");
-  return std::string(text, n);
-}
-
-Genome genome_of(const char* text) {
-  const std::string json = bounded(text, kMaxGenomeBytes, "genome");
-  try {
-    return genome_from_json(nlohmann::json::parse(json));
-  } catch (const nlohmann::json::exception& e) {
-    throw MessageError(std::string("genome: not valid JSON (") + e.what() + ")");
-  } catch (const GenomeFormatError& e) {
-    throw MessageError(e.what());
-  }
-}
-
-double fitness_of(double f) {
-  if (!std::isfinite(f) || f < 0.0) throw MessageError("fitness " + std::to_string(f) + " is not a finite value >= 0");
-  return f;
-}
-
-}  // namespace
+using detail::bounded;
+using detail::c_text;
+using detail::check_version;
+using detail::fitness_of;
+using detail::genome_of;
 
 void to_message(const SyncRequest& request, std::int64_t job, std::uint64_t seq, MessageText& text,
                 cgpip_msg_SyncRequest& out) {

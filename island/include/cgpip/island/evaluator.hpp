@@ -37,6 +37,9 @@ struct EvaluatorStats {
   std::vector<double> function_seconds;
 };
 
+// Adds the counters of `s` (not the profile) to `into`: totals over islands.
+void add_counters(EvaluatorStats& into, const EvaluatorStats& s);
+
 class Evaluator {
  public:
   // The samples must outlive the evaluator. Type B needs masks, Type A target images.

@@ -43,8 +43,10 @@ class JobSource {
   virtual std::optional<JobBrief> assigned(const std::string& island) = 0;
   // Cheap, called every generation: false once the island should leave `job` (done, cancelled, moved).
   virtual bool still_assigned(const std::string& island, std::int64_t job) = 0;
-  // The coordinator to sync with for `job`; valid while the source lives.
-  virtual Coordinator& coordinator(std::int64_t job) = 0;
+  // The coordinator `island` syncs with for `job`; valid while the source lives. One per island, so
+  // that islands never wait for each other's round trips (a network source may take seconds to give
+  // up on a server that is away).
+  virtual Coordinator& coordinator(const std::string& island, std::int64_t job) = 0;
 };
 
 }  // namespace cgpip

@@ -54,7 +54,9 @@ class Cluster : public JobSource {
   // Every job, or one, as JSON: id, name, state, evaluations, seconds, best fitness, training and
   // validation scores, stop reason, rejected claims and its islands. `cgpip status --json` prints this.
   nlohmann::json status(std::optional<std::int64_t> job = std::nullopt) const;
-  JobResult result(std::int64_t job) const;
+  JobResult result(std::int64_t job, bool with_images = true) const;
+  // The job's shards as stored (PNG), for a transport that sends them on without decoding.
+  std::vector<EncodedShard> shards(std::int64_t job) const;
   bool is_running(std::int64_t job) const { return running(job) != nullptr; }
   // The live state of a job that runs, or ran in this process; nullopt otherwise.
   std::optional<JobSnapshot> snapshot(std::int64_t job) const;
@@ -68,7 +70,8 @@ class Cluster : public JobSource {
   void island_lost(const std::string& island);
   std::optional<JobBrief> assigned(const std::string& island) override;
   bool still_assigned(const std::string& island, std::int64_t job) override;
-  Coordinator& coordinator(std::int64_t job) override;
+  Coordinator& coordinator(const std::string& island, std::int64_t job) override;
+  Coordinator& coordinator(std::int64_t job);
   // The job's coordinator while it runs, else null; for the transport, which must not trust job ids.
   Coordinator* find_coordinator(std::int64_t job);
 
@@ -80,7 +83,8 @@ class Cluster : public JobSource {
   };
   std::vector<RunningJob> running_jobs() const;
   std::map<std::string, std::int64_t> assignments() const;
-  // Grows whenever the running jobs or the assignments change, so a transport publishes only then.
+  // Grows whenever the running jobs, the islands or the assignments change, so a transport publishes
+  // only then.
   std::uint64_t generation() const;
   JobStore& store() { return store_; }
 

@@ -17,9 +17,9 @@ struct JobResult {
   JobProgress progress;
   std::optional<StoredBest> best;
   std::vector<SyncRecord> history;
-  Dataset dataset;
+  Dataset dataset;  // without images when loaded without them: name and kind only
 };
 
-JobResult load_job_result(const JobStore& store, std::int64_t id);
+JobResult load_job_result(const JobStore& store, std::int64_t id, bool with_images = true);
 
 }  // namespace cgpip

@@ -30,7 +30,8 @@ class DdsSyncClient : public Coordinator {
  public:
   // Islands that use this client sync with job `job` through `participant`. A sync that gets no reply
   // within `timeout` (a dead or restarting server) returns "go on": the island keeps evolving and
-  // offers its best again at its next sync.
+  // offers its best again at its next sync, which then waits at most kAwayTimeout; with no server
+  // discovered at all, a sync returns at once.
   DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout);
   ~DdsSyncClient() override;
 
@@ -47,6 +48,8 @@ class DdsSyncClient : public Coordinator {
   SyncEndpoint dds_;
   std::mutex mutex_;  // one round trip at a time: syncs are rare, and replies then need no demultiplexing
   std::uint64_t seq_ = 0;
+  bool away_ = false;  // the last sync got no answer
+  static constexpr std::chrono::milliseconds kAwayTimeout{500};
   std::atomic<std::uint64_t> timeouts_{0}, rejected_{0};
 };
 

@@ -1,0 +1,32 @@
+#pragma once
+// How the cluster commands reach each other: the DDS domain, and whether to stay on this machine.
+
+#include <cstdint>
+
+#include <CLI/CLI.hpp>
+#include <dds/dds.h>
+
+namespace cgpip {
+
+struct DdsArgs {
+  std::uint32_t domain = 0;
+  bool loopback = false;
+};
+
+void add_dds_options(CLI::App& cmd, DdsArgs& args);
+
+// A DDS participant on the chosen domain. Without --loopback, Cyclone's own configuration applies
+// (CYCLONEDDS_URI: interface, peers; see docs/cluster.md).
+class DdsParticipant {
+ public:
+  explicit DdsParticipant(const DdsArgs& args);
+  ~DdsParticipant();
+  DdsParticipant(const DdsParticipant&) = delete;
+  DdsParticipant& operator=(const DdsParticipant&) = delete;
+  dds_entity_t get() const { return participant_; }
+
+ private:
+  dds_entity_t domain_ = 0, participant_ = 0;
+};
+
+}  // namespace cgpip

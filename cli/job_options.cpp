@@ -1,0 +1,84 @@
+#include "job_options.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <regex>
+
+#include "commands.hpp"
+
+namespace cgpip {
+
+namespace {
+
+std::size_t count_images(const std::filesystem::path& dir) {
+  static const std::regex image(R"(.*\.(png|jpe?g|bmp|tiff?)$)", std::regex::icase);
+  std::size_t n = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), image)) ++n;
+  return n;
+}
+
+std::optional<cv::Size> parse_size(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex(R"((\d+)[xX](\d+))")))
+    throw UsageError("--resize expects WIDTHxHEIGHT, e.g. 320x240, got '" + text + "'");
+  return cv::Size(std::stoi(m[1]), std::stoi(m[2]));
+}
+
+}  // namespace
+
+void add_dataset_options(CLI::App& cmd, DatasetArgs& a) {
+  cmd.add_option("DATASET", a.folder, "Folder with images/ and masks/ (or targets/), optionally validation/")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd.add_option("--resize", a.resize, "Resize every image to WIDTHxHEIGHT before training");
+  cmd.add_option("--prefix", a.prefix, "Use only images whose name starts with this");
+  cmd.add_option("--train-count", a.train_count, "Training images to use (0: all)")->capture_default_str();
+  cmd.add_option("--validation-count", a.validation_count,
+                 "Without a validation/ folder, hold out this many images for validation (default: half)");
+}
+
+void add_job_options(CLI::App& cmd, JobArgs& a) {
+  cmd.add_option("--max-evals", a.stop.max_evaluations, "Stop after this many evaluations, all islands together (0: no limit)")
+      ->capture_default_str();
+  cmd.add_option("--target", a.stop.target_fitness, "Stop at this training fitness or better (0 is perfect)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e9));
+  cmd.add_option("--time-limit", a.stop.time_limit_seconds, "Stop after this many seconds (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--fitness", a.fitness, "mcc (Type B, masks) or mae (Type A, target images); default from the dataset")
+      ->check(CLI::IsMember({"mcc", "mae"}));
+  cmd.add_option("--graph-length", a.graph_length, "Nodes in the genome")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd.add_option("--seed", a.seed, "Random seed; the same seed on one island gives the same run")->capture_default_str();
+}
+
+Dataset load_dataset_args(const DatasetArgs& a) {
+  LoadOptions load;
+  load.resize = parse_size(a.resize);
+  load.name_prefix = a.prefix;
+  load.train_count = a.train_count;
+  const std::filesystem::path root(a.folder);
+  if (a.validation_count) {
+    load.validation_count = *a.validation_count;
+  } else if (!std::filesystem::is_directory(root / "validation")) {
+    // Keep a validation set apart by default: half of the images, when there is no validation/ folder.
+    load.validation_count = count_images(root / "images") / 2;
+  }
+  Dataset dataset = load_dataset(root, load);
+  for (const std::string& w : dataset.warnings) std::cerr << "cgpip: warning: " << w << "\n";
+  std::cerr << "cgpip: " << dataset.name << ": " << dataset.train.size() << " training and " << dataset.validation.size()
+            << " validation images, " << dataset.plane_count() << " planes\n";
+  return dataset;
+}
+
+FitnessType fitness_of(const JobArgs& a, const Dataset& dataset) {
+  if (a.fitness.empty()) return dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae;
+  const auto type = parse_fitness_type(a.fitness);
+  if (!type) throw UsageError("--fitness must be mcc or mae, got '" + a.fitness + "'");
+  return *type;
+}
+
+}  // namespace cgpip

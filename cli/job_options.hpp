@@ -1,0 +1,40 @@
+#pragma once
+// The options that `cgpip train` and `cgpip submit` share: which images, and how the job runs.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/island/fitness.hpp"
+#include "cgpip/server/stop_criteria.hpp"
+
+namespace cgpip {
+
+struct DatasetArgs {
+  std::string folder;
+  std::string resize;
+  std::string prefix;
+  std::size_t train_count = 0;
+  std::optional<std::size_t> validation_count;
+};
+
+struct JobArgs {
+  StopCriteria stop;
+  std::string fitness;  // empty: from the dataset
+  int graph_length = 50;
+  std::uint64_t seed = 1;
+};
+
+void add_dataset_options(CLI::App& cmd, DatasetArgs& args);
+void add_job_options(CLI::App& cmd, JobArgs& args);
+
+// Loads the dataset as the options say (half of the images kept for validation when there is no
+// validation/ folder), prints its warnings and a one-line description.
+Dataset load_dataset_args(const DatasetArgs& args);
+// The fitness type: the one asked for, or mcc for masks and mae for target images.
+FitnessType fitness_of(const JobArgs& args, const Dataset& dataset);
+
+}  // namespace cgpip

@@ -1,0 +1,126 @@
+// `cgpip status`, `cgpip wait` and `cgpip cancel`: a job's state, as the server reports it.
+
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "cgpip/transport/dds_control_client.hpp"
+#include "commands.hpp"
+#include "dds_options.hpp"
+#include "stop_signal.hpp"
+
+namespace cgpip {
+
+namespace {
+
+struct JobStateArgs {
+  std::optional<std::int64_t> job;
+  bool json = false;
+  double timeout = 10;
+  DdsArgs dds;
+};
+
+std::chrono::milliseconds timeout_of(const JobStateArgs& a) {
+  return std::chrono::milliseconds(static_cast<long>(a.timeout * 1000));
+}
+
+std::string number(const nlohmann::json& v, int precision) {
+  if (!v.is_number()) return "-";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(precision) << v.get<double>();
+  return o.str();
+}
+
+void print_table(const nlohmann::json& jobs) {
+  std::cout << std::left << std::setw(5) << "ID" << std::setw(22) << "NAME" << std::setw(11) << "STATE" << std::right
+            << std::setw(11) << "EVALS" << std::setw(9) << "BEST" << std::setw(8) << "TRAIN" << std::setw(8) << "VAL"
+            << std::setw(9) << "ISLANDS" << std::setw(9) << "SECONDS" << "  REASON\n";
+  for (const auto& j : jobs) {
+    std::cout << std::left << std::setw(5) << j.value("id", 0) << std::setw(22) << j.value("name", "").substr(0, 21)
+              << std::setw(11) << j.value("state", "") << std::right << std::setw(11) << j.value("evaluations", 0)
+              << std::setw(9) << number(j["best_fitness"], 4) << std::setw(8) << number(j["training_score"], 3)
+              << std::setw(8) << number(j["validation_score"], 3) << std::setw(9) << j["islands"].size() << std::setw(9)
+              << number(j["seconds"], 0) << "  " << j.value("stop_reason", "") << "\n";
+  }
+}
+
+void status(const JobStateArgs& a) {
+  DdsParticipant participant(a.dds);
+  transport::DdsControlClient client(participant.get(), timeout_of(a));
+  const nlohmann::json jobs = client.status(a.job);
+  if (a.json)
+    std::cout << jobs.dump(2) << "\n";
+  else
+    print_table(jobs);
+}
+
+// Polls until the job ends; a server that is away (restarting) is waited for.
+void wait(const JobStateArgs& a) {
+  const auto& stop = stop_requested();
+  DdsParticipant participant(a.dds);
+  transport::DdsControlClient client(participant.get(), timeout_of(a));
+  std::string last;
+  bool away = false;
+  while (!stop) {
+    try {
+      const nlohmann::json job = client.status(a.job).at(0);
+      away = false;
+      const std::string state = job.value("state", "");
+      std::ostringstream line;
+      line << "job " << *a.job << " " << state << ": " << job.value("evaluations", 0) << " evaluations, best "
+           << number(job["best_fitness"], 4) << ", validation " << number(job["validation_score"], 3) << ", "
+           << job["islands"].size() << " islands";
+      if (line.str() != last) std::cerr << "cgpip: " << line.str() << "\n";
+      last = line.str();
+      if (state != "running" && state != "queued") {
+        std::cout << state << "\n";
+        if (state != "done") throw ExitStatus{3};
+        return;
+      }
+    } catch (const transport::ControlError& e) {
+      if (!away) std::cerr << "cgpip: " << e.what() << "; still waiting\n";
+      away = true;
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  throw ExitStatus{130};
+}
+
+void cancel(const JobStateArgs& a) {
+  DdsParticipant participant(a.dds);
+  transport::DdsControlClient client(participant.get(), timeout_of(a));
+  client.cancel(*a.job);
+  std::cout << "job " << *a.job << " cancelled\n";
+}
+
+CLI::App* add(CLI::App& app, const char* name, const char* help, const std::shared_ptr<JobStateArgs>& args,
+              bool job_required) {
+  auto* cmd = app.add_subcommand(name, help);
+  auto* job = cmd->add_option("JOB", args->job, "Job id");
+  if (job_required) job->required();
+  cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server's answer")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  add_dds_options(*cmd, args->dds);
+  return cmd;
+}
+
+}  // namespace
+
+void add_job_state_commands(CLI::App& app) {
+  auto status_args = std::make_shared<JobStateArgs>();
+  auto* s = add(app, "status", "Show every job, or one: state, evaluations, best, islands", status_args, false);
+  s->add_flag("--json", status_args->json, "Print JSON instead of a table");
+  s->callback([status_args] { status(*status_args); });
+
+  auto wait_args = std::make_shared<JobStateArgs>();
+  add(app, "wait", "Wait until a job ends; prints its final state (exit 0: done, 3: cancelled)", wait_args, true)
+      ->callback([wait_args] { wait(*wait_args); });
+
+  auto cancel_args = std::make_shared<JobStateArgs>();
+  add(app, "cancel", "Stop a job now; its islands move to other jobs", cancel_args, true)
+      ->callback([cancel_args] { cancel(*cancel_args); });
+}
+
+}  // namespace cgpip

@@ -1,0 +1,54 @@
+#include <iostream>
+
+#include "cgpip/transport/dds_control_client.hpp"
+#include "commands.hpp"
+#include "dds_options.hpp"
+#include "job_options.hpp"
+
+namespace cgpip {
+
+namespace {
+
+struct SubmitArgs {
+  DatasetArgs dataset;
+  JobArgs job;
+  std::string name;
+  std::optional<std::int64_t> seed_from;
+  double timeout = 30;
+  DdsArgs dds;
+};
+
+void run(const SubmitArgs& args) {
+  const Dataset dataset = load_dataset_args(args.dataset);
+  JobSettings settings;
+  settings.fitness = fitness_of(args.job, dataset);
+  settings.stop = args.job.stop;
+  settings.graph_length = args.job.graph_length;
+  settings.seed = args.job.seed;
+  DdsParticipant participant(args.dds);
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout * 1000));
+  transport::DdsControlClient client(participant.get(), timeout);
+  if (!client.wait_for_server(timeout))
+    throw std::runtime_error("no cgpip server found on DDS domain " + std::to_string(args.dds.domain) + " within " +
+                             std::to_string(static_cast<int>(args.timeout)) + " s (is `cgpip server` running?)");
+  const std::int64_t id = client.submit(args.name.empty() ? dataset.name : args.name, settings, dataset, args.seed_from);
+  std::cerr << "cgpip: submitted job " << id << "\n";
+  std::cout << id << "\n";
+}
+
+}  // namespace
+
+void add_submit_command(CLI::App& app) {
+  auto args = std::make_shared<SubmitArgs>();
+  auto* cmd = app.add_subcommand("submit", "Send a dataset to the server as a new training job; prints the job id");
+  cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  add_dataset_options(*cmd, args->dataset);
+  cmd->add_option("--name", args->name, "Job name (default: the dataset's)");
+  add_job_options(*cmd, args->job);
+  cmd->add_option("--seed-from", args->seed_from, "Start from this job's best individual (retrain with new images)");
+  cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server")->capture_default_str()->check(CLI::PositiveNumber);
+  add_dds_options(*cmd, args->dds);
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace cgpip

@@ -1,0 +1,62 @@
+#pragma once
+// A server, an island process and a control client on one loopback DDS domain, each on its own
+// participant as if in separate processes, around a Cluster on a fresh job store.
+
+#include <chrono>
+#include <functional>
+#include <thread>
+
+#include <dds/dds.h>
+
+#include "cgpip/server/cluster.hpp"
+#include "cgpip/transport/dds_cluster_server.hpp"
+#include "cgpip/transport/loopback_domain.hpp"
+#include "support/demo_samples.hpp"
+#include "support/temp_dir.hpp"
+
+namespace cgpip::test {
+
+struct DdsDomain {
+  dds_entity_t domain;
+  explicit DdsDomain(dds_domainid_t id) : domain(transport::create_loopback_domain(id)) {}
+  ~DdsDomain() { dds_delete(domain); }
+  dds_entity_t participant(dds_domainid_t id) const { return dds_create_participant(id, nullptr, nullptr); }
+};
+
+struct ClusterServer {
+  TempDir dir{"dds_cluster"};
+  JobStore store{dir.path() / "jobs.db"};
+  Cluster cluster;
+  transport::DdsClusterServer server;
+  ClusterServer(dds_entity_t participant, double island_timeout_seconds = 30.0)
+      : cluster(store, ClusterOptions{island_timeout_seconds, {}}), server(participant, cluster) {}
+};
+
+// Polls `done` every 10 ms for at most `limit`; returns whether it became true.
+inline bool eventually(const std::function<bool()>& done, std::chrono::milliseconds limit = std::chrono::seconds(10)) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+inline Dataset small_dataset() {
+  Dataset d;
+  d.name = "demo";
+  d.kind = TargetKind::mask;
+  d.train = demo_samples(0, 3, {64, 48});
+  d.validation = demo_samples(7, 1, {64, 48});
+  return d;
+}
+
+inline JobSettings small_job(std::uint64_t max_evaluations = 400) {
+  JobSettings s;
+  s.graph_length = 15;
+  s.sync_interval = 5;
+  s.stop.max_evaluations = max_evaluations;
+  return s;
+}
+
+}  // namespace cgpip::test

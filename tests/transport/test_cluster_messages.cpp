@@ -1,0 +1,360 @@
+#include <catch2/catch.hpp>
+
+#include <cstring>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/transport/cluster_messages.hpp"
+#include "support/demo_samples.hpp"
+
+using namespace cgpip;
+using namespace cgpip::transport;
+
+namespace {
+
+Dataset demo_dataset(TargetKind kind = TargetKind::mask) {
+  Dataset d;
+  d.name = "demo";
+  d.kind = kind;
+  d.train = test::demo_samples(0, 2, {64, 48});
+  d.validation = test::demo_samples(5, 1, {64, 48});
+  if (kind == TargetKind::image)
+    for (auto* part : {&d.train, &d.validation})
+      for (Sample& s : *part) {
+        s.planes[0].convertTo(s.target, CV_32F);  // a grey target image, 0..255
+      }
+  return d;
+}
+
+bool same(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
+}
+
+ControlRequest received(ControlRequest sent) {
+  sent.client = "ctl-test";
+  WireText text;
+  cgpip_msg_ControlRequest m;
+  to_message(sent, text, m);
+  return from_message(m);
+}
+
+JobResult some_result() {
+  Rng rng(4);
+  JobResult r;
+  r.record = {9, "cells", "done", to_json(JobSettings{}), 3};
+  r.settings.graph_length = 20;
+  r.progress = {400, 1.5, 2, "max evaluations", 0.8, 0.6};
+  r.best = StoredBest{random_genome(20, 7, rng), 0.1875, 320, 1.25};
+  r.history = {{0.5, 40, "a-0", 0.5, 0.5, 0.25, true}, {1.0, 80, "a-1", 0.3, 0.1875, 0.5, true}};
+  r.dataset = demo_dataset();
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("job, shard, assignment and heartbeat messages round-trip") {
+  JobNotice job{12, "cells", true, JobSettings{}, TargetKind::image, 3};
+  job.settings.graph_length = 33;
+  WireText text;
+  cgpip_msg_JobInfo jm;
+  to_message(job, text, jm);
+  const JobNotice j = from_message(jm);
+  CHECK(j.job == 12);
+  CHECK(j.name == "cells");
+  CHECK(j.running);
+  CHECK(j.settings.graph_length == 33);
+  CHECK(j.kind == TargetKind::image);
+  CHECK(j.training_shards == 3);
+
+  const std::vector<EncodedShard> shards = encode_dataset(demo_dataset(), false);
+  REQUIRE(shards.size() == 2);
+  cgpip_msg_Shard sm;
+  to_message(12, 2, shards[1], text, sm);
+  const ShardNotice s = from_message(sm);
+  CHECK(s.job == 12);
+  CHECK(s.count == 2);
+  CHECK(s.shard.index == 1);
+  CHECK(s.shard.name == shards[1].name);
+  CHECK(s.shard.image_png == shards[1].image_png);
+  CHECK(s.shard.target_png == shards[1].target_png);
+
+  cgpip_msg_Assignment am;
+  to_message(AssignmentNotice{"host/island-1", 12}, text, am);
+  CHECK(from_message(am).island == "host/island-1");
+  CHECK(from_message(am).job == 12);
+
+  cgpip_msg_IslandStatus hm;
+  to_message(IslandHeartbeat{"host/island-1", 12, 4000, 0.25}, text, hm);
+  const IslandHeartbeat h = from_message(hm);
+  CHECK(h.island == "host/island-1");
+  CHECK(h.evaluations == 4000);
+  CHECK(h.fitness == 0.25);
+}
+
+TEST_CASE("a dataset survives the submit request, Type A and Type B") {
+  for (const TargetKind kind : {TargetKind::mask, TargetKind::image}) {
+    const Dataset d = demo_dataset(kind);
+    JobSettings settings;
+    settings.fitness = kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae;
+    settings.stop.max_evaluations = 400;
+    const SubmitRequest s = submit_of(received(submit_request("cells", settings, d, 3)));
+    CHECK(s.name == "cells");
+    CHECK(s.seed_from == 3);
+    CHECK(s.settings.fitness == settings.fitness);
+    CHECK(s.settings.stop.max_evaluations == 400);
+    CHECK(s.dataset.kind == kind);
+    REQUIRE(s.dataset.train.size() == 2);
+    REQUIRE(s.dataset.validation.size() == 1);
+    for (std::size_t i = 0; i < 2; ++i) {
+      CHECK(s.dataset.train[i].name == d.train[i].name);
+      CHECK(same(s.dataset.train[i].frame, d.train[i].frame));
+      CHECK(s.dataset.train[i].planes.size() == 7);
+      CHECK(same(s.dataset.train[i].planes[3], d.train[i].planes[3]));
+      cv::Mat expected = d.train[i].target;
+      if (kind == TargetKind::image) d.train[i].target.convertTo(expected, CV_8U), expected.convertTo(expected, CV_32F);
+      CHECK(same(s.dataset.train[i].target, expected));
+    }
+  }
+}
+
+TEST_CASE("a job result survives the result reply") {
+  const JobResult r = some_result();
+  ControlReply reply{"ctl-1", 4, true, "", result_body(r), encode_dataset(r.dataset)};
+  WireText text;
+  cgpip_msg_ControlReply m;
+  to_message(reply, text, m);
+  const JobResult back = result_of(from_message(m, kMaxResultBodyBytes));
+  CHECK(back.record.id == 9);
+  CHECK(back.record.name == "cells");
+  CHECK(back.record.state == "done");
+  CHECK(back.record.shards == 3);
+  CHECK(back.settings.graph_length == 20);
+  CHECK(back.progress.evaluations == 400);
+  CHECK(back.progress.stop_reason == "max evaluations");
+  CHECK(back.progress.validation_score == 0.6);
+  REQUIRE(back.best);
+  CHECK(back.best->genome == r.best->genome);
+  CHECK(back.best->fitness == 0.1875);
+  CHECK(back.best->evaluations == 320);
+  REQUIRE(back.history.size() == 2);
+  CHECK(back.history[1].island == "a-1");
+  CHECK(back.history[1].best_fitness == 0.1875);
+  CHECK(back.history[1].improved);
+  CHECK(back.dataset.train.size() == 2);
+  CHECK(back.dataset.validation.size() == 1);
+  CHECK(same(back.dataset.validation[0].target, r.dataset.validation[0].target));
+}
+
+TEST_CASE("malformed cluster messages are refused with the field named") {
+  WireText text;
+  const std::vector<EncodedShard> shards = encode_dataset(demo_dataset(), false);
+
+  SECTION("job notices") {
+    cgpip_msg_JobInfo m;
+    to_message(JobNotice{3, "cells", true, JobSettings{}, TargetKind::mask, 2}, text, m);
+    cgpip_msg_JobInfo bad = m;
+    bad.version = 7;
+    CHECK_THROWS_WITH(from_message(bad), Catch::Contains("protocol version 7"));
+    bad = m;
+    bad.job = 0;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("job:"));
+    bad = m;
+    bad.state = text.text("paused");
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("state:"));
+    bad = m;
+    bad.settings = text.text("{\"graph_length\": 0}");
+    CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings") && Catch::Contains("graph_length"));
+    bad.settings = text.text("{\"graph_length\": ");
+    CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings: not valid JSON"));
+    bad.settings = text.text(std::string(kMaxJsonBytes + 1, ' '));
+    CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings: longer than"));
+    bad = m;
+    bad.kind = text.text("video");
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("kind:"));
+    bad = m;
+    bad.training_shards = 0;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("training_shards:"));
+    bad.training_shards = kMaxShards + 1;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("training_shards:"));
+    bad = m;
+    bad.name = nullptr;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("name: missing"));
+    bad.name = text.text(std::string(kMaxNameBytes + 1, 'n'));
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("name: longer than"));
+    bad.name = text.text("../etc");
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("name:"));
+  }
+
+  SECTION("shards") {
+    cgpip_msg_Shard m;
+    to_message(3, 2, shards[0], text, m);
+    cgpip_msg_Shard bad = m;
+    bad.index = 2;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("index:"));
+    bad = m;
+    bad.count = 0;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("count:"));
+    bad.count = kMaxShards + 1;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("count:"));
+    bad = m;
+    bad.job = -1;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("job:"));
+    bad = m;
+    bad.data.validation = true;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("data.validation:"));
+    bad = m;
+    bad.data.image._length = 0;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("data.image: empty"));
+    bad.data.image._length = kMaxPngBytes + 1;  // the length is checked before a byte is read
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("data.image: larger than"));
+    bad = m;
+    bad.data.target._buffer = nullptr;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("data.target: missing"));
+    bad = m;
+    bad.data.name = text.text("a/b");
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("data.name:"));
+  }
+
+  SECTION("assignments and heartbeats") {
+    cgpip_msg_Assignment a;
+    to_message(AssignmentNotice{"i-1", 3}, text, a);
+    cgpip_msg_Assignment bad_a = a;
+    bad_a.job = -3;
+    CHECK_THROWS_WITH(from_message(bad_a), Catch::StartsWith("job:"));
+    bad_a = a;
+    bad_a.island = text.text("");
+    CHECK_THROWS_WITH(from_message(bad_a), Catch::StartsWith("island: empty"));
+    bad_a.island = text.text(std::string(kMaxIdBytes + 1, 'i'));
+    CHECK_THROWS_WITH(from_message(bad_a), Catch::StartsWith("island: longer than"));
+
+    cgpip_msg_IslandStatus h;
+    to_message(IslandHeartbeat{"i-1", 3, 10, 0.5}, text, h);
+    cgpip_msg_IslandStatus bad_h = h;
+    bad_h.version = 0;
+    CHECK_THROWS_WITH(from_message(bad_h), Catch::Contains("protocol version 0"));
+    bad_h = h;
+    bad_h.fitness = std::nan("");
+    CHECK_THROWS_WITH(from_message(bad_h), Catch::Contains("fitness"));
+    bad_h = h;
+    bad_h.island = nullptr;
+    CHECK_THROWS_WITH(from_message(bad_h), Catch::StartsWith("island: missing"));
+  }
+
+  SECTION("control requests") {
+    ControlRequest r;
+    r.client = "ctl-1";
+    r.seq = 1;
+    r.command = ControlCommand::cancel;
+    r.job = 4;
+    cgpip_msg_ControlRequest m;
+    to_message(r, text, m);
+    CHECK(from_message(m).job == 4);
+    cgpip_msg_ControlRequest bad = m;
+    bad.command = text.text("reboot");
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("command:"));
+    bad = m;
+    bad.job = 0;
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("job:"));
+    bad = m;
+    bad.client = text.text(std::string(kMaxIdBytes + 1, 'c'));
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("client: longer than"));
+    bad = m;
+    bad.body = text.text("{\"a\": [1, 2");
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("body: not valid JSON"));
+    bad.body = text.text(std::string(kMaxJsonBytes + 1, ' '));
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("body: longer than"));
+
+    // Sequence lengths are checked before anything in them is read.
+    std::vector<cgpip_msg_ShardData> many(kMaxShards + 1);
+    bad = m;
+    bad.shards._buffer = many.data();
+    bad.shards._length = static_cast<std::uint32_t>(many.size());
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("shards:") && Catch::Contains("more than 1000"));
+    std::vector<cgpip_msg_ShardData> big(17);
+    for (auto& s : big) s.image._length = static_cast<std::uint32_t>(kMaxPngBytes);
+    bad.shards._buffer = big.data();
+    bad.shards._length = static_cast<std::uint32_t>(big.size());
+    CHECK_THROWS_WITH(from_message(bad), Catch::StartsWith("shards: more than"));
+  }
+
+  SECTION("submit requests") {
+    JobSettings settings;
+    const ControlRequest good = submit_request("cells", settings, demo_dataset(), std::nullopt);
+    CHECK_NOTHROW(submit_of(received(good)));
+
+    ControlRequest r = good;
+    r.body["settings"]["graph_length"] = -5;
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("body.settings:") && Catch::Contains("graph_length"));
+    r = good;
+    r.body["settings"]["fitness"] = "psnr";
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("body.settings:") && Catch::Contains("fitness"));
+    r = good;
+    r.body.erase("name");
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("body.name: missing"));
+    r = good;
+    r.body["seed_from"] = -2;
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("body.seed_from:"));
+    r = good;
+    r.body["kind"] = 3;
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("body.kind: not a string"));
+
+    r = good;
+    r.shards[1].image_png.resize(r.shards[1].image_png.size() / 2);  // truncated
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards[1].image: not a decodable"));
+    r = good;
+    r.shards[0].target_png.assign(100, 0x42);
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards[0].target: not a PNG"));
+    r = good;
+    r.shards[0].image_png[16] = 0x7f;  // a header that claims about 2 billion columns
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards[0].image:") && Catch::Contains("pixels"));
+    r = good;
+    cv::Mat small(8, 8, CV_8UC1, cv::Scalar(255));
+    cv::imencode(".png", small, r.shards[0].target_png);
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards[0].target: not the size"));
+    r = good;
+    cv::Mat colour_target(48, 64, CV_8UC3, cv::Scalar(1, 2, 3));
+    cv::imencode(".png", colour_target, r.shards[0].target_png);
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards[0].target: not an 8-bit grey"));
+    r = good;
+    cv::Mat deep(48, 64, CV_16UC1, cv::Scalar(1000));
+    cv::imencode(".png", deep, r.shards[0].image_png);
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards[0].image: not an 8-bit"));
+    r = good;
+    for (EncodedShard& s : r.shards) s.validation = true;
+    CHECK_THROWS_WITH(submit_of(received(r)), Catch::StartsWith("shards: no training image"));
+  }
+
+  SECTION("result replies") {
+    const JobResult result = some_result();
+    ControlReply good{"ctl-1", 4, true, "", result_body(result), encode_dataset(result.dataset)};
+    auto through = [&](const ControlReply& r, std::size_t limit = kMaxResultBodyBytes) {
+      WireText t;
+      cgpip_msg_ControlReply m;
+      to_message(r, t, m);
+      return result_of(from_message(m, limit));
+    };
+    CHECK_NOTHROW(through(good));
+
+    ControlReply r = good;
+    Genome out_of_range = result.best->genome;
+    out_of_range.nodes[3].params.p1 = 99;
+    r.body["best"]["genome"] = genome_to_json(out_of_range).dump();
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.best:") && Catch::Contains("nodes[3].p1"));
+    r.body["best"]["genome"] = std::string(kMaxGenomeBytes + 1, ' ');
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.best.genome: longer than"));
+    r = good;
+    r.body["best"]["fitness"] = -1.0;
+    CHECK_THROWS_WITH(through(r), Catch::Contains("fitness"));
+    r = good;
+    r.body["history"][1]["evaluations"] = -4;
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.history[1].evaluations: not a count"));
+    r = good;
+    r.body["progress"].erase("seconds");
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.progress.seconds: missing"));
+    r = good;
+    r.body["pad"] = std::string(kMaxJsonBytes, 'x');
+    CHECK_THROWS_WITH(through(r, kMaxJsonBytes), Catch::StartsWith("body: longer than"));
+    CHECK_NOTHROW(through(r));
+  }
+}

@@ -1,0 +1,207 @@
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <limits>
+
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/dds_control_client.hpp"
+#include "cgpip/transport/dds_job_source.hpp"
+#include "cgpip/transport/dds_sync.hpp"
+#include "dds_cluster_fixture.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+using namespace cgpip::transport;
+
+namespace {
+
+// Writes raw messages of one topic, as anyone on the domain could.
+class Forger {
+ public:
+  Forger(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* topic, bool with_lease = false) {
+    const dds_entity_t t = dds_create_topic(participant, type, topic, nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    // The server's heartbeat reader asks for a short lease; a writer offering none would not match.
+    if (with_lease) dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(1000));
+    writer_ = dds_create_writer(participant, t, q, nullptr);
+    dds_delete_qos(q);
+  }
+  bool matched() const {
+    return eventually([&] {
+      dds_publication_matched_status_t s{};
+      dds_get_publication_matched_status(writer_, &s);
+      return s.current_count > 0;
+    });
+  }
+  template <typename Message>
+  void send(const Message& m) const {
+    REQUIRE(dds_write(writer_, &m) == DDS_RETCODE_OK);
+  }
+
+ private:
+  dds_entity_t writer_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("the cluster server counts forged messages, answers none wrongly and changes no job") {
+  const dds_domainid_t id = 42;
+  DdsDomain dds(id);
+  ClusterServer server(dds.participant(id));
+  const std::int64_t job = server.cluster.submit("real", small_job(0), small_dataset());
+  const dds_entity_t forger = dds.participant(id);
+  Forger controls(forger, &cgpip_msg_ControlRequest_desc, kControlRequestTopic);
+  Forger heartbeats(forger, &cgpip_msg_IslandStatus_desc, kIslandTopic, true);
+  Forger syncs(forger, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic);
+  // Rejected requests are answered too, so a client learns why.
+  const dds_entity_t replies = dds_create_reader(
+      forger, dds_create_topic(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic, nullptr, nullptr), nullptr, nullptr);
+  REQUIRE(controls.matched());
+  REQUIRE(heartbeats.matched());
+  REQUIRE(syncs.matched());
+  WireText text;
+
+  // Control requests, each from its own client id so none replaces another in the reader.
+  ControlRequest submit = submit_request("forged", small_job(), small_dataset(), std::nullopt);
+  cgpip_msg_ControlRequest m;
+  submit.client = "f-version";
+  to_message(submit, text, m);
+  m.version = 2;
+  controls.send(m);
+  submit.client = "f-png";
+  submit.shards[1].image_png.resize(60);
+  to_message(submit, text, m);
+  controls.send(m);
+  submit = submit_request("forged", small_job(), small_dataset(), std::nullopt);
+  submit.client = "f-settings";
+  submit.body["settings"]["sync_interval"] = 0;
+  to_message(submit, text, m);
+  controls.send(m);
+  submit.client = "f-count";
+  to_message(submit, text, m);
+  std::vector<cgpip_msg_ShardData> many(kMaxShards + 1);
+  for (auto& s : many) s.name = text.text("x");
+  m.shards._buffer = many.data();
+  m.shards._length = m.shards._maximum = static_cast<std::uint32_t>(many.size());
+  controls.send(m);
+
+  // Heartbeats.
+  cgpip_msg_IslandStatus h;
+  to_message(IslandHeartbeat{"f-h1", job, 10, 0.5}, text, h);
+  h.version = 0;
+  heartbeats.send(h);
+  to_message(IslandHeartbeat{"f-h2", job, 10, 0.5}, text, h);
+  h.fitness = -std::numeric_limits<double>::infinity();
+  heartbeats.send(h);
+  to_message(IslandHeartbeat{std::string(kMaxIdBytes + 1, 'h'), job, 10, 0.5}, text, h);
+  heartbeats.send(h);
+
+  // Syncs: the version, an oversized genome, genes out of range, and a claim better than the truth.
+  Rng rng(5);
+  SyncRequest honest{"f-s", random_genome(15, 7, rng), 0.0, 10};
+  MessageText sync_text;
+  cgpip_msg_SyncRequest s;
+  auto send_sync = [&](cgpip_msg_SyncRequest msg, std::string island) {
+    msg.island = island.data();
+    syncs.send(msg);
+  };
+  to_message(honest, job, 1, sync_text, s);
+  cgpip_msg_SyncRequest bad = s;
+  bad.version = 9;
+  send_sync(bad, "f-s1");
+  std::string huge(kMaxGenomeBytes + 1, ' ');
+  bad = s;
+  bad.genome = huge.data();
+  send_sync(bad, "f-s2");
+  Genome out_of_range = honest.best;
+  out_of_range.nodes[2].connections[0] = 999;
+  std::string forged_genes = genome_to_json(out_of_range).dump();
+  bad = s;
+  bad.genome = forged_genes.data();
+  send_sync(bad, "f-s3");
+  send_sync(s, "f-s4");
+
+  CHECK(eventually([&] {
+    const ServerCounters c = server.server.counters();
+    return c.controls_rejected == 4 && c.heartbeats_rejected == 3 && c.syncs_rejected == 3 && c.syncs_served == 1;
+  }));
+  const ServerCounters c = server.server.counters();
+  int refusals = 0;
+  void* samples[8] = {};
+  dds_sample_info_t infos[8];
+  eventually([&] {
+    const dds_return_t n = dds_take(replies, samples, infos, 8, 8);
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto& reply = *static_cast<const cgpip_msg_ControlReply*>(samples[i]);
+      if (!infos[i].valid_data) continue;
+      CHECK_FALSE(reply.ok);
+      CHECK_THAT(std::string(reply.error), Catch::StartsWith("rejected: "));
+      ++refusals;
+    }
+    if (n > 0) dds_return_loan(replies, samples, n);
+    return refusals == 4;
+  });
+  CHECK(refusals == 4);
+  CHECK(c.controls_rejected == 4);
+  CHECK(c.controls_served == 0);
+  CHECK(c.heartbeats_rejected == 3);
+  CHECK(c.syncs_rejected == 3);
+  CHECK(c.syncs_served == 1);
+
+  // Nothing changed: no new job, no best, no island; the false claim was caught by re-evaluation.
+  CHECK(server.cluster.status().size() == 1);
+  CHECK_FALSE(server.cluster.result(job).best);
+  CHECK(server.cluster.snapshot(job)->rejected_claims == 1);
+  CHECK(server.cluster.assignments().empty());
+
+  // And the server still serves an honest client.
+  DdsControlClient control(dds.participant(id), std::chrono::seconds(5));
+  CHECK(control.status(job)[0]["state"] == "running");
+}
+
+TEST_CASE("an island process drops forged jobs and images and keeps its islands idle") {
+  const dds_domainid_t id = 44;
+  DdsDomain dds(id);
+  const dds_entity_t forger = dds.participant(id);
+  // The forger's writers stand in for a server: transient-local, as the source's readers ask.
+  auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+    const dds_entity_t w = dds_create_writer(forger, dds_create_topic(forger, type, name, nullptr, nullptr), q, nullptr);
+    dds_delete_qos(q);
+    return w;
+  };
+  const dds_entity_t jobs = writer(&cgpip_msg_JobInfo_desc, kJobTopic);
+  const dds_entity_t shards = writer(&cgpip_msg_Shard_desc, kShardTopic);
+  const dds_entity_t assignments = writer(&cgpip_msg_Assignment_desc, kAssignmentTopic);
+  WireText text;
+
+  // Job 1: settings out of range. Job 2: valid, but its only image is not a PNG.
+  cgpip_msg_JobInfo j;
+  to_message(JobNotice{1, "bad-settings", true, small_job(), TargetKind::mask, 1}, text, j);
+  j.settings = text.text("{\"graph_length\": 0}");
+  dds_write(jobs, &j);
+  to_message(JobNotice{2, "bad-image", true, small_job(), TargetKind::mask, 1}, text, j);
+  dds_write(jobs, &j);
+  EncodedShard broken = encode_dataset(small_dataset(), false)[0];
+  broken.image_png.assign(500, 7);
+  cgpip_msg_Shard sm;
+  to_message(2, 1, broken, text, sm);
+  dds_write(shards, &sm);
+  cgpip_msg_Assignment a;
+  to_message(AssignmentNotice{"i-0", 2}, text, a);
+  dds_write(assignments, &a);
+  to_message(AssignmentNotice{"i-1", 1}, text, a);
+  dds_write(assignments, &a);
+
+  // Joining late, the source still gets all of it (transient-local).
+  DdsJobSource source(dds.participant(id));
+  CHECK(eventually([&] { return source.counters().messages_rejected == 2; }));
+  CHECK_FALSE(source.assigned("i-0"));
+  CHECK_FALSE(source.assigned("i-1"));
+}

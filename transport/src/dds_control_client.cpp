@@ -1,0 +1,154 @@
+#include "cgpip/transport/dds_control_client.hpp"
+
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#include "cgpip/transport/cluster_messages.hpp"
+#include "dds_entities.hpp"
+#include "qos.hpp"
+
+namespace cgpip::transport {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Unique among the clients of the domain, so a reply is never taken for another client's.
+std::string new_client_id() {
+  std::random_device device;
+  std::ostringstream id;
+  id << "ctl-" << ::getpid() << "-" << std::hex << device() << device();
+  return id.str();
+}
+
+}  // namespace
+
+struct DdsControlClient::Impl {
+  Impl(dds_entity_t participant, std::chrono::milliseconds timeout);
+  ~Impl();
+  ControlReply request(ControlRequest request, std::size_t body_limit = kMaxJsonBytes);
+  [[noreturn]] void no_server() const;
+
+  std::chrono::milliseconds timeout;
+  dds_domainid_t domain = 0;
+  std::string client = new_client_id();
+  std::uint64_t seq = 0;
+  dds_entity_t writer = 0, reader = 0, waitset = 0;
+};
+
+DdsControlClient::Impl::Impl(dds_entity_t participant, std::chrono::milliseconds t) : timeout(t) {
+  dds_get_domainid(participant, &domain);
+  const detail::Qos requests = detail::request_reply_qos(4, DDS_SECS(10));
+  const detail::Qos replies = detail::request_reply_qos(4);
+  writer = detail::writer(participant, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, requests.get());
+  reader = detail::reader(participant, &cgpip_msg_ControlReply_desc, kControlReplyTopic, replies.get());
+  waitset = detail::data_waitset(participant, {reader});
+}
+
+DdsControlClient::Impl::~Impl() {
+  for (const dds_entity_t e : {waitset, reader, writer}) dds_delete(e);
+}
+
+void DdsControlClient::Impl::no_server() const {
+  std::ostringstream m;
+  m << "no cgpip server answered on DDS domain " << domain << " within " << timeout.count() / 1000.0 << " s";
+  throw ControlError(m.str());
+}
+
+ControlReply DdsControlClient::Impl::request(ControlRequest request, std::size_t body_limit) {
+  const auto end = Clock::now() + timeout;
+  while (!detail::matched_both_ways(writer, reader)) {
+    if (Clock::now() >= end) no_server();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  request.client = client;
+  request.seq = ++seq;
+  {
+    WireText text;
+    cgpip_msg_ControlRequest out;
+    to_message(request, text, out);
+    const dds_return_t rc = dds_write(writer, &out);
+    if (rc != DDS_RETCODE_OK) throw ControlError(std::string("cannot send the request: ") + dds_strretcode(rc));
+  }
+  while (Clock::now() < end) {
+    void* samples[1] = {};
+    dds_sample_info_t info;
+    const dds_return_t n = dds_take(reader, samples, &info, 1, 1);
+    if (n <= 0) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - Clock::now());
+      if (left.count() > 0) dds_waitset_wait(waitset, nullptr, 0, left.count());
+      continue;
+    }
+    const auto& m = *static_cast<const cgpip_msg_ControlReply*>(samples[0]);
+    // Replies to other clients, and stale ones, pass by; only this request's reply is read in full.
+    const bool ours = info.valid_data && m.client && client == m.client && m.seq == request.seq;
+    if (!ours) {
+      dds_return_loan(reader, samples, n);
+      continue;
+    }
+    try {
+      ControlReply reply = from_message(m, body_limit);
+      dds_return_loan(reader, samples, n);
+      if (!reply.ok) throw ControlError("the server refused: " + reply.error);
+      return reply;
+    } catch (const MessageError& e) {
+      dds_return_loan(reader, samples, n);
+      throw ControlError(std::string("the server's reply is malformed: ") + e.what());
+    }
+  }
+  no_server();
+}
+
+DdsControlClient::DdsControlClient(dds_entity_t participant, std::chrono::milliseconds timeout)
+    : impl_(std::make_unique<Impl>(participant, timeout)) {}
+
+DdsControlClient::~DdsControlClient() = default;
+
+bool DdsControlClient::wait_for_server(std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  while (!detail::matched_both_ways(impl_->writer, impl_->reader)) {
+    if (Clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+std::int64_t DdsControlClient::submit(const std::string& name, const JobSettings& settings, const Dataset& dataset,
+                                      std::optional<std::int64_t> seed_from) {
+  const ControlReply reply = impl_->request(submit_request(name, settings, dataset, seed_from));
+  const auto job = reply.body.is_object() ? reply.body.find("job") : reply.body.end();
+  if (job == reply.body.end() || !job->is_number_integer() || job->get<std::int64_t>() <= 0)
+    throw ControlError("the server's reply is malformed: body.job: not a job id");
+  return job->get<std::int64_t>();
+}
+
+nlohmann::json DdsControlClient::status(std::optional<std::int64_t> job) {
+  ControlRequest r;
+  r.command = ControlCommand::status;
+  r.job = job.value_or(0);
+  return impl_->request(std::move(r)).body;
+}
+
+void DdsControlClient::cancel(std::int64_t job) {
+  ControlRequest r;
+  r.command = ControlCommand::cancel;
+  r.job = job;
+  impl_->request(std::move(r));
+}
+
+JobResult DdsControlClient::result(std::int64_t job) {
+  ControlRequest r;
+  r.command = ControlCommand::result;
+  r.job = job;
+  const ControlReply reply = impl_->request(std::move(r), kMaxResultBodyBytes);
+  try {
+    return result_of(reply);
+  } catch (const MessageError& e) {
+    throw ControlError(std::string("the server's reply is malformed: ") + e.what());
+  }
+}
+
+}  // namespace cgpip::transport

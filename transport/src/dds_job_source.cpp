@@ -1,0 +1,265 @@
+#include "cgpip/transport/dds_job_source.hpp"
+
+#include <atomic>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/dds_sync.hpp"
+#include "dds_entities.hpp"
+#include "message_checks.hpp"
+#include "qos.hpp"
+
+namespace cgpip::transport {
+
+struct DdsJobSource::Impl {
+  Impl(dds_entity_t participant, std::chrono::milliseconds sync_timeout, std::function<void(const std::string&)> log);
+  ~Impl();
+
+  void run();
+  void take_jobs();
+  void take_shards();
+  void take_assignments();
+  void complete(std::int64_t job);
+  void end(std::int64_t job);
+  void reject(const std::string& what, const char* sender, const MessageError& e) {
+    ++rejected;
+    say("rejected " + what + " from '" + claimed_id(sender) + "': " + e.what());
+  }
+  void say(const std::string& line) const { log ? log(line) : void(std::cerr << "cgpip: " << line << "\n"); }
+
+  dds_entity_t participant;
+  std::chrono::milliseconds sync_timeout;
+  std::function<void(const std::string&)> log;
+  dds_entity_t job_reader = 0, shard_reader = 0, assignment_reader = 0, heartbeat_writer = 0, waitset = 0;
+
+  // A job as it arrives, known to the reader thread only: its notice and its images until all are here.
+  struct Arriving {
+    std::optional<JobNotice> notice;
+    std::map<std::uint32_t, EncodedShard> shards;
+    bool done = false;  // decoded, ended or broken: further shards are ignored
+  };
+  std::map<std::int64_t, Arriving> arriving;
+
+  // What the islands read, under `mutex`: kept small so that still_assigned, called by every island
+  // every generation, costs a lookup.
+  std::mutex mutex;
+  std::map<std::string, std::int64_t> assignments;
+  std::map<std::int64_t, JobBrief> ready;  // running jobs whose images are decoded
+  std::set<std::int64_t> ended;
+
+  std::mutex clients_mutex;
+  std::map<std::pair<std::string, std::int64_t>, std::unique_ptr<DdsSyncClient>> clients;  // per island and job
+
+  std::atomic<std::uint64_t> rejected{0};
+  std::atomic<bool> stop{false};
+  std::thread thread;
+};
+
+DdsJobSource::Impl::Impl(dds_entity_t p, std::chrono::milliseconds timeout, std::function<void(const std::string&)> l)
+    : participant(p), sync_timeout(timeout), log(std::move(l)) {
+  const detail::Qos state = detail::state_qos();
+  const detail::Qos heartbeat = detail::heartbeat_qos();
+  job_reader = detail::reader(p, &cgpip_msg_JobInfo_desc, kJobTopic, state.get());
+  shard_reader = detail::reader(p, &cgpip_msg_Shard_desc, kShardTopic, state.get());
+  assignment_reader = detail::reader(p, &cgpip_msg_Assignment_desc, kAssignmentTopic, state.get());
+  heartbeat_writer = detail::writer(p, &cgpip_msg_IslandStatus_desc, kIslandTopic, heartbeat.get());
+  waitset = detail::data_waitset(p, {job_reader, shard_reader, assignment_reader});
+  thread = std::thread([this] { run(); });
+}
+
+DdsJobSource::Impl::~Impl() {
+  stop = true;
+  thread.join();
+  clients.clear();
+  for (const dds_entity_t e : {waitset, job_reader, shard_reader, assignment_reader, heartbeat_writer}) dds_delete(e);
+}
+
+void DdsJobSource::Impl::run() {
+  while (!stop) {
+    take_jobs();
+    take_shards();
+    take_assignments();
+    // Wakes on data, and every 100 ms to notice a stop.
+    dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(100));
+  }
+}
+
+void DdsJobSource::Impl::take_jobs() {
+  for (;;) {
+    void* samples[8] = {};
+    dds_sample_info_t infos[8];
+    const dds_return_t n = dds_take(job_reader, samples, infos, 8, 8);
+    if (n <= 0) return;
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto& m = *static_cast<const cgpip_msg_JobInfo*>(samples[i]);
+      if (infos[i].valid_data) {
+        try {
+          JobNotice notice = from_message(m);
+          const std::int64_t id = notice.job;
+          if (!notice.running) {
+            end(id);
+          } else if (!arriving[id].notice) {
+            arriving[id].notice = std::move(notice);
+            complete(id);
+          }
+        } catch (const MessageError& e) {
+          reject("a job", m.name, e);
+        }
+      } else if (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED && m.job > 0) {
+        end(m.job);  // the key is all a disposal carries
+      }
+      // NOT_ALIVE_NO_WRITERS: the server is away; its jobs go on until a server says otherwise.
+    }
+    dds_return_loan(job_reader, samples, n);
+  }
+}
+
+void DdsJobSource::Impl::take_shards() {
+  for (;;) {
+    void* samples[4] = {};
+    dds_sample_info_t infos[4];
+    const dds_return_t n = dds_take(shard_reader, samples, infos, 4, 4);
+    if (n <= 0) return;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;  // a disposal: the job's end comes with its notice
+      const auto& m = *static_cast<const cgpip_msg_Shard*>(samples[i]);
+      try {
+        ShardNotice s = from_message(m);
+        Arriving& a = arriving[s.job];
+        if (a.done) continue;
+        if (a.notice && s.count != a.notice->training_shards)
+          throw MessageError("count: " + std::to_string(s.count) + ", the job has " + std::to_string(a.notice->training_shards));
+        const auto index = static_cast<std::uint32_t>(s.shard.index);
+        a.shards[index] = std::move(s.shard);
+        complete(s.job);
+      } catch (const MessageError& e) {
+        reject("an image", m.data.name, e);
+      }
+    }
+    dds_return_loan(shard_reader, samples, n);
+  }
+}
+
+void DdsJobSource::Impl::take_assignments() {
+  for (;;) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(assignment_reader, samples, infos, 16, 16);
+    if (n <= 0) return;
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto& m = *static_cast<const cgpip_msg_Assignment*>(samples[i]);
+      try {
+        if (infos[i].valid_data) {
+          const AssignmentNotice a = from_message(m);
+          std::lock_guard lock(mutex);
+          assignments[a.island] = a.job;
+        } else if (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
+          // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
+          const std::string island = detail::id_of(m.island, "island");
+          std::lock_guard lock(mutex);
+          assignments.erase(island);
+        }
+      } catch (const MessageError& e) {
+        reject("an assignment", m.island, e);
+      }
+    }
+    dds_return_loan(assignment_reader, samples, n);
+  }
+}
+
+// Decodes a job's images once all of them are here, once for every island of this process.
+void DdsJobSource::Impl::complete(std::int64_t id) {
+  Arriving& a = arriving[id];
+  if (a.done || !a.notice || a.shards.size() < a.notice->training_shards) return;
+  const JobNotice& notice = *a.notice;
+  auto training = std::make_shared<std::vector<Sample>>();
+  try {
+    for (const auto& [index, shard] : a.shards) {
+      if (index >= notice.training_shards) throw MessageError("index " + std::to_string(index) + " is beyond the job's images");
+      training->push_back(decode_shard(shard, notice.kind, "images[" + std::to_string(index) + "]"));
+    }
+  } catch (const MessageError& e) {
+    // A broken job is never assigned here; its islands stay idle rather than evolve on wrong images.
+    ++rejected;
+    say("job " + std::to_string(id) + ": " + e.what());
+    a.done = true;
+    a.shards.clear();
+    return;
+  }
+  JobBrief brief;
+  brief.id = id;
+  brief.fitness = notice.settings.fitness;
+  brief.graph_length = notice.settings.graph_length;
+  brief.sync_interval = notice.settings.sync_interval;
+  brief.seed = notice.settings.seed;
+  brief.training = std::move(training);
+  a.done = true;
+  a.shards.clear();
+  std::lock_guard lock(mutex);
+  if (!ended.count(id)) ready[id] = std::move(brief);
+}
+
+// Islands still on the job keep its images through their JobBrief until they leave it.
+void DdsJobSource::Impl::end(std::int64_t id) {
+  Arriving& a = arriving[id];
+  a.done = true;
+  a.notice.reset();
+  a.shards.clear();
+  std::lock_guard lock(mutex);
+  ended.insert(id);
+  ready.erase(id);
+}
+
+DdsJobSource::DdsJobSource(dds_entity_t participant, std::chrono::milliseconds sync_timeout,
+                           std::function<void(const std::string&)> log)
+    : impl_(std::make_unique<Impl>(participant, sync_timeout, std::move(log))) {}
+
+DdsJobSource::~DdsJobSource() = default;
+
+void DdsJobSource::report(const IslandHeartbeat& heartbeat) {
+  WireText text;
+  cgpip_msg_IslandStatus out;
+  to_message(heartbeat, text, out);
+  dds_write(impl_->heartbeat_writer, &out);
+}
+
+std::optional<JobBrief> DdsJobSource::assigned(const std::string& island) {
+  std::lock_guard lock(impl_->mutex);
+  const auto a = impl_->assignments.find(island);
+  if (a == impl_->assignments.end() || a->second == 0) return std::nullopt;
+  const auto job = impl_->ready.find(a->second);
+  if (job == impl_->ready.end()) return std::nullopt;
+  return job->second;
+}
+
+bool DdsJobSource::still_assigned(const std::string& island, std::int64_t job) {
+  std::lock_guard lock(impl_->mutex);
+  const auto a = impl_->assignments.find(island);
+  return a != impl_->assignments.end() && a->second == job && !impl_->ended.count(job);
+}
+
+Coordinator& DdsJobSource::coordinator(const std::string& island, std::int64_t job) {
+  std::lock_guard lock(impl_->clients_mutex);
+  auto& client = impl_->clients[{island, job}];
+  if (!client) {
+    client = std::make_unique<DdsSyncClient>(impl_->participant, job, impl_->sync_timeout);
+    // A new client is not yet matched with the server, and its first sync (which gives a late island
+    // the job's best) would be skipped; discovery on a live network takes milliseconds.
+    client->wait_for_server(std::chrono::seconds(1));
+  }
+  return *client;
+}
+
+JobSourceCounters DdsJobSource::counters() const {
+  JobSourceCounters c;
+  c.messages_rejected = impl_->rejected;
+  std::lock_guard lock(impl_->clients_mutex);
+  for (const auto& [key, client] : impl_->clients) c.sync_timeouts += client->timeouts();
+  return c;
+}
+
+}  // namespace cgpip::transport

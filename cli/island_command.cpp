@@ -39,6 +39,7 @@ void run(const IslandArgs& args) {
   pool.first_stream = std::hash<std::string>{}(pool.id_prefix);
   pool.evaluator.cache = args.cache_mb > 0;
   pool.evaluator.cache_bytes = (args.cache_mb << 20) / static_cast<std::size_t>(args.threads);
+  pool.log = log;
   log(std::to_string(args.threads) + " islands " + pool.id_prefix + "0.." + std::to_string(args.threads - 1) +
       " waiting for jobs on DDS domain " + std::to_string(args.dds.domain) + (args.dds.loopback ? " (loopback)" : ""));
   const IslandPoolReport report = run_island_pool(source, pool, stop);

@@ -46,12 +46,17 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     is.max_generations = settings.max_generations;
     Island island(id, evaluator, source.coordinator(id, brief->id),
                   Rng::derive(brief->seed, settings.first_stream + static_cast<std::uint64_t>(k)), is);
+    if (settings.log) settings.log(id + ": working on job " + std::to_string(brief->id));
     bool moved = false;
     const IslandReport run = island.run([&] {
       report(brief->id, evaluator.stats().evaluations, island.best().fitness());
       moved = !source.still_assigned(id, brief->id);
       return stop || moved;
     });
+    if (settings.log)
+      settings.log(id + ": left job " + std::to_string(brief->id) + " after " + std::to_string(run.generations) +
+                   " generations, " + std::to_string(run.evaluations) + " evaluations, fitness " + std::to_string(run.fitness) +
+                   (moved ? " (moved)" : stop ? " (stopping)" : " (job ended)"));
     totals.runs.push_back(run);
     add_counters(totals.stats, evaluator.stats());
     totals.peak_cache_bytes = std::max(totals.peak_cache_bytes, evaluator.cache().peak_bytes());

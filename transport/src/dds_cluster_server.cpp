@@ -11,6 +11,7 @@
 #include "cgpip/transport/dds_sync.hpp"
 #include "dds_entities.hpp"
 #include "qos.hpp"
+#include "server_presence.hpp"
 
 namespace cgpip::transport {
 
@@ -22,6 +23,8 @@ constexpr auto kTickEvery = std::chrono::milliseconds(200);
 // volatile, so a reply written before that would be lost.
 // Reader and writer of a client are discovered together, so this is a bound rarely reached.
 constexpr auto kReplyMatchWait = std::chrono::seconds(1);
+// Discovery on a network takes well under a second; a server that starts meanwhile is not seen.
+constexpr auto kLookForOtherServers = std::chrono::milliseconds(1000);
 
 std::optional<dds_guid_t> participant_of_writer(dds_entity_t reader, dds_instance_handle_t writer) {
   dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
@@ -74,6 +77,7 @@ struct DdsClusterServer::Impl {
   std::function<void(const std::string&)> log;
   dds_entity_t job_writer = 0, shard_writer = 0, assignment_writer = 0, reply_writer = 0;
   dds_entity_t island_reader = 0, request_reader = 0, island_waitset = 0, request_waitset = 0;
+  detail::ServerPresence presence;
   std::unique_ptr<DdsSyncServer> sync;
 
   // What is published. Jobs are known to the requests thread only, islands to the islands thread only.
@@ -95,7 +99,7 @@ struct DdsClusterServer::Impl {
 };
 
 DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function<void(const std::string&)> l)
-    : cluster(c), log(std::move(l)) {
+    : cluster(c), log(std::move(l)), presence(participant, c.store().file().string(), kLookForOtherServers) {
   const detail::Qos state = detail::state_qos();
   const detail::Qos heartbeat = detail::heartbeat_qos();
   const detail::Qos requests = detail::request_reply_qos(4);

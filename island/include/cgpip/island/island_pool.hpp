@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct IslandPoolSettings {
   std::uint64_t first_stream = 0;
   EvaluatorOptions evaluator;  // cache_bytes is per island
   std::uint64_t max_generations = 0;  // per job, 0: until the job ends
+  std::function<void(const std::string&)> log;  // an island starts or leaves a job
 };
 
 struct IslandPoolReport {

@@ -89,6 +89,8 @@ class JobStore {
   // Every accepted best of the job, oldest first.
   std::vector<StoredBest> best_history(std::int64_t id) const;
 
+  const std::filesystem::path& file() const { return file_; }
+
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;

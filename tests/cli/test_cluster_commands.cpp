@@ -1,0 +1,31 @@
+#include <catch2/catch.hpp>
+
+#include "cli/run_command.hpp"
+
+using namespace cgpip::test;
+
+// The cluster commands end with a message that names the cause when there is nothing to talk to, or
+// when their input is wrong; the multi-process behaviour is in tests/cluster.
+TEST_CASE("cluster commands without a server, or with bad input, fail with a message naming the cause") {
+  const CommandResult status = run_cgpip("status --domain 53 --loopback --timeout 0.5");
+  CHECK(status.status == 1);
+  CHECK_THAT(status.output, Catch::Contains("no cgpip server answered on DDS domain 53 within 0.5 s"));
+
+  const CommandResult cancel = run_cgpip("cancel 4 --domain 53 --loopback --timeout 0.5");
+  CHECK(cancel.status == 1);
+  CHECK_THAT(cancel.output, Catch::Contains("no cgpip server answered"));
+
+  TempDir dir("cluster_cli");
+  const CommandResult no_db = run_cgpip("results 1 --out '" + (dir.path() / "r").string() + "' --db '" +
+                                        (dir.path() / "missing.db").string() + "'");
+  CHECK(no_db.status == 1);
+  CHECK_THAT(no_db.output, Catch::Contains("missing.db: no such file"));
+
+  const CommandResult bad_db = run_cgpip("server --db /proc/no/such/dir/x.db --domain 53 --loopback");
+  CHECK(bad_db.status == 1);
+  CHECK_THAT(bad_db.output, Catch::Contains("x.db: cannot open the database"));
+
+  const CommandResult no_dataset = run_cgpip("submit '" + (dir.path() / "nothing").string() + "' --domain 53 --loopback");
+  CHECK(no_dataset.status != 0);
+  CHECK_THAT(no_dataset.output, Catch::Contains("nothing"));
+}

@@ -1,0 +1,145 @@
+#!/usr/bin/env bash
+# The cluster across four "machines": network namespaces cgpip-srv, cgpip-isl1, cgpip-isl2 and cgpip-cli
+# (each with a unique suffix), one address each (10.77.0.1-4/24) on a bridge that lives in a fifth namespace,
+# so nothing touches the host's network. `cgpip server` runs in the first, one `cgpip island` in each of
+# the next two, and `cgpip submit` + `cgpip wait` in the last, with a small job that must end "done".
+#
+# DDS runs without multicast: each namespace gets a Cyclone DDS config (CYCLONEDDS_URI) that binds its one
+# address, lists the four addresses as unicast peers and uses automatic participant indices, i.e. the
+# setup of docs/cluster.md for networks where multicast does not work.
+#
+# Usage: scripts/netns-cluster-test.sh path/to/cgpip
+# Exits 0 when the job finished, 1 on failure, and 77 (skipped) where network namespaces are not
+# permitted (not root, or a container without CAP_SYS_ADMIN).
+set -u -o pipefail
+
+CGPIP=${1:?usage: $0 path/to/cgpip}
+CGPIP=$(readlink -f "$CGPIP")
+[[ -x $CGPIP ]] || { echo "FAIL: $CGPIP is not an executable" >&2; exit 1; }
+DOMAIN=${CGPIP_NETNS_DOMAIN:-47}
+SUFFIX="$$-$RANDOM"
+BR_NS="cgpip-br-$SUFFIX"
+NAMES=(srv isl1 isl2 cli)
+declare -A NS ADDR
+for k in 0 1 2 3; do
+  NS[${NAMES[k]}]="cgpip-${NAMES[k]}-$SUFFIX"
+  ADDR[${NAMES[k]}]="10.77.0.$((k + 1))"
+done
+
+skip() { echo "SKIP: network namespaces are not permitted here ($1)"; exit 77; }
+command -v ip > /dev/null || skip "no ip command (iproute2)"
+[[ $(id -u) == 0 ]] || skip "not root"
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/cgpip-netns.XXXXXX")
+PIDS=()
+CREATED=()
+cleanup() {
+  local rc=$?
+  trap - INT TERM
+  for pid in "${PIDS[@]}"; do kill -TERM "$pid" 2> /dev/null; done
+  for pid in "${PIDS[@]}"; do
+    for _ in $(seq 100); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2> /dev/null
+    wait "$pid" 2> /dev/null
+  done
+  # Whatever still runs in our namespaces was started by this script.
+  for ns in "${CREATED[@]}"; do
+    for pid in $(ip netns pids "$ns" 2> /dev/null); do kill -KILL "$pid" 2> /dev/null; done
+  done
+  for ns in "${CREATED[@]}"; do ip netns del "$ns" 2> /dev/null; done
+  if [[ $rc != 0 && $rc != 77 ]]; then
+    for f in "$WORK"/*.log; do [[ -f $f ]] && { echo "----- $(basename "$f") -----"; tail -n 40 "$f"; }; done >&2
+  fi
+  rm -rf "$WORK"
+  exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# The namespaces; the first `ip netns add` tells whether we may.
+if ! err=$(ip netns add "$BR_NS" 2>&1); then skip "ip netns add: ${err//$'\n'/ }"; fi
+CREATED+=("$BR_NS")
+ip -n "$BR_NS" link add br0 type bridge 2> "$WORK/ip.err" || skip "cannot create a bridge: $(head -n1 "$WORK/ip.err")"
+ip -n "$BR_NS" link set br0 up
+ip -n "$BR_NS" link set lo up
+for name in "${NAMES[@]}"; do
+  ns=${NS[$name]}
+  ip netns add "$ns" || fail "ip netns add $ns"
+  CREATED+=("$ns")
+  # One veth pair per machine: "eth0" inside it, "v-NAME" on the bridge.
+  ip -n "$BR_NS" link add "v-$name" type veth peer name eth0 netns "$ns" 2> "$WORK/ip.err" ||
+    skip "cannot create veth pairs: $(head -n1 "$WORK/ip.err")"
+  ip -n "$BR_NS" link set "v-$name" master br0 up
+  ip -n "$ns" link set lo up
+  ip -n "$ns" addr add "${ADDR[$name]}/24" dev eth0
+  ip -n "$ns" link set eth0 up
+done
+
+# Cyclone DDS: this machine's address only, no multicast, every machine listed as a unicast peer. Without a
+# port a peer is tried at the unicast discovery ports of participant indices 0..MaxAutoParticipantIndex.
+peers=""
+for name in "${NAMES[@]}"; do peers+="<Peer address=\"${ADDR[$name]}\"/>"; done
+for name in "${NAMES[@]}"; do
+  cat > "$WORK/cyclonedds-$name.xml" << EOF
+<?xml version="1.0" encoding="UTF-8"?>
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces><NetworkInterface address="${ADDR[$name]}"/></Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+      <Peers>$peers</Peers>
+    </Discovery>
+  </Domain>
+</CycloneDDS>
+EOF
+done
+
+# Starts a command on machine $1 with its Cyclone config, in the background, output to the log $2. The pid is
+# the command's own (ip netns exec and env exec it), so cleanup can stop it.
+start() {
+  local name=$1 log=$2
+  shift 2
+  ip netns exec "${NS[$name]}" env CYCLONEDDS_URI="file://$WORK/cyclonedds-$name.xml" "$@" > "$log" 2>&1 &
+  PIDS+=($!)
+}
+# The same in the foreground, returning its exit status; `wait` lets a signal to this script through at once.
+run() {
+  start "$@"
+  wait "${PIDS[-1]}"
+}
+
+"$CGPIP" demo-scenes --out "$WORK/scenes" --train 6 --validation 4 > "$WORK/demo.log" 2>&1 || fail "cgpip demo-scenes"
+
+t0=$SECONDS
+start srv "$WORK/server.log" "$CGPIP" server --db "$WORK/jobs.db" --domain "$DOMAIN"
+start isl1 "$WORK/island1.log" "$CGPIP" island --threads 1 --cache-mb 64 --domain "$DOMAIN" --name isl1-
+start isl2 "$WORK/island2.log" "$CGPIP" island --threads 1 --cache-mb 64 --domain "$DOMAIN" --name isl2-
+
+run cli "$WORK/submit.log" timeout 90 "$CGPIP" submit "$WORK/scenes" --name netns --max-evals 20000 --graph-length 30 \
+  --resize 160x120 --domain "$DOMAIN" --timeout 60 || fail "cgpip submit (exit $?)"
+job=$(grep -E '^[0-9]+$' "$WORK/submit.log" | tail -n1)
+[[ -n $job ]] || fail "cgpip submit printed no job id"
+echo "submitted job $job from ${ADDR[cli]} to the server on ${ADDR[srv]}"
+
+run cli "$WORK/wait.log" timeout 240 "$CGPIP" wait "$job" --domain "$DOMAIN"
+rc=$?
+[[ $rc == 0 ]] || fail "cgpip wait $job exited with $rc"
+run cli "$WORK/status.json" timeout 60 "$CGPIP" status "$job" --json --domain "$DOMAIN" || fail "cgpip status (exit $?)"
+status=$(< "$WORK/status.json")
+grep -Eq '"state" *: *"done"' <<< "$status" || fail "job $job is not done: $status"
+# Both islands, each in its own namespace, joined the server and synced with the job.
+for k in 1 2; do
+  grep -q "island isl$k-0 joined" "$WORK/server.log" || fail "the server never heard of the island in ${NS[isl$k]}"
+done
+if command -v sqlite3 > /dev/null; then
+  islands=$(sqlite3 "$WORK/jobs.db" "SELECT COUNT(DISTINCT island) FROM syncs WHERE job_id = $job") || fail "sqlite3 $WORK/jobs.db"
+  [[ $islands == 2 ]] || fail "job $job synced with $islands islands, not 2"
+fi
+evals=$(grep -Eo '"evaluations" *: *[0-9]+' <<< "$status" | grep -Eo '[0-9]+$' | head -n1)
+echo "OK: job $job done over unicast DDS between 4 namespaces in $((SECONDS - t0)) s ($evals evaluations)"

@@ -1,0 +1,314 @@
+// The cluster as separate processes on this machine: `cgpip server`, two `cgpip island` processes and the
+// client commands, over Cyclone DDS on the loopback interface (domain 46, used by no other test). Two jobs
+// run at once; one island process is killed, then the server is killed and restarted on the same database,
+// and both jobs must still end with their full budget and a best that never got worse.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+
+#include "cluster/process.hpp"
+#include "support/temp_dir.hpp"
+
+namespace fs = std::filesystem;
+using cgpip::test::Process;
+using cgpip::test::run_process;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kDomain = "46";
+constexpr std::uint64_t kBudget = 40000;  // evaluations per job
+
+std::string cgpip() { return std::string(CGPIP_BINARY_DIR) + "/cli/cgpip"; }
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+std::vector<std::string> command(std::vector<std::string> args, bool dds = true) {
+  args.insert(args.begin(), cgpip());
+  if (dds) {
+    args.insert(args.end(), {"--domain", kDomain, "--loopback"});
+  }
+  return args;
+}
+
+// `cgpip status --json`, or nullopt when it fails (e.g. while the server is down).
+std::optional<nlohmann::json> cluster_status(const fs::path& dir) {
+  const auto r = run_process(command({"status", "--json"}), dir, 30);
+  if (r.status != 0) return std::nullopt;
+  try {
+    auto j = nlohmann::json::parse(r.out);
+    if (j.is_array()) return j;
+  } catch (const nlohmann::json::exception&) {
+  }
+  return std::nullopt;
+}
+
+const nlohmann::json* find_job(const nlohmann::json& jobs, std::int64_t id) {
+  for (const auto& j : jobs)
+    if (j.value("id", std::int64_t{-1}) == id) return &j;
+  return nullptr;
+}
+
+std::vector<std::string> islands_of(const nlohmann::json& job) {
+  std::vector<std::string> out;
+  if (job.contains("islands") && job["islands"].is_array())
+    for (const auto& i : job["islands"]) out.push_back(i.get<std::string>());
+  return out;
+}
+
+bool any_island_with_prefix(const nlohmann::json& jobs, const std::string& prefix) {
+  for (const auto& j : jobs)
+    for (const auto& i : islands_of(j))
+      if (i.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+// The database, read-only, as another process sees it (the server keeps it in WAL mode).
+class Db {
+ public:
+  explicit Db(const fs::path& file) {
+    if (sqlite3_open_v2(file.string().c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw std::runtime_error(file.string() + ": " + message);
+    }
+    sqlite3_busy_timeout(db_, 5000);
+  }
+  ~Db() { sqlite3_close(db_); }
+  Db(const Db&) = delete;
+  Db& operator=(const Db&) = delete;
+
+  // Each job's accepted best fitnesses, in seq order.
+  std::vector<double> bests(std::int64_t job) const {
+    std::vector<double> out;
+    query("SELECT fitness FROM bests WHERE job_id = ? ORDER BY seq", job,
+          [&](sqlite3_stmt* s) { out.push_back(sqlite3_column_double(s, 0)); });
+    return out;
+  }
+  std::optional<std::int64_t> evaluations(std::int64_t job) const {
+    std::optional<std::int64_t> out;
+    query("SELECT evaluations FROM progress WHERE job_id = ?", job,
+          [&](sqlite3_stmt* s) { out = sqlite3_column_int64(s, 0); });
+    return out;
+  }
+  std::string state(std::int64_t job) const {
+    std::string out;
+    query("SELECT state FROM jobs WHERE id = ?", job,
+          [&](sqlite3_stmt* s) { out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0)); });
+    return out;
+  }
+
+ private:
+  template <class Row>
+  void query(const char* sql, std::int64_t job, Row row) const {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_, sql, -1, &s, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string(sql) + ": " + sqlite3_errmsg(db_));
+    sqlite3_bind_int64(s, 1, job);
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) row(s);
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) throw std::runtime_error(std::string(sql) + ": " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_ = nullptr;
+};
+
+// On a failing test, shows what the server and the islands logged.
+struct LogsOnFailure {
+  std::vector<fs::path> files;
+  ~LogsOnFailure() {
+    if (!std::uncaught_exceptions()) return;
+    for (const auto& f : files) {
+      if (!fs::exists(f)) continue;
+      std::string text = cgpip::test::slurp(f);
+      if (text.size() > 6000) text = "...\n" + text.substr(text.size() - 6000);
+      std::cerr << "----- " << f.filename().string() << " -----\n" << text << "\n";
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("two jobs survive a killed island process and a killed and restarted server", "[cluster]") {
+  cgpip::test::TempDir tmp("cluster");
+  const fs::path dir = tmp.path(), db = dir / "jobs.db", scenes = dir / "scenes";
+  const auto log = [&](const std::string& name) { return dir / name; };
+  LogsOnFailure logs{{log("server1.err"), log("server2.err"), log("alpha.err"), log("bravo.err")}};
+  const auto t_start = Clock::now();
+
+  const auto demo = run_process(command({"demo-scenes", "--out", scenes.string(), "--train", "6", "--validation", "4"}, false), dir);
+  REQUIRE(demo.status == 0);
+
+  const auto server_args = command({"server", "--db", db.string(), "--island-timeout", "5"});
+  auto server = std::make_unique<Process>(server_args, log("server1.out"), log("server1.err"));
+  // One island process is killed later; each has two threads so both jobs keep an island after that.
+  Process alpha(command({"island", "--threads", "2", "--cache-mb", "64", "--name", "alpha"}), log("alpha.out"), log("alpha.err"));
+  Process bravo(command({"island", "--threads", "2", "--cache-mb", "64", "--name", "bravo"}), log("bravo.out"), log("bravo.err"));
+
+  std::vector<std::int64_t> jobs;
+  for (const std::string name : {"first", "second"}) {
+    const auto r = run_process(command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget),
+                                        "--graph-length", "30", "--resize", "160x120", "--seed", std::to_string(jobs.size() + 1),
+                                        "--timeout", "30"}),
+                               dir, 60);
+    INFO("submit: " << r.out << r.err);
+    REQUIRE(r.status == 0);
+    jobs.push_back(std::stoll(r.out));
+  }
+  REQUIRE(jobs[0] != jobs[1]);
+
+  // Both jobs get islands and evaluations.
+  nlohmann::json last;
+  const auto t_submitted = Clock::now();
+  for (bool ready = false; !ready;) {
+    REQUIRE(since(t_submitted) < 60);
+    if (auto s = cluster_status(dir)) {
+      last = *s;
+      // All four islands of both processes at work, on both jobs.
+      ready = any_island_with_prefix(last, "alpha") && any_island_with_prefix(last, "bravo");
+      for (const auto id : jobs) {
+        const auto* j = find_job(last, id);
+        ready = ready && j && !islands_of(*j).empty() && (*j)["evaluations"].get<std::uint64_t>() > 0;
+      }
+    }
+    if (!ready) sleep_s(0.2);
+  }
+  WARN("both jobs had islands of both processes and evaluations " << since(t_submitted) << " s after submitting");
+  std::set<std::string> alpha_ids;
+  for (const auto& j : last)
+    for (const auto& i : islands_of(j))
+      if (i.rfind("alpha", 0) == 0) alpha_ids.insert(i);
+
+  // Kill one island process: its islands leave the jobs' lists, the jobs go on.
+  alpha.signal(SIGKILL);
+  const auto t_kill = Clock::now();
+  REQUIRE(alpha.wait_for(10) == -SIGKILL);
+  double noticed = -1;
+  while (noticed < 0) {
+    REQUIRE(since(t_kill) < 20);
+    if (auto s = cluster_status(dir); s && !any_island_with_prefix(*s, "alpha")) {
+      noticed = since(t_kill);
+      last = *s;
+    } else {
+      sleep_s(0.1);
+    }
+  }
+  WARN("the server dropped the killed island process' islands " << noticed << " s after SIGKILL");
+  CHECK(noticed < 12);
+  for (const auto& id : alpha_ids) {
+    // "island ID lost" (its liveliness ended) or "island ID silent for ... taken for dead".
+    const std::string log_text = server->err();
+    INFO("server log:\n" << log_text);
+    CHECK((log_text.find("island " + id + " lost") != std::string::npos ||
+           log_text.find("island " + id + " silent") != std::string::npos));
+  }
+
+  std::map<std::int64_t, std::uint64_t> evals_after_kill;
+  for (const auto id : jobs) {
+    const auto* j = find_job(last, id);
+    REQUIRE(j);
+    evals_after_kill[id] = (*j)["evaluations"].get<std::uint64_t>();
+    if ((*j)["state"] == "running") CHECK(!islands_of(*j).empty());
+  }
+  for (bool grown = false; !grown;) {
+    REQUIRE(since(t_kill) < noticed + 20);
+    sleep_s(0.5);
+    if (auto s = cluster_status(dir)) {
+      grown = true;
+      for (const auto id : jobs) {
+        const auto* j = find_job(*s, id);
+        grown = grown && j && ((*j)["state"] != "running" || (*j)["evaluations"].get<std::uint64_t>() > evals_after_kill[id]);
+      }
+      last = *s;
+    }
+  }
+
+  // Kill the server; the database holds what it accepted up to then.
+  server->signal(SIGKILL);
+  REQUIRE(server->wait_for(10) == -SIGKILL);
+  std::map<std::int64_t, std::vector<double>> bests_at_kill;
+  int running_at_kill = 0;
+  {
+    Db d(db);
+    for (const auto id : jobs) {
+      bests_at_kill[id] = d.bests(id);
+      const std::string state = d.state(id);
+      running_at_kill += state == "running";
+      WARN("job " << id << " at the server kill: " << state << ", " << bests_at_kill[id].size() << " bests, "
+                  << d.evaluations(id).value_or(-1) << " evaluations saved");
+    }
+  }
+  WARN(running_at_kill << " of 2 jobs were running when the server was killed, " << since(t_start) << " s into the test");
+  REQUIRE(running_at_kill > 0);
+  sleep_s(2);
+  server = std::make_unique<Process>(server_args, log("server2.out"), log("server2.err"));
+  const auto t_restart = Clock::now();
+
+  for (const auto id : jobs) {
+    const auto r = run_process(command({"wait", std::to_string(id)}), dir, 150);
+    INFO("wait " << id << ": " << r.out << r.err);
+    REQUIRE(r.status == 0);
+  }
+  WARN("both jobs done " << since(t_restart) << " s after the server restart");
+
+  const auto final_status = cluster_status(dir);
+  REQUIRE(final_status);
+  {
+    Db d(db);
+    for (const auto id : jobs) {
+      INFO("job " << id);
+      CHECK(d.state(id) == "done");
+      const auto* j = find_job(*final_status, id);
+      REQUIRE(j);
+      CHECK((*j)["state"] == "done");
+      CHECK(!(*j)["best_fitness"].is_null());
+      const auto bests = d.bests(id);
+      REQUIRE(!bests.empty());
+      for (std::size_t k = 1; k < bests.size(); ++k) CHECK(bests[k] < bests[k - 1]);
+      // Nothing accepted before the kill is lost, and the best never got worse.
+      const auto& before = bests_at_kill[id];
+      REQUIRE(bests.size() >= before.size());
+      CHECK(std::equal(before.begin(), before.end(), bests.begin()));
+      if (!before.empty()) CHECK(bests.back() <= before.back());
+      CHECK(d.evaluations(id).value_or(0) >= static_cast<std::int64_t>(kBudget));
+      CHECK((*j)["best_fitness"].get<double>() == bests.back());
+    }
+  }
+
+  // Results through the server, then from the database file alone.
+  const fs::path via_server = dir / "results_server";
+  const auto r1 = run_process(command({"results", std::to_string(jobs[0]), "--out", via_server.string()}), dir, 120);
+  INFO("results via the server: " << r1.out << r1.err);
+  CHECK(r1.status == 0);
+  CHECK(fs::exists(via_server / "best.json"));
+  CHECK(fs::exists(via_server / "summary.json"));
+
+  CHECK(server->stop(SIGTERM, 15) == 0);
+  CHECK(bravo.stop(SIGTERM, 15) == 0);
+  for (const auto id : jobs) {
+    const fs::path out = dir / ("results_db_" + std::to_string(id));
+    const auto r = run_process(command({"results", std::to_string(id), "--out", out.string(), "--db", db.string()}, false), dir, 120);
+    INFO("results --db for job " << id << ": " << r.out << r.err);
+    CHECK(r.status == 0);
+    CHECK(fs::exists(out / "best.json"));
+    CHECK(fs::exists(out / "summary.json"));
+    CHECK(fs::exists(out / "history.csv"));
+  }
+  WARN("the whole test took " << since(t_start) << " s");
+}

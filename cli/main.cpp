@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   cgpip::add_results_command(app);
   cgpip::add_apply_command(app);
   cgpip::add_export_command(app);
+  cgpip::add_deploy_command(app);
+  cgpip::add_localise_command(app);
   cgpip::add_demo_scenes_command(app);
   try {
     app.parse(argc, argv);

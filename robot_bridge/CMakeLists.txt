@@ -6,3 +6,26 @@ add_library(cgpip_yarp
   src/yarp/name_client.cpp src/yarp/name_server.cpp src/yarp/port.cpp)
 target_include_directories(cgpip_yarp PUBLIC include)
 target_link_libraries(cgpip_yarp PUBLIC opencv_core Threads::Threads)
+
+# The learned 3D localiser of thesis section 3.5 (one MLP per axis), its sample files and model files.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(cgpip_localise src/localise/mlp.cpp src/localise/localiser.cpp src/localise/samples.cpp)
+target_include_directories(cgpip_localise PUBLIC include)
+target_link_libraries(cgpip_localise PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+
+# cgpip_deploy: `cgpip deploy` compiles an exported filter into a shared-library plugin with a small C ABI
+# (deploy/plugin_abi.h), loads plugins with dlopen, and verifies them pixel for pixel against the interpreter.
+# plugin_abi.h is embedded as text, so an installed cgpip writes it next to the wrapper it compiles.
+set(CGPIP_PLUGIN_ABI_HEADER "${CMAKE_CURRENT_SOURCE_DIR}/include/cgpip/robot_bridge/deploy/plugin_abi.h")
+set(CGPIP_PLUGIN_ABI_TEXT_CPP "${CMAKE_CURRENT_BINARY_DIR}/plugin_abi_text.cpp")
+add_custom_command(
+  OUTPUT "${CGPIP_PLUGIN_ABI_TEXT_CPP}"
+  COMMAND "${CMAKE_COMMAND}" -DINPUT=${CGPIP_PLUGIN_ABI_HEADER} -DOUTPUT=${CGPIP_PLUGIN_ABI_TEXT_CPP}
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_plugin_abi.cmake"
+  DEPENDS "${CGPIP_PLUGIN_ABI_HEADER}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_plugin_abi.cmake"
+  COMMENT "Embedding plugin_abi.h for cgpip deploy"
+  VERBATIM)
+add_library(cgpip_deploy src/deploy/plugin.cpp src/deploy/process.cpp src/deploy/build_plugin.cpp
+                         src/deploy/verify_plugin.cpp src/deploy/deploy_filter.cpp "${CGPIP_PLUGIN_ABI_TEXT_CPP}")
+target_include_directories(cgpip_deploy PUBLIC include)
+target_link_libraries(cgpip_deploy PUBLIC cgpip_codegen cgpip_genome cgpip_datasets ${CMAKE_DL_LIBS})

@@ -134,3 +134,22 @@ TEST_CASE("islands keep their job while the server is away, and follow a restart
   islands.get();
   CHECK(source.counters().messages_rejected == 0);
 }
+
+TEST_CASE("a second server on the same domain refuses to start and names the first; a stopped one does not count") {
+  constexpr dds_domainid_t kDomain = 47;
+  test::DdsDomain domain(kDomain);
+  const dds_entity_t first_participant = domain.participant(kDomain);
+  auto first = std::make_unique<test::ClusterServer>(first_participant);
+  const dds_entity_t second_participant = domain.participant(kDomain);
+  TempDir dir("second_server");
+  JobStore store(dir.path() / "other.db");
+  Cluster cluster(store);
+  CHECK_THROWS_WITH(transport::DdsClusterServer(second_participant, cluster),
+                    Catch::Contains("another cgpip server is serving this DDS domain") &&
+                        Catch::Contains(first->store.file().string()));
+  first.reset();
+  dds_delete(first_participant);
+  // Deleting the first one's writer takes its announcement away at once.
+  CHECK_NOTHROW(transport::DdsClusterServer(second_participant, cluster));
+  dds_delete(second_participant);
+}

@@ -22,7 +22,7 @@ add_library(cgpip_codegen
   src/emit_icvision.cpp
   src/runtime_header.cpp
   src/base64.cpp
-  src/process.cpp
+  src/run_process.cpp
   src/thumbnails.cpp
   src/overlay.cpp
   src/graph_svg.cpp

@@ -25,7 +25,7 @@ add_custom_command(
   DEPENDS "${CGPIP_PLUGIN_ABI_HEADER}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_plugin_abi.cmake"
   COMMENT "Embedding plugin_abi.h for cgpip deploy"
   VERBATIM)
-add_library(cgpip_deploy src/deploy/plugin.cpp src/deploy/process.cpp src/deploy/build_plugin.cpp
+add_library(cgpip_deploy src/deploy/plugin.cpp src/deploy/command_line.cpp src/deploy/build_plugin.cpp
                          src/deploy/verify_plugin.cpp src/deploy/deploy_filter.cpp "${CGPIP_PLUGIN_ABI_TEXT_CPP}")
 target_include_directories(cgpip_deploy PUBLIC include)
 target_link_libraries(cgpip_deploy PUBLIC cgpip_codegen cgpip_genome cgpip_datasets ${CMAKE_DL_LIBS})

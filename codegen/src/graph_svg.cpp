@@ -16,7 +16,7 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "base64.hpp"
 #include "cpp_text.hpp"
-#include "process.hpp"
+#include "cgpip/codegen/run_process.hpp"
 #include "program_listing.hpp"
 #include "markup.hpp"
 #include "thumbnails.hpp"

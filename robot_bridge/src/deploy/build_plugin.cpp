@@ -10,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "process.hpp"
+#include "command_line.hpp"
 
 namespace cgpip::deploy {
 

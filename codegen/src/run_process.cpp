@@ -1,4 +1,4 @@
-#include "process.hpp"
+#include "cgpip/codegen/run_process.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -14,7 +14,10 @@ namespace cgpip::codegen {
 
 ProcessResult run_process(const std::vector<std::string>& argv) {
   ProcessResult r;
-  if (argv.empty()) return r;
+  if (argv.empty()) {
+    r.output = "no command";
+    return r;
+  }
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) {
     r.output = std::string("pipe: ") + std::strerror(errno);

@@ -1,5 +1,6 @@
 #pragma once
-// Running an external program (Graphviz dot) without a shell, so that no path needs quoting.
+// Running an external program (Graphviz dot, the compiler) without a shell, so that no path needs quoting
+// and nothing a folder name contains is ever interpreted.
 
 #include <string>
 #include <vector>

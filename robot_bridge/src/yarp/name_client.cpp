@@ -8,8 +8,7 @@
 
 namespace cgpip::yarp {
 
-namespace {
-std::vector<std::string> words(std::string_view s) {
+std::vector<std::string> split_words(std::string_view s) {
   std::vector<std::string> out;
   std::size_t i = 0;
   while (i < s.size()) {
@@ -20,6 +19,8 @@ std::vector<std::string> words(std::string_view s) {
   }
   return out;
 }
+
+namespace {
 
 std::optional<int> to_port(const std::string& s) {
   int v = 0;
@@ -58,7 +59,7 @@ std::optional<NameServerAddress> parse_yarp_conf(std::string_view text) {
     std::istringstream in{std::string(text)};
     std::string line;
     while (std::getline(in, line)) {
-      const auto w = words(line);
+      const auto w = split_words(line);
       if (w.empty()) continue;
       if (w[0].front() == '[') {
         in_name = w[0] == "[name]";
@@ -79,7 +80,7 @@ std::optional<NameServerAddress> parse_yarp_conf(std::string_view text) {
     if (!have_host) return std::nullopt;
     return a;
   }
-  const auto w = words(text);
+  const auto w = split_words(text);
   if (w.size() < 2) return std::nullopt;
   auto p = to_port(w[1]);
   if (!p) return std::nullopt;
@@ -123,7 +124,7 @@ std::vector<std::string> NameClient::send(std::string_view command, std::string_
 }
 
 std::optional<Contact> NameClient::parse_registration(std::string_view line) {
-  const auto w = words(line);
+  const auto w = split_words(line);
   if (w.size() < 9 || w[0] != "registration" || w[1] != "name" || w[3] != "ip" || w[5] != "port" || w[7] != "type")
     return std::nullopt;
   auto p = to_port(w[6]);
@@ -159,7 +160,7 @@ std::vector<std::string> NameClient::set(const std::string& name, const std::str
   std::string cmd = "set " + name + " " + property;
   for (const auto& v : values) cmd += " " + v;
   for (const auto& line : send(cmd, "\r\n")) {
-    const auto w = words(line);
+    const auto w = split_words(line);
     if (w.size() >= 5 && w[0] == "port" && w[2] == "property" && w[4] == "=") return {w.begin() + 5, w.end()};
   }
   return {};

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 
+#include "cgpip/robot_bridge/yarp/name_client.hpp"
 #include "cgpip/robot_bridge/yarp/wire.hpp"
 
 namespace cgpip::yarp {
@@ -11,17 +12,6 @@ namespace cgpip::yarp {
 namespace {
 constexpr const char* kEnd = "*** end of message\r\n";
 
-std::vector<std::string> split_words(std::string_view s) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    const std::size_t start = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    if (i > start) out.emplace_back(s.substr(start, i - start));
-  }
-  return out;
-}
 
 // Strips the "VER " left after the 8-byte NAME_SER magic and any "NAME_SERVER " prefix.
 std::string_view strip_prefixes(std::string_view line) {
@@ -61,32 +51,12 @@ void NameServer::stop() {
     std::lock_guard lock(conn_mutex_);
     for (Socket* s : open_) s->shutdown();
   }
-  for (auto& c : connections_)
-    if (c.thread.joinable()) c.thread.join();
-  connections_.clear();
+  connections_.join_all();
   listener_.close();
 }
 
 void NameServer::serve() {
-  while (!stopping_) {
-    auto s = listener_.accept(Millis(50));
-    std::lock_guard lock(conn_mutex_);
-    for (auto it = connections_.begin(); it != connections_.end();) {
-      if (*it->done) {
-        it->thread.join();
-        it = connections_.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    if (!s) continue;
-    auto done = std::make_shared<std::atomic<bool>>(false);
-    connections_.push_back({std::thread([this, done, sock = std::move(*s)]() mutable {
-                              handle(std::move(sock));
-                              *done = true;
-                            }),
-                            done});
-  }
+  connections_.serve(listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); });
 }
 
 void NameServer::handle(Socket s) {

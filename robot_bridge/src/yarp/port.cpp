@@ -227,9 +227,7 @@ void Port::close() {
     std::lock_guard lock(conn_mutex_);
     for (Socket* s : open_) s->shutdown();
   }
-  for (auto& c : connections_)
-    if (c.thread.joinable()) c.thread.join();
-  connections_.clear();
+  connections_.join_all();
   {
     std::lock_guard lock(outputs_mutex_);
     outputs_.clear();  // each says 'q'
@@ -245,25 +243,7 @@ void Port::close() {
 }
 
 void Port::serve() {
-  while (!stopping_) {
-    auto s = listener_.accept(Millis(50));
-    std::lock_guard lock(conn_mutex_);
-    for (auto it = connections_.begin(); it != connections_.end();) {
-      if (*it->done) {
-        it->thread.join();
-        it = connections_.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    if (!s) continue;
-    auto done = std::make_shared<std::atomic<bool>>(false);
-    connections_.push_back({std::thread([this, done, sock = std::move(*s)]() mutable {
-                              handle(std::move(sock));
-                              *done = true;
-                            }),
-                            done});
-  }
+  connections_.serve(listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); });
 }
 
 void Port::handle(Socket s) {

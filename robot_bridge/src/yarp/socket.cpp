@@ -279,4 +279,33 @@ void Listener::close() {
   fd_ = -1;
 }
 
+void ConnectionThreads::serve(Listener& listener, const std::atomic<bool>& stopping, std::mutex& mutex,
+                              const std::function<void(Socket)>& handle) {
+  while (!stopping) {
+    auto s = listener.accept(Millis(50));
+    std::lock_guard lock(mutex);
+    for (auto it = entries_.begin(); it != entries_.end();) {
+      if (*it->done) {
+        it->thread.join();
+        it = entries_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (!s) continue;
+    auto done = std::make_shared<std::atomic<bool>>(false);
+    entries_.push_back({std::thread([handle, done, sock = std::move(*s)]() mutable {
+                          handle(std::move(sock));
+                          *done = true;
+                        }),
+                        done});
+  }
+}
+
+void ConnectionThreads::join_all() {
+  for (Entry& e : entries_)
+    if (e.thread.joinable()) e.thread.join();
+  entries_.clear();
+}
+
 }  // namespace cgpip::yarp

@@ -32,6 +32,9 @@ struct NameServerAddress {
 
 inline constexpr int kDefaultNameServerPort = 10000;
 
+// The whitespace-separated words of a name-server line (both sides of the text protocol).
+std::vector<std::string> split_words(std::string_view line);
+
 std::filesystem::path yarp_config_home();  // the directory, by the lookup order above
 // yarp.conf, or "<namespace with non-alphanumerics as _>.conf" for a non-default $YARP_NAMESPACE.
 std::filesystem::path yarp_conf_path();

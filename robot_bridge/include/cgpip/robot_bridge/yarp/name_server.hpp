@@ -59,11 +59,7 @@ class NameServer {
   std::map<std::string, std::map<std::string, std::set<std::string>>> properties_;
   int next_port_ = 0;
   std::mutex conn_mutex_;
-  struct Connection {
-    std::thread thread;
-    std::shared_ptr<std::atomic<bool>> done;
-  };
-  std::vector<Connection> connections_;  // finished ones are joined as new ones arrive
+  ConnectionThreads connections_;
   std::vector<Socket*> open_;
 };
 

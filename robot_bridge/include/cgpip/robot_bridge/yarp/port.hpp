@@ -160,10 +160,6 @@ class Port {
     std::string target;
     OutputConnection connection;
   };
-  struct Connection {
-    std::thread thread;
-    std::shared_ptr<std::atomic<bool>> done;
-  };
   void serve();
   void handle(Socket s);
   void handle_binary(Socket& s, const Handshake& h);
@@ -191,7 +187,7 @@ class Port {
   std::vector<Output> outputs_;
 
   mutable std::mutex conn_mutex_;
-  std::vector<Connection> connections_;
+  ConnectionThreads connections_;
   std::vector<Socket*> open_;
   std::vector<std::string> inputs_;
 };

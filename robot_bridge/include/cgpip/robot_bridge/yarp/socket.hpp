@@ -3,7 +3,13 @@
 // timeout (through a read buffer, so line-oriented text protocols stay cheap), writes that never raise
 // SIGPIPE, and a listener. Every error names the peer as host:port.
 
+#include <atomic>
 #include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -95,6 +101,25 @@ class Listener {
   int fd_ = -1;
   int port_ = 0;
   std::string host_;
+};
+
+// A listener's accept loop with one thread per connection: what the name server and a port both run.
+// Finished threads are joined as new connections arrive, so a long-lived server does not pile them up.
+class ConnectionThreads {
+ public:
+  // Accepts until `stopping`; each connection is handed to `handle` on its own thread. `mutex` is the
+  // owner's lock over its connection state, held while a thread is started.
+  void serve(Listener& listener, const std::atomic<bool>& stopping, std::mutex& mutex,
+             const std::function<void(Socket)>& handle);
+  // Joins every connection thread (after the owner shut their sockets down).
+  void join_all();
+
+ private:
+  struct Entry {
+    std::thread thread;
+    std::shared_ptr<std::atomic<bool>> done;
+  };
+  std::vector<Entry> entries_;
 };
 
 }  // namespace cgpip::yarp

@@ -26,6 +26,7 @@ void add_job_state_commands(CLI::App& app);  // status, wait, cancel
 void add_results_command(CLI::App& app);
 void add_deploy_command(CLI::App& app);
 void add_localise_command(CLI::App& app);  // localise train|predict
+void add_sim_command(CLI::App& app);
 void add_apply_command(CLI::App& app);
 void add_demo_scenes_command(CLI::App& app);
 void add_export_command(CLI::App& app);

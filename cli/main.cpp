@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cgpip::add_export_command(app);
   cgpip::add_deploy_command(app);
   cgpip::add_localise_command(app);
+  cgpip::add_sim_command(app);
   cgpip::add_demo_scenes_command(app);
   try {
     app.parse(argc, argv);

@@ -13,6 +13,19 @@ add_library(cgpip_localise src/localise/mlp.cpp src/localise/localiser.cpp src/l
 target_include_directories(cgpip_localise PUBLIC include)
 target_link_libraries(cgpip_localise PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 
+# cgpip_head_model: the simplified iCub head (torso, neck, eyes, pinhole stereo) that `cgpip sim` renders
+# through and the geometric localiser triangulates with; its calibration file is JSON.
+add_library(cgpip_head_model src/head_model.cpp)
+target_include_directories(cgpip_head_model PUBLIC include)
+target_link_libraries(cgpip_head_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+
+# cgpip_sim: the simulated robot of `cgpip sim` (name server, stereo cameras rendering a table scene, head and
+# torso state, MoBeE world and arm RPC, LEOGrasper), plus its ground-truth writers (samples, datasets).
+add_library(cgpip_sim src/sim/scene.cpp src/sim/world.cpp src/sim/simulator.cpp src/sim/writers.cpp)
+target_include_directories(cgpip_sim PUBLIC include)
+target_link_libraries(cgpip_sim PUBLIC cgpip_yarp cgpip_head_model opencv_core
+                      PRIVATE opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+
 # cgpip_deploy: `cgpip deploy` compiles an exported filter into a shared-library plugin with a small C ABI
 # (deploy/plugin_abi.h), loads plugins with dlopen, and verifies them pixel for pixel against the interpreter.
 # plugin_abi.h is embedded as text, so an installed cgpip writes it next to the wrapper it compiles.

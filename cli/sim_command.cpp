@@ -1,0 +1,127 @@
+// `cgpip sim`: the simulated iCub (cgpip::sim::Simulator) until SIGINT/SIGTERM or --seconds, or one of the
+// ground-truth writers (--write-samples, --write-dataset, --write-calibration), which write and exit.
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "cgpip/robot_bridge/head_model.hpp"
+#include "cgpip/robot_bridge/sim/simulator.hpp"
+#include "cgpip/robot_bridge/sim/writers.hpp"
+#include "commands.hpp"
+#include "event_log.hpp"
+#include "stop_signal.hpp"
+
+namespace cgpip {
+
+namespace {
+
+struct SimArgs {
+  sim::SimOptions options;
+  std::string calibration;  // load the head model from here instead of the defaults
+  double seconds = 0;
+  double noise = 2.0;
+  std::string yarp_conf, log;
+  std::string write_samples, write_dataset, write_calibration;
+  std::size_t samples = 1000, train = 12, validation = 8;
+};
+
+std::string num(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+void run(SimArgs& args) {
+  auto log = [](const std::string& line) { log_event("cgpip sim", line); };
+  if (!args.calibration.empty()) args.options.calibration = robot::load_calibration(args.calibration);
+  args.options.scene.noise_sigma = args.noise;
+  const bool writing = !args.write_samples.empty() || !args.write_dataset.empty() || !args.write_calibration.empty();
+  if (writing) {
+    const sim::Scene scene(robot::HeadModel(args.options.calibration), args.options.scene);
+    if (!args.write_calibration.empty()) {
+      robot::save_calibration(args.write_calibration, args.options.calibration);
+      std::cout << "wrote the head model's calibration to " << args.write_calibration << "\n";
+    }
+    if (!args.write_samples.empty()) {
+      sim::SampleOptions o;
+      o.count = args.samples;
+      o.seed = args.options.seed;
+      const std::size_t tried = sim::write_samples(scene, args.write_samples, o);
+      std::cout << "wrote " << args.samples << " localisation samples to " << args.write_samples << " (" << tried
+                << " poses tried; the others did not show the whole ball to both eyes)\n";
+    }
+    if (!args.write_dataset.empty()) {
+      const std::size_t n = sim::write_dataset(scene, args.write_dataset, {args.train, args.validation, args.options.seed});
+      std::cout << "wrote " << n << " frames (" << args.train << " training, " << args.validation << " validation) to "
+                << args.write_dataset << "\n";
+    }
+    return;
+  }
+  const auto& stop = stop_requested();
+  args.options.yarp_conf_dir = args.yarp_conf;
+  args.options.log = args.log;
+  args.options.on_event = log;
+  sim::Simulator simulator(args.options);
+  simulator.start();
+  const auto& sc = simulator.scene().options();
+  log("robot /" + args.options.robot + "; the ball (radius " + num(sc.ball_radius) + " m) circles an ellipse centred at (" +
+      num(sc.path_centre_x) + ", " + num(sc.path_centre_y) + ") with semi-axes " + num(sc.path_axis_x) + " x " +
+      num(sc.path_axis_y) + " m every " + num(sc.path_period) + " s" +
+      (args.log.empty() ? "" : "; logging requests to " + args.log));
+  const auto begin = std::chrono::steady_clock::now();
+  while (!stop) {
+    if (args.seconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count() >= args.seconds)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  simulator.stop();
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app) {
+  auto args = std::make_shared<SimArgs>();
+  auto* cmd = app.add_subcommand(
+      "sim", "Simulate the iCub on loopback over YARP: name server, stereo cameras on a table scene, head and torso "
+             "state, MoBeE world and arm, LEOGrasper; or write its ground truth");
+  auto& o = args->options;
+  cmd->add_option("--robot", o.robot, "Robot name in the port names (/<robot>/cam/left ...)")->capture_default_str();
+  cmd->add_option("--yarp-port", o.yarp_port, "Port of the simulator's name server (0 = any free port)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--host", o.host, "Address every port listens on and registers")->capture_default_str();
+  cmd->add_option("--yarp-conf", args->yarp_conf, "Write DIR/yarp.conf naming the name server (e.g. for YARP_CONFIG_HOME)");
+  cmd->add_option("--log", args->log, "Append every RPC request, its reply and the true object position as JSON lines");
+  cmd->add_option("--fps", o.fps, "Camera frames (and joint states) per second")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--seconds", args->seconds, "Stop after this long (0 = until SIGINT/SIGTERM)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o.seed, "Seed of the sensor noise and of the writers")->capture_default_str();
+  cmd->add_option("--noise", args->noise, "Sensor noise, standard deviation in grey levels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--hand-speed", o.hand_speed, "Speed of the simulated hand toward the target, m/s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--calibration", args->calibration, "Head model calibration (JSON) to simulate instead of the default")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--write-samples", args->write_samples, "Write localisation training samples (CSV) and exit");
+  cmd->add_option("--samples", args->samples, "How many samples --write-samples writes")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}));
+  cmd->add_option("--write-dataset", args->write_dataset, "Write a dataset folder of rendered frames and exact masks and exit");
+  cmd->add_option("--train", args->train, "Training frames for --write-dataset")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  cmd->add_option("--validation", args->validation, "Validation frames for --write-dataset")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100000}));
+  cmd->add_option("--write-calibration", args->write_calibration, "Write the head model's calibration (JSON) and exit");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace cgpip

@@ -1,0 +1,62 @@
+#pragma once
+// Ground truth from the simulator, for training what the bridge runs:
+//   - localisation samples (thesis 3.5): random ball positions in the workspace, on and above the table, seen
+//     from random head and torso poses within robot::kJointLimits. A sample is kept only when the whole ball
+//     lies inside both images and nothing hides any of it (a cut or hidden blob would move its centroid).
+//     The pixel positions are the centroids of the rendered masks (what the bridge's blob detector reports),
+//     not the projected centre. CSV with exactly the header
+//       xL,yL,xR,yR,neck0,neck1,neck2,eye0,eye1,eye2,torso0,torso1,torso2,X,Y,Z
+//     (pixels, degrees, metres; joints in state-port order, position = the ball's centre in the root frame).
+//   - a cgpip dataset folder (images/, masks/, validation/images, validation/masks; PNG, names sim_NNN.png)
+//     of rendered camera frames with exact masks of the ball, so `cgpip train DIR` evolves its detector.
+//     The ball is placed anywhere on the table around its path, the head tracks it as it does while
+//     streaming (with extra jitter), the eye and the lighting gain vary.
+// Both depend only on the scene and the seed.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "cgpip/robot_bridge/sim/scene.hpp"
+
+namespace cgpip::sim {
+
+inline constexpr const char* kSamplesHeader = "xL,yL,xR,yR,neck0,neck1,neck2,eye0,eye1,eye2,torso0,torso1,torso2,X,Y,Z";
+
+struct LocalisationSample {
+  Eigen::Vector2d left = Eigen::Vector2d::Zero(), right = Eigen::Vector2d::Zero();  // mask centroids, pixels
+  robot::Pose pose;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the ball's centre
+};
+
+// The sample for one ball position and pose, or nullopt when the ball is not wholly and freely visible in
+// both eyes.
+std::optional<LocalisationSample> make_sample(const Scene& scene, const Eigen::Vector3d& position,
+                                              const robot::Pose& pose);
+
+struct SampleOptions {
+  std::size_t count = 1000;
+  std::uint64_t seed = 1;
+  // The workspace the ball is drawn from (root frame); z is above the table top, from resting on it upward.
+  double x0 = 0.20, x1 = 0.60, y0 = -0.30, y1 = 0.30, z_above = 0.25;
+  std::size_t max_attempts_per_sample = 2000;  // a workspace nobody can see fails instead of looping forever
+};
+
+// Writes the CSV; returns how many poses were tried for `count` samples. Throws std::runtime_error when the
+// file cannot be written or samples cannot be found.
+std::size_t write_samples(const Scene& scene, const std::filesystem::path& file, const SampleOptions& options = {});
+
+struct DatasetOptions {
+  std::size_t train = 12;
+  std::size_t validation = 8;
+  std::uint64_t seed = 1;
+};
+
+// Writes the dataset folder (old sim_*.png files in its four folders are removed first) and README.txt;
+// returns the number of frames written. Throws std::invalid_argument for train == 0.
+std::size_t write_dataset(const Scene& scene, const std::filesystem::path& dir, const DatasetOptions& options = {});
+
+}  // namespace cgpip::sim

@@ -1,0 +1,156 @@
+#include "cgpip/robot_bridge/sim/writers.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace cgpip::sim {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+namespace {
+// SplitMix64: our own generator, so a seed gives the same samples with any standard library.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : s_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
+  std::uint64_t next() {
+    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform(double a, double b) { return a + (b - a) * ((next() >> 11) * 0x1.0p-53); }
+
+ private:
+  std::uint64_t s_;
+};
+
+robot::Pose random_pose(Rng& rng) {
+  std::array<double, 9> v{};
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = rng.uniform(robot::kJointLimits[i].min, robot::kJointLimits[i].max);
+  return robot::pose_from_vector(v);
+}
+
+// Whether a ball centre at (x, y) on the table would intersect the static box or cylinder (see scene.hpp).
+bool collides_with_props(double x, double y, double r) {
+  const bool box = x > 0.335 - r && x < 0.385 + r && y > 0.215 - r && y < 0.265 + r;
+  const bool cyl = std::hypot(x - 0.48, y + 0.24) < 0.025 + r;
+  return box || cyl;
+}
+
+std::string frame_name(std::size_t i, std::size_t total) {
+  std::string number = std::to_string(i);
+  const std::size_t digits = std::max<std::size_t>(3, std::to_string(total > 0 ? total - 1 : 0).size());
+  return "sim_" + std::string(digits > number.size() ? digits - number.size() : 0, '0') + number + ".png";
+}
+
+void write_png(const fs::path& file, const cv::Mat& image) {
+  if (!cv::imwrite(file.string(), image)) throw std::runtime_error(file.string() + ": cannot write PNG");
+}
+
+void clear_old_frames(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name.rfind("sim_", 0) == 0 && entry.path().extension() == ".png") fs::remove(entry.path());
+  }
+}
+}  // namespace
+
+std::optional<LocalisationSample> make_sample(const Scene& scene, const Vector3d& position, const robot::Pose& pose) {
+  LocalisationSample s;
+  s.pose = pose;
+  s.position = position;
+  for (robot::Eye eye : {robot::Eye::left, robot::Eye::right}) {
+    if (!scene.ball_in_view(position, pose, eye, 1)) return std::nullopt;
+    const cv::Mat seen = scene.object_mask(position, pose, eye, true);
+    const cv::Mat whole = scene.object_mask(position, pose, eye, false);
+    if (cv::countNonZero(seen) != cv::countNonZero(whole)) return std::nullopt;  // partly hidden by a prop
+    const auto c = mask_centroid(seen);
+    if (!c) return std::nullopt;
+    (eye == robot::Eye::left ? s.left : s.right) = *c;
+  }
+  return s;
+}
+
+std::size_t write_samples(const Scene& scene, const fs::path& file, const SampleOptions& o) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  out << kSamplesHeader << "\n";
+  out.precision(10);
+  Rng rng(o.seed);
+  std::size_t attempts = 0;
+  const double r = scene.options().ball_radius, z0 = scene.options().table_z + r;
+  for (std::size_t i = 0; i < o.count; ++i) {
+    std::optional<LocalisationSample> s;
+    for (std::size_t k = 0; !s; ++k) {
+      if (k >= o.max_attempts_per_sample)
+        throw std::runtime_error("no pose sees the ball in both eyes after " + std::to_string(k) +
+                                 " tries; is the workspace in front of the robot?");
+      ++attempts;
+      const double x = rng.uniform(o.x0, o.x1), y = rng.uniform(o.y0, o.y1), z = z0 + rng.uniform(0, o.z_above);
+      // A ball low enough to touch a prop would sit inside it.
+      if (z < z0 + 0.08 + r && collides_with_props(x, y, r)) continue;
+      s = make_sample(scene, {x, y, z}, random_pose(rng));
+    }
+    const auto j = robot::joint_vector(s->pose);
+    out << s->left.x() << ',' << s->left.y() << ',' << s->right.x() << ',' << s->right.y();
+    for (double q : j) out << ',' << q;
+    out << ',' << s->position.x() << ',' << s->position.y() << ',' << s->position.z() << '\n';
+  }
+  out.flush();
+  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  return attempts;
+}
+
+std::size_t write_dataset(const Scene& scene, const fs::path& dir, const DatasetOptions& o) {
+  if (o.train == 0) throw std::invalid_argument("a dataset needs at least one training frame");
+  const fs::path folders[] = {dir / "images", dir / "masks", dir / "validation" / "images", dir / "validation" / "masks"};
+  for (int k = 0; k < 4; ++k) {
+    // Without validation frames an empty validation/ folder would read as a broken validation set.
+    if (k < 2 || o.validation > 0) fs::create_directories(folders[k]);
+    clear_old_frames(folders[k]);
+  }
+  Rng rng(o.seed);
+  const SceneOptions& so = scene.options();
+  const std::size_t total = o.train + o.validation;
+  for (std::size_t i = 0; i < total; ++i) {
+    Scene::View view;
+    for (int tries = 0;; ++tries) {
+      if (tries > 1000) throw std::runtime_error("cannot place the ball in view for dataset frame " + std::to_string(i));
+      const double x = so.path_centre_x + rng.uniform(-0.12, 0.12), y = so.path_centre_y + rng.uniform(-0.22, 0.22);
+      if (collides_with_props(x, y, so.ball_radius)) continue;
+      const Vector3d ball(x, y, so.table_z + so.ball_radius);
+      const double t = rng.uniform(0, 600);
+      robot::Pose pose = scene.tracking_pose(t, ball);
+      for (int k = 0; k < 3; ++k) {
+        const auto& lim = robot::kJointLimits[k];
+        pose.head[k] = std::clamp(pose.head[k] + rng.uniform(-4, 4), lim.min, lim.max);
+      }
+      const robot::Eye eye = rng.next() & 1 ? robot::Eye::right : robot::Eye::left;
+      const double gain = rng.uniform(0.85, 1.15);
+      const std::uint64_t noise_seed = rng.next();
+      if (!scene.ball_in_view(ball, pose, eye, 2)) continue;
+      view = scene.render(ball, pose, eye, noise_seed, gain);
+      break;
+    }
+    const bool train = i < o.train;
+    const fs::path base = train ? dir : dir / "validation";
+    const std::string name = frame_name(i, total);
+    write_png(base / "images" / name, view.image);
+    write_png(base / "masks" / name, view.mask);
+  }
+  std::ofstream readme(dir / "README.txt");
+  readme << "Frames rendered by `cgpip sim` (seed " << o.seed << "): " << o.train
+         << " training frames (images/, masks/) and " << o.validation
+         << " validation frames (validation/images, validation/masks).\n"
+            "The object is the orange ball on the wooden table; masks are exact (255 = ball), drawn from the same\n"
+            "geometry as the frames. The blue box and the green cylinder are distractors.\n";
+  return total;
+}
+
+}  // namespace cgpip::sim

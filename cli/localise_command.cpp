@@ -21,6 +21,7 @@ struct LocaliseTrainArgs {
   std::string image_size = "640x480";
   std::uint64_t seed = 1;
   int max_epochs = localise::MlpSettings{}.max_epochs;
+  std::string output_limits = "table";
 };
 
 struct LocalisePredictArgs {
@@ -56,6 +57,7 @@ void run_train(const LocaliseTrainArgs& args) {
   std::tie(settings.image_width, settings.image_height) = parse_image_size(args.image_size);
   settings.seed = args.seed;
   settings.mlp.max_epochs = args.max_epochs;
+  settings.output_limits_from_data = args.output_limits == "data";
   const std::vector<localise::Sample> samples = localise::read_samples(args.samples);
   if (samples.size() < 10)
     throw UsageError(args.samples + ": " + std::to_string(samples.size()) +
@@ -140,6 +142,10 @@ void add_localise_command(CLI::App& app) {
   t->add_option("--image-size", train->image_size, "Camera image size WxH: the pixel limits")->capture_default_str();
   t->add_option("--seed", train->seed, "Seed of the split, the initial weights and the sample order")
       ->capture_default_str();
+  t->add_option("--output-limits", train->output_limits,
+                 "Scale positions by thesis table 3.4 (widened where the data leaves it), or by the training data's range")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"table", "data"}));
   t->add_option("--max-epochs", train->max_epochs, "Stop here if the error has not converged (thesis: ~1800)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

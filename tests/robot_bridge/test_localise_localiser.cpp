@@ -159,6 +159,22 @@ TEST_CASE("localise: output limits widen to training positions outside table 3.4
   CHECK(Localiser::from_json(j).output_limits() == m.output_limits());
 }
 
+TEST_CASE("localise: output limits can follow the training positions' own range instead of table 3.4") {
+  const auto samples = testing::StereoHead{}.samples(50, 2);
+  LocaliserSettings s;
+  s.mlp.max_epochs = 2;
+  s.test_fraction = 0;
+  s.output_limits_from_data = true;
+  const Localiser m = Localiser::train(samples, s);
+  for (int a = 0; a < 3; ++a) {
+    double lo = samples[0].position(a), hi = lo;
+    for (const auto& p : samples) lo = std::min(lo, p.position(a)), hi = std::max(hi, p.position(a));
+    const double margin = 0.05 * std::max(hi - lo, 1e-3);
+    CHECK(m.output_limits()[a].min == Approx(lo - margin));
+    CHECK(m.output_limits()[a].max == Approx(hi + margin));
+  }
+}
+
 TEST_CASE("localise: clamped training inputs and a wrong image size are reported") {
   auto samples = testing::StereoHead{}.samples(40, 3);
   samples[3].joints[2] = 14;   // neck2 beyond +-10

@@ -172,6 +172,11 @@ Localiser Localiser::train(const std::vector<Sample>& samples, const LocaliserSe
       lo = std::min(lo, s.position(a));
       hi = std::max(hi, s.position(a));
     }
+    if (settings.output_limits_from_data) {
+      const double margin = settings.output_margin * std::max(hi - lo, 1e-3);
+      l = {lo - margin, hi + margin};
+      continue;
+    }
     const double margin = settings.output_margin * (l.max - l.min);
     const Limits before = l;
     if (lo < l.min) l.min = lo - margin;

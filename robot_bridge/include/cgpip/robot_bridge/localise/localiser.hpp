@@ -43,6 +43,9 @@ struct LocaliserSettings {
   // `output_margin` times the original span on that side: the sigmoid reaches 0 and 1 only asymptotically, so a
   // sample scaled to exactly +-1 would pull the weights up without bound.
   std::array<Limits, 3> output_limits = default_output_limits();
+  // Table 3.4's limits are in the frame of the thesis' robot; in another frame (the simulator's) they
+  // waste most of the sigmoid's range, so the training positions' own range (plus the margin) can be used.
+  bool output_limits_from_data = false;
   double output_margin = 0.05;
   double test_fraction = 0.2;  // the thesis' 80/20 split
   std::uint64_t seed = 1;      // the split and all three nets (mlp.seed is ignored: each axis derives its own)

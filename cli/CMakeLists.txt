@@ -6,5 +6,6 @@ target_link_libraries(cgpip_runs PUBLIC cgpip_server cgpip_codegen CLI11::CLI11)
 add_executable(cgpip main.cpp train_command.cpp apply_command.cpp demo_scenes_command.cpp export_command.cpp
                      server_command.cpp island_command.cpp submit_command.cpp job_state_commands.cpp
                      results_command.cpp dds_options.cpp event_log.cpp stop_signal.cpp
-                     deploy_command.cpp localise_command.cpp sim_command.cpp)
-target_link_libraries(cgpip PRIVATE cgpip_runs cgpip_transport cgpip_deploy cgpip_localise cgpip_sim CLI11::CLI11)
+                     deploy_command.cpp localise_command.cpp sim_command.cpp bridge_command.cpp)
+target_link_libraries(cgpip PRIVATE cgpip_runs cgpip_transport cgpip_deploy cgpip_localise cgpip_sim cgpip_bridge
+                      CLI11::CLI11)

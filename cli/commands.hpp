@@ -27,6 +27,7 @@ void add_results_command(CLI::App& app);
 void add_deploy_command(CLI::App& app);
 void add_localise_command(CLI::App& app);  // localise train|predict
 void add_sim_command(CLI::App& app);
+void add_bridge_command(CLI::App& app);
 void add_apply_command(CLI::App& app);
 void add_demo_scenes_command(CLI::App& app);
 void add_export_command(CLI::App& app);

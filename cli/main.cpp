@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cgpip::add_deploy_command(app);
   cgpip::add_localise_command(app);
   cgpip::add_sim_command(app);
+  cgpip::add_bridge_command(app);
   cgpip::add_demo_scenes_command(app);
   try {
     app.parse(argc, argv);

@@ -42,3 +42,12 @@ add_library(cgpip_deploy src/deploy/plugin.cpp src/deploy/command_line.cpp src/d
                          src/deploy/verify_plugin.cpp src/deploy/deploy_filter.cpp "${CGPIP_PLUGIN_ABI_TEXT_CPP}")
 target_include_directories(cgpip_deploy PUBLIC include)
 target_link_libraries(cgpip_deploy PUBLIC cgpip_codegen cgpip_genome cgpip_datasets ${CMAKE_DL_LIBS})
+
+# cgpip_bridge: `cgpip bridge` (issue 5 section 3): deployed filters on the robot's cameras, blobs published in
+# icVision's form, learned or geometric localisation, MoBeE's world model and the grasp reflex.
+add_library(cgpip_bridge src/bridge/blobs.cpp src/bridge/stereo_pairing.cpp src/bridge/rpc.cpp
+                         src/bridge/world_model.cpp src/bridge/grasp.cpp src/bridge/localisation.cpp
+                         src/bridge/recorder.cpp src/bridge/bridge.cpp)
+target_include_directories(cgpip_bridge PUBLIC include)
+target_link_libraries(cgpip_bridge PUBLIC cgpip_yarp cgpip_deploy cgpip_localise cgpip_head_model
+                      PRIVATE opencv_imgproc opencv_imgcodecs)

@@ -52,5 +52,5 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
            COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
   set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
-cgpip_test_suite(robot_bridge cgpip_yarp cgpip_deploy cgpip_localise cgpip_sim cgpip_head_model)
+cgpip_test_suite(robot_bridge cgpip_yarp cgpip_deploy cgpip_localise cgpip_sim cgpip_head_model cgpip_bridge)
 add_dependencies(test_robot_bridge cgpip)  # the deploy command's tests run the binary

@@ -1,0 +1,43 @@
+#pragma once
+// The RPC seam of the bridge's robot-side logic: world_model and grasp call a plain function, so the tests can
+// hand them a recording fake and the bridge a real connection. RpcLink is the real one: a text_ack connection
+// (spec section 4: text sidesteps the 3.x/4.x float-tag split), opened on first use through the name server and
+// reopened after a failure, because MoBeE or the grasper may be restarted while the bridge runs.
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "cgpip/robot_bridge/yarp/bottle.hpp"
+#include "cgpip/robot_bridge/yarp/name_client.hpp"
+#include "cgpip/robot_bridge/yarp/port.hpp"
+
+namespace cgpip::bridge {
+
+// Sends a request, returns the reply; throws (yarp::NetworkError, ...) when the peer cannot be reached.
+using Rpc = std::function<yarp::Bottle(const yarp::Bottle& request)>;
+using Log = std::function<void(const std::string&)>;
+
+// The text of a reply word, whether it came back as a string or a vocab (text_ack replies are strings).
+std::string reply_word(const yarp::Value& v);
+
+class RpcLink {
+ public:
+  RpcLink(yarp::NameClient& names, std::string port_name, std::string sender,
+          yarp::Millis timeout = yarp::Millis(3000));
+  // Thread-safe; a failed call closes the connection, so the next one reconnects.
+  yarp::Bottle call(const yarp::Bottle& request);
+  Rpc as_rpc() { return [this](const yarp::Bottle& b) { return call(b); }; }
+  const std::string& port_name() const { return port_name_; }
+
+ private:
+  yarp::NameClient& names_;
+  std::string port_name_, sender_;
+  yarp::Millis timeout_;
+  std::mutex mutex_;
+  std::optional<yarp::OutputConnection> connection_;
+};
+
+}  // namespace cgpip::bridge

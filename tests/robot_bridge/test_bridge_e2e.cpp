@@ -1,0 +1,293 @@
+// cgpip sim + cgpip bridge in one process, on loopback, over the real wire protocol: a colour filter for the
+// ball, triangulated through the simulator's calibration, drives MoBeE's world and the grasper; a cut camera
+// connection and a malformed frame leave the bridge running.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bridge_fixture.hpp"
+#include "cgpip/datasets/planes.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/genome/phenotype.hpp"
+#include "cgpip/robot_bridge/bridge/bridge.hpp"
+#include "cgpip/robot_bridge/sim/simulator.hpp"
+#include "cgpip/robot_bridge/yarp/port.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace cgpip;
+using namespace std::chrono_literals;
+using yarp::Bottle;
+using yarp::Millis;
+
+namespace {
+
+// Every log line, for the test to wait on.
+struct Lines {
+  std::mutex mutex;
+  std::vector<std::string> lines;
+  void add(const std::string& l) {
+    std::lock_guard lock(mutex);
+    lines.push_back(l);
+    std::cerr << "  bridge: " << l << "\n";
+  }
+  std::size_t count(const std::string& part) {
+    std::lock_guard lock(mutex);
+    return static_cast<std::size_t>(
+        std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; }));
+  }
+};
+
+template <class F>
+bool wait_for(F done, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return done();
+}
+
+// /test/cam/left: relays the simulator's left camera to one reverse reader, speaking the wire protocol itself
+// (spec 1b, 1c) so that it can misbehave as a faulty grabber or a bad network would: one malformed frame (an
+// image header promising more pixels than follow), or a frame cut off in the middle with the connection.
+class Relay {
+ public:
+  Relay(yarp::NameClient& names, const std::string& source)
+      : listener_(yarp::Listener::bind("127.0.0.1", 0)) {
+    names.register_port("/test/cam/left", "tcp", "127.0.0.1", listener_.port());
+    thread_ = std::thread([this, &names, source] {
+      auto in = yarp::StreamReader::open(names, source, "test_relay");
+      std::optional<yarp::Socket> client;
+      while (!stop_) {
+        if (!client) {
+          if (auto s = listener_.accept(Millis(5))) {
+            try {
+              const auto h = yarp::read_handshake(*s);
+              s->write_all(yarp::handshake_reply(h.carrier, h.sender, listener_.port()));
+              yarp::read_message(*s);  // the reader's 'r' (fast_tcp: no acks either way)
+              client = std::move(*s);
+            } catch (const std::exception&) {
+            }
+          }
+        }
+        std::optional<yarp::Message> m;
+        try {
+          m = in.read(Millis(200));
+        } catch (const yarp::TimeoutError&) {
+          continue;
+        }
+        if (!m) return;
+        if (!client) continue;
+        try {
+          std::string bytes;
+          if (truncate_.exchange(false)) {
+            bytes = yarp::encode_message(*m);
+            client->write_all(std::string_view(bytes).substr(0, bytes.size() / 2));
+            client.reset();  // closes: the reader sees EOF inside the message
+            continue;
+          }
+          if (corrupt_.exchange(false)) {
+            m->payload.resize(m->payload.size() / 2);
+            m->block_sizes.clear();
+          }
+          client->write_all(yarp::encode_message(*m));
+        } catch (const std::exception&) {
+          client.reset();  // the reader went away; wait for the next one
+        }
+      }
+    });
+  }
+  ~Relay() {
+    stop_ = true;
+    thread_.join();
+  }
+  void corrupt_next() { corrupt_ = true; }
+  void truncate_next() { truncate_ = true; }
+
+ private:
+  yarp::Listener listener_;
+  std::atomic<bool> stop_{false}, corrupt_{false}, truncate_{false};
+  std::thread thread_;
+};
+
+std::vector<nlohmann::json> log_entries(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<nlohmann::json> out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[bridge][e2e]") {
+  test::TempDir dir("bridge_e2e");
+  const auto export_dir = dir.path() / "ball";
+  test::export_ball_filter(export_dir);
+
+  sim::SimOptions so;
+  so.yarp_port = 0;
+  so.fps = 10;
+  so.log = dir.path() / "world.jsonl";
+  sim::Simulator simulator(so);
+
+  // The filter finds the ball: against the simulator's exact mask on one frame.
+  {
+    const double t = 3;
+    const auto view = simulator.scene().render(simulator.scene().object_position(t), simulator.scene().pose_at(t),
+                                               robot::Eye::left, 7);
+    const Genome g = test::ball_colour_genome();
+    const cv::Mat out = run_program(decode(g), frame_to_planes(view.image));
+    const cv::Mat mask = out > g.threshold;
+    const double both = cv::countNonZero(mask & view.mask), either = cv::countNonZero(mask | view.mask);
+    INFO("IoU " << both / either);
+    CHECK(both / either > 0.9);
+  }
+
+  simulator.start();
+  yarp::NameClient names(simulator.name_server());
+  Relay relay(names, "/icub/cam/left");
+
+  Lines lines;
+  bridge::BridgeOptions bo;
+  bo.yarp = simulator.name_server();
+  bo.filters = {{"ball", export_dir}};
+  bo.calibration_value = simulator.options().calibration;
+  bo.min_area = 30;
+  bo.left_port = "/test/cam/left";
+  bo.record = dir.path() / "recorded";
+  bo.record_interval = 0.5;
+  bo.log = [&](const std::string& l) { lines.add(l); };
+  const auto t0 = std::chrono::steady_clock::now();
+  bridge::Bridge bridge(bo);
+  std::cerr << "bridge e2e: deployed in "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { bridge.run(&stop); });
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      if (t.joinable()) t.join();
+    }
+  } join{stop, runner};
+
+  // mk, then sets that follow the ball.
+  REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, 8000ms));
+  REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; }, 8000ms));
+
+  // What the bridge publishes, read as `yarp read ... /cgpip/ball/position:o` would.
+  {
+    auto position = yarp::StreamReader::open(names, "/cgpip/ball/position:o", "test_position");
+    auto m = position.read(Millis(3000));
+    REQUIRE(m);
+    CHECK(m->envelope());
+    const Bottle b = Bottle::decode(m->payload);
+    INFO(b.to_text());
+    REQUIRE(b.size() == 4);
+    for (const auto& v : b) CHECK(v.is_int32());
+    CHECK(b[0].as_int32() > b[2].as_int32());  // the left eye sees a near object further right
+    auto mask = yarp::StreamReader::open(names, "/cgpip/ball/mask:o", "test_mask");
+    m = mask.read(Millis(3000));
+    REQUIRE(m);
+    const cv::Mat image = yarp::decode_image(m->payload);
+    CHECK(image.type() == CV_8UC1);
+    CHECK(image.cols == 320);
+    CHECK(cv::countNonZero(image) > 30);
+  }
+
+  // Cut the right camera's connection, as `yarp disconnect /icub/cam/right cgpip_bridge_right` would.
+  {
+    auto admin = yarp::OutputConnection::open(names, "/icub/cam/right", "/test/admin", {yarp::Carrier::tcp});
+    const Bottle r = admin.admin(Bottle{"del", "cgpip_bridge_right"});
+    INFO(r.to_text());
+    CHECK(r[0].as_int32() == 0);
+  }
+  CHECK(wait_for([&] { return lines.count("/icub/cam/right closed the connection") >= 1; }, 4000ms));
+  CHECK(wait_for([&] { return lines.count("reconnected to /icub/cam/right") >= 1; }, 4000ms));
+  // A malformed frame on the left.
+  relay.corrupt_next();
+  CHECK(wait_for([&] { return lines.count("bad frame from /test/cam/left") >= 1; }, 4000ms));
+  // A frame cut off with its connection.
+  relay.truncate_next();
+  CHECK(wait_for([&] { return lines.count("/test/cam/left closed the connection") >= 1; }, 4000ms));
+  CHECK(wait_for([&] { return lines.count("reconnected to /test/cam/left") >= 1; }, 4000ms));
+  const auto pairs = bridge.stats().pairs;
+  CHECK(wait_for([&] { return bridge.stats().pairs >= pairs + 10; }, 5000ms));  // and it goes on
+
+  // The control port, as `yarp rpc /cgpip/bridge/rpc` drives it.
+  auto control = yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {yarp::Carrier::text_ack});
+  Bottle r = control.rpc(Bottle{"def", "ball", "tgt"});
+  CHECK(r.to_text().find("ok") == 0);
+  CHECK(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, 2000ms));
+  const double hand_start = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
+  CHECK(wait_for([&] { return simulator.grasp_state() == "closed"; }, 10000ms));
+  const double hand_end = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
+  CHECK(hand_end < hand_start);
+  CHECK(hand_end < 0.08);
+
+  r = control.rpc(Bottle{"list"});
+  INFO(r.to_text());
+  CHECK(r.to_text().find("ball") != std::string::npos);
+  CHECK(r.to_text().find("sph1 tgt") != std::string::npos);
+  CHECK(control.rpc(Bottle{"def", "nothing", "tgt"}).to_text().find("error") == 0);
+  r = control.rpc(Bottle{"quit"});
+  CHECK(r.to_text().find("ok") == 0);
+  runner.join();
+  const bridge::BridgeStats stats = bridge.stats();
+  std::cerr << "bridge e2e: " << stats.pairs << " pairs in " << stats.seconds << " s (" << stats.pairs_per_second()
+            << " per second, the sim sends 10; " << stats.ms_per_pair() << " ms of processing each), " << stats.localised << " localised, " << stats.bad_frames
+            << " bad frames, " << stats.reconnects << " reconnects\n";
+  CHECK(stats.pairs_per_second() > 5);
+  CHECK(stats.bad_frames >= 1);
+  CHECK(stats.reconnects >= 2);
+  CHECK(simulator.grasp_state() == "open");  // stopping releases the hand
+  simulator.stop();
+
+  // The world log: mk first, then sets, all within 2 cm of the ball's true position.
+  const auto entries = log_entries(so.log);
+  std::vector<double> errors;
+  std::size_t mk = 0, sets = 0, cls = 0;
+  bool set_before_mk = false;
+  for (const auto& e : entries) {
+    const std::string cmd = e.value("command", "");
+    if (e.value("port", "") == "/MoBeE/world" && (cmd == "mk" || cmd == "set")) {
+      if (cmd == "mk") ++mk;
+      if (cmd == "set") {
+        ++sets;
+        set_before_mk = set_before_mk || mk == 0;
+      }
+      errors.push_back(e.at("error").get<double>());
+    }
+    if (e.value("port", "").find("/grasp") != std::string::npos && cmd == "cls") ++cls;
+  }
+  CHECK(mk == 1);
+  CHECK(sets >= 4);
+  CHECK_FALSE(set_before_mk);
+  CHECK(cls == 1);
+  REQUIRE_FALSE(errors.empty());
+  const double worst = *std::max_element(errors.begin(), errors.end());
+  double mean = 0;
+  for (double x : errors) mean += x;
+  mean /= errors.size();
+  std::cerr << "bridge e2e: " << errors.size() << " world positions, error vs truth mean " << mean * 1000
+            << " mm, max " << worst * 1000 << " mm\n";
+  CHECK(worst < 0.02);
+
+  // --record wrote a dataset folder: images and masks with the same names.
+  const auto rec = dir.path() / "recorded" / "ball";
+  std::size_t images = 0;
+  for (const auto& f : std::filesystem::directory_iterator(rec / "images")) {
+    ++images;
+    CHECK(std::filesystem::exists(rec / "masks" / f.path().filename()));
+  }
+  CHECK(images >= 2);
+}

@@ -1,0 +1,68 @@
+#include <catch2/catch.hpp>
+
+#include "cgpip/robot_bridge/bridge/stereo_pairing.hpp"
+
+using namespace cgpip::bridge;
+using cgpip::yarp::Stamp;
+
+namespace {
+StampedFrame frame(int seq, double t, int tag) { return {Stamp{seq, t}, cv::Mat(1, 1, CV_8UC1, cv::Scalar(tag))}; }
+int tag(const StampedFrame& f) { return f.image.at<uchar>(0, 0); }
+}  // namespace
+
+TEST_CASE("bridge pairing: equal seq pairs, the newest pair wins, older frames are dropped", "[bridge][pairing]") {
+  StereoPairer p;
+  CHECK_FALSE(p.pop());
+  p.push_left(frame(1, 100.0, 1));
+  CHECK_FALSE(p.pop());  // no right frame yet
+  p.push_left(frame(2, 100.1, 2));
+  p.push_right(frame(1, 100.0, 11));
+  p.push_right(frame(2, 100.1, 12));
+  auto pair = p.pop();
+  REQUIRE(pair);
+  CHECK(tag(pair->left) == 2);
+  CHECK(tag(pair->right) == 12);
+  CHECK(p.dropped() == 2);  // seq 1 of both eyes: stale once seq 2 paired
+  CHECK(p.queued_left() == 0);
+  CHECK(p.queued_right() == 0);
+  CHECK_FALSE(p.pop());
+}
+
+TEST_CASE("bridge pairing: different counters pair by the nearest time within the tolerance", "[bridge][pairing]") {
+  PairingOptions o;
+  o.time_tolerance = 0.01;
+  StereoPairer p(o);
+  p.push_left(frame(500, 10.000, 1));
+  p.push_right(frame(7, 9.970, 11));  // 30 ms apart: not the same instant
+  CHECK_FALSE(p.pop());
+  p.push_right(frame(8, 10.004, 12));  // 4 ms: the same instant
+  auto pair = p.pop();
+  REQUIRE(pair);
+  CHECK(tag(pair->left) == 1);
+  CHECK(tag(pair->right) == 12);
+  CHECK(p.queued_right() == 0);  // 9.970 is older than a paired frame: it will never pair
+  CHECK(p.dropped() == 1);
+  p.push_right(frame(9, 10.030, 13));
+  p.push_left(frame(501, 10.028, 2));
+  pair = p.pop();
+  REQUIRE(pair);
+  CHECK(tag(pair->right) == 13);
+}
+
+TEST_CASE("bridge pairing: stale frames leave the queue", "[bridge][pairing]") {
+  PairingOptions o;
+  o.max_age = 0.5;
+  o.max_queue = 4;
+  StereoPairer p(o);
+  p.push_left(frame(1, 1.0, 1));
+  p.push_left(frame(2, 1.2, 2));
+  p.push_right(frame(50, 2.0, 11));  // a second later: the left frames are too old to ever pair
+  CHECK(p.queued_left() == 0);
+  CHECK(p.dropped() == 2);
+  for (int i = 0; i < 10; ++i) p.push_right(frame(60 + i, 2.0 + i * 0.01, 20 + i));
+  CHECK(p.queued_right() == 4);  // bounded
+  p.push_left(frame(69, 2.09, 3));
+  auto pair = p.pop();
+  REQUIRE(pair);
+  CHECK(tag(pair->right) == 29);
+}

@@ -26,6 +26,7 @@ struct SimArgs {
   std::string yarp_conf, log;
   std::string write_samples, write_dataset, write_calibration;
   std::size_t samples = 1000, train = 12, validation = 8;
+  std::string sample_poses = "operating";
 };
 
 std::string num(double x) {
@@ -49,6 +50,7 @@ void run(SimArgs& args) {
       sim::SampleOptions o;
       o.count = args.samples;
       o.seed = args.options.seed;
+      o.poses = sim::parse_sample_poses(args.sample_poses);
       const std::size_t tried = sim::write_samples(scene, args.write_samples, o);
       std::cout << "wrote " << args.samples << " localisation samples to " << args.write_samples << " (" << tried
                 << " poses tried; the others did not show the whole ball to both eyes)\n";
@@ -113,6 +115,15 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--samples", args->samples, "How many samples --write-samples writes")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}));
+  cmd->add_option("--sample-poses", args->sample_poses,
+                  "How --write-samples poses the head and places the ball. operating: as the thesis collected "
+                  "samples on the robot, in the regime the localiser then works in: the sim's own head motion "
+                  "(torso pitch ~20, neck pitch ~-20, swaying) at random instants, the eyes tracking the ball, the "
+                  "ball on the table around its path or up to 5 cm above. random: any pose within the joint limits, "
+                  "the ball anywhere 0.2-0.6 m in front, up to 25 cm above the table (covers every pose; a 10-unit "
+                  "net trained on it is ~2 cm off in the operating regime)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"operating", "random"}));
   cmd->add_option("--write-dataset", args->write_dataset, "Write a dataset folder of rendered frames and exact masks and exit");
   cmd->add_option("--train", args->train, "Training frames for --write-dataset")
       ->capture_default_str()

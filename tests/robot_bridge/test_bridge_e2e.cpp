@@ -1,6 +1,6 @@
 // cgpip sim + cgpip bridge in one process, on loopback, over the real wire protocol: a colour filter for the
 // ball, triangulated through the simulator's calibration, drives MoBeE's world and the grasper; a cut camera
-// connection and a malformed frame leave the bridge running.
+// connection and a malformed frame leave the bridge running; and the learned localiser, trained on sim samples.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,8 +16,11 @@
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/robot_bridge/bridge/blobs.hpp"
 #include "cgpip/robot_bridge/bridge/bridge.hpp"
+#include "cgpip/robot_bridge/localise/localiser.hpp"
 #include "cgpip/robot_bridge/sim/simulator.hpp"
+#include "cgpip/robot_bridge/sim/writers.hpp"
 #include "cgpip/robot_bridge/yarp/port.hpp"
 #include "support/temp_dir.hpp"
 
@@ -290,4 +293,123 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
     CHECK(std::filesystem::exists(rec / "masks" / f.path().filename()));
   }
   CHECK(images >= 2);
+}
+
+// The learned localiser (thesis 3.5) end to end: trained in-process on samples the simulator collects in its
+// operating regime (sim::SamplePoses::operating), then run by the bridge on the sim's ball. A localiser trained on
+// random poses over the whole joint range is ~2 cm off here, consistently (see writers.hpp); this one is not.
+TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim samples", "[bridge][e2e][localise]") {
+  test::TempDir dir("bridge_e2e_learned");
+  const auto export_dir = dir.path() / "ball";
+  test::export_ball_filter(export_dir);
+
+  sim::SimOptions so;
+  so.yarp_port = 0;
+  so.fps = 10;
+  so.log = dir.path() / "world.jsonl";
+  sim::Simulator simulator(so);
+  const sim::Scene& scene = simulator.scene();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  sim::SampleOptions sample_options;
+  sample_options.count = 1500;
+  sample_options.seed = 5;
+  sample_options.poses = sim::SamplePoses::operating;
+  std::vector<localise::Sample> samples;
+  for (const auto& s : sim::make_samples(scene, sample_options)) {
+    localise::Sample x;
+    x.pixels = {s.left.x(), s.left.y(), s.right.x(), s.right.y()};
+    x.joints = robot::joint_vector(s.pose);
+    x.position = s.position;
+    samples.push_back(x);
+  }
+  localise::LocaliserSettings ls;
+  ls.image_width = 320;
+  ls.image_height = 240;
+  ls.output_limits_from_data = true;
+  ls.mlp.max_epochs = 1200;
+  localise::LocaliserReport report;
+  const auto localiser = localise::Localiser::train(samples, ls, &report);
+  const auto model = dir.path() / "localiser.json";
+  localiser.save(model);
+  std::cerr << "bridge e2e learned: " << samples.size() << " samples, trained in "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s; test MAE X "
+            << report.test.axes[0].mae_mm << " Y " << report.test.axes[1].mae_mm << " Z " << report.test.axes[2].mae_mm
+            << " mm, mean Euclidean " << report.test.mean_euclidean_mm << " mm\n";
+  CHECK(report.test.mean_euclidean_mm < 10);
+
+  // What the bridge feeds the localiser at an instant of the stream (the ball filter's blob centroids and the
+  // state ports' joints) against the sample the writer would make for that instant: the same to a pixel.
+  {
+    const double t = 12.3;
+    const auto ball = scene.object_position(t);
+    const auto pose = scene.pose_at(t);
+    const auto sample = sim::make_sample(scene, ball, pose);
+    REQUIRE(sample);
+    const Genome g = test::ball_colour_genome();
+    const auto program = decode(g);
+    for (robot::Eye eye : {robot::Eye::left, robot::Eye::right}) {
+      const auto view = scene.render(ball, pose, eye, 11);
+      const cv::Mat mask = run_program(program, frame_to_planes(view.image)) > g.threshold;
+      const auto blobs = bridge::find_blobs(mask, 30);
+      REQUIRE_FALSE(blobs.empty());
+      const Eigen::Vector2d c(blobs[0].centroid.x, blobs[0].centroid.y);
+      const Eigen::Vector2d want = eye == robot::Eye::left ? sample->left : sample->right;
+      INFO("blob centroid " << c.transpose() << ", sample " << want.transpose());
+      CHECK((c - want).norm() < 1.0);
+    }
+    const Eigen::Vector3d p = localiser.predict({sample->left.x(), sample->left.y(), sample->right.x(), sample->right.y()},
+                                                robot::joint_vector(pose));
+    INFO("predicted " << p.transpose() << ", truth " << ball.transpose());
+    CHECK((p - ball).norm() < 0.02);
+  }
+
+  simulator.start();
+  Lines lines;
+  bridge::BridgeOptions bo;
+  bo.yarp = simulator.name_server();
+  bo.filters = {{"ball", export_dir}};
+  bo.localiser = model;
+  bo.min_area = 30;
+  bo.log = [&](const std::string& l) { lines.add(l); };
+  {
+    bridge::Bridge bridge(bo);
+    std::atomic<bool> stop{false};
+    std::thread runner([&] { bridge.run(&stop); });
+    struct Join {
+      std::atomic<bool>& stop;
+      std::thread& t;
+      ~Join() {
+        stop = true;
+        if (t.joinable()) t.join();
+      }
+    } join{stop, runner};
+    REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, 8000ms));
+    REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },
+                     10000ms));
+  }
+  simulator.stop();
+
+  std::vector<double> errors, path;
+  std::size_t mk = 0, sets = 0;
+  for (const auto& e : log_entries(so.log)) {
+    const std::string cmd = e.value("command", "");
+    if (e.value("port", "") != "/MoBeE/world" || (cmd != "mk" && cmd != "set")) continue;
+    (cmd == "mk" ? mk : sets) += 1;
+    errors.push_back(e.at("error").get<double>());
+    path.push_back(e.at("path_distance").get<double>());
+  }
+  CHECK(mk == 1);
+  CHECK(sets >= 6);
+  REQUIRE_FALSE(errors.empty());
+  double mean = 0;
+  for (double x : errors) mean += x;
+  mean /= errors.size();
+  const double worst = *std::max_element(errors.begin(), errors.end());
+  const double worst_path = *std::max_element(path.begin(), path.end());
+  std::cerr << "bridge e2e learned: " << errors.size() << " world positions, error vs truth mean " << mean * 1000
+            << " mm, max " << worst * 1000 << " mm; max path distance " << worst_path * 1000 << " mm; "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s in all\n";
+  CHECK(worst < 0.02);
+  CHECK(worst_path < 0.02);
 }

@@ -470,6 +470,11 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
     sim::SampleOptions o;
     o.count = 60;
     o.seed = 3;
+    o.poses = GENERATE(sim::SamplePoses::operating, sim::SamplePoses::random);
+    const bool operating = o.poses == sim::SamplePoses::operating;
+    INFO((operating ? "operating" : "random") << " poses");
+    const sim::SampleWorkspace w = operating ? sim::operating_workspace(scene) : sim::kRandomWorkspace;
+    double torso_pitch_lo = 1e9, torso_pitch_hi = -1e9;
     const std::size_t tried = sim::write_samples(scene, file, o);
     CHECK(tried >= 60);
     std::ifstream in(file);
@@ -493,6 +498,18 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
       }
       const Vector3d ball(v[13], v[14], v[15]);
       CHECK(ball.z() >= 0.03 - 1e-9);  // on or above the table
+      CHECK(ball.x() >= w.x0);
+      CHECK(ball.x() <= w.x1);
+      CHECK(ball.y() >= w.y0);
+      CHECK(ball.y() <= w.y1);
+      CHECK(ball.z() <= 0.03 + w.z_above + 1e-9);
+      torso_pitch_lo = std::min(torso_pitch_lo, joints[8]);
+      torso_pitch_hi = std::max(torso_pitch_hi, joints[8]);
+      if (operating) {
+        // The sim's own looking-around (scene.hpp): torso pitch 20 +- 3, neck pitch -20 +- 3, eyes on the ball.
+        CHECK(std::abs(joints[8] - 20) <= 3 + 1e-9);
+        CHECK(std::abs(joints[0] + 20) <= 3 + 1e-9);
+      }
       // The centroids triangulate to the ball's centre within a few millimetres.
       const auto tri = scene.model().triangulate({v[0], v[1]}, {v[2], v[3]}, robot::pose_from_vector(joints));
       REQUIRE(tri);
@@ -500,7 +517,17 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
       ++rows;
     }
     CHECK(rows == 60);
+    if (!operating) CHECK(torso_pitch_hi - torso_pitch_lo > 20);  // the whole range, not the operating slice
+    // In memory, the same samples.
+    const auto again = sim::make_samples(scene, o);
+    CHECK(again.size() == 60);
     std::filesystem::remove(file);
+  }
+  SECTION("sample poses by name") {
+    CHECK(sim::parse_sample_poses("operating") == sim::SamplePoses::operating);
+    CHECK(sim::parse_sample_poses("random") == sim::SamplePoses::random);
+    CHECK_THROWS_AS(sim::parse_sample_poses("whole"), std::invalid_argument);
+    CHECK(sim::SampleOptions{}.poses == sim::SamplePoses::operating);
   }
   SECTION("dataset folder") {
     const auto dir = temp_path("dataset");

@@ -77,14 +77,26 @@ std::optional<LocalisationSample> make_sample(const Scene& scene, const Vector3d
   return s;
 }
 
-std::size_t write_samples(const Scene& scene, const fs::path& file, const SampleOptions& o) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
-  out << kSamplesHeader << "\n";
-  out.precision(10);
+SampleWorkspace operating_workspace(const Scene& scene, double margin, double z_above) {
+  const SceneOptions& so = scene.options();
+  return {so.path_centre_x - so.path_axis_x - margin, so.path_centre_x + so.path_axis_x + margin,
+          so.path_centre_y - so.path_axis_y - margin, so.path_centre_y + so.path_axis_y + margin, z_above};
+}
+
+SamplePoses parse_sample_poses(const std::string& text) {
+  if (text == "operating") return SamplePoses::operating;
+  if (text == "random") return SamplePoses::random;
+  throw std::invalid_argument("sample poses must be 'operating' or 'random', not '" + text + "'");
+}
+
+std::vector<LocalisationSample> make_samples(const Scene& scene, const SampleOptions& o, std::size_t* attempts_out) {
+  const bool operating = o.poses == SamplePoses::operating;
+  const SampleWorkspace w = o.workspace ? *o.workspace : operating ? operating_workspace(scene) : kRandomWorkspace;
   Rng rng(o.seed);
   std::size_t attempts = 0;
   const double r = scene.options().ball_radius, z0 = scene.options().table_z + r;
+  std::vector<LocalisationSample> out;
+  out.reserve(o.count);
   for (std::size_t i = 0; i < o.count; ++i) {
     std::optional<LocalisationSample> s;
     for (std::size_t k = 0; !s; ++k) {
@@ -92,15 +104,31 @@ std::size_t write_samples(const Scene& scene, const fs::path& file, const Sample
         throw std::runtime_error("no pose sees the ball in both eyes after " + std::to_string(k) +
                                  " tries; is the workspace in front of the robot?");
       ++attempts;
-      const double x = rng.uniform(o.x0, o.x1), y = rng.uniform(o.y0, o.y1), z = z0 + rng.uniform(0, o.z_above);
+      const double x = rng.uniform(w.x0, w.x1), y = rng.uniform(w.y0, w.y1), z = z0 + rng.uniform(0, w.z_above);
       // A ball low enough to touch a prop would sit inside it.
       if (z < z0 + 0.08 + r && collides_with_props(x, y, r)) continue;
-      s = make_sample(scene, {x, y, z}, random_pose(rng));
+      // Operating: the head as it moves at some instant, its eyes on the ball wherever it is.
+      const robot::Pose pose = operating ? scene.tracking_pose(rng.uniform(0, o.time_span), {x, y, z}) : random_pose(rng);
+      s = make_sample(scene, {x, y, z}, pose);
     }
-    const auto j = robot::joint_vector(s->pose);
-    out << s->left.x() << ',' << s->left.y() << ',' << s->right.x() << ',' << s->right.y();
+    out.push_back(*s);
+  }
+  if (attempts_out) *attempts_out = attempts;
+  return out;
+}
+
+std::size_t write_samples(const Scene& scene, const fs::path& file, const SampleOptions& o) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  std::size_t attempts = 0;
+  const auto samples = make_samples(scene, o, &attempts);
+  out << kSamplesHeader << "\n";
+  out.precision(10);
+  for (const auto& s : samples) {
+    const auto j = robot::joint_vector(s.pose);
+    out << s.left.x() << ',' << s.left.y() << ',' << s.right.x() << ',' << s.right.y();
     for (double q : j) out << ',' << q;
-    out << ',' << s->position.x() << ',' << s->position.y() << ',' << s->position.z() << '\n';
+    out << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << '\n';
   }
   out.flush();
   if (!out) throw std::runtime_error(file.string() + ": cannot write");

@@ -8,15 +8,16 @@ std::string reply_word(const yarp::Value& v) {
   return v.to_text();
 }
 
-RpcLink::RpcLink(yarp::NameClient& names, std::string port_name, std::string sender, yarp::Millis timeout)
-    : names_(names), port_name_(std::move(port_name)), sender_(std::move(sender)), timeout_(timeout) {}
+RpcLink::RpcLink(yarp::NameClient& names, std::string port_name, std::string sender, yarp::Millis timeout,
+                 yarp::Carrier carrier)
+    : names_(names), port_name_(std::move(port_name)), sender_(std::move(sender)), timeout_(timeout), carrier_(carrier) {}
 
 yarp::Bottle RpcLink::call(const yarp::Bottle& request) {
   std::lock_guard lock(mutex_);
   try {
     if (!connection_ || !connection_->is_open())
       connection_ = yarp::OutputConnection::open(names_, port_name_, sender_,
-                                                 {yarp::Carrier::text_ack, yarp::YarpVersion::v3, timeout_});
+                                                 {carrier_, yarp::YarpVersion::v3, timeout_});
     return connection_->rpc(request);
   } catch (...) {
     connection_.reset();

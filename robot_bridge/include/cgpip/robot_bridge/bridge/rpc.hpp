@@ -1,8 +1,10 @@
 #pragma once
 // The RPC seam of the bridge's robot-side logic: world_model and grasp call a plain function, so the tests can
-// hand them a recording fake and the bridge a real connection. RpcLink is the real one: a text_ack connection
-// (spec section 4: text sidesteps the 3.x/4.x float-tag split), opened on first use through the name server and
-// reopened after a failure, because MoBeE or the grasper may be restarted while the bridge runs.
+// hand them a recording fake and the bridge a real connection. RpcLink is the real one, opened on first use
+// through the name server and reopened after a failure, because MoBeE or the grasper may be restarted while the
+// bridge runs. It speaks binary tcp with acks by default, as `yarp rpc` does: that exchange is in the captured
+// YARP 3.7.2 traffic (data/rpc_reply_tcp), so its bytes are checked against the real thing. text_ack (spec section
+// 4: text sidesteps the 3.x/4.x float-tag split) is the choice for a YARP 4 robot.
 
 #include <functional>
 #include <memory>
@@ -26,7 +28,7 @@ std::string reply_word(const yarp::Value& v);
 class RpcLink {
  public:
   RpcLink(yarp::NameClient& names, std::string port_name, std::string sender,
-          yarp::Millis timeout = yarp::Millis(3000));
+          yarp::Millis timeout = yarp::Millis(3000), yarp::Carrier carrier = yarp::Carrier::tcp);
   // Thread-safe; a failed call closes the connection, so the next one reconnects.
   yarp::Bottle call(const yarp::Bottle& request);
   Rpc as_rpc() { return [this](const yarp::Bottle& b) { return call(b); }; }
@@ -36,6 +38,7 @@ class RpcLink {
   yarp::NameClient& names_;
   std::string port_name_, sender_;
   yarp::Millis timeout_;
+  yarp::Carrier carrier_;
   std::mutex mutex_;
   std::optional<yarp::OutputConnection> connection_;
 };

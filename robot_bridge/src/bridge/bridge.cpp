@@ -8,13 +8,8 @@ namespace cgpip::bridge {
 
 namespace {
 
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-double epoch_seconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+using yarp::epoch_seconds;
+using yarp::steady_ns;
 
 yarp::NameClient make_names(const BridgeOptions& o) {
   return o.yarp ? yarp::NameClient(*o.yarp) : yarp::NameClient::from_config();

@@ -15,13 +15,9 @@ namespace cgpip::sim {
 using yarp::Bottle;
 
 namespace {
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-double epoch_seconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+
+using yarp::epoch_seconds;
+using yarp::steady_ns;
 
 nlohmann::json value_json(const yarp::Value& v) {
   if (v.is_integer()) return v.as_int64();

@@ -1,6 +1,7 @@
 #include "cgpip/robot_bridge/yarp/wire.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <charconv>
 #include <cstdio>
 #include <cstdlib>
@@ -288,6 +289,15 @@ void read_ack(ByteSource& in) {
   const std::int32_t k = read_yarp_int(in, "ack");
   if (k < 0 || k > 65536) throw ProtocolError("ack: length " + std::to_string(k) + " is absurd");
   if (k) in.read_string(static_cast<std::size_t>(k), "ack body");
+}
+
+double epoch_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace cgpip::yarp

@@ -54,6 +54,11 @@ struct Stamp {
   friend bool operator==(const Stamp&, const Stamp&) = default;
 };
 
+// The clocks behind stamps and timing: wall-clock seconds since the epoch (what YARP stamps carry), and a
+// monotonic nanosecond count for intervals.
+double epoch_seconds();
+std::int64_t steady_ns();
+
 // The first block of every message.
 struct PortCommand {
   char key = 'D';    // D d a r q / ! ~ * ...

@@ -31,6 +31,16 @@ using yarp::Millis;
 
 namespace {
 
+// Sanitizer builds run the renderer and the filters several times slower: the waits and the bridge's
+// silence timeout stretch with them, so the test checks behaviour, not speed.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSlowdown = 5;
+#else
+constexpr int kSlowdown = 1;
+#endif
+std::chrono::milliseconds slow(std::chrono::milliseconds t) { return t * kSlowdown; }
+
+
 // Every log line, for the test to wait on.
 struct Lines {
   std::mutex mutex;
@@ -160,6 +170,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 
   Lines lines;
   bridge::BridgeOptions bo;
+  bo.silence = slow(bo.silence);
   bo.yarp = simulator.name_server();
   bo.filters = {{"ball", export_dir}};
   bo.calibration_value = simulator.options().calibration;
@@ -184,8 +195,8 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   } join{stop, runner};
 
   // mk, then sets that follow the ball.
-  REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, 8000ms));
-  REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; }, 8000ms));
+  REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
+  REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; }, slow(8000ms)));
 
   // What the bridge publishes, read as `yarp read ... /cgpip/ball/position:o` would.
   {
@@ -214,25 +225,25 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
     INFO(r.to_text());
     CHECK(r[0].as_int32() == 0);
   }
-  CHECK(wait_for([&] { return lines.count("/icub/cam/right closed the connection") >= 1; }, 4000ms));
-  CHECK(wait_for([&] { return lines.count("reconnected to /icub/cam/right") >= 1; }, 4000ms));
+  CHECK(wait_for([&] { return lines.count("/icub/cam/right closed the connection") >= 1; }, slow(4000ms)));
+  CHECK(wait_for([&] { return lines.count("reconnected to /icub/cam/right") >= 1; }, slow(4000ms)));
   // A malformed frame on the left.
   relay.corrupt_next();
-  CHECK(wait_for([&] { return lines.count("bad frame from /test/cam/left") >= 1; }, 4000ms));
+  CHECK(wait_for([&] { return lines.count("bad frame from /test/cam/left") >= 1; }, slow(4000ms)));
   // A frame cut off with its connection.
   relay.truncate_next();
-  CHECK(wait_for([&] { return lines.count("/test/cam/left closed the connection") >= 1; }, 4000ms));
-  CHECK(wait_for([&] { return lines.count("reconnected to /test/cam/left") >= 1; }, 4000ms));
+  CHECK(wait_for([&] { return lines.count("/test/cam/left closed the connection") >= 1; }, slow(4000ms)));
+  CHECK(wait_for([&] { return lines.count("reconnected to /test/cam/left") >= 1; }, slow(4000ms)));
   const auto pairs = bridge.stats().pairs;
-  CHECK(wait_for([&] { return bridge.stats().pairs >= pairs + 10; }, 5000ms));  // and it goes on
+  CHECK(wait_for([&] { return bridge.stats().pairs >= pairs + 10; }, slow(5000ms)));  // and it goes on
 
   // The control port, as `yarp rpc /cgpip/bridge/rpc` drives it.
   auto control = yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {yarp::Carrier::text_ack});
   Bottle r = control.rpc(Bottle{"def", "ball", "tgt"});
   CHECK(r.to_text().find("ok") == 0);
-  CHECK(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, 2000ms));
+  CHECK(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, slow(2000ms)));
   const double hand_start = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
-  CHECK(wait_for([&] { return simulator.grasp_state() == "closed"; }, 10000ms));
+  CHECK(wait_for([&] { return simulator.grasp_state() == "closed"; }, slow(10000ms)));
   const double hand_end = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
   CHECK(hand_end < hand_start);
   CHECK(hand_end < 0.08);
@@ -367,6 +378,7 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
   simulator.start();
   Lines lines;
   bridge::BridgeOptions bo;
+  bo.silence = slow(bo.silence);
   bo.yarp = simulator.name_server();
   bo.filters = {{"ball", export_dir}};
   bo.localiser = model;
@@ -384,9 +396,9 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
         if (t.joinable()) t.join();
       }
     } join{stop, runner};
-    REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, 8000ms));
+    REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
     REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },
-                     10000ms));
+                     slow(10000ms)));
   }
   simulator.stop();
 

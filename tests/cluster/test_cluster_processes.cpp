@@ -30,7 +30,15 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 const std::string kDomain = "46";
+// A sanitizer build evaluates several times slower; a smaller budget keeps the same shape of run (both jobs
+// still running when the server is killed) in a similar time.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr std::uint64_t kBudget = 12000;  // evaluations per job
+constexpr int kWaitSeconds = 400;
+#else
 constexpr std::uint64_t kBudget = 40000;  // evaluations per job
+constexpr int kWaitSeconds = 150;
+#endif
 
 std::string cgpip() { return std::string(CGPIP_BINARY_DIR) + "/cli/cgpip"; }
 
@@ -261,7 +269,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   const auto t_restart = Clock::now();
 
   for (const auto id : jobs) {
-    const auto r = run_process(command({"wait", std::to_string(id)}), dir, 150);
+    const auto r = run_process(command({"wait", std::to_string(id)}), dir, kWaitSeconds);
     INFO("wait " << id << ": " << r.out << r.err);
     REQUIRE(r.status == 0);
   }

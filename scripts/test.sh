@@ -8,13 +8,19 @@ bash scripts/install-deps.sh
 
 build=build
 flags=(-DCMAKE_BUILD_TYPE=Release)
+skip=()
 if [ "${1:-}" = "--sanitize" ]; then
   build=build-asan
   flags=(-DCMAKE_BUILD_TYPE=Debug -DCGPIP_SANITIZE=ON -DCGPIP_BUILD_BENCH=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # The bridge's fault sequence (cut camera, bad frames, grasp) is timed against a 10 fps simulator; an -O0
+  # sanitizer build renders under 1 frame per second, so that one test runs in the normal build only. The
+  # learned-localiser end-to-end test still runs the bridge and the simulator under the sanitizers.
+  skip=(-E "bridge end to end: sim \\+ bridge")
+  echo "test.sh: --sanitize skips 'bridge end to end: sim + bridge, ...' (frame-rate bound; runs in the normal build)"
 fi
 jobs=$(nproc)
 cmake -S . -B "$build" "${flags[@]}"
 cmake --build "$build" -j "$jobs"
-ctest --test-dir "$build" --output-on-failure -j "$jobs"
+ctest --test-dir "$build" --output-on-failure -j "$jobs" "${skip[@]}"

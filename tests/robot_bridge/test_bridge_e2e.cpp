@@ -40,6 +40,18 @@ constexpr int kSlowdown = 1;
 #endif
 std::chrono::milliseconds slow(std::chrono::milliseconds t) { return t * kSlowdown; }
 
+// Runs a bridge on its own thread; stops and joins it at the end of the scope, also when a REQUIRE fails.
+struct RunningBridge {
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  explicit RunningBridge(bridge::Bridge& b) : thread([this, &b] { b.run(&stop); }) {}
+  ~RunningBridge() {
+    stop = true;
+    if (thread.joinable()) thread.join();
+  }
+};
+
+
 
 // Every log line, for the test to wait on.
 struct Lines {
@@ -184,16 +196,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   bridge::Bridge bridge(bo);
   std::cerr << "bridge e2e: deployed in "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
-  std::atomic<bool> stop{false};
-  std::thread runner([&] { bridge.run(&stop); });
-  struct Join {
-    std::atomic<bool>& stop;
-    std::thread& t;
-    ~Join() {
-      stop = true;
-      if (t.joinable()) t.join();
-    }
-  } join{stop, runner};
+  RunningBridge running(bridge);
 
   // mk, then sets that follow the ball.
   REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
@@ -256,7 +259,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   CHECK(control.rpc(Bottle{"def", "nothing", "tgt"}).to_text().find("error") == 0);
   r = control.rpc(Bottle{"quit"});
   CHECK(r.to_text().find("ok") == 0);
-  runner.join();
+  running.thread.join();  // `quit` ends run()
   const bridge::BridgeStats stats = bridge.stats();
   std::cerr << "bridge e2e: " << stats.pairs << " pairs in " << stats.seconds << " s (" << stats.pairs_per_second()
             << " per second, the sim sends 10; " << stats.ms_per_pair() << " ms of processing each), " << stats.localised << " localised, " << stats.bad_frames
@@ -392,16 +395,7 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
   bo.log = [&](const std::string& l) { lines.add(l); };
   {
     bridge::Bridge bridge(bo);
-    std::atomic<bool> stop{false};
-    std::thread runner([&] { bridge.run(&stop); });
-    struct Join {
-      std::atomic<bool>& stop;
-      std::thread& t;
-      ~Join() {
-        stop = true;
-        if (t.joinable()) t.join();
-      }
-    } join{stop, runner};
+    RunningBridge running(bridge);
     REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
     REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },
                      slow(10000ms)));

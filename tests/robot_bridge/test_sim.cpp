@@ -23,6 +23,7 @@
 
 using namespace cgpip;
 using namespace cgpip::yarp;
+using cgpip::yarp::test::raw_exchange;
 using cgpip::yarp::test::fixture;
 using cgpip::yarp::test::form;
 using Eigen::Vector3d;
@@ -337,36 +338,21 @@ TEST_CASE("sim: name server, stereo frames, joint states and RPC over loopback",
 TEST_CASE("sim: every exchange has the form of the real YARP 3.7.2 traffic", "[sim][fixture]") {
   RunningSim rs;
   const int ns = rs.sim->name_server().port;
-  auto exchange = [](int port, const std::string& c2s, std::size_t want = 0) {
-    Socket s = Socket::connect("127.0.0.1", port, Millis(3000));
-    s.write_all(c2s);
-    s.shutdown_write();
-    std::string got;
-    char c;
-    try {
-      while (want == 0 || got.size() < want) {
-        s.read(&c, 1, "reply");
-        got += c;
-      }
-    } catch (const NetworkError&) {
-    }
-    return got;
-  };
 
   SECTION("name server: query known and unknown") {
     const Contact left = rs.contact("/icub/cam/left");
     const std::string query = replace_all(fixture("nameserver/query_known.c2s.bin"), "/cap/foo", "/icub/cam/left");
-    const std::string got = exchange(ns, query);
+    const std::string got = raw_exchange(ns, query);
     const std::string want = replace_all(fixture("nameserver/query_known.s2c.bin"), "/cap/foo", "/icub/cam/left");
     CHECK(form(got) == form(want));
     CHECK(got.find("port " + std::to_string(left.port) + " ") != std::string::npos);
-    CHECK(exchange(ns, fixture("nameserver/query_unknown.c2s.bin")) == fixture("nameserver/query_unknown.s2c.bin"));
+    CHECK(raw_exchange(ns, fixture("nameserver/query_unknown.c2s.bin")) == fixture("nameserver/query_unknown.s2c.bin"));
   }
 
   SECTION("rpc: yarp rpc's bytes to /MoBeE/world get MoBeE's reply in the real reply form") {
     const Contact world = rs.contact("/MoBeE/world");
     const std::string want = fixture("data/rpc_reply_tcp.s2c.bin");
-    const std::string got = exchange(world.port, fixture("data/rpc_reply_tcp.c2s.bin"));
+    const std::string got = raw_exchange(world.port, fixture("data/rpc_reply_tcp.c2s.bin"));
     CHECK(parse_yarp_int(got.substr(0, 8), "port") == world.port);
     MemorySource in(std::string_view(got).substr(8));
     const Bottle reply = Bottle::read_from(in);
@@ -403,7 +389,7 @@ TEST_CASE("sim: every exchange has the form of the real YARP 3.7.2 traffic", "[s
     const Contact left = rs.contact("/icub/cam/left");
     const std::string c2s = replace_all(fixture("admin/add_tcp.c2s.bin"), "tcp://cap/r", "tcp://cap/img");
     std::string got;
-    std::thread admin([&] { got = exchange(left.port, c2s); });
+    std::thread admin([&] { got = raw_exchange(left.port, c2s); });
     auto s = raw.accept(Millis(5000));
     REQUIRE(s);
     // The sim's output opens as YARP's does: tcp magic and its own port name.

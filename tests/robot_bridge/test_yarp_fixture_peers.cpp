@@ -10,26 +10,8 @@
 using namespace cgpip::yarp;
 using cgpip::yarp::test::fixture;
 using cgpip::yarp::test::form;
+using cgpip::yarp::test::raw_exchange;
 using cgpip::yarp::test::ReplayPeer;
-
-namespace {
-// Sends raw client bytes to a server and collects `want` bytes of its answer (or all until it closes).
-std::string exchange(int port, const std::string& c2s, std::size_t want = 0) {
-  Socket s = Socket::connect("127.0.0.1", port, Millis(3000));
-  s.write_all(c2s);
-  s.shutdown_write();  // as the real client hangs up, the server sees EOF after the last command
-  std::string got;
-  char c;
-  try {
-    while (want == 0 || got.size() < want) {
-      s.read(&c, 1, "reply");
-      got += c;
-    }
-  } catch (const ConnectionClosed&) {
-  }
-  return got;
-}
-}  // namespace
 
 TEST_CASE("name client sends the real client's bytes (fixtures nameserver/*)", "[yarp][fixture][nameserver]") {
   {
@@ -85,19 +67,19 @@ TEST_CASE("name client sends the real client's bytes (fixtures nameserver/*)", "
 TEST_CASE("the name-server peer answers like yarpserver (fixtures nameserver/*)", "[yarp][fixture][nameserver]") {
   NameServer server;
   // In the order they were captured: the explicit registration first.
-  CHECK(exchange(server.port(), fixture("nameserver/query_unknown.c2s.bin")) ==
+  CHECK(raw_exchange(server.port(), fixture("nameserver/query_unknown.c2s.bin")) ==
         fixture("nameserver/query_unknown.s2c.bin"));
-  CHECK(exchange(server.port(), fixture("nameserver/register_explicit.c2s.bin")) ==
+  CHECK(raw_exchange(server.port(), fixture("nameserver/register_explicit.c2s.bin")) ==
         fixture("nameserver/register_explicit.s2c.bin"));
-  CHECK(exchange(server.port(), fixture("nameserver/query_known.c2s.bin")) ==
+  CHECK(raw_exchange(server.port(), fixture("nameserver/query_known.c2s.bin")) ==
         fixture("nameserver/query_known.s2c.bin"));
-  const std::string auto_reply = exchange(server.port(), fixture("nameserver/register_auto.c2s.bin"));
+  const std::string auto_reply = raw_exchange(server.port(), fixture("nameserver/register_auto.c2s.bin"));
   CHECK(form(auto_reply) == form(fixture("nameserver/register_auto.s2c.bin")));
   CHECK(auto_reply.find("port " + std::to_string(server.port() + 2) + " ") != std::string::npos);
-  CHECK(exchange(server.port(), fixture("nameserver/set_offers.c2s.bin")) == fixture("nameserver/set_offers.s2c.bin"));
-  CHECK(exchange(server.port(), fixture("nameserver/announce.c2s.bin")) == fixture("nameserver/announce.s2c.bin"));
-  CHECK(exchange(server.port(), fixture("nameserver/unregister.c2s.bin")) == fixture("nameserver/unregister.s2c.bin"));
-  CHECK(exchange(server.port(), fixture("nameserver/query_known.c2s.bin")) ==
+  CHECK(raw_exchange(server.port(), fixture("nameserver/set_offers.c2s.bin")) == fixture("nameserver/set_offers.s2c.bin"));
+  CHECK(raw_exchange(server.port(), fixture("nameserver/announce.c2s.bin")) == fixture("nameserver/announce.s2c.bin"));
+  CHECK(raw_exchange(server.port(), fixture("nameserver/unregister.c2s.bin")) == fixture("nameserver/unregister.s2c.bin"));
+  CHECK(raw_exchange(server.port(), fixture("nameserver/query_known.c2s.bin")) ==
         fixture("nameserver/query_unknown.s2c.bin"));
 }
 
@@ -173,7 +155,7 @@ TEST_CASE("our Port answers the real clients' bytes in the same form", "[yarp][f
   SECTION("bottles from yarp write: handshake reply and one ack per message") {
     Port r("/cap/r", &names);
     const std::string want = fixture("data/bottles_tcp.s2c.bin");
-    const std::string got = exchange(r.contact().port, fixture("data/bottles_tcp.c2s.bin"), want.size());
+    const std::string got = raw_exchange(r.contact().port, fixture("data/bottles_tcp.c2s.bin"), want.size());
     CHECK(got == yarp_int(r.contact().port) + encode_ack() + encode_ack() + encode_ack());
     CHECK(got.size() == want.size());
     auto m1 = r.read(Millis(2000));
@@ -191,7 +173,7 @@ TEST_CASE("our Port answers the real clients' bytes in the same form", "[yarp][f
       return Bottle::from_text("reply 1 2.5 ok");
     });
     const std::string want = fixture("data/rpc_reply_tcp.s2c.bin");
-    const std::string got = exchange(srv.contact().port, fixture("data/rpc_reply_tcp.c2s.bin"), want.size());
+    const std::string got = raw_exchange(srv.contact().port, fixture("data/rpc_reply_tcp.c2s.bin"), want.size());
     CHECK(got.substr(8) == want.substr(8));
     CHECK(parse_yarp_int(got.substr(0, 8), "port") == srv.contact().port);
   }
@@ -199,7 +181,7 @@ TEST_CASE("our Port answers the real clients' bytes in the same form", "[yarp][f
     Port img("/cap/img", &names);
     for (const char* file : {"data/image_tcp_2frames", "data/image_fast_tcp_2frames"}) {
       const std::string want = fixture(std::string(file) + ".s2c.bin");
-      const std::string got = exchange(img.contact().port, fixture(std::string(file) + ".c2s.bin"), want.size());
+      const std::string got = raw_exchange(img.contact().port, fixture(std::string(file) + ".c2s.bin"), want.size());
       CHECK(parse_yarp_int(got.substr(0, 8), "port") == img.contact().port);  // YarpInt(our port), then the acks
       CHECK(got.substr(8) == want.substr(8));
       for (int i = 0; i < 2; ++i) {
@@ -216,18 +198,18 @@ TEST_CASE("our Port answers the real clients' bytes in the same form", "[yarp][f
     Port dst_img("/cap/img", &names);
     {
       Port w("/cap/w", &names);
-      CHECK(exchange(w.contact().port, fixture("admin/list_out_empty.c2s.bin")) ==
+      CHECK(raw_exchange(w.contact().port, fixture("admin/list_out_empty.c2s.bin")) ==
             fixture("admin/list_out_empty.s2c.bin"));
-      CHECK(exchange(w.contact().port, fixture("admin/add_tcp.c2s.bin")) == fixture("admin/add_tcp.s2c.bin"));
+      CHECK(raw_exchange(w.contact().port, fixture("admin/add_tcp.c2s.bin")) == fixture("admin/add_tcp.s2c.bin"));
       CHECK(w.outputs() == std::vector<std::string>{"/cap/r"});
     }
     Port grabber("/cap/grabber", &names);
     grabber.connect_to("/cap/img");
-    CHECK(exchange(grabber.contact().port, fixture("admin/list_out_one.c2s.bin")) ==
+    CHECK(raw_exchange(grabber.contact().port, fixture("admin/list_out_one.c2s.bin")) ==
           fixture("admin/list_out_one.s2c.bin"));
-    CHECK(exchange(grabber.contact().port, fixture("admin/del.c2s.bin")) == fixture("admin/del.s2c.bin"));
+    CHECK(raw_exchange(grabber.contact().port, fixture("admin/del.c2s.bin")) == fixture("admin/del.s2c.bin"));
     CHECK(grabber.outputs().empty());
-    CHECK(exchange(grabber.contact().port, fixture("admin/add_fast_tcp.c2s.bin")) ==
+    CHECK(raw_exchange(grabber.contact().port, fixture("admin/add_fast_tcp.c2s.bin")) ==
           fixture("admin/add_fast_tcp.s2c.bin"));
     CHECK(grabber.outputs() == std::vector<std::string>{"/cap/img"});
   }

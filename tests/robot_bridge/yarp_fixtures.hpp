@@ -63,4 +63,21 @@ class ReplayPeer {
   std::thread thread_;
 };
 
+// Sends raw client bytes to a server and collects `want` bytes of its answer (or all until it closes).
+inline std::string raw_exchange(int port, const std::string& c2s, std::size_t want = 0) {
+  Socket s = Socket::connect("127.0.0.1", port, Millis(3000));
+  s.write_all(c2s);
+  s.shutdown_write();  // as the real client hangs up, the server sees EOF after the last command
+  std::string got;
+  char c;
+  try {
+    while (want == 0 || got.size() < want) {
+      s.read(&c, 1, "reply");
+      got += c;
+    }
+  } catch (const NetworkError&) {
+  }
+  return got;
+}
+
 }  // namespace cgpip::yarp::test

@@ -26,3 +26,9 @@ target_link_libraries(bench_cluster PRIVATE CLI11::CLI11 nlohmann_json::nlohmann
 target_include_directories(bench_cluster PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(bench_cluster PRIVATE CGPIP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(bench_cluster cgpip)
+
+# Table 3.1 of the thesis (issue 6): noise removal against OpenCV filters; photo for fastNlMeansDenoising.
+find_package(OpenCV 4 REQUIRED COMPONENTS photo)
+add_executable(bench_noise noise_table.cpp)
+target_link_libraries(bench_noise PRIVATE cgpip_runs opencv_photo CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_noise PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

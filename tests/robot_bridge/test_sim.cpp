@@ -29,6 +29,16 @@ using cgpip::yarp::test::form;
 using Eigen::Vector3d;
 
 namespace {
+
+// Sanitizer builds render and encode several times slower; read timeouts stretch with them (behaviour is
+// what is tested, not speed).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSlowdown = 5;
+#else
+constexpr int kSlowdown = 1;
+#endif
+cgpip::yarp::Millis slow(cgpip::yarp::Millis t) { return t * kSlowdown; }
+
 std::filesystem::path temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("cgpip_test_sim_" + std::to_string(::getpid()) + "_" + name);
 }
@@ -121,8 +131,8 @@ struct RunningSim {
 std::pair<Message, Message> stereo_pair(StreamReader& left, StreamReader& right) {
   std::map<std::string, Message> ls, rs;
   for (int i = 0; i < 40; ++i) {
-    auto l = left.read(Millis(3000));
-    auto r = right.read(Millis(3000));
+    auto l = left.read(slow(Millis(3000)));
+    auto r = right.read(slow(Millis(3000)));
     REQUIRE(l);
     REQUIRE(r);
     REQUIRE(l->envelope());
@@ -239,7 +249,7 @@ TEST_CASE("sim: name server, stereo frames, joint states and RPC over loopback",
   SECTION("stereo frames share a stamp and show the ball where the head model projects it") {
     StreamReader left = StreamReader::open(*rs.names, "/icub/cam/left", "reader_left");
     StreamReader right = StreamReader::open(*rs.names, "/icub/cam/right", "reader_right",
-                                            {Carrier::tcp, YarpVersion::v3, Millis(3000)});
+                                            {Carrier::tcp, YarpVersion::v3, slow(Millis(3000))});
     const auto [l, r] = stereo_pair(left, right);
     const Stamp stamp = *Stamp::parse(*l.envelope());
     const double t = rs.sim->sim_time(stamp.time);
@@ -267,7 +277,7 @@ TEST_CASE("sim: name server, stereo frames, joint states and RPC over loopback",
     StreamReader head = StreamReader::open(*rs.names, "/icub/head/state:o", "reader_head");
     StreamReader torso = StreamReader::open(*rs.names, "/icub/torso/state:o", "reader_torso");
     for (auto [reader, count] : {std::pair{&head, 6}, std::pair{&torso, 3}}) {
-      auto m = reader->read(Millis(3000));
+      auto m = reader->read(slow(Millis(3000)));
       REQUIRE(m);
       REQUIRE(m->envelope());
       const Stamp stamp = *Stamp::parse(*m->envelope());
@@ -367,7 +377,7 @@ TEST_CASE("sim: every exchange has the form of the real YARP 3.7.2 traffic", "[s
     for (auto [carrier, file] : {std::pair{Carrier::tcp, "data/image_tcp_2frames.c2s.bin"},
                                  std::pair{Carrier::fast_tcp, "data/image_fast_tcp_2frames.c2s.bin"}}) {
       INFO(file);
-      Socket s = Socket::connect("127.0.0.1", left.port, Millis(3000));
+      Socket s = Socket::connect("127.0.0.1", left.port, slow(Millis(3000)));
       s.write_all(encode_handshake(carrier, "raw_reader"));
       CHECK(read_yarp_int(s, "handshake reply") == left.port);
       Message r;
@@ -390,7 +400,7 @@ TEST_CASE("sim: every exchange has the form of the real YARP 3.7.2 traffic", "[s
     const std::string c2s = replace_all(fixture("admin/add_tcp.c2s.bin"), "tcp://cap/r", "tcp://cap/img");
     std::string got;
     std::thread admin([&] { got = raw_exchange(left.port, c2s); });
-    auto s = raw.accept(Millis(5000));
+    auto s = raw.accept(slow(Millis(5000)));
     REQUIRE(s);
     // The sim's output opens as YARP's does: tcp magic and its own port name.
     const std::string real_c2s = fixture("data/image_tcp_2frames.c2s.bin");
@@ -417,17 +427,17 @@ TEST_CASE("sim: malformed requests and readers that vanish mid-frame leave it ru
   const Contact left = rs.contact("/icub/cam/left");
   {
     // Garbage instead of a handshake, a truncated message, and an unbalanced text request.
-    Socket a = Socket::connect("127.0.0.1", world.port, Millis(2000));
+    Socket a = Socket::connect("127.0.0.1", world.port, slow(Millis(2000)));
     a.write_all("GET / HTTP/1.0\r\n\r\n");
-    Socket b = Socket::connect("127.0.0.1", world.port, Millis(2000));
+    Socket b = Socket::connect("127.0.0.1", world.port, slow(Millis(2000)));
     b.write_all(encode_handshake(Carrier::tcp, "bad") + yarp_int(10) + std::string("\x01\x01\xff\xff", 4));
-    OutputConnection c = OutputConnection::open(world, "bad_text", {Carrier::text_ack, YarpVersion::v3, Millis(1000)});
+    OutputConnection c = OutputConnection::open(world, "bad_text", {Carrier::text_ack, YarpVersion::v3, slow(Millis(1000))});
     c.socket().write_all("d\r\nmk (sph\r\n");
     c.socket().close();
   }
   for (int round = 0; round < 2; ++round) {
     // A reader that takes a few bytes of a frame and hangs up.
-    Socket s = Socket::connect("127.0.0.1", left.port, Millis(3000));
+    Socket s = Socket::connect("127.0.0.1", left.port, slow(Millis(3000)));
     s.write_all(encode_handshake(Carrier::fast_tcp, "quitter"));
     read_yarp_int(s, "handshake reply");
     Message r;
@@ -442,7 +452,7 @@ TEST_CASE("sim: malformed requests and readers that vanish mid-frame leave it ru
   CHECK(rpc.rpc(Bottle::from_text("mk sph 0.03 0.4 0 0.03")).to_text() == "sph1");
   StreamReader reader = StreamReader::open(left, "survivor");
   for (int i = 0; i < 2; ++i) {
-    auto m = reader.read(Millis(3000));
+    auto m = reader.read(slow(Millis(3000)));
     REQUIRE(m);
     CHECK(decode_image(m->payload).size() == cv::Size(320, 240));
   }

@@ -1,0 +1,309 @@
+// The thesis' noise-removal table (table 3.1): CGP-IP with Type A fitness (mean absolute error of the 8-bit
+// output against the clean image) learns a filter on 4 noisy grey images and is scored on 6 others, for
+// salt-and-pepper noise on 5% of the pixels and for Gaussian noise with sigma 16. Beside it: the thesis' figures,
+// the noisy input itself, and OpenCV filters whose parameters are chosen on the same training images.
+// Prints a Markdown table; --json writes the same figures.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
+
+#include "cgpip/datasets/planes.hpp"
+#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/genome/phenotype.hpp"
+#include "cgpip/genome/rng.hpp"
+#include "training_run.hpp"
+
+using namespace cgpip;
+
+namespace {
+
+// The lossless images of SOURCE.txt, sorted by name; the first 4 train, the next 6 test (text.png, the odd
+// 448x172 one, and smarties/rubberwhale are left over). rocket, baboon and fruits are JPEG at the source.
+const std::vector<std::string> kImages = {"astronaut", "brick", "cameraman", "chelsea", "chicky", "coffee", "coins",
+                                          "grass", "gravel", "immunohistochemistry", "rubberwhale", "smarties", "text"};
+constexpr std::size_t kTrain = 4, kTest = 6;
+
+enum class Noise { salt_pepper, gaussian };
+const char* noise_name(Noise n) { return n == Noise::salt_pepper ? "salt and pepper" : "Gaussian"; }
+
+// A centre crop instead of a resize: shrinking an image changes its fine detail, which is what a denoiser
+// must keep, and equal sizes make the mean over all test pixels the mean of the per-image errors.
+cv::Mat centre_crop(const cv::Mat& m, cv::Size size) {
+  const int w = std::min(size.width, m.cols), h = std::min(size.height, m.rows);
+  return m(cv::Rect((m.cols - w) / 2, (m.rows - h) / 2, w, h)).clone();
+}
+
+// cgpip::Rng rather than std:: distributions, so the noisy images are the same with every standard library.
+cv::Mat add_noise(const cv::Mat& clean, Noise kind, Rng& rng) {
+  cv::Mat noisy = clean.clone();
+  const int n = static_cast<int>(noisy.total());
+  uchar* p = noisy.ptr<uchar>();
+  if (kind == Noise::salt_pepper) {
+    // Exactly 5% of the pixels, distinct (partial Fisher-Yates): the first half black, the rest white.
+    const int count = static_cast<int>(std::lround(0.05 * n));
+    std::vector<int> idx(static_cast<std::size_t>(n));
+    std::iota(idx.begin(), idx.end(), 0);
+    for (int i = 0; i < count; ++i) {
+      std::swap(idx[static_cast<std::size_t>(i)], idx[static_cast<std::size_t>(rng.uniform_int(i, n - 1))]);
+      p[idx[static_cast<std::size_t>(i)]] = i < count / 2 ? 0 : 255;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {  // Box-Muller; one normal draw per pixel
+      const double u1 = 1.0 - rng.uniform01(), u2 = rng.uniform01();
+      const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+      p[i] = cv::saturate_cast<uchar>(std::lround(p[i] + 16.0 * z));
+    }
+  }
+  return noisy;
+}
+
+struct Pair {
+  cv::Mat clean, noisy;  // CV_8UC1
+};
+
+// Mean absolute pixel error over all pixels of all images.
+double mean_error(const std::vector<Pair>& set, const std::function<cv::Mat(const cv::Mat&)>& filter) {
+  double sum = 0, pixels = 0;
+  for (const Pair& p : set) {
+    const cv::Mat out = filter(p.noisy);
+    sum += cv::norm(out, p.clean, cv::NORM_L1);
+    pixels += static_cast<double>(p.clean.total());
+  }
+  return sum / pixels;
+}
+
+struct Baseline {
+  std::string name, params;
+  double test = 0;
+};
+
+// The candidate filter with the lowest training error, scored on the test images.
+Baseline best_on_training(const std::string& name, const std::vector<Pair>& train, const std::vector<Pair>& test,
+                          const std::vector<std::pair<std::string, std::function<cv::Mat(const cv::Mat&)>>>& grid) {
+  std::size_t best = 0;
+  double best_err = 1e30;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const double e = mean_error(train, grid[i].second);
+    if (e < best_err) best_err = e, best = i;
+  }
+  return {name, grid[best].first, mean_error(test, grid[best].second)};
+}
+
+std::vector<Baseline> baselines(Noise kind, const std::vector<Pair>& train, const std::vector<Pair>& test) {
+  std::vector<Baseline> out;
+  out.push_back({"noisy input (do nothing)", "", mean_error(test, [](const cv::Mat& m) { return m; })});
+  using Grid = std::vector<std::pair<std::string, std::function<cv::Mat(const cv::Mat&)>>>;
+  auto median = [](int k) {
+    return [k](const cv::Mat& m) { cv::Mat d; cv::medianBlur(m, d, k); return d; };
+  };
+  if (kind == Noise::salt_pepper) {
+    out.push_back({"median 3x3", "", mean_error(test, median(3))});
+    out.push_back({"median 5x5", "", mean_error(test, median(5))});
+    return out;
+  }
+  char buf[64];
+  Grid gauss, bilateral, nlm;
+  for (double s : {0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0}) {
+    std::snprintf(buf, sizeof buf, "sigma %.2g", s);
+    gauss.emplace_back(buf, [s](const cv::Mat& m) { cv::Mat d; cv::GaussianBlur(m, d, cv::Size(), s); return d; });
+  }
+  for (double sc : {15.0, 25.0, 35.0, 50.0, 75.0, 100.0})
+    for (int d : {3, 5, 7, 9}) {  // d = the neighbourhood's diameter; sigmaSpace = d / 2 reaches its edge
+      std::snprintf(buf, sizeof buf, "d %d, sigmaColor %g, sigmaSpace %g", d, sc, d / 2.0);
+      bilateral.emplace_back(buf, [d, sc](const cv::Mat& m) {
+        cv::Mat o;
+        cv::bilateralFilter(m, o, d, sc, d / 2.0);
+        return o;
+      });
+    }
+  for (float h : {6.f, 8.f, 10.f, 12.f, 14.f, 16.f, 18.f, 20.f, 24.f}) {  // OpenCV's default 7x7 patch, 21x21 search
+    std::snprintf(buf, sizeof buf, "h %g", static_cast<double>(h));
+    nlm.emplace_back(buf, [h](const cv::Mat& m) { cv::Mat d; cv::fastNlMeansDenoising(m, d, h); return d; });
+  }
+  out.push_back(best_on_training("Gaussian blur", train, test, gauss));
+  out.push_back(best_on_training("bilateral filter", train, test, bilateral));
+  out.push_back(best_on_training("non-local means", train, test, nlm));
+  return out;
+}
+
+Sample to_sample(const std::string& name, const Pair& p) {
+  Sample s;
+  s.name = name;
+  s.frame = p.noisy;
+  s.planes = frame_to_planes(p.noisy);  // a grey frame gives 7 planes (R = G = B = V = grey, H = S = 0)
+  p.clean.convertTo(s.target, CV_32F);  // Type A target: CV_32FC1 grey 0..255
+  return s;
+}
+
+struct Stats {
+  double mean = 0, sd = 0, best = 0;
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+  s.sd = v.size() > 1 ? std::sqrt(s.sd / static_cast<double>(v.size() - 1)) : 0;  // sample standard deviation
+  s.best = *std::min_element(v.begin(), v.end());
+  return s;
+}
+
+struct KindResult {
+  Noise kind;
+  std::vector<double> test_errors, train_errors, seconds;
+  std::vector<unsigned long long> evaluations;
+  std::vector<Baseline> base;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Table 3.1 of the thesis: CGP-IP noise removal against OpenCV filters on the shared noise images"};
+  std::string dataset = std::string(CGPIP_SHARED_DIR) + "/datasets/noise";
+  std::string size_text = "256x256", json_path;
+  int runs = 5;
+  std::uint64_t noise_seed = 2012;
+  TrainSettings s;
+  s.islands = 2;
+  s.stop.max_evaluations = 60000;  // about 1 minute per run at 256x256: 10 runs in ~10 minutes
+  s.fitness = FitnessType::mae;
+  s.graph_length = 50;
+  s.progress = false;
+  s.export_code = false;
+  app.add_option("--dataset", dataset, "Folder of the clean noise images")->capture_default_str();
+  app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")->capture_default_str();
+  app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")->capture_default_str();
+  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per run")->capture_default_str();
+  app.add_option("--islands", s.islands, "Islands per run")->capture_default_str();
+  app.add_option("--noise-seed", noise_seed, "Seed of the noise generator (cgpip::Rng)")->capture_default_str();
+  app.add_option("--json", json_path, "Also write the figures to this JSON file");
+  CLI11_PARSE(app, argc, argv);
+  cv::Size size;
+  if (std::sscanf(size_text.c_str(), "%dx%d", &size.width, &size.height) != 2 || size.width < 8 || size.height < 8) {
+    std::fprintf(stderr, "--size: expected WxH, e.g. 128x128\n");
+    return 2;
+  }
+
+  std::vector<cv::Mat> clean;
+  for (std::size_t i = 0; i < kTrain + kTest; ++i) {
+    const std::string path = dataset + "/" + kImages[i] + ".png";
+    const cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);  // BGR2GRAY weights, as frame_to_planes' grey
+    if (grey.empty()) {
+      std::fprintf(stderr, "%s: cannot read\n", path.c_str());
+      return 1;
+    }
+    clean.push_back(centre_crop(grey, size));
+  }
+
+  std::vector<KindResult> results;
+  for (Noise kind : {Noise::salt_pepper, Noise::gaussian}) {
+    std::vector<Pair> train, test;
+    Dataset d;
+    d.name = kind == Noise::salt_pepper ? "noise_salt_pepper" : "noise_gaussian";
+    d.kind = TargetKind::image;
+    for (std::size_t i = 0; i < clean.size(); ++i) {
+      Rng rng = Rng::derive(noise_seed, 2 * i + (kind == Noise::gaussian ? 1 : 0));  // one stream per image and kind
+      Pair p{clean[i], add_noise(clean[i], kind, rng)};
+      (i < kTrain ? train : test).push_back(p);
+      if (i < kTrain) d.train.push_back(to_sample(kImages[i], p));
+    }
+    // No validation set: the test images stay unseen by the run and are scored here, with the interpreter.
+    KindResult kr{kind, {}, {}, {}, {}, baselines(kind, train, test)};
+    for (int r = 0; r < runs; ++r) {
+      s.seed = static_cast<std::uint64_t>(r + 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      const TrainResult tr = run_training(d, s);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const Phenotype program = decode(tr.best.best);
+      const double err = mean_error(test, [&](const cv::Mat& m) {
+        return ops::saturate8(run_program(program, frame_to_planes(m)));  // as Type A fitness scores it
+      });
+      kr.test_errors.push_back(err);
+      kr.train_errors.push_back(tr.best.training.mean_abs_error);
+      kr.evaluations.push_back(static_cast<unsigned long long>(tr.best.evaluations));
+      kr.seconds.push_back(secs);
+      std::fprintf(stderr, "%s run %d (seed %llu): train %.3f test %.3f, %llu evaluations, %.1f s\n", noise_name(kind),
+                   r + 1, static_cast<unsigned long long>(s.seed), tr.best.training.mean_abs_error, err,
+                   kr.evaluations.back(), secs);
+    }
+    results.push_back(kr);
+  }
+
+  // The table: cgpip, then the thesis' table 3.1, then the baselines, one column per noise kind.
+  const KindResult &sp = results[0], &ga = results[1];
+  const Stats a = stats(sp.test_errors), b = stats(ga.test_errors);
+  auto evals_text = [](const KindResult& k) {
+    const auto [lo, hi] = std::minmax_element(k.evaluations.begin(), k.evaluations.end());
+    return k.evaluations.empty() ? std::string("-") : std::to_string(*lo) + (*lo == *hi ? "" : ".." + std::to_string(*hi));
+  };
+  std::printf("Mean absolute pixel error on the 6 test images (lower is better)\n\n");
+  std::printf("| approach | salt and pepper | Gaussian |\n|---|---|---|\n");
+  std::printf("| **cgpip CGP-IP (average)** | **%.2f** | **%.2f** |\n", a.mean, b.mean);
+  std::printf("| cgpip CGP-IP (std. dev.) | %.2f | %.2f |\n", a.sd, b.sd);
+  std::printf("| cgpip CGP-IP (best) | %.2f | %.2f |\n", a.best, b.best);
+  std::printf("| cgpip runs x evaluations | %zu x %s | %zu x %s |\n", sp.test_errors.size(), evals_text(sp).c_str(),
+              ga.test_errors.size(), evals_text(ga).c_str());
+  std::printf("| thesis CGP-IP (average) | 0.57 | 11.00 |\n| thesis CGP-IP (std. dev.) | 0.16 | 0.53 |\n");
+  std::printf("| thesis CGP-IP (best) | 0.41 | 9.58 |\n| thesis: CGP on GPU (average) | 0.39 | n/a |\n");
+  std::printf("| thesis: CGP on FPGA (best) | 0.48 | 6.43 |\n| thesis: IRCGP (best) | n/a | 6.32 |\n");
+  std::printf("| thesis: ECGP (best) | n/a | 6.32 |\n");
+  for (const KindResult* k : {&sp, &ga})
+    for (const Baseline& bl : k->base) {
+      char v[32];
+      std::snprintf(v, sizeof v, "%.2f", bl.test);
+      const std::string label = (bl.name.starts_with("noisy") ? "" : "OpenCV ") + bl.name + (bl.params.empty() ? "" : " (" + bl.params + ")");
+      if (k->kind == Noise::salt_pepper)
+        std::printf("| %s | %s | |\n", label.c_str(), v);
+      else
+        std::printf("| %s | | %s |\n", label.c_str(), v);
+    }
+  std::printf("\nsettings: images %s (grey, centre crop %dx%d), train %s %s %s %s, test %s %s %s %s %s %s; noise seed "
+              "%llu (cgpip::Rng); %d islands, graph length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations; "
+              "baseline parameters chosen on the training images\n",
+              dataset.c_str(), size.width, size.height, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(),
+              kImages[3].c_str(), kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(),
+              kImages[8].c_str(), kImages[9].c_str(), static_cast<unsigned long long>(noise_seed), s.islands, runs,
+              static_cast<unsigned long long>(s.stop.max_evaluations));
+
+  if (!json_path.empty()) {
+    nlohmann::json j;
+    j["settings"] = {{"dataset", dataset},
+                     {"size", {size.width, size.height}},
+                     {"train_images", std::vector<std::string>(kImages.begin(), kImages.begin() + kTrain)},
+                     {"test_images", std::vector<std::string>(kImages.begin() + kTrain, kImages.begin() + kTrain + kTest)},
+                     {"noise_seed", noise_seed},
+                     {"islands", s.islands},
+                     {"graph_length", s.graph_length},
+                     {"max_evaluations", s.stop.max_evaluations},
+                     {"runs", runs}};
+    for (const KindResult& k : results) {
+      const Stats st = stats(k.test_errors);
+      nlohmann::json bl = nlohmann::json::array();
+      for (const Baseline& b2 : k.base) bl.push_back({{"name", b2.name}, {"params", b2.params}, {"test_mae", b2.test}});
+      j[k.kind == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"] = {
+          {"cgpip", {{"mean", st.mean}, {"std_dev", st.sd}, {"best", st.best}, {"test_mae", k.test_errors},
+                     {"train_mae", k.train_errors}, {"evaluations", k.evaluations}, {"seconds", k.seconds}}},
+          {"baselines", bl}};
+    }
+    j["thesis_table_3_1"] = {{"salt_and_pepper", {{"cgpip_mean", 0.57}, {"cgpip_std_dev", 0.16}, {"cgpip_best", 0.41},
+                                                  {"cgp_gpu_mean", 0.39}, {"cgp_fpga_best", 0.48}}},
+                             {"gaussian", {{"cgpip_mean", 11.00}, {"cgpip_std_dev", 0.53}, {"cgpip_best", 9.58},
+                                           {"cgp_fpga_best", 6.43}, {"ircgp_best", 6.32}, {"ecgp_best", 6.32}}}};
+    std::ofstream(json_path) << j.dump(2) << "\n";
+  }
+  return 0;
+}

@@ -11,14 +11,6 @@ Evaluation evaluate_on(const Phenotype& program, FitnessType type, std::span<con
   return evaluator.evaluate(program);
 }
 
-SetScore set_score(const Evaluation& e, bool inverted) {
-  SetScore s;
-  s.fitness = e.fitness;
-  s.mean_abs_error = e.mean_abs_error;
-  s.confusion = inverted ? e.confusion.inverted() : e.confusion;
-  return s;
-}
-
 }  // namespace
 
 DetectorScores score_detector(const Phenotype& program, FitnessType type, std::span<const Sample> training,
@@ -26,13 +18,8 @@ DetectorScores score_detector(const Phenotype& program, FitnessType type, std::s
   DetectorScores d;
   const Evaluation t = evaluate_on(program, type, training);
   d.inverted = type == FitnessType::mcc && t.confusion.mcc() < 0;
-  d.training = set_score(t, d.inverted);
-  if (!validation.empty()) {
-    SetScore v = set_score(evaluate_on(program, type, validation), d.inverted);
-    // The polarity is fixed by training, so this is what the exported code scores.
-    if (type == FitnessType::mcc) v.fitness = 1.0 - v.confusion.mcc();
-    d.validation = v;
-  }
+  d.training = scores_of(t, d.inverted);
+  if (!validation.empty()) d.validation = held_out_scores_of(evaluate_on(program, type, validation), type, d.inverted);
   return d;
 }
 

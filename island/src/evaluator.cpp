@@ -103,4 +103,18 @@ void add_counters(EvaluatorStats& into, const EvaluatorStats& s) {
   into.active_operations += s.active_operations;
 }
 
+Scores scores_of(const Evaluation& e, bool inverted) {
+  Scores s;
+  s.fitness = e.fitness;
+  s.mean_abs_error = e.mean_abs_error;
+  s.confusion = inverted ? e.confusion.inverted() : e.confusion;
+  return s;
+}
+
+Scores held_out_scores_of(const Evaluation& e, FitnessType type, bool inverted) {
+  Scores s = scores_of(e, inverted);
+  if (type == FitnessType::mcc) s.fitness = 1.0 - s.confusion.mcc();
+  return s;
+}
+
 }  // namespace cgpip

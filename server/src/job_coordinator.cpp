@@ -14,15 +14,6 @@ namespace {
 constexpr double kClaimTolerance = 1e-6;
 constexpr std::size_t kVerifierCacheBytes = std::size_t{64} << 20;
 
-Scores scores_of(const Evaluation& e, FitnessType type, bool inverted) {
-  Scores s;
-  s.fitness = e.fitness;
-  s.mean_abs_error = e.mean_abs_error;
-  s.confusion = inverted ? e.confusion.inverted() : e.confusion;
-  if (type == FitnessType::mae) s.fitness = e.mean_abs_error;
-  return s;
-}
-
 }  // namespace
 
 JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation,
@@ -45,17 +36,13 @@ Scores JobCoordinator::score_training(const Genome& genome, bool* inverted) {
   const Evaluation e = verifier_.evaluate(decode(genome));
   const bool flip = type_ == FitnessType::mcc && e.confusion.mcc() < 0;
   if (inverted) *inverted = flip;
-  return scores_of(e, type_, flip);
+  return scores_of(e, flip);
 }
 
 Scores JobCoordinator::score_validation(const Genome& genome, bool inverted) {
   std::lock_guard lock(mutex_);
   if (!validator_) return {};
-  const Evaluation e = validator_->evaluate(decode(genome));
-  Scores s = scores_of(e, type_, inverted);
-  // On validation the polarity is fixed by training, so the fitness is what the exported code scores.
-  if (type_ == FitnessType::mcc) s.fitness = 1.0 - s.confusion.mcc();
-  return s;
+  return held_out_scores_of(validator_->evaluate(decode(genome)), type_, inverted);
 }
 
 void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth) {
@@ -63,11 +50,9 @@ void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, 
   state_.has_best = true;
   state_.best = best;
   state_.inverted = flip;
-  state_.training = scores_of(truth, type_, flip);
+  state_.training = scores_of(truth, flip);
   if (validator_) {
-    Scores v = scores_of(validator_->evaluate(program), type_, flip);
-    if (type_ == FitnessType::mcc) v.fitness = 1.0 - v.confusion.mcc();
-    state_.validation = v;
+    state_.validation = held_out_scores_of(validator_->evaluate(program), type_, flip);
   }
 }
 

@@ -8,21 +8,14 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/phenotype.hpp"
-#include "cgpip/island/fitness.hpp"
+#include "cgpip/island/evaluator.hpp"
 
 namespace cgpip {
 
-struct SetScore {
-  double fitness = 1.0;      // the engine's fitness on this set (1 - |MCC| on training, 1 - MCC on validation)
-  Confusion confusion;       // Type B, after inversion when the detector is inverted
-  double mean_abs_error = 0;  // Type A
-  double mcc() const { return confusion.mcc(); }
-};
-
 struct DetectorScores {
   bool inverted = false;
-  SetScore training;
-  std::optional<SetScore> validation;  // none without validation images
+  Scores training;                   // scores_of (island/evaluator.hpp)
+  std::optional<Scores> validation;  // held_out_scores_of; none without validation images
 };
 
 DetectorScores score_detector(const Phenotype& program, FitnessType type, std::span<const Sample> training,

@@ -27,6 +27,22 @@ struct Evaluation {
   double mean_abs_error = 0;  // Type A
 };
 
+// A detector's scores on one image set, with the polarity chosen on the training images: what the server
+// reports and what an export states.
+struct Scores {
+  double fitness = 1.0;        // the engine's fitness (1 - |MCC| or MAE); on held-out images see below
+  Confusion confusion;         // Type B, after inversion when the detector is inverted
+  double mean_abs_error = 0;   // Type A
+  double mcc() const { return confusion.mcc(); }
+};
+
+// The scores of an evaluation on the images that chose the polarity (`inverted`: the detector marks
+// the background, so its confusion is swapped).
+Scores scores_of(const Evaluation& e, bool inverted);
+// The same on held-out images, where the polarity is fixed by training: a Type B fitness is 1 - MCC,
+// which is what the exported code scores, not 1 - |MCC|.
+Scores held_out_scores_of(const Evaluation& e, FitnessType type, bool inverted);
+
 struct EvaluatorStats {
   std::uint64_t evaluations = 0;
   std::uint64_t operations_computed = 0;  // one per operation per image set

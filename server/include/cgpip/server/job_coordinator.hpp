@@ -22,14 +22,6 @@
 
 namespace cgpip {
 
-// A detector's scores on one image set, with the polarity chosen on the training images.
-struct Scores {
-  double fitness = 1.0;
-  Confusion confusion;         // Type B, after inversion when the detector is inverted
-  double mean_abs_error = 0;   // Type A
-  double mcc() const { return confusion.mcc(); }
-};
-
 struct JobSnapshot {
   bool has_best = false;
   Genome best;

@@ -22,8 +22,10 @@ struct IslandTotals {
 };
 
 // One island's life: wait for a job, evolve it until it ends or the island is moved, and again.
-void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, const std::atomic<bool>& stop,
-                 IslandTotals& totals) {
+// `stop_flag` is the caller's flag, `abort` another island's failure; either ends this island.
+void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, const std::atomic<bool>& stop_flag,
+                 const std::atomic<bool>& abort, IslandTotals& totals) {
+  const auto stopping = [&] { return stop_flag.load(std::memory_order_relaxed) || abort.load(std::memory_order_relaxed); };
   const std::string id = settings.id_prefix + std::to_string(k);
   auto last_report = Clock::now() - kReportEvery;
   auto report = [&](std::int64_t job, std::uint64_t evaluations, double fitness) {
@@ -32,7 +34,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     last_report = now;
     source.report({id, job, evaluations, fitness});
   };
-  while (!stop) {
+  while (!stopping()) {
     report(0, 0, 1.0);
     const std::optional<JobBrief> brief = source.assigned(id);
     if (!brief) {
@@ -51,18 +53,18 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     const IslandReport run = island.run([&] {
       report(brief->id, evaluator.stats().evaluations, island.best().fitness());
       moved = !source.still_assigned(id, brief->id);
-      return stop || moved;
+      return stopping() || moved;
     });
     if (settings.log)
       settings.log(id + ": left job " + std::to_string(brief->id) + " after " + std::to_string(run.generations) +
                    " generations, " + std::to_string(run.evaluations) + " evaluations, fitness " + std::to_string(run.fitness) +
-                   (moved ? " (moved)" : stop ? " (stopping)" : " (job ended)"));
+                   (moved ? " (moved)" : stopping() ? " (stopping)" : " (job ended)"));
     totals.runs.push_back(run);
     add_counters(totals.stats, evaluator.stats());
     totals.peak_cache_bytes = std::max(totals.peak_cache_bytes, evaluator.cache().peak_bytes());
     // The job told this island to stop, but the server may not have moved it yet: do not start the
     // same job over, wait for the move.
-    while (!stop && !moved && source.still_assigned(id, brief->id)) {
+    while (!stopping() && !moved && source.still_assigned(id, brief->id)) {
       report(brief->id, evaluator.stats().evaluations, run.fitness);
       std::this_thread::sleep_for(kIdlePoll);
     }
@@ -85,17 +87,11 @@ IslandPoolReport run_island_pool(JobSource& source, const IslandPoolSettings& se
   std::exception_ptr failure;
   std::mutex failure_mutex;
   std::atomic<bool> abort{false};
-  std::atomic<bool> any_stop{false};
   std::vector<std::thread> threads;
-  // One flag for the islands: the caller's stop, or another island's failure.
-  std::thread watcher([&] {
-    while (!stop && !abort) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    any_stop = true;
-  });
   for (int k = 0; k < n; ++k)
     threads.emplace_back([&, k] {
       try {
-        island_loop(source, settings, k, any_stop, totals[static_cast<std::size_t>(k)]);
+        island_loop(source, settings, k, stop, abort, totals[static_cast<std::size_t>(k)]);
       } catch (...) {
         std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -103,8 +99,6 @@ IslandPoolReport run_island_pool(JobSource& source, const IslandPoolSettings& se
       }
     });
   for (std::thread& t : threads) t.join();
-  abort = true;
-  watcher.join();
   if (failure) std::rethrow_exception(failure);
   IslandPoolReport report;
   for (const IslandTotals& t : totals) {

@@ -20,6 +20,7 @@
 #include <sqlite3.h>
 
 #include "cluster/process.hpp"
+#include "support/sanitizer_slowdown.hpp"
 #include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -32,13 +33,8 @@ namespace {
 const std::string kDomain = "46";
 // A sanitizer build evaluates several times slower; a smaller budget keeps the same shape of run (both jobs
 // still running when the server is killed) in a similar time.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr std::uint64_t kBudget = 12000;  // evaluations per job
-constexpr int kWaitSeconds = 400;
-#else
-constexpr std::uint64_t kBudget = 40000;  // evaluations per job
-constexpr int kWaitSeconds = 150;
-#endif
+constexpr std::uint64_t kBudget = cgpip::test::kSlowdown > 1 ? 12000 : 40000;  // evaluations per job
+constexpr int kWaitSeconds = cgpip::test::kSlowdown > 1 ? 400 : 150;
 
 std::string cgpip() { return std::string(CGPIP_BINARY_DIR) + "/cli/cgpip"; }
 

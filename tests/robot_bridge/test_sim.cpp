@@ -19,6 +19,7 @@
 #include "cgpip/robot_bridge/sim/writers.hpp"
 #include "cgpip/robot_bridge/yarp/name_client.hpp"
 #include "cgpip/robot_bridge/yarp/port.hpp"
+#include "support/sanitizer_slowdown.hpp"
 #include "yarp_fixtures.hpp"
 
 using namespace cgpip;
@@ -30,14 +31,7 @@ using Eigen::Vector3d;
 
 namespace {
 
-// Sanitizer builds render and encode several times slower; read timeouts stretch with them (behaviour is
-// what is tested, not speed).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kSlowdown = 5;
-#else
-constexpr int kSlowdown = 1;
-#endif
-cgpip::yarp::Millis slow(cgpip::yarp::Millis t) { return t * kSlowdown; }
+using cgpip::test::slow;
 
 std::filesystem::path temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("cgpip_test_sim_" + std::to_string(::getpid()) + "_" + name);

@@ -22,6 +22,7 @@
 #include "cgpip/robot_bridge/sim/simulator.hpp"
 #include "cgpip/robot_bridge/sim/writers.hpp"
 #include "cgpip/robot_bridge/yarp/port.hpp"
+#include "support/sanitizer_slowdown.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -31,14 +32,8 @@ using yarp::Millis;
 
 namespace {
 
-// Sanitizer builds run the renderer and the filters several times slower: the waits and the bridge's
-// silence timeout stretch with them, so the test checks behaviour, not speed.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kSlowdown = 5;
-#else
-constexpr int kSlowdown = 1;
-#endif
-std::chrono::milliseconds slow(std::chrono::milliseconds t) { return t * kSlowdown; }
+using cgpip::test::kSlowdown;
+using cgpip::test::slow;
 
 // Runs a bridge on its own thread; stops and joins it at the end of the scope, also when a REQUIRE fails.
 struct RunningBridge {
@@ -150,18 +145,46 @@ std::vector<nlohmann::json> log_entries(const std::filesystem::path& file) {
   return out;
 }
 
-}  // namespace
-
-TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[bridge][e2e]") {
-  test::TempDir dir("bridge_e2e");
-  const auto export_dir = dir.path() / "ball";
-  test::export_ball_filter(export_dir);
-
+sim::SimOptions logged_sim_options(const std::filesystem::path& dir) {
   sim::SimOptions so;
   so.yarp_port = 0;
   so.fps = 10;
-  so.log = dir.path() / "world.jsonl";
-  sim::Simulator simulator(so);
+  so.log = dir / "world.jsonl";
+  return so;
+}
+
+// What both end-to-end tests start from: the ball filter exported, and a 10 fps simulator (not yet
+// started) that logs its world.
+struct BallWorld {
+  test::TempDir dir;
+  std::filesystem::path export_dir;
+  sim::SimOptions so;
+  sim::Simulator simulator;
+  explicit BallWorld(const std::string& purpose)
+      : dir(purpose), export_dir(dir.path() / "ball"), so(logged_sim_options(dir.path())), simulator(so) {
+    test::export_ball_filter(export_dir);
+  }
+  // The bridge on this world: the ball filter, the simulator's name server, its events into `lines`, and
+  // its timeouts stretched under sanitizers.
+  bridge::BridgeOptions bridge_options(Lines& lines) const {
+    bridge::BridgeOptions bo;
+    bo.silence = slow(bo.silence);
+    bo.world.forget_after *= kSlowdown;
+    bo.yarp = simulator.name_server();
+    bo.filters = {{"ball", export_dir}};
+    bo.min_area = 30;
+    bo.log = [&lines](const std::string& l) { lines.add(l); };
+    return bo;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[bridge][e2e]") {
+  BallWorld world("bridge_e2e");
+  const test::TempDir& dir = world.dir;
+  const sim::SimOptions& so = world.so;
+  sim::Simulator& simulator = world.simulator;
 
   // The filter finds the ball: against the simulator's exact mask on one frame.
   {
@@ -181,17 +204,11 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   Relay relay(names, "/icub/cam/left");
 
   Lines lines;
-  bridge::BridgeOptions bo;
-  bo.silence = slow(bo.silence);
-  bo.world.forget_after *= kSlowdown;
-  bo.yarp = simulator.name_server();
-  bo.filters = {{"ball", export_dir}};
+  bridge::BridgeOptions bo = world.bridge_options(lines);
   bo.calibration_value = simulator.options().calibration;
-  bo.min_area = 30;
   bo.left_port = "/test/cam/left";
   bo.record = dir.path() / "recorded";
   bo.record_interval = 0.5;
-  bo.log = [&](const std::string& l) { lines.add(l); };
   const auto t0 = std::chrono::steady_clock::now();
   bridge::Bridge bridge(bo);
   std::cerr << "bridge e2e: deployed in "
@@ -318,15 +335,10 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 // operating regime (sim::SamplePoses::operating), then run by the bridge on the sim's ball. A localiser trained on
 // random poses over the whole joint range is ~2 cm off here, consistently (see writers.hpp); this one is not.
 TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim samples", "[bridge][e2e][localise]") {
-  test::TempDir dir("bridge_e2e_learned");
-  const auto export_dir = dir.path() / "ball";
-  test::export_ball_filter(export_dir);
-
-  sim::SimOptions so;
-  so.yarp_port = 0;
-  so.fps = 10;
-  so.log = dir.path() / "world.jsonl";
-  sim::Simulator simulator(so);
+  BallWorld world("bridge_e2e_learned");
+  const test::TempDir& dir = world.dir;
+  const sim::SimOptions& so = world.so;
+  sim::Simulator& simulator = world.simulator;
   const sim::Scene& scene = simulator.scene();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -385,14 +397,8 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
 
   simulator.start();
   Lines lines;
-  bridge::BridgeOptions bo;
-  bo.silence = slow(bo.silence);
-  bo.world.forget_after *= kSlowdown;
-  bo.yarp = simulator.name_server();
-  bo.filters = {{"ball", export_dir}};
+  bridge::BridgeOptions bo = world.bridge_options(lines);
   bo.localiser = model;
-  bo.min_area = 30;
-  bo.log = [&](const std::string& l) { lines.add(l); };
   {
     bridge::Bridge bridge(bo);
     RunningBridge running(bridge);

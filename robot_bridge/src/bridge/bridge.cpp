@@ -17,6 +17,13 @@ yarp::NameClient make_names(const BridgeOptions& o) {
 
 std::string reason(const std::exception& e) { return e.what(); }
 
+// The message's envelope stamp, or (a sender without envelopes) seq -1 at the time of arrival.
+yarp::Stamp stamp_of(const yarp::Message& m) {
+  const auto env = m.envelope();
+  const auto stamp = env ? yarp::Stamp::parse(*env) : std::nullopt;
+  return stamp ? *stamp : yarp::Stamp{-1, epoch_seconds()};
+}
+
 }  // namespace
 
 // One input stream: connects with a reverse fast_tcp connection and hands every message to `on_message`. A cut
@@ -172,9 +179,7 @@ void Bridge::on_camera(bool left, const yarp::Message& m, const std::string& por
     log("bad frame from " + port + ": " + reason(e) + "; skipped");
     return;
   }
-  const auto env = m.envelope();
-  const auto stamp = env ? yarp::Stamp::parse(*env) : std::nullopt;
-  f.stamp = stamp ? *stamp : yarp::Stamp{-1, epoch_seconds()};
+  f.stamp = stamp_of(m);
   {
     std::lock_guard lock(input_mutex_);
     if (left)
@@ -197,9 +202,7 @@ void Bridge::on_state(bool head, const yarp::Message& m, const std::string& port
     log("bad state from " + port + ": " + reason(e) + "; skipped");
     return;
   }
-  const auto env = m.envelope();
-  const auto stamp = env ? yarp::Stamp::parse(*env) : std::nullopt;
-  s.stamp = stamp ? *stamp : yarp::Stamp{-1, epoch_seconds()};
+  s.stamp = stamp_of(m);
   std::lock_guard lock(input_mutex_);
   auto& q = head ? head_ : torso_;
   q.push_back(std::move(s));

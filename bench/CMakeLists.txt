@@ -8,8 +8,9 @@ target_compile_definitions(bench_evaluator PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHA
 add_executable(bench_functions functions_bench.cpp)
 target_link_libraries(bench_functions PRIVATE cgpip_functions)
 
+# Table 3.2 and section 3.4.4 (issue 6): segmentation against the simple baselines.
 add_executable(bench_segmentation segmentation_table.cpp)
-target_link_libraries(bench_segmentation PRIVATE cgpip_runs CLI11::CLI11)
+target_link_libraries(bench_segmentation PRIVATE cgpip_runs cgpip_baselines CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
 add_executable(bench_export export_bench.cpp)

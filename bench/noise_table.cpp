@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <numeric>
@@ -22,12 +23,15 @@
 
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/genome/rng.hpp"
+#include "run_stats.hpp"
 #include "training_run.hpp"
 
 using namespace cgpip;
+using bench::run_stats;
 
 namespace {
 
@@ -113,6 +117,14 @@ std::vector<Baseline> baselines(Noise kind, const std::vector<Pair>& train, cons
   if (kind == Noise::salt_pepper) {
     out.push_back({"median 3x3", "", mean_error(test, median(3))});
     out.push_back({"median 5x5", "", mean_error(test, median(5))});
+    // Not in the list, but the classic answer to this noise: only pixels at 0 or 255 take the
+    // 3x3 median, the others stay as they are (a switching median filter).
+    out.push_back({"switching median 3x3", "only 0 and 255 replaced", mean_error(test, [](const cv::Mat& m) {
+                     cv::Mat med, out = m.clone();
+                     cv::medianBlur(m, med, 3);
+                     med.copyTo(out, (m == 0) | (m == 255));
+                     return out;
+                   })});
     return out;
   }
   char buf[64];
@@ -149,19 +161,6 @@ Sample to_sample(const std::string& name, const Pair& p) {
   return s;
 }
 
-struct Stats {
-  double mean = 0, sd = 0, best = 0;
-};
-Stats stats(const std::vector<double>& v) {
-  Stats s;
-  if (v.empty()) return s;
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
-  s.sd = v.size() > 1 ? std::sqrt(s.sd / static_cast<double>(v.size() - 1)) : 0;  // sample standard deviation
-  s.best = *std::min_element(v.begin(), v.end());
-  return s;
-}
-
 struct KindResult {
   Noise kind;
   std::vector<double> test_errors, train_errors, seconds;
@@ -191,6 +190,11 @@ int main(int argc, char** argv) {
   app.add_option("--islands", s.islands, "Islands per run")->capture_default_str();
   app.add_option("--noise-seed", noise_seed, "Seed of the noise generator (cgpip::Rng)")->capture_default_str();
   app.add_option("--json", json_path, "Also write the figures to this JSON file");
+  std::string genomes_dir;
+  bool only_sp = false, only_gauss = false;
+  app.add_flag("--salt-pepper-only", only_sp, "Run only the salt-and-pepper half (for exploring; the table needs both)");
+  app.add_flag("--gaussian-only", only_gauss, "Run only the Gaussian half");
+  app.add_option("--save-genomes", genomes_dir, "Write each run's best genome as DIR/<kind>_seed<N>.json");
   CLI11_PARSE(app, argc, argv);
   cv::Size size;
   if (std::sscanf(size_text.c_str(), "%dx%d", &size.width, &size.height) != 2 || size.width < 8 || size.height < 8) {
@@ -211,6 +215,7 @@ int main(int argc, char** argv) {
 
   std::vector<KindResult> results;
   for (Noise kind : {Noise::salt_pepper, Noise::gaussian}) {
+    if ((only_sp && kind != Noise::salt_pepper) || (only_gauss && kind != Noise::gaussian)) continue;
     std::vector<Pair> train, test;
     Dataset d;
     d.name = kind == Noise::salt_pepper ? "noise_salt_pepper" : "noise_gaussian";
@@ -232,6 +237,11 @@ int main(int argc, char** argv) {
       const double err = mean_error(test, [&](const cv::Mat& m) {
         return ops::saturate8(run_program(program, frame_to_planes(m)));  // as Type A fitness scores it
       });
+      if (!genomes_dir.empty()) {
+        std::filesystem::create_directories(genomes_dir);
+        save_genome(std::filesystem::path(genomes_dir) / (d.name + "_seed" + std::to_string(s.seed) + ".json"),
+                    tr.best.best, {{"train_mae", tr.best.training.mean_abs_error}, {"test_mae", err}});
+      }
       kr.test_errors.push_back(err);
       kr.train_errors.push_back(tr.best.training.mean_abs_error);
       kr.evaluations.push_back(static_cast<unsigned long long>(tr.best.evaluations));
@@ -244,8 +254,16 @@ int main(int argc, char** argv) {
   }
 
   // The table: cgpip, then the thesis' table 3.1, then the baselines, one column per noise kind.
+  if (results.size() != 2) {  // an exploring run of one half: its figures, no table
+    for (const KindResult& k : results) {
+      const bench::RunStats st = run_stats(k.test_errors);
+      std::printf("%s: test error mean %.3f, std. dev. %.3f, best %.3f over %zu runs\n", noise_name(k.kind), st.mean,
+                  st.sd, st.min, k.test_errors.size());
+    }
+    return 0;
+  }
   const KindResult &sp = results[0], &ga = results[1];
-  const Stats a = stats(sp.test_errors), b = stats(ga.test_errors);
+  const bench::RunStats a = run_stats(sp.test_errors), b = run_stats(ga.test_errors);
   auto evals_text = [](const KindResult& k) {
     const auto [lo, hi] = std::minmax_element(k.evaluations.begin(), k.evaluations.end());
     return k.evaluations.empty() ? std::string("-") : std::to_string(*lo) + (*lo == *hi ? "" : ".." + std::to_string(*hi));
@@ -254,7 +272,7 @@ int main(int argc, char** argv) {
   std::printf("| approach | salt and pepper | Gaussian |\n|---|---|---|\n");
   std::printf("| **cgpip CGP-IP (average)** | **%.2f** | **%.2f** |\n", a.mean, b.mean);
   std::printf("| cgpip CGP-IP (std. dev.) | %.2f | %.2f |\n", a.sd, b.sd);
-  std::printf("| cgpip CGP-IP (best) | %.2f | %.2f |\n", a.best, b.best);
+  std::printf("| cgpip CGP-IP (best) | %.2f | %.2f |\n", a.min, b.min);
   std::printf("| cgpip runs x evaluations | %zu x %s | %zu x %s |\n", sp.test_errors.size(), evals_text(sp).c_str(),
               ga.test_errors.size(), evals_text(ga).c_str());
   std::printf("| thesis CGP-IP (average) | 0.57 | 11.00 |\n| thesis CGP-IP (std. dev.) | 0.16 | 0.53 |\n");
@@ -291,11 +309,11 @@ int main(int argc, char** argv) {
                      {"max_evaluations", s.stop.max_evaluations},
                      {"runs", runs}};
     for (const KindResult& k : results) {
-      const Stats st = stats(k.test_errors);
+      const bench::RunStats st = run_stats(k.test_errors);
       nlohmann::json bl = nlohmann::json::array();
       for (const Baseline& b2 : k.base) bl.push_back({{"name", b2.name}, {"params", b2.params}, {"test_mae", b2.test}});
       j[k.kind == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"] = {
-          {"cgpip", {{"mean", st.mean}, {"std_dev", st.sd}, {"best", st.best}, {"test_mae", k.test_errors},
+          {"cgpip", {{"mean", st.mean}, {"std_dev", st.sd}, {"best", st.min}, {"test_mae", k.test_errors},
                      {"train_mae", k.train_errors}, {"evaluations", k.evaluations}, {"seconds", k.seconds}}},
           {"baselines", bl}};
     }

@@ -1,19 +1,37 @@
-// The engine's acceptance table: on each real dataset, a fixed split of 10 training and 10 validation
-// images, CGP-IP with a budget of evaluations against the best single plane with the best global
-// threshold (both chosen on the training images). Prints a Markdown table.
+// The thesis' segmentation results (table 3.2, section 3.4.4) on data cgpip did not make: for each task of the
+// shared datasets, a fixed split of 10 training and 10 validation images (fewer where the set is smaller),
+// several independent CGP-IP runs with the same settings everywhere, and beside them the baselines a sceptical
+// engineer tries first, fitted on the same training images:
+//   - the best single plane with the best global threshold,
+//   - Otsu's threshold (per image) on the best plane,
+//   - a per-pixel random forest on the 7 planes (OpenCV ml::RTrees).
+// Prints Markdown tables and one sentence per task; --json writes every figure.
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
-#include <iostream>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 
+#include "cgpip/baselines/otsu_plane.hpp"
+#include "cgpip/baselines/pixel_forest.hpp"
+#include "cgpip/baselines/plane_threshold.hpp"
+#include "cgpip/codegen/frame_timing.hpp"
+#include "cgpip/codegen/prune.hpp"
 #include "cgpip/datasets/planes.hpp"
-#include "cgpip/island/plane_threshold_baseline.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/phenotype.hpp"
+#include "run_stats.hpp"
 #include "training_run.hpp"
 
 using namespace cgpip;
+using bench::run_stats;
 
 namespace {
 
@@ -21,48 +39,267 @@ struct Task {
   std::string label, folder, prefix;
 };
 
+const std::vector<Task> kTasks = {{"weizmann_horse", "weizmann_horse", ""},
+                                  {"dsb2018 stained", "dsb2018_nuclei", "stain_"},
+                                  {"dsb2018 fluorescence", "dsb2018_nuclei", "fluo_"},
+                                  {"magnetic_tile blowhole", "magnetic_tile", "blowhole_"},
+                                  {"magnetic_tile break", "magnetic_tile", "break_"},
+                                  {"magnetic_tile crack", "magnetic_tile", "crack_"},
+                                  {"magnetic_tile fray", "magnetic_tile", "fray_"},
+                                  {"magnetic_tile uneven", "magnetic_tile", "uneven_"}};
+
+struct BaselineScore {
+  std::string name, detail;
+  Confusion validation;
+  double seconds = 0;  // fit and score
+};
+
+struct RunScore {
+  std::uint64_t seed = 0;
+  double val_mcc = 0, val_accuracy = 0, train_mcc = 0, pruned_val_mcc = 0;
+  std::uint64_t evaluations = 0, evaluations_at_best = 0;
+  int operations = 0, pruned_operations = 0;
+  double seconds = 0, pruned_ms_per_frame = 0;
+};
+
+struct TaskResult {
+  Task task;
+  std::size_t train = 0, validation = 0;
+  std::vector<BaselineScore> baselines;
+  std::vector<RunScore> runs;
+};
+
+template <class Fit>
+BaselineScore timed_baseline(const std::string& name, Fit&& fit) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BaselineScore b = fit();
+  b.name = name;
+  b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return b;
+}
+
+std::vector<BaselineScore> baselines(const Dataset& d) {
+  const auto plane_name = [](int k) { return std::string(colour_plane_names()[static_cast<std::size_t>(k)]); };
+  std::vector<BaselineScore> out;
+  out.push_back(timed_baseline("plane + threshold", [&] {
+    const PlaneThreshold p = fit_plane_threshold(d.train);
+    return BaselineScore{"", plane_name(p.plane) + (p.inverted ? " <= " : " > ") + std::to_string(p.threshold),
+                         score_plane_threshold(p, d.validation)};
+  }));
+  out.push_back(timed_baseline("Otsu on best plane", [&] {
+    const OtsuPlane p = fit_otsu_plane(d.train);
+    return BaselineScore{"", plane_name(p.plane) + (p.inverted ? ", inverted" : ""), score_otsu_plane(p, d.validation)};
+  }));
+  out.push_back(timed_baseline("RTrees on 7 planes", [&] {
+    const PixelForestOptions o;
+    const PixelForest f = PixelForest::fit(d.train, o);
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "%d trees, depth %d, p > %.2f", o.trees, o.max_depth, f.threshold());
+    return BaselineScore{"", detail, f.score(d.validation)};
+  }));
+  return out;
+}
+
+// The run's best, pruned against the training images as `cgpip export` prunes it, then timed on one
+// validation frame: the filter a robot would run.
+RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
+  RunScore s;
+  s.val_mcc = r.best.validation.mcc();
+  s.val_accuracy = r.best.validation.confusion.accuracy();
+  s.train_mcc = r.best.training.mcc();
+  s.evaluations = r.best.evaluations;
+  s.evaluations_at_best = r.best.evaluations_at_best;
+  s.seconds = r.best.seconds;
+  Evaluator train_eval(d.train, FitnessType::mcc);
+  const PruneResult pruned = prune(r.best.best, train_eval);
+  s.operations = pruned.operations_before;
+  s.pruned_operations = pruned.operations_after;
+  const Phenotype program = decode(pruned.genome);
+  // Pruning keeps |MCC| on the training images; the polarity is the pruned program's own.
+  const bool inverted = train_eval.evaluate(program).confusion.mcc() < 0;
+  Evaluator val_eval(d.validation, FitnessType::mcc, EvaluatorOptions{.cache = false});
+  s.pruned_val_mcc = held_out_scores_of(val_eval.evaluate(program), FitnessType::mcc, inverted).mcc();
+  s.pruned_ms_per_frame = time_per_frame({&program}, d.validation.front().frame, size, 0.3).front().total_ms();
+  return s;
+}
+
+std::string fixed(double v, int digits = 3) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+// Where cgpip stands on a task, from the figures: its mean validation MCC against the best baseline.
+std::string verdict(const TaskResult& t) {
+  std::vector<double> mcc;
+  for (const RunScore& r : t.runs) mcc.push_back(r.val_mcc);
+  const bench::RunStats m = run_stats(mcc);
+  const auto best = std::max_element(t.baselines.begin(), t.baselines.end(), [](const auto& a, const auto& b) {
+    return a.validation.mcc() < b.validation.mcc();
+  });
+  const double margin = m.mean - best->validation.mcc();
+  std::string s = t.task.label + ": cgpip's mean validation MCC " + fixed(m.mean) + " is ";
+  if (margin > 0) {
+    s += "above every baseline, by " + fixed(margin) + " over the best (" + best->name + ", " +
+         fixed(best->validation.mcc()) + ")";
+    s += m.min > best->validation.mcc() ? "; every run beats it." : "; its worst run (" + fixed(m.min) + ") does not.";
+  } else {
+    s += "below " + best->name + " (" + fixed(best->validation.mcc()) + ") by " + fixed(-margin) +
+         (m.max > best->validation.mcc() ? "; its best run (" + fixed(m.max) + ") is above it." : "; no run reaches it.");
+  }
+  return s;
+}
+
+void print_tables(const std::vector<TaskResult>& results) {
+  std::printf("Validation MCC (higher is better; cgpip: mean, min..max over runs)\n\n");
+  std::printf("| task | train/val | cgpip mean | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes "
+              "| evaluations to best (mean) | pruned ops | pruned ms/frame |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const TaskResult& t : results) {
+    std::vector<double> mcc, at_best, ops, ms;
+    for (const RunScore& r : t.runs) {
+      mcc.push_back(r.val_mcc);
+      at_best.push_back(static_cast<double>(r.evaluations_at_best));
+      ops.push_back(r.pruned_operations);
+      ms.push_back(r.pruned_ms_per_frame);
+    }
+    const auto m = run_stats(mcc);
+    std::printf("| %s | %zu/%zu | **%.3f** | %.3f..%.3f | %.3f | %.3f | %.3f | %.0f | %.1f | %.2f |\n",
+                t.task.label.c_str(), t.train, t.validation, m.mean, m.min, m.max, t.baselines[0].validation.mcc(),
+                t.baselines[1].validation.mcc(), t.baselines[2].validation.mcc(), run_stats(at_best).mean,
+                run_stats(ops).mean, run_stats(ms).mean);
+  }
+  std::printf("\nValidation accuracy (fraction of pixels right)\n\n");
+  std::printf("| task | cgpip mean | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes | baselines chosen |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const TaskResult& t : results) {
+    std::vector<double> acc;
+    for (const RunScore& r : t.runs) acc.push_back(r.val_accuracy);
+    const auto a = run_stats(acc);
+    std::string chosen;
+    for (const BaselineScore& b : t.baselines) chosen += (chosen.empty() ? "" : "; ") + b.detail;
+    std::printf("| %s | %.3f | %.3f..%.3f | %.3f | %.3f | %.3f | %s |\n", t.task.label.c_str(), a.mean, a.min, a.max,
+                t.baselines[0].validation.accuracy(), t.baselines[1].validation.accuracy(),
+                t.baselines[2].validation.accuracy(), chosen.c_str());
+  }
+  std::printf("\n");
+  for (const TaskResult& t : results) std::printf("- %s\n", verdict(t).c_str());
+}
+
+nlohmann::json to_json(const TaskResult& t) {
+  nlohmann::json runs = nlohmann::json::array(), base = nlohmann::json::array();
+  std::vector<double> mcc, acc;
+  for (const RunScore& r : t.runs) {
+    mcc.push_back(r.val_mcc), acc.push_back(r.val_accuracy);
+    runs.push_back({{"seed", r.seed}, {"validation_mcc", r.val_mcc}, {"validation_accuracy", r.val_accuracy},
+                    {"training_mcc", r.train_mcc}, {"pruned_validation_mcc", r.pruned_val_mcc},
+                    {"evaluations", r.evaluations}, {"evaluations_at_best", r.evaluations_at_best},
+                    {"operations", r.operations}, {"pruned_operations", r.pruned_operations},
+                    {"seconds", r.seconds}, {"pruned_ms_per_frame", r.pruned_ms_per_frame}});
+  }
+  for (const BaselineScore& b : t.baselines)
+    base.push_back({{"name", b.name}, {"chosen", b.detail}, {"validation_mcc", b.validation.mcc()},
+                    {"validation_accuracy", b.validation.accuracy()}, {"seconds", b.seconds}});
+  return {{"task", t.task.label}, {"folder", t.task.folder}, {"prefix", t.task.prefix},
+          {"train_images", t.train}, {"validation_images", t.validation},
+          {"cgpip", {{"validation_mcc", bench::to_json(run_stats(mcc))},
+                     {"validation_accuracy", bench::to_json(run_stats(acc))}, {"runs", runs}}},
+          {"baselines", base}, {"verdict", verdict(t)}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Validation MCC of CGP-IP against the best plane-and-threshold baseline on the shared datasets"};
-  std::string shared = std::string(CGPIP_SHARED_DIR) + "/datasets";
+  CLI::App app{"Validation MCC and accuracy of CGP-IP against simple baselines on the shared segmentation datasets"};
+  std::string shared = std::string(CGPIP_SHARED_DIR) + "/datasets", size_text = "320x240", json_path, genomes_dir;
+  int runs = 5;
   TrainSettings s;
-  s.stop.max_evaluations = 20000;
-  s.islands = 2;
+  s.stop.max_evaluations = 8000;
+  s.islands = 8;
+  s.graph_length = 50;
+  s.fitness = FitnessType::mcc;
   s.progress = false;
-  std::string resize = "320x240";
+  s.export_code = false;
   std::vector<std::string> only;
   app.add_option("--datasets", shared, "Folder holding the shared datasets")->capture_default_str();
-  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per task")->capture_default_str();
-  app.add_option("--islands", s.islands, "Islands")->capture_default_str();
-  app.add_option("--seed", s.seed, "Seed")->capture_default_str();
-  app.add_option("--only", only, "Run only these task labels");
+  app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per run")->capture_default_str();
+  app.add_option("--islands", s.islands, "Islands per run")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--size", size_text, "Every image is resized to WxH")->capture_default_str();
+  app.add_option("--only", only, "Run only the tasks with these labels (e.g. \"dsb2018 stained\")");
+  app.add_option("--json", json_path, "Also write every figure to this JSON file");
+  app.add_option("--save-genomes", genomes_dir, "Write each run's best genome to this folder");
   CLI11_PARSE(app, argc, argv);
+  cv::Size size;
+  if (std::sscanf(size_text.c_str(), "%dx%d", &size.width, &size.height) != 2 || size.width < 8 || size.height < 8) {
+    std::fprintf(stderr, "--size: expected WxH, e.g. 320x240\n");
+    return 2;
+  }
+  for (const std::string& o : only)
+    if (std::none_of(kTasks.begin(), kTasks.end(), [&](const Task& t) { return t.label == o; })) {
+      std::fprintf(stderr, "--only: no task \"%s\"; the tasks are:", o.c_str());
+      for (const Task& t : kTasks) std::fprintf(stderr, " \"%s\"", t.label.c_str());
+      std::fprintf(stderr, "\n");
+      return 2;
+    }
 
-  const std::vector<Task> tasks = {{"weizmann_horse", "weizmann_horse", ""},
-                                   {"dsb2018 stained", "dsb2018_nuclei", "stain_"},
-                                   {"dsb2018 fluorescence", "dsb2018_nuclei", "fluo_"},
-                                   {"magnetic_tile", "magnetic_tile", ""}};
-  std::printf("| task | train/val images | baseline plane | baseline val MCC | CGP-IP val MCC | CGP-IP train MCC | evaluations | seconds |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const Task& t : tasks) {
-    if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
+  std::vector<TaskResult> results;
+  for (const Task& task : kTasks) {
+    if (!only.empty() && std::find(only.begin(), only.end(), task.label) == only.end()) continue;
     LoadOptions load;
-    load.resize = cv::Size(320, 240);
-    load.name_prefix = t.prefix;
+    load.resize = size;
+    load.name_prefix = task.prefix;
     load.train_count = 10;
     load.validation_count = 10;
-    const Dataset d = load_dataset(shared + "/" + t.folder, load);
-    const PlaneThreshold base = fit_plane_threshold(d.train);
-    const double base_val = score_plane_threshold(base, d.validation).mcc();
-    const TrainResult r = run_training(d, s);
-    std::printf("| %s | %zu/%zu | %s %s %d | %.3f | **%.3f** | %.3f | %llu | %.0f |\n", t.label.c_str(), d.train.size(),
-                d.validation.size(), std::string(colour_plane_names()[static_cast<std::size_t>(base.plane)]).c_str(),
-                base.inverted ? "<=" : ">", base.threshold, base_val, r.best.validation.mcc(), r.best.training.mcc(),
-                static_cast<unsigned long long>(r.best.evaluations), r.best.seconds);
-    std::fflush(stdout);
+    Dataset d;
+    try {
+      d = load_dataset(shared + "/" + task.folder, load);
+    } catch (const DatasetError& e) {
+      std::fprintf(stderr, "%s: %s\n", task.label.c_str(), e.what());
+      return 1;
+    }
+    TaskResult tr{task, d.train.size(), d.validation.size(), baselines(d), {}};
+    for (const BaselineScore& b : tr.baselines)
+      std::fprintf(stderr, "%s: %s (%s) validation MCC %.3f, %.1f s\n", task.label.c_str(), b.name.c_str(),
+                   b.detail.c_str(), b.validation.mcc(), b.seconds);
+    for (int r = 1; r <= runs; ++r) {
+      s.seed = static_cast<std::uint64_t>(r);
+      const TrainResult run = run_training(d, s);
+      RunScore rs = score_run(d, run, size);
+      rs.seed = s.seed;
+      if (!genomes_dir.empty()) {
+        std::string stem = task.label;
+        std::replace(stem.begin(), stem.end(), ' ', '_');
+        std::filesystem::create_directories(genomes_dir);
+        save_genome(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"), run.best.best,
+                    {{"inverted", run.best.inverted}, {"validation_mcc", rs.val_mcc}});
+      }
+      std::fprintf(stderr, "%s run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, best at %llu of %llu "
+                   "evaluations, %d -> %d operations, %.2f ms/frame, %.0f s\n",
+                   task.label.c_str(), r, rs.val_mcc, rs.pruned_val_mcc, rs.train_mcc,
+                   static_cast<unsigned long long>(rs.evaluations_at_best),
+                   static_cast<unsigned long long>(rs.evaluations), rs.operations, rs.pruned_operations,
+                   rs.pruned_ms_per_frame, rs.seconds);
+      tr.runs.push_back(rs);
+    }
+    results.push_back(std::move(tr));
   }
-  std::printf("\nsettings: %d islands, graph length 50, MCC fitness, seed %llu, budget %llu evaluations, images at 320x240\n",
-              s.islands, static_cast<unsigned long long>(s.seed), static_cast<unsigned long long>(s.stop.max_evaluations));
+
+  print_tables(results);
+  std::printf("\nsettings: %d islands, graph length 50, MCC fitness, runs with seeds 1..%d, budget %llu evaluations per "
+              "run, images resized to %dx%d, datasets from %s; baselines fitted on the training images only; time per "
+              "frame of the pruned filter on one core, frame to mask at %dx%d\n",
+              s.islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height,
+              shared.c_str(), size.width, size.height);
+
+  if (!json_path.empty()) {
+    nlohmann::json j;
+    j["settings"] = {{"islands", s.islands}, {"graph_length", s.graph_length}, {"runs", runs},
+                     {"max_evaluations", s.stop.max_evaluations}, {"size", {size.width, size.height}},
+                     {"datasets", shared}};
+    j["tasks"] = nlohmann::json::array();
+    for (const TaskResult& t : results) j["tasks"].push_back(to_json(t));
+    std::ofstream(json_path) << j.dump(2) << "\n";
+  }
   return 0;
 }

@@ -1,4 +1,4 @@
-#include "cgpip/island/plane_threshold_baseline.hpp"
+#include "cgpip/baselines/plane_threshold.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "cgpip/island/plane_threshold_baseline.hpp"
+#include "cgpip/baselines/plane_threshold.hpp"
 #include "island/synthetic.hpp"
 
 using namespace cgpip;

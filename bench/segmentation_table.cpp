@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
   std::string shared = std::string(CGPIP_SHARED_DIR) + "/datasets", size_text = "320x240", json_path, genomes_dir;
   int runs = 5;
   TrainSettings s;
-  s.stop.max_evaluations = 8000;
+  s.stop.max_evaluations = 30000;  // about 50 s a run on 2 cores: 5 runs of 8 tasks in ~30 minutes
   s.islands = 8;
   s.graph_length = 50;
   s.fitness = FitnessType::mcc;

@@ -152,7 +152,7 @@ std::string verdict(const TaskResult& t) {
 
 void print_tables(const std::vector<TaskResult>& results) {
   std::printf("Validation MCC (higher is better; cgpip: mean, min..max over runs)\n\n");
-  std::printf("| task | train/val | cgpip mean | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes "
+  std::printf("| task | train/val | cgpip mean ± sd | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes "
               "| evaluations to best (mean) | pruned ops | pruned ms/frame |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const TaskResult& t : results) {
@@ -164,11 +164,15 @@ void print_tables(const std::vector<TaskResult>& results) {
       ms.push_back(r.pruned_ms_per_frame);
     }
     const auto m = run_stats(mcc);
-    std::printf("| %s | %zu/%zu | **%.3f** | %.3f..%.3f | %.3f | %.3f | %.3f | %.0f | %.1f | %.2f |\n",
-                t.task.label.c_str(), t.train, t.validation, m.mean, m.min, m.max, t.baselines[0].validation.mcc(),
+    std::printf("| %s | %zu/%zu | **%.3f** ± %.3f | %.3f..%.3f | %.3f | %.3f | %.3f | %.0f | %.1f | %.2f |\n",
+                t.task.label.c_str(), t.train, t.validation, m.mean, m.sd, m.min, m.max, t.baselines[0].validation.mcc(),
                 t.baselines[1].validation.mcc(), t.baselines[2].validation.mcc(), run_stats(at_best).mean,
                 run_stats(ops).mean, run_stats(ms).mean);
   }
+  // The thesis' own segmentation table is on data that is not public (Mars rover panorama, 6 training and
+  // 2 validation images): a scale to read the figures above by, not a comparison on the same task.
+  std::printf("\nthesis table 3.2 (Mars rock/sand, another dataset): MCC mean 0.78, min 0.61, max 0.86, std. dev. 0.07; "
+              "accuracy mean 0.903; 8,538 evaluations to convergence on average; filters run within 2 ms\n");
   std::printf("\nValidation accuracy (fraction of pixels right)\n\n");
   std::printf("| task | cgpip mean | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes | baselines chosen |\n");
   std::printf("|---|---|---|---|---|---|---|\n");

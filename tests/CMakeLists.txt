@@ -55,3 +55,9 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
 endif()
 cgpip_test_suite(robot_bridge cgpip_yarp cgpip_deploy cgpip_localise cgpip_sim cgpip_head_model cgpip_bridge)
 add_dependencies(test_robot_bridge cgpip)  # the deploy command's tests run the binary
+
+# The benchmarks behind RESULTS.md, run on tiny budgets and checked against recomputation (not timed).
+if(TARGET bench_segmentation AND TARGET bench_noise)
+  cgpip_test_suite(bench cgpip_baselines cgpip_datasets nlohmann_json::nlohmann_json)
+  add_dependencies(test_bench bench_segmentation bench_noise)
+endif()

@@ -1,0 +1,126 @@
+// The result tables of RESULTS.md are only as good as the benchmarks that print them: these run the real
+// bench_segmentation and bench_noise on tiny budgets and check their figures against independent
+// recomputation (the baselines refitted here, the saved genomes scored again with the evaluator).
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/baselines/otsu_plane.hpp"
+#include "cgpip/baselines/pixel_forest.hpp"
+#include "cgpip/baselines/plane_threshold.hpp"
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/phenotype.hpp"
+#include "cgpip/island/evaluator.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace cgpip;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& command, const fs::path& log) {
+  return std::system((command + " > '" + log.string() + "' 2>&1").c_str());
+}
+
+nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+double mean_of(const nlohmann::json& runs, const char* field) {
+  double sum = 0;
+  for (const auto& r : runs) sum += r[field].get<double>();
+  return sum / static_cast<double>(runs.size());
+}
+
+}  // namespace
+
+TEST_CASE("bench_segmentation reports what its baselines and its saved detectors score on the validation images") {
+  const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets";
+  REQUIRE(fs::exists(data / "magnetic_tile"));  // ../shared beside the repository, as CI has it
+  test::TempDir dir("bench_seg");
+  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" +
+                              data.string() + "' --only \"magnetic_tile crack\" --runs 2 --max-evals 150 --islands 1 " +
+                              "--size 96x72 --json '" + (dir.path() / "t.json").string() + "' --save-genomes '" +
+                              (dir.path() / "g").string() + "'";
+  REQUIRE(run(command, dir.path() / "log") == 0);
+  const nlohmann::json j = read_json(dir.path() / "t.json");
+  REQUIRE(j["tasks"].size() == 1);
+  const nlohmann::json& t = j["tasks"][0];
+
+  LoadOptions load;
+  load.resize = cv::Size(96, 72);
+  load.name_prefix = "crack_";
+  load.train_count = 10;
+  load.validation_count = 10;
+  const Dataset d = load_dataset(data / "magnetic_tile", load);
+  CHECK(t["train_images"] == d.train.size());
+  CHECK(t["validation_images"] == d.validation.size());
+
+  const auto& base = t["baselines"];
+  REQUIRE(base.size() == 3);
+  CHECK(base[0]["validation_mcc"].get<double>() ==
+        Approx(score_plane_threshold(fit_plane_threshold(d.train), d.validation).mcc()));
+  CHECK(base[1]["validation_mcc"].get<double>() == Approx(score_otsu_plane(fit_otsu_plane(d.train), d.validation).mcc()));
+  // Another process, the same seed: the forest is the same one.
+  CHECK(base[2]["validation_mcc"].get<double>() == Approx(PixelForest::fit(d.train).score(d.validation).mcc()));
+
+  const auto& runs = t["cgpip"]["runs"];
+  REQUIRE(runs.size() == 2);
+  for (const auto& r : runs) {
+    const fs::path file = dir.path() / "g" / ("magnetic_tile_crack_seed" + std::to_string(r["seed"].get<int>()) + ".json");
+    const Genome g = load_genome(file);
+    const bool inverted = load_genome_meta(file).at("inverted").get<bool>();
+    Evaluator val(d.validation, FitnessType::mcc, EvaluatorOptions{.cache = false});
+    const double mcc = held_out_scores_of(val.evaluate(decode(g)), FitnessType::mcc, inverted).mcc();
+    CHECK(r["validation_mcc"].get<double>() == Approx(mcc).margin(1e-9));
+    CHECK(r["evaluations_at_best"].get<std::uint64_t>() <= r["evaluations"].get<std::uint64_t>());
+    CHECK(r["pruned_operations"].get<int>() <= r["operations"].get<int>());
+    CHECK(r["pruned_ms_per_frame"].get<double>() > 0);
+  }
+  CHECK(t["cgpip"]["validation_mcc"]["mean"].get<double>() == Approx(mean_of(runs, "validation_mcc")));
+}
+
+TEST_CASE("bench_noise gives the same table twice for one seed, with baselines in their expected order") {
+  const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets" / "noise";
+  REQUIRE(fs::exists(data));
+  test::TempDir dir("bench_noise");
+  nlohmann::json j[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = dir.path() / ("n" + std::to_string(k) + ".json");
+    const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_noise --dataset '" + data.string() +
+                                "' --size 32x32 --runs 2 --max-evals 300 --islands 1 --json '" + out.string() + "'";
+    REQUIRE(run(command, dir.path() / "log") == 0);
+    j[k] = read_json(out);
+  }
+  for (const char* kind : {"salt_and_pepper", "gaussian"}) {
+    INFO(kind);
+    const auto& a = j[0][kind]["cgpip"];
+    CHECK(a["test_mae"] == j[1][kind]["cgpip"]["test_mae"]);  // one island, one seed: one run
+    const std::vector<double> e = a["test_mae"].get<std::vector<double>>();
+    REQUIRE(e.size() == 2);
+    CHECK(a["mean"].get<double>() == Approx((e[0] + e[1]) / 2));
+    CHECK(a["best"].get<double>() == Approx(std::min(e[0], e[1])));
+    const auto& base = j[0][kind]["baselines"];
+    REQUIRE(base.size() == 4);
+    CHECK(base[0]["name"] == "noisy input (do nothing)");
+  }
+  // Salt and pepper: the plain 3x3 median helps, and the switching median, which leaves the clean pixels
+  // alone, helps more. (A 5x5 median blurs the textured test images more than the noise hurts them.)
+  const auto& sp = j[0]["salt_and_pepper"]["baselines"];
+  CHECK(sp[1]["name"] == "median 3x3");
+  CHECK(sp[3]["name"] == "switching median 3x3");
+  CHECK(sp[1]["test_mae"].get<double>() < sp[0]["test_mae"].get<double>());
+  CHECK(sp[3]["test_mae"].get<double>() < sp[1]["test_mae"].get<double>());
+  // Gaussian: every filter chosen on the training images is better than doing nothing.
+  const auto& ga = j[0]["gaussian"]["baselines"];
+  for (std::size_t b = 1; b < ga.size(); ++b) CHECK(ga[b]["test_mae"].get<double>() < ga[0]["test_mae"].get<double>());
+}

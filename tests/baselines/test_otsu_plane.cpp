@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "baselines/same_confusion.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include "cgpip/baselines/otsu_plane.hpp"
 
 using namespace cgpip;
+using test::check_same;
 
 namespace {
 
@@ -100,12 +103,6 @@ Confusion reference_score(std::span<const Sample> samples, int plane, bool inver
   return total;
 }
 
-void check_same(const Confusion& a, const Confusion& b) {
-  CHECK(a.tp == b.tp);
-  CHECK(a.fp == b.fp);
-  CHECK(a.tn == b.tn);
-  CHECK(a.fn == b.fn);
-}
 
 // Plane and polarity of the best summed MCC, by brute force over the reference masks.
 std::pair<int, bool> reference_choice(std::span<const Sample> training) {

@@ -4,9 +4,11 @@
 
 #include "cgpip/baselines/pixel_forest.hpp"
 #include "cgpip/baselines/plane_threshold.hpp"
+#include "baselines/same_confusion.hpp"
 #include "island/synthetic.hpp"
 
 using namespace cgpip;
+using test::check_same;
 
 namespace {
 
@@ -71,12 +73,6 @@ Confusion count_above(const PixelForest& forest, std::span<const Sample> samples
   return total;
 }
 
-void check_same(const Confusion& a, const Confusion& b) {
-  CHECK(a.tp == b.tp);
-  CHECK(a.fp == b.fp);
-  CHECK(a.tn == b.tn);
-  CHECK(a.fn == b.fn);
-}
 
 PixelForestOptions small_forest() {
   PixelForestOptions o;

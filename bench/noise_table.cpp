@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <mutex>
+#include <thread>
+#include <atomic>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -173,21 +176,25 @@ struct KindResult {
 int main(int argc, char** argv) {
   CLI::App app{"Table 3.1 of the thesis: CGP-IP noise removal against OpenCV filters on the shared noise images"};
   std::string dataset = std::string(CGPIP_SHARED_DIR) + "/datasets/noise";
-  std::string size_text = "256x256", json_path;
+  std::string size_text = "128x128", json_path;
   int runs = 5;
   std::uint64_t noise_seed = 2012;
   TrainSettings s;
-  s.islands = 2;
-  s.stop.max_evaluations = 60000;  // about 1 minute per run at 256x256: 10 runs in ~10 minutes
+  s.islands = 1;                    // deterministic runs; the cores run several of them at once instead
+  s.stop.max_evaluations = 600000;  // about 2 minutes a run at 128x128 on one core: 10 runs in ~12 minutes on 2
+  int parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   s.fitness = FitnessType::mae;
   s.graph_length = 50;
   s.progress = false;
   s.export_code = false;
   app.add_option("--dataset", dataset, "Folder of the clean noise images")->capture_default_str();
   app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")->capture_default_str();
-  app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")->capture_default_str();
+  app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
   app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per run")->capture_default_str();
-  app.add_option("--islands", s.islands, "Islands per run")->capture_default_str();
+  app.add_option("--islands", s.islands, "Islands per run (more than 1 makes runs depend on thread timing)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--parallel", parallel, "Runs at once (default: one per core)")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--noise-seed", noise_seed, "Seed of the noise generator (cgpip::Rng)")->capture_default_str();
   app.add_option("--json", json_path, "Also write the figures to this JSON file");
   std::string genomes_dir;
@@ -213,47 +220,81 @@ int main(int argc, char** argv) {
     clean.push_back(centre_crop(grey, size));
   }
 
-  std::vector<KindResult> results;
+  // Both halves' images and baselines first, then every (noise kind, seed) run as one job for a pool of
+  // `parallel` workers: single-island runs are deterministic (the same seed gives the same run), so the
+  // table is the same however many run at once.
+  struct Half {
+    Noise kind;
+    Dataset d;
+    std::vector<Pair> test;
+    KindResult result;
+  };
+  std::vector<Half> halves;
   for (Noise kind : {Noise::salt_pepper, Noise::gaussian}) {
     if ((only_sp && kind != Noise::salt_pepper) || (only_gauss && kind != Noise::gaussian)) continue;
-    std::vector<Pair> train, test;
-    Dataset d;
-    d.name = kind == Noise::salt_pepper ? "noise_salt_pepper" : "noise_gaussian";
-    d.kind = TargetKind::image;
+    Half h{kind, {}, {}, {}};
+    std::vector<Pair> train;
+    h.d.name = kind == Noise::salt_pepper ? "noise_salt_pepper" : "noise_gaussian";
+    h.d.kind = TargetKind::image;
     for (std::size_t i = 0; i < clean.size(); ++i) {
       Rng rng = Rng::derive(noise_seed, 2 * i + (kind == Noise::gaussian ? 1 : 0));  // one stream per image and kind
       Pair p{clean[i], add_noise(clean[i], kind, rng)};
-      (i < kTrain ? train : test).push_back(p);
-      if (i < kTrain) d.train.push_back(to_sample(kImages[i], p));
+      (i < kTrain ? train : h.test).push_back(p);
+      if (i < kTrain) h.d.train.push_back(to_sample(kImages[i], p));
     }
     // No validation set: the test images stay unseen by the run and are scored here, with the interpreter.
-    KindResult kr{kind, {}, {}, {}, {}, baselines(kind, train, test)};
-    for (int r = 0; r < runs; ++r) {
-      s.seed = static_cast<std::uint64_t>(r + 1);
-      const auto t0 = std::chrono::steady_clock::now();
-      const TrainResult tr = run_training(d, s);
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const Phenotype program = decode(tr.best.best);
-      const double err = mean_error(test, [&](const cv::Mat& m) {
-        return ops::saturate8(run_program(program, frame_to_planes(m)));  // as Type A fitness scores it
-      });
-      if (!genomes_dir.empty()) {
-        std::filesystem::create_directories(genomes_dir);
-        save_genome(std::filesystem::path(genomes_dir) / (d.name + "_seed" + std::to_string(s.seed) + ".json"),
-                    tr.best.best, {{"train_mae", tr.best.training.mean_abs_error}, {"test_mae", err}});
-      }
-      kr.test_errors.push_back(err);
-      kr.train_errors.push_back(tr.best.training.mean_abs_error);
-      kr.evaluations.push_back(static_cast<unsigned long long>(tr.best.evaluations));
-      kr.seconds.push_back(secs);
-      std::fprintf(stderr, "%s run %d (seed %llu): train %.3f test %.3f, %llu evaluations, %.1f s\n", noise_name(kind),
-                   r + 1, static_cast<unsigned long long>(s.seed), tr.best.training.mean_abs_error, err,
-                   kr.evaluations.back(), secs);
-    }
-    results.push_back(kr);
+    h.result = {kind, {}, {}, {}, {}, baselines(kind, train, h.test)};
+    for (auto* v : {&h.result.test_errors, &h.result.train_errors, &h.result.seconds}) v->resize(runs);
+    h.result.evaluations.resize(static_cast<std::size_t>(runs));
+    halves.push_back(std::move(h));
   }
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  std::string failure;
+  auto worker = [&] {
+    for (std::size_t job; (job = next++) < halves.size() * static_cast<std::size_t>(runs);) {
+      Half& h = halves[job / static_cast<std::size_t>(runs)];
+      const auto r = static_cast<std::size_t>(job % static_cast<std::size_t>(runs));
+      TrainSettings rs = s;
+      rs.seed = r + 1;
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        const TrainResult tr = run_training(h.d, rs);
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const Phenotype program = decode(tr.best.best);
+        const double err = mean_error(h.test, [&](const cv::Mat& m) {
+          return ops::saturate8(run_program(program, frame_to_planes(m)));  // as Type A fitness scores it
+        });
+        if (!genomes_dir.empty()) {
+          std::filesystem::create_directories(genomes_dir);
+          save_genome(std::filesystem::path(genomes_dir) / (h.d.name + "_seed" + std::to_string(rs.seed) + ".json"),
+                      tr.best.best, {{"train_mae", tr.best.training.mean_abs_error}, {"test_mae", err}});
+        }
+        h.result.test_errors[r] = err;
+        h.result.train_errors[r] = tr.best.training.mean_abs_error;
+        h.result.evaluations[r] = static_cast<unsigned long long>(tr.best.evaluations);
+        h.result.seconds[r] = secs;
+        const std::lock_guard lock(print);
+        std::fprintf(stderr, "%s run %zu (seed %llu): train %.3f test %.3f, %llu evaluations, %.1f s\n",
+                     noise_name(h.kind), r + 1, static_cast<unsigned long long>(rs.seed),
+                     tr.best.training.mean_abs_error, err, h.result.evaluations[r], secs);
+      } catch (const std::exception& e) {
+        const std::lock_guard lock(print);
+        failure = std::string(noise_name(h.kind)) + " run " + std::to_string(r + 1) + ": " + e.what();
+        next = halves.size() * static_cast<std::size_t>(runs);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < parallel; ++w) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (!failure.empty()) {
+    std::fprintf(stderr, "%s\n", failure.c_str());
+    return 1;
+  }
+  std::vector<KindResult> results;
+  for (Half& h : halves) results.push_back(std::move(h.result));
 
-  // The table: cgpip, then the thesis' table 3.1, then the baselines, one column per noise kind.
   if (results.size() != 2) {  // an exploring run of one half: its figures, no table
     for (const KindResult& k : results) {
       const bench::RunStats st = run_stats(k.test_errors);

@@ -23,12 +23,12 @@ while [ $# -gt 0 ]; do
 done
 
 # The settings of the published tables. Each bench's --help explains its options.
-noise_args=(--runs 5 --size 128x128 --max-evals 600000 --islands 2)
+noise_args=(--runs 5 --size 128x128 --max-evals 600000 --islands 1)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
-  noise_args=(--runs 2 --size 64x64 --max-evals 20000 --islands 2)
+  noise_args=(--runs 2 --size 64x64 --max-evals 20000 --islands 1)
   seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
   out=bench/results/quick
   report=$out/RESULTS.md
@@ -40,13 +40,14 @@ seg_args+=($seg_extra)
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation
+rm -rf "$out/genomes"
 mkdir -p "$out"
 
 run_bench() {  # name, then the command; its Markdown to $out/name.md, its progress to the terminal
   local name=$1; shift
   echo "results.sh: $*" >&2
   local t0=$SECONDS
-  "$@" --json "$out/$name.json" > "$out/$name.md"
+  "$@" --json "$out/$name.json" --save-genomes "$out/genomes" > "$out/$name.md"
   echo "$((SECONDS - t0))" > "$out/$name.seconds"
 }
 run_bench noise build/bench/bench_noise "${noise_args[@]}"
@@ -59,7 +60,8 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   echo "Made by \`bash scripts/results.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!RESULTS.md' ':!bench/results' || echo ' (with uncommitted changes)')."
   echo "Machine: $(nproc) cores, ${cpu:-unknown CPU}, $(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo) RAM,"
   echo "$(. /etc/os-release && echo "$PRETTY_NAME"), $(c++ --version | head -1), OpenCV $(pkg-config --modversion opencv4)."
-  echo "Every figure below is printed by the two commands; their JSON, with every run, is in \`$out/\`."
+  echo "Every figure below is printed by the two commands; their JSON, with every run, is in \`$out/\`, and every"
+  echo "run's best genome in \`$out/genomes/\` (\`cgpip export FILE --no-dataset\` prints one as C++)."
   echo
   echo "## Noise removal (thesis table 3.1)"
   echo

@@ -89,7 +89,7 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
   CHECK(t["cgpip"]["validation_mcc"]["mean"].get<double>() == Approx(mean_of(runs, "validation_mcc")));
 }
 
-TEST_CASE("bench_noise gives the same table twice for one seed, with baselines in their expected order") {
+TEST_CASE("bench_noise gives the same table one run at a time as two at once, with baselines in their expected order") {
   const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets" / "noise";
   REQUIRE(fs::exists(data));
   test::TempDir dir("bench_noise");
@@ -97,14 +97,15 @@ TEST_CASE("bench_noise gives the same table twice for one seed, with baselines i
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir.path() / ("n" + std::to_string(k) + ".json");
     const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_noise --dataset '" + data.string() +
-                                "' --size 32x32 --runs 2 --max-evals 300 --islands 1 --json '" + out.string() + "'";
+                                "' --size 32x32 --runs 2 --max-evals 300 --islands 1 --parallel " + std::to_string(k + 1) +
+                                " --json '" + out.string() + "'";
     REQUIRE(run(command, dir.path() / "log") == 0);
     j[k] = read_json(out);
   }
   for (const char* kind : {"salt_and_pepper", "gaussian"}) {
     INFO(kind);
     const auto& a = j[0][kind]["cgpip"];
-    CHECK(a["test_mae"] == j[1][kind]["cgpip"]["test_mae"]);  // one island, one seed: one run
+    CHECK(a["test_mae"] == j[1][kind]["cgpip"]["test_mae"]);  // one island, one seed: one run, wherever it ran
     const std::vector<double> e = a["test_mae"].get<std::vector<double>>();
     REQUIRE(e.size() == 2);
     CHECK(a["mean"].get<double>() == Approx((e[0] + e[1]) / 2));

@@ -181,7 +181,11 @@ int main(int argc, char** argv) {
   std::uint64_t noise_seed = 2012;
   TrainSettings s;
   s.islands = 1;                    // deterministic runs; the cores run several of them at once instead
-  s.stop.max_evaluations = 600000;  // about 2 minutes a run at 128x128 on one core: 10 runs in ~12 minutes on 2
+  // Salt and pepper needs long runs: the switching structure (replace only the extreme pixels) takes many
+  // evaluations to assemble, and a run that has not found it for both extremes stays near 1.0. Gaussian
+  // runs level off much earlier (150k and 600k evaluations gave the same test error to 0.01).
+  s.stop.max_evaluations = 1000000;  // about 4 minutes a run at 128x128 on one core
+  std::uint64_t gaussian_max_evaluations = 300000;
   int parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   s.fitness = FitnessType::mae;
   s.graph_length = 50;
@@ -190,7 +194,9 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", dataset, "Folder of the clean noise images")->capture_default_str();
   app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")->capture_default_str();
   app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
-  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per run")->capture_default_str();
+  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per salt-and-pepper run")->capture_default_str();
+  app.add_option("--gaussian-max-evals", gaussian_max_evaluations, "Evaluation budget per Gaussian run")
+      ->capture_default_str();
   app.add_option("--islands", s.islands, "Islands per run (more than 1 makes runs depend on thread timing)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
@@ -257,6 +263,7 @@ int main(int argc, char** argv) {
       const auto r = static_cast<std::size_t>(job % static_cast<std::size_t>(runs));
       TrainSettings rs = s;
       rs.seed = r + 1;
+      if (h.kind == Noise::gaussian) rs.stop.max_evaluations = gaussian_max_evaluations;
       try {
         const auto t0 = std::chrono::steady_clock::now();
         const TrainResult tr = run_training(h.d, rs);
@@ -331,12 +338,13 @@ int main(int argc, char** argv) {
         std::printf("| %s | | %s |\n", label.c_str(), v);
     }
   std::printf("\nsettings: images %s (grey, centre crop %dx%d), train %s %s %s %s, test %s %s %s %s %s %s; noise seed "
-              "%llu (cgpip::Rng); %d islands, graph length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations; "
-              "baseline parameters chosen on the training images\n",
+              "%llu (cgpip::Rng); %d island(s) a run, graph length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations "
+              "(salt and pepper) and %llu (Gaussian) a run; baseline parameters chosen on the training images\n",
               dataset.c_str(), size.width, size.height, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(),
               kImages[3].c_str(), kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(),
               kImages[8].c_str(), kImages[9].c_str(), static_cast<unsigned long long>(noise_seed), s.islands, runs,
-              static_cast<unsigned long long>(s.stop.max_evaluations));
+              static_cast<unsigned long long>(s.stop.max_evaluations),
+              static_cast<unsigned long long>(gaussian_max_evaluations));
 
   if (!json_path.empty()) {
     nlohmann::json j;
@@ -347,7 +355,7 @@ int main(int argc, char** argv) {
                      {"noise_seed", noise_seed},
                      {"islands", s.islands},
                      {"graph_length", s.graph_length},
-                     {"max_evaluations", s.stop.max_evaluations},
+                     {"max_evaluations", {{"salt_and_pepper", s.stop.max_evaluations}, {"gaussian", gaussian_max_evaluations}}},
                      {"runs", runs}};
     for (const KindResult& k : results) {
       const bench::RunStats st = run_stats(k.test_errors);

@@ -1,34 +1,42 @@
 #!/usr/bin/env bash
-# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 45 minutes on 2 cores).
+# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 50 minutes on 2 cores).
 # Every figure in RESULTS.md comes from bench_noise and bench_segmentation, run here with the settings below;
-# their JSON (every run's figures) goes to bench/results/. Options:
-#   --quick             a smoke run (2 runs, small budgets; minutes), written to bench/results/quick/ instead
-#   --noise-args "..."  extra arguments for bench_noise (e.g. "--runs 10 --max-evals 2000000")
-#   --seg-args "..."    extra arguments for bench_segmentation (e.g. "--max-evals 40000")
+# their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
+#   --only noise|segmentation   run one benchmark again; the other table is kept from its last run (each
+#                               section of RESULTS.md names its own command, date and commit)
+#   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
+#   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
+#   --quick                     a smoke run (2 runs, tiny budgets; about a minute) into bench/results/quick/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 quick=0
+only=""
 noise_extra=""
 seg_extra=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
+    --only) only="$2"; shift ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
+case "$only" in
+  ""|noise|segmentation) ;;
+  *) echo "results.sh: --only takes noise or segmentation, not '$only'" >&2; exit 2 ;;
+esac
 
 # The settings of the published tables. Each bench's --help explains its options.
-noise_args=(--runs 5 --size 128x128 --max-evals 600000 --islands 1)
+noise_args=(--runs 5 --size 128x128 --max-evals 1000000 --gaussian-max-evals 300000 --islands 1)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
-  noise_args=(--runs 2 --size 64x64 --max-evals 20000 --islands 1)
+  noise_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1)
   seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
   out=bench/results/quick
   report=$out/RESULTS.md
@@ -40,24 +48,34 @@ seg_args+=($seg_extra)
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation
-rm -rf "$out/genomes"
 mkdir -p "$out"
 
-run_bench() {  # name, then the command; its Markdown to $out/name.md, its progress to the terminal
+commit() {
+  echo "$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!RESULTS.md' ':!bench/results' || echo ' with uncommitted changes')"
+}
+
+run_bench() {  # name, then the command: its Markdown, JSON, genomes and how it was made, in $out
   local name=$1; shift
   echo "results.sh: $*" >&2
+  rm -rf "$out/genomes/$name"
   local t0=$SECONDS
-  "$@" --json "$out/$name.json" --save-genomes "$out/genomes" > "$out/$name.md"
-  echo "$((SECONDS - t0))" > "$out/$name.seconds"
+  "$@" --json "$out/$name.json" --save-genomes "$out/genomes/$name" > "$out/$name.md"
+  echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(commit))" > "$out/$name.made"
 }
-run_bench noise build/bench/bench_noise "${noise_args[@]}"
-run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"
+[ "$only" != segmentation ] && run_bench noise build/bench/bench_noise "${noise_args[@]}"
+[ "$only" != noise ] && run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"
+for name in noise segmentation; do
+  if [ ! -f "$out/$name.made" ]; then
+    echo "results.sh: no $out/$name.md yet; run without --only first" >&2
+    exit 1
+  fi
+done
 
 cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
 {
   echo "# Results"
   echo
-  echo "Made by \`bash scripts/results.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!RESULTS.md' ':!bench/results' || echo ' (with uncommitted changes)')."
+  echo "Made by \`bash scripts/results.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(commit)."
   echo "Machine: $(nproc) cores, ${cpu:-unknown CPU}, $(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo) RAM,"
   echo "$(. /etc/os-release && echo "$PRETTY_NAME"), $(c++ --version | head -1), OpenCV $(pkg-config --modversion opencv4)."
   echo "Every figure below is printed by the two commands; their JSON, with every run, is in \`$out/\`, and every"
@@ -65,13 +83,13 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   echo
   echo "## Noise removal (thesis table 3.1)"
   echo
-  echo "\`build/bench/bench_noise ${noise_args[*]}\` ($(cat "$out/noise.seconds") s)"
+  cat "$out/noise.made"
   echo
   cat "$out/noise.md"
   echo
   echo "## Segmentation (thesis table 3.2, section 3.4.4)"
   echo
-  echo "\`build/bench/bench_segmentation ${seg_args[*]}\` ($(cat "$out/segmentation.seconds") s)"
+  cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
   if [ "$quick" = 0 ] && [ -f bench/results_discussion.md ]; then

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 50 minutes on 2 cores).
+# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (just under an hour on 2 cores).
 # Every figure in RESULTS.md comes from bench_noise and bench_segmentation, run here with the settings below;
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
 #   --only noise|segmentation   run one benchmark again; the other table is kept from its last run (each
@@ -31,7 +31,7 @@ case "$only" in
 esac
 
 # The settings of the published tables. Each bench's --help explains its options.
-noise_args=(--runs 5 --size 128x128 --max-evals 1000000 --gaussian-max-evals 300000 --islands 1)
+noise_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 out=bench/results
 report=RESULTS.md

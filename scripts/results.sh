@@ -6,6 +6,8 @@
 #                               section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
 #   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
+#   --render                    run nothing: write RESULTS.md again from bench/results/ (after editing
+#                               bench/results_discussion.md, the hand-written reading of the tables)
 #   --quick                     a smoke run (2 runs, tiny budgets; about a minute) into bench/results/quick/
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,15 +20,16 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
     --only) only="$2"; shift ;;
+    --render) only=none ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
 case "$only" in
-  ""|noise|segmentation) ;;
+  ""|noise|segmentation|none) ;;
   *) echo "results.sh: --only takes noise or segmentation, not '$only'" >&2; exit 2 ;;
 esac
 
@@ -46,8 +49,10 @@ noise_args+=($noise_extra)
 # shellcheck disable=SC2206
 seg_args+=($seg_extra)
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation
+if [ "$only" != none ]; then
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation
+fi
 mkdir -p "$out"
 
 commit() {
@@ -62,8 +67,10 @@ run_bench() {  # name, then the command: its Markdown, JSON, genomes and how it 
   "$@" --json "$out/$name.json" --save-genomes "$out/genomes/$name" > "$out/$name.md"
   echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(commit))" > "$out/$name.made"
 }
-[ "$only" != segmentation ] && run_bench noise build/bench/bench_noise "${noise_args[@]}"
-[ "$only" != noise ] && run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"
+if [ -z "$only" ] || [ "$only" = noise ]; then run_bench noise build/bench/bench_noise "${noise_args[@]}"; fi
+if [ -z "$only" ] || [ "$only" = segmentation ]; then
+  run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"
+fi
 for name in noise segmentation; do
   if [ ! -f "$out/$name.made" ]; then
     echo "results.sh: no $out/$name.md yet; run without --only first" >&2

@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
 
+#include "cgpip/datasets/image_size.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/genome_json.hpp"
@@ -220,11 +221,12 @@ int main(int argc, char** argv) {
   app.add_flag("--gaussian-only", only_gauss, "Run only the Gaussian half");
   app.add_option("--save-genomes", genomes_dir, "Write each run's best genome as DIR/<kind>_seed<N>.json");
   CLI11_PARSE(app, argc, argv);
-  cv::Size size;
-  if (std::sscanf(size_text.c_str(), "%dx%d", &size.width, &size.height) != 2 || size.width < 8 || size.height < 8) {
-    std::fprintf(stderr, "--size: expected WxH, e.g. 128x128\n");
+  const std::optional<cv::Size> parsed = parse_image_size(size_text);
+  if (!parsed || parsed->width < 8 || parsed->height < 8) {
+    std::fprintf(stderr, "--size: expected WxH of at least 8x8, e.g. 128x128, got '%s'\n", size_text.c_str());
     return 2;
   }
+  const cv::Size size = *parsed;
 
   std::vector<cv::Mat> clean;
   for (std::size_t i = 0; i < kTrain + kTest; ++i) {

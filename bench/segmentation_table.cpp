@@ -24,6 +24,7 @@
 #include "cgpip/baselines/plane_threshold.hpp"
 #include "cgpip/codegen/frame_timing.hpp"
 #include "cgpip/codegen/prune.hpp"
+#include "cgpip/datasets/image_size.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/phenotype.hpp"
@@ -234,11 +235,12 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "Also write every figure to this JSON file");
   app.add_option("--save-genomes", genomes_dir, "Write each run's best genome to this folder");
   CLI11_PARSE(app, argc, argv);
-  cv::Size size;
-  if (std::sscanf(size_text.c_str(), "%dx%d", &size.width, &size.height) != 2 || size.width < 8 || size.height < 8) {
-    std::fprintf(stderr, "--size: expected WxH, e.g. 320x240\n");
+  const std::optional<cv::Size> parsed = parse_image_size(size_text);
+  if (!parsed || parsed->width < 8 || parsed->height < 8) {
+    std::fprintf(stderr, "--size: expected WxH of at least 8x8, e.g. 320x240, got '%s'\n", size_text.c_str());
     return 2;
   }
+  const cv::Size size = *parsed;
   for (const std::string& o : only)
     if (std::none_of(kTasks.begin(), kTasks.end(), [&](const Task& t) { return t.label == o; })) {
       std::fprintf(stderr, "--only: no task \"%s\"; the tasks are:", o.c_str());

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <regex>
 
+#include "cgpip/datasets/image_size.hpp"
 #include "commands.hpp"
 
 namespace cgpip {
@@ -19,12 +20,11 @@ std::size_t count_images(const std::filesystem::path& dir) {
   return n;
 }
 
-std::optional<cv::Size> parse_size(const std::string& text) {
+std::optional<cv::Size> parse_resize(const std::string& text) {
   if (text.empty()) return std::nullopt;
-  std::smatch m;
-  if (!std::regex_match(text, m, std::regex(R"((\d+)[xX](\d+))")))
-    throw UsageError("--resize expects WIDTHxHEIGHT, e.g. 320x240, got '" + text + "'");
-  return cv::Size(std::stoi(m[1]), std::stoi(m[2]));
+  const std::optional<cv::Size> size = parse_image_size(text);
+  if (!size) throw UsageError("--resize expects WIDTHxHEIGHT, e.g. 320x240, got '" + text + "'");
+  return size;
 }
 
 }  // namespace
@@ -57,7 +57,7 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
 
 Dataset load_dataset_args(const DatasetArgs& a) {
   LoadOptions load;
-  load.resize = parse_size(a.resize);
+  load.resize = parse_resize(a.resize);
   load.name_prefix = a.prefix;
   load.train_count = a.train_count;
   const std::filesystem::path root(a.folder);

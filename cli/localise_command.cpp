@@ -1,12 +1,12 @@
 // `cgpip localise train|predict`: the learned 3D localiser of thesis section 3.5.
 
-#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "cgpip/datasets/image_size.hpp"
 #include "cgpip/robot_bridge/localise/localiser.hpp"
 #include "cgpip/robot_bridge/localise/samples.hpp"
 #include "commands.hpp"
@@ -29,17 +29,10 @@ struct LocalisePredictArgs {
   std::vector<double> values;  // xL yL xR yR, then the 9 joints
 };
 
-std::pair<int, int> parse_image_size(const std::string& s) {
-  const auto x = s.find_first_of("xX");
-  auto number = [](const std::string& part) {
-    int v = 0;
-    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
-    return ec == std::errc() && end == part.data() + part.size() && v >= 1 && v <= 100000 ? v : 0;
-  };
-  const int w = x == std::string::npos ? 0 : number(s.substr(0, x));
-  const int h = x == std::string::npos ? 0 : number(s.substr(x + 1));
-  if (w == 0 || h == 0) throw UsageError("--image-size: expected WIDTHxHEIGHT such as 320x240, got '" + s + "'");
-  return {w, h};
+cv::Size image_size_option(const std::string& s) {
+  const std::optional<cv::Size> size = parse_image_size(s);
+  if (!size) throw UsageError("--image-size: expected WIDTHxHEIGHT such as 320x240, got '" + s + "'");
+  return *size;
 }
 
 std::string mm(double x) {
@@ -54,7 +47,9 @@ std::string pad(const std::string& s, std::size_t width) {
 
 void run_train(const LocaliseTrainArgs& args) {
   localise::LocaliserSettings settings;
-  std::tie(settings.image_width, settings.image_height) = parse_image_size(args.image_size);
+  const cv::Size image = image_size_option(args.image_size);
+  settings.image_width = image.width;
+  settings.image_height = image.height;
   settings.seed = args.seed;
   settings.mlp.max_epochs = args.max_epochs;
   settings.output_limits_from_data = args.output_limits == "data";

@@ -6,6 +6,7 @@ add_library(cgpip_datasets
   src/sample.cpp
   src/dataset.cpp
   src/split.cpp
+  src/image_size.cpp
   src/scene_noise.cpp
   src/scene_table.cpp
   src/scene_objects.cpp

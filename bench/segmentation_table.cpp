@@ -17,7 +17,6 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <opencv2/core/utility.hpp>
 
 #include "cgpip/baselines/otsu_plane.hpp"
 #include "cgpip/baselines/pixel_forest.hpp"

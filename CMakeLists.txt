@@ -35,7 +35,13 @@ add_subdirectory(baselines)
 add_subdirectory(server)
 add_subdirectory(transport)
 add_subdirectory(codegen)
+# The robot side: the YARP protocol and the localiser stand alone; deploy builds on codegen; the bridge joins
+# them; the fake robot is a test double that `cgpip sim` ships.
+add_subdirectory(yarp)
+add_subdirectory(localise)
+add_subdirectory(deploy)
 add_subdirectory(robot_bridge)
+add_subdirectory(fake_robot)
 add_subdirectory(cli)
 if(CGPIP_BUILD_BENCH)
   add_subdirectory(bench)

@@ -7,5 +7,5 @@ add_executable(cgpip main.cpp train_command.cpp apply_command.cpp demo_scenes_co
                      server_command.cpp island_command.cpp submit_command.cpp job_state_commands.cpp
                      results_command.cpp dds_options.cpp event_log.cpp stop_signal.cpp
                      deploy_command.cpp localise_command.cpp sim_command.cpp bridge_command.cpp)
-target_link_libraries(cgpip PRIVATE cgpip_runs cgpip_transport cgpip_deploy cgpip_localise cgpip_sim cgpip_bridge
+target_link_libraries(cgpip PRIVATE cgpip_runs cgpip_transport cgpip_deploy cgpip_localise cgpip_fake_robot cgpip_robot_bridge
                       CLI11::CLI11)

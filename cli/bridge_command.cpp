@@ -1,5 +1,5 @@
 // `cgpip bridge`: deployed filters on the robot's cameras, their blobs on icVision-style ports, localised in 3D,
-// in MoBeE's world model, and the grasp reflex (cgpip::bridge::Bridge), until SIGINT/SIGTERM, `quit` on
+// in MoBeE's world model, and the grasp reflex (cgpip::robot_bridge::Bridge), until SIGINT/SIGTERM, `quit` on
 // /cgpip/bridge/rpc, or --seconds.
 
 #include <memory>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cgpip/robot_bridge/bridge/bridge.hpp"
+#include "cgpip/robot_bridge/bridge.hpp"
 #include "commands.hpp"
 #include "event_log.hpp"
 #include "stop_signal.hpp"
@@ -17,7 +17,7 @@ namespace cgpip {
 namespace {
 
 struct BridgeArgs {
-  bridge::BridgeOptions options;
+  robot_bridge::BridgeOptions options;
   std::vector<std::string> filters;  // NAME=FILTER_DIR
   std::string yarp;                  // HOST:PORT
   std::string localiser, calibration, record;
@@ -40,7 +40,7 @@ void run(BridgeArgs& args) {
     } catch (const std::exception&) {
       throw UsageError("--yarp: '" + args.yarp + "' is not HOST:PORT");
     }
-    o.yarp = yarp::NameServerAddress{args.yarp.substr(0, colon), port, "yarp"};
+    o.yarp = cgpip::yarp::NameServerAddress{args.yarp.substr(0, colon), port, "yarp"};
   }
   for (const auto& t : o.targets) {
     bool known = false;
@@ -52,7 +52,7 @@ void run(BridgeArgs& args) {
   o.record = args.record;
   o.log = [](const std::string& line) { log_event("cgpip bridge", line); };
   const auto& stop = stop_requested();
-  bridge::Bridge bridge(o);
+  robot_bridge::Bridge bridge(o);
   bridge.run(&stop);
 }
 

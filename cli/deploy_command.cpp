@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "cgpip/robot_bridge/deploy/deploy_filter.hpp"
+#include "cgpip/deploy/deploy_filter.hpp"
 #include "commands.hpp"
 
 namespace cgpip {

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "cgpip/datasets/image_size.hpp"
-#include "cgpip/robot_bridge/localise/localiser.hpp"
-#include "cgpip/robot_bridge/localise/samples.hpp"
+#include "cgpip/localise/localiser.hpp"
+#include "cgpip/localise/samples.hpp"
 #include "commands.hpp"
 
 namespace cgpip {

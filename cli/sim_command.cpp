@@ -1,4 +1,4 @@
-// `cgpip sim`: the simulated iCub (cgpip::sim::Simulator) until SIGINT/SIGTERM or --seconds, or one of the
+// `cgpip sim`: the simulated iCub (cgpip::fake_robot::Simulator) until SIGINT/SIGTERM or --seconds, or one of the
 // ground-truth writers (--write-samples, --write-dataset, --write-calibration), which write and exit.
 
 #include <chrono>
@@ -7,9 +7,9 @@
 #include <sstream>
 #include <thread>
 
-#include "cgpip/robot_bridge/head_model.hpp"
-#include "cgpip/robot_bridge/sim/simulator.hpp"
-#include "cgpip/robot_bridge/sim/writers.hpp"
+#include "cgpip/localise/head_model.hpp"
+#include "cgpip/fake_robot/simulator.hpp"
+#include "cgpip/fake_robot/writers.hpp"
 #include "commands.hpp"
 #include "event_log.hpp"
 #include "stop_signal.hpp"
@@ -19,7 +19,7 @@ namespace cgpip {
 namespace {
 
 struct SimArgs {
-  sim::SimOptions options;
+  fake_robot::SimOptions options;
   std::string calibration;  // load the head model from here instead of the defaults
   double seconds = 0;
   double noise = 2.0;
@@ -37,26 +37,26 @@ std::string num(double x) {
 
 void run(SimArgs& args) {
   auto log = [](const std::string& line) { log_event("cgpip sim", line); };
-  if (!args.calibration.empty()) args.options.calibration = robot::load_calibration(args.calibration);
+  if (!args.calibration.empty()) args.options.calibration = localise::load_calibration(args.calibration);
   args.options.scene.noise_sigma = args.noise;
   const bool writing = !args.write_samples.empty() || !args.write_dataset.empty() || !args.write_calibration.empty();
   if (writing) {
-    const sim::Scene scene(robot::HeadModel(args.options.calibration), args.options.scene);
+    const fake_robot::Scene scene(localise::HeadModel(args.options.calibration), args.options.scene);
     if (!args.write_calibration.empty()) {
-      robot::save_calibration(args.write_calibration, args.options.calibration);
+      localise::save_calibration(args.write_calibration, args.options.calibration);
       std::cout << "wrote the head model's calibration to " << args.write_calibration << "\n";
     }
     if (!args.write_samples.empty()) {
-      sim::SampleOptions o;
+      fake_robot::SampleOptions o;
       o.count = args.samples;
       o.seed = args.options.seed;
-      o.poses = sim::parse_sample_poses(args.sample_poses);
-      const std::size_t tried = sim::write_samples(scene, args.write_samples, o);
+      o.poses = fake_robot::parse_sample_poses(args.sample_poses);
+      const std::size_t tried = fake_robot::write_samples(scene, args.write_samples, o);
       std::cout << "wrote " << args.samples << " localisation samples to " << args.write_samples << " (" << tried
                 << " poses tried; the others did not show the whole ball to both eyes)\n";
     }
     if (!args.write_dataset.empty()) {
-      const std::size_t n = sim::write_dataset(scene, args.write_dataset, {args.train, args.validation, args.options.seed});
+      const std::size_t n = fake_robot::write_dataset(scene, args.write_dataset, {args.train, args.validation, args.options.seed});
       std::cout << "wrote " << n << " frames (" << args.train << " training, " << args.validation << " validation) to "
                 << args.write_dataset << "\n";
     }
@@ -66,7 +66,7 @@ void run(SimArgs& args) {
   args.options.yarp_conf_dir = args.yarp_conf;
   args.options.log = args.log;
   args.options.on_event = log;
-  sim::Simulator simulator(args.options);
+  fake_robot::Simulator simulator(args.options);
   simulator.start();
   const auto& sc = simulator.scene().options();
   log("robot /" + args.options.robot + "; the ball (radius " + num(sc.ball_radius) + " m) circles an ellipse centred at (" +

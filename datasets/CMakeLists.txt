@@ -5,6 +5,7 @@ add_library(cgpip_datasets
   src/image_io.cpp
   src/sample.cpp
   src/dataset.cpp
+  src/dataset_writer.cpp
   src/split.cpp
   src/image_size.cpp
   src/scene_noise.cpp

@@ -53,8 +53,14 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
            COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
   set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
-cgpip_test_suite(robot_bridge cgpip_yarp cgpip_deploy cgpip_localise cgpip_sim cgpip_head_model cgpip_bridge)
-add_dependencies(test_robot_bridge cgpip)  # the deploy command's tests run the binary
+# The robot side, part by part; the YARP tests replay the captures kept in tests/data.
+cgpip_test_suite(yarp cgpip_yarp)
+cgpip_test_suite(localise cgpip_localise)
+cgpip_test_suite(deploy cgpip_deploy)
+add_dependencies(test_deploy cgpip)  # the deploy command's tests run the binary
+cgpip_test_suite(fake_robot cgpip_fake_robot)
+cgpip_test_suite(robot_bridge cgpip_robot_bridge cgpip_fake_robot)
+add_dependencies(test_robot_bridge cgpip)  # the robot commands' tests run the binary
 
 # The benchmarks behind RESULTS.md, run on tiny budgets and checked against recomputation (not timed).
 if(TARGET bench_segmentation AND TARGET bench_noise)

@@ -1,4 +1,5 @@
 #include "cgpip/datasets/dataset.hpp"
+#include "cgpip/datasets/dataset_layout.hpp"
 #include "cgpip/datasets/split.hpp"
 #include "image_io.hpp"
 
@@ -27,15 +28,15 @@ bool is_folder(const fs::path& path) {
 
 Layout find_layout(const fs::path& dir, std::vector<std::string>& warnings) {
   Layout layout;
-  layout.images = dir / "images";
+  layout.images = dir / kImagesFolder;
   if (!is_folder(layout.images)) throw DatasetError(layout.images.string() + ": no images/ folder in the dataset");
-  const bool masks = is_folder(dir / "masks"), targets = is_folder(dir / "targets");
+  const bool masks = is_folder(dir / kMasksFolder), targets = is_folder(dir / kTargetsFolder);
   if (!masks && !targets) throw DatasetError(dir.string() + ": no masks/ or targets/ folder beside images/");
   if (masks && targets) {
     warnings.push_back(dir.string() + ": has both masks/ and targets/; using masks/ (binary classification)");
   }
   layout.kind = masks ? TargetKind::mask : TargetKind::image;
-  layout.targets = dir / (masks ? "masks" : "targets");
+  layout.targets = dir / target_folder(layout.kind);
   return layout;
 }
 
@@ -129,7 +130,7 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
   dataset.kind = layout.kind;
   const std::vector<Pair> pairs = pair_files(layout, options.name_prefix, dataset.warnings);
 
-  const fs::path validation_dir = dir / "validation";
+  const fs::path validation_dir = part_root(dir, DatasetPart::validation);
   if (is_folder(validation_dir)) {
     const Layout validation = find_layout(validation_dir, dataset.warnings);
     if (validation.kind != layout.kind) {

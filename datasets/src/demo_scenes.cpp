@@ -1,11 +1,11 @@
 #include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/datasets/dataset_writer.hpp"
 
 #include "scene_layout.hpp"
 #include "scene_noise.hpp"
 #include "scene_objects.hpp"
 #include "scene_table.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -60,38 +60,11 @@ cv::Mat expose(const cv::Mat& scene, const Lighting& l, SceneRng& rng) {
   return frame;
 }
 
-std::string scene_name(std::size_t index, std::size_t total) {
+std::string scene_stem(std::size_t index, std::size_t total) {
   std::size_t digits = 2;
   for (std::size_t limit = 100; limit < total; limit *= 10) ++digits;
   std::string number = std::to_string(index);
-  return "scene_" + std::string(digits > number.size() ? digits - number.size() : 0, '0') + number + ".png";
-}
-
-void write_png(const fs::path& file, const cv::Mat& image) {
-  if (!cv::imwrite(file.string(), image)) throw std::runtime_error(file.string() + ": cannot write PNG");
-}
-
-void prepare_folder(const fs::path& folder) {
-  fs::create_directories(folder);
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && name.rfind("scene_", 0) == 0 && entry.path().extension() == ".png") {
-      fs::remove(entry.path());
-    }
-  }
-}
-
-// Without validation scenes a validation/ folder from an earlier run would be read as this run's validation set;
-// only our own files are removed, and folders only when that leaves them empty.
-void remove_old_validation(const fs::path& validation) {
-  std::error_code ec;
-  if (!fs::is_directory(validation, ec)) return;
-  for (const char* sub : {"images", "masks"}) {
-    if (!fs::is_directory(validation / sub, ec)) continue;
-    prepare_folder(validation / sub);
-    fs::remove(validation / sub, ec);
-  }
-  fs::remove(validation, ec);
+  return "scene_" + std::string(digits > number.size() ? digits - number.size() : 0, '0') + number;
 }
 
 void write_readme(const fs::path& file, const DemoSceneOptions& o) {
@@ -150,19 +123,12 @@ DemoScene render_demo_scene(std::size_t index, const DemoSceneOptions& options) 
 std::size_t write_demo_scenes(const fs::path& dir, const DemoSceneOptions& options) {
   if (options.train == 0) throw std::invalid_argument("write_demo_scenes needs at least one training scene");
   const std::size_t total = options.train + options.validation;
-  const fs::path folders[] = {dir / "images", dir / "masks", dir / "validation" / "images",
-                              dir / "validation" / "masks"};
-  for (const fs::path& folder : folders) {
-    if (options.validation > 0 || folder.parent_path() == dir) prepare_folder(folder);
-  }
+  DatasetWriter writer(dir, {.kind = TargetKind::mask, .validation = options.validation > 0, .owned_prefix = "scene_"});
   for (std::size_t k = 0; k < total; ++k) {
     const DemoScene scene = render_demo_scene(k, options);
-    const bool train = k < options.train;
-    const std::string name = scene_name(k, total);
-    write_png((train ? folders[0] : folders[2]) / name, scene.frame);
-    write_png((train ? folders[1] : folders[3]) / name, scene.mask);
+    writer.write(k < options.train ? DatasetPart::train : DatasetPart::validation, scene_stem(k, total), scene.frame,
+                 scene.mask);
   }
-  if (options.validation == 0) remove_old_validation(dir / "validation");
   write_readme(dir / "README.txt", options);
   return total;
 }

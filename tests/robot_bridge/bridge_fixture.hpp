@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "cgpip/robot_bridge/bridge/rpc.hpp"
-#include "cgpip/robot_bridge/yarp/bottle.hpp"
+#include "cgpip/robot_bridge/rpc.hpp"
+#include "cgpip/yarp/bottle.hpp"
 
 namespace cgpip::test {
 
@@ -14,17 +14,17 @@ struct RecordingRpc {
   std::vector<std::string> requests;
   int made = 0;
   bool fail = false;  // throw instead of answering, as an unreachable peer does
-  yarp::Bottle reply_to_get;  // what `get ...` returns
+  cgpip::yarp::Bottle reply_to_get;  // what `get ...` returns
 
-  bridge::Rpc rpc() {
-    return [this](const yarp::Bottle& b) {
+  robot_bridge::Rpc rpc() {
+    return [this](const cgpip::yarp::Bottle& b) {
       requests.push_back(b.to_text());
-      if (fail) throw yarp::NetworkError("fake: unreachable");
-      const std::string cmd = bridge::reply_word(b[0]);
-      if (cmd == "mk") return yarp::Bottle{"sph" + std::to_string(++made)};
+      if (fail) throw cgpip::yarp::NetworkError("fake: unreachable");
+      const std::string cmd = robot_bridge::reply_word(b[0]);
+      if (cmd == "mk") return cgpip::yarp::Bottle{"sph" + std::to_string(++made)};
       if (cmd == "get") return reply_to_get;
-      if (cmd == "cls" || cmd == "opn") return yarp::Bottle{"OK"};
-      return yarp::Bottle{"ok"};
+      if (cmd == "cls" || cmd == "opn") return cgpip::yarp::Bottle{"OK"};
+      return cgpip::yarp::Bottle{"ok"};
     };
   }
   std::vector<std::string> starting(const std::string& word) const {

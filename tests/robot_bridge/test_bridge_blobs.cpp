@@ -6,10 +6,10 @@
 #include <catch2/catch.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "cgpip/robot_bridge/bridge/blobs.hpp"
+#include "cgpip/robot_bridge/blobs.hpp"
 
-using cgpip::bridge::Blob;
-using cgpip::bridge::find_blobs;
+using cgpip::robot_bridge::Blob;
+using cgpip::robot_bridge::find_blobs;
 
 namespace {
 

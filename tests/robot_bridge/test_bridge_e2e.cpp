@@ -16,19 +16,19 @@
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/genome/phenotype.hpp"
-#include "cgpip/robot_bridge/bridge/blobs.hpp"
-#include "cgpip/robot_bridge/bridge/bridge.hpp"
-#include "cgpip/robot_bridge/localise/localiser.hpp"
-#include "cgpip/robot_bridge/sim/simulator.hpp"
-#include "cgpip/robot_bridge/sim/writers.hpp"
-#include "cgpip/robot_bridge/yarp/port.hpp"
+#include "cgpip/robot_bridge/blobs.hpp"
+#include "cgpip/robot_bridge/bridge.hpp"
+#include "cgpip/localise/localiser.hpp"
+#include "cgpip/fake_robot/simulator.hpp"
+#include "cgpip/fake_robot/writers.hpp"
+#include "cgpip/yarp/port.hpp"
 #include "support/sanitizer_slowdown.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
 using namespace std::chrono_literals;
-using yarp::Bottle;
-using yarp::Millis;
+using cgpip::yarp::Bottle;
+using cgpip::yarp::Millis;
 
 namespace {
 
@@ -39,7 +39,7 @@ using cgpip::test::slow;
 struct RunningBridge {
   std::atomic<bool> stop{false};
   std::thread thread;
-  explicit RunningBridge(bridge::Bridge& b) : thread([this, &b] { b.run(&stop); }) {}
+  explicit RunningBridge(robot_bridge::Bridge& b) : thread([this, &b] { b.run(&stop); }) {}
   ~RunningBridge() {
     stop = true;
     if (thread.joinable()) thread.join();
@@ -79,28 +79,28 @@ bool wait_for(F done, std::chrono::milliseconds limit) {
 // image header promising more pixels than follow), or a frame cut off in the middle with the connection.
 class Relay {
  public:
-  Relay(yarp::NameClient& names, const std::string& source)
-      : listener_(yarp::Listener::bind("127.0.0.1", 0)) {
+  Relay(cgpip::yarp::NameClient& names, const std::string& source)
+      : listener_(cgpip::yarp::Listener::bind("127.0.0.1", 0)) {
     names.register_port("/test/cam/left", "tcp", "127.0.0.1", listener_.port());
     thread_ = std::thread([this, &names, source] {
-      auto in = yarp::StreamReader::open(names, source, "test_relay");
-      std::optional<yarp::Socket> client;
+      auto in = cgpip::yarp::StreamReader::open(names, source, "test_relay");
+      std::optional<cgpip::yarp::Socket> client;
       while (!stop_) {
         if (!client) {
           if (auto s = listener_.accept(Millis(5))) {
             try {
-              const auto h = yarp::read_handshake(*s);
-              s->write_all(yarp::handshake_reply(h.carrier, h.sender, listener_.port()));
-              yarp::read_message(*s);  // the reader's 'r' (fast_tcp: no acks either way)
+              const auto h = cgpip::yarp::read_handshake(*s);
+              s->write_all(cgpip::yarp::handshake_reply(h.carrier, h.sender, listener_.port()));
+              cgpip::yarp::read_message(*s);  // the reader's 'r' (fast_tcp: no acks either way)
               client = std::move(*s);
             } catch (const std::exception&) {
             }
           }
         }
-        std::optional<yarp::Message> m;
+        std::optional<cgpip::yarp::Message> m;
         try {
           m = in.read(Millis(200));
-        } catch (const yarp::TimeoutError&) {
+        } catch (const cgpip::yarp::TimeoutError&) {
           continue;
         }
         if (!m) return;
@@ -108,7 +108,7 @@ class Relay {
         try {
           std::string bytes;
           if (truncate_.exchange(false)) {
-            bytes = yarp::encode_message(*m);
+            bytes = cgpip::yarp::encode_message(*m);
             client->write_all(std::string_view(bytes).substr(0, bytes.size() / 2));
             client.reset();  // closes: the reader sees EOF inside the message
             continue;
@@ -117,7 +117,7 @@ class Relay {
             m->payload.resize(m->payload.size() / 2);
             m->block_sizes.clear();
           }
-          client->write_all(yarp::encode_message(*m));
+          client->write_all(cgpip::yarp::encode_message(*m));
         } catch (const std::exception&) {
           client.reset();  // the reader went away; wait for the next one
         }
@@ -132,7 +132,7 @@ class Relay {
   void truncate_next() { truncate_ = true; }
 
  private:
-  yarp::Listener listener_;
+  cgpip::yarp::Listener listener_;
   std::atomic<bool> stop_{false}, corrupt_{false}, truncate_{false};
   std::thread thread_;
 };
@@ -145,8 +145,8 @@ std::vector<nlohmann::json> log_entries(const std::filesystem::path& file) {
   return out;
 }
 
-sim::SimOptions logged_sim_options(const std::filesystem::path& dir) {
-  sim::SimOptions so;
+fake_robot::SimOptions logged_sim_options(const std::filesystem::path& dir) {
+  fake_robot::SimOptions so;
   so.yarp_port = 0;
   so.fps = 10;
   so.log = dir / "world.jsonl";
@@ -158,16 +158,16 @@ sim::SimOptions logged_sim_options(const std::filesystem::path& dir) {
 struct BallWorld {
   test::TempDir dir;
   std::filesystem::path export_dir;
-  sim::SimOptions so;
-  sim::Simulator simulator;
+  fake_robot::SimOptions so;
+  fake_robot::Simulator simulator;
   explicit BallWorld(const std::string& purpose)
       : dir(purpose), export_dir(dir.path() / "ball"), so(logged_sim_options(dir.path())), simulator(so) {
     test::export_ball_filter(export_dir);
   }
   // The bridge on this world: the ball filter, the simulator's name server, its events into `lines`, and
   // its timeouts stretched under sanitizers.
-  bridge::BridgeOptions bridge_options(Lines& lines) const {
-    bridge::BridgeOptions bo;
+  robot_bridge::BridgeOptions bridge_options(Lines& lines) const {
+    robot_bridge::BridgeOptions bo;
     bo.silence = slow(bo.silence);
     bo.world.forget_after *= kSlowdown;
     bo.yarp = simulator.name_server();
@@ -183,14 +183,14 @@ struct BallWorld {
 TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[bridge][e2e]") {
   BallWorld world("bridge_e2e");
   const test::TempDir& dir = world.dir;
-  const sim::SimOptions& so = world.so;
-  sim::Simulator& simulator = world.simulator;
+  const fake_robot::SimOptions& so = world.so;
+  fake_robot::Simulator& simulator = world.simulator;
 
   // The filter finds the ball: against the simulator's exact mask on one frame.
   {
     const double t = 3;
     const auto view = simulator.scene().render(simulator.scene().object_position(t), simulator.scene().pose_at(t),
-                                               robot::Eye::left, 7);
+                                               localise::Eye::left, 7);
     const Genome g = test::ball_colour_genome();
     const cv::Mat out = run_program(decode(g), frame_to_planes(view.image));
     const cv::Mat mask = out > g.threshold;
@@ -200,17 +200,17 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   }
 
   simulator.start();
-  yarp::NameClient names(simulator.name_server());
+  cgpip::yarp::NameClient names(simulator.name_server());
   Relay relay(names, "/icub/cam/left");
 
   Lines lines;
-  bridge::BridgeOptions bo = world.bridge_options(lines);
+  robot_bridge::BridgeOptions bo = world.bridge_options(lines);
   bo.calibration_value = simulator.options().calibration;
   bo.left_port = "/test/cam/left";
   bo.record = dir.path() / "recorded";
   bo.record_interval = 0.5;
   const auto t0 = std::chrono::steady_clock::now();
-  bridge::Bridge bridge(bo);
+  robot_bridge::Bridge bridge(bo);
   std::cerr << "bridge e2e: deployed in "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
   RunningBridge running(bridge);
@@ -221,7 +221,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 
   // What the bridge publishes, read as `yarp read ... /cgpip/ball/position:o` would.
   {
-    auto position = yarp::StreamReader::open(names, "/cgpip/ball/position:o", "test_position");
+    auto position = cgpip::yarp::StreamReader::open(names, "/cgpip/ball/position:o", "test_position");
     auto m = position.read(Millis(3000));
     REQUIRE(m);
     CHECK(m->envelope());
@@ -230,10 +230,10 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
     REQUIRE(b.size() == 4);
     for (const auto& v : b) CHECK(v.is_int32());
     CHECK(b[0].as_int32() > b[2].as_int32());  // the left eye sees a near object further right
-    auto mask = yarp::StreamReader::open(names, "/cgpip/ball/mask:o", "test_mask");
+    auto mask = cgpip::yarp::StreamReader::open(names, "/cgpip/ball/mask:o", "test_mask");
     m = mask.read(Millis(3000));
     REQUIRE(m);
-    const cv::Mat image = yarp::decode_image(m->payload);
+    const cv::Mat image = cgpip::yarp::decode_image(m->payload);
     CHECK(image.type() == CV_8UC1);
     CHECK(image.cols == 320);
     CHECK(cv::countNonZero(image) > 30);
@@ -241,7 +241,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 
   // Cut the right camera's connection, as `yarp disconnect /icub/cam/right cgpip_bridge_right` would.
   {
-    auto admin = yarp::OutputConnection::open(names, "/icub/cam/right", "/test/admin", {yarp::Carrier::tcp});
+    auto admin = cgpip::yarp::OutputConnection::open(names, "/icub/cam/right", "/test/admin", {cgpip::yarp::Carrier::tcp});
     const Bottle r = admin.admin(Bottle{"del", "cgpip_bridge_right"});
     INFO(r.to_text());
     CHECK(r[0].as_int32() == 0);
@@ -259,7 +259,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   CHECK(wait_for([&] { return bridge.stats().pairs >= pairs + 10; }, slow(5000ms)));  // and it goes on
 
   // The control port, as `yarp rpc /cgpip/bridge/rpc` drives it.
-  auto control = yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {yarp::Carrier::text_ack});
+  auto control = cgpip::yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {cgpip::yarp::Carrier::text_ack});
   Bottle r = control.rpc(Bottle{"def", "ball", "tgt"});
   CHECK(r.to_text().find("ok") == 0);
   CHECK(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, slow(2000ms)));
@@ -277,7 +277,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   r = control.rpc(Bottle{"quit"});
   CHECK(r.to_text().find("ok") == 0);
   running.thread.join();  // `quit` ends run()
-  const bridge::BridgeStats stats = bridge.stats();
+  const robot_bridge::BridgeStats stats = bridge.stats();
   std::cerr << "bridge e2e: " << stats.pairs << " pairs in " << stats.seconds << " s (" << stats.pairs_per_second()
             << " per second, the sim sends 10; " << stats.ms_per_pair() << " ms of processing each), " << stats.localised << " localised, " << stats.bad_frames
             << " bad frames, " << stats.reconnects << " reconnects\n";
@@ -332,25 +332,25 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 }
 
 // The learned localiser (thesis 3.5) end to end: trained in-process on samples the simulator collects in its
-// operating regime (sim::SamplePoses::operating), then run by the bridge on the sim's ball. A localiser trained on
+// operating regime (fake_robot::SamplePoses::operating), then run by the bridge on the sim's ball. A localiser trained on
 // random poses over the whole joint range is ~2 cm off here, consistently (see writers.hpp); this one is not.
 TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim samples", "[bridge][e2e][localise]") {
   BallWorld world("bridge_e2e_learned");
   const test::TempDir& dir = world.dir;
-  const sim::SimOptions& so = world.so;
-  sim::Simulator& simulator = world.simulator;
-  const sim::Scene& scene = simulator.scene();
+  const fake_robot::SimOptions& so = world.so;
+  fake_robot::Simulator& simulator = world.simulator;
+  const fake_robot::Scene& scene = simulator.scene();
 
   const auto t0 = std::chrono::steady_clock::now();
-  sim::SampleOptions sample_options;
+  fake_robot::SampleOptions sample_options;
   sample_options.count = 1500;
   sample_options.seed = 5;
-  sample_options.poses = sim::SamplePoses::operating;
+  sample_options.poses = fake_robot::SamplePoses::operating;
   std::vector<localise::Sample> samples;
-  for (const auto& s : sim::make_samples(scene, sample_options)) {
+  for (const auto& s : fake_robot::make_samples(scene, sample_options)) {
     localise::Sample x;
     x.pixels = {s.left.x(), s.left.y(), s.right.x(), s.right.y()};
-    x.joints = robot::joint_vector(s.pose);
+    x.joints = localise::joint_vector(s.pose);
     x.position = s.position;
     samples.push_back(x);
   }
@@ -375,32 +375,32 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
     const double t = 12.3;
     const auto ball = scene.object_position(t);
     const auto pose = scene.pose_at(t);
-    const auto sample = sim::make_sample(scene, ball, pose);
+    const auto sample = fake_robot::make_sample(scene, ball, pose);
     REQUIRE(sample);
     const Genome g = test::ball_colour_genome();
     const auto program = decode(g);
-    for (robot::Eye eye : {robot::Eye::left, robot::Eye::right}) {
+    for (localise::Eye eye : {localise::Eye::left, localise::Eye::right}) {
       const auto view = scene.render(ball, pose, eye, 11);
       const cv::Mat mask = run_program(program, frame_to_planes(view.image)) > g.threshold;
-      const auto blobs = bridge::find_blobs(mask, 30);
+      const auto blobs = robot_bridge::find_blobs(mask, 30);
       REQUIRE_FALSE(blobs.empty());
       const Eigen::Vector2d c(blobs[0].centroid.x, blobs[0].centroid.y);
-      const Eigen::Vector2d want = eye == robot::Eye::left ? sample->left : sample->right;
+      const Eigen::Vector2d want = eye == localise::Eye::left ? sample->left : sample->right;
       INFO("blob centroid " << c.transpose() << ", sample " << want.transpose());
       CHECK((c - want).norm() < 1.0);
     }
     const Eigen::Vector3d p = localiser.predict({sample->left.x(), sample->left.y(), sample->right.x(), sample->right.y()},
-                                                robot::joint_vector(pose));
+                                                localise::joint_vector(pose));
     INFO("predicted " << p.transpose() << ", truth " << ball.transpose());
     CHECK((p - ball).norm() < 0.02);
   }
 
   simulator.start();
   Lines lines;
-  bridge::BridgeOptions bo = world.bridge_options(lines);
+  robot_bridge::BridgeOptions bo = world.bridge_options(lines);
   bo.localiser = model;
   {
-    bridge::Bridge bridge(bo);
+    robot_bridge::Bridge bridge(bo);
     RunningBridge running(bridge);
     REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
     REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },

@@ -2,21 +2,21 @@
 // answers what its model file answers.
 #include <catch2/catch.hpp>
 
-#include "cgpip/robot_bridge/bridge/localisation.hpp"
-#include "cgpip/robot_bridge/localise/localiser.hpp"
+#include "cgpip/robot_bridge/localisation.hpp"
+#include "cgpip/localise/localiser.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
 
 TEST_CASE("bridge localisation: geometric, through the head model", "[bridge][localisation]") {
-  const robot::Calibration c;
-  const robot::HeadModel model(c);
-  const auto estimator = bridge::geometric_estimator(c);
-  robot::Pose pose;
+  const localise::Calibration c;
+  const localise::HeadModel model(c);
+  const auto estimator = robot_bridge::geometric_estimator(c);
+  localise::Pose pose;
   pose.head = {-20, 0, 0, -10, 0, 3};
   pose.torso = {0, 0, 20};
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.4, 0.0, 0.03), Eigen::Vector3d(0.35, 0.1, 0.1)}) {
-    const auto l = model.project(p, pose, robot::Eye::left), r = model.project(p, pose, robot::Eye::right);
+    const auto l = model.project(p, pose, localise::Eye::left), r = model.project(p, pose, localise::Eye::right);
     REQUIRE(l);
     REQUIRE(r);
     const auto got = estimator->locate(*l, *r, pose);
@@ -42,11 +42,11 @@ TEST_CASE("bridge localisation: learned, from the model file", "[bridge][localis
   const auto model = localise::Localiser::train(samples, settings);
   test::TempDir dir("bridge_localisation");
   model.save(dir.path() / "model.json");
-  const auto estimator = bridge::learned_estimator(dir.path() / "model.json");
-  robot::Pose pose;
+  const auto estimator = robot_bridge::learned_estimator(dir.path() / "model.json");
+  localise::Pose pose;
   pose.torso[2] = 20;
   const auto got = estimator->locate({130, 120}, {110, 120}, pose);
   REQUIRE(got);
-  CHECK((*got - model.predict({130, 120, 110, 120}, robot::joint_vector(pose))).norm() < 1e-9);
+  CHECK((*got - model.predict({130, 120, 110, 120}, localise::joint_vector(pose))).norm() < 1e-9);
   CHECK(estimator->describe().find("model.json") != std::string::npos);
 }

@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
-#include "cgpip/robot_bridge/bridge/stereo_pairing.hpp"
+#include "cgpip/robot_bridge/stereo_pairing.hpp"
 
-using namespace cgpip::bridge;
+using namespace cgpip::robot_bridge;
 using cgpip::yarp::Stamp;
 
 namespace {

@@ -5,16 +5,16 @@
 #include <catch2/catch.hpp>
 
 #include "bridge_fixture.hpp"
-#include "cgpip/robot_bridge/bridge/grasp.hpp"
-#include "cgpip/robot_bridge/bridge/world_model.hpp"
+#include "cgpip/robot_bridge/grasp.hpp"
+#include "cgpip/robot_bridge/world_model.hpp"
 
 using namespace cgpip;
-using bridge::WorldModel;
+using robot_bridge::WorldModel;
 using Eigen::Vector3d;
 
 TEST_CASE("bridge world model: mk once, set rate-limited and only on motion, rm after the timeout", "[bridge][world]") {
   test::RecordingRpc mobee;
-  bridge::WorldModelOptions o;  // 0.2 s, 5 mm, 2 s
+  robot_bridge::WorldModelOptions o;  // 0.2 s, 5 mm, 2 s
   WorldModel world(mobee.rpc(), o);
   world.observe("ball", Vector3d(0.4, 0.1, 0.03), 0.0);
   REQUIRE(mobee.requests.size() == 1);
@@ -102,7 +102,7 @@ TEST_CASE("bridge world model: a failing MoBeE is retried, not flooded", "[bridg
 
 TEST_CASE("bridge grasp: cls once when the hand nears the target, opn on release", "[bridge][grasp]") {
   test::RecordingRpc hand, grasper;
-  bridge::Grasp grasp(hand.rpc(), grasper.rpc());  // 5 cm, polled every 0.1 s
+  robot_bridge::Grasp grasp(hand.rpc(), grasper.rpc());  // 5 cm, polled every 0.1 s
   const Vector3d object(0.4, 0.0, 0.03);
   auto target = std::make_optional(std::make_pair(std::string("ball"), object));
 
@@ -114,7 +114,7 @@ TEST_CASE("bridge grasp: cls once when the hand nears the target, opn on release
   double t = 0;
   for (int i = 0; i < 8; ++i) {
     const double d = std::max(0.02, 0.32 - 0.05 * i);  // 32, 27, ... 7, then 2 cm
-    hand.reply_to_get = yarp::Bottle{0.4 - d, 0.0, 0.03, 0.0, 0.0, -1.0};
+    hand.reply_to_get = cgpip::yarp::Bottle{0.4 - d, 0.0, 0.03, 0.0, 0.0, -1.0};
     t += 0.15;
     grasp.update(target, t);
     grasp.update(target, t + 0.01);  // too soon for another poll
@@ -147,8 +147,8 @@ TEST_CASE("bridge grasp: cls once when the hand nears the target, opn on release
 TEST_CASE("bridge grasp: a bad hand reply is logged and ignored", "[bridge][grasp]") {
   test::RecordingRpc hand, grasper;
   std::vector<std::string> lines;
-  bridge::Grasp grasp(hand.rpc(), grasper.rpc(), {}, [&](const std::string& l) { lines.push_back(l); });
-  hand.reply_to_get = yarp::Bottle{"Handler encountered a problem :-("};
+  robot_bridge::Grasp grasp(hand.rpc(), grasper.rpc(), {}, [&](const std::string& l) { lines.push_back(l); });
+  hand.reply_to_get = cgpip::yarp::Bottle{"Handler encountered a problem :-("};
   grasp.update(std::make_pair(std::string("ball"), Vector3d(0, 0, 0)), 1);
   CHECK(grasper.requests.empty());
   REQUIRE(lines.size() == 1);

@@ -1,0 +1,418 @@
+#include "cgpip/robot_bridge/bridge.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace cgpip::robot_bridge {
+
+namespace {
+
+using cgpip::yarp::epoch_seconds;
+using cgpip::yarp::steady_ns;
+
+cgpip::yarp::NameClient make_names(const BridgeOptions& o) {
+  return o.yarp ? cgpip::yarp::NameClient(*o.yarp) : cgpip::yarp::NameClient::from_config();
+}
+
+std::string reason(const std::exception& e) { return e.what(); }
+
+// The message's envelope stamp, or (a sender without envelopes) seq -1 at the time of arrival.
+cgpip::yarp::Stamp stamp_of(const cgpip::yarp::Message& m) {
+  const auto env = m.envelope();
+  const auto stamp = env ? cgpip::yarp::Stamp::parse(*env) : std::nullopt;
+  return stamp ? *stamp : cgpip::yarp::Stamp{-1, epoch_seconds()};
+}
+
+}  // namespace
+
+// One input stream: connects with a reverse fast_tcp connection and hands every message to `on_message`. A cut
+// connection, a malformed frame (the framing is then lost) or a silent source ends the connection; the reader
+// says so and connects again, until the bridge stops.
+class Bridge::Reader {
+ public:
+  using Handler = std::function<void(const cgpip::yarp::Message&)>;
+  Reader(Bridge& bridge, std::string port, std::string reader_name, Handler on_message)
+      : bridge_(bridge), port_(std::move(port)), reader_name_(std::move(reader_name)), on_message_(std::move(on_message)) {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~Reader() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  // Lets all readers wind down at once before they are joined one by one.
+  void request_stop() { stop_ = true; }
+
+ private:
+  void loop() {
+    bool connected_before = false, warned = false;
+    const cgpip::yarp::Millis slice(200);  // how often a silent connection checks for stop
+    while (!stop_) {
+      std::optional<cgpip::yarp::StreamReader> reader;
+      try {
+        reader = cgpip::yarp::StreamReader::open(bridge_.names_, port_, reader_name_,
+                                          {cgpip::yarp::Carrier::fast_tcp, cgpip::yarp::YarpVersion::v3, cgpip::yarp::Millis(2000)});
+      } catch (const std::exception& e) {
+        if (!warned) bridge_.log("cannot connect to " + port_ + ": " + reason(e) + "; retrying");
+        warned = true;
+        for (int i = 0; i < 5 && !stop_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        continue;
+      }
+      if (connected_before) {
+        ++bridge_.reconnects_;
+        bridge_.log("reconnected to " + port_);
+      } else {
+        bridge_.log("reading " + port_);
+      }
+      connected_before = true;
+      warned = false;
+      auto last = std::chrono::steady_clock::now();
+      while (!stop_) {
+        try {
+          // A short timeout keeps stop() prompt; a timeout only ever fires between messages here, because a
+          // source sends each message in one go. A source that stalls inside a message is silent for
+          // `silence` and is reconnected, which resynchronises the framing.
+          auto m = reader->read(slice);
+          if (!m) {
+            bridge_.log(port_ + " closed the connection (a frame in flight is lost); reconnecting");
+            break;
+          }
+          last = std::chrono::steady_clock::now();
+          on_message_(*m);
+        } catch (const cgpip::yarp::TimeoutError&) {
+          if (std::chrono::steady_clock::now() - last > bridge_.options_.silence) {
+            bridge_.log("nothing from " + port_ + " for " + std::to_string(bridge_.options_.silence.count()) +
+                        " ms; reconnecting");
+            break;
+          }
+        } catch (const std::exception& e) {
+          ++bridge_.bad_frames_;
+          bridge_.log("bad frame from " + port_ + ": " + reason(e) + "; skipped, reconnecting");
+          break;
+        }
+      }
+      reader->close();
+    }
+  }
+
+  Bridge& bridge_;
+  std::string port_, reader_name_;
+  Handler on_message_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+Bridge::Bridge(BridgeOptions options)
+    : options_(std::move(options)),
+      names_(make_names(options_)),
+      world_link_(names_, "/MoBeE/world", "/cgpip/bridge/world"),
+      hand_link_(names_, "/MoBeE/" + options_.part + "/rpc", "/cgpip/bridge/hand"),
+      grasper_link_(names_, "/" + options_.robot + "/" + options_.part + "/grasp", "/cgpip/bridge/grasper"),
+      world_(world_link_.as_rpc(), options_.world, options_.log),
+      grasp_(hand_link_.as_rpc(), grasper_link_.as_rpc(), options_.grasp, options_.log),
+      pairer_(options_.pairing) {
+  start_ns_ = steady_ns();
+  if (options_.left_port.empty()) options_.left_port = "/" + options_.robot + "/cam/left";
+  if (options_.right_port.empty()) options_.right_port = "/" + options_.robot + "/cam/right";
+  if (!options_.localiser.empty())
+    estimator_ = learned_estimator(options_.localiser);
+  else if (!options_.calibration.empty())
+    estimator_ = geometric_estimator(options_.calibration);
+  else if (options_.calibration_value)
+    estimator_ = geometric_estimator(*options_.calibration_value);
+  log(estimator_ ? "localising by " + estimator_->describe() : "no localiser or calibration: blobs only, no 3D");
+  if (!options_.record.empty()) {
+    recorder_.emplace(options_.record, options_.record_interval);
+    log("recording frames and masks to " + options_.record.string());
+  }
+  for (const auto& [name, dir] : options_.filters) filters_[name] = make_filter(name, dir);
+  for (const auto& t : options_.targets) world_.define(t, true);
+
+  cgpip::yarp::Port::Options po;
+  po.host = options_.host;
+  control_ = std::make_unique<cgpip::yarp::Port>("/cgpip/bridge/rpc", &names_, po);
+  control_->set_replier([this](const cgpip::yarp::Bottle& request, const cgpip::yarp::Received&) { return control(request); });
+
+  const std::string r = "/" + options_.robot;
+  readers_.push_back(std::make_unique<Reader>(*this, options_.left_port, "cgpip_bridge_left",
+                                              [this, p = options_.left_port](const cgpip::yarp::Message& m) { on_camera(true, m, p); }));
+  readers_.push_back(std::make_unique<Reader>(*this, options_.right_port, "cgpip_bridge_right",
+                                              [this, p = options_.right_port](const cgpip::yarp::Message& m) { on_camera(false, m, p); }));
+  if (estimator_) {
+    readers_.push_back(std::make_unique<Reader>(*this, r + "/head/state:o", "cgpip_bridge_head",
+                                                [this, p = r + "/head/state:o"](const cgpip::yarp::Message& m) { on_state(true, m, p); }));
+    readers_.push_back(std::make_unique<Reader>(*this, r + "/torso/state:o", "cgpip_bridge_torso",
+                                                [this, p = r + "/torso/state:o"](const cgpip::yarp::Message& m) { on_state(false, m, p); }));
+  }
+}
+
+Bridge::~Bridge() {
+  stopping_ = true;
+  stop_readers();  // joins them before anything they use goes away
+  if (control_) control_->close();
+}
+
+double Bridge::now() const { return (steady_ns() - start_ns_) * 1e-9; }
+
+std::unique_ptr<Bridge::Filter> Bridge::make_filter(const std::string& name, const std::filesystem::path& dir) {
+  if (name.empty() || name.find_first_of("/ \t") != std::string::npos)
+    throw std::invalid_argument("filter name '" + name + "' must be one word without '/'");
+  log("deploying " + name + " from " + dir.string());
+  deploy::DeployedFilter d = deploy::deploy_filter(dir, options_.deploy);  // throws if it fails verification
+  log("deployed " + name + ": " + d.plugin.name() + " (verified against the interpreter)");
+  auto f = std::make_unique<Filter>(Filter{name, dir, d.plugin, nullptr, nullptr});
+  cgpip::yarp::Port::Options po;
+  po.host = options_.host;
+  f->mask = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/mask:o", &names_, po);
+  f->position = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/position:o", &names_, po);
+  return f;
+}
+
+void Bridge::on_camera(bool left, const cgpip::yarp::Message& m, const std::string& port) {
+  ++frames_;
+  StampedFrame f;
+  try {
+    f.image = cgpip::yarp::decode_image(m.payload);
+  } catch (const std::exception& e) {
+    // The framing was intact (the message was read whole), so the stream goes on with the next frame.
+    ++bad_frames_;
+    log("bad frame from " + port + ": " + reason(e) + "; skipped");
+    return;
+  }
+  f.stamp = stamp_of(m);
+  {
+    std::lock_guard lock(input_mutex_);
+    if (left)
+      pairer_.push_left(std::move(f));
+    else
+      pairer_.push_right(std::move(f));
+  }
+  input_cv_.notify_one();
+}
+
+void Bridge::on_state(bool head, const cgpip::yarp::Message& m, const std::string& port) {
+  State s;
+  try {
+    const cgpip::yarp::Bottle b = cgpip::yarp::Bottle::decode(m.payload);
+    for (const auto& v : b) s.values.push_back(v.as_double());
+    if (s.values.size() != (head ? 6u : 3u))
+      throw cgpip::yarp::ProtocolError(std::to_string(s.values.size()) + " joints, expected " + (head ? "6" : "3"));
+  } catch (const std::exception& e) {
+    ++bad_frames_;
+    log("bad state from " + port + ": " + reason(e) + "; skipped");
+    return;
+  }
+  s.stamp = stamp_of(m);
+  std::lock_guard lock(input_mutex_);
+  auto& q = head ? head_ : torso_;
+  q.push_back(std::move(s));
+  while (q.size() > 64) q.pop_front();
+}
+
+std::optional<localise::Pose> Bridge::pose_for(const cgpip::yarp::Stamp& stamp) const {
+  // The state of the same instant (equal seq, as the robot's and the simulator's ports stamp them), else the
+  // nearest in time: the head moves slowly compared with the frame rate.
+  auto pick = [&](const std::deque<State>& q) -> const State* {
+    const State* best = nullptr;
+    for (const auto& s : q) {
+      if (stamp.seq >= 0 && s.stamp.seq == stamp.seq && std::abs(s.stamp.time - stamp.time) < 0.5) return &s;
+      if (!best || std::abs(s.stamp.time - stamp.time) < std::abs(best->stamp.time - stamp.time)) best = &s;
+    }
+    return best && std::abs(best->stamp.time - stamp.time) < 0.5 ? best : nullptr;
+  };
+  std::lock_guard lock(input_mutex_);
+  const State *h = pick(head_), *t = pick(torso_);
+  if (!h || !t) return std::nullopt;
+  localise::Pose p;
+  for (int i = 0; i < 6; ++i) p.head[i] = h->values[i];
+  for (int i = 0; i < 3; ++i) p.torso[i] = t->values[i];
+  return p;
+}
+
+void Bridge::process(const StereoPair& pair) {
+  const double t = now();
+  const auto pose = estimator_ ? pose_for(pair.left.stamp) : std::nullopt;
+  if (estimator_ && !pose && !warned_no_state_) {
+    log("no head/torso state for frame " + pair.left.stamp.text() + " yet: not localising");
+    warned_no_state_ = true;
+  }
+  if (pose) warned_no_state_ = false;
+  const std::string envelope = pair.left.stamp.text();
+  std::lock_guard lock(mutex_);
+  ++stats_.pairs;
+  for (auto& [name, f] : filters_) {
+    cv::Mat ml, mr;
+    try {
+      ml = f->plugin.run(pair.left.image);
+      mr = f->plugin.run(pair.right.image);
+    } catch (const std::exception& e) {
+      log(name + ": filter failed on frame " + envelope + ": " + reason(e));
+      continue;
+    }
+    const auto bl = find_blobs(ml, options_.min_area), br = find_blobs(mr, options_.min_area);
+    f->mask->write_message(cgpip::yarp::image_message(ml, envelope));
+    if (!bl.empty()) {
+      cgpip::yarp::Bottle pos{bl[0].bottom_centre.x, bl[0].bottom_centre.y};
+      if (!br.empty()) {
+        pos.add(br[0].bottom_centre.x);
+        pos.add(br[0].bottom_centre.y);
+      }
+      f->position->write(pos, envelope);
+    }
+    if (recorder_) {
+      try {
+        recorder_->record(name, "left", pair.left.image, ml, epoch_seconds());
+      } catch (const std::exception& e) {
+        log("recording: " + reason(e));
+      }
+    }
+    if (pose && !bl.empty() && !br.empty()) {
+      const auto p = estimator_->locate({bl[0].centroid.x, bl[0].centroid.y}, {br[0].centroid.x, br[0].centroid.y},
+                                        *pose);
+      if (p && p->allFinite()) {
+        ++stats_.localised;
+        world_.observe(name, *p, t);
+      }
+    }
+  }
+  world_.update(t);
+  std::optional<std::pair<std::string, Eigen::Vector3d>> target;
+  if (auto o = world_.target()) target = std::make_pair(o->filter, o->position);
+  grasp_.update(target, t);
+}
+
+void Bridge::run(const std::atomic<bool>* stop) {
+  const auto begin = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count(); };
+  while (!quit_ && !(stop && *stop) && !(options_.seconds > 0 && elapsed() >= options_.seconds)) {
+    std::optional<StereoPair> pair;
+    {
+      std::unique_lock lock(input_mutex_);
+      input_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return (pair = pairer_.pop()).has_value(); });
+    }
+    if (pair) {
+      const auto t = steady_ns();
+      process(*pair);
+      std::lock_guard lock(mutex_);
+      stats_.busy_seconds += (steady_ns() - t) * 1e-9;
+    } else {
+      // No frames: objects still go unseen and a target may go away, so the timers run on.
+      std::lock_guard lock(mutex_);
+      world_.update(now());
+      std::optional<std::pair<std::string, Eigen::Vector3d>> target;
+      if (auto o = world_.target()) target = std::make_pair(o->filter, o->position);
+      grasp_.update(target, now());
+    }
+    std::lock_guard lock(mutex_);
+    stats_.seconds = elapsed();
+  }
+  {
+    std::lock_guard lock(mutex_);
+    grasp_.release("bridge stopping");
+    world_.clear();
+    std::ostringstream s;
+    s.precision(3);
+    s << "stopping after " << stats_.seconds << " s: " << stats_.pairs << " stereo pairs (" << stats_.pairs_per_second()
+      << " per second, " << stats_.ms_per_pair() << " ms each), " << bad_frames_ << " bad frames, " << reconnects_
+      << " reconnects";
+    log(s.str());
+  }
+  // The readers would otherwise go on reconnecting (and saying so) to a robot nobody processes any more.
+  stop_readers();
+}
+
+void Bridge::stop_readers() {
+  for (auto& r : readers_) r->request_stop();
+  readers_.clear();
+}
+
+BridgeStats Bridge::stats() const {
+  std::lock_guard lock(mutex_);
+  BridgeStats s = stats_;
+  s.frames = frames_;
+  s.bad_frames = bad_frames_;
+  s.reconnects = reconnects_;
+  return s;
+}
+
+std::vector<std::string> Bridge::filter_names() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& [n, f] : filters_) out.push_back(n);
+  return out;
+}
+
+cgpip::yarp::Bottle Bridge::control(const cgpip::yarp::Bottle& request) {
+  if (request.empty()) return cgpip::yarp::Bottle{"error", "empty command; try list, add, del, def, quit"};
+  const std::string cmd = reply_word(request[0]);
+  auto arg = [&](std::size_t i) { return i < request.size() ? reply_word(request[i]) : std::string(); };
+  log("control: " + request.to_text());
+  if (cmd == "list") {
+    std::lock_guard lock(mutex_);
+    cgpip::yarp::Bottle reply;
+    for (const auto& [n, f] : filters_) {
+      cgpip::yarp::Bottle item{"filter", n, f->dir.string()};
+      if (auto o = world_.object(n)) {
+        item.add(o->name.empty() ? std::string("unseen") : o->name);
+        item.add(o->target ? "tgt" : "obs");
+        if (!o->name.empty()) {
+          item.add(o->position.x());
+          item.add(o->position.y());
+          item.add(o->position.z());
+        }
+      } else {
+        item.add("unseen");
+        item.add("obs");
+      }
+      reply.add(item);
+    }
+    return reply;
+  }
+  if (cmd == "add") {
+    const std::string name = arg(1), dir = arg(2);
+    if (name.empty() || dir.empty()) return cgpip::yarp::Bottle{"error", "usage: add NAME FILTER_DIR"};
+    {
+      std::lock_guard lock(mutex_);
+      if (filters_.count(name)) return cgpip::yarp::Bottle{"error", "filter " + name + " exists; del it first"};
+    }
+    try {
+      auto f = make_filter(name, dir);  // compiling takes seconds: outside the lock, so frames go on
+      std::lock_guard lock(mutex_);
+      filters_[name] = std::move(f);
+      return cgpip::yarp::Bottle{"ok", "added " + name};
+    } catch (const std::exception& e) {
+      log("refused filter " + name + ": " + reason(e));
+      return cgpip::yarp::Bottle{"error", std::string(e.what())};
+    }
+  }
+  if (cmd == "del") {
+    const std::string name = arg(1);
+    std::unique_ptr<Filter> gone;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = filters_.find(name);
+      if (it == filters_.end()) return cgpip::yarp::Bottle{"error", "no filter " + name};
+      gone = std::move(it->second);
+      filters_.erase(it);
+      world_.forget(name);
+    }
+    gone.reset();  // closes and unregisters its ports
+    log("removed filter " + name);
+    return cgpip::yarp::Bottle{"ok", "removed " + name};
+  }
+  if (cmd == "def") {
+    const std::string name = arg(1), type = arg(2);
+    if (type != "tgt" && type != "obs") return cgpip::yarp::Bottle{"error", "usage: def NAME tgt|obs"};
+    std::lock_guard lock(mutex_);
+    if (!filters_.count(name)) return cgpip::yarp::Bottle{"error", "no filter " + name};
+    world_.define(name, type == "tgt");
+    return cgpip::yarp::Bottle{"ok", name + " " + type};
+  }
+  if (cmd == "quit") {
+    quit_ = true;
+    return cgpip::yarp::Bottle{"ok", "bye"};
+  }
+  return cgpip::yarp::Bottle{"error", "unknown command " + cmd + "; try list, add, del, def, quit"};
+}
+
+}  // namespace cgpip::robot_bridge

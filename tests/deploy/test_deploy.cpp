@@ -1,0 +1,272 @@
+// cgpip deploy as a library: a real evolved detector exported, compiled into a plugin, loaded with dlopen and
+// compared with the interpreter; tampered, broken and foreign plugins refused with a message saying why.
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cgpip/functions/ops.hpp"
+#include "cgpip/deploy/deploy_filter.hpp"
+#include "codegen/compiled_library.hpp"
+#include "deploy_fixture.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The reference of these tests, independent of verify_plugin: the interpreter on cgpip's planes, thresholded as
+// the genome's meta says.
+cv::Mat interpreter_mask(const Genome& genome, const nlohmann::json& meta, const cv::Mat& frame) {
+  const Phenotype program = decode(genome);
+  return ops::binarize(run_program(program, frame_to_planes(frame)), program.threshold, meta.value("inverted", false));
+}
+
+std::int64_t differing(const cv::Mat& a, const cv::Mat& b) {
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.type() == b.type());
+  cv::Mat ne;
+  cv::compare(a, b, ne, cv::CMP_NE);
+  return cv::countNonZero(ne);
+}
+
+// A tiny shared library (no OpenCV, so it compiles in a fraction of a second) from source text.
+fs::path tiny_library(const fs::path& dir, const std::string& name, const std::string& source) {
+  spit(dir / (name + ".cpp"), source);
+  const CompileResult r = compile_shared_library(dir / (name + ".cpp"), {dir}, dir / ("lib" + name + ".so"));
+  INFO(r.command << "\n" << r.log);
+  REQUIRE(r.ok);
+  return dir / ("lib" + name + ".so");
+}
+
+}  // namespace
+
+TEST_CASE("a deployed evolved detector computes the interpreter's masks on unseen frames") {
+  DeployFixture& f = deployed();
+  const deploy::Plugin& plugin = *f.plugin;
+  CHECK(plugin.name() == f.filter.class_name);
+  CHECK(plugin.name() == "BlueCupFilter");
+  CHECK(plugin.abi_version() == CGPIP_PLUGIN_ABI_VERSION);
+  CHECK(plugin.takes_frames());
+  CHECK(plugin.plane_count() == 7);
+  CHECK(plugin.binary());
+  CHECK(plugin.threshold() == f.genome.threshold);
+  CHECK(plugin.inverted() == f.meta.value("inverted", false));
+  const Phenotype program = decode(f.genome);
+  REQUIRE(program.ops.size() >= 3);  // an evolved program, not a bare input plane
+
+  std::vector<TestFrame> frames = unseen_frames();
+  frames.push_back({"scene 60 at 640x480", render_demo_scene(60, DemoSceneOptions{.size = {640, 480}}).frame});
+  std::int64_t foreground = 0, pixels = 0;
+  for (const TestFrame& t : frames) {
+    INFO(t.name);
+    const cv::Mat expected = interpreter_mask(f.genome, f.meta, t.frame);
+    const cv::Mat got = plugin.run(t.frame);
+    CHECK(got.type() == CV_8UC1);
+    CHECK(differing(got, expected) == 0);
+    foreground += cv::countNonZero(expected);
+    pixels += static_cast<std::int64_t>(expected.total());
+  }
+  // The masks are not trivially all one value, so equality says something.
+  CHECK(foreground > 0);
+  CHECK(foreground < pixels);
+
+  SECTION("grey, BGRA and non-contiguous frames, and planes") {
+    const cv::Mat bgr = render_demo_scene(61, DemoSceneOptions{.size = {200, 150}}).frame;
+    cv::Mat grey, bgra;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+    CHECK(differing(plugin.run(grey), interpreter_mask(f.genome, f.meta, grey)) == 0);
+    CHECK(differing(plugin.run(bgra), interpreter_mask(f.genome, f.meta, bgr)) == 0);
+    const cv::Mat roi = bgr(cv::Rect(13, 7, 151, 99));  // rows with a stride wider than the row
+    REQUIRE_FALSE(roi.isContinuous());
+    CHECK(differing(plugin.run(roi), interpreter_mask(f.genome, f.meta, roi.clone())) == 0);
+    CHECK(differing(plugin.run_planes(frame_to_planes(bgr)), interpreter_mask(f.genome, f.meta, bgr)) == 0);
+  }
+
+  SECTION("bad input is an error from the plugin, not a crash") {
+    CHECK_THROWS_AS(plugin.run(cv::Mat()), deploy::PluginRunError);
+    CHECK_THROWS_WITH(plugin.run(cv::Mat(10, 10, CV_32FC3)), Catch::Contains("8-bit"));
+    CHECK_THROWS_WITH(plugin.run_planes(std::vector<cv::Mat>(3)), Catch::Contains("expected 7 planes"));
+    // A plane the program reads, left empty: the generated checkPlanes throws inside the plugin, which reports it.
+    std::vector<cv::Mat> planes = frame_to_planes(render_demo_scene(0, DemoSceneOptions{.size = {64, 48}}).frame);
+    const unsigned used = plugin.used_planes();
+    for (int k = 0; k < 7; ++k)
+      if (used & (1u << k)) {
+        planes[static_cast<std::size_t>(k)] = cv::Mat();
+        break;
+      }
+    CHECK_THROWS_WITH(plugin.run_planes(planes), Catch::Contains("must be a CV_32FC1 image"));
+  }
+
+  SECTION("verify_plugin passes it, and times it") {
+    const deploy::Reference reference = deploy::load_reference(f.filter.genome);
+    const deploy::Verification v = verify_plugin(plugin, reference, deploy::demo_sample_frames(3));
+    INFO(v.message());
+    CHECK(v.passed());
+    CHECK(v.frames.size() == 3);
+    CHECK_THAT(v.message(), Catch::Contains("matches the interpreter"));
+    const cv::Mat frame = render_demo_scene(100, DemoSceneOptions{.size = {320, 240}}).frame;
+    const deploy::FrameTimes t = deploy::time_per_frame(plugin, reference, frame, 0.3);
+    std::cerr << "deploy test: per frame at 320x240: plugin " << t.plugin_ms << " ms (" << t.plugin_runs
+              << " runs), interpreter " << t.interpreter_ms << " ms (" << t.interpreter_runs << " runs)\n";
+    CHECK(t.plugin_ms > 0);
+    CHECK(t.interpreter_ms > 0);
+  }
+
+  SECTION("an up-to-date plugin is reused, and deploy_filter takes a `cgpip train` folder") {
+    const deploy::BuildResult again = deploy::build_plugin(f.filter);
+    CHECK_FALSE(again.compiled);
+    CHECK(again.library == f.build.library);
+    const deploy::DeployedFilter d = deploy::deploy_filter(f.run);  // RUN, whose export/ holds the filter
+    CHECK(d.filter.dir == f.export_dir);
+    CHECK_FALSE(d.build.compiled);
+    CHECK(d.verification.passed());
+    CHECK(differing(d.plugin.run(frames.front().frame), interpreter_mask(f.genome, f.meta, frames.front().frame)) == 0);
+  }
+
+  SECTION("the build folder holds the wrapper and the ABI header cgpip embeds") {
+    CHECK(f.build.library.parent_path() == f.export_dir / "plugin");
+    CHECK(slurp(f.export_dir / "plugin" / "cgpip_plugin_abi.h") ==
+          slurp(fs::path(CGPIP_SOURCE_DIR) / "deploy/include/cgpip/deploy/plugin_abi.h"));
+    CHECK_THAT(slurp(f.build.wrapper), Catch::Contains("#include \"BlueCupFilter.hpp\""));
+    CHECK_THAT(f.build.command_line, Catch::Contains("-shared"));
+    CHECK_THAT(f.build.command_line, Catch::Contains("-fPIC"));
+    CHECK_THAT(f.build.command_line, Catch::Contains("opencv4"));  // pkg-config's include folder
+  }
+}
+
+TEST_CASE("a plugin that does not compute the export's genome is refused, saying where it differs") {
+  SECTION("its threshold moved in the generated code") {
+    TamperedFixture& t = tampered();
+    const deploy::Reference reference = deploy::load_reference(t.export_dir / "pruned.json");
+    const deploy::Verification v = verify_plugin(*t.plugin, reference, deploy::demo_sample_frames(2));
+    INFO(v.message());
+    REQUIRE_FALSE(v.passed());
+    CHECK(v.differing() > 0);
+    const std::string m = v.message();
+    CHECK_THAT(m, Catch::Contains("plugin refused"));
+    CHECK_THAT(m, Catch::Contains("the plugin's threshold is"));
+    CHECK_THAT(m, Catch::Contains("pixels differ"));
+    CHECK_THAT(m, Catch::Contains("first at x="));
+    CHECK_THAT(m, Catch::Contains("demo scene 100"));
+    CHECK_THROWS_AS(deploy::require_passed(v), deploy::VerificationError);
+
+    // The same count as an independent comparison, on the frame where the threshold was taken from.
+    const DeployFixture& good = deployed();
+    const cv::Mat frame = deploy::demo_sample_frames(1).front().frame;
+    CHECK(v.frames.front().differing == differing(t.plugin->run(frame), interpreter_mask(good.genome, good.meta, frame)));
+
+    // deploy_filter refuses it too, and removes the library so nothing loads it by mistake.
+    try {
+      deploy::deploy_filter(t.export_dir);
+      FAIL("the tampered plugin was accepted");
+    } catch (const deploy::VerificationError& e) {
+      CHECK_THAT(e.what(), Catch::Contains("pixels differ"));
+      CHECK_THAT(e.what(), Catch::Contains("removed"));
+    }
+    CHECK_FALSE(fs::exists(t.build.library));
+  }
+
+  SECTION("checked against another genome's export") {
+    DeployFixture& f = deployed();
+    Rng rng(5);
+    const Genome other = single_function_genome(*find_function("sobelx"), 2, rng, 10.0);
+    const deploy::Reference reference = deploy::make_reference(other, {{"fitness_type", "mcc"}}, "other.json");
+    const deploy::Verification v = verify_plugin(*f.plugin, reference, deploy::demo_sample_frames(1));
+    INFO(v.message());
+    CHECK_FALSE(v.passed());
+    CHECK(v.differing() > 0);
+    CHECK_THAT(v.message(), Catch::Contains("other.json"));
+    CHECK_THAT(v.message(), Catch::Contains("pixels differ"));
+  }
+
+  SECTION("with the opposite polarity recorded") {
+    DeployFixture& f = deployed();
+    nlohmann::json meta = f.meta;
+    meta["inverted"] = !f.meta.value("inverted", false);
+    const deploy::Verification v =
+        verify_plugin(*f.plugin, deploy::make_reference(f.genome, meta, "flipped.json"), deploy::demo_sample_frames(1));
+    CHECK_FALSE(v.passed());
+    CHECK_THAT(v.message(), Catch::Contains("inverted"));
+    CHECK(v.frames.front().differing == v.frames.front().size.area());  // every pixel flips
+  }
+}
+
+TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a library") {
+  TempDir dir("deploy_errors");
+
+  SECTION("a missing folder") {
+    CHECK_THROWS_WITH(deploy::find_export(dir.path() / "nowhere"), Catch::Contains("nowhere: no such folder"));
+    CHECK_THROWS_WITH(deploy::deploy_filter(dir.path() / "nowhere"), Catch::Contains("no such folder"));
+  }
+  SECTION("a folder without a filter") {
+    spit(dir.path() / "notes.txt", "hello");
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("no exported filter here"));
+  }
+  SECTION("an icVision export") {
+    spit(dir.path() / "BlueCupFilter.h", "");
+    spit(dir.path() / "BlueCupFilter.cpp", "");
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("icVision export") && Catch::Contains("--target plain"));
+  }
+  SECTION("two filters, or a filter without its runtime or genome") {
+    for (const char* f : {"AFilter.hpp", "AFilter.cpp"}) spit(dir.path() / f, "");
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("no cgpip_ops.hpp"));
+    spit(dir.path() / "cgpip_ops.hpp", "");
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("no pruned.json"));
+    for (const char* f : {"BFilter.hpp", "BFilter.cpp"}) spit(dir.path() / f, "");
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("several filters (AFilter, BFilter)"));
+  }
+  SECTION("a corrupt pruned.json") {
+    const DeployFixture& f = deployed();
+    for (const auto& e : fs::directory_iterator(f.export_dir))
+      if (e.is_regular_file()) fs::copy_file(e.path(), dir.path() / e.path().filename());
+    spit(dir.path() / "pruned.json", "{\"format\": \"cgpip-genome\", ");
+    CHECK_THROWS_WITH(deploy::deploy_filter(dir.path()), Catch::Contains("pruned.json"));
+    CHECK_FALSE(fs::exists(dir.path() / "plugin"));  // refused before compiling
+  }
+  SECTION("a compile error shows the command and the compiler's output") {
+    const DeployFixture& f = deployed();
+    for (const auto& e : fs::directory_iterator(f.export_dir))
+      if (e.is_regular_file()) fs::copy_file(e.path(), dir.path() / e.path().filename());
+    const fs::path source = dir.path() / "BlueCupFilter.cpp";
+    // A typo an engineer might make editing the code: a function the runtime does not have.
+    spit(source, std::regex_replace(slurp(source), std::regex("cgpip::ops::binarize\\("), "cgpip::ops::binarise("));
+    try {
+      deploy::build_plugin(deploy::find_export(dir.path()));
+      FAIL("the broken filter compiled");
+    } catch (const deploy::BuildError& e) {
+      const std::string m = e.what();
+      CHECK_THAT(m, Catch::Contains("into a plugin failed"));
+      CHECK_THAT(m, Catch::Contains("command: "));
+      CHECK_THAT(m, Catch::Contains("BlueCupFilter.cpp"));
+      CHECK_THAT(m, Catch::Contains("binarise"));  // the compiler's own words
+      CHECK_FALSE(e.result().output.empty());
+      std::cerr << "deploy test: the failing compile took " << e.result().seconds << " s\n";
+    }
+    CHECK_FALSE(fs::exists(dir.path() / "plugin" / "libBlueCupFilter.so"));
+  }
+  SECTION("a library that is not a plugin, or of another ABI version") {
+    spit(dir.path() / "cgpip_plugin_abi.h", std::string(deploy::plugin_abi_header_text()));
+    const fs::path none = tiny_library(dir.path(), "none", "extern \"C\" int something_else() { return 1; }\n");
+    CHECK_THROWS_WITH(deploy::Plugin::load(none), Catch::Contains("not a cgpip plugin") && Catch::Contains("cgpip_plugin"));
+
+    const fs::path v2 = tiny_library(dir.path(), "v2", R"(#include "cgpip_plugin_abi.h"
+static cgpip_plugin_v1 table = {2u, sizeof(cgpip_plugin_v1), "FutureFilter", "test", 7, 0x7fu, 1, 0, 1.0, nullptr, nullptr};
+extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return &table; }
+)");
+    CHECK_THROWS_WITH(deploy::Plugin::load(v2), Catch::Contains("plugin ABI version 2") && Catch::Contains("loads version 1"));
+
+    const fs::path null_table = tiny_library(dir.path(), "null", R"(#include "cgpip_plugin_abi.h"
+extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return nullptr; }
+)");
+    CHECK_THROWS_WITH(deploy::Plugin::load(null_table), Catch::Contains("no plugin table"));
+
+    spit(dir.path() / "garbage.so", "not an ELF file");
+    CHECK_THROWS_WITH(deploy::Plugin::load(dir.path() / "garbage.so"), Catch::Contains("cannot load"));
+    CHECK_THROWS_WITH(deploy::Plugin::load(dir.path() / "missing.so"), Catch::Contains("no such plugin file"));
+  }
+}

@@ -1,0 +1,166 @@
+#include "cgpip/yarp/name_server.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+
+#include "cgpip/yarp/name_client.hpp"
+#include "cgpip/yarp/wire.hpp"
+
+namespace cgpip::yarp {
+
+namespace {
+constexpr const char* kEnd = "*** end of message\r\n";
+
+
+// Strips the "VER " left after the 8-byte NAME_SER magic and any "NAME_SERVER " prefix.
+std::string_view strip_prefixes(std::string_view line) {
+  for (;;) {
+    if (line.starts_with("VER ")) {
+      line.remove_prefix(4);
+    } else if (line.starts_with("NAME_SERVER ")) {
+      line.remove_prefix(12);
+    } else {
+      return line;
+    }
+  }
+}
+
+bool port_is_free(const std::string& host, int port) {
+  try {
+    Listener probe = Listener::bind(host, port);
+    return true;
+  } catch (const NetworkError&) {
+    return false;
+  }
+}
+}  // namespace
+
+NameServer::NameServer(Options options) : options_(std::move(options)) {
+  listener_ = Listener::bind(options_.host, options_.port);
+  next_port_ = options_.first_port > 0 ? options_.first_port : listener_.port() + 2;
+  thread_ = std::thread([this] { serve(); });
+}
+
+NameServer::~NameServer() { stop(); }
+
+void NameServer::stop() {
+  if (stopping_.exchange(true)) return;
+  if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard lock(conn_mutex_);
+    for (Socket* s : open_) s->shutdown();
+  }
+  connections_.join_all();
+  listener_.close();
+}
+
+void NameServer::serve() {
+  connections_.serve(listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); });
+}
+
+void NameServer::handle(Socket s) {
+  {
+    std::lock_guard lock(conn_mutex_);
+    open_.push_back(&s);
+  }
+  try {
+    s.set_timeout(Millis(10000));
+    const Handshake h = read_handshake(s);
+    const std::string remote = s.peer_host();
+    if (h.carrier == Carrier::name_ser) {
+      // The rest of the first line, then any further lines until the client hangs up.
+      while (auto line = s.read_line(65536)) {
+        const std::string_view cmd = strip_prefixes(*line);
+        if (cmd.empty()) continue;
+        s.write_all(apply(cmd, remote));
+      }
+    } else if (carrier_is_text(h.carrier)) {
+      s.write_all(handshake_reply(h.carrier, h.sender, port()));
+      while (auto line = s.read_line(65536)) {
+        std::string cmd = *line;
+        if (cmd == "d" || cmd == "D") {
+          auto next = s.read_line(65536);
+          if (!next) break;
+          cmd = *next;
+        }
+        if (cmd == "q") break;
+        s.write_all(apply(strip_prefixes(cmd), remote));
+        if (h.carrier == Carrier::text_ack) s.write_all("<ACK>\r\n");
+      }
+    }
+  } catch (const std::exception&) {
+    // A broken client only loses its own connection.
+  }
+  std::lock_guard lock(conn_mutex_);
+  open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
+}
+
+std::string NameServer::registration_line(const Contact& c) {
+  return "registration name " + c.name + " ip " + c.host + " port " + std::to_string(c.port) + " type " + c.carrier +
+         "\r\n";
+}
+
+int NameServer::allocate_port_locked(const std::string& host) {
+  for (int tries = 0; tries < 1000; ++tries) {
+    const int p = next_port_++;
+    if (next_port_ > 65535) next_port_ = 10002;
+    const bool taken = std::any_of(ports_.begin(), ports_.end(), [&](const auto& kv) {
+      return kv.second.port == p && kv.second.host == host;
+    });
+    if (!taken && port_is_free(options_.host, p)) return p;
+  }
+  throw NetworkError("name server: no free port to allocate");
+}
+
+std::optional<Contact> NameServer::lookup(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  auto it = ports_.find(name);
+  if (it == ports_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string NameServer::apply(std::string_view command, const std::string& remote_host) {
+  const auto w = split_words(command);
+  if (w.empty()) return kEnd;
+  std::lock_guard lock(mutex_);
+  const std::string& op = w[0];
+  if (op == "register" && w.size() >= 2) {
+    Contact c;
+    c.name = w[1];
+    if (c.name == "...") c.name = "/tmp/port/" + std::to_string(ports_.size() + 1);
+    c.carrier = w.size() > 2 && w[2] != "..." ? w[2] : "tcp";
+    c.host = w.size() > 3 && w[3] != "..." ? w[3] : remote_host;
+    int port = 0;
+    if (w.size() > 4 && w[4] != "...") std::from_chars(w[4].data(), w[4].data() + w[4].size(), port);
+    c.port = port > 0 && port <= 65535 ? port : allocate_port_locked(c.host);
+    ports_[c.name] = c;  // an existing registration is silently replaced
+    properties_.erase(c.name);
+    return registration_line(c) + kEnd;
+  }
+  if (op == "query" && w.size() >= 2) {
+    auto it = ports_.find(w[1]);
+    return it == ports_.end() ? std::string(kEnd) : registration_line(it->second) + kEnd;
+  }
+  if (op == "unregister" && w.size() >= 2) {
+    ports_.erase(w[1]);
+    properties_.erase(w[1]);
+    return kEnd;
+  }
+  if ((op == "set" || op == "get") && w.size() >= 3) {
+    auto& values = properties_[w[1]][w[2]];
+    if (op == "set") values = std::set<std::string>(w.begin() + 3, w.end());
+    std::string line = "port " + w[1] + " property " + w[2] + " =";
+    for (const auto& v : values) line += " " + v;  // the real server answers with the sorted set
+    return line + "\r\n" + kEnd;
+  }
+  if (op == "announce") return "[ok]\r\n";
+  if (op == "list") {
+    std::string out;
+    for (const auto& [name, c] : ports_) out += registration_line(c);
+    return out + kEnd;
+  }
+  return kEnd;
+}
+
+}  // namespace cgpip::yarp

@@ -1,0 +1,502 @@
+#include "cgpip/yarp/port.hpp"
+
+#include <algorithm>
+
+namespace cgpip::yarp {
+
+namespace {
+// A text-carrier Bottle may continue over several lines while brackets or quotes are open.
+Bottle read_text_bottle(Socket& s) {
+  auto line = s.read_line();
+  if (!line) throw ConnectionClosed("connection from " + s.peer() + " closed before the message text");
+  std::string text = *line;
+  for (int extra = 0; !Bottle::text_is_complete(text); ++extra) {
+    if (extra > 1000) throw ProtocolError("text message from " + s.peer() + " never completes");
+    auto more = s.read_line();
+    if (!more) throw ConnectionClosed("connection from " + s.peer() + " closed inside a message");
+    text += "\n" + *more;
+  }
+  return Bottle::from_text(text);
+}
+}  // namespace
+
+std::pair<std::optional<Carrier>, std::string> split_carrier_target(const std::string& target) {
+  const std::size_t at = target.find(":/");
+  if (at == std::string::npos) return {std::nullopt, target};
+  const auto c = carrier_from_name(target.substr(0, at));
+  if (!c) throw ProtocolError("unknown carrier in \"" + target + "\"");
+  // "tcp://cap/r": the carrier, ":/", then the port name with its leading '/'.
+  return {c, target.substr(at + 2)};
+}
+
+Message image_message(const cv::Mat& image, std::optional<std::string> envelope, int quantum) {
+  const ImageHeader h = header_for(image, quantum);
+  Message m = Message::data(h.encode() + image_pixels(image, h), std::move(envelope));
+  m.block_sizes = {kImageHeaderBytes, static_cast<std::size_t>(h.image_size)};
+  return m;
+}
+
+cv::Mat Received::image(ImageHeader* header) const { return decode_image(message.payload, header); }
+
+// ---------------------------------------------------------------- OutputConnection
+
+OutputConnection OutputConnection::open(const Contact& target, const std::string& sender, ConnectOptions o) {
+  if (o.carrier != Carrier::tcp && o.carrier != Carrier::fast_tcp && !carrier_is_text(o.carrier))
+    throw NetworkError(std::string("carrier ") + carrier_name(o.carrier) + " is not supported");
+  Socket s = Socket::connect(target.host, target.port, o.timeout);
+  s.write_all(encode_handshake(o.carrier, sender));
+  if (o.carrier == Carrier::tcp || o.carrier == Carrier::fast_tcp) {
+    read_yarp_int(s, "handshake reply");  // the receiver's port number, ignored (TcpCarrier)
+  } else if (o.carrier == Carrier::text_ack) {
+    auto welcome = s.read_line(4096);  // "Welcome <sender>"
+    if (!welcome) throw ConnectionClosed(target.name + " at " + s.peer() + " closed during the handshake");
+  }
+  return OutputConnection(std::move(s), o.carrier, target.name, o.version);
+}
+
+OutputConnection OutputConnection::open(NameClient& names, const std::string& port_name, const std::string& sender,
+                                        ConnectOptions o) {
+  auto c = names.query(port_name);
+  if (!c)
+    throw NetworkError("port " + port_name + " is not registered with the name server at " + names.host() + ":" +
+                       std::to_string(names.port()));
+  return open(*c, sender, o);
+}
+
+OutputConnection OutputConnection::adopt(Socket socket, Carrier carrier, std::string target, YarpVersion version) {
+  return OutputConnection(std::move(socket), carrier, std::move(target), version);
+}
+
+OutputConnection::~OutputConnection() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void OutputConnection::write_message(const Message& m) {
+  if (carrier_is_text(carrier_)) throw NetworkError("a text connection to " + target_ + " cannot carry binary messages");
+  socket_.write_all(encode_message(m));
+  if (carrier_ == Carrier::tcp) read_ack(socket_);
+}
+
+void OutputConnection::send_text_command(const std::string& command_line, const Bottle* body) {
+  std::string out = command_line + "\r\n";
+  if (body) out += body->to_text() + "\r\n";
+  socket_.write_all(out);
+}
+
+Bottle OutputConnection::read_text_reply() {
+  // The reply line(s), then "<ACK>". A receiver with nothing to say may send the ack alone.
+  auto line = socket_.read_line();
+  if (!line) throw ConnectionClosed(target_ + " at " + socket_.peer() + " closed before replying");
+  if (*line == "<ACK>") return {};
+  std::string text = *line;
+  while (!Bottle::text_is_complete(text)) {
+    auto more = socket_.read_line();
+    if (!more) throw ConnectionClosed(target_ + " closed inside its reply");
+    text += "\n" + *more;
+  }
+  auto ack = socket_.read_line(4096);
+  if (!ack || *ack != "<ACK>")
+    throw ProtocolError("reply from " + target_ + " not followed by <ACK>" + (ack ? " but \"" + *ack + "\"" : ""));
+  return Bottle::from_text(text);
+}
+
+void OutputConnection::write(const Bottle& b, const std::optional<std::string>& envelope) {
+  if (carrier_is_text(carrier_)) {
+    send_text_command(envelope ? "D " + *envelope : "D", &b);
+    if (carrier_ == Carrier::text_ack) {
+      auto ack = socket_.read_line(4096);
+      if (!ack) throw ConnectionClosed(target_ + " closed before acknowledging");
+    }
+    return;
+  }
+  write_message(Message::data(b.encode(version_), envelope, false));
+}
+
+Bottle OutputConnection::rpc(const Bottle& request, const std::optional<std::string>& envelope) {
+  if (carrier_ == Carrier::text) throw NetworkError("the text carrier has no replies; use text_ack for " + target_);
+  if (carrier_ == Carrier::text_ack) {
+    send_text_command(envelope ? "d " + *envelope : "d", &request);
+    return read_text_reply();
+  }
+  socket_.write_all(encode_message(Message::data(request.encode(version_), envelope, true)));
+  // Carrier::reply: the reply's own bytes, no index; then the ack on tcp.
+  Bottle reply = Bottle::read_from(socket_, version_);
+  if (carrier_ == Carrier::tcp) read_ack(socket_);
+  return reply;
+}
+
+Bottle OutputConnection::admin(const Bottle& command) {
+  if (carrier_ == Carrier::text_ack) {
+    send_text_command("a", &command);
+    return read_text_reply();
+  }
+  if (carrier_is_text(carrier_)) throw NetworkError("admin commands need replies; use text_ack or tcp");
+  Message m;
+  m.command = PortCommand::simple('a');
+  m.payload = command.encode(version_);
+  socket_.write_all(encode_message(m));
+  Bottle reply = Bottle::read_from(socket_, version_);
+  if (carrier_ == Carrier::tcp) read_ack(socket_);
+  return reply;
+}
+
+void OutputConnection::close() {
+  if (!socket_.is_open()) return;
+  try {
+    // Output units say goodbye with 'q' (as a CH=0 string, like YARP 3.7.2 does).
+    if (carrier_is_text(carrier_)) {
+      socket_.write_all("q\r\n");
+    } else {
+      Message q;
+      q.command = PortCommand::with_text("q");
+      socket_.set_timeout(Millis(500));
+      socket_.write_all(encode_message(q));
+      if (carrier_ == Carrier::tcp) read_ack(socket_);
+    }
+  } catch (...) {
+    // The peer may already be gone; closing is all that is left.
+  }
+  socket_.close();
+}
+
+// ---------------------------------------------------------------- StreamReader
+
+StreamReader StreamReader::open(const Contact& source, const std::string& reader_name, ConnectOptions o) {
+  if (o.carrier != Carrier::tcp && o.carrier != Carrier::fast_tcp)
+    throw NetworkError("a reverse reader needs tcp or fast_tcp");
+  Socket s = Socket::connect(source.host, source.port, o.timeout);
+  s.write_all(encode_handshake(o.carrier, reader_name));
+  read_yarp_int(s, "handshake reply");
+  Message r;
+  r.command = PortCommand::simple('r');  // payload 00 00 00 00 7E 72 00 01
+  s.write_all(encode_message(r));
+  if (o.carrier == Carrier::tcp) read_ack(s);  // the input unit acks the 'r' as it ends that read
+  return StreamReader(std::move(s), o.carrier);
+}
+
+StreamReader StreamReader::open(NameClient& names, const std::string& port_name, const std::string& reader_name,
+                                ConnectOptions o) {
+  auto c = names.query(port_name);
+  if (!c) throw NetworkError("port " + port_name + " is not registered with the name server");
+  return open(*c, reader_name, o);
+}
+
+std::optional<Message> StreamReader::read(Millis t) {
+  socket_.set_timeout(t);
+  for (;;) {
+    Message m;
+    try {
+      m = read_message(socket_);
+    } catch (const ConnectionClosed&) {
+      return std::nullopt;
+    }
+    if (carrier_ == Carrier::tcp) {
+      try {
+        socket_.write_all(encode_ack());
+      } catch (const ConnectionClosed&) {
+        // The source hung up after sending: this message still counts, the next read sees the EOF.
+      }
+    }
+    if (m.command.key == 'q') return std::nullopt;
+    if (m.command.key == 'D' || m.command.key == 'd') return m;
+    // Other port commands on a data stream carry nothing for us.
+  }
+}
+
+// ---------------------------------------------------------------- Port
+
+Port::Port(std::string name, NameClient* names, Options options)
+    : name_(std::move(name)), names_(names), options_(std::move(options)) {
+  listener_ = Listener::bind(options_.host, options_.port);
+  if (names_) {
+    names_->register_port(name_, "tcp", options_.host == "0.0.0.0" ? "..." : options_.host, listener_.port());
+    registered_ = true;
+  }
+  thread_ = std::thread([this] { serve(); });
+}
+
+Port::~Port() { close(); }
+
+void Port::close() {
+  if (stopping_.exchange(true)) return;
+  if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard lock(conn_mutex_);
+    for (Socket* s : open_) s->shutdown();
+  }
+  connections_.join_all();
+  {
+    std::lock_guard lock(outputs_mutex_);
+    outputs_.clear();  // each says 'q'
+  }
+  listener_.close();
+  if (registered_) {
+    try {
+      names_->unregister(name_);
+    } catch (const std::exception&) {
+      // The name server may be gone already.
+    }
+  }
+}
+
+void Port::serve() {
+  connections_.serve(listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); });
+}
+
+void Port::handle(Socket s) {
+  {
+    std::lock_guard lock(conn_mutex_);
+    if (stopping_) return;
+    open_.push_back(&s);
+  }
+  std::string sender;
+  try {
+    s.set_timeout(options_.timeout);
+    const Handshake h = read_handshake(s);
+    sender = h.sender;
+    {
+      std::lock_guard lock(conn_mutex_);
+      inputs_.push_back(sender);
+    }
+    s.write_all(handshake_reply(h.carrier, h.sender, listener_.port()));
+    if (h.carrier == Carrier::tcp || h.carrier == Carrier::fast_tcp) {
+      handle_binary(s, h);
+    } else if (carrier_is_text(h.carrier)) {
+      handle_text(s, h);
+    }
+  } catch (const std::exception&) {
+    // A broken or hostile peer loses its own connection; the port stays up.
+  }
+  std::lock_guard lock(conn_mutex_);
+  open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
+  if (auto it = std::find(inputs_.begin(), inputs_.end(), sender); it != inputs_.end()) inputs_.erase(it);
+}
+
+void Port::handle_binary(Socket& s, const Handshake& h) {
+  const bool acks = h.carrier == Carrier::tcp;
+  for (;;) {
+    // Wait in short steps so close() is prompt; a silent connection may stay open indefinitely.
+    while (!s.wait_readable(Millis(100)))
+      if (stopping_) return;
+    Message m;
+    try {
+      m = read_message(s);
+    } catch (const ConnectionClosed&) {
+      return;
+    }
+    const char key = m.command.key;
+    if (key == 'D' || key == 'd') {
+      Received r{std::move(m), h.sender, h.carrier};
+      if (key == 'd') {
+        const Bottle reply = reply_for(r);
+        s.write_all(reply.encode(options_.version));
+      }
+      deliver(std::move(r));
+    } else if (key == 'a') {
+      Bottle reply;
+      try {
+        reply = admin(Bottle::decode(m.payload, options_.version));
+      } catch (const ProtocolError& e) {
+        reply = Bottle{-1, std::string("malformed admin message: ") + e.what() + "\r\n"};
+      }
+      s.write_all(reply.encode(options_.version));
+    } else if (key == 'r') {
+      // The peer wants to read from us: this connection becomes one of our outputs.
+      if (acks) s.write_all(encode_ack());
+      {
+        std::lock_guard lock(conn_mutex_);
+        open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
+      }
+      add_output(h.sender, OutputConnection::adopt(std::move(s), h.carrier, h.sender, options_.version));
+      return;
+    }
+    if (acks) s.write_all(encode_ack());
+    if (key == 'q') return;
+  }
+}
+
+void Port::handle_text(Socket& s, const Handshake& h) {
+  const bool acks = h.carrier == Carrier::text_ack;
+  for (;;) {
+    while (!s.wait_readable(Millis(100)))
+      if (stopping_) return;
+    auto line = s.read_line();
+    if (!line) return;
+    if (line->empty()) continue;
+    const char key = (*line)[0];
+    const bool data = (key == 'd' || key == 'D') && (line->size() == 1 || (*line)[1] == ' ');
+    if (data) {
+      const Bottle b = read_text_bottle(s);
+      Message m = Message::data(b.encode(options_.version),
+                                line->size() > 2 ? std::optional<std::string>(line->substr(2)) : std::nullopt,
+                                key == 'd');
+      Received r{std::move(m), h.sender, h.carrier};
+      if (key == 'd' && acks) s.write_all(reply_for(r).to_text() + "\r\n");
+      deliver(std::move(r));
+    } else if (*line == "a") {
+      Bottle reply;
+      try {
+        reply = admin(read_text_bottle(s));
+      } catch (const ProtocolError& e) {
+        reply = Bottle{-1, std::string("malformed admin message: ") + e.what() + "\r\n"};
+      }
+      s.write_all(reply.to_text() + "\r\n");
+    } else if (*line == "q") {
+      return;
+    } else {
+      s.write_all("Port command not understood.\r\nType d to send data to the port's owner.\r\n");
+    }
+    if (acks) s.write_all("<ACK>\r\n");
+  }
+}
+
+Bottle Port::reply_for(const Received& r) {
+  Replier replier;
+  {
+    std::lock_guard lock(replier_mutex_);
+    replier = replier_;
+  }
+  if (!replier) return {};
+  try {
+    return replier(r.bottle(options_.version), r);
+  } catch (const std::exception& e) {
+    return Bottle{-1, std::string("request failed: ") + e.what()};
+  }
+}
+
+void Port::set_replier(Replier r) {
+  std::lock_guard lock(replier_mutex_);
+  replier_ = std::move(r);
+}
+
+void Port::deliver(Received r) {
+  {
+    std::lock_guard lock(queue_mutex_);
+    queue_.push_back(std::move(r));
+    while (queue_.size() > options_.queue_limit) queue_.pop_front();
+  }
+  queue_cv_.notify_all();
+}
+
+std::optional<Received> Port::read(Millis t) {
+  std::unique_lock lock(queue_mutex_);
+  if (!queue_cv_.wait_for(lock, t, [&] { return !queue_.empty(); })) return std::nullopt;
+  Received r = std::move(queue_.front());
+  queue_.pop_front();
+  return r;
+}
+
+void Port::add_output(std::string target, OutputConnection c) {
+  {
+    std::lock_guard lock(outputs_mutex_);
+    // One connection per target, as YARP replaces an existing route.
+    outputs_.erase(std::remove_if(outputs_.begin(), outputs_.end(), [&](const Output& o) { return o.target == target; }),
+                   outputs_.end());
+    outputs_.push_back(Output{std::move(target), std::move(c)});
+  }
+  outputs_cv_.notify_all();
+}
+
+std::size_t Port::write_message(const Message& m) {
+  std::lock_guard lock(outputs_mutex_);
+  std::size_t ok = 0;
+  std::string bytes;
+  for (auto it = outputs_.begin(); it != outputs_.end();) {
+    try {
+      if (carrier_is_text(it->connection.carrier())) {
+        it->connection.write(Bottle::decode(m.payload, options_.version), m.envelope());
+      } else {
+        it->connection.write_message(m);
+      }
+      ++ok;
+      ++it;
+    } catch (const std::exception&) {
+      it = outputs_.erase(it);  // the reader went away
+    }
+  }
+  return ok;
+}
+
+std::size_t Port::write(const Bottle& b, const std::optional<std::string>& envelope) {
+  return write_message(Message::data(b.encode(options_.version), envelope, false));
+}
+
+void Port::connect_to(const std::string& target, Carrier carrier) {
+  if (!names_) throw NetworkError("port " + name_ + " has no name server to find " + target);
+  ConnectOptions o{carrier, options_.version, options_.timeout};
+  add_output(target, OutputConnection::open(*names_, target, name_, o));
+}
+
+bool Port::disconnect_from(const std::string& target) {
+  std::lock_guard lock(outputs_mutex_);
+  const auto before = outputs_.size();
+  outputs_.erase(std::remove_if(outputs_.begin(), outputs_.end(), [&](const Output& o) { return o.target == target; }),
+                 outputs_.end());
+  return outputs_.size() != before;
+}
+
+std::vector<std::string> Port::outputs() const {
+  std::lock_guard lock(outputs_mutex_);
+  std::vector<std::string> out;
+  for (const auto& o : outputs_) out.push_back(o.target);
+  return out;
+}
+
+std::vector<std::string> Port::inputs() const {
+  std::lock_guard lock(conn_mutex_);
+  return inputs_;
+}
+
+bool Port::wait_for_outputs(std::size_t n, Millis t) const {
+  std::unique_lock lock(outputs_mutex_);
+  return outputs_cv_.wait_for(lock, t, [&] { return outputs_.size() >= n; });
+}
+
+Bottle Port::admin(const Bottle& cmd) {
+  // PortCore::adminBlock, the part `yarp connect`/`yarp disconnect` use. Replies as YARP 3.7.2 words them.
+  if (cmd.empty()) return Bottle{-1, "empty admin command\r\n"};
+  const std::string op = vocab_text(cmd[0].as_vocab_lenient());
+  auto text_arg = [&](std::size_t i) -> std::string {
+    if (i >= cmd.size()) return {};
+    return cmd[i].is_string() ? cmd[i].as_string() : cmd[i].to_text();
+  };
+  if (op == "list") {
+    const std::string dir = cmd.size() > 1 ? vocab_text(cmd[1].as_vocab_lenient()) : "out";
+    const std::string which = text_arg(2);
+    Bottle reply;
+    const std::vector<std::string> names = dir == "in" ? inputs() : outputs();
+    if (which.empty()) {
+      for (const auto& n : names) reply.add(n);
+      return reply;
+    }
+    if (dir == "out") {
+      std::lock_guard lock(outputs_mutex_);
+      for (const auto& o : outputs_)
+        if (o.target == which)
+          return Bottle{Bottle{"from", name_}, Bottle{"to", o.target}, Bottle{"carrier", carrier_name(o.connection.carrier())}};
+    }
+    return reply;  // nothing matches: an empty reply
+  }
+  if (op == "add") {
+    const std::string target = text_arg(1);
+    try {
+      auto [carrier, port] = split_carrier_target(target);
+      connect_to(port, carrier.value_or(Carrier::tcp));
+      return Bottle{0, "Added connection from " + name_ + " to " + target + "\r\n"};
+    } catch (const std::exception& e) {
+      return Bottle{-1, "Cannot connect to " + target + ": " + e.what() + "\r\n"};
+    }
+  }
+  if (op == "del") {
+    const std::string target = text_arg(1);
+    const std::string port = split_carrier_target(target).second;
+    if (disconnect_from(port)) return Bottle{0, "Removed connection from " + name_ + " to " + target + "\r\n"};
+    return Bottle{-1, "Could not find an outgoing connection to " + target + "\r\n"};
+  }
+  return Bottle{-1, "Unknown admin command " + op + "\r\n"};
+}
+
+}  // namespace cgpip::yarp

@@ -62,6 +62,9 @@ cgpip_test_suite(fake_robot cgpip_fake_robot)
 cgpip_test_suite(robot_bridge cgpip_robot_bridge cgpip_fake_robot)
 add_dependencies(test_robot_bridge cgpip)  # the robot commands' tests run the binary
 
+# The layout of the source tree: dependency direction, public headers, citations.
+cgpip_test_suite(architecture)
+
 # The benchmarks behind RESULTS.md, run on tiny budgets and checked against recomputation (not timed).
 if(TARGET bench_segmentation AND TARGET bench_noise)
   cgpip_test_suite(bench cgpip_baselines cgpip_datasets nlohmann_json::nlohmann_json)

@@ -17,7 +17,7 @@ cv::Mat resized(const cv::Mat& image, const std::optional<cv::Size>& size, int i
   return out;
 }
 
-// Any non-zero value is foreground (spec "Fitness"), so a {0,1} mask or an anti-aliased one still works; the
+// Any non-zero value is foreground (CGP-IP.md "Fitness"), so a {0,1} mask or an anti-aliased one still works; the
 // warnings only point out that the file may not mean what the user thinks.
 cv::Mat binarise_mask(const fs::path& file, const cv::Mat& raw, std::vector<std::string>* warnings) {
   cv::Mat foreground;

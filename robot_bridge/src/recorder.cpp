@@ -17,7 +17,7 @@ bool Recorder::record(const std::string& folder, const std::string& eye, const c
   auto writer = writers_.find(root.string());
   if (writer == writers_.end()) {
     // No validation folder and no owned prefix: a session adds to what earlier sessions recorded.
-    writer = writers_.emplace(root.string(), DatasetWriter(root, {.kind = TargetKind::mask, .validation = false})).first;
+    writer = writers_.emplace(root.string(), DatasetWriter(root, {.kind = TargetKind::mask, .validation = false, .owned_prefix = ""})).first;
   }
   // Names sort in time order and never collide across runs of one session (the counter restarts, the time
   // does not).

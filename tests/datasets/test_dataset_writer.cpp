@@ -77,7 +77,7 @@ TEST_CASE("dataset writer: owned files from an earlier write go, nobody else's d
 TEST_CASE("dataset writer: image targets go to targets/ as 8 bit, and errors name the file") {
   test::TempDir tmp("writer");
   cv::Mat target(24, 32, CV_32FC1, cv::Scalar(128.0f));
-  DatasetWriter writer(tmp.path() / "filter", {.kind = TargetKind::image, .validation = false});
+  DatasetWriter writer(tmp.path() / "filter", {.kind = TargetKind::image, .validation = false, .owned_prefix = ""});
   writer.write(DatasetPart::train, "t", frame(5), target);
   const cv::Mat back = cv::imread((tmp.path() / "filter" / "targets" / "t.png").string(), cv::IMREAD_UNCHANGED);
   REQUIRE(back.type() == CV_8UC1);

@@ -75,7 +75,7 @@ bool wait_for(F done, std::chrono::milliseconds limit) {
 }
 
 // /test/cam/left: relays the simulator's left camera to one reverse reader, speaking the wire protocol itself
-// (spec 1b, 1c) so that it can misbehave as a faulty grabber or a bad network would: one malformed frame (an
+// (ROBOT-INTERFACES.md 1b, 1c) so that it can misbehave as a faulty grabber or a bad network would: one malformed frame (an
 // image header promising more pixels than follow), or a frame cut off in the middle with the connection.
 class Relay {
  public:

@@ -1,4 +1,4 @@
-// Bottle codec: the spec's example bytes (section 1d), the text form, and malformed input.
+// Bottle codec: the example bytes of ROBOT-INTERFACES.md 1d, the text form, and malformed input.
 #include <catch2/catch.hpp>
 
 #include <cstring>

@@ -1,4 +1,4 @@
-// Framing, handshakes and image headers: the spec's example bytes (1b, 1c, 1e) and every data
+// Framing, handshakes and image headers: the example bytes of ROBOT-INTERFACES.md 1b, 1c, 1e and every data
 // fixture of tests/data/yarp-3.7.2, decoded and re-encoded byte for byte.
 #include <catch2/catch.hpp>
 

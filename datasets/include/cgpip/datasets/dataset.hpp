@@ -1,5 +1,5 @@
 #pragma once
-// Image/mask folders -> training and validation samples (spec "Images and inputs" and "Fitness").
+// Image/mask folders -> training and validation samples (CGP-IP.md "Images and inputs" and "Fitness").
 //
 // Folder layout:
 //   <dir>/images/<stem>.<ext>          the input images

@@ -1,5 +1,5 @@
 #pragma once
-// The input planes a CGP-IP program reads (spec "Images and inputs").
+// The input planes a CGP-IP program reads (CGP-IP.md "Images and inputs").
 
 #include <opencv2/core.hpp>
 

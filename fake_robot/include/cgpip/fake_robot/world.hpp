@@ -1,16 +1,16 @@
 #pragma once
 // The simulator's RPC services, as plain objects that turn a request Bottle into MoBeE's or LEOGrasper's reply
 // Bottle (testable without sockets; the Simulator puts them behind ports):
-//   - World: MoBeE's /MoBeE/world (kailfrank/MoBeE worldRpcInterface.cpp, spec 2b). The replies are MoBeE's own
+//   - World: MoBeE's /MoBeE/world (kailfrank/MoBeE worldRpcInterface.cpp, ROBOT-INTERFACES.md 2b). The replies are MoBeE's own
 //     strings: `mk sph R X Y Z` -> "sph1"; `set`/`def`/`get`/`rm` first say "Object <name> found." (or
 //     "... not found." and nothing else), then "Set Cartesian position of object.", "Changed object type to
 //     'target'.", the 16 doubles of the 4x4 pose (column-major, QMatrix4x4::data()), "Removed object"; `ls` lists
 //     names; `clr` -> "Removed all world objects" and resets the counters; `help` -> [many] and the help lines;
 //     anything else -> "Unknown RPC command". An object is one token (`sph1`) or two (`sph 1`), as getName reads it.
-//   - Hand: /MoBeE/<part>/rpc of the right arm (controllerRpcInterface.cpp, spec 2c): `list` -> marker names,
+//   - Hand: /MoBeE/<part>/rpc of the right arm (controllerRpcInterface.cpp, ROBOT-INTERFACES.md 2c): `list` -> marker names,
 //     `get right_hand` -> x y z nx ny nz, `stpd THR` -> 1/0. The simulated hand moves at a fixed speed toward the
 //     world object defined as `tgt` (the first, if several), and back to its rest position when there is none.
-//   - Grasper: LEOGrasper's /<robot>/<part>/grasp (spec 2d): `pre`, `cls`, `opn` -> "OK", `help`, else
+//   - Grasper: LEOGrasper's /<robot>/<part>/grasp (ROBOT-INTERFACES.md 2d): `pre`, `cls`, `opn` -> "OK", `help`, else
 //     "Unknown Command. Type help for more information.".
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The parameter genes of one CGP-IP node, as the genotype stores them (spec "Genotype").
+// The parameter genes of one CGP-IP node, as the genotype stores them (CGP-IP.md "Genotype").
 // Functions receive the raw genes and sanitise them themselves (see ops.hpp), so a genome never
 // needs repairing and every node always yields a valid image.
 

@@ -1,5 +1,5 @@
 #pragma once
-// `cgpip bridge` as a library object (issue 5, section 3): evolved filters on the iCub's cameras, their blobs
+// `cgpip bridge` as a library object: evolved filters on the iCub's cameras, their blobs
 // published as icVision does, localised in 3D, placed in MoBeE's world model, and a grasp when the hand nears a
 // target.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The grasp reflex of thesis chapter 5 (spec 2c, 2d): while an object is the target, poll the hand marker
+// The grasp reflex of thesis chapter 5 (ROBOT-INTERFACES.md 2c, 2d): while an object is the target, poll the hand marker
 // (`get right_hand` on /MoBeE/right_arm/rpc, reply `x y z nx ny nz`); when the hand comes within `distance` of
 // the object, send `cls` to the grasper (/<robot>/right_arm/grasp) once. When the object stops being the target
 // (or release() is called) and the hand was closed, send `opn`. MoBeE moves the hand toward targets itself; the

@@ -1,5 +1,5 @@
 #pragma once
-// Blob pixels in both eyes plus the head and torso joints -> a 3D point in the root frame, two ways (issue 5):
+// Blob pixels in both eyes plus the head and torso joints -> a 3D point in the root frame, two ways:
 // learned (thesis 3.5: localise::Localiser, no model of the body) or geometric (stereo triangulation through the
 // calibrated head model). Both take the blob centroids, which is what the localiser's samples hold.
 

@@ -3,7 +3,7 @@
 // hand them a recording fake and the bridge a real connection. RpcLink is the real one, opened on first use
 // through the name server and reopened after a failure, because MoBeE or the grasper may be restarted while the
 // bridge runs. It speaks binary tcp with acks by default, as `yarp rpc` does: that exchange is in the captured
-// YARP 3.7.2 traffic (data/rpc_reply_tcp), so its bytes are checked against the real thing. text_ack (spec section
+// YARP 3.7.2 traffic (data/rpc_reply_tcp), so its bytes are checked against the real thing. text_ack (ROBOT-INTERFACES.md
 // 4: text sidesteps the 3.x/4.x float-tag split) is the choice for a YARP 4 robot.
 
 #include <functional>

@@ -1,5 +1,5 @@
 #pragma once
-// What the bridge tells MoBeE's world model (spec 2b) about what each filter sees. Per filter NAME, one object:
+// What the bridge tells MoBeE's world model (ROBOT-INTERFACES.md 2b) about what each filter sees. Per filter NAME, one object:
 //   unseen --first sight--> `mk sph R X Y Z`, keeps the name MoBeE returns (e.g. `sph1`), then `def NAME tgt`
 //            if the filter is configured as a target (new MoBeE objects are obstacles already);
 //   tracked --moves--> `set NAME X Y Z`, at most every min_interval and only when it moved more than min_move

@@ -1,6 +1,6 @@
 #pragma once
 // yarp::os::Bottle as a plain value: a list of int32, int64, float64, float32, vocab32, string, blob and
-// nested lists. Two forms, as on the wire (spec 1d):
+// nested lists. Two forms, as on the wire (ROBOT-INTERFACES.md 1d):
 //   - binary: LIST|sub, count, items; `sub` is the common tag when every item has the same non-list tag,
 //     and then items carry no tags. Float tags moved in YARP 4.0 (FLOAT64 10 -> 20, FLOAT32 128 -> 10),
 //     so the codec takes the peer's major version; 3 is the default because the robot runs 3.x.

@@ -1,5 +1,5 @@
 #pragma once
-// yarp::sig::Image on the wire (spec 1e): a 60-byte header that is also a Bottle prefix,
+// yarp::sig::Image on the wire (ROBOT-INTERFACES.md 1e): a 60-byte header that is also a Bottle prefix,
 //   (mat <code> (depth imgSize quantum width height) {blob of imgSize bytes})
 // followed by the pixel rows, each padded to `quantum` bytes. YARP's default quantum is 8, so a
 // 320-wide RGB image has no padding and a 321-wide one has 3 bytes per row.

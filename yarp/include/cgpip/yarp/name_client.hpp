@@ -1,5 +1,5 @@
 #pragma once
-// Client of the YARP name server (spec 1a), over its legacy text protocol: one TCP connection per
+// Client of the YARP name server (ROBOT-INTERFACES.md 1a), over its legacy text protocol: one TCP connection per
 // command, "NAME_SERVER <cmd>\n", and reply lines up to one starting with '*' ("*** end of message")
 // or '[' ("[ok]", which `announce` gets with no end line) or EOF (NameClient.cpp `send`).
 // The server is found from yarp.conf in $YARP_CONFIG_HOME, else $XDG_CONFIG_HOME/yarp, else

@@ -1,5 +1,5 @@
 #pragma once
-// YARP port connections over the tcp, fast_tcp, text and text_ack carriers (spec 1b, 1c, 1f):
+// YARP port connections over the tcp, fast_tcp, text and text_ack carriers (ROBOT-INTERFACES.md 1b, 1c, 1f):
 //   - OutputConnection: we connect to a remote port and send it Bottles or images ('D', acked on tcp),
 //     or make RPC calls ('d': the reply's raw bytes come back without an index, then the ack; on
 //     text_ack the reply is a text line, then "<ACK>").
@@ -85,7 +85,7 @@ class OutputConnection {
 // Reads a streaming port by connecting to it and reversing the connection (recipe ii).
 class StreamReader {
  public:
-  // `reader_name` without '/' (spec): the connection belongs to no port of ours.
+  // `reader_name` without '/' (ROBOT-INTERFACES.md 1b): the connection belongs to no port of ours.
   static StreamReader open(const Contact& source, const std::string& reader_name = "cgpip_reader",
                            ConnectOptions options = {Carrier::fast_tcp, YarpVersion::v3, Millis(5000)});
   static StreamReader open(NameClient& names, const std::string& port_name,

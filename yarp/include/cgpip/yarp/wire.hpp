@@ -1,5 +1,5 @@
 #pragma once
-// YARP connection framing (spec 1b, 1c), independent of sockets so fixtures can be decoded from memory:
+// YARP connection framing (ROBOT-INTERFACES.md 1b, 1c), independent of sockets so fixtures can be decoded from memory:
 //   - YarpInt(n) = 'Y' 'A' n(LE int32) 'R' 'P'; carrier magics are YarpInt(7777 + code), +128 with acks;
 //   - tcp/fast_tcp sender specifier: int32 strlen+1, name, NUL; the receiver answers YarpInt(its port);
 //     text/text_ack: "CONNECT "/"CONNACK " name CRLF, answered by "Welcome name\r\n";

@@ -29,7 +29,7 @@ void run(const ResultsArgs& a) {
     transport::DdsControlClient client(participant.get(), std::chrono::milliseconds(static_cast<long>(a.timeout * 1000)));
     result = client.result(a.job);
   }
-  if (result.record.state == "running")
+  if (result.record.state == JobState::running)
     std::cerr << "cgpip: job " << a.job << " is still running; these are the results so far\n";
   write_job_results(a.out, result, a.export_code, true);
   std::cout << "results: " << std::filesystem::absolute(a.out).string() << "\n";

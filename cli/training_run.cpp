@@ -283,7 +283,7 @@ void write_job_results(const std::filesystem::path& dir, const JobResult& job, b
   result.best.evaluations_at_best = job.best->evaluations;
   result.best.seconds_at_best = job.best->seconds;
   result.best.syncs = job.history.size();
-  result.best.stop_reason = job.progress.stop_reason.empty() ? job.record.state : job.progress.stop_reason;
+  result.best.stop_reason = job.progress.stop_reason.empty() ? std::string(to_string(job.record.state)) : job.progress.stop_reason;
   result.history = job.history;
   write_training_outputs(dir, dataset, settings, result);
 }

@@ -28,7 +28,7 @@ cgpip_test_suite(genome cgpip_genome)
 cgpip_test_suite(datasets cgpip_datasets)
 cgpip_test_suite(island cgpip_island cgpip_datasets)
 cgpip_test_suite(baselines cgpip_baselines cgpip_datasets)
-cgpip_test_suite(server cgpip_server cgpip_datasets)
+cgpip_test_suite(server cgpip_server cgpip_datasets SQLite::SQLite3)
 cgpip_test_suite(transport cgpip_transport cgpip_server)
 cgpip_test_suite(cli cgpip_datasets)
 

@@ -67,12 +67,12 @@ void check_dataset(const JobSettings& settings, const Dataset& dataset) {
 Cluster::Cluster(JobStore& store, ClusterOptions options) : store_(store), options_(std::move(options)) {
   std::lock_guard lock(mutex_);
   for (const JobRecord& r : store_.jobs()) {
-    if (r.state != "queued" && r.state != "running") continue;
+    if (has_ended(r.state)) continue;
     JobSettings settings;
     try {
       settings = job_settings_from_json(r.settings);
     } catch (const SettingsError& e) {
-      store_.set_state(r.id, "failed");
+      store_.set_state(r.id, JobState::failed);
       log("job " + std::to_string(r.id) + " cannot resume: " + e.what());
       continue;
     }
@@ -120,7 +120,7 @@ void Cluster::start_job_locked(std::int64_t id, const std::string& name, const J
     store_.record_best(id, {s.best, s.training.fitness, s.evaluations_at_best, s.seconds_at_best});
   });
   if (!gates_.count(id)) gates_.emplace(id, std::make_unique<Gate>(*this, id));
-  store_.set_state(id, "running");
+  store_.set_state(id, JobState::running);
   jobs_[id] = std::move(job);
   ++generation_;
   rebalance_locked();
@@ -158,13 +158,13 @@ void Cluster::save_locked(Job& job) {
   job.saved_syncs += rows.size();
 }
 
-void Cluster::finish_job_locked(Job& job, const std::string& state) {
+void Cluster::finish_job_locked(Job& job, JobState state) {
   save_locked(job);
   store_.set_state(job.id, state);
   const JobSnapshot s = job.coordinator->snapshot();
   ended_[job.id] = s;
   std::ostringstream line;
-  line << "job " << job.id << " (" << job.name << ") " << state << ": " << s.stop_reason << "; best fitness "
+  line << "job " << job.id << " (" << job.name << ") " << to_string(state) << ": " << s.stop_reason << "; best fitness "
        << s.training.fitness << " after " << s.evaluations << " evaluations";
   jobs_.erase(job.id);  // `job` dies here unless a sync still holds it
   ++generation_;
@@ -178,12 +178,12 @@ void Cluster::cancel(std::int64_t id, const std::string& reason) {
   if (it == jobs_.end()) {
     const auto record = store_.job(id);
     if (!record) throw ClusterError("no job " + std::to_string(id));
-    throw ClusterError("job " + std::to_string(id) + " is not running (" + record->state + ")");
+    throw ClusterError("job " + std::to_string(id) + " is not running (" + std::string(to_string(record->state)) + ")");
   }
   const std::shared_ptr<Job> job = it->second;
   job->coordinator->cancel(reason);
   job->coordinator->check_stop();
-  finish_job_locked(*job, "cancelled");
+  finish_job_locked(*job, JobState::cancelled);
 }
 
 void Cluster::tick() {
@@ -192,7 +192,7 @@ void Cluster::tick() {
   for (const auto& [id, job] : jobs_) jobs.push_back(job);
   for (const auto& job : jobs) {
     if (job->coordinator->check_stop())
-      finish_job_locked(*job, "done");
+      finish_job_locked(*job, JobState::done);
     else
       save_locked(*job);
   }
@@ -331,7 +331,7 @@ nlohmann::json Cluster::status(std::optional<std::int64_t> only) const {
   }
   nlohmann::json out = nlohmann::json::array();
   for (const JobRecord& r : records) {
-    nlohmann::json j = {{"id", r.id}, {"name", r.name}, {"state", r.state}, {"settings", r.settings}, {"shards", r.shards}};
+    nlohmann::json j = {{"id", r.id}, {"name", r.name}, {"state", to_string(r.state)}, {"settings", r.settings}, {"shards", r.shards}};
     const auto it = jobs_.find(r.id);
     JobProgress p = it != jobs_.end() ? progress_of(it->second->coordinator->snapshot(), it->second->settings.fitness)
                                       : store_.progress(r.id);

@@ -149,11 +149,15 @@ cv::Mat target8(const Sample& s, TargetKind kind) {
   return t;
 }
 
-JobRecord record_of(const Statement& q) {
+JobRecord record_of(const Statement& q, const std::filesystem::path& file) {
   JobRecord r;
   r.id = q.integer(0);
   r.name = q.text(1);
-  r.state = q.text(2);
+  try {
+    r.state = job_state_from_string(q.text(2));
+  } catch (const JobStateError& e) {
+    throw StoreError(file.string() + ": job " + std::to_string(r.id) + ": " + e.what());
+  }
   r.settings = nlohmann::json::parse(q.text(3), nullptr, false);
   r.shards = static_cast<std::size_t>(q.integer(4));
   return r;
@@ -205,7 +209,7 @@ std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json&
 std::vector<JobRecord> JobStore::jobs() const {
   Statement q(db_, file_, (std::string(kJobColumns) + " ORDER BY id").c_str());
   std::vector<JobRecord> out;
-  while (q.step()) out.push_back(record_of(q));
+  while (q.step()) out.push_back(record_of(q, file_));
   return out;
 }
 
@@ -213,12 +217,12 @@ std::optional<JobRecord> JobStore::job(std::int64_t id) const {
   Statement q(db_, file_, (std::string(kJobColumns) + " WHERE id = ?").c_str());
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
-  return record_of(q);
+  return record_of(q, file_);
 }
 
-void JobStore::set_state(std::int64_t id, const std::string& state) {
+void JobStore::set_state(std::int64_t id, JobState state) {
   Statement q(db_, file_, "UPDATE jobs SET state = ? WHERE id = ?");
-  q.bind(1, state).bind(2, id);
+  q.bind(1, std::string(to_string(state))).bind(2, id);
   q.step();
   if (sqlite3_changes(db_) != 1) throw StoreError(file_.string() + ": no job " + std::to_string(id));
 }

@@ -87,7 +87,7 @@ TEST_CASE("islands are split fairly over the running jobs, and a cancelled job f
 
   cluster.cancel(a);
   CHECK(islands_per_job(cluster) == std::map<std::int64_t, int>{{b, 6}});
-  CHECK(store.job(a)->state == "cancelled");
+  CHECK(store.job(a)->state == JobState::cancelled);
   CHECK_THROWS_WITH(cluster.cancel(a), Catch::Contains("not running (cancelled)"));
   CHECK_THROWS_WITH(cluster.cancel(99), Catch::Contains("no job 99"));
   // An island still holding the cancelled job's coordinator is told to stop.
@@ -132,8 +132,8 @@ TEST_CASE("two jobs run side by side to their budgets; a restarted cluster resum
     a = cluster.submit("a", small_job(600), small_dataset(0));
     b = cluster.submit("b", small_job(1000000), small_dataset(5));
     run_islands(cluster, 3, [&] { return !cluster.is_running(a); });
-    CHECK(store.job(a)->state == "done");
-    CHECK(store.job(b)->state == "running");
+    CHECK(store.job(a)->state == JobState::done);
+    CHECK(store.job(b)->state == JobState::running);
     const JobProgress p = store.progress(a);
     CHECK(p.evaluations >= 600);
     CHECK(p.stop_reason == "evaluation budget spent");

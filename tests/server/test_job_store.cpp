@@ -2,6 +2,8 @@
 
 #include <fstream>
 
+#include <sqlite3.h>
+
 #include "../island/synthetic.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/server/job_store.hpp"
@@ -43,7 +45,7 @@ TEST_CASE("a job and its shards survive closing and reopening the database, pixe
   const auto job = store.job(id);
   REQUIRE(job);
   CHECK(job->name == "blue cup");
-  CHECK(job->state == "queued");
+  CHECK(job->state == JobState::queued);
   CHECK(job->settings["max_evaluations"] == 20000);
   CHECK(job->shards == 5);
   const Dataset back = store.load_dataset(id);
@@ -55,9 +57,9 @@ TEST_CASE("a job and its shards survive closing and reopening the database, pixe
     CHECK(same(back.train[i].target, d.train[i].target));
     for (int k = 0; k < kColourPlanes; ++k) CHECK(same(back.train[i].planes[static_cast<std::size_t>(k)], d.train[i].planes[static_cast<std::size_t>(k)]));
   }
-  store.set_state(id, "running");
-  CHECK(store.job(id)->state == "running");
-  CHECK_THROWS_AS(store.set_state(id + 1, "running"), StoreError);
+  store.set_state(id, JobState::running);
+  CHECK(store.job(id)->state == JobState::running);
+  CHECK_THROWS_AS(store.set_state(id + 1, JobState::running), StoreError);
   CHECK_FALSE(store.job(id + 1));
 }
 
@@ -93,4 +95,23 @@ TEST_CASE("a file that is not a database is refused with its name") {
   } catch (const StoreError& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains("not-a-db.db"));
   }
+}
+
+TEST_CASE("a job whose stored state is no job state is refused with the file, the job and the text") {
+  TempDir tmp("store_state");
+  const auto file = tmp.path() / "jobs.db";
+  std::int64_t id = 0;
+  {
+    JobStore store(file);
+    id = store.create_job("j", nlohmann::json::object(), demo_dataset(1, 0));
+  }
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(file.string().c_str(), &db) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(db, "UPDATE jobs SET state = 'paused'", nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+  JobStore store(file);
+  CHECK_THROWS_MATCHES(store.job(id), StoreError,
+                       Catch::Message(file.string() + ": job " + std::to_string(id) +
+                                      ": unknown job state 'paused' (expected queued, running, done, cancelled or failed)"));
+  CHECK_THROWS_AS(store.jobs(), StoreError);
 }

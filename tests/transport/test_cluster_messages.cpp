@@ -42,7 +42,7 @@ ControlRequest received(ControlRequest sent) {
 JobResult some_result() {
   Rng rng(4);
   JobResult r;
-  r.record = {9, "cells", "done", to_json(JobSettings{}), 3};
+  r.record = {9, "cells", JobState::done, to_json(JobSettings{}), 3};
   r.settings.graph_length = 20;
   r.progress = {400, 1.5, 2, "max evaluations", 0.8, 0.6};
   r.best = StoredBest{random_genome(20, 7, rng), 0.1875, 320, 1.25};
@@ -127,7 +127,7 @@ TEST_CASE("a job result survives the result reply") {
   const JobResult back = result_of(from_message(m, kMaxResultBodyBytes));
   CHECK(back.record.id == 9);
   CHECK(back.record.name == "cells");
-  CHECK(back.record.state == "done");
+  CHECK(back.record.state == JobState::done);
   CHECK(back.record.shards == 3);
   CHECK(back.settings.graph_length == 20);
   CHECK(back.progress.evaluations == 400);
@@ -352,6 +352,11 @@ TEST_CASE("malformed cluster messages are refused with the field named") {
     r = good;
     r.body["progress"].erase("seconds");
     CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.progress.seconds: missing"));
+    r = good;
+    r.body["record"]["state"] = "paused";
+    CHECK_THROWS_WITH(through(r), Catch::Equals("body.record.state: not a job state (queued, running, done, cancelled or failed)"));
+    r.body["record"]["state"] = std::string(17, 'x');
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.record.state: longer than 16 bytes"));
     r = good;
     r.body["pad"] = std::string(kMaxJsonBytes, 'x');
     CHECK_THROWS_WITH(through(r, kMaxJsonBytes), Catch::StartsWith("body: longer than"));

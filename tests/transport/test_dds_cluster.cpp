@@ -51,7 +51,7 @@ TEST_CASE("a job submitted over DDS runs on a remote island pool and its result 
   const JobResult result = control.result(job);
   const JobResult truth = server.cluster.result(job);
   CHECK(result.record.id == job);
-  CHECK(result.record.state == "done");
+  CHECK(result.record.state == JobState::done);
   REQUIRE(result.best);
   REQUIRE(truth.best);
   CHECK(result.best->fitness == truth.best->fitness);

@@ -166,6 +166,16 @@ std::string name_at(const nlohmann::json& object, const char* key, const std::st
   return name_of(s.c_str(), where + "." + key);
 }
 
+// The text is not repeated: what a forger sent has no place in a log line.
+JobState state_at(const nlohmann::json& object, const char* key, const std::string& where) {
+  const std::string text = text_at(object, key, where, 16);
+  try {
+    return job_state_from_string(text);
+  } catch (const JobStateError&) {
+    fail(where + "." + key, "not a job state (queued, running, done, cancelled or failed)");
+  }
+}
+
 ControlCommand command_of(const std::string& s) {
   for (const ControlCommand c : {ControlCommand::submit, ControlCommand::status, ControlCommand::cancel, ControlCommand::result})
     if (s == to_string(c)) return c;
@@ -424,7 +434,7 @@ nlohmann::json result_body(const JobResult& r) {
   if (r.best)
     best = {{"genome", genome_to_json(r.best->genome).dump()}, {"fitness", r.best->fitness},
             {"evaluations", r.best->evaluations}, {"seconds", r.best->seconds}};
-  return {{"record", {{"id", r.record.id}, {"name", r.record.name}, {"state", r.record.state},
+  return {{"record", {{"id", r.record.id}, {"name", r.record.name}, {"state", to_string(r.record.state)},
                       {"settings", r.record.settings}, {"shards", r.record.shards}}},
           {"settings", to_json(r.settings)},
           {"kind", to_string(r.dataset.kind)},
@@ -442,7 +452,7 @@ JobResult result_of(const ControlReply& reply) {
   const nlohmann::json& record = member(body, "record", "body");
   r.record.id = id_at(record, "id", "body.record");
   r.record.name = name_at(record, "name", "body.record");
-  r.record.state = text_at(record, "state", "body.record", 16);
+  r.record.state = state_at(record, "state", "body.record");
   r.record.settings = member(record, "settings", "body.record");
   r.record.shards = count_at(record, "shards", "body.record");
   r.settings = settings_of(member(body, "settings", "body"), "body.settings");

@@ -94,7 +94,7 @@ class Cluster : public JobSource {
   std::shared_ptr<Job> running(std::int64_t id) const;
   void start_job_locked(std::int64_t id, const std::string& name, const JobSettings& settings, Dataset dataset,
                         const std::optional<StoredBest>& resume_best, const JobProgress& progress);
-  void finish_job_locked(Job& job, const std::string& state);
+  void finish_job_locked(Job& job, JobState state);
   void save_locked(Job& job);
   void rebalance_locked();
   void log(const std::string& line) const;

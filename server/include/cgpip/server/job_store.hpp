@@ -15,6 +15,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/genome.hpp"
+#include "cgpip/server/job_state.hpp"
 #include "cgpip/server/sync_record.hpp"
 
 struct sqlite3;
@@ -29,7 +30,7 @@ class StoreError : public std::runtime_error {
 struct JobRecord {
   std::int64_t id = 0;
   std::string name;
-  std::string state;  // "queued", "running", "done", "cancelled"
+  JobState state = JobState::queued;
   nlohmann::json settings;
   std::size_t shards = 0;
 };
@@ -71,7 +72,7 @@ class JobStore {
   std::int64_t create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset);
   std::vector<JobRecord> jobs() const;
   std::optional<JobRecord> job(std::int64_t id) const;
-  void set_state(std::int64_t id, const std::string& state);
+  void set_state(std::int64_t id, JobState state);
 
   // The job's images rebuilt from its shards: frames, 7 planes and targets, as load_dataset gives them.
   Dataset load_dataset(std::int64_t id) const;

@@ -1,10 +1,12 @@
 // `cgpip status`, `cgpip wait` and `cgpip cancel`: a job's state, as the server reports it.
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <thread>
 
+#include "cgpip/transport/cluster_messages.hpp"
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
@@ -25,32 +27,33 @@ std::chrono::milliseconds timeout_of(const JobStateArgs& a) {
   return std::chrono::milliseconds(static_cast<long>(a.timeout * 1000));
 }
 
-std::string number(const nlohmann::json& v, int precision) {
-  if (!v.is_number()) return "-";
+// "-" for what is not known: no best yet, or a score without validation images (NaN).
+std::string number(std::optional<double> v, int precision) {
+  if (!v || !std::isfinite(*v)) return "-";
   std::ostringstream o;
-  o << std::fixed << std::setprecision(precision) << v.get<double>();
+  o << std::fixed << std::setprecision(precision) << *v;
   return o.str();
 }
 
-void print_table(const nlohmann::json& jobs) {
+void print_table(const std::vector<JobStatus>& jobs) {
   std::cout << std::left << std::setw(5) << "ID" << std::setw(22) << "NAME" << std::setw(11) << "STATE" << std::right
             << std::setw(11) << "EVALS" << std::setw(9) << "BEST" << std::setw(8) << "TRAIN" << std::setw(8) << "VAL"
             << std::setw(9) << "ISLANDS" << std::setw(9) << "SECONDS" << "  REASON\n";
-  for (const auto& j : jobs) {
-    std::cout << std::left << std::setw(5) << j.value("id", 0) << std::setw(22) << j.value("name", "").substr(0, 21)
-              << std::setw(11) << j.value("state", "") << std::right << std::setw(11) << j.value("evaluations", 0)
-              << std::setw(9) << number(j["best_fitness"], 4) << std::setw(8) << number(j["training_score"], 3)
-              << std::setw(8) << number(j["validation_score"], 3) << std::setw(9) << j["islands"].size() << std::setw(9)
-              << number(j["seconds"], 0) << "  " << j.value("stop_reason", "") << "\n";
+  for (const JobStatus& j : jobs) {
+    std::cout << std::left << std::setw(5) << j.id << std::setw(22) << j.name.substr(0, 21) << std::setw(11)
+              << to_string(j.state) << std::right << std::setw(11) << j.evaluations << std::setw(9)
+              << number(j.best_fitness, 4) << std::setw(8) << number(j.training_score, 3) << std::setw(8)
+              << number(j.validation_score, 3) << std::setw(9) << j.islands.size() << std::setw(9)
+              << number(j.seconds, 0) << "  " << j.stop_reason << "\n";
   }
 }
 
 void status(const JobStateArgs& a) {
   DdsParticipant participant(a.dds);
   transport::DdsControlClient client(participant.get(), timeout_of(a));
-  const nlohmann::json jobs = client.status(a.job);
+  const std::vector<JobStatus> jobs = client.status(a.job);
   if (a.json)
-    std::cout << jobs.dump(2) << "\n";
+    std::cout << transport::status_body(jobs).dump(2) << "\n";
   else
     print_table(jobs);
 }
@@ -64,18 +67,17 @@ void wait(const JobStateArgs& a) {
   bool away = false;
   while (!stop) {
     try {
-      const nlohmann::json job = client.status(a.job).at(0);
+      const JobStatus job = client.status(a.job).at(0);
       away = false;
-      const std::string state = job.value("state", "");
       std::ostringstream line;
-      line << "job " << *a.job << " " << state << ": " << job.value("evaluations", 0) << " evaluations, best "
-           << number(job["best_fitness"], 4) << ", validation " << number(job["validation_score"], 3) << ", "
-           << job["islands"].size() << " islands";
+      line << "job " << *a.job << " " << to_string(job.state) << ": " << job.evaluations << " evaluations, best "
+           << number(job.best_fitness, 4) << ", validation " << number(job.validation_score, 3) << ", "
+           << job.islands.size() << " islands";
       if (line.str() != last) std::cerr << "cgpip: " << line.str() << "\n";
       last = line.str();
-      if (state != "running" && state != "queued") {
-        std::cout << state << "\n";
-        if (state != "done") throw ExitStatus{3};
+      if (has_ended(job.state)) {
+        std::cout << to_string(job.state) << "\n";
+        if (job.state != JobState::done) throw ExitStatus{3};
         return;
       }
     } catch (const transport::ControlError& e) {

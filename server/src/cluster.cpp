@@ -319,7 +319,7 @@ std::optional<JobSnapshot> Cluster::snapshot(std::int64_t id) const {
   return it->second;
 }
 
-nlohmann::json Cluster::status(std::optional<std::int64_t> only) const {
+std::vector<JobStatus> Cluster::status(std::optional<std::int64_t> only) const {
   std::lock_guard lock(mutex_);
   std::vector<JobRecord> records;
   if (only) {
@@ -329,24 +329,27 @@ nlohmann::json Cluster::status(std::optional<std::int64_t> only) const {
   } else {
     records = store_.jobs();
   }
-  nlohmann::json out = nlohmann::json::array();
-  for (const JobRecord& r : records) {
-    nlohmann::json j = {{"id", r.id}, {"name", r.name}, {"state", to_string(r.state)}, {"settings", r.settings}, {"shards", r.shards}};
+  std::vector<JobStatus> out;
+  out.reserve(records.size());
+  for (JobRecord& r : records) {
+    JobStatus j;
+    j.id = r.id;
+    j.name = std::move(r.name);
+    j.state = r.state;
+    j.settings = std::move(r.settings);
+    j.shards = r.shards;
     const auto it = jobs_.find(r.id);
     JobProgress p = it != jobs_.end() ? progress_of(it->second->coordinator->snapshot(), it->second->settings.fitness)
                                       : store_.progress(r.id);
-    const std::optional<StoredBest> best = store_.best(r.id);
-    j["evaluations"] = p.evaluations;
-    j["seconds"] = p.seconds;
-    j["best_fitness"] = best ? nlohmann::json(best->fitness) : nlohmann::json(nullptr);
-    j["training_score"] = p.training_score;
-    j["validation_score"] = p.validation_score;
-    j["rejected_claims"] = p.rejected_claims;
-    j["stop_reason"] = p.stop_reason;
-    nlohmann::json islands = nlohmann::json::array();
+    if (const std::optional<StoredBest> best = store_.best(r.id)) j.best_fitness = best->fitness;
+    j.evaluations = p.evaluations;
+    j.seconds = p.seconds;
+    j.training_score = p.training_score;
+    j.validation_score = p.validation_score;
+    j.rejected_claims = p.rejected_claims;
+    j.stop_reason = std::move(p.stop_reason);
     for (const auto& [name, island] : islands_)
-      if (island.job == r.id) islands.push_back(name);
-    j["islands"] = islands;
+      if (island.job == r.id) j.islands.push_back(name);
     out.push_back(std::move(j));
   }
   return out;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <set>
 #include <thread>
 
 #include "cgpip/genome/genome.hpp"
@@ -118,7 +119,7 @@ TEST_CASE("an island silent for longer than the timeout is taken for dead and it
   const auto a = cluster.assignments();
   CHECK(a.count("quiet") == 0);
   CHECK(a.at("talker") == job);
-  CHECK(cluster.status(job)[0]["state"] == "running");
+  CHECK(cluster.status(job).at(0).state == JobState::running);
 }
 
 TEST_CASE("two jobs run side by side to their budgets; a restarted cluster resumes from the stored state") {
@@ -216,4 +217,51 @@ TEST_CASE("job settings survive JSON, and bad settings name their field") {
   CHECK_THROWS_WITH(job_settings_from_json({{"sync_interval", -3}}), Catch::Contains("sync_interval"));
   CHECK_THROWS_WITH(job_settings_from_json({{"target_fitness", -1.0}}), Catch::Contains("target_fitness"));
   CHECK_THROWS_WITH(job_settings_from_json(nlohmann::json::array()), Catch::Contains("object"));
+}
+
+TEST_CASE("the status of a job says its state, counters, best and islands as the store and cluster know them") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  const std::int64_t a = cluster.submit("a", small_job(0), small_dataset());
+  for (const char* island : {"x-1", "x-0"}) cluster.report({island, 0, 0, 1.0});
+  const std::int64_t b = cluster.submit("b", small_job(0), small_dataset(7));
+
+  const std::vector<JobStatus> all = cluster.status();
+  REQUIRE(all.size() == 2);
+  CHECK(all[0].id == a);
+  CHECK(all[1].id == b);
+  const JobStatus s = cluster.status(a).at(0);
+  CHECK(s.id == a);
+  CHECK(s.name == "a");
+  CHECK(s.state == JobState::running);
+  CHECK(s.settings == to_json(small_job(0)));
+  CHECK(s.shards == 5);
+  CHECK(s.evaluations == 0);
+  CHECK_FALSE(s.best_fitness);
+  CHECK(s.rejected_claims == 0);
+  // One island each; the ids are those the islands reported.
+  REQUIRE(s.islands.size() == 1);
+  REQUIRE(all[1].islands.size() == 1);
+  CHECK(std::set<std::string>{s.islands[0], all[1].islands[0]} == std::set<std::string>{"x-0", "x-1"});
+
+  // A false claim is counted; an honest one becomes the best, with its fitness in the status.
+  Rng rng(3);
+  Coordinator& sync = cluster.coordinator(s.islands[0], a);
+  sync.sync({s.islands[0], random_genome(20, 7, rng), 0.0, 40});
+  sync.sync({s.islands[0], random_genome(20, 7, rng), 10.0, 80});  // no fitness is above 10
+  const JobStatus after = cluster.status(a).at(0);
+  CHECK(after.rejected_claims == 1);
+  CHECK(after.evaluations == 120);
+  REQUIRE(after.best_fitness);
+  CHECK(*after.best_fitness == store.best(a)->fitness);
+  CHECK(*after.best_fitness == cluster.snapshot(a)->training.fitness);
+
+  cluster.cancel(a);
+  const JobStatus over = cluster.status(a).at(0);
+  CHECK(over.state == JobState::cancelled);
+  CHECK(over.stop_reason == "cancelled");
+  CHECK(over.islands.empty());
+  CHECK(cluster.status(b).at(0).islands.size() == 2);
+  CHECK_THROWS_WITH(cluster.status(99), Catch::Contains("no job 99"));
 }

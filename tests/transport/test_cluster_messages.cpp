@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
+#include <functional>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -51,7 +53,118 @@ JobResult some_result() {
   return r;
 }
 
+std::vector<JobStatus> some_status() {
+  JobStatus a;
+  a.id = 3;
+  a.name = "cells";
+  a.state = JobState::running;
+  a.settings = to_json(JobSettings{});
+  a.shards = 5;
+  a.evaluations = 1240;
+  a.seconds = 12.75;
+  a.best_fitness = 0.1875;
+  a.training_score = 0.8125;
+  a.validation_score = std::nan("");  // no validation images
+  a.rejected_claims = 2;
+  a.islands = {"host-a/0", "host-b/3"};
+  JobStatus b;
+  b.id = 4;
+  b.name = "cups";
+  b.state = JobState::failed;
+  b.settings = {{"graph_length", 0}};  // what made it fail
+  b.stop_reason = "evaluation budget spent";
+  return {a, b};
+}
+
+std::vector<JobStatus> status_through(const nlohmann::json& body) {
+  ControlReply reply{"ctl-1", 2, true, "", body, {}};
+  WireText text;
+  cgpip_msg_ControlReply m;
+  to_message(reply, text, m);
+  return status_of(from_message(m).body);
+}
+
 }  // namespace
+
+TEST_CASE("job status survives the status reply, and its JSON is what `cgpip status --json` always printed") {
+  const std::vector<JobStatus> sent = some_status();
+  const nlohmann::json body = status_body(sent);
+  // Scripts read these keys and values; the text is pinned here so that they keep working.
+  CHECK(body.dump() ==
+        R"([{"best_fitness":0.1875,"evaluations":1240,"id":3,"islands":["host-a/0","host-b/3"],"name":"cells",)"
+        R"("rejected_claims":2,"seconds":12.75,"settings":)" + to_json(JobSettings{}).dump() +
+        R"(,"shards":5,"state":"running","stop_reason":"","training_score":0.8125,"validation_score":null},)"
+        R"({"best_fitness":null,"evaluations":0,"id":4,"islands":[],"name":"cups","rejected_claims":0,"seconds":0.0,)"
+        R"("settings":{"graph_length":0},"shards":0,"state":"failed","stop_reason":"evaluation budget spent",)"
+        R"("training_score":0.0,"validation_score":0.0}])");
+  const std::vector<JobStatus> back = status_through(body);
+  REQUIRE(back.size() == 2);
+  CHECK(back[0].id == 3);
+  CHECK(back[0].name == "cells");
+  CHECK(back[0].state == JobState::running);
+  CHECK(back[0].settings == sent[0].settings);
+  CHECK(back[0].shards == 5);
+  CHECK(back[0].evaluations == 1240);
+  CHECK(back[0].seconds == 12.75);
+  CHECK(back[0].best_fitness == 0.1875);
+  CHECK(back[0].training_score == 0.8125);
+  CHECK(std::isnan(back[0].validation_score));
+  CHECK(back[0].rejected_claims == 2);
+  CHECK(back[0].islands == sent[0].islands);
+  CHECK(back[1].state == JobState::failed);
+  CHECK_FALSE(back[1].best_fitness);
+  CHECK(back[1].stop_reason == "evaluation budget spent");
+  CHECK(back[1].islands.empty());
+  CHECK(status_body(back).dump() == body.dump());  // as text: NaN is null there, and NaN != NaN
+  CHECK(status_through(nlohmann::json::array()).empty());
+}
+
+TEST_CASE("a malformed status reply is refused with the field named and nothing of what it held") {
+  // As received: parsed from text, where a NaN score is null.
+  const nlohmann::json good = nlohmann::json::parse(status_body(some_status()).dump());
+  const std::string secret = "FORGED-7f3a";  // must never reach an error message
+  auto refusal = [&](const std::function<void(nlohmann::json&)>& spoil) {
+    nlohmann::json body = good;
+    spoil(body);
+    try {
+      status_of(body);
+    } catch (const MessageError& e) {
+      CHECK_THAT(std::string(e.what()), !Catch::Contains(secret));
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(refusal([&](auto& b) { b = {{"jobs", secret}}; }) == "body: not an array");
+  CHECK(refusal([&](auto& b) { b[1] = secret; }) == "body[1]: not an object");
+  CHECK(refusal([&](auto& b) { b[0].erase("id"); }) == "body[0].id: missing");
+  CHECK(refusal([&](auto& b) { b[0]["id"] = 0; }) == "body[0].id: not a job id");
+  CHECK(refusal([&](auto& b) { b[1]["id"] = 3; }) == "body[1].id: job 3 appears twice");
+  CHECK(refusal([&](auto& b) { b[0]["name"] = secret + "/x"; }) == "body[0].name: contains a path separator or a control character");
+  CHECK(refusal([&](auto& b) { b[0]["name"] = std::string(kMaxNameBytes + 1, 'n'); }) ==
+        "body[0].name: longer than " + std::to_string(kMaxNameBytes) + " bytes");
+  CHECK(refusal([&](auto& b) { b[0]["state"] = "paused"; }) ==
+        "body[0].state: not a job state (queued, running, done, cancelled or failed)");
+  CHECK(refusal([&](auto& b) { b[0]["state"] = 1; }) == "body[0].state: not a string");
+  CHECK(refusal([&](auto& b) { b[0]["settings"] = secret; }) == "body[0].settings: not an object");
+  CHECK(refusal([&](auto& b) { b[0]["shards"] = kMaxShards + 1; }) == "body[0].shards: more than 1000");
+  CHECK(refusal([&](auto& b) { b[0]["shards"] = -1; }) == "body[0].shards: not a count");
+  CHECK(refusal([&](auto& b) { b[0]["evaluations"] = 1.5; }) == "body[0].evaluations: not a count");
+  CHECK(refusal([&](auto& b) { b[0]["seconds"] = secret; }) == "body[0].seconds: not a finite number");
+  CHECK(refusal([&](auto& b) { b[0]["seconds"] = -1.0; }) == "body[0].seconds: negative");
+  CHECK(refusal([&](auto& b) { b[0]["best_fitness"] = -0.5; }) == "body[0].best_fitness: negative");
+  CHECK(refusal([&](auto& b) { b[0]["best_fitness"] = "0.5"; }) == "body[0].best_fitness: not a finite number");
+  CHECK(refusal([&](auto& b) { b[1].erase("training_score"); }) == "body[1].training_score: missing");
+  CHECK(refusal([&](auto& b) { b[1]["validation_score"] = true; }) == "body[1].validation_score: not a finite number");
+  CHECK(refusal([&](auto& b) { b[0]["rejected_claims"] = -2; }) == "body[0].rejected_claims: not a count");
+  CHECK(refusal([&](auto& b) { b[0]["stop_reason"] = std::string(kMaxNameBytes + 1, 'r'); }) ==
+        "body[0].stop_reason: longer than " + std::to_string(kMaxNameBytes) + " bytes");
+  CHECK(refusal([&](auto& b) { b[0]["islands"] = secret; }) == "body[0].islands: not an array");
+  CHECK(refusal([&](auto& b) { b[0]["islands"][1] = 7; }) == "body[0].islands[1]: not a string");
+  CHECK(refusal([&](auto& b) { b[0]["islands"][1] = ""; }) == "body[0].islands[1]: empty");
+  CHECK(refusal([&](auto& b) { b[0]["islands"][0] = std::string(kMaxIdBytes + 1, 'i'); }) ==
+        "body[0].islands[0]: longer than " + std::to_string(kMaxIdBytes) + " bytes");
+  CHECK(refusal([](auto&) {}) == "accepted");
+}
 
 TEST_CASE("job, shard, assignment and heartbeat messages round-trip") {
   JobNotice job{12, "cells", true, JobSettings{}, TargetKind::image, 3};

@@ -14,11 +14,11 @@ using namespace cgpip::transport;
 
 namespace {
 
-std::string state_of(DdsControlClient& control, std::int64_t job) {
-  const nlohmann::json status = control.status(job);
-  REQUIRE(status.is_array());
+JobState state_of(DdsControlClient& control, std::int64_t job) {
+  const std::vector<JobStatus> status = control.status(job);
   REQUIRE(status.size() == 1);
-  return status[0]["state"].get<std::string>();
+  CHECK(status[0].id == job);
+  return status[0].state;
 }
 
 }  // namespace
@@ -33,7 +33,7 @@ TEST_CASE("a job submitted over DDS runs on a remote island pool and its result 
   const Dataset dataset = small_dataset();
   const std::int64_t job = control.submit("demo", small_job(), dataset);
   CHECK(job > 0);
-  CHECK(state_of(control, job) == "running");
+  CHECK(state_of(control, job) == JobState::running);
 
   std::optional<DdsJobSource> source(std::in_place, dds.participant(id), std::chrono::seconds(2));
   IslandPoolSettings pool;
@@ -42,11 +42,11 @@ TEST_CASE("a job submitted over DDS runs on a remote island pool and its result 
   std::atomic<bool> stop{false};
   auto islands = std::async(std::launch::async, [&] { return run_island_pool(*source, pool, stop); });
 
-  CHECK(eventually([&] { return state_of(control, job) != "running"; }, std::chrono::seconds(30)));
+  CHECK(eventually([&] { return state_of(control, job) != JobState::running; }, std::chrono::seconds(30)));
   stop = true;
   const IslandPoolReport report = islands.get();
   CHECK(report.evaluations() >= 400);
-  CHECK(state_of(control, job) == "done");
+  CHECK(state_of(control, job) == JobState::done);
 
   const JobResult result = control.result(job);
   const JobResult truth = server.cluster.result(job);
@@ -94,7 +94,7 @@ TEST_CASE("the control client names the domain when no server answers, and repor
   CHECK_THROWS_WITH(control.submit("x", mae, small_dataset()), Catch::Contains("mcc needs masks"));
   const std::int64_t job = control.submit("y", small_job(0), small_dataset());
   control.cancel(job);
-  CHECK(control.status(job)[0]["state"] == "cancelled");
+  CHECK(state_of(control, job) == JobState::cancelled);
   CHECK(server.server.counters().controls_rejected == 0);
 }
 

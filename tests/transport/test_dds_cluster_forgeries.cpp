@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
+#include <future>
 #include <limits>
+#include <optional>
 
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
@@ -159,7 +161,7 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
 
   // And the server still serves an honest client.
   DdsControlClient control(dds.participant(id), std::chrono::seconds(5));
-  CHECK(control.status(job)[0]["state"] == "running");
+  CHECK(control.status(job).at(0).state == JobState::running);
 }
 
 TEST_CASE("an island process drops forged jobs and images and keeps its islands idle") {
@@ -204,4 +206,59 @@ TEST_CASE("an island process drops forged jobs and images and keeps its islands 
   CHECK(eventually([&] { return source.counters().messages_rejected == 2; }));
   CHECK_FALSE(source.assigned("i-0"));
   CHECK_FALSE(source.assigned("i-1"));
+}
+
+TEST_CASE("the control client refuses a status reply that is malformed, or not of the job it asked for") {
+  const dds_domainid_t id = 48;
+  DdsDomain dds(id);
+  // A forged server: it reads the requests and answers each with the body it is given.
+  const dds_entity_t forger = dds.participant(id);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t requests = dds_create_reader(
+      forger, dds_create_topic(forger, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  Forger replies(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic);
+  DdsControlClient control(dds.participant(id), std::chrono::seconds(5));
+  REQUIRE(control.wait_for_server(std::chrono::seconds(5)));
+  REQUIRE(replies.matched());
+
+  auto answered = [&](std::optional<std::int64_t> job, const nlohmann::json& body) {
+    auto asked = std::async(std::launch::async, [&] { return control.status(job); });
+    std::optional<ControlReply> reply;
+    REQUIRE(eventually([&] {
+      void* samples[1] = {};
+      dds_sample_info_t info;
+      const dds_return_t n = dds_take(requests, samples, &info, 1, 1);
+      if (n <= 0) return false;
+      const auto& m = *static_cast<const cgpip_msg_ControlRequest*>(samples[0]);
+      if (info.valid_data) reply = ControlReply{m.client, m.seq, true, "", body, {}};
+      dds_return_loan(requests, samples, n);
+      return reply.has_value();
+    }));
+    WireText text;
+    cgpip_msg_ControlReply out;
+    to_message(*reply, text, out);
+    replies.send(out);
+    return asked.get();
+  };
+  JobStatus seven;
+  seven.id = 7;
+  seven.name = "seven";
+  JobStatus eight = seven;
+  eight.id = 8;
+
+  const std::vector<JobStatus> fine = answered(7, status_body({seven}));
+  REQUIRE(fine.size() == 1);
+  CHECK(fine[0].name == "seven");
+  CHECK_THROWS_WITH(answered(7, status_body({eight})),
+                    "the server's reply is malformed: body: not the status of job 7 alone");
+  CHECK_THROWS_WITH(answered(7, status_body({seven, eight})),
+                    "the server's reply is malformed: body: not the status of job 7 alone");
+  CHECK_THROWS_WITH(answered(7, nlohmann::json::array()),
+                    "the server's reply is malformed: body: not the status of job 7 alone");
+  nlohmann::json broken = status_body({seven});
+  broken[0].erase("islands");
+  CHECK_THROWS_WITH(answered(7, broken), "the server's reply is malformed: body[0].islands: missing");
+  CHECK(answered(std::nullopt, status_body({seven, eight})).size() == 2);  // every job: any number of them
 }

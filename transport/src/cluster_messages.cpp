@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -422,6 +423,70 @@ SubmitRequest submit_of(const ControlRequest& request) {
   const TargetKind kind = kind_of(text_at(request.body, "kind", "body", 16), "body.kind");
   s.dataset = decode_dataset(request.shards, kind, s.name);
   return s;
+}
+
+nlohmann::json status_body(const std::vector<JobStatus>& jobs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const JobStatus& j : jobs)
+    out.push_back({{"id", j.id},
+                   {"name", j.name},
+                   {"state", to_string(j.state)},
+                   {"settings", j.settings},
+                   {"shards", j.shards},
+                   {"evaluations", j.evaluations},
+                   {"seconds", j.seconds},
+                   {"best_fitness", j.best_fitness ? nlohmann::json(*j.best_fitness) : nlohmann::json(nullptr)},
+                   {"training_score", j.training_score},
+                   {"validation_score", j.validation_score},
+                   {"rejected_claims", j.rejected_claims},
+                   {"stop_reason", j.stop_reason},
+                   {"islands", j.islands}});
+  return out;
+}
+
+std::vector<JobStatus> status_of(const nlohmann::json& body) {
+  // The lengths of the arrays are bounded by the body's size, which from_message has checked.
+  if (!body.is_array()) fail("body", "not an array");
+  std::vector<JobStatus> out;
+  out.reserve(body.size());
+  std::set<std::int64_t> seen;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const std::string where = "body[" + std::to_string(i) + "]";
+    const nlohmann::json& job = body[i];
+    JobStatus j;
+    j.id = id_at(job, "id", where);
+    if (!seen.insert(j.id).second) fail(where + ".id", "job " + std::to_string(j.id) + " appears twice");
+    j.name = name_at(job, "name", where);
+    j.state = state_at(job, "state", where);
+    j.settings = member(job, "settings", where);
+    if (!j.settings.is_object()) fail(where + ".settings", "not an object");
+    j.shards = count_at(job, "shards", where);
+    if (j.shards > kMaxShards) fail(where + ".shards", "more than " + std::to_string(kMaxShards));
+    j.evaluations = count_at(job, "evaluations", where);
+    j.seconds = number_at(job, "seconds", where);
+    if (j.seconds < 0) fail(where + ".seconds", "negative");
+    if (!member(job, "best_fitness", where).is_null()) {
+      j.best_fitness = number_at(job, "best_fitness", where);
+      if (*j.best_fitness < 0) fail(where + ".best_fitness", "negative");
+    }
+    j.training_score = score_at(job, "training_score", where);
+    j.validation_score = score_at(job, "validation_score", where);
+    j.rejected_claims = count_at(job, "rejected_claims", where);
+    j.stop_reason = text_at(job, "stop_reason", where, kMaxNameBytes);
+    const nlohmann::json& islands = member(job, "islands", where);
+    if (!islands.is_array()) fail(where + ".islands", "not an array");
+    j.islands.reserve(islands.size());
+    for (std::size_t k = 0; k < islands.size(); ++k) {
+      const std::string field = where + ".islands[" + std::to_string(k) + "]";
+      if (!islands[k].is_string()) fail(field, "not a string");
+      const auto& island = islands[k].get_ref<const std::string&>();
+      if (island.empty()) fail(field, "empty");
+      if (island.size() > kMaxIdBytes) fail(field, "longer than " + std::to_string(kMaxIdBytes) + " bytes");
+      j.islands.push_back(island);
+    }
+    out.push_back(std::move(j));
+  }
+  return out;
 }
 
 nlohmann::json result_body(const JobResult& r) {

@@ -237,7 +237,7 @@ void DdsClusterServer::Impl::serve(const ControlRequest& request, ControlReply& 
       break;
     }
     case ControlCommand::status:
-      reply.body = cluster.status(request.job ? std::optional<std::int64_t>(request.job) : std::nullopt);
+      reply.body = status_body(cluster.status(request.job ? std::optional<std::int64_t>(request.job) : std::nullopt));
       break;
     case ControlCommand::cancel:
       cluster.cancel(request.job);

@@ -125,11 +125,20 @@ std::int64_t DdsControlClient::submit(const std::string& name, const JobSettings
   return job->get<std::int64_t>();
 }
 
-nlohmann::json DdsControlClient::status(std::optional<std::int64_t> job) {
+std::vector<JobStatus> DdsControlClient::status(std::optional<std::int64_t> job) {
   ControlRequest r;
   r.command = ControlCommand::status;
   r.job = job.value_or(0);
-  return impl_->request(std::move(r)).body;
+  const ControlReply reply = impl_->request(std::move(r));
+  std::vector<JobStatus> jobs;
+  try {
+    jobs = status_of(reply.body);
+  } catch (const MessageError& e) {
+    throw ControlError(std::string("the server's reply is malformed: ") + e.what());
+  }
+  if (job && (jobs.size() != 1 || jobs[0].id != *job))
+    throw ControlError("the server's reply is malformed: body: not the status of job " + std::to_string(*job) + " alone");
+  return jobs;
 }
 
 void DdsControlClient::cancel(std::int64_t job) {

@@ -25,6 +25,7 @@
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/server/job_result.hpp"
 #include "cgpip/server/job_settings.hpp"
+#include "cgpip/server/job_status.hpp"
 #include "cgpip/server/job_store.hpp"
 
 namespace cgpip {
@@ -51,9 +52,8 @@ class Cluster : public JobSource {
   std::int64_t submit(const std::string& name, const JobSettings& settings, const Dataset& dataset,
                       std::optional<std::int64_t> seed_from = std::nullopt);
   void cancel(std::int64_t job, const std::string& reason = "cancelled");
-  // Every job, or one, as JSON: id, name, state, evaluations, seconds, best fitness, training and
-  // validation scores, stop reason, rejected claims and its islands. `cgpip status --json` prints this.
-  nlohmann::json status(std::optional<std::int64_t> job = std::nullopt) const;
+  // Every job, oldest first, or one.
+  std::vector<JobStatus> status(std::optional<std::int64_t> job = std::nullopt) const;
   JobResult result(std::int64_t job, bool with_images = true) const;
   // The job's shards as stored (PNG), for a transport that sends them on without decoding.
   std::vector<EncodedShard> shards(std::int64_t job) const;

@@ -17,6 +17,7 @@
 #include "cgpip/island/job_source.hpp"
 #include "cgpip/server/job_result.hpp"
 #include "cgpip/server/job_settings.hpp"
+#include "cgpip/server/job_status.hpp"
 #include "cgpip/server/job_store.hpp"
 #include "cgpip/transport/messages.hpp"
 #include "cgpip_messages.h"
@@ -136,6 +137,12 @@ struct SubmitRequest {
 ControlRequest submit_request(const std::string& name, const JobSettings& settings, const Dataset& dataset,
                               std::optional<std::int64_t> seed_from);
 SubmitRequest submit_of(const ControlRequest& request);
+
+// status: the reply body, which is also what `cgpip status --json` prints (an array of jobs with keys
+// id, name, state, settings, shards, evaluations, seconds, best_fitness, training_score,
+// validation_score, rejected_claims, stop_reason and islands), and its reading: every field is checked.
+nlohmann::json status_body(const std::vector<JobStatus>& jobs);
+std::vector<JobStatus> status_of(const nlohmann::json& body);
 
 // result: the reply body (a JobResult without its images, which travel as shards) and its reading.
 nlohmann::json result_body(const JobResult& result);

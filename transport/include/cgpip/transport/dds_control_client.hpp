@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <dds/dds.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/server/job_result.hpp"
 #include "cgpip/server/job_settings.hpp"
+#include "cgpip/server/job_status.hpp"
 
 namespace cgpip::transport {
 
@@ -35,8 +37,8 @@ class DdsControlClient {
   // Sends the dataset (one PNG-encoded image and target per shard) and returns the new job's id.
   std::int64_t submit(const std::string& name, const JobSettings& settings, const Dataset& dataset,
                       std::optional<std::int64_t> seed_from = std::nullopt);
-  // Cluster::status() of the server: a JSON array of jobs.
-  nlohmann::json status(std::optional<std::int64_t> job = std::nullopt);
+  // Cluster::status() of the server; with `job`, exactly that job.
+  std::vector<JobStatus> status(std::optional<std::int64_t> job = std::nullopt);
   void cancel(std::int64_t job);
   JobResult result(std::int64_t job);
 

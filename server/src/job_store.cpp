@@ -1,5 +1,7 @@
 #include "cgpip/server/job_store.hpp"
 
+#include <iterator>
+
 #include <sqlite3.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -11,7 +13,15 @@ namespace cgpip {
 
 namespace {
 
-constexpr const char* kSchema = R"sql(
+// The schema as it grew, one entry per version: entry i takes a database from version i (its
+// PRAGMA user_version) to i + 1, in one transaction with the new version number. The tables of
+// version 1 are those cgpip made before it counted versions, so a database of that time (version 0
+// with these tables) goes through the first entry unchanged (IF NOT EXISTS) and an empty file gets
+// them. A new schema is one more entry at the end; an entry once released is never edited, since
+// databases out there have run it.
+constexpr const char* kMigrations[] = {
+    // 1: jobs, their shards, bests, progress and sync history.
+    R"sql(
   CREATE TABLE IF NOT EXISTS jobs (
     id INTEGER PRIMARY KEY AUTOINCREMENT,
     name TEXT NOT NULL,
@@ -55,7 +65,9 @@ constexpr const char* kSchema = R"sql(
     validation REAL NOT NULL,
     improved INTEGER NOT NULL,
     PRIMARY KEY (job_id, seq));
-)sql";
+)sql",
+};
+static_assert(std::size(kMigrations) == JobStore::kSchemaVersion);
 
 // A prepared statement that finalises itself; errors name the database file and SQLite's message.
 class Statement {
@@ -149,6 +161,31 @@ cv::Mat target8(const Sample& s, TargetKind kind) {
   return t;
 }
 
+int schema_version(sqlite3* db, const std::filesystem::path& file) {
+  Statement q(db, file, "PRAGMA user_version");
+  q.step();
+  return static_cast<int>(q.integer(0));
+}
+
+// A database newer than this code is refused before anything is written to it (not even the
+// journal mode), so that the cgpip that made it can still open it as it was.
+void migrate(sqlite3* db, const std::filesystem::path& file) {
+  auto check = [&](int version) {
+    if (version < 0 || version > JobStore::kSchemaVersion)
+      throw StoreError(file.string() + ": the database has schema version " + std::to_string(version) +
+                       ", this cgpip supports versions up to " + std::to_string(JobStore::kSchemaVersion) +
+                       "; it was left untouched (open it with the cgpip that made it, or a newer one)");
+    return version;
+  };
+  if (check(schema_version(db, file)) == JobStore::kSchemaVersion) return;
+  Transaction tx(db, file);
+  // Read again under the write lock: another process may have migrated the file meanwhile.
+  const int from = check(schema_version(db, file));
+  for (int version = from; version < JobStore::kSchemaVersion; ++version) exec(db, file, kMigrations[version]);
+  exec(db, file, ("PRAGMA user_version = " + std::to_string(JobStore::kSchemaVersion)).c_str());
+  tx.commit();
+}
+
 JobRecord record_of(const Statement& q, const std::filesystem::path& file) {
   JobRecord r;
   r.id = q.integer(0);
@@ -176,8 +213,9 @@ JobStore::JobStore(const std::filesystem::path& file) : file_(file) {
   }
   try {
     sqlite3_busy_timeout(db_, 5000);
-    exec(db_, file_, "PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON; PRAGMA synchronous=NORMAL;");
-    exec(db_, file_, kSchema);
+    exec(db_, file_, "PRAGMA foreign_keys=ON; PRAGMA synchronous=NORMAL;");
+    migrate(db_, file_);
+    exec(db_, file_, "PRAGMA journal_mode=WAL;");
   } catch (...) {
     sqlite3_close(db_);
     throw;

@@ -61,7 +61,11 @@ struct StoredBest {
 
 class JobStore {
  public:
-  // Opens or creates the database; the schema is created when missing.
+  // The schema this code writes, kept in the file's PRAGMA user_version.
+  static constexpr int kSchemaVersion = 1;
+
+  // Opens or creates the database. An older schema is migrated to kSchemaVersion, in one
+  // transaction; a newer one is a StoreError, and the file is left as it was.
   explicit JobStore(const std::filesystem::path& file);
   ~JobStore();
   JobStore(const JobStore&) = delete;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/dds_sync.hpp"
 #include "dds_entities.hpp"
 #include "qos.hpp"
@@ -65,6 +66,8 @@ struct DdsClusterServer::Impl {
   void serve_requests();
   void take_heartbeats();
   void take_controls();
+  // Runs one step of answering a request; a failure is counted and becomes the reply's error.
+  bool attempt(const std::function<void()>& step, const std::string& sender, ControlReply& reply);
   void serve(const ControlRequest& request, ControlReply& reply);
   void send(const ControlReply& reply, const std::optional<dds_guid_t>& client);
   void publish_jobs();
@@ -159,71 +162,68 @@ void DdsClusterServer::Impl::serve_requests() {
 }
 
 void DdsClusterServer::Impl::take_heartbeats() {
-  for (;;) {
-    void* samples[16] = {};
-    dds_sample_info_t infos[16];
-    const dds_return_t n = dds_take(island_reader, samples, infos, 16, 16);
-    if (n <= 0) return;
-    for (dds_return_t i = 0; i < n; ++i) {
-      const auto& m = *static_cast<const cgpip_msg_IslandStatus*>(samples[i]);
-      if (infos[i].valid_data) {
-        try {
-          const IslandHeartbeat h = from_message(m);
-          island_of[infos[i].instance_handle] = h.island;
-          cluster.report(h);
-        } catch (const MessageError& e) {
-          ++heartbeats_rejected;
-          say("rejected a heartbeat from '" + claimed_id(m.island) + "': " + e.what());
-        }
-      }
-      // No writer any more: the island's process ended, or missed its liveliness lease (killed).
-      if (infos[i].instance_state != DDS_IST_ALIVE) {
-        const auto it = island_of.find(infos[i].instance_handle);
-        if (it != island_of.end()) {
-          cluster.island_lost(it->second);
-          island_of.erase(it);
-        }
+  detail::take_each<cgpip_msg_IslandStatus, 16>(island_reader, [&](const cgpip_msg_IslandStatus& m, const dds_sample_info_t& info) {
+    if (info.valid_data) {
+      try {
+        const IslandHeartbeat h = from_message(m);
+        island_of[info.instance_handle] = h.island;
+        cluster.report(h);
+      } catch (const MessageError& e) {
+        ++heartbeats_rejected;
+        say("rejected a heartbeat from '" + claimed_id(m.island) + "': " + e.what());
       }
     }
-    dds_return_loan(island_reader, samples, n);
+    // No writer any more: the island's process ended, or missed its liveliness lease (killed).
+    if (info.instance_state != DDS_IST_ALIVE) {
+      const auto it = island_of.find(info.instance_handle);
+      if (it != island_of.end()) {
+        cluster.island_lost(it->second);
+        island_of.erase(it);
+      }
+    }
+  });
+}
+
+bool DdsClusterServer::Impl::attempt(const std::function<void()>& step, const std::string& sender, ControlReply& reply) {
+  try {
+    step();
+    return true;
+  } catch (const MessageError& e) {
+    ++controls_rejected;
+    say("rejected a control request from '" + sender + "': " + e.what());
+    reply.ok = false;
+    reply.error = std::string("rejected: ") + e.what();
+  } catch (const std::exception& e) {
+    // A valid request the cluster refuses (unknown job, job not running, ...).
+    ++controls_served;
+    reply.ok = false;
+    reply.error = e.what();
   }
+  return false;
 }
 
 void DdsClusterServer::Impl::take_controls() {
   for (;;) {
-    void* samples[1] = {};
-    dds_sample_info_t info;
-    const dds_return_t n = dds_take(request_reader, samples, &info, 1, 1);
-    if (n <= 0) return;
-    const auto& m = *static_cast<const cgpip_msg_ControlRequest*>(samples[0]);
-    if (!info.valid_data) {
-      dds_return_loan(request_reader, samples, n);
-      continue;
-    }
-    const std::optional<std::string> address = reply_address(m.client);
-    const std::string sender = claimed_id(m.client);  // for logs, also once the sample is returned
-    const std::optional<dds_guid_t> client = participant_of_writer(request_reader, info.publication_handle);
+    bool received = false;
+    std::optional<ControlRequest> request;
+    std::optional<std::string> address;
+    std::string sender;  // for logs, also once the sample is returned
+    std::optional<dds_guid_t> client;
     ControlReply reply;
-    reply.client = address.value_or("");
-    reply.seq = m.seq;
-    try {
-      const ControlRequest request = from_message(m);
-      dds_return_loan(request_reader, samples, n);
-      samples[0] = nullptr;
-      serve(request, reply);
-      ++controls_served;
-    } catch (const MessageError& e) {
-      ++controls_rejected;
-      say("rejected a control request from '" + sender + "': " + e.what());
-      reply.ok = false;
-      reply.error = std::string("rejected: ") + e.what();
-    } catch (const std::exception& e) {
-      // A valid request the cluster refuses (unknown job, job not running, ...).
-      ++controls_served;
-      reply.ok = false;
-      reply.error = e.what();
-    }
-    if (samples[0]) dds_return_loan(request_reader, samples, n);
+    detail::take_each<cgpip_msg_ControlRequest, 1>(request_reader, [&](const cgpip_msg_ControlRequest& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) return true;
+      received = true;
+      address = reply_address(m.client);
+      sender = claimed_id(m.client);
+      client = participant_of_writer(request_reader, info.publication_handle);
+      reply.client = address.value_or("");
+      reply.seq = m.seq;
+      attempt([&] { request = from_message(m); }, sender, reply);
+      // Served once the sample is returned, so that a submit's images are not held twice meanwhile.
+      return false;
+    });
+    if (!received) return;
+    if (request && attempt([&] { serve(*request, reply); }, sender, reply)) ++controls_served;
     if (address) send(reply, client);
   }
 }

@@ -1,5 +1,6 @@
 #include "cgpip/transport/dds_control_client.hpp"
 
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/detail/take_each.hpp"
 #include "dds_entities.hpp"
 #include "qos.hpp"
 
@@ -74,30 +76,24 @@ ControlReply DdsControlClient::Impl::request(ControlRequest request, std::size_t
     if (rc != DDS_RETCODE_OK) throw ControlError(std::string("cannot send the request: ") + dds_strretcode(rc));
   }
   while (Clock::now() < end) {
-    void* samples[1] = {};
-    dds_sample_info_t info;
-    const dds_return_t n = dds_take(reader, samples, &info, 1, 1);
-    if (n <= 0) {
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - Clock::now());
-      if (left.count() > 0) dds_waitset_wait(waitset, nullptr, 0, left.count());
-      continue;
+    std::optional<ControlReply> reply;
+    detail::take_each<cgpip_msg_ControlReply, 1>(reader, [&](const cgpip_msg_ControlReply& m, const dds_sample_info_t& info) {
+      // Replies to other clients, and stale ones, pass by; only this request's reply is read in full.
+      const bool ours = info.valid_data && m.client && client == m.client && m.seq == request.seq;
+      if (!ours) return true;
+      try {
+        reply = from_message(m, body_limit);
+      } catch (const MessageError& e) {
+        throw ControlError(std::string("the server's reply is malformed: ") + e.what());
+      }
+      return false;
+    });
+    if (reply) {
+      if (!reply->ok) throw ControlError("the server refused: " + reply->error);
+      return std::move(*reply);
     }
-    const auto& m = *static_cast<const cgpip_msg_ControlReply*>(samples[0]);
-    // Replies to other clients, and stale ones, pass by; only this request's reply is read in full.
-    const bool ours = info.valid_data && m.client && client == m.client && m.seq == request.seq;
-    if (!ours) {
-      dds_return_loan(reader, samples, n);
-      continue;
-    }
-    try {
-      ControlReply reply = from_message(m, body_limit);
-      dds_return_loan(reader, samples, n);
-      if (!reply.ok) throw ControlError("the server refused: " + reply.error);
-      return reply;
-    } catch (const MessageError& e) {
-      dds_return_loan(reader, samples, n);
-      throw ControlError(std::string("the server's reply is malformed: ") + e.what());
-    }
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - Clock::now());
+    if (left.count() > 0) dds_waitset_wait(waitset, nullptr, 0, left.count());
   }
   no_server();
 }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/dds_sync.hpp"
 #include "dds_entities.hpp"
 #include "message_checks.hpp"
@@ -89,86 +90,62 @@ void DdsJobSource::Impl::run() {
 }
 
 void DdsJobSource::Impl::take_jobs() {
-  for (;;) {
-    void* samples[8] = {};
-    dds_sample_info_t infos[8];
-    const dds_return_t n = dds_take(job_reader, samples, infos, 8, 8);
-    if (n <= 0) return;
-    for (dds_return_t i = 0; i < n; ++i) {
-      const auto& m = *static_cast<const cgpip_msg_JobInfo*>(samples[i]);
-      if (infos[i].valid_data) {
-        try {
-          JobNotice notice = from_message(m);
-          const std::int64_t id = notice.job;
-          if (!notice.running) {
-            end(id);
-          } else if (!arriving[id].notice) {
-            arriving[id].notice = std::move(notice);
-            complete(id);
-          }
-        } catch (const MessageError& e) {
-          reject("a job", m.name, e);
+  detail::take_each<cgpip_msg_JobInfo, 8>(job_reader, [&](const cgpip_msg_JobInfo& m, const dds_sample_info_t& info) {
+    if (info.valid_data) {
+      try {
+        JobNotice notice = from_message(m);
+        const std::int64_t id = notice.job;
+        if (!notice.running) {
+          end(id);
+        } else if (!arriving[id].notice) {
+          arriving[id].notice = std::move(notice);
+          complete(id);
         }
-      } else if (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED && m.job > 0) {
-        end(m.job);  // the key is all a disposal carries
+      } catch (const MessageError& e) {
+        reject("a job", m.name, e);
       }
-      // NOT_ALIVE_NO_WRITERS: the server is away; its jobs go on until a server says otherwise.
+    } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED && m.job > 0) {
+      end(m.job);  // the key is all a disposal carries
     }
-    dds_return_loan(job_reader, samples, n);
-  }
+    // NOT_ALIVE_NO_WRITERS: the server is away; its jobs go on until a server says otherwise.
+  });
 }
 
 void DdsJobSource::Impl::take_shards() {
-  for (;;) {
-    void* samples[4] = {};
-    dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(shard_reader, samples, infos, 4, 4);
-    if (n <= 0) return;
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;  // a disposal: the job's end comes with its notice
-      const auto& m = *static_cast<const cgpip_msg_Shard*>(samples[i]);
-      try {
-        ShardNotice s = from_message(m);
-        Arriving& a = arriving[s.job];
-        if (a.done) continue;
-        if (a.notice && s.count != a.notice->training_shards)
-          throw MessageError("count: " + std::to_string(s.count) + ", the job has " + std::to_string(a.notice->training_shards));
-        const auto index = static_cast<std::uint32_t>(s.shard.index);
-        a.shards[index] = std::move(s.shard);
-        complete(s.job);
-      } catch (const MessageError& e) {
-        reject("an image", m.data.name, e);
-      }
+  detail::take_each<cgpip_msg_Shard, 4>(shard_reader, [&](const cgpip_msg_Shard& m, const dds_sample_info_t& info) {
+    if (!info.valid_data) return;  // a disposal: the job's end comes with its notice
+    try {
+      ShardNotice s = from_message(m);
+      Arriving& a = arriving[s.job];
+      if (a.done) return;
+      if (a.notice && s.count != a.notice->training_shards)
+        throw MessageError("count: " + std::to_string(s.count) + ", the job has " + std::to_string(a.notice->training_shards));
+      const auto index = static_cast<std::uint32_t>(s.shard.index);
+      a.shards[index] = std::move(s.shard);
+      complete(s.job);
+    } catch (const MessageError& e) {
+      reject("an image", m.data.name, e);
     }
-    dds_return_loan(shard_reader, samples, n);
-  }
+  });
 }
 
 void DdsJobSource::Impl::take_assignments() {
-  for (;;) {
-    void* samples[16] = {};
-    dds_sample_info_t infos[16];
-    const dds_return_t n = dds_take(assignment_reader, samples, infos, 16, 16);
-    if (n <= 0) return;
-    for (dds_return_t i = 0; i < n; ++i) {
-      const auto& m = *static_cast<const cgpip_msg_Assignment*>(samples[i]);
-      try {
-        if (infos[i].valid_data) {
-          const AssignmentNotice a = from_message(m);
-          std::lock_guard lock(mutex);
-          assignments[a.island] = a.job;
-        } else if (infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
-          // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
-          const std::string island = detail::id_of(m.island, "island");
-          std::lock_guard lock(mutex);
-          assignments.erase(island);
-        }
-      } catch (const MessageError& e) {
-        reject("an assignment", m.island, e);
+  detail::take_each<cgpip_msg_Assignment, 16>(assignment_reader, [&](const cgpip_msg_Assignment& m, const dds_sample_info_t& info) {
+    try {
+      if (info.valid_data) {
+        const AssignmentNotice a = from_message(m);
+        std::lock_guard lock(mutex);
+        assignments[a.island] = a.job;
+      } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
+        // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
+        const std::string island = detail::id_of(m.island, "island");
+        std::lock_guard lock(mutex);
+        assignments.erase(island);
       }
+    } catch (const MessageError& e) {
+      reject("an assignment", m.island, e);
     }
-    dds_return_loan(assignment_reader, samples, n);
-  }
+  });
 }
 
 // Decodes a job's images once all of them are here, once for every island of this process.

@@ -2,7 +2,9 @@
 
 #include <cstring>
 #include <iostream>
+#include <optional>
 
+#include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/messages.hpp"
 #include "dds_entities.hpp"
 #include "qos.hpp"
@@ -68,27 +70,27 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   }
   const auto end = std::chrono::steady_clock::now() + (away_ ? std::min(timeout_, kAwayTimeout) : timeout_);
   while (std::chrono::steady_clock::now() < end) {
-    void* samples[4] = {};
-    dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(dds_.reader, samples, infos, 4, 4);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto& m = *static_cast<const cgpip_msg_SyncReply*>(samples[i]);
+    std::optional<SyncReply> answer;
+    const std::size_t taken = detail::take_each<cgpip_msg_SyncReply, 4>(dds_.reader, [&](const cgpip_msg_SyncReply& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) return true;
       try {
         ReceivedReply r = from_message(m);
         if (r.job == job_ && r.island == request.island && r.seq == seq) {
-          dds_return_loan(dds_.reader, samples, n);
-          away_ = false;
-          return std::move(r.reply);
+          answer = std::move(r.reply);
+          return false;
         }
       } catch (const MessageError& e) {
         ++rejected_;
         std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
       }
+      return true;
+    });
+    if (answer) {
+      away_ = false;
+      return std::move(*answer);
     }
-    if (n > 0) dds_return_loan(dds_.reader, samples, n);
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now());
-    if (n <= 0 && left.count() > 0) dds_waitset_wait(dds_.waitset, nullptr, 0, left.count());
+    if (taken == 0 && left.count() > 0) dds_waitset_wait(dds_.waitset, nullptr, 0, left.count());
   }
   ++timeouts_;
   away_ = true;
@@ -108,12 +110,8 @@ DdsSyncServer::~DdsSyncServer() {
 
 void DdsSyncServer::serve() {
   while (!stop_) {
-    void* samples[8] = {};
-    dds_sample_info_t infos[8];
-    const dds_return_t n = dds_take(dds_.reader, samples, infos, 8, 8);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto& m = *static_cast<const cgpip_msg_SyncRequest*>(samples[i]);
+    const std::size_t taken = detail::take_each<cgpip_msg_SyncRequest, 8>(dds_.reader, [&](const cgpip_msg_SyncRequest& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
       try {
         const ReceivedRequest r = from_message(m);
         Coordinator* job = coordinator_of_(r.job);
@@ -130,10 +128,9 @@ void DdsSyncServer::serve() {
         const std::string sender = m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?";
         std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
       }
-    }
-    if (n > 0) dds_return_loan(dds_.reader, samples, n);
+    });
     // Wakes on data, and every 50 ms to notice a stop.
-    if (n <= 0) dds_waitset_wait(dds_.waitset, nullptr, 0, DDS_MSECS(50));
+    if (taken == 0) dds_waitset_wait(dds_.waitset, nullptr, 0, DDS_MSECS(50));
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/messages.hpp"
 #include "cgpip_messages.h"
 #include "dds_entities.hpp"
@@ -44,16 +45,11 @@ ServerPresence::ServerPresence(dds_entity_t participant, const std::string& data
   std::string id = std::string(host).substr(0, 32) + "-" + std::to_string(getpid()) + "-" + std::to_string(entropy());
   const auto end = std::chrono::steady_clock::now() + look;
   do {
-    void* samples[4] = {};
-    dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(reader_, samples, infos, 4, 4);
     std::string other;
-    for (dds_return_t i = 0; i < n; ++i) {
-      const auto& m = *static_cast<const cgpip_msg_ServerInfo*>(samples[i]);
-      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE && m.version == kProtocolVersion && other.empty())
+    take_each<cgpip_msg_ServerInfo, 4>(reader_, [&](const cgpip_msg_ServerInfo& m, const dds_sample_info_t& info) {
+      if (info.valid_data && info.instance_state == DDS_IST_ALIVE && m.version == kProtocolVersion && other.empty())
         other = "host " + printable(m.host) + ", pid " + std::to_string(m.pid) + ", database " + printable(m.database);
-    }
-    if (n > 0) dds_return_loan(reader_, samples, n);
+    });
     if (!other.empty()) {
       dds_delete(reader_);
       throw std::runtime_error("another cgpip server is serving this DDS domain (" + other +

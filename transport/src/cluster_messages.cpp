@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -164,6 +165,16 @@ bool flag_at(const nlohmann::json& object, const char* key, const std::string& w
 std::string name_at(const nlohmann::json& object, const char* key, const std::string& where) {
   const std::string s = text_at(object, key, where, kMaxNameBytes);
   return name_of(s.c_str(), where + "." + key);
+}
+
+// The text is not repeated: what a forger sent has no place in a log line.
+JobState state_at(const nlohmann::json& object, const char* key, const std::string& where) {
+  const std::string text = text_at(object, key, where, 16);
+  try {
+    return job_state_from_string(text);
+  } catch (const JobStateError&) {
+    fail(where + "." + key, "not a job state (queued, running, done, cancelled or failed)");
+  }
 }
 
 ControlCommand command_of(const std::string& s) {
@@ -414,6 +425,70 @@ SubmitRequest submit_of(const ControlRequest& request) {
   return s;
 }
 
+nlohmann::json status_body(const std::vector<JobStatus>& jobs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const JobStatus& j : jobs)
+    out.push_back({{"id", j.id},
+                   {"name", j.name},
+                   {"state", to_string(j.state)},
+                   {"settings", j.settings},
+                   {"shards", j.shards},
+                   {"evaluations", j.evaluations},
+                   {"seconds", j.seconds},
+                   {"best_fitness", j.best_fitness ? nlohmann::json(*j.best_fitness) : nlohmann::json(nullptr)},
+                   {"training_score", j.training_score},
+                   {"validation_score", j.validation_score},
+                   {"rejected_claims", j.rejected_claims},
+                   {"stop_reason", j.stop_reason},
+                   {"islands", j.islands}});
+  return out;
+}
+
+std::vector<JobStatus> status_of(const nlohmann::json& body) {
+  // The lengths of the arrays are bounded by the body's size, which from_message has checked.
+  if (!body.is_array()) fail("body", "not an array");
+  std::vector<JobStatus> out;
+  out.reserve(body.size());
+  std::set<std::int64_t> seen;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const std::string where = "body[" + std::to_string(i) + "]";
+    const nlohmann::json& job = body[i];
+    JobStatus j;
+    j.id = id_at(job, "id", where);
+    if (!seen.insert(j.id).second) fail(where + ".id", "job " + std::to_string(j.id) + " appears twice");
+    j.name = name_at(job, "name", where);
+    j.state = state_at(job, "state", where);
+    j.settings = member(job, "settings", where);
+    if (!j.settings.is_object()) fail(where + ".settings", "not an object");
+    j.shards = count_at(job, "shards", where);
+    if (j.shards > kMaxShards) fail(where + ".shards", "more than " + std::to_string(kMaxShards));
+    j.evaluations = count_at(job, "evaluations", where);
+    j.seconds = number_at(job, "seconds", where);
+    if (j.seconds < 0) fail(where + ".seconds", "negative");
+    if (!member(job, "best_fitness", where).is_null()) {
+      j.best_fitness = number_at(job, "best_fitness", where);
+      if (*j.best_fitness < 0) fail(where + ".best_fitness", "negative");
+    }
+    j.training_score = score_at(job, "training_score", where);
+    j.validation_score = score_at(job, "validation_score", where);
+    j.rejected_claims = count_at(job, "rejected_claims", where);
+    j.stop_reason = text_at(job, "stop_reason", where, kMaxNameBytes);
+    const nlohmann::json& islands = member(job, "islands", where);
+    if (!islands.is_array()) fail(where + ".islands", "not an array");
+    j.islands.reserve(islands.size());
+    for (std::size_t k = 0; k < islands.size(); ++k) {
+      const std::string field = where + ".islands[" + std::to_string(k) + "]";
+      if (!islands[k].is_string()) fail(field, "not a string");
+      const auto& island = islands[k].get_ref<const std::string&>();
+      if (island.empty()) fail(field, "empty");
+      if (island.size() > kMaxIdBytes) fail(field, "longer than " + std::to_string(kMaxIdBytes) + " bytes");
+      j.islands.push_back(island);
+    }
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 nlohmann::json result_body(const JobResult& r) {
   nlohmann::json history = nlohmann::json::array();
   for (const SyncRecord& h : r.history)
@@ -424,7 +499,7 @@ nlohmann::json result_body(const JobResult& r) {
   if (r.best)
     best = {{"genome", genome_to_json(r.best->genome).dump()}, {"fitness", r.best->fitness},
             {"evaluations", r.best->evaluations}, {"seconds", r.best->seconds}};
-  return {{"record", {{"id", r.record.id}, {"name", r.record.name}, {"state", r.record.state},
+  return {{"record", {{"id", r.record.id}, {"name", r.record.name}, {"state", to_string(r.record.state)},
                       {"settings", r.record.settings}, {"shards", r.record.shards}}},
           {"settings", to_json(r.settings)},
           {"kind", to_string(r.dataset.kind)},
@@ -442,7 +517,7 @@ JobResult result_of(const ControlReply& reply) {
   const nlohmann::json& record = member(body, "record", "body");
   r.record.id = id_at(record, "id", "body.record");
   r.record.name = name_at(record, "name", "body.record");
-  r.record.state = text_at(record, "state", "body.record", 16);
+  r.record.state = state_at(record, "state", "body.record");
   r.record.settings = member(record, "settings", "body.record");
   r.record.shards = count_at(record, "shards", "body.record");
   r.settings = settings_of(member(body, "settings", "body"), "body.settings");

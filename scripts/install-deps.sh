@@ -6,7 +6,7 @@ PKGS=(build-essential cmake pkg-config
       cyclonedds-dev cyclonedds-tools
       libsqlite3-dev sqlite3
       catch2 nlohmann-json3-dev libcli11-dev
-      graphviz)
+      graphviz clang-format)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

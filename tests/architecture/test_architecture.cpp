@@ -135,6 +135,13 @@ TEST_CASE("architecture: every public header says what it is for") {
       std::getline(lines, first);
       std::getline(lines, second);
       INFO(shown(file));
+      // A C header (the plugin ABI) opens with its comment and keeps a classic include guard for C compilers.
+      if (file.extension() == ".h") {
+        CHECK(first.rfind("/*", 0) == 0);
+        CHECK(read(file).find("#ifndef") != std::string::npos);
+        ++headers;
+        continue;
+      }
       CHECK(first == "#pragma once");
       // The header's own comment comes right after the guard: what the part or type is for.
       CHECK((second.rfind("//", 0) == 0 || second.rfind("/*", 0) == 0));
@@ -175,6 +182,7 @@ TEST_CASE("architecture: code outside yarp/ names cgpip's YARP as cgpip::yarp, n
   const std::regex bare(R"re((^|[^\w:])yarp::)re");
   for (const fs::path& dir : {kRoot / "robot_bridge", kRoot / "fake_robot", kRoot / "cli", kRoot / "tests"}) {
     for (const fs::path& file : sources_under(dir)) {
+      if (file.filename() == "test_architecture.cpp") continue;  // this file spells the pattern it forbids
       std::istringstream lines(read(file));
       std::string line;
       for (int n = 1; std::getline(lines, line); ++n) {

@@ -1,4 +1,5 @@
 #pragma once
+// One member of an island's population: the genome, the program it decodes to, and how well that program scored.
 
 #include "cgpip/genome/genome.hpp"
 #include "cgpip/genome/phenotype.hpp"

@@ -1,4 +1,5 @@
 #pragma once
+// When a job ends: a target fitness, a budget of evaluations, a wall-clock limit.
 
 #include <cstdint>
 

@@ -1,4 +1,5 @@
 #pragma once
+// The history of a job, one record per sync, as the store keeps it and history.csv shows it.
 
 #include <cstdint>
 #include <string>

@@ -10,11 +10,11 @@ target_link_libraries(bench_functions PRIVATE cgpip_functions)
 
 # Table 3.2 and section 3.4.4 (issue 6): segmentation against the simple baselines.
 add_executable(bench_segmentation segmentation_table.cpp)
-target_link_libraries(bench_segmentation PRIVATE cgpip_runs cgpip_baselines CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_segmentation PRIVATE cgpip_training cgpip_baselines CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
 add_executable(bench_export export_bench.cpp)
-target_link_libraries(bench_export PRIVATE cgpip_runs cgpip_codegen CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_link_libraries(bench_export PRIVATE cgpip_training cgpip_codegen CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_compile_definitions(bench_export PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
 add_executable(bench_sync sync_bench.cpp)
@@ -31,5 +31,5 @@ add_dependencies(bench_cluster cgpip)
 # Table 3.1 of the thesis (issue 6): noise removal against OpenCV filters; photo for fastNlMeansDenoising.
 find_package(OpenCV 4 REQUIRED COMPONENTS photo)
 add_executable(bench_noise noise_table.cpp)
-target_link_libraries(bench_noise PRIVATE cgpip_runs opencv_photo CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_noise PRIVATE cgpip_training opencv_photo CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_noise PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

@@ -31,7 +31,7 @@
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
-#include "training_run.hpp"
+#include "cgpip/training/run_training.hpp"
 
 using namespace cgpip;
 namespace fs = std::filesystem;

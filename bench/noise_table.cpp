@@ -32,7 +32,7 @@
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/genome/rng.hpp"
 #include "run_stats.hpp"
-#include "training_run.hpp"
+#include "cgpip/training/run_training.hpp"
 
 using namespace cgpip;
 using bench::run_stats;

@@ -28,7 +28,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "run_stats.hpp"
-#include "training_run.hpp"
+#include "cgpip/training/run_training.hpp"
 
 using namespace cgpip;
 using bench::run_stats;

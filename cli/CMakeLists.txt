@@ -1,11 +1,7 @@
-# The `cgpip` command. cgpip_runs holds what commands share: a whole local training run and its outputs.
-add_library(cgpip_runs training_run.cpp detections.cpp job_options.cpp)
-target_include_directories(cgpip_runs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cgpip_runs PUBLIC cgpip_server cgpip_codegen CLI11::CLI11)
-
+# The `cgpip` command.
 add_executable(cgpip main.cpp train_command.cpp apply_command.cpp demo_scenes_command.cpp export_command.cpp
                      server_command.cpp island_command.cpp submit_command.cpp job_state_commands.cpp
-                     results_command.cpp dds_options.cpp event_log.cpp stop_signal.cpp
+                     results_command.cpp job_options.cpp dds_options.cpp event_log.cpp stop_signal.cpp
                      deploy_command.cpp localise_command.cpp sim_command.cpp bridge_command.cpp)
-target_link_libraries(cgpip PRIVATE cgpip_runs cgpip_transport cgpip_deploy cgpip_localise cgpip_sim cgpip_bridge
+target_link_libraries(cgpip PRIVATE cgpip_training cgpip_transport cgpip_deploy cgpip_localise cgpip_sim cgpip_bridge
                       CLI11::CLI11)

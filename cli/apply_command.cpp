@@ -6,7 +6,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "commands.hpp"
-#include "detections.hpp"
+#include "cgpip/training/detections.hpp"
 
 namespace cgpip {
 

@@ -3,7 +3,8 @@
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
-#include "training_run.hpp"
+#include "cgpip/training/run_training.hpp"
+#include "cgpip/training/write_report.hpp"
 
 namespace cgpip {
 

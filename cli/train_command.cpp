@@ -2,7 +2,8 @@
 
 #include "commands.hpp"
 #include "job_options.hpp"
-#include "training_run.hpp"
+#include "cgpip/training/run_training.hpp"
+#include "cgpip/training/write_report.hpp"
 
 namespace cgpip {
 

@@ -1,6 +1,6 @@
 #pragma once
 // A whole training run in one process: the job coordinator and N local islands, with a live progress
-// line, and the run's outputs written to a folder.
+// line. write_report.hpp writes its outputs.
 
 #include <cstdint>
 #include <filesystem>
@@ -36,16 +36,5 @@ struct TrainResult {
 };
 
 TrainResult run_training(const Dataset& dataset, const TrainSettings& settings);
-
-// best.json, history.csv, summary.json and the validation (or, without one, training) masks/ and
-// overlays/ (Type B) or outputs/ (Type A); with settings.export_code also export/, the pruned detector as
-// C++ with its graph and report. best.json records the training and validation images
-// (codegen/training_images.hpp), so that `cgpip export` can prune against them later.
-void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
-                            const TrainResult& result);
-
-// The same outputs for a job of the cluster (`cgpip results`): its best is scored again on the job's
-// images, exactly as the server scored it.
-void write_job_results(const std::filesystem::path& dir, const JobResult& job, bool export_code, bool progress);
 
 }  // namespace cgpip

@@ -1,4 +1,4 @@
-#include "detections.hpp"
+#include "cgpip/training/detections.hpp"
 
 #include <stdexcept>
 

@@ -1,129 +1,22 @@
-#include "training_run.hpp"
+#include "cgpip/training/write_report.hpp"
 
-#include <atomic>
-#include <chrono>
-#include <csignal>
-#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
-#include <thread>
-
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
-
-#include "cgpip/codegen/export_detector.hpp"
-#include "cgpip/codegen/training_images.hpp"
-#include "cgpip/genome/genome_json.hpp"
-#include "cgpip/genome/interpreter.hpp"
-#include "cgpip/codegen/overlay.hpp"
-#include "cgpip/functions/ops.hpp"
-#include "cgpip/island/island_pool.hpp"
-#include "cgpip/server/cluster.hpp"
-#include "detections.hpp"
-
 #include <opencv2/imgcodecs.hpp>
 
+#include "cgpip/codegen/export_detector.hpp"
+#include "cgpip/codegen/overlay.hpp"
+#include "cgpip/codegen/training_images.hpp"
+#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/training/detections.hpp"
+
 namespace cgpip {
-
-namespace {
-
-std::atomic<bool> g_interrupted{false};
-void on_interrupt(int) { g_interrupted = true; }
-
-std::string clock_text(double seconds) {
-  const auto s = static_cast<long>(seconds);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
-}
-
-std::string progress_line(const JobSnapshot& s, FitnessType type, double rate) {
-  std::ostringstream o;
-  o << "evals " << s.evaluations << "  " << std::fixed << std::setprecision(0) << rate << "/s  best "
-    << std::setprecision(4) << s.training.fitness;
-  if (type == FitnessType::mcc)
-    o << "  train MCC " << std::setprecision(3) << s.training.mcc() << "  val MCC " << s.validation.mcc();
-  else
-    o << "  val MAE " << std::setprecision(3) << s.validation.mean_abs_error;
-  o << "  " << clock_text(s.seconds);
-  return o.str();
-}
-
-}  // namespace
-
-TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) {
-  TrainResult result;
-  result.fitness = settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae);
-  // The same server and island code as `cgpip server` and `cgpip island`, joined by function calls
-  // instead of DDS, and with the store in memory.
-  JobStore store(":memory:");
-  Cluster cluster(store);
-  JobSettings job;
-  job.fitness = result.fitness;
-  job.graph_length = settings.graph_length;
-  job.seed = settings.seed;
-  job.stop = settings.stop;
-  const std::int64_t id = cluster.submit(dataset.name, job, dataset);
-
-  IslandPoolSettings pool;
-  pool.islands = settings.islands;
-  pool.evaluator.cache = settings.cache_mb > 0;
-  pool.evaluator.cache_bytes = (settings.cache_mb << 20) / static_cast<std::size_t>(std::max(1, settings.islands));
-  std::atomic<bool> stop_islands{false};
-  std::exception_ptr failure;
-  IslandPoolReport islands;
-  std::thread runner([&] {
-    try {
-      islands = run_island_pool(cluster, pool, stop_islands);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-  });
-
-  g_interrupted = false;
-  auto previous = std::signal(SIGINT, on_interrupt);
-  const bool tty = isatty(STDERR_FILENO);
-  auto last_print = std::chrono::steady_clock::now();
-  std::uint64_t last_evals = 0;
-  double last_seconds = 0;
-  for (;;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (g_interrupted) {
-      g_interrupted = false;
-      try {
-        cluster.cancel(id, "interrupted");
-      } catch (const ClusterError&) {
-      }  // it ended meanwhile
-    }
-    cluster.tick();
-    if (!cluster.is_running(id) || failure) break;
-    const std::optional<JobSnapshot> s = cluster.snapshot(id);
-    const auto now = std::chrono::steady_clock::now();
-    if (!s || !settings.progress || now - last_print < std::chrono::milliseconds(tty ? 500 : 5000)) continue;
-    const double dt = s->seconds - last_seconds;
-    const double rate = dt > 0 ? static_cast<double>(s->evaluations - last_evals) / dt : 0;
-    last_evals = s->evaluations, last_seconds = s->seconds, last_print = now;
-    std::cerr << (tty ? "\r\033[K" : "") << progress_line(*s, result.fitness, rate) << (tty ? "" : "\n") << std::flush;
-  }
-  stop_islands = true;
-  runner.join();
-  std::signal(SIGINT, previous);
-  if (failure) std::rethrow_exception(failure);
-  result.best = *cluster.snapshot(id);
-  result.history = store.sync_history(id);
-  result.islands.islands = islands.runs;
-  result.islands.stats = islands.stats;
-  result.islands.peak_cache_bytes = islands.peak_cache_bytes;
-  if (settings.progress) {
-    const double rate = result.best.seconds > 0 ? static_cast<double>(result.best.evaluations) / result.best.seconds : 0;
-    std::cerr << (tty ? "\r\033[K" : "") << progress_line(result.best, result.fitness, rate) << "  ("
-              << result.best.stop_reason << ")\n";
-  }
-  return result;
-}
 
 namespace {
 

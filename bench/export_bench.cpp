@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,9 @@ using namespace cgpip;
 namespace fs = std::filesystem;
 
 namespace {
+
+// A measured run goes to its budget; Ctrl-C ends the whole bench.
+const std::atomic<bool> kRunToBudget{false};
 
 // Runs a filter `runs` times inside the library, so that the timing includes no copying across the
 // boundary; writes each run's milliseconds.
@@ -123,7 +127,7 @@ int main(int argc, char** argv) {
       settings.progress = false;
       std::printf("training on weizmann_horse (10 + 10 images, 320x240), 2 islands, %llu evaluations, seed %llu ...\n",
                   static_cast<unsigned long long>(evals), static_cast<unsigned long long>(seed));
-      const TrainResult r = run_training(*dataset, settings);
+      const TrainResult r = run_training(*dataset, settings, kRunToBudget);
       genome = r.best.best;
       meta = {{"inverted", r.best.inverted}};
       std::printf("trained: training fitness %.4f, validation MCC %.4f\n", r.best.training.fitness, r.best.validation.mcc());

@@ -39,6 +39,9 @@ using bench::run_stats;
 
 namespace {
 
+// A measured run goes to its budget; Ctrl-C ends the whole bench.
+const std::atomic<bool> kRunToBudget{false};
+
 // The lossless images of SOURCE.txt, sorted by name; the first 4 train, the next 6 test (text.png, the odd
 // 448x172 one, and smarties/rubberwhale are left over). rocket, baboon and fruits are JPEG at the source.
 const std::vector<std::string> kImages = {"astronaut", "brick", "cameraman", "chelsea", "chicky", "coffee", "coins",
@@ -202,7 +205,6 @@ int main(int argc, char** argv) {
   s.fitness = FitnessType::mae;
   s.graph_length = 50;
   s.progress = false;
-  s.export_code = false;
   app.add_option("--dataset", dataset, "Folder of the clean noise images")->capture_default_str();
   app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")->capture_default_str();
   app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
@@ -280,7 +282,7 @@ int main(int argc, char** argv) {
       if (h.kind == Noise::gaussian) rs.stop.max_evaluations = gaussian_max_evaluations;
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const TrainResult tr = run_training(h.d, rs);
+        const TrainResult tr = run_training(h.d, rs, kRunToBudget);
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const Phenotype program = decode(tr.best.best);
         const std::vector<double> per_image = image_errors(h.test, [&](const cv::Mat& m) {

@@ -8,6 +8,7 @@
 // Prints Markdown tables and one sentence per task; --json writes every figure.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +35,9 @@ using namespace cgpip;
 using bench::run_stats;
 
 namespace {
+
+// A measured run goes to its budget; Ctrl-C ends the whole bench.
+const std::atomic<bool> kRunToBudget{false};
 
 struct Task {
   std::string label, folder, prefix;
@@ -223,7 +227,6 @@ int main(int argc, char** argv) {
   s.graph_length = 50;
   s.fitness = FitnessType::mcc;
   s.progress = false;
-  s.export_code = false;
   std::vector<std::string> only;
   app.add_option("--datasets", shared, "Folder holding the shared datasets")->capture_default_str();
   app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
@@ -269,7 +272,7 @@ int main(int argc, char** argv) {
                    b.detail.c_str(), b.validation.mcc(), b.seconds);
     for (int r = 1; r <= runs; ++r) {
       s.seed = static_cast<std::uint64_t>(r);
-      const TrainResult run = run_training(d, s);
+      const TrainResult run = run_training(d, s, kRunToBudget);
       RunScore rs = score_run(d, run, size);
       rs.seed = s.seed;
       if (!genomes_dir.empty()) {

@@ -3,7 +3,7 @@
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
-#include "cgpip/training/run_training.hpp"
+#include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
 
 namespace cgpip {
@@ -32,7 +32,8 @@ void run(const ResultsArgs& a) {
   }
   if (result.record.state == "running")
     std::cerr << "cgpip: job " << a.job << " is still running; these are the results so far\n";
-  write_job_results(a.out, result, a.export_code, true);
+  const std::filesystem::path out = a.out;
+  write_report(out, job_report(result, out / "dataset"), {a.export_code, true});
   std::cout << "results: " << std::filesystem::absolute(a.out).string() << "\n";
 }
 

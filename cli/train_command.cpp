@@ -2,7 +2,9 @@
 
 #include "commands.hpp"
 #include "job_options.hpp"
+#include "stop_signal.hpp"
 #include "cgpip/training/run_training.hpp"
+#include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
 
 namespace cgpip {
@@ -14,6 +16,7 @@ struct TrainArgs {
   JobArgs job;
   std::string out = "runs/latest";
   TrainSettings settings;
+  bool export_code = true;
 };
 
 void run(const TrainArgs& args) {
@@ -24,8 +27,8 @@ void run(const TrainArgs& args) {
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
   std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations << " evaluations\n";
-  const TrainResult result = run_training(dataset, settings);
-  write_training_outputs(args.out, dataset, settings, result);
+  TrainResult result = run_training(dataset, settings, stop_requested());
+  write_report(args.out, training_report(dataset, settings, std::move(result)), {args.export_code, settings.progress});
   std::cout << "results: " << std::filesystem::absolute(args.out).string() << "\n";
 }
 
@@ -47,7 +50,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--cache-mb", s.cache_mb, "Memory for cached node results, all islands together (0: no cache)")
       ->capture_default_str();
   cmd->add_flag("!--no-progress", s.progress, "Do not print the progress line");
-  cmd->add_flag("!--no-export", s.export_code, "Do not prune and export the detector as C++ into OUT/export");
+  cmd->add_flag("!--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
   cmd->callback([args] { run(*args); });
 }
 

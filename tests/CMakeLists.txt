@@ -30,6 +30,7 @@ cgpip_test_suite(island cgpip_island cgpip_datasets)
 cgpip_test_suite(baselines cgpip_baselines cgpip_datasets)
 cgpip_test_suite(server cgpip_server cgpip_datasets)
 cgpip_test_suite(transport cgpip_transport cgpip_server)
+cgpip_test_suite(training cgpip_training)
 cgpip_test_suite(cli cgpip_datasets)
 
 # The command-line tests run the real binary.

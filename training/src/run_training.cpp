@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -17,9 +16,6 @@
 namespace cgpip {
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-void on_interrupt(int) { g_interrupted = true; }
 
 std::string clock_text(double seconds) {
   const auto s = static_cast<long>(seconds);
@@ -42,7 +38,7 @@ std::string progress_line(const JobSnapshot& s, FitnessType type, double rate) {
 
 }  // namespace
 
-TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) {
+TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop) {
   TrainResult result;
   result.fitness = settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae);
   // The same server and island code as `cgpip server` and `cgpip island`, joined by function calls
@@ -71,16 +67,16 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) 
     }
   });
 
-  g_interrupted = false;
-  auto previous = std::signal(SIGINT, on_interrupt);
+  bool interrupted = false;
   const bool tty = isatty(STDERR_FILENO);
   auto last_print = std::chrono::steady_clock::now();
   std::uint64_t last_evals = 0;
   double last_seconds = 0;
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (g_interrupted) {
-      g_interrupted = false;
+    // A stopped run ends as a cancelled job, so its best so far is scored and written like any other.
+    if (!interrupted && stop.load(std::memory_order_relaxed)) {
+      interrupted = true;
       try {
         cluster.cancel(id, "interrupted");
       } catch (const ClusterError&) {
@@ -98,13 +94,10 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings) 
   }
   stop_islands = true;
   runner.join();
-  std::signal(SIGINT, previous);
   if (failure) std::rethrow_exception(failure);
   result.best = *cluster.snapshot(id);
   result.history = store.sync_history(id);
-  result.islands.islands = islands.runs;
-  result.islands.stats = islands.stats;
-  result.islands.peak_cache_bytes = islands.peak_cache_bytes;
+  result.islands = std::move(islands);
   if (settings.progress) {
     const double rate = result.best.seconds > 0 ? static_cast<double>(result.best.evaluations) / result.best.seconds : 0;
     std::cerr << (tty ? "\r\033[K" : "") << progress_line(result.best, result.fitness, rate) << "  ("

@@ -36,8 +36,9 @@ void write_text(const std::filesystem::path& file, const std::string& text) {
 
 }  // namespace
 
-void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
-                            const TrainResult& r) {
+void write_report(const std::filesystem::path& dir, const TrainingReport& r, const WriteOptions& options) {
+  const Dataset& dataset = r.dataset;
+  const ReportSettings& settings = r.settings;
   std::filesystem::create_directories(dir);
   const JobSnapshot& b = r.best;
   if (!b.has_best) throw std::runtime_error("the run ended before any individual was evaluated");
@@ -80,7 +81,7 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
   // Every trained detector leaves with its code, graph and report. A failure here must not lose the run's
   // results, which are written already, so it is reported and the run goes on.
   nlohmann::json exported = nullptr;
-  if (settings.export_code) {
+  if (options.export_code) {
     try {
       ExportRequest request;
       request.genome = b.best;
@@ -88,7 +89,7 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
       request.source = (dir / "best.json").string();
       request.dataset = &dataset;
       const ExportSummary e = export_detector(request, dir / "export");
-      if (settings.progress) std::cerr << "cgpip: " << describe(e, dir / "export");
+      if (options.progress) std::cerr << "cgpip: " << describe(e, dir / "export");
       exported = {{"folder", (dir / "export").string()}, {"class", e.class_name}, {"active_nodes", e.active_nodes},
                   {"operations", e.operations}, {"inverted", e.inverted}, {"notes", e.notes}};
       if (e.pruning)
@@ -102,7 +103,8 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
     }
   }
 
-  const ArchipelagoReport& isl = r.islands;
+  // A cluster job's islands keep their counters to themselves, so its summary shows zeros here.
+  const IslandPoolReport isl = r.islands.value_or(IslandPoolReport{});
   nlohmann::json summary = {
       {"dataset", {{"name", dataset.name}, {"root", dataset.root.string()}, {"training_images", dataset.train.size()},
                    {"validation_images", dataset.validation.size()}, {"planes", dataset.plane_count()}}},
@@ -129,56 +131,6 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
       {"warnings", dataset.warnings},
       {"export", exported}};
   write_text(dir / "summary.json", summary.dump(2) + "\n");
-}
-
-namespace {
-
-// The job's images as a dataset folder inside the results, since they may exist nowhere else on this
-// machine; best.json then names them, and `cgpip export DIR/best.json` prunes against them later.
-Dataset save_job_images(const std::filesystem::path& root, Dataset dataset) {
-  const std::string targets = dataset.kind == TargetKind::mask ? "masks" : "targets";
-  for (auto* part : {&dataset.train, &dataset.validation}) {
-    const std::filesystem::path base = part == &dataset.train ? root : root / "validation";
-    std::filesystem::create_directories(base / "images");
-    std::filesystem::create_directories(base / targets);
-    for (Sample& s : *part) {
-      s.image_path = base / "images" / (s.name + ".png");
-      cv::Mat target = s.target;
-      if (dataset.kind == TargetKind::image) s.target.convertTo(target, CV_8U);
-      if (!cv::imwrite(s.image_path.string(), s.frame) ||
-          !cv::imwrite((base / targets / (s.name + ".png")).string(), target))
-        throw std::runtime_error("cannot write the job's image " + s.name + " into " + base.string());
-    }
-  }
-  dataset.root = root;
-  return dataset;
-}
-
-}  // namespace
-
-void write_job_results(const std::filesystem::path& dir, const JobResult& job, bool export_code, bool progress) {
-  if (!job.best) throw std::runtime_error("job " + std::to_string(job.record.id) + " has no best individual yet");
-  const Dataset dataset = save_job_images(dir / "dataset", job.dataset);
-  TrainSettings settings;
-  settings.islands = 0;  // a cluster's islands come and go
-  settings.stop = job.settings.stop;
-  settings.fitness = job.settings.fitness;
-  settings.graph_length = job.settings.graph_length;
-  settings.seed = job.settings.seed;
-  settings.export_code = export_code;
-  settings.progress = progress;
-  JobCoordinator scorer(dataset.train, dataset.validation, job.settings.fitness, job.settings.stop);
-  scorer.resume(job.best->genome, job.progress.evaluations, job.progress.seconds, job.progress.rejected_claims);
-  TrainResult result;
-  result.fitness = job.settings.fitness;
-  result.best = scorer.snapshot();
-  result.best.seconds = job.progress.seconds;
-  result.best.evaluations_at_best = job.best->evaluations;
-  result.best.seconds_at_best = job.best->seconds;
-  result.best.syncs = job.history.size();
-  result.best.stop_reason = job.progress.stop_reason.empty() ? job.record.state : job.progress.stop_reason;
-  result.history = job.history;
-  write_training_outputs(dir, dataset, settings, result);
 }
 
 }  // namespace cgpip

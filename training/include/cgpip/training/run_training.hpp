@@ -2,17 +2,14 @@
 // A whole training run in one process: the job coordinator and N local islands, with a live progress
 // line. write_report.hpp writes its outputs.
 
+#include <atomic>
 #include <cstdint>
-#include <filesystem>
 #include <optional>
 #include <string>
 
-#include <opencv2/core/types.hpp>
-
 #include "cgpip/datasets/dataset.hpp"
-#include "cgpip/island/archipelago.hpp"
+#include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/job_coordinator.hpp"
-#include "cgpip/server/job_result.hpp"
 
 namespace cgpip {
 
@@ -23,18 +20,19 @@ struct TrainSettings {
   int graph_length = kDefaultGraphLength;
   std::uint64_t seed = 1;
   std::size_t cache_mb = 1024;  // node cache for all islands together
-  bool progress = true;
-  // Export the best detector at the end (write_training_outputs: DIR/export/, see codegen/export_detector.hpp).
-  bool export_code = true;
+  bool progress = true;  // a live progress line on stderr
 };
 
 struct TrainResult {
   JobSnapshot best;
   std::vector<SyncRecord> history;
-  ArchipelagoReport islands;
+  IslandPoolReport islands;
   FitnessType fitness = FitnessType::mcc;
 };
 
-TrainResult run_training(const Dataset& dataset, const TrainSettings& settings);
+// Runs until a stop criterion is met, or `stop` becomes true: the job is then cancelled as "interrupted"
+// and the result holds its best so far. A library must leave signals to its program, so the caller
+// decides what sets `stop` (`cgpip train`: SIGINT and SIGTERM).
+TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop);
 
 }  // namespace cgpip

@@ -3,20 +3,19 @@
 
 #include <filesystem>
 
-#include "cgpip/server/job_result.hpp"
-#include "cgpip/training/run_training.hpp"
+#include "cgpip/training/training_report.hpp"
 
 namespace cgpip {
 
-// best.json, history.csv, summary.json and the validation (or, without one, training) masks/ and
-// overlays/ (Type B) or outputs/ (Type A); with settings.export_code also export/, the pruned detector as
-// C++ with its graph and report. best.json records the training and validation images
-// (codegen/training_images.hpp), so that `cgpip export` can prune against them later.
-void write_training_outputs(const std::filesystem::path& dir, const Dataset& dataset, const TrainSettings& settings,
-                            const TrainResult& result);
+struct WriteOptions {
+  bool export_code = true;  // also DIR/export/ (codegen/export_detector.hpp)
+  bool progress = true;     // say what the export wrote
+};
 
-// The same outputs for a job of the cluster (`cgpip results`): its best is scored again on the job's
-// images, exactly as the server scored it.
-void write_job_results(const std::filesystem::path& dir, const JobResult& job, bool export_code, bool progress);
+// best.json, history.csv, summary.json and the validation (or, without one, training) masks/ and
+// overlays/ (Type B) or outputs/ (Type A) with overview.png; with options.export_code also export/, the
+// pruned detector as C++ with its graph and report. best.json records the report's training and validation
+// images (codegen/training_images.hpp), so that `cgpip export` can prune against them later.
+void write_report(const std::filesystem::path& dir, const TrainingReport& report, const WriteOptions& options);
 
 }  // namespace cgpip

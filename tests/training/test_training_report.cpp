@@ -1,0 +1,142 @@
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/training/run_training.hpp"
+#include "cgpip/training/training_report.hpp"
+#include "cgpip/training/write_report.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+Dataset small_scenes(const fs::path& dir) {
+  DemoSceneOptions scenes;
+  scenes.train = 3;
+  scenes.validation = 2;
+  scenes.size = {96, 72};
+  write_demo_scenes(dir, scenes);
+  return load_dataset(dir);
+}
+
+nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void on_test_signal(int) {}
+
+// The job a cluster server would hold after the same run.
+JobResult as_cluster_job(const Dataset& dataset, const TrainSettings& settings, const TrainResult& run) {
+  JobResult job;
+  job.record.id = 4;
+  job.record.name = dataset.name;
+  job.record.state = "done";
+  job.settings.fitness = run.fitness;
+  job.settings.graph_length = settings.graph_length;
+  job.settings.seed = settings.seed;
+  job.settings.stop = settings.stop;
+  job.progress.evaluations = run.best.evaluations;
+  job.progress.seconds = run.best.seconds;
+  job.progress.rejected_claims = run.best.rejected_claims;
+  job.progress.stop_reason = run.best.stop_reason;
+  job.best = StoredBest{run.best.best, run.best.training.fitness, run.best.evaluations_at_best, run.best.seconds_at_best};
+  job.history = run.history;
+  job.dataset = dataset;
+  return job;
+}
+
+}  // namespace
+
+TEST_CASE("run_training stops at its stop token as an interrupted job, and leaves the signal handlers alone") {
+  TempDir tmp("training_stop");
+  const Dataset dataset = small_scenes(tmp.path() / "scenes");
+  TrainSettings settings;
+  settings.islands = 1;
+  settings.stop.max_evaluations = 1'000'000'000;
+  settings.stop.time_limit_seconds = 60;  // only if the token were ignored
+  settings.progress = false;
+  const auto previous = std::signal(SIGINT, on_test_signal);
+  std::atomic<bool> stop{false}, handler_kept{false};
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    struct sigaction current {};
+    ::sigaction(SIGINT, nullptr, &current);
+    handler_kept = current.sa_handler == on_test_signal;
+    stop = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const TrainResult r = run_training(dataset, settings, stop);
+  stopper.join();
+  std::signal(SIGINT, previous);
+  CHECK(handler_kept);
+  CHECK(r.best.stop_reason == "interrupted");
+  CHECK(r.best.has_best);
+  CHECK(r.best.evaluations > 0);
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30));
+}
+
+TEST_CASE("a cluster job's report writes what the run's report writes, apart from what only a local run knows") {
+  TempDir tmp("training_report");
+  const Dataset dataset = small_scenes(tmp.path() / "scenes");
+  TrainSettings settings;
+  settings.islands = 2;
+  settings.stop.max_evaluations = 300;
+  settings.seed = 5;
+  settings.progress = false;
+  const std::atomic<bool> never{false};
+  const TrainResult run = run_training(dataset, settings, never);
+  const JobResult job = as_cluster_job(dataset, settings, run);
+
+  const fs::path local = tmp.path() / "local", cluster = tmp.path() / "cluster";
+  write_report(local, training_report(dataset, settings, run), {false, false});
+  const TrainingReport from_job = job_report(job, cluster / "dataset");
+  CHECK_FALSE(from_job.islands);
+  CHECK(from_job.dataset.root == cluster / "dataset");
+  write_report(cluster, from_job, {false, false});
+
+  for (const char* file : {"best.json", "history.csv", "summary.json", "overview.png", "masks/scene_03.png",
+                           "overlays/scene_04.png", "dataset/images/scene_00.png", "dataset/validation/masks/scene_04.png"}) {
+    INFO(file);
+    CHECK(fs::exists(cluster / file));
+  }
+  CHECK(read_text(local / "history.csv") == read_text(cluster / "history.csv"));
+  CHECK(read_text(local / "masks" / "scene_03.png") == read_text(cluster / "masks" / "scene_03.png"));
+
+  nlohmann::json a = read_json(local / "best.json"), b = read_json(cluster / "best.json");
+  CHECK(b["meta"]["dataset_root"] == (cluster / "dataset").string());
+  for (auto* j : {&a, &b}) (*j)["meta"].erase("dataset_root");
+  CHECK(a == b);
+
+  nlohmann::json s = read_json(local / "summary.json"), t = read_json(cluster / "summary.json");
+  CHECK(s["settings"]["islands"] == 2);
+  CHECK(t["settings"]["islands"] == 0);
+  CHECK(s["evaluator"]["programs_run"].get<std::uint64_t>() == run.islands.stats.evaluations);
+  CHECK(s["evaluator"]["programs_run"].get<std::uint64_t>() > 0);
+  CHECK(t["evaluator"]["programs_run"] == 0);
+  CHECK(t["evaluator"]["peak_cache_bytes"] == 0);
+  for (auto* j : {&s, &t}) {
+    (*j)["dataset"].erase("root");
+    (*j)["settings"].erase("islands");
+    j->erase("evaluator");
+  }
+  CHECK(s == t);
+}

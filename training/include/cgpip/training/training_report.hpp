@@ -1,0 +1,47 @@
+#pragma once
+// What a finished (or stopped) job is, as far as its outputs tell: the images, the settings the outputs
+// record, the best individual with its scores, the history of syncs, and the islands' own report when the
+// islands ran in this process. `cgpip train` makes one from its run, `cgpip results` from a cluster job,
+// and write_report.hpp writes either the same way.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/island/island_pool.hpp"
+#include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/server/job_result.hpp"
+#include "cgpip/training/run_training.hpp"
+
+namespace cgpip {
+
+struct ReportSettings {
+  int islands = 0;  // islands of this process; 0 for a cluster job, whose islands come and go
+  int graph_length = kDefaultGraphLength;
+  std::uint64_t seed = 1;
+  StopCriteria stop;
+  std::size_t cache_mb = 0;
+};
+
+struct TrainingReport {
+  Dataset dataset;  // the images the best was scored on; best.json names them
+  ReportSettings settings;
+  FitnessType fitness = FitnessType::mcc;
+  JobSnapshot best;
+  std::vector<SyncRecord> history;
+  std::optional<IslandPoolReport> islands;  // only when the islands ran in this process
+};
+
+// The report of a run of this process.
+TrainingReport training_report(const Dataset& dataset, const TrainSettings& settings, TrainResult result);
+
+// The report of a cluster job. Its images are written as a dataset folder at `images_root`, since they
+// may exist nowhere else on this machine; the report's dataset is that folder, so best.json names it and
+// `cgpip export` can prune against it later. The best is scored again on them, exactly as the server
+// scored it, and the counters are the job's.
+TrainingReport job_report(const JobResult& job, const std::filesystem::path& images_root);
+
+}  // namespace cgpip

@@ -17,16 +17,19 @@ std::uint64_t evaluations_of(const StrategyCounters& c, std::uint64_t extra) { r
 
 // Returns true when the job is over.
 bool Island::sync(IslandReport& report) {
-  const std::uint64_t total = evaluations_of(strategy_.counters(), report.adopted + 1);
+  const std::uint64_t total = evaluations_of(strategy_.counters(), report.offers + 1);
   SyncRequest request{id_, strategy_.parent().genome, strategy_.parent().fitness(), total - synced_evaluations_};
   synced_evaluations_ = total;
   SyncReply reply = coordinator_.sync(request);
   if (reply.stop) return true;
   if (reply.better) {
     // Evaluated here again: the island keeps its own, consistent view of every individual's fitness.
-    Individual adopted = make_individual(std::move(*reply.better), evaluator_);
-    ++report.adopted;
-    if (adopted.fitness() <= strategy_.parent().fitness()) strategy_.set_parent(std::move(adopted));
+    Individual offered = make_individual(std::move(*reply.better), evaluator_);
+    ++report.offers;
+    if (offered.fitness() <= strategy_.parent().fitness()) {
+      strategy_.set_parent(std::move(offered));
+      ++report.adoptions;
+    }
   }
   return false;
 }
@@ -47,7 +50,7 @@ IslandReport Island::run(const std::function<bool()>& cancelled, const std::opti
     if (generation % static_cast<std::uint64_t>(settings_.sync_interval) == 0) stop = sync(report);
   }
   report.generations = strategy_.counters().generations;
-  report.evaluations = evaluations_of(strategy_.counters(), report.adopted + 1);
+  report.evaluations = evaluations_of(strategy_.counters(), report.offers + 1);
   report.computed = strategy_.counters().computed;
   report.fitness = strategy_.parent().fitness();
   return report;

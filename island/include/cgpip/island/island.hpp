@@ -24,7 +24,10 @@ struct IslandReport {
   std::uint64_t generations = 0;
   std::uint64_t evaluations = 0;
   std::uint64_t computed = 0;
-  std::uint64_t adopted = 0;  // times the coordinator's individual replaced the island's
+  // Times the coordinator answered with an individual it holds better. Each is evaluated here (and counts
+  // as an evaluation), and replaces the island's parent only when it is at least as fit here too.
+  std::uint64_t offers = 0;
+  std::uint64_t adoptions = 0;  // the offers that replaced the island's parent
   double fitness = 1.0;
 };
 

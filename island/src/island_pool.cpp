@@ -80,7 +80,8 @@ std::uint64_t IslandPoolReport::evaluations() const {
 }
 
 IslandPoolReport run_island_pool(JobSource& source, const IslandPoolSettings& settings, const std::atomic<bool>& stop) {
-  // Parallelism comes from islands, one thread each (see run_archipelago).
+  // Parallelism comes from islands, one thread each; OpenCV's own threads would only compete with them
+  // and make timings noisy.
   cv::setNumThreads(1);
   const int n = settings.islands < 1 ? 1 : settings.islands;
   std::vector<IslandTotals> totals(static_cast<std::size_t>(n));

@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include "../island/single_job.hpp"
 #include "../island/synthetic.hpp"
 #include "cgpip/genome/genome_json.hpp"
-#include "cgpip/island/archipelago.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 
 using namespace cgpip;
@@ -69,10 +69,10 @@ TEST_CASE("an archipelago run stops at its budget, and its stored best never get
     std::lock_guard lock(m);
     bests.push_back(r.best_fitness);
   });
-  ArchipelagoSettings a;
+  SingleJob a;
   a.islands = 2;
-  a.island.graph_length = 30;
-  const ArchipelagoReport report = run_archipelago(train, FitnessType::mcc, job, a);
+  a.graph_length = 30;
+  const IslandPoolReport report = run_single_job(train, FitnessType::mcc, job, a);
   const JobSnapshot s = job.snapshot();
   CHECK(s.stopped);
   CHECK(s.stop_reason == "evaluation budget spent");
@@ -93,11 +93,11 @@ TEST_CASE("one island with the same seed gives the same best genome; the target 
   const auto train = synthetic_samples(2, {24, 24}, 8);
   auto run = [&](std::uint64_t seed, double target) {
     JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{target, 1200, 0});
-    ArchipelagoSettings a;
+    SingleJob a;
     a.islands = 1;
     a.seed = seed;
-    a.island.graph_length = 30;
-    run_archipelago(train, FitnessType::mcc, job, a);
+    a.graph_length = 30;
+    run_single_job(train, FitnessType::mcc, job, a);
     return job.snapshot();
   };
   const JobSnapshot x = run(9, 0.0), y = run(9, 0.0);

@@ -2,8 +2,8 @@
 
 #include <dds/dds.h>
 
+#include "../island/single_job.hpp"
 #include "../island/synthetic.hpp"
-#include "cgpip/island/archipelago.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/transport/dds_sync.hpp"
 #include "cgpip/transport/loopback_domain.hpp"
@@ -36,10 +36,10 @@ TEST_CASE("islands evolve a job through a DDS server exactly as through a local 
   DdsSyncClient client(dds.islands, 5, std::chrono::milliseconds(3000));
   REQUIRE(client.wait_for_server(std::chrono::seconds(5)));
 
-  ArchipelagoSettings a;
+  SingleJob a;
   a.islands = 2;
-  a.island.graph_length = 30;
-  const ArchipelagoReport report = run_archipelago(train, FitnessType::mcc, client, a);
+  a.graph_length = 30;
+  const IslandPoolReport report = run_single_job(train, FitnessType::mcc, client, a);
   const JobSnapshot s = job.snapshot();
   CHECK(s.stopped);
   CHECK(s.evaluations >= 1500);
@@ -49,7 +49,7 @@ TEST_CASE("islands evolve a job through a DDS server exactly as through a local 
   CHECK(server.rejected() == 0);
   // The best the server keeps is the best of the islands.
   double best_island = 1.0;
-  for (const IslandReport& r : report.islands) best_island = std::min(best_island, r.fitness);
+  for (const IslandReport& r : report.runs) best_island = std::min(best_island, r.fitness);
   CHECK(s.training.fitness == best_island);
 }
 

@@ -21,10 +21,9 @@ add_executable(bench_sync sync_bench.cpp)
 target_link_libraries(bench_sync PRIVATE cgpip_transport cgpip_server CLI11::CLI11)
 target_compile_definitions(bench_sync PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
-# The cluster as processes of the cgpip binary; shares the tests' process helper (tests/cluster/process.hpp).
+# The cluster as processes of the cgpip binary, run as the cluster's tests run them (process/).
 add_executable(bench_cluster cluster_bench.cpp)
-target_link_libraries(bench_cluster PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_include_directories(bench_cluster PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+target_link_libraries(bench_cluster PRIVATE cgpip_process CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_cluster PRIVATE CGPIP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(bench_cluster cgpip)
 

@@ -15,7 +15,9 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -23,15 +25,28 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "cluster/process.hpp"
-#include "support/temp_dir.hpp"
+#include "cgpip/process/child_process.hpp"
 
 namespace fs = std::filesystem;
-using cgpip::test::Process;
-using cgpip::test::run_process;
+using Process = cgpip::ChildProcess;
+using cgpip::run_child;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// The processes' databases, scenes and logs, removed at the end.
+struct WorkDir {
+  fs::path path;
+  WorkDir() {
+    std::string name = (fs::temp_directory_path() / "cgpip_bench_cluster_XXXXXX").string();
+    if (!::mkdtemp(name.data())) throw std::runtime_error("cannot make a folder in " + fs::temp_directory_path().string());
+    path = name;
+  }
+  ~WorkDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 
 struct Bench {
   std::string cgpip = std::string(CGPIP_BINARY_DIR) + "/cli/cgpip";
@@ -49,7 +64,7 @@ struct Bench {
   }
   // The job's entry in `status --json`, or nullopt when the command fails.
   std::optional<nlohmann::json> job(std::int64_t id) const {
-    const auto r = run_process(cmd({"status", std::to_string(id), "--json"}), dir, 30);
+    const auto r = run_child(cmd({"status", std::to_string(id), "--json"}), dir, 30);
     if (r.status != 0) return std::nullopt;
     try {
       for (const auto& j : nlohmann::json::parse(r.out))
@@ -59,13 +74,13 @@ struct Bench {
     return std::nullopt;
   }
   std::int64_t submit(const std::string& name, double time_limit) const {
-    const auto r = run_process(cmd({"submit", (dir / "scenes").string(), "--name", name, "--max-evals", "1000000000",
+    const auto r = run_child(cmd({"submit", (dir / "scenes").string(), "--name", name, "--max-evals", "1000000000",
                                     "--time-limit", std::to_string(time_limit), "--seed", "7", "--timeout", "30"}),
                                dir, 60);
     if (r.status != 0) throw std::runtime_error("cgpip submit failed: " + r.out + r.err);
     return std::stoll(r.out);
   }
-  void cancel(std::int64_t id) const { run_process(cmd({"cancel", std::to_string(id)}), dir, 30); }
+  void cancel(std::int64_t id) const { run_child(cmd({"cancel", std::to_string(id)}), dir, 30); }
 };
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -125,9 +140,9 @@ int run(int argc, char** argv) {
   app.add_option("--island-timeout", island_timeout, "Passed to `cgpip server` (0: its default)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  cgpip::test::TempDir tmp("bench_cluster");
-  b.dir = tmp.path();
-  if (run_process({b.cgpip, "demo-scenes", "--out", (b.dir / "scenes").string(), "--train", "10", "--validation", "4"}, b.dir)
+  const WorkDir tmp;
+  b.dir = tmp.path;
+  if (run_child({b.cgpip, "demo-scenes", "--out", (b.dir / "scenes").string(), "--train", "10", "--validation", "4"}, b.dir)
           .status != 0) {
     std::fprintf(stderr, "cgpip demo-scenes failed\n");
     return 1;

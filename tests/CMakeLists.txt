@@ -31,6 +31,7 @@ cgpip_test_suite(baselines cgpip_baselines cgpip_datasets)
 cgpip_test_suite(server cgpip_server cgpip_datasets)
 cgpip_test_suite(transport cgpip_transport cgpip_server)
 cgpip_test_suite(training cgpip_training)
+cgpip_test_suite(process cgpip_process)
 cgpip_test_suite(cli cgpip_datasets)
 
 # The command-line tests run the real binary.
@@ -44,7 +45,7 @@ if(TARGET test_codegen)  # the export tests compile generated code, and run `cgp
 endif()
 
 # The cluster's tests run real processes: a server, islands and clients of the cgpip binary.
-cgpip_test_suite(cluster cgpip_datasets SQLite::SQLite3 nlohmann_json::nlohmann_json)
+cgpip_test_suite(cluster cgpip_process cgpip_datasets SQLite::SQLite3 nlohmann_json::nlohmann_json)
 if(TARGET test_cluster)
   add_dependencies(test_cluster cgpip)
 endif()

@@ -19,13 +19,13 @@
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
-#include "cluster/process.hpp"
+#include "cgpip/process/child_process.hpp"
 #include "support/sanitizer_slowdown.hpp"
 #include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
-using cgpip::test::Process;
-using cgpip::test::run_process;
+using Process = cgpip::ChildProcess;
+using cgpip::run_child;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -52,7 +52,7 @@ std::vector<std::string> command(std::vector<std::string> args, bool dds = true)
 
 // `cgpip status --json`, or nullopt when it fails (e.g. while the server is down).
 std::optional<nlohmann::json> cluster_status(const fs::path& dir) {
-  const auto r = run_process(command({"status", "--json"}), dir, 30);
+  const auto r = run_child(command({"status", "--json"}), dir, 30);
   if (r.status != 0) return std::nullopt;
   try {
     auto j = nlohmann::json::parse(r.out);
@@ -140,7 +140,7 @@ struct LogsOnFailure {
     if (!std::uncaught_exceptions()) return;
     for (const auto& f : files) {
       if (!fs::exists(f)) continue;
-      std::string text = cgpip::test::slurp(f);
+      std::string text = cgpip::read_text_file(f);
       if (text.size() > 6000) text = "...\n" + text.substr(text.size() - 6000);
       std::cerr << "----- " << f.filename().string() << " -----\n" << text << "\n";
     }
@@ -156,7 +156,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   LogsOnFailure logs{{log("server1.err"), log("server2.err"), log("alpha.err"), log("bravo.err")}};
   const auto t_start = Clock::now();
 
-  const auto demo = run_process(command({"demo-scenes", "--out", scenes.string(), "--train", "6", "--validation", "4"}, false), dir);
+  const auto demo = run_child(command({"demo-scenes", "--out", scenes.string(), "--train", "6", "--validation", "4"}, false), dir);
   REQUIRE(demo.status == 0);
 
   const auto server_args = command({"server", "--db", db.string(), "--island-timeout", "5"});
@@ -167,7 +167,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
 
   std::vector<std::int64_t> jobs;
   for (const std::string name : {"first", "second"}) {
-    const auto r = run_process(command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget),
+    const auto r = run_child(command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget),
                                         "--graph-length", "30", "--resize", "160x120", "--seed", std::to_string(jobs.size() + 1),
                                         "--timeout", "30"}),
                                dir, 60);
@@ -265,7 +265,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   const auto t_restart = Clock::now();
 
   for (const auto id : jobs) {
-    const auto r = run_process(command({"wait", std::to_string(id)}), dir, kWaitSeconds);
+    const auto r = run_child(command({"wait", std::to_string(id)}), dir, kWaitSeconds);
     INFO("wait " << id << ": " << r.out << r.err);
     REQUIRE(r.status == 0);
   }
@@ -297,7 +297,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
 
   // Results through the server, then from the database file alone.
   const fs::path via_server = dir / "results_server";
-  const auto r1 = run_process(command({"results", std::to_string(jobs[0]), "--out", via_server.string()}), dir, 120);
+  const auto r1 = run_child(command({"results", std::to_string(jobs[0]), "--out", via_server.string()}), dir, 120);
   INFO("results via the server: " << r1.out << r1.err);
   CHECK(r1.status == 0);
   CHECK(fs::exists(via_server / "best.json"));
@@ -307,7 +307,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   CHECK(bravo.stop(SIGTERM, 15) == 0);
   for (const auto id : jobs) {
     const fs::path out = dir / ("results_db_" + std::to_string(id));
-    const auto r = run_process(command({"results", std::to_string(id), "--out", out.string(), "--db", db.string()}, false), dir, 120);
+    const auto r = run_child(command({"results", std::to_string(id), "--out", out.string(), "--db", db.string()}, false), dir, 120);
     INFO("results --db for job " << id << ": " << r.out << r.err);
     CHECK(r.status == 0);
     CHECK(fs::exists(out / "best.json"));

@@ -30,11 +30,13 @@ find_package(CycloneDDS 0.10 REQUIRED)
 add_subdirectory(functions)
 add_subdirectory(genome)
 add_subdirectory(datasets)
+add_subdirectory(process)
 add_subdirectory(island)
 add_subdirectory(baselines)
 add_subdirectory(server)
 add_subdirectory(transport)
 add_subdirectory(codegen)
+add_subdirectory(training)
 # The robot side: the YARP protocol and the localiser stand alone; deploy builds on codegen; the bridge joins
 # them; the fake robot is a test double that `cgpip sim` ships.
 add_subdirectory(yarp)

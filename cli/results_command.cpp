@@ -3,7 +3,8 @@
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
-#include "training_run.hpp"
+#include "cgpip/training/training_report.hpp"
+#include "cgpip/training/write_report.hpp"
 
 namespace cgpip {
 
@@ -31,7 +32,8 @@ void run(const ResultsArgs& a) {
   }
   if (result.record.state == JobState::running)
     std::cerr << "cgpip: job " << a.job << " is still running; these are the results so far\n";
-  write_job_results(a.out, result, a.export_code, true);
+  const std::filesystem::path out = a.out;
+  write_report(out, job_report(result, out / "dataset"), {a.export_code, true});
   std::cout << "results: " << std::filesystem::absolute(a.out).string() << "\n";
 }
 

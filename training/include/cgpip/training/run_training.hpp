@@ -1,0 +1,38 @@
+#pragma once
+// A whole training run in one process: the job coordinator and N local islands, with a live progress
+// line. write_report.hpp writes its outputs.
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/island/island_pool.hpp"
+#include "cgpip/server/job_coordinator.hpp"
+
+namespace cgpip {
+
+struct TrainSettings {
+  int islands = 8;
+  StopCriteria stop;
+  std::optional<FitnessType> fitness;  // default: mcc for masks, mae for target images
+  int graph_length = kDefaultGraphLength;
+  std::uint64_t seed = 1;
+  std::size_t cache_mb = 1024;  // node cache for all islands together
+  bool progress = true;  // a live progress line on stderr
+};
+
+struct TrainResult {
+  JobSnapshot best;
+  std::vector<SyncRecord> history;
+  IslandPoolReport islands;
+  FitnessType fitness = FitnessType::mcc;
+};
+
+// Runs until a stop criterion is met, or `stop` becomes true: the job is then cancelled as "interrupted"
+// and the result holds its best so far. A library must leave signals to its program, so the caller
+// decides what sets `stop` (`cgpip train`: SIGINT and SIGTERM).
+TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop);
+
+}  // namespace cgpip

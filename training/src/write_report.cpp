@@ -1,0 +1,136 @@
+#include "cgpip/training/write_report.hpp"
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cgpip/codegen/export_detector.hpp"
+#include "cgpip/codegen/overlay.hpp"
+#include "cgpip/codegen/training_images.hpp"
+#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/training/detections.hpp"
+
+namespace cgpip {
+
+namespace {
+
+nlohmann::json scores_json(const Scores& s, FitnessType type) {
+  if (type == FitnessType::mae) return {{"mean_abs_error", s.mean_abs_error}};
+  return {{"fitness", s.fitness},       {"mcc", s.mcc()},
+          {"accuracy", s.confusion.accuracy()}, {"precision", s.confusion.precision()},
+          {"recall", s.confusion.recall()},     {"tp", s.confusion.tp}, {"fp", s.confusion.fp},
+          {"tn", s.confusion.tn},               {"fn", s.confusion.fn}};
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+void write_report(const std::filesystem::path& dir, const TrainingReport& r, const WriteOptions& options) {
+  const Dataset& dataset = r.dataset;
+  const ReportSettings& settings = r.settings;
+  std::filesystem::create_directories(dir);
+  const JobSnapshot& b = r.best;
+  if (!b.has_best) throw std::runtime_error("the run ended before any individual was evaluated");
+  // Only what the seed and settings determine goes into best.json, so one island and one seed give the
+  // same file byte for byte; times go to summary.json.
+  nlohmann::json meta = {{"fitness_type", std::string(to_string(r.fitness))},
+                         {"training_fitness", b.training.fitness},
+                         {"inverted", b.inverted},
+                         {"dataset", dataset.name},
+                         {"seed", settings.seed}};
+  meta.update(training_images_meta(dataset));
+  save_genome(dir / "best.json", b.best, meta);
+
+  std::ostringstream csv;
+  csv << "seconds,evaluations,island,claimed_fitness,best_fitness,validation_" << to_string(r.fitness) << ",improved\n";
+  csv << std::setprecision(10);
+  for (const SyncRecord& h : r.history)
+    csv << h.seconds << ',' << h.evaluations << ',' << h.island << ',' << h.claimed_fitness << ',' << h.best_fitness
+        << ',' << h.validation << ',' << (h.improved ? 1 : 0) << '\n';
+  write_text(dir / "history.csv", csv.str());
+
+  const Phenotype program = decode(b.best);
+  const auto& shown = dataset.validation.empty() ? dataset.train : dataset.validation;
+  std::vector<std::pair<std::string, cv::Mat>> sheet;
+  for (const Sample& s : shown) {
+    if (r.fitness == FitnessType::mcc) {
+      const cv::Mat mask = detect(program, s.planes, b.inverted);
+      write_detection(dir, s.name, s.frame, mask);
+      sheet.emplace_back(s.name, detection_overlay(s.frame, mask));
+    } else {
+      const cv::Mat out = run_program(program, s.planes);
+      write_filtered(dir, s.name, out);
+      sheet.emplace_back(s.name, ops::saturate8(out));
+    }
+  }
+  // All detections in one picture, to be looked at first.
+  if (!sheet.empty() && !cv::imwrite((dir / "overview.png").string(), contact_sheet(sheet)))
+    throw std::runtime_error("cannot write " + (dir / "overview.png").string());
+
+  // Every trained detector leaves with its code, graph and report. A failure here must not lose the run's
+  // results, which are written already, so it is reported and the run goes on.
+  nlohmann::json exported = nullptr;
+  if (options.export_code) {
+    try {
+      ExportRequest request;
+      request.genome = b.best;
+      request.meta = meta;
+      request.source = (dir / "best.json").string();
+      request.dataset = &dataset;
+      const ExportSummary e = export_detector(request, dir / "export");
+      if (options.progress) std::cerr << "cgpip: " << describe(e, dir / "export");
+      exported = {{"folder", (dir / "export").string()}, {"class", e.class_name}, {"active_nodes", e.active_nodes},
+                  {"operations", e.operations}, {"inverted", e.inverted}, {"notes", e.notes}};
+      if (e.pruning)
+        exported["pruning"] = {{"active_nodes_before", e.pruning->active_before},
+                               {"operations_before", e.pruning->operations_before},
+                               {"fitness_before", e.pruning->fitness_before},
+                               {"fitness_after", e.pruning->fitness_after}};
+    } catch (const std::exception& e) {
+      std::cerr << "cgpip: warning: the export of the detector failed: " << e.what() << "\n";
+      exported = {{"error", e.what()}};
+    }
+  }
+
+  // A cluster job's islands keep their counters to themselves, so its summary shows zeros here.
+  const IslandPoolReport isl = r.islands.value_or(IslandPoolReport{});
+  nlohmann::json summary = {
+      {"dataset", {{"name", dataset.name}, {"root", dataset.root.string()}, {"training_images", dataset.train.size()},
+                   {"validation_images", dataset.validation.size()}, {"planes", dataset.plane_count()}}},
+      {"fitness_type", std::string(to_string(r.fitness))},
+      {"training", scores_json(b.training, r.fitness)},
+      {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(b.validation, r.fitness)},
+      {"inverted", b.inverted},
+      {"evaluations", b.evaluations},
+      {"evaluations_at_best", b.evaluations_at_best},
+      {"seconds", b.seconds},
+      {"seconds_at_best", b.seconds_at_best},
+      {"evaluations_per_second", b.seconds > 0 ? static_cast<double>(b.evaluations) / b.seconds : 0.0},
+      {"stop_reason", b.stop_reason},
+      {"syncs", b.syncs},
+      {"rejected_claims", b.rejected_claims},
+      {"active_nodes", program.active_nodes.size()},
+      {"operations", program.ops.size()},
+      {"settings", {{"islands", settings.islands}, {"graph_length", settings.graph_length}, {"seed", settings.seed},
+                    {"max_evaluations", settings.stop.max_evaluations}, {"target_fitness", settings.stop.target_fitness},
+                    {"time_limit_seconds", settings.stop.time_limit_seconds}, {"cache_mb", settings.cache_mb}}},
+      {"evaluator", {{"programs_run", isl.stats.evaluations}, {"operations_computed", isl.stats.operations_computed},
+                     {"operations_reused", isl.stats.operations_reused},
+                     {"peak_cache_bytes", isl.peak_cache_bytes}}},
+      {"warnings", dataset.warnings},
+      {"export", exported}};
+  write_text(dir / "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace cgpip

@@ -24,6 +24,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"functions", {}},
     {"genome", {"functions"}},
     {"datasets", {}},
+    {"process", {}},
     {"island", {"functions", "genome", "datasets"}},
     {"baselines", {"island"}},
     {"server", {"island"}},

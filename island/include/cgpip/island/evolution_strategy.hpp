@@ -1,5 +1,5 @@
 #pragma once
-// The (1 + lambda) evolution strategy of CGP (spec "Search"): one parent, lambda offspring by mutation
+// The (1 + lambda) evolution strategy of CGP (CGP-IP.md "Search"): one parent, lambda offspring by mutation
 // alone, and the best offspring replaces the parent when it is at least as fit. Accepting equal
 // fitness lets the genotype drift through neutral changes.
 

@@ -14,8 +14,10 @@ namespace fs = std::filesystem;
 namespace {
 
 cv::Mat frame(int seed) {
+  // Its own generator, so the same seed gives the same pixels on every call.
   cv::Mat m(24, 32, CV_8UC3);
-  cv::randu(m, cv::Scalar::all(seed), cv::Scalar::all(seed + 100));
+  cv::RNG rng(static_cast<std::uint64_t>(seed));
+  rng.fill(m, cv::RNG::UNIFORM, cv::Scalar::all(seed), cv::Scalar::all(seed + 100));
   return m;
 }
 

@@ -49,7 +49,7 @@ JobResult as_cluster_job(const Dataset& dataset, const TrainSettings& settings, 
   JobResult job;
   job.record.id = 4;
   job.record.name = dataset.name;
-  job.record.state = "done";
+  job.record.state = JobState::done;
   job.settings.fitness = run.fitness;
   job.settings.graph_length = settings.graph_length;
   job.settings.seed = settings.seed;

@@ -4,13 +4,14 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,13 +37,6 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"robot_bridge", {"yarp", "localise", "deploy"}},
     {"fake_robot", {"yarp", "localise", "datasets"}},
 };
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<fs::path> sources_under(const fs::path& dir) {
   std::vector<fs::path> files;
@@ -95,7 +89,7 @@ TEST_CASE("architecture: every part includes only the parts below it") {
     INFO(part);
     CHECK_FALSE(files.empty());
     for (const fs::path& file : files) {
-      std::istringstream lines(read(file));
+      std::istringstream lines(cgpip::test::read_file(file));
       std::string line;
       for (int n = 1; std::getline(lines, line); ++n) {
         std::smatch m;
@@ -130,7 +124,7 @@ TEST_CASE("architecture: every public header says what it is for") {
   std::size_t headers = 0;
   for (const auto& [part, deps] : kParts) {
     for (const fs::path& file : sources_under(kRoot / part / "include")) {
-      std::istringstream lines(read(file));
+      std::istringstream lines(cgpip::test::read_file(file));
       std::string first, second;
       std::getline(lines, first);
       std::getline(lines, second);
@@ -154,7 +148,7 @@ TEST_CASE("architecture: comments cite only documents the repository holds") {
   for (const auto& dir : dirs) {
     for (const fs::path& file : sources_under(kRoot / dir)) {
       if (file.filename() == "test_architecture.cpp") continue;  // this file spells the patterns it forbids
-      std::istringstream lines(read(file));
+      std::istringstream lines(cgpip::test::read_file(file));
       std::string line;
       for (int n = 1; std::getline(lines, line); ++n) {
         INFO(shown(file) << ":" << n << ": " << line);
@@ -175,7 +169,7 @@ TEST_CASE("architecture: code outside yarp/ names cgpip's YARP as cgpip::yarp, n
   const std::regex bare(R"re((^|[^\w:])yarp::)re");
   for (const fs::path& dir : {kRoot / "robot_bridge", kRoot / "fake_robot", kRoot / "cli", kRoot / "tests"}) {
     for (const fs::path& file : sources_under(dir)) {
-      std::istringstream lines(read(file));
+      std::istringstream lines(cgpip::test::read_file(file));
       std::string line;
       for (int n = 1; std::getline(lines, line); ++n) {
         const std::string code = line.substr(0, line.find("//"));

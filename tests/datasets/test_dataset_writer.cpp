@@ -1,11 +1,10 @@
 #include <catch2/catch.hpp>
 
-#include <fstream>
-
 #include <opencv2/imgcodecs.hpp>
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/datasets/dataset_writer.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -53,7 +52,7 @@ TEST_CASE("dataset writer: owned files from an earlier write go, nobody else's d
     for (int k = 0; k < 3; ++k) first.write(DatasetPart::train, "scene_" + std::to_string(k), frame(k), mask(k));
     first.write(DatasetPart::validation, "scene_9", frame(9), mask(9));
   }
-  std::ofstream(root / "images" / "mine.png") << "not ours";
+  cgpip::test::write_file(root / "images" / "mine.png", "not ours");
   SECTION("fewer samples leave no stale ones") {
     DatasetWriter again(root, {.owned_prefix = "scene_"});
     again.write(DatasetPart::train, "scene_0", frame(0), mask(0));
@@ -63,7 +62,7 @@ TEST_CASE("dataset writer: owned files from an earlier write go, nobody else's d
     CHECK_FALSE(fs::exists(root / "validation" / "images" / "scene_9.png"));
   }
   SECTION("without validation, an old validation folder of ours is removed, one with other files is kept") {
-    std::ofstream(root / "validation" / "masks" / "theirs.png") << "x";
+    cgpip::test::write_file(root / "validation" / "masks" / "theirs.png", "x");
     DatasetWriter again(root, {.validation = false, .owned_prefix = "scene_"});
     CHECK(fs::exists(root / "validation" / "masks" / "theirs.png"));
     CHECK_FALSE(fs::exists(root / "validation" / "images"));
@@ -84,7 +83,7 @@ TEST_CASE("dataset writer: image targets go to targets/ as 8 bit, and errors nam
   CHECK(back.at<std::uint8_t>(3, 3) == 128);
   CHECK(load_dataset(tmp.path() / "filter").kind == TargetKind::image);
 
-  std::ofstream(tmp.path() / "blocked") << "a file where the folder should be";
+  cgpip::test::write_file(tmp.path() / "blocked", "a file where the folder should be");
   try {
     DatasetWriter bad(tmp.path() / "blocked");
     FAIL("a folder under a file was made");

@@ -3,14 +3,13 @@
 
 #include <catch2/catch.hpp>
 
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 namespace fs = std::filesystem;
 using cgpip::test::TempDir;
@@ -19,11 +18,6 @@ namespace {
 
 bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
-}
-
-std::string file_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // Pixel counts summed over scenes, as the Type B fitness does.
@@ -108,7 +102,7 @@ TEST_CASE("write_demo_scenes writes a dataset that load_dataset reads") {
   options.size = {160, 120};
   REQUIRE(cgpip::write_demo_scenes(dir, options) == 7u);
   CHECK(fs::exists(dir / "README.txt"));
-  CHECK_THAT(file_bytes(dir / "README.txt"), Catch::Contains("blue cup"));
+  CHECK_THAT(cgpip::test::read_file(dir / "README.txt"), Catch::Contains("blue cup"));
 
   const cgpip::Dataset ds = cgpip::load_dataset(dir);
   REQUIRE(ds.train.size() == 4u);
@@ -124,9 +118,10 @@ TEST_CASE("write_demo_scenes writes a dataset that load_dataset reads") {
   // The same options give byte-identical files; fewer scenes leave no stale ones behind.
   const fs::path again = tmp.path() / "again";
   cgpip::write_demo_scenes(again, options);
-  CHECK(file_bytes(dir / "images" / "scene_02.png") == file_bytes(again / "images" / "scene_02.png"));
-  CHECK(file_bytes(dir / "validation" / "masks" / "scene_06.png") ==
-        file_bytes(again / "validation" / "masks" / "scene_06.png"));
+  CHECK(cgpip::test::read_file(dir / "images" / "scene_02.png") ==
+        cgpip::test::read_file(again / "images" / "scene_02.png"));
+  CHECK(cgpip::test::read_file(dir / "validation" / "masks" / "scene_06.png") ==
+        cgpip::test::read_file(again / "validation" / "masks" / "scene_06.png"));
   options.train = 2;
   options.validation = 0;
   CHECK(cgpip::write_demo_scenes(again, options) == 2u);

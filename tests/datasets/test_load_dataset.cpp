@@ -2,13 +2,12 @@
 
 #include <catch2/catch.hpp>
 
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
-
-#include <fstream>
 
 namespace fs = std::filesystem;
 using cgpip::test::TempDir;
@@ -18,11 +17,6 @@ namespace {
 void write_image(const fs::path& file, const cv::Mat& image) {
   fs::create_directories(file.parent_path());
   REQUIRE(cv::imwrite(file.string(), image));
-}
-
-void write_bytes(const fs::path& file, const std::string& bytes) {
-  fs::create_directories(file.parent_path());
-  std::ofstream(file, std::ios::binary) << bytes;
 }
 
 // A small colour image and a mask with one square whose position encodes the stem's number.
@@ -86,7 +80,7 @@ TEST_CASE("images and masks pair by stem across extensions") {
   write_image(d / "masks" / "c.Png", mask_for(3) / 255);  // a {0,1} mask is binary too
   write_image(d / "images" / "d.bmp", frame_for(4));
   write_image(d / "masks" / "d.tif", mask_for(4));
-  write_bytes(d / "images" / "index.csv", "not an image\n");
+  cgpip::test::write_file(d / "images" / "index.csv", "not an image\n");
   write_image(d / "masks" / "orphan.png", mask_for(5));
 
   const cgpip::Dataset ds = cgpip::load_dataset(d);
@@ -219,13 +213,13 @@ TEST_CASE("loading errors name the offending file") {
   }
   SECTION("corrupt image") {
     write_pairs(d, 1);
-    write_bytes(d / "images" / "broken.png", "\x89PNG garbage, not a real image");
+    cgpip::test::write_file(d / "images" / "broken.png", "\x89PNG garbage, not a real image");
     write_image(d / "masks" / "broken.png", mask_for(1));
     CHECK_THAT(error_of(d), Catch::Contains("broken.png") && Catch::Contains("cannot read"));
   }
   SECTION("corrupt mask") {
     write_image(d / "images" / "a.png", frame_for(1));
-    write_bytes(d / "masks" / "a.jpg", "garbage");
+    cgpip::test::write_file(d / "masks" / "a.jpg", "garbage");
     CHECK_THAT(error_of(d), Catch::Contains((d / "masks" / "a.jpg").string()));
   }
   SECTION("two images with one stem") {

@@ -11,7 +11,6 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 #include "cgpip/fake_robot/scene.hpp"
 #include "cgpip/fake_robot/simulator.hpp"
@@ -19,23 +18,21 @@
 #include "cgpip/fake_robot/writers.hpp"
 #include "cgpip/yarp/name_client.hpp"
 #include "cgpip/yarp/port.hpp"
+#include "support/json_lines.hpp"
 #include "support/sanitizer_slowdown.hpp"
-#include "yarp/yarp_fixtures.hpp"
+#include "support/temp_dir.hpp"
+#include "support/yarp_captures.hpp"
 
 using namespace cgpip;
 using namespace cgpip::yarp;
-using cgpip::yarp::test::raw_exchange;
-using cgpip::yarp::test::fixture;
-using cgpip::yarp::test::form;
+using cgpip::test::fixture;
+using cgpip::test::form;
+using cgpip::test::raw_exchange;
 using Eigen::Vector3d;
 
 namespace {
 
 using cgpip::test::slow;
-
-std::filesystem::path temp_path(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("cgpip_test_sim_" + std::to_string(::getpid()) + "_" + name);
-}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
@@ -93,29 +90,20 @@ struct RunningSim {
   explicit RunningSim(double fps = 20) {
     options.yarp_port = 0;
     options.fps = fps;
-    options.log = temp_path("log.jsonl");
-    std::filesystem::remove(options.log);
-    options.yarp_conf_dir = temp_path("conf");
+    options.log = tmp.path() / "log.jsonl";
+    options.yarp_conf_dir = tmp.path() / "conf";
     sim = std::make_unique<fake_robot::Simulator>(options);
     sim->start();
     names = std::make_unique<NameClient>(sim->name_server());
   }
-  ~RunningSim() {
-    sim->stop();
-    std::filesystem::remove(options.log);
-    std::filesystem::remove_all(options.yarp_conf_dir);
-  }
-  std::vector<nlohmann::json> log_lines() const {
-    std::ifstream in(options.log);
-    std::vector<nlohmann::json> out;
-    for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
-    return out;
-  }
+  ~RunningSim() { sim->stop(); }
+  std::vector<nlohmann::json> log_lines() const { return cgpip::test::read_json_lines(options.log); }
   Contact contact(const std::string& name) const {
     auto c = names->query(name);
     REQUIRE(c);
     return *c;
   }
+  cgpip::test::TempDir tmp{"test_sim"};  // first, so that it goes last, after the simulator
   fake_robot::SimOptions options;
   std::unique_ptr<fake_robot::Simulator> sim;
   std::unique_ptr<NameClient> names;
@@ -456,7 +444,8 @@ TEST_CASE("sim: malformed requests and readers that vanish mid-frame leave it ru
 TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration", "[sim][writers]") {
   const fake_robot::Scene scene;
   SECTION("samples") {
-    const auto file = temp_path("samples.csv");
+    const cgpip::test::TempDir tmp("test_sim");
+    const auto file = tmp.path() / "samples.csv";
     fake_robot::SampleOptions o;
     o.count = 60;
     o.seed = 3;
@@ -511,7 +500,6 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
     // In memory, the same samples.
     const auto again = fake_robot::make_samples(scene, o);
     CHECK(again.size() == 60);
-    std::filesystem::remove(file);
   }
   SECTION("sample poses by name") {
     CHECK(fake_robot::parse_sample_poses("operating") == fake_robot::SamplePoses::operating);
@@ -520,7 +508,8 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
     CHECK(fake_robot::SampleOptions{}.poses == fake_robot::SamplePoses::operating);
   }
   SECTION("dataset folder") {
-    const auto dir = temp_path("dataset");
+    const cgpip::test::TempDir tmp("test_sim");
+    const auto dir = tmp.path() / "dataset";
     CHECK(fake_robot::write_dataset(scene, dir, {3, 2, 5}) == 5);
     std::size_t images = 0;
     for (const auto& sub : {std::filesystem::path("."), std::filesystem::path("validation")}) {
@@ -539,12 +528,11 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
     }
     CHECK(images == 5);
     CHECK(std::filesystem::exists(dir / "validation" / "masks" / "sim_004.png"));
-    std::filesystem::remove_all(dir);
   }
   SECTION("calibration") {
-    const auto file = temp_path("calibration.json");
+    const cgpip::test::TempDir tmp("test_sim");
+    const auto file = tmp.path() / "calibration.json";
     localise::save_calibration(file, scene.model().calibration());
     CHECK(localise::load_calibration(file) == scene.model().calibration());
-    std::filesystem::remove(file);
   }
 }

@@ -3,21 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string bytes_of(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
+using cgpip::test::read_file;
 
 TEST_CASE("the YARP fixtures in tests/data are byte for byte the shared captures", "[yarp][fixture]") {
   const fs::path shared = fs::path(CGPIP_SHARED_DIR) / "fixtures";
@@ -32,7 +22,7 @@ TEST_CASE("the YARP fixtures in tests/data are byte for byte the shared captures
     const fs::path relative = fs::relative(entry.path(), shared);
     INFO(relative.string());
     REQUIRE(fs::exists(copy / relative));
-    CHECK(bytes_of(copy / relative) == bytes_of(entry.path()));
+    CHECK(read_file(copy / relative) == read_file(entry.path()));
     ++compared;
   }
   CHECK(compared > 10);

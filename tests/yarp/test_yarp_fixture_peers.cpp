@@ -5,13 +5,13 @@
 #include "cgpip/yarp/name_client.hpp"
 #include "cgpip/yarp/name_server.hpp"
 #include "cgpip/yarp/port.hpp"
-#include "yarp_fixtures.hpp"
+#include "support/yarp_captures.hpp"
 
 using namespace cgpip::yarp;
-using cgpip::yarp::test::fixture;
-using cgpip::yarp::test::form;
-using cgpip::yarp::test::raw_exchange;
-using cgpip::yarp::test::ReplayPeer;
+using cgpip::test::fixture;
+using cgpip::test::form;
+using cgpip::test::raw_exchange;
+using cgpip::test::ReplayPeer;
 
 TEST_CASE("name client sends the real client's bytes (fixtures nameserver/*)", "[yarp][fixture][nameserver]") {
   {

@@ -8,10 +8,10 @@
 #include "cgpip/yarp/image_header.hpp"
 #include "cgpip/yarp/port.hpp"
 #include "cgpip/yarp/wire.hpp"
-#include "yarp_fixtures.hpp"
+#include "support/yarp_captures.hpp"
 
 using namespace cgpip::yarp;
-using cgpip::yarp::test::fixture;
+using cgpip::test::fixture;
 
 namespace {
 std::string bytes(std::initializer_list<int> b) {

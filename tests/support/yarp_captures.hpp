@@ -1,26 +1,24 @@
 #pragma once
-// Shared by the yarp and fake_robot tests: the real YARP 3.7.2 traffic in tests/data/yarp-3.7.2, and a
+// The real YARP 3.7.2 traffic in tests/data/yarp-3.7.2 for the yarp and fake_robot tests, and a
 // "replay peer" that accepts one connection, sends a fixture's s2c bytes and records what the client
 // sent, so a client's bytes can be compared with the real client's byte for byte.
 
 #include <atomic>
-#include <fstream>
+#include <filesystem>
 #include <regex>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
 #include "cgpip/yarp/socket.hpp"
+#include "support/files.hpp"
 
-namespace cgpip::yarp::test {
+namespace cgpip::test {
 
 inline std::string fixture(const std::string& name) {
-  const std::string path = std::string(CGPIP_SOURCE_DIR) + "/tests/data/yarp-3.7.2/" + name;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("missing fixture " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const std::filesystem::path path = std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/data/yarp-3.7.2" / name;
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("missing fixture " + path.string());
+  return read_file(path);
 }
 
 // Numbers (ports) replaced by N, so replies of "the same form" compare equal.
@@ -28,17 +26,18 @@ inline std::string form(const std::string& text) { return std::regex_replace(tex
 
 class ReplayPeer {
  public:
-  explicit ReplayPeer(std::string reply) : listener_(Listener::bind("127.0.0.1", 0)), reply_(std::move(reply)) {
+  explicit ReplayPeer(std::string reply)
+      : listener_(cgpip::yarp::Listener::bind("127.0.0.1", 0)), reply_(std::move(reply)) {
     thread_ = std::thread([this] {
-      auto s = listener_.accept(Millis(5000));
+      auto s = listener_.accept(cgpip::yarp::Millis(5000));
       if (!s) return;
-      s->set_timeout(Millis(3000));
+      s->set_timeout(cgpip::yarp::Millis(3000));
       try {
         s->write_all(reply_);
         char buf[4096];
         for (;;) {
           // Read whatever comes until the client closes (or goes quiet).
-          if (!s->wait_readable(Millis(3000))) break;
+          if (!s->wait_readable(cgpip::yarp::Millis(3000))) break;
           s->read(buf, 1, "replay");
           captured_ += buf[0];
         }
@@ -57,7 +56,7 @@ class ReplayPeer {
   }
 
  private:
-  Listener listener_;
+  cgpip::yarp::Listener listener_;
   std::string reply_;
   std::string captured_;
   std::thread thread_;
@@ -65,7 +64,7 @@ class ReplayPeer {
 
 // Sends raw client bytes to a server and collects `want` bytes of its answer (or all until it closes).
 inline std::string raw_exchange(int port, const std::string& c2s, std::size_t want = 0) {
-  Socket s = Socket::connect("127.0.0.1", port, Millis(3000));
+  cgpip::yarp::Socket s = cgpip::yarp::Socket::connect("127.0.0.1", port, cgpip::yarp::Millis(3000));
   s.write_all(c2s);
   s.shutdown_write();  // as the real client hangs up, the server sees EOF after the last command
   std::string got;
@@ -75,9 +74,9 @@ inline std::string raw_exchange(int port, const std::string& c2s, std::size_t wa
       s.read(&c, 1, "reply");
       got += c;
     }
-  } catch (const NetworkError&) {
+  } catch (const cgpip::yarp::NetworkError&) {
   }
   return got;
 }
 
-}  // namespace cgpip::yarp::test
+}  // namespace cgpip::test

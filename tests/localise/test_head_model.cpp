@@ -3,13 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <cmath>
 #include <random>
 
-#include <unistd.h>
-
 #include "cgpip/localise/head_model.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip::localise;
 using Eigen::Vector2d;
@@ -34,10 +32,6 @@ Pose looking_at_table() {
   p.torso = {0, 0, 20};
   p.head = {-20, 0, 0, -10, 0, 3};
   return p;
-}
-
-std::filesystem::path temp_file(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("cgpip_test_head_" + std::to_string(::getpid()) + "_" + name);
 }
 }  // namespace
 
@@ -137,10 +131,10 @@ TEST_CASE("calibration files: save, load, and errors that name the field", "[hea
   c.intrinsics.fx = 260.5;
   c.intrinsics.cx = 161;
   c.geometry.baseline = 0.07;
-  const auto file = temp_file("calib.json");
+  const cgpip::test::TempDir tmp("test_head");
+  const auto file = tmp.path() / "calib.json";
   save_calibration(file, c);
   CHECK(load_calibration(file) == c);
-  std::filesystem::remove(file);
 
   auto error_of = [](const std::string& text) {
     try {
@@ -170,5 +164,5 @@ TEST_CASE("calibration files: save, load, and errors that name the field", "[hea
   bad = good;
   bad.replace(bad.find("\"baseline\": 0.068"), 17, "\"baseline\": -1");
   CHECK_THAT(error_of(bad), Catch::Contains("geometry.baseline: must be positive"));
-  CHECK_THROWS_WITH(load_calibration(temp_file("missing.json")), Catch::Contains("cannot read"));
+  CHECK_THROWS_WITH(load_calibration(tmp.path() / "missing.json"), Catch::Contains("cannot read"));
 }

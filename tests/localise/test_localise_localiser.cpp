@@ -1,11 +1,12 @@
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include <catch2/catch.hpp>
 
 #include "cgpip/localise/localiser.hpp"
 #include "localise/test_localise_support.hpp"
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip::localise;
 
@@ -106,10 +107,10 @@ TEST_CASE("localise: learns a stereo head on a rotating neck to a few millimetre
   CHECK(fresh.clamped_inputs == 0);
 
   SECTION("save, load: identical predictions, limits and training record") {
-    const auto file = std::filesystem::temp_directory_path() / "cgpip_localise_model_test.json";
+    const cgpip::test::TempDir tmp("localise_model");
+    const auto file = tmp.path() / "model.json";
     m.save(file);
     const Localiser back = Localiser::load(file);
-    std::filesystem::remove(file);
     CHECK(back.input_limits() == m.input_limits());
     CHECK(back.output_limits() == m.output_limits());
     for (int a = 0; a < 3; ++a) CHECK(back.networks()[a] == m.networks()[a]);
@@ -213,8 +214,8 @@ TEST_CASE("localise: refuses too few or non-finite samples, and malformed models
   j = good;
   j["inputs"][4]["max"] = -30;
   CHECK_THROWS_WITH(Localiser::from_json(j), Catch::Contains("neck0"));
-  const auto file = std::filesystem::temp_directory_path() / "cgpip_localise_bad_model.json";
-  std::ofstream(file) << "{ not json";
+  const cgpip::test::TempDir tmp("localise_bad_model");
+  const auto file = tmp.path() / "model.json";
+  cgpip::test::write_file(file, "{ not json");
   CHECK_THROWS_WITH(Localiser::load(file), Catch::Contains("not JSON"));
-  std::filesystem::remove(file);
 }

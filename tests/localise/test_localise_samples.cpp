@@ -1,11 +1,11 @@
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include <catch2/catch.hpp>
 
 #include "cgpip/localise/samples.hpp"
+#include "support/temp_dir.hpp"
 
 using cgpip::localise::parse_samples;
 using cgpip::localise::Sample;
@@ -46,10 +46,10 @@ TEST_CASE("localise samples: write then read gives back the same doubles") {
     for (int i = 0; i < 9; ++i) samples[k].joints[i] = -12.345678901234567 + 0.1 * i * k;
     samples[k].position = {0.1 / 3 + k, -1e-17, -0.2};
   }
-  const auto file = std::filesystem::temp_directory_path() / "cgpip_localise_samples_roundtrip.csv";
+  const cgpip::test::TempDir tmp("localise_samples");
+  const auto file = tmp.path() / "roundtrip.csv";
   cgpip::localise::write_samples(file, samples);
   const auto back = cgpip::localise::read_samples(file);
-  std::filesystem::remove(file);
   REQUIRE(back.size() == samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
     CHECK(back[k].pixels == samples[k].pixels);

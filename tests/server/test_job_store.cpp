@@ -1,13 +1,12 @@
 #include <catch2/catch.hpp>
 
-#include <fstream>
-
 #include <sqlite3.h>
 
 #include "../island/synthetic.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/server/job_store.hpp"
 #include "support/demo_samples.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -88,7 +87,7 @@ TEST_CASE("the stored best only ever gets better, and every accepted best is kep
 TEST_CASE("a file that is not a database is refused with its name") {
   TempDir tmp("store_bad");
   const auto file = tmp.path() / "not-a-db.db";
-  std::ofstream(file) << "this is not an SQLite database, just some text that is long enough to be read";
+  write_file(file, "this is not an SQLite database, just some text that is long enough to be read");
   try {
     JobStore store(file);
     FAIL("a text file was accepted as a database");

@@ -1,14 +1,12 @@
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <iterator>
-
 #include <sqlite3.h>
 
 #include "../island/synthetic.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/server/job_store.hpp"
 #include "support/demo_samples.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -104,11 +102,6 @@ void write_version0(const std::filesystem::path& file, const Genome& best) {
   CHECK(db.integer("PRAGMA user_version") == 0);
 }
 
-std::string bytes_of(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 }  // namespace
 
 TEST_CASE("a database from before schema versions opens with its jobs and is migrated to the current version") {
@@ -151,7 +144,7 @@ TEST_CASE("a database from before schema versions opens with its jobs and is mig
 TEST_CASE("an empty file and a new file get the current schema") {
   TempDir tmp("store_new");
   const auto empty = tmp.path() / "empty.db";
-  std::ofstream{empty};
+  write_file(empty, "");
   REQUIRE(std::filesystem::file_size(empty) == 0);
   for (const auto& file : {empty, tmp.path() / "new.db"}) {
     {
@@ -176,13 +169,13 @@ TEST_CASE("a database of a newer schema is refused with both versions named, and
   // Out of WAL mode too, so that switching it on (a write to the header) would show.
   { Raw(file).exec("PRAGMA journal_mode=DELETE; PRAGMA user_version = 99"); }
   REQUIRE_FALSE(std::filesystem::exists(file.string() + "-wal"));  // all of it is in the file now
-  const std::string before = bytes_of(file);
+  const std::string before = read_file(file);
   REQUIRE(!before.empty());
   CHECK_THROWS_MATCHES(JobStore(file), StoreError,
                        Catch::Message(file.string() + ": the database has schema version 99, this cgpip supports "
                                       "versions up to " + std::to_string(JobStore::kSchemaVersion) +
                                       "; it was left untouched (open it with the cgpip that made it, or a newer one)"));
-  CHECK(bytes_of(file) == before);
+  CHECK(read_file(file) == before);
   CHECK(Raw(file).integer("PRAGMA user_version") == 99);
   CHECK(Raw(file).integer("SELECT COUNT(*) FROM jobs") == 1);
 }

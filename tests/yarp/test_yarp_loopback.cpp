@@ -4,12 +4,13 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <future>
 
 #include "cgpip/yarp/name_client.hpp"
 #include "cgpip/yarp/name_server.hpp"
 #include "cgpip/yarp/port.hpp"
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip::yarp;
 
@@ -49,9 +50,9 @@ TEST_CASE("yarp.conf: lookup order and both file forms", "[yarp][nameserver][con
   CHECK_FALSE(parse_yarp_conf("10.0.0.2 notaport"));
 
   NameServer server;
-  const auto dir = std::filesystem::temp_directory_path() / ("cgpip_yarp_conf_" + std::to_string(server.port()));
-  std::filesystem::create_directories(dir / "yarp");
-  std::ofstream(dir / "yarp" / "yarp.conf") << "127.0.0.1 " << server.port() << " yarp\n";
+  const cgpip::test::TempDir tmp("yarp_conf");
+  const auto& dir = tmp.path();
+  cgpip::test::write_file(dir / "yarp" / "yarp.conf", "127.0.0.1 " + std::to_string(server.port()) + " yarp\n");
   const char* old_home = std::getenv("YARP_CONFIG_HOME");
   const std::string saved = old_home ? old_home : "";
   ::unsetenv("YARP_CONFIG_HOME");
@@ -72,7 +73,6 @@ TEST_CASE("yarp.conf: lookup order and both file forms", "[yarp][nameserver][con
     ::unsetenv("YARP_CONFIG_HOME");
   }
   ::unsetenv("XDG_CONFIG_HOME");
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("an output connection delivers bottles to our input port", "[yarp][loopback][port]") {

@@ -280,59 +280,64 @@ TEST_CASE("fixture admin/*: yarp connect's text_ack admin blocks", "[yarp][fixtu
 }
 
 TEST_CASE("truncated and corrupted fixture streams fail cleanly", "[yarp][fixture][malformed]") {
-  std::mt19937 rng(7);
-  for (const char* file : {"data/bottles_tcp.c2s.bin", "data/rpc_reply_tcp.c2s.bin", "data/image_tcp_2frames.c2s.bin",
-                           "data/image_fast_tcp_2frames.c2s.bin"}) {
-    INFO(file);
-    const std::string full = fixture(file);
-    std::vector<std::size_t> boundaries;  // where a complete prefix ends: those cuts decode fine
-    auto decode_all = [&boundaries](std::string_view bytes) {
-      MemorySource in(bytes);
-      read_handshake(in);
-      boundaries.push_back(in.position());
-      int n = 0;
-      while (in.remaining() > 0) {
-        const Message m = read_message(in);
-        if (m.command.key == 'D' || m.command.key == 'd') {
-          if (m.payload.size() > 100000) {
-            decode_image(m.payload);
-          } else {
-            Bottle::decode(m.payload);
-          }
-        }
-        ++n;
+  SECTION("every cut and corruption of the captured streams decodes or throws ProtocolError") {
+    std::mt19937 rng(7);
+    for (const char* file : {"data/bottles_tcp.c2s.bin", "data/rpc_reply_tcp.c2s.bin", "data/image_tcp_2frames.c2s.bin",
+                             "data/image_fast_tcp_2frames.c2s.bin"}) {
+      INFO(file);
+      const std::string full = fixture(file);
+      std::vector<std::size_t> boundaries;  // where a complete prefix ends: those cuts decode fine
+      auto decode_all = [&boundaries](std::string_view bytes) {
+        MemorySource in(bytes);
+        read_handshake(in);
         boundaries.push_back(in.position());
+        int n = 0;
+        while (in.remaining() > 0) {
+          const Message m = read_message(in);
+          if (m.command.key == 'D' || m.command.key == 'd') {
+            if (m.payload.size() > 100000) {
+              decode_image(m.payload);
+            } else {
+              Bottle::decode(m.payload);
+            }
+          }
+          ++n;
+          boundaries.push_back(in.position());
+        }
+        return n;
+      };
+      CHECK(decode_all(full) >= 2);
+      const std::vector<std::size_t> complete = boundaries;
+      for (int i = 0; i < 60; ++i) {
+        const std::size_t cut = rng() % full.size();
+        if (std::find(complete.begin(), complete.end(), cut) != complete.end()) continue;
+        CHECK_THROWS_AS(decode_all(std::string_view(full).substr(0, cut)), ProtocolError);
       }
-      return n;
-    };
-    CHECK(decode_all(full) >= 2);
-    const std::vector<std::size_t> complete = boundaries;
-    for (int i = 0; i < 60; ++i) {
-      const std::size_t cut = rng() % full.size();
-      if (std::find(complete.begin(), complete.end(), cut) != complete.end()) continue;
-      CHECK_THROWS_AS(decode_all(std::string_view(full).substr(0, cut)), ProtocolError);
-    }
-    for (int i = 0; i < 60; ++i) {
-      std::string bad = full;
-      const std::size_t limit = std::min<std::size_t>(bad.size(), 400);  // corrupt the framing, not just pixels
-      for (int k = 0; k < 2; ++k) bad[rng() % limit] = static_cast<char>(rng());
-      try {
-        decode_all(bad);
-      } catch (const ProtocolError&) {
+      for (int i = 0; i < 60; ++i) {
+        std::string bad = full;
+        const std::size_t limit = std::min<std::size_t>(bad.size(), 400);  // corrupt the framing, not just pixels
+        for (int k = 0; k < 2; ++k) bad[rng() % limit] = static_cast<char>(rng());
+        try {
+          decode_all(bad);
+        } catch (const ProtocolError&) {
+        }
       }
     }
   }
-  // Absurd index values.
-  std::string huge = yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x7F, 0, 0, 0, 0});
-  MemorySource h1(huge);
-  CHECK_THROWS_WITH(read_message(h1), Catch::Contains("limit") || Catch::Contains("left"));
-  std::string no_tilde = yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 8, 0, 0, 0, 0, 0, 0, 0,
-                                               0, 0, 0, 0, 'x', 'D', 0, 1});
-  MemorySource h2(no_tilde);
-  CHECK_THROWS_WITH(read_message(h2), Catch::Contains("'~'"));
-  const std::string bad_name = bytes({0x59, 0x41, 0xE4, 0x1E, 0, 0, 0x52, 0x50, 0xFF, 0xFF, 0, 0});
-  MemorySource h3(bad_name);
-  CHECK_THROWS_WITH(read_handshake(h3), Catch::Contains("sender name length"));
-  MemorySource h4("HTTP/1.1");
-  CHECK_THROWS_WITH(read_handshake(h4), Catch::Contains("unknown carrier"));
+
+  SECTION("absurd index values, a missing '~', a bad sender name and an unknown carrier are named") {
+    std::string huge =
+        yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x7F, 0, 0, 0, 0});
+    MemorySource h1(huge);
+    CHECK_THROWS_WITH(read_message(h1), Catch::Contains("limit") || Catch::Contains("left"));
+    std::string no_tilde = yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 8, 0, 0, 0,
+                                                 0, 0, 0, 0, 0, 0, 0, 0, 'x', 'D', 0, 1});
+    MemorySource h2(no_tilde);
+    CHECK_THROWS_WITH(read_message(h2), Catch::Contains("'~'"));
+    const std::string bad_name = bytes({0x59, 0x41, 0xE4, 0x1E, 0, 0, 0x52, 0x50, 0xFF, 0xFF, 0, 0});
+    MemorySource h3(bad_name);
+    CHECK_THROWS_WITH(read_handshake(h3), Catch::Contains("sender name length"));
+    MemorySource h4("HTTP/1.1");
+    CHECK_THROWS_WITH(read_handshake(h4), Catch::Contains("unknown carrier"));
+  }
 }

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -22,8 +21,10 @@
 #include "cgpip/fake_robot/simulator.hpp"
 #include "cgpip/fake_robot/writers.hpp"
 #include "cgpip/yarp/port.hpp"
+#include "support/json_lines.hpp"
 #include "support/sanitizer_slowdown.hpp"
 #include "support/temp_dir.hpp"
+#include "support/wait.hpp"
 
 using namespace cgpip;
 using namespace std::chrono_literals;
@@ -32,7 +33,9 @@ using cgpip::yarp::Millis;
 
 namespace {
 
+using cgpip::test::eventually;
 using cgpip::test::kSlowdown;
+using cgpip::test::read_json_lines;
 using cgpip::test::slow;
 
 // Runs a bridge on its own thread; stops and joins it at the end of the scope, also when a REQUIRE fails.
@@ -63,16 +66,6 @@ struct Lines {
         std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; }));
   }
 };
-
-template <class F>
-bool wait_for(F done, std::chrono::milliseconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return done();
-}
 
 // /test/cam/left: relays the simulator's left camera to one reverse reader, speaking the wire protocol itself
 // (ROBOT-INTERFACES.md 1b, 1c) so that it can misbehave as a faulty grabber or a bad network would: one malformed frame (an
@@ -136,14 +129,6 @@ class Relay {
   std::atomic<bool> stop_{false}, corrupt_{false}, truncate_{false};
   std::thread thread_;
 };
-
-std::vector<nlohmann::json> log_entries(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::vector<nlohmann::json> out;
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
 
 fake_robot::SimOptions logged_sim_options(const std::filesystem::path& dir) {
   fake_robot::SimOptions so;
@@ -216,8 +201,8 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   RunningBridge running(bridge);
 
   // mk, then sets that follow the ball.
-  REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
-  REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; }, slow(8000ms)));
+  REQUIRE(eventually([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
+  REQUIRE(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; }, slow(8000ms)));
 
   // What the bridge publishes, read as `yarp read ... /cgpip/ball/position:o` would.
   {
@@ -246,25 +231,25 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
     INFO(r.to_text());
     CHECK(r[0].as_int32() == 0);
   }
-  CHECK(wait_for([&] { return lines.count("/icub/cam/right closed the connection") >= 1; }, slow(4000ms)));
-  CHECK(wait_for([&] { return lines.count("reconnected to /icub/cam/right") >= 1; }, slow(4000ms)));
+  CHECK(eventually([&] { return lines.count("/icub/cam/right closed the connection") >= 1; }, slow(4000ms)));
+  CHECK(eventually([&] { return lines.count("reconnected to /icub/cam/right") >= 1; }, slow(4000ms)));
   // A malformed frame on the left.
   relay.corrupt_next();
-  CHECK(wait_for([&] { return lines.count("bad frame from /test/cam/left") >= 1; }, slow(4000ms)));
+  CHECK(eventually([&] { return lines.count("bad frame from /test/cam/left") >= 1; }, slow(4000ms)));
   // A frame cut off with its connection.
   relay.truncate_next();
-  CHECK(wait_for([&] { return lines.count("/test/cam/left closed the connection") >= 1; }, slow(4000ms)));
-  CHECK(wait_for([&] { return lines.count("reconnected to /test/cam/left") >= 1; }, slow(4000ms)));
+  CHECK(eventually([&] { return lines.count("/test/cam/left closed the connection") >= 1; }, slow(4000ms)));
+  CHECK(eventually([&] { return lines.count("reconnected to /test/cam/left") >= 1; }, slow(4000ms)));
   const auto pairs = bridge.stats().pairs;
-  CHECK(wait_for([&] { return bridge.stats().pairs >= pairs + 10; }, slow(5000ms)));  // and it goes on
+  CHECK(eventually([&] { return bridge.stats().pairs >= pairs + 10; }, slow(5000ms)));  // and it goes on
 
   // The control port, as `yarp rpc /cgpip/bridge/rpc` drives it.
   auto control = cgpip::yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {cgpip::yarp::Carrier::text_ack});
   Bottle r = control.rpc(Bottle{"def", "ball", "tgt"});
   CHECK(r.to_text().find("ok") == 0);
-  CHECK(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, slow(2000ms)));
+  CHECK(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, slow(2000ms)));
   const double hand_start = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
-  CHECK(wait_for([&] { return simulator.grasp_state() == "closed"; }, slow(10000ms)));
+  CHECK(eventually([&] { return simulator.grasp_state() == "closed"; }, slow(10000ms)));
   const double hand_end = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
   CHECK(hand_end < hand_start);
   CHECK(hand_end < 0.08);
@@ -289,7 +274,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   simulator.stop();
 
   // The world log: mk first, then sets, all within 2 cm of the ball's true position.
-  const auto entries = log_entries(so.log);
+  const auto entries = read_json_lines(so.log);
   std::vector<double> errors;
   std::size_t mk = 0, sets = 0, cls = 0;
   bool set_before_mk = false;
@@ -402,15 +387,15 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
   {
     robot_bridge::Bridge bridge(bo);
     RunningBridge running(bridge);
-    REQUIRE(wait_for([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
-    REQUIRE(wait_for([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },
+    REQUIRE(eventually([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
+    REQUIRE(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },
                      slow(10000ms)));
   }
   simulator.stop();
 
   std::vector<double> errors, path;
   std::size_t mk = 0, sets = 0;
-  for (const auto& e : log_entries(so.log)) {
+  for (const auto& e : read_json_lines(so.log)) {
     const std::string cmd = e.value("command", "");
     if (e.value("port", "") != "/MoBeE/world" || (cmd != "mk" && cmd != "set")) continue;
     (cmd == "mk" ? mk : sets) += 1;

@@ -2,10 +2,6 @@
 // A server, an island process and a control client on one loopback DDS domain, each on its own
 // participant as if in separate processes, around a Cluster on a fresh job store.
 
-#include <chrono>
-#include <functional>
-#include <thread>
-
 #include <dds/dds.h>
 
 #include "cgpip/server/cluster.hpp"
@@ -13,6 +9,7 @@
 #include "cgpip/transport/loopback_domain.hpp"
 #include "support/demo_samples.hpp"
 #include "support/temp_dir.hpp"
+#include "support/wait.hpp"
 
 namespace cgpip::test {
 
@@ -31,16 +28,6 @@ struct ClusterServer {
   ClusterServer(dds_entity_t participant, double island_timeout_seconds = 30.0)
       : cluster(store, ClusterOptions{island_timeout_seconds, {}}), server(participant, cluster) {}
 };
-
-// Polls `done` every 10 ms for at most `limit`; returns whether it became true.
-inline bool eventually(const std::function<bool()>& done, std::chrono::milliseconds limit = std::chrono::seconds(10)) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
 
 inline Dataset small_dataset() {
   Dataset d;

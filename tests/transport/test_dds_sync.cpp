@@ -8,6 +8,7 @@
 #include "cgpip/transport/dds_sync.hpp"
 #include "cgpip/transport/loopback_domain.hpp"
 #include "cgpip/transport/messages.hpp"
+#include "support/wait.hpp"
 
 using namespace cgpip;
 using namespace cgpip::test;
@@ -66,10 +67,12 @@ TEST_CASE("the DDS server counts forged requests and applies none of them") {
   const dds_entity_t writer = dds_create_writer(dds.islands, topic, qos, nullptr);
   dds_delete_qos(qos);
   dds_publication_matched_status_t matched{};
-  for (int i = 0; i < 500 && matched.current_count == 0; ++i) {
-    dds_get_publication_matched_status(writer, &matched);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  eventually(
+      [&] {
+        dds_get_publication_matched_status(writer, &matched);
+        return matched.current_count > 0;
+      },
+      std::chrono::seconds(5));
   REQUIRE(matched.current_count == 1);
 
   Rng rng(3);
@@ -96,8 +99,7 @@ TEST_CASE("the DDS server counts forged requests and applies none of them") {
   // A fitness claim better than the truth reaches the coordinator, which rejects it by re-evaluating.
   send(m, "f4");
 
-  for (int i = 0; i < 500 && server.rejected() + server.served() < 4; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  eventually([&] { return server.rejected() + server.served() >= 4; }, std::chrono::seconds(5));
   CHECK(server.rejected() == 3);
   CHECK(server.served() == 1);
   const JobSnapshot s = job.snapshot();

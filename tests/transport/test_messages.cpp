@@ -2,13 +2,13 @@
 
 #include <chrono>
 #include <cstring>
-#include <thread>
 
 #include <dds/dds.h>
 
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/transport/loopback_domain.hpp"
 #include "cgpip/transport/messages.hpp"
+#include "support/wait.hpp"
 
 using namespace cgpip;
 using namespace cgpip::transport;
@@ -102,10 +102,12 @@ TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
 
   // Wait for discovery, bounded.
   dds_publication_matched_status_t matched{};
-  for (int i = 0; i < 200 && matched.current_count == 0; ++i) {
-    dds_get_publication_matched_status(writer, &matched);
-    if (matched.current_count == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  cgpip::test::eventually(
+      [&] {
+        dds_get_publication_matched_status(writer, &matched);
+        return matched.current_count > 0;
+      },
+      std::chrono::seconds(2));
   REQUIRE(matched.current_count == 1);
 
   const SyncRequest sent = some_request(3);
@@ -117,10 +119,12 @@ TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
   void* samples[1] = {nullptr};
   dds_sample_info_t infos[1];
   dds_return_t n = 0;
-  for (int i = 0; i < 200 && n <= 0; ++i) {
-    n = dds_take(reader, samples, infos, 1, 1);
-    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  cgpip::test::eventually(
+      [&] {
+        n = dds_take(reader, samples, infos, 1, 1);
+        return n > 0;
+      },
+      std::chrono::seconds(2));
   REQUIRE(n == 1);
   REQUIRE(infos[0].valid_data);
   const ReceivedRequest got = from_message(*static_cast<const cgpip_msg_SyncRequest*>(samples[0]));

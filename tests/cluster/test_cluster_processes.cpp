@@ -20,6 +20,7 @@
 #include <sqlite3.h>
 
 #include "cluster/process.hpp"
+#include "support/run_cgpip.hpp"
 #include "support/sanitizer_slowdown.hpp"
 #include "support/temp_dir.hpp"
 
@@ -36,14 +37,12 @@ const std::string kDomain = "46";
 constexpr std::uint64_t kBudget = cgpip::test::kSlowdown > 1 ? 12000 : 40000;  // evaluations per job
 constexpr int kWaitSeconds = cgpip::test::kSlowdown > 1 ? 400 : 150;
 
-std::string cgpip() { return std::string(CGPIP_BINARY_DIR) + "/cli/cgpip"; }
-
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
 std::vector<std::string> command(std::vector<std::string> args, bool dds = true) {
-  args.insert(args.begin(), cgpip());
+  args.insert(args.begin(), cgpip::test::cgpip_binary());
   if (dds) {
     args.insert(args.end(), {"--domain", kDomain, "--loopback"});
   }

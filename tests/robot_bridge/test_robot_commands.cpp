@@ -3,7 +3,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "cli/run_command.hpp"
+#include <algorithm>
+
+#include "support/run_cgpip.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip::test;
 namespace fs = std::filesystem;

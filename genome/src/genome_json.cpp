@@ -8,7 +8,9 @@ namespace cgpip {
 
 using nlohmann::json;
 
-json genome_to_json(const Genome& g, const json& meta) {
+namespace {
+
+json nodes_to_json(const Genome& g) {
   json nodes = json::array();
   for (const Node& n : g.nodes) {
     nodes.push_back({{"function", std::string(function_info(n.function).name)},
@@ -19,12 +21,35 @@ json genome_to_json(const Genome& g, const json& meta) {
                      {"frequency", n.params.frequency},
                      {"orientation", n.params.orientation}});
   }
+  return nodes;
+}
+
+}  // namespace
+
+json genome_to_json(const Genome& g, const json& meta) {
   json j = {{"format", "cgpip-genome"},
             {"version", kGenomeFormatVersion},
             {"input_count", g.input_count},
             {"threshold", g.threshold},
-            {"nodes", std::move(nodes)}};
+            {"nodes", nodes_to_json(g)}};
   if (!meta.empty()) j["meta"] = meta;
+  return j;
+}
+
+json detector_to_json(const Detector& d, const json& meta) {
+  json j = {{"format", "cgpip-genome"},
+            {"version", kDetectorFormatVersion},
+            {"input_count", d.genome.input_count},
+            {"threshold", d.genome.threshold},
+            {"nodes", nodes_to_json(d.genome)},
+            {"detector",
+             {{"fitness_type", std::string(to_string(d.fitness_type))},
+              {"inverted", d.inverted},
+              {"endpoint", std::string(to_string(d.endpoint))}}}};
+  json m = meta.is_object() ? meta : json::object();
+  m.erase("inverted");
+  m.erase("fitness_type");
+  if (!m.empty()) j["meta"] = std::move(m);
   return j;
 }
 
@@ -34,55 +59,76 @@ namespace {
   throw GenomeFormatError("genome: " + field + ": " + why);
 }
 
+// A value for an error message, bounded: files are shared between people, and dump() of a deep or huge value
+// would recurse and fill the message.
+std::string shown(const json& v) {
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array of " + std::to_string(v.size());
+  if (v.is_string()) {
+    const std::string& s = v.get_ref<const std::string&>();
+    return s.size() <= 40 ? json(s).dump() : json(s.substr(0, 40)).dump() + "...";
+  }
+  return v.dump();  // a number, boolean or null: short, and no recursion
+}
+
+std::string bounded(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 40) + "..."; }
+
+std::string path_of(const std::string& field, const std::string& key) { return field.empty() ? key : field + "." + key; }
+
 const json& member(const json& object, const std::string& key, const std::string& field) {
-  if (!object.is_object()) fail(field, "expected an object");
+  if (!object.is_object()) fail(field.empty() ? "(top level)" : field, "expected an object, got " + shown(object));
   const auto it = object.find(key);
-  if (it == object.end()) fail(field.empty() ? key : field + "." + key, "missing");
+  if (it == object.end()) fail(path_of(field, key), "missing");
   return *it;
 }
 
 int get_int(const json& object, const std::string& key, const std::string& field) {
   const json& v = member(object, key, field);
-  const std::string name = field.empty() ? key : field + "." + key;
-  if (!v.is_number_integer()) fail(name, "expected an integer, got " + v.dump());
+  const std::string name = path_of(field, key);
+  if (!v.is_number_integer()) fail(name, "expected an integer, got " + shown(v));
   const auto value = v.get<long long>();
-  if (value < -1'000'000'000LL || value > 1'000'000'000LL) fail(name, "value " + v.dump() + " is out of range");
+  if (value < -1'000'000'000LL || value > 1'000'000'000LL) fail(name, "value " + shown(v) + " is out of range");
   return static_cast<int>(value);
 }
 
 double get_real(const json& object, const std::string& key, const std::string& field) {
   const json& v = member(object, key, field);
-  if (!v.is_number()) fail(field.empty() ? key : field + "." + key, "expected a number, got " + v.dump());
+  if (!v.is_number()) fail(path_of(field, key), "expected a number, got " + shown(v));
   return v.get<double>();
 }
 
-}  // namespace
-
-Genome genome_from_json(const json& j) {
+// The format and version members; returns the version.
+int check_header(const json& j) {
   if (!j.is_object()) fail("(top level)", "expected a JSON object");
   const json& format = member(j, "format", "");
-  if (format != "cgpip-genome") fail("format", "expected \"cgpip-genome\", got " + format.dump());
+  if (format != "cgpip-genome") fail("format", "expected \"cgpip-genome\", got " + shown(format));
   const int version = get_int(j, "version", "");
-  if (version != kGenomeFormatVersion)
+  if (version != kGenomeFormatVersion && version != kDetectorFormatVersion)
     fail("version", "unsupported version " + std::to_string(version) + " (this build reads " +
-                        std::to_string(kGenomeFormatVersion) + ")");
+                        std::to_string(kGenomeFormatVersion) + " and " + std::to_string(kDetectorFormatVersion) + ")");
+  return version;
+}
+
+Genome genome_of(const json& j) {
   Genome g;
   g.input_count = get_int(j, "input_count", "");
   g.threshold = get_real(j, "threshold", "");
   const json& nodes = member(j, "nodes", "");
-  if (!nodes.is_array() || nodes.empty()) fail("nodes", "expected a non-empty array");
+  if (!nodes.is_array() || nodes.empty()) fail("nodes", "expected a non-empty array, got " + shown(nodes));
+  if (nodes.size() > static_cast<std::size_t>(GeneRanges::kMaxGraphLength))
+    fail("nodes", std::to_string(nodes.size()) + " nodes, at most " + std::to_string(GeneRanges::kMaxGraphLength));
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const std::string at = "nodes[" + std::to_string(i) + "]";
     const json& n = nodes[i];
     Node node;
     const json& name = member(n, "function", at);
-    if (!name.is_string()) fail(at + ".function", "expected a function name, got " + name.dump());
+    if (!name.is_string()) fail(at + ".function", "expected a function name, got " + shown(name));
     const auto index = find_function(name.get<std::string>());
-    if (!index) fail(at + ".function", "unknown function '" + name.get<std::string>() + "'");
+    if (!index) fail(at + ".function", "unknown function '" + bounded(name.get<std::string>()) + "'");
     node.function = *index;
     const json& c = member(n, "connections", at);
     if (!c.is_array() || c.size() != 2 || !c[0].is_number_integer() || !c[1].is_number_integer())
-      fail(at + ".connections", "expected two integers, got " + c.dump());
+      fail(at + ".connections", "expected two integers, got " + shown(c));
     for (int k = 0; k < 2; ++k) {
       const auto v = c[static_cast<std::size_t>(k)].get<long long>();
       node.connections[static_cast<std::size_t>(k)] =
@@ -99,16 +145,84 @@ Genome genome_from_json(const json& j) {
   return g;
 }
 
-void save_genome(const std::filesystem::path& file, const Genome& genome, const json& meta) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-  out << genome_to_json(genome, meta).dump(2) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+json meta_of(const json& j) {
+  const auto it = j.find("meta");
+  if (it == j.end() || it->is_null()) return json::object();
+  if (!it->is_object()) fail("meta", "expected an object, got " + shown(*it));
+  return *it;
+}
+
+// Version 2: every field present and of its type.
+void read_detector_fields(const json& j, Detector& d) {
+  const json& fields = member(j, "detector", "");
+  if (!fields.is_object()) fail("detector", "expected an object, got " + shown(fields));
+  const json& type = member(fields, "fitness_type", "detector");
+  const auto t = type.is_string() ? parse_fitness_type(type.get<std::string>()) : std::nullopt;
+  if (!t) fail("detector.fitness_type", "expected \"mcc\" or \"mae\", got " + shown(type));
+  d.fitness_type = *t;
+  const json& inverted = member(fields, "inverted", "detector");
+  if (!inverted.is_boolean()) fail("detector.inverted", "expected true or false, got " + shown(inverted));
+  d.inverted = inverted.get<bool>();
+  if (d.inverted && d.fitness_type == FitnessType::mae)
+    fail("detector.inverted", "true, but a mae detector (a filter) has no threshold to invert");
+  const json& endpoint = member(fields, "endpoint", "detector");
+  const auto e = endpoint.is_string() ? parse_endpoint(endpoint.get<std::string>()) : std::nullopt;
+  if (!e) fail("detector.endpoint", "expected \"" + std::string(to_string(Endpoint::genome_threshold)) + "\", got " + shown(endpoint));
+  d.endpoint = *e;
+  for (const auto& [key, value] : fields.items())
+    if (key != "fitness_type" && key != "inverted" && key != "endpoint")
+      fail("detector." + bounded(key), "unknown field (this build knows fitness_type, inverted and endpoint)");
+}
+
+// Version 1: the two members of meta that earlier builds wrote, with their defaults when absent. A member that is
+// present but malformed is an error, as deploy always treated it: guessing would run a different detector.
+void read_v1_fields(const json& meta, Detector& d) {
+  if (const auto it = meta.find("fitness_type"); it != meta.end()) {
+    const auto t = it->is_string() ? parse_fitness_type(it->get<std::string>()) : std::nullopt;
+    if (!t) fail("meta.fitness_type", "expected \"mcc\" or \"mae\", got " + shown(*it));
+    d.fitness_type = *t;
+  }
+  if (const auto it = meta.find("inverted"); it != meta.end()) {
+    if (!it->is_boolean()) fail("meta.inverted", "expected true or false, got " + shown(*it));
+    // A filter has no threshold, so its polarity never mattered; version 2 does not allow one.
+    d.inverted = it->get<bool>() && d.fitness_type == FitnessType::mcc;
+  }
+}
+
+}  // namespace
+
+Genome genome_from_json(const json& j) {
+  check_header(j);
+  return genome_of(j);
+}
+
+DetectorFile detector_from_json(const json& j) {
+  DetectorFile f;
+  f.version = check_header(j);
+  f.detector.genome = genome_of(j);
+  f.meta = meta_of(j);
+  if (f.version == kDetectorFormatVersion)
+    read_detector_fields(j, f.detector);
+  else
+    read_v1_fields(f.meta, f.detector);
+  return f;
 }
 
 namespace {
 
+void write_json(const std::filesystem::path& file, const json& j) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
 json read_json(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxGenomeFileBytes)
+    throw GenomeFormatError(file.string() + ": " + std::to_string(size) + " bytes, more than a genome file may hold (" +
+                            std::to_string(kMaxGenomeFileBytes) + ")");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw GenomeFormatError(file.string() + ": cannot open the file");
   try {
@@ -118,15 +232,33 @@ json read_json(const std::filesystem::path& file) {
   }
 }
 
-}  // namespace
-
-Genome load_genome(const std::filesystem::path& file) {
-  const json j = read_json(file);
+template <class F>
+auto with_file_name(const std::filesystem::path& file, F&& read) {
   try {
-    return genome_from_json(j);
+    return read();
   } catch (const GenomeFormatError& e) {
     throw GenomeFormatError(file.string() + ": " + e.what());
   }
+}
+
+}  // namespace
+
+void save_genome(const std::filesystem::path& file, const Genome& genome, const json& meta) {
+  write_json(file, genome_to_json(genome, meta));
+}
+
+void save_detector(const std::filesystem::path& file, const Detector& detector, const json& meta) {
+  write_json(file, detector_to_json(detector, meta));
+}
+
+Genome load_genome(const std::filesystem::path& file) {
+  const json j = read_json(file);
+  return with_file_name(file, [&] { return genome_from_json(j); });
+}
+
+DetectorFile load_detector(const std::filesystem::path& file) {
+  const json j = read_json(file);
+  return with_file_name(file, [&] { return detector_from_json(j); });
 }
 
 json load_genome_meta(const std::filesystem::path& file) {

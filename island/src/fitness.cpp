@@ -9,14 +9,6 @@
 
 namespace cgpip {
 
-std::string_view to_string(FitnessType type) { return type == FitnessType::mcc ? "mcc" : "mae"; }
-
-std::optional<FitnessType> parse_fitness_type(std::string_view name) {
-  if (name == "mcc") return FitnessType::mcc;
-  if (name == "mae") return FitnessType::mae;
-  return std::nullopt;
-}
-
 double Confusion::mcc() const {
   const double tp_ = static_cast<double>(tp), fp_ = static_cast<double>(fp);
   const double tn_ = static_cast<double>(tn), fn_ = static_cast<double>(fn);

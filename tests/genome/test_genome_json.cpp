@@ -81,7 +81,7 @@ TEST_CASE("corrupt and out-of-range genomes are refused with the field named") {
   CHECK_THAT(error_of(j), Catch::Contains("threshold"));
 
   j = good;
-  j["version"] = 2;
+  j["version"] = 3;
   CHECK_THAT(error_of(j), Catch::Contains("version"));
 
   j = good;

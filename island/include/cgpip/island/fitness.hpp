@@ -6,17 +6,12 @@
 //                 mask, with TP, FP, TN, FN summed over all images.
 
 #include <cstdint>
-#include <optional>
-#include <string_view>
 
 #include <opencv2/core/mat.hpp>
 
+#include "cgpip/genome/fitness_type.hpp"  // FitnessType, to_string, parse_fitness_type
+
 namespace cgpip {
-
-enum class FitnessType { mcc, mae };
-
-std::string_view to_string(FitnessType type);
-std::optional<FitnessType> parse_fitness_type(std::string_view name);
 
 struct Confusion {
   std::uint64_t tp = 0, fp = 0, tn = 0, fn = 0;

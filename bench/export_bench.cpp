@@ -130,13 +130,13 @@ int main(int argc, char** argv) {
     } else {
       genome = load_genome(genome_file);
       meta = load_genome_meta(genome_file);
-      dataset = load_training_images(meta, dataset_dir.empty() ? std::nullopt : std::optional<fs::path>(dataset_dir));
+      dataset = codegen::load_training_images(meta, dataset_dir.empty() ? std::nullopt : std::optional<fs::path>(dataset_dir));
       if (!dataset) throw std::runtime_error(genome_file + " names no dataset; give --dataset DIR to prune against");
     }
     if (genome.input_count != 7) throw std::runtime_error("the bench runs colour detectors (7 planes)");
 
     Evaluator evaluator(dataset->train, FitnessType::mcc);
-    const PruneResult pruned = prune(genome, evaluator);
+    const codegen::PruneResult pruned = codegen::prune(genome, evaluator);
     const Phenotype before = decode(genome), after = decode(pruned.genome);
     // The polarity of each program is its own (pruning keeps |MCC|, not necessarily its sign).
     auto inverted_of = [&](const Phenotype& p) {
@@ -152,10 +152,10 @@ int main(int argc, char** argv) {
     fs::create_directories(dir);
     for (const auto& [name, program, inverted] :
          {std::tuple{"Unpruned", &before, inverted_before}, std::tuple{"Pruned", &after, inverted_after}}) {
-      EmitOptions o;
+      codegen::EmitOptions o;
       o.name = name;
       o.inverted = inverted;
-      write_generated(emit_filter(*program, o, ExportTarget::plain), dir);
+      codegen::write_generated(codegen::emit_filter(*program, o, codegen::ExportTarget::plain), dir);
     }
     std::ofstream(dir / "bench_shim.cpp") << kShim;
     const fs::path library = dir / "libbench_filters.so";

@@ -111,7 +111,7 @@ RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
   s.evaluations_at_best = r.best.evaluations_at_best;
   s.seconds = r.best.seconds;
   Evaluator train_eval(d.train, FitnessType::mcc);
-  const PruneResult pruned = prune(r.best.best, train_eval);
+  const codegen::PruneResult pruned = codegen::prune(r.best.best, train_eval);
   s.operations = pruned.operations_before;
   s.pruned_operations = pruned.operations_after;
   const Phenotype program = decode(pruned.genome);
@@ -119,7 +119,7 @@ RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
   const bool inverted = train_eval.evaluate(program).confusion.mcc() < 0;
   Evaluator val_eval(d.validation, FitnessType::mcc, EvaluatorOptions{.cache = false});
   s.pruned_val_mcc = held_out_scores_of(val_eval.evaluate(program), FitnessType::mcc, inverted).mcc();
-  s.pruned_ms_per_frame = time_per_frame({&program}, d.validation.front().frame, size, 0.3).front().total_ms();
+  s.pruned_ms_per_frame = codegen::time_per_frame({&program}, d.validation.front().frame, size, 0.3).front().total_ms();
   return s;
 }
 

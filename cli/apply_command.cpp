@@ -19,10 +19,8 @@ struct ApplyArgs {
 };
 
 void run(const ApplyArgs& args) {
-  const Genome genome = load_genome(args.genome);
-  const nlohmann::json meta = load_genome_meta(args.genome);
-  const bool inverted = meta.value("inverted", false);
-  const bool filter = meta.value("fitness_type", std::string("mcc")) == "mae";
+  const Detector detector = load_detector(args.genome).detector;
+  const Genome& genome = detector.genome;
   const Phenotype program = decode(genome);
   for (const std::string& file : args.images) {
     const cv::Mat frame = cv::imread(file, cv::IMREAD_UNCHANGED);
@@ -33,10 +31,10 @@ void run(const ApplyArgs& args) {
       throw std::runtime_error(file + ": gives " + std::to_string(planes.size()) + " planes, the genome reads " +
                                std::to_string(genome.input_count));
     const std::string name = std::filesystem::path(file).stem().string();
-    if (filter)
-      write_filtered(args.out, name, run_program(program, planes));
+    if (detector.binary())
+      write_detection(args.out, name, frame8, detect(detector, program, planes));
     else
-      write_detection(args.out, name, frame8, detect(program, planes, inverted));
+      write_filtered(args.out, name, run_program(program, planes));
     std::cout << name << "\n";
   }
   std::cout << "results: " << std::filesystem::absolute(args.out).string() << "\n";

@@ -36,7 +36,7 @@ void run(const DeployArgs& args) {
   options.build.force = args.rebuild;
   try {
     for (const std::string& s : args.samples) options.samples.push_back(deploy::load_sample_frame(s));
-  } catch (const deploy::DeployError& e) {
+  } catch (const deploy::SampleFrameError& e) {
     throw UsageError(e.what());
   }
   if (options.samples.empty()) options.samples = deploy::demo_sample_frames(static_cast<std::size_t>(args.scenes));
@@ -44,11 +44,8 @@ void run(const DeployArgs& args) {
   deploy::DeployedFilter d = [&] {
     try {
       return deploy::deploy_filter(args.dir, options);
-    } catch (const deploy::BuildError&) {
-      throw;  // the compiler's own words, with the command: not a usage error
-    } catch (const deploy::DeployError& e) {
-      // A folder that is not an export is the user's to fix; a plugin that fails to load or verify is not.
-      if (dynamic_cast<const deploy::PluginLoadError*>(&e) || dynamic_cast<const deploy::VerificationError*>(&e)) throw;
+    } catch (const deploy::ExportError& e) {
+      // A folder that is not an export is the user's to fix; a compile, a plugin that fails to load or verify is not.
       throw UsageError(e.what());
     }
   }();

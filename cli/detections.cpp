@@ -11,8 +11,8 @@
 
 namespace cgpip {
 
-cv::Mat detect(const Phenotype& program, const std::vector<cv::Mat>& planes, bool inverted) {
-  return ops::binarize(run_program(program, planes), program.threshold, inverted);
+cv::Mat detect(const Detector& detector, const Phenotype& program, const std::vector<cv::Mat>& planes) {
+  return detector_result(detector, run_program(program, planes));
 }
 
 cv::Mat contact_sheet(const std::vector<std::pair<std::string, cv::Mat>>& images, int columns, int tile_width) {
@@ -53,7 +53,7 @@ void write_png(const std::filesystem::path& file, const cv::Mat& image) {
 void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,
                      const cv::Mat& mask) {
   write_png(dir / "masks" / (name + ".png"), mask);
-  write_png(dir / "overlays" / (name + ".png"), detection_overlay(frame, mask));
+  write_png(dir / "overlays" / (name + ".png"), codegen::detection_overlay(frame, mask));
 }
 
 void write_filtered(const std::filesystem::path& dir, const std::string& name, const cv::Mat& output) {

@@ -7,12 +7,14 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "cgpip/genome/detector.hpp"
 #include "cgpip/genome/phenotype.hpp"
 
 namespace cgpip {
 
-// The detector's binary mask (CV_8UC1, 0/255) for one frame's planes.
-cv::Mat detect(const Phenotype& program, const std::vector<cv::Mat>& planes, bool inverted);
+// The detector's result for one frame's planes (detector_result: the mask, or for mae the filtered image);
+// program is decode(detector.genome), decoded once by the caller for many frames.
+cv::Mat detect(const Detector& detector, const Phenotype& program, const std::vector<cv::Mat>& planes);
 
 // Writes DIR/masks/NAME.png and DIR/overlays/NAME.png.
 void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,

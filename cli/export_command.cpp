@@ -22,14 +22,14 @@ struct ExportArgs {
 };
 
 void run(const ExportArgs& args) {
-  const Genome genome = load_genome(args.genome);
-  const nlohmann::json meta = load_genome_meta(args.genome);
+  const DetectorFile file = load_detector(args.genome);
+  const nlohmann::json& meta = file.meta;
   std::optional<Dataset> dataset;
   if (!args.no_dataset) {
     std::optional<std::filesystem::path> root;
     if (!args.dataset.empty()) root = args.dataset;
     try {
-      dataset = load_training_images(meta, root);
+      dataset = codegen::load_training_images(meta, root);
     } catch (const DatasetError& e) {
       throw UsageError(std::string(e.what()) +
                        (root ? "" : "\n(the dataset recorded in " + args.genome +
@@ -38,20 +38,20 @@ void run(const ExportArgs& args) {
     if (dataset)
       for (const std::string& w : dataset->warnings) std::cerr << "cgpip: warning: " << w << "\n";
   }
-  ExportRequest request;
-  request.genome = genome;
+  codegen::ExportRequest request;
+  request.detector = file.detector;
   request.meta = meta;
   request.source = args.genome;
   request.name = args.name;
-  request.target = args.target == "icvision" ? ExportTarget::icvision : ExportTarget::plain;
+  request.target = args.target == "icvision" ? codegen::ExportTarget::icvision : codegen::ExportTarget::plain;
   request.prune = !args.no_prune;
   request.graph = !args.no_graph;
   request.report = !args.no_report;
   request.dataset = dataset ? &*dataset : nullptr;
   if (dataset)
     std::cerr << "cgpip: pruning against " << dataset->train.size() << " training images of " << dataset->name << "\n";
-  const ExportSummary summary = export_detector(request, args.out);
-  std::cout << describe(summary, args.out);
+  const codegen::ExportSummary summary = codegen::export_detector(request, args.out);
+  std::cout << codegen::describe(summary, args.out);
   std::cout << "results: " << std::filesystem::absolute(args.out).string() << "\n";
 }
 

@@ -150,13 +150,12 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
   if (!b.has_best) throw std::runtime_error("the run ended before any individual was evaluated");
   // Only what the seed and settings determine goes into best.json, so one island and one seed give the
   // same file byte for byte; times go to summary.json.
-  nlohmann::json meta = {{"fitness_type", std::string(to_string(r.fitness))},
-                         {"training_fitness", b.training.fitness},
-                         {"inverted", b.inverted},
+  const Detector detector{b.best, r.fitness, b.inverted};
+  nlohmann::json meta = {{"training_fitness", b.training.fitness},
                          {"dataset", dataset.name},
                          {"seed", settings.seed}};
-  meta.update(training_images_meta(dataset));
-  save_genome(dir / "best.json", b.best, meta);
+  meta.update(codegen::training_images_meta(dataset));
+  save_detector(dir / "best.json", detector, meta);
 
   std::ostringstream csv;
   csv << "seconds,evaluations,island,claimed_fitness,best_fitness,validation_" << to_string(r.fitness) << ",improved\n";
@@ -171,9 +170,9 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
   std::vector<std::pair<std::string, cv::Mat>> sheet;
   for (const Sample& s : shown) {
     if (r.fitness == FitnessType::mcc) {
-      const cv::Mat mask = detect(program, s.planes, b.inverted);
+      const cv::Mat mask = detect(detector, program, s.planes);
       write_detection(dir, s.name, s.frame, mask);
-      sheet.emplace_back(s.name, detection_overlay(s.frame, mask));
+      sheet.emplace_back(s.name, codegen::detection_overlay(s.frame, mask));
     } else {
       const cv::Mat out = run_program(program, s.planes);
       write_filtered(dir, s.name, out);
@@ -189,15 +188,15 @@ void write_training_outputs(const std::filesystem::path& dir, const Dataset& dat
   nlohmann::json exported = nullptr;
   if (settings.export_code) {
     try {
-      ExportRequest request;
-      request.genome = b.best;
+      codegen::ExportRequest request;
+      request.detector = detector;
       request.meta = meta;
       request.source = (dir / "best.json").string();
       request.dataset = &dataset;
-      const ExportSummary e = export_detector(request, dir / "export");
-      if (settings.progress) std::cerr << "cgpip: " << describe(e, dir / "export");
+      const codegen::ExportSummary e = codegen::export_detector(request, dir / "export");
+      if (settings.progress) std::cerr << "cgpip: " << codegen::describe(e, dir / "export");
       exported = {{"folder", (dir / "export").string()}, {"class", e.class_name}, {"active_nodes", e.active_nodes},
-                  {"operations", e.operations}, {"inverted", e.inverted}, {"notes", e.notes}};
+                  {"operations", e.operations}, {"inverted", e.detector.inverted}, {"notes", e.notes}};
       if (e.pruning)
         exported["pruning"] = {{"active_nodes_before", e.pruning->active_before},
                                {"operations_before", e.pruning->operations_before},

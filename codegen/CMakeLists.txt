@@ -29,7 +29,10 @@ add_library(cgpip_codegen
   src/frame_timing.cpp
   src/report_html.cpp
   src/training_images.cpp
+  src/export_manifest.cpp
   src/export_detector.cpp
   "${CGPIP_OPS_TEXT_CPP}")
 target_include_directories(cgpip_codegen PUBLIC include PRIVATE src)
-target_link_libraries(cgpip_codegen PUBLIC cgpip_island)
+# The manifest records the plugin ABI version the plain target is shaped for; plugin_abi.h is a C header with
+# no dependencies, so this does not make codegen depend on the rest of deploy.
+target_link_libraries(cgpip_codegen PUBLIC cgpip_island PRIVATE cgpip_plugin_abi)

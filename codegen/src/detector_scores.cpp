@@ -2,7 +2,7 @@
 
 #include "cgpip/island/evaluator.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 namespace {
 
@@ -23,4 +23,4 @@ DetectorScores score_detector(const Phenotype& program, FitnessType type, std::s
   return d;
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

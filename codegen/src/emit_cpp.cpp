@@ -8,9 +8,8 @@
 #include "emit_icvision.hpp"
 #include "program_listing.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
-using namespace codegen;
 
 namespace {
 
@@ -74,4 +73,4 @@ void write_generated(const GeneratedCode& code, const std::filesystem::path& dir
   }
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -14,14 +14,14 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "cgpip/codegen/overlay.hpp"
+#include "cgpip/deploy/plugin_abi.h"
 #include "markup.hpp"
 #include "thumbnails.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using namespace codegen;
 
 namespace {
 
@@ -31,16 +31,6 @@ void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
   if (!out) throw std::runtime_error("cannot write " + file.string());
-}
-
-FitnessType fitness_type_of(const ExportRequest& r) {
-  if (const auto it = r.meta.find("fitness_type"); it != r.meta.end() && it->is_string()) {
-    const auto t = parse_fitness_type(it->get<std::string>());
-    if (!t) throw std::invalid_argument(r.source + ": meta.fitness_type: expected \"mcc\" or \"mae\", got " + it->dump());
-    return *t;
-  }
-  if (r.dataset) return r.dataset->kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae;
-  return FitnessType::mcc;
 }
 
 std::string scores_line(const DetectorScores& s, FitnessType type) {
@@ -95,70 +85,93 @@ std::vector<ReportTiming> measure_times(const Phenotype& pruned, const Phenotype
   return out;
 }
 
+ScoreSummary score_summary(const Scores& s, FitnessType type) {
+  ScoreSummary out;
+  out.fitness = s.fitness;
+  if (type == FitnessType::mcc)
+    out.mcc = s.mcc();
+  else
+    out.mean_abs_error = s.mean_abs_error;
+  return out;
+}
+
+std::optional<ExportScores> export_scores(const std::optional<DetectorScores>& d, FitnessType type) {
+  if (!d) return std::nullopt;
+  ExportScores out;
+  out.training = score_summary(d->training, type);
+  if (d->validation) out.validation = score_summary(*d->validation, type);
+  return out;
+}
+
+std::string relative_name(const fs::path& file) { return file.filename().string(); }
+
 }  // namespace
 
 ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
-  if (const std::string problem = validate(r.genome); !problem.empty())
+  if (const std::string problem = validate(r.detector.genome); !problem.empty())
     throw std::invalid_argument(r.source + ": " + problem);
+  // A manifest left by an earlier export into this folder would describe files this one may not write.
+  std::error_code stale;
+  fs::remove(out_dir / kExportManifestName, stale);
   ExportSummary s;
-  s.type = fitness_type_of(r);
+  s.detector = r.detector;
+  const FitnessType type = r.detector.fitness_type;
   const Dataset* data = r.dataset;
   if (data) {
     if (data->train.empty()) throw std::invalid_argument("the dataset has no training images");
-    if ((s.type == FitnessType::mcc) != (data->kind == TargetKind::mask))
-      throw std::invalid_argument(r.source + ": a " + std::string(to_string(s.type)) + " genome needs a dataset with " +
-                                  (s.type == FitnessType::mcc ? "masks/" : "targets/"));
-    if (static_cast<int>(data->plane_count()) != r.genome.input_count)
-      throw std::invalid_argument(r.source + ": the genome reads " + std::to_string(r.genome.input_count) +
+    if ((type == FitnessType::mcc) != (data->kind == TargetKind::mask))
+      throw std::invalid_argument(r.source + ": a " + std::string(to_string(type)) + " genome needs a dataset with " +
+                                  (type == FitnessType::mcc ? "masks/" : "targets/"));
+    if (static_cast<int>(data->plane_count()) != r.detector.genome.input_count)
+      throw std::invalid_argument(r.source + ": the genome reads " + std::to_string(r.detector.genome.input_count) +
                                   " planes, the dataset's images give " + std::to_string(data->plane_count()));
   }
 
-  Genome exported = r.genome;
-  const Phenotype unpruned = decode(r.genome);
-  s.inverted = r.meta.value("inverted", false);
+  Detector& exported = s.detector;
+  const Phenotype unpruned = decode(r.detector.genome);
   if (data) {
-    s.before = score_detector(unpruned, s.type, data->train, data->validation);
+    s.before = score_detector(unpruned, type, data->train, data->validation);
     if (const auto it = r.meta.find("training_fitness"); it != r.meta.end() && it->is_number() &&
                                                        it->get<double>() != s.before->training.fitness)
       s.notes.push_back("The training fitness on these images is " + num(s.before->training.fitness, "%.17g") + ", best.json says " +
                         num(it->get<double>(), "%.17g") + ": the images differ from the ones it was trained on.");
     if (r.prune) {
-      Evaluator evaluator(data->train, s.type, EvaluatorOptions{});
-      s.pruning = prune(r.genome, evaluator);
-      exported = s.pruning->genome;
+      Evaluator evaluator(data->train, type, EvaluatorOptions{});
+      s.pruning = prune(r.detector.genome, evaluator);
+      exported.genome = s.pruning->genome;
     } else {
       s.notes.push_back("Not pruned (--no-prune).");
     }
-    s.after = score_detector(decode(exported), s.type, data->train, data->validation);
+    s.after = score_detector(decode(exported.genome), type, data->train, data->validation);
     // Pruning keeps |MCC| but may flip its sign; the polarity of the exported program is its own.
-    s.inverted = s.after->inverted;
+    exported.inverted = s.after->inverted;
   } else {
     s.notes.push_back("No dataset: not pruned, no scores, no thumbnails; the polarity (" +
-                      std::string(s.inverted ? "inverted" : "not inverted") + ") comes from best.json's meta.");
+                      std::string(exported.inverted ? "inverted" : "not inverted") + ") is the one " +
+                      fs::path(r.source).filename().string() + " records.");
   }
-  const Phenotype program = decode(exported);
+  const Phenotype program = decode(exported.genome);
   s.active_nodes = static_cast<int>(program.active_nodes.size());
   s.operations = static_cast<int>(program.ops.size());
 
   EmitOptions emit;
   emit.name = default_name(r);
-  emit.binary = s.type == FitnessType::mcc;
-  emit.inverted = s.inverted;
+  emit.binary = exported.binary();
+  emit.inverted = exported.inverted;
   emit.description.push_back("From " + fs::path(r.source).filename().string() +
                              (data ? ", trained on " + data->name : std::string()) + "; " + count(s.active_nodes, "active node") +
-                             " of " + std::to_string(r.genome.graph_length()) + ", " + count(s.operations, "operation") + ".");
+                             " of " + std::to_string(r.detector.genome.graph_length()) + ", " + count(s.operations, "operation") + ".");
   if (s.pruning)
     emit.description.push_back("Pruned from " + count(s.pruning->active_before, "active node") + " (" +
                                count(s.pruning->operations_before, "operation") + "); training fitness " +
                                num(s.pruning->fitness_before) + " before, " + num(s.pruning->fitness_after) + " after.");
-  if (s.after) emit.description.push_back("Scores: " + scores_line(*s.after, s.type) + ".");
+  if (s.after) emit.description.push_back("Scores: " + scores_line(*s.after, type) + ".");
   const GeneratedCode code = emit_filter(program, emit, r.target);
   s.class_name = code.class_name;
   write_generated(code, out_dir);
   for (const GeneratedFile& f : code.files) s.files.push_back(out_dir / f.name);
 
   json meta = r.meta.is_object() ? r.meta : json::object();
-  meta["inverted"] = s.inverted;
   meta["exported_from"] = r.source;
   if (s.pruning) {
     meta["training_fitness"] = s.pruning->fitness_after;
@@ -168,15 +181,16 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   } else {
     meta["pruning"] = nullptr;
   }
-  save_genome(out_dir / "pruned.json", exported, meta);
-  s.files.push_back(out_dir / "pruned.json");
+  const fs::path detector_file = out_dir / "pruned.json";
+  save_detector(detector_file, exported, meta);
+  s.files.push_back(detector_file);
 
   const Sample* sample = sample_to_show(data);
   GraphSvg graph;
   if (r.graph) {
     GraphOptions g;
     g.binary = emit.binary;
-    g.inverted = s.inverted;
+    g.inverted = exported.inverted;
     graph = draw_graph(program, sample ? sample->planes : std::vector<cv::Mat>{}, g);
     if (!graph.svg.empty()) {
       write_text(out_dir / "graph.svg", graph.svg);
@@ -191,9 +205,9 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
     d.class_name = code.class_name;
     d.source = r.source;
     if (data) d.dataset = data->name + " (" + data->root.string() + ")";
-    d.type = s.type;
+    d.type = type;
     d.threshold = program.threshold;
-    d.inverted = s.inverted;
+    d.inverted = exported.inverted;
     d.pruning = s.pruning;
     d.before = s.before;
     d.after = s.after;
@@ -206,9 +220,8 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
       const auto& shown = data->validation.empty() ? data->train : data->validation;
       for (std::size_t i = 0; i < shown.size() && i < 12; ++i) {
         const cv::Mat out = run_program(program, shown[i].planes);
-        const cv::Mat picture = emit.binary
-                                    ? detection_overlay(shown[i].frame, ops::binarize(out, program.threshold, s.inverted))
-                                    : ops::saturate8(out);
+        const cv::Mat result = detector_result(exported, out);
+        const cv::Mat picture = emit.binary ? detection_overlay(shown[i].frame, result) : result;
         d.overlays.emplace_back(shown[i].name, scaled_to_width(picture, std::min(320, picture.cols)));
       }
     }
@@ -217,6 +230,24 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
     write_text(out_dir / "report.html", report_html(d));
     s.files.push_back(out_dir / "report.html");
   }
+
+  // Last, so that a folder with a manifest holds every file it names.
+  ExportManifest& m = s.manifest;
+  m.class_name = code.class_name;
+  m.target = r.target;
+  m.files.header = code.header().name;
+  m.files.source = code.source().name;
+  m.files.runtime = code.runtime().name;
+  m.files.detector = relative_name(detector_file);
+  if (r.graph && !graph.svg.empty()) m.files.graph = "graph.svg";
+  if (r.report) m.files.report = "report.html";
+  // Only the plain target is compiled into a plugin; its wrapper reads kThreshold and kInverse, the shape of
+  // this version of the ABI.
+  if (r.target == ExportTarget::plain) m.plugin_abi_version = CGPIP_PLUGIN_ABI_VERSION;
+  m.before = export_scores(s.before, type);
+  m.after = export_scores(s.after, type);
+  save_manifest(out_dir, m);
+  s.files.push_back(out_dir / kExportManifestName);
   return s;
 }
 
@@ -236,9 +267,9 @@ std::string describe(const ExportSummary& s, const fs::path& out_dir) {
   }
   else
     o << "not pruned: " << s.active_nodes << " active nodes, " << s.operations << " operations\n";
-  if (s.after) o << "scores: " << scores_line(*s.after, s.type) << (s.inverted ? " (inverted)" : "") << "\n";
+  if (s.after) o << "scores: " << scores_line(*s.after, s.detector.fitness_type) << (s.detector.inverted ? " (inverted)" : "") << "\n";
   for (const std::string& n : s.notes) o << "note: " << n << "\n";
   return o.str();
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -11,7 +11,7 @@
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/interpreter.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 namespace {
 
@@ -98,4 +98,4 @@ std::vector<FrameTiming> time_per_frame_on_planes(const std::vector<const Phenot
   });
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -21,9 +21,8 @@
 #include "markup.hpp"
 #include "thumbnails.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
-using namespace codegen;
 namespace fs = std::filesystem;
 
 namespace {
@@ -177,4 +176,4 @@ GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& planes
   return g;
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

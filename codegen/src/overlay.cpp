@@ -4,7 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 cv::Mat detection_overlay(const cv::Mat& frame, const cv::Mat& mask) {
   cv::Mat bgr;
@@ -22,4 +22,4 @@ cv::Mat detection_overlay(const cv::Mat& frame, const cv::Mat& mask) {
   return bgr;
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

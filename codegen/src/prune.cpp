@@ -5,7 +5,7 @@
 #include "cgpip/functions/function_set.hpp"
 #include "cgpip/genome/phenotype.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 namespace {
 
@@ -84,4 +84,4 @@ PruneResult prune(const Genome& genome, Evaluator& evaluator) {
   return r;
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -7,9 +7,8 @@
 #include "markup.hpp"
 #include "thumbnails.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
-using namespace codegen;
 
 namespace {
 
@@ -113,4 +112,4 @@ std::string report_html(const ReportData& d) {
   return o.str();
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

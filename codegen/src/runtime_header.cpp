@@ -1,11 +1,11 @@
 #include "cgpip/codegen/runtime_header.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
-namespace codegen::detail {
+namespace detail {
 extern const char kOpsRuntimeText[];
 }
 
-std::string_view runtime_header_text() { return codegen::detail::kOpsRuntimeText; }
+std::string_view runtime_header_text() { return detail::kOpsRuntimeText; }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -37,7 +37,7 @@ std::vector<Sample> load_list(const json& list, const fs::path& root, TargetKind
   if (!list.is_array()) throw DatasetError("best.json: meta.images." + field + ": expected a list of image paths");
   std::vector<Sample> samples;
   for (const json& entry : list) {
-    if (!entry.is_string()) throw DatasetError("best.json: meta.images." + field + ": expected image paths, got " + entry.dump());
+    if (!entry.is_string()) throw DatasetError("best.json: meta.images." + field + ": expected image paths, got a value that is not a string");
     const fs::path image = root / entry.get<std::string>();
     if (!fs::is_regular_file(image)) throw DatasetError(image.string() + ": the image this detector was trained with is missing");
     const fs::path target = target_of(image, kind);
@@ -101,4 +101,4 @@ std::optional<Dataset> load_training_images(const json& meta, const std::optiona
   return d;
 }
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

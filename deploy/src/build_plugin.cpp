@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "cgpip/deploy/plugin_abi.h"
 #include "command_line.hpp"
 
 namespace cgpip::deploy {
@@ -24,16 +25,9 @@ namespace {
 
 constexpr const char* kAbiHeaderName = "cgpip_plugin_abi.h";
 constexpr const char* kWrapperName = "cgpip_plugin.cpp";
-constexpr const char* kRuntimeName = "cgpip_ops.hpp";
-constexpr const char* kGenomeName = "pruned.json";
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw DeployError("cannot read " + file.string());
+  if (!in) throw BuildError("cannot read " + file.string());
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -42,7 +36,7 @@ std::string read_text(const fs::path& file) {
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
-  if (!out) throw DeployError("cannot write " + file.string());
+  if (!out) throw BuildError("cannot write " + file.string());
 }
 
 // Writes only when the text changed, so that an up-to-date build folder is left untouched.
@@ -67,41 +61,10 @@ std::string hex(std::uint64_t v) {
   return buf;
 }
 
-// The <Name>Filter classes whose .hpp and .cpp are both in dir, sorted.
-std::vector<std::string> plain_filters(const fs::path& dir) {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string file = e.path().filename().string();
-    if (!e.is_regular_file() || !ends_with(file, "Filter.hpp")) continue;
-    const std::string stem = file.substr(0, file.size() - 4);
-    if (fs::is_regular_file(dir / (stem + ".cpp"))) names.push_back(stem);
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-std::vector<std::string> icvision_filters(const fs::path& dir) {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string file = e.path().filename().string();
-    if (e.is_regular_file() && ends_with(file, "Filter.h")) names.push_back(file);
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 std::vector<std::string> opencv_flags() {
   const detail::ProcessResult r = detail::run_process({"pkg-config", "--cflags", "--libs", "opencv4"});
-  if (!r.started) throw DeployError("cannot run pkg-config, which gives OpenCV's compile flags: " + r.output);
-  if (r.exit_code != 0) throw DeployError("pkg-config --cflags --libs opencv4 failed:\n" + r.output);
+  if (!r.started) throw BuildError("cannot run pkg-config, which gives OpenCV's compile flags: " + r.output);
+  if (r.exit_code != 0) throw BuildError("pkg-config --cflags --libs opencv4 failed:\n" + r.output);
   return detail::split_words(r.output);
 }
 
@@ -116,40 +79,74 @@ std::vector<std::string> compiler_words() {
 
 std::string_view plugin_abi_header_text() { return detail::kPluginAbiText; }
 
+namespace {
+
+// A folder without export.json: an export of a cgpip that wrote none (its layout was only guessed from file
+// names), or not an export at all.
+[[noreturn]] void no_manifest(const fs::path& where) {
+  std::error_code ec;
+  bool code = false;
+  for (const fs::directory_entry& e : fs::directory_iterator(where, ec)) {
+    const std::string f = e.path().filename().string();
+    code = code || (f.size() > 8 && (f.ends_with("Filter.hpp") || f.ends_with("Filter.h")));
+  }
+  if (code)
+    throw ExportError(where.string() + ": no " + std::string(codegen::kExportManifestName) +
+                      ": this export was written by an earlier cgpip, which did not record its files; export it again "
+                      "(cgpip export BEST_JSON --out " + where.string() + ") to deploy it");
+  throw ExportError(where.string() + ": no exported filter here (no " + std::string(codegen::kExportManifestName) +
+                    ", which `cgpip export` writes, and no `cgpip train` folder with export/ inside)");
+}
+
+fs::path required_file(const fs::path& where, const std::string& relative, const char* role, const std::string& class_name) {
+  fs::path file;
+  try {
+    file = codegen::export_file(where, relative);
+  } catch (const codegen::ExportManifestError& e) {
+    throw ExportError(std::string(e.what()) + " (files." + role + " of " + std::string(codegen::kExportManifestName) + ")");
+  }
+  if (!fs::is_regular_file(file))
+    throw ExportError(where.string() + ": no " + relative + " (files." + role + " of " +
+                      std::string(codegen::kExportManifestName) + ", written with " + class_name + ")");
+  return file;
+}
+
+}  // namespace
+
 ExportedFilter find_export(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) throw DeployError(dir.string() + ": no such folder");
-  if (!fs::is_directory(dir, ec)) throw DeployError(dir.string() + ": not a folder (give the folder `cgpip export` wrote)");
+  if (!fs::exists(dir, ec)) throw ExportError(dir.string() + ": no such folder");
+  if (!fs::is_directory(dir, ec)) throw ExportError(dir.string() + ": not a folder (give the folder `cgpip export` wrote)");
   fs::path where = dir;
-  std::vector<std::string> names = plain_filters(where);
   // `cgpip train --out OUT` writes its export into OUT/export: take the run's folder too.
-  if (names.empty() && fs::is_directory(dir / "export", ec) && !plain_filters(dir / "export").empty()) {
+  if (!fs::exists(dir / codegen::kExportManifestName, ec) && fs::exists(dir / "export" / codegen::kExportManifestName, ec))
     where = dir / "export";
-    names = plain_filters(where);
-  }
-  if (names.empty()) {
-    if (const auto icv = icvision_filters(where); !icv.empty())
-      throw DeployError(where.string() + ": " + joined(icv) +
-                        " is an icVision export, which builds only inside icVision; export the plain target "
-                        "(cgpip export --target plain) to deploy it");
-    throw DeployError(where.string() + ": no exported filter here (expected <Name>Filter.hpp and <Name>Filter.cpp, as "
-                      "`cgpip export` writes them, or a `cgpip train` folder with export/ inside)");
-  }
-  if (names.size() > 1)
-    throw DeployError(where.string() + ": several filters (" + joined(names) + "); deploy needs one filter per folder");
+  if (!fs::exists(where / codegen::kExportManifestName, ec)) no_manifest(where);
   ExportedFilter f;
   f.dir = where;
-  f.class_name = names.front();
-  f.header = where / (f.class_name + ".hpp");
-  f.source = where / (f.class_name + ".cpp");
-  f.runtime = where / kRuntimeName;
-  f.genome = where / kGenomeName;
-  if (!fs::is_regular_file(f.runtime))
-    throw DeployError(where.string() + ": no " + kRuntimeName + " (the runtime `cgpip export` writes next to " +
-                      f.class_name + ".cpp)");
-  if (!fs::is_regular_file(f.genome))
-    throw DeployError(where.string() + ": no " + kGenomeName + " (the genome `cgpip export` writes next to " +
-                      f.class_name + ".cpp; the plugin is checked against it)");
+  try {
+    f.manifest = codegen::load_manifest(where);
+  } catch (const codegen::ExportManifestError& e) {
+    throw ExportError(e.what());
+  }
+  const codegen::ExportManifest& m = f.manifest;
+  f.class_name = m.class_name;
+  if (m.target == codegen::ExportTarget::icvision)
+    throw ExportError(where.string() + ": " + m.class_name +
+                      " is an icVision export, which builds only inside icVision; export the plain target "
+                      "(cgpip export --target plain) to deploy it");
+  if (m.plugin_abi_version != CGPIP_PLUGIN_ABI_VERSION)
+    throw PluginAbiError(where.string() + ": exported for plugin ABI version " +
+                         std::to_string(m.plugin_abi_version.value_or(0)) + ", this cgpip builds version " +
+                         std::to_string(CGPIP_PLUGIN_ABI_VERSION) + ": export it again with this cgpip");
+  // The wrapper includes "<class>.hpp" from the export folder.
+  if (m.files.header != m.class_name + ".hpp")
+    throw ExportError(where.string() + ": " + std::string(codegen::kExportManifestName) + ": files.header is not " +
+                      m.class_name + ".hpp, the header the plugin's wrapper includes");
+  f.header = required_file(where, m.files.header, "header", m.class_name);
+  f.source = required_file(where, m.files.source, "source", m.class_name);
+  f.runtime = required_file(where, m.files.runtime, "runtime", m.class_name);
+  f.genome = required_file(where, m.files.detector, "detector", m.class_name);
   return f;
 }
 
@@ -292,7 +289,7 @@ BuildResult build_plugin(const ExportedFilter& filter, const BuildOptions& optio
   const fs::path out_dir = fs::absolute(options.out_dir.empty() ? filter.dir / "plugin" : options.out_dir);
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  if (ec) throw DeployError("cannot create the build folder " + out_dir.string() + ": " + ec.message());
+  if (ec) throw BuildError("cannot create the build folder " + out_dir.string() + ": " + ec.message());
   r.wrapper = out_dir / kWrapperName;
   r.library = out_dir / ("lib" + filter.class_name + ".so");
   update_text(out_dir / kAbiHeaderName, std::string(plugin_abi_header_text()));
@@ -353,7 +350,7 @@ BuildResult build_plugin(const ExportedFilter& filter, const BuildOptions& optio
                      r);
   }
   fs::rename(partial, r.library, ec);
-  if (ec) throw DeployError("cannot move " + partial.string() + " to " + r.library.string() + ": " + ec.message());
+  if (ec) throw BuildError("cannot move " + partial.string() + " to " + r.library.string() + ": " + ec.message());
   write_text(stamp_file, stamp);
   r.compiled = true;
   return r;

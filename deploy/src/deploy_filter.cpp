@@ -20,6 +20,9 @@ DeployedFilter deploy_filter(const fs::path& dir, const DeployOptions& options) 
     } catch (const PluginLoadError&) {
       discard();
       throw;
+    } catch (const PluginAbiError&) {
+      discard();
+      throw;
     }
   }();
   Verification v = verify_plugin(plugin, reference, options.samples.empty() ? demo_sample_frames(2) : options.samples);

@@ -54,10 +54,10 @@ Plugin Plugin::load(const fs::path& library) {
   }
   if (!table) throw PluginLoadError(where + CGPIP_PLUGIN_ENTRY_SYMBOL "() returned no plugin table");
   if (table->abi_version != CGPIP_PLUGIN_ABI_VERSION)
-    throw PluginLoadError(where + "plugin ABI version " + std::to_string(table->abi_version) + ", this cgpip loads version " +
+    throw PluginAbiError(where + "plugin ABI version " + std::to_string(table->abi_version) + ", this cgpip loads version " +
                           std::to_string(CGPIP_PLUGIN_ABI_VERSION) + ": rebuild it with `cgpip deploy`");
   if (table->struct_size < sizeof(cgpip_plugin_v1))
-    throw PluginLoadError(where + "plugin table of " + std::to_string(table->struct_size) + " bytes, version " +
+    throw PluginAbiError(where + "plugin table of " + std::to_string(table->struct_size) + " bytes, version " +
                           std::to_string(CGPIP_PLUGIN_ABI_VERSION) + " has " + std::to_string(sizeof(cgpip_plugin_v1)));
   if (!table->name || !table->name[0]) throw PluginLoadError(where + "the plugin table has no name");
   if (!table->run || !table->run_planes) throw PluginLoadError(where + "the plugin table lacks run or run_planes");

@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/datasets/planes.hpp"
-#include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 
@@ -81,36 +81,26 @@ std::vector<cv::Mat> Reference::planes_of(const cv::Mat& frame) const {
 }
 
 cv::Mat Reference::run_planes(const std::vector<cv::Mat>& planes) const {
-  const cv::Mat out = run_program(program, planes);
-  return binary ? ops::binarize(out, program.threshold, inverted) : ops::saturate8(out);
+  return detector_result(detector, run_program(program, planes));
 }
 
-Reference make_reference(const Genome& genome, const nlohmann::json& meta, std::string source) {
-  if (const std::string problem = validate(genome); !problem.empty()) throw DeployError(source + ": " + problem);
+Reference make_reference(const Detector& detector, std::string source) {
+  if (const std::string problem = validate(detector.genome); !problem.empty()) throw ExportError(source + ": " + problem);
   Reference r;
   r.source = std::move(source);
-  r.program = decode(genome);
-  const nlohmann::json m = meta.is_object() ? meta : nlohmann::json::object();
-  if (const auto it = m.find("fitness_type"); it != m.end()) {
-    if (!it->is_string() || (*it != "mcc" && *it != "mae"))
-      throw DeployError(r.source + ": meta.fitness_type: expected \"mcc\" or \"mae\", got " + it->dump());
-    r.binary = *it == "mcc";
-  }
-  if (const auto it = m.find("inverted"); it != m.end()) {
-    if (!it->is_boolean()) throw DeployError(r.source + ": meta.inverted: expected true or false, got " + it->dump());
-    r.inverted = it->get<bool>();
-  }
+  r.detector = detector;
+  r.program = decode(detector.genome);
   return r;
 }
 
-Reference load_reference(const fs::path& genome_file) {
+Reference load_reference(const fs::path& detector_file) {
   try {
-    return make_reference(load_genome(genome_file), load_genome_meta(genome_file), genome_file.string());
+    return make_reference(load_detector(detector_file).detector, detector_file.string());
   } catch (const DeployError&) {
     throw;
   } catch (const std::exception& e) {
-    // load_genome's messages start with the file name already.
-    throw DeployError(e.what());
+    // load_detector's messages start with the file name already.
+    throw ExportError(e.what());
   }
 }
 
@@ -125,11 +115,11 @@ std::vector<SampleFrame> demo_sample_frames(std::size_t count, cv::Size size) {
 
 SampleFrame load_sample_frame(const fs::path& image) {
   const cv::Mat raw = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw DeployError(image.string() + ": cannot read the image");
+  if (raw.empty()) throw SampleFrameError(image.string() + ": cannot read the image");
   try {
     return {image.filename().string(), to_8bit_frame(raw)};
   } catch (const std::exception& e) {
-    throw DeployError(image.string() + ": " + e.what());
+    throw SampleFrameError(image.string() + ": " + e.what());
   }
 }
 
@@ -173,7 +163,7 @@ std::string Verification::message() const {
 }
 
 Verification verify_plugin(const Plugin& plugin, const Reference& reference, const std::vector<SampleFrame>& frames) {
-  if (frames.empty()) throw DeployError("no sample frames to verify " + plugin.path().string() + " on");
+  if (frames.empty()) throw SampleFrameError("no sample frames to verify " + plugin.path().string() + " on");
   Verification v;
   v.plugin = plugin.path().string() + " (" + plugin.name() + ")";
   v.reference = reference.source;
@@ -181,15 +171,15 @@ Verification verify_plugin(const Plugin& plugin, const Reference& reference, con
   if (plugin.plane_count() != p.input_count)
     v.problems.push_back("the plugin reads " + std::to_string(plugin.plane_count()) + " planes, the genome " +
                          std::to_string(p.input_count));
-  if (plugin.binary() != reference.binary)
+  if (plugin.binary() != reference.binary())
     v.problems.push_back(std::string("the plugin is ") + (plugin.binary() ? "a detector (mask)" : "a filter (Type A)") +
-                         ", the genome " + (reference.binary ? "a detector (fitness mcc)" : "a filter (fitness mae)"));
-  if (plugin.binary() && reference.binary) {
+                         ", the genome " + (reference.binary() ? "a detector (fitness mcc)" : "a filter (fitness mae)"));
+  if (plugin.binary() && reference.binary()) {
     if (!same_double(plugin.threshold(), p.threshold))
       v.problems.push_back("the plugin's threshold is " + exact(plugin.threshold()) + ", the genome's " + exact(p.threshold));
-    if (plugin.inverted() != reference.inverted)
+    if (plugin.inverted() != reference.detector.inverted)
       v.problems.push_back(std::string("the plugin's threshold is ") + (plugin.inverted() ? "inverted" : "not inverted") +
-                           ", the genome's meta says " + (reference.inverted ? "inverted" : "not inverted"));
+                           ", the detector's " + (reference.detector.inverted ? "inverted" : "not inverted"));
   }
   // Nothing more can be compared when the plugin cannot even take the genome's planes.
   if (plugin.plane_count() != p.input_count) return v;

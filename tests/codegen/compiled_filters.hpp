@@ -35,7 +35,7 @@ struct CompiledFilters {
   TempDir dir{"compiled_filters"};
   std::vector<FilterCase> cases;
   std::vector<Phenotype> programs;
-  std::vector<GeneratedCode> code;
+  std::vector<codegen::GeneratedCode> code;
   CompileResult compile;
   std::unique_ptr<SharedLibrary> library;
   RunFrameFn run_frame = nullptr;
@@ -43,9 +43,9 @@ struct CompiledFilters {
   PlanesFn planes = nullptr;
 };
 
-inline std::string shim_source(const std::vector<GeneratedCode>& code) {
+inline std::string shim_source(const std::vector<codegen::GeneratedCode>& code) {
   std::ostringstream o;
-  for (const GeneratedCode& c : code) o << "#include \"" << c.source().name << "\"\n";
+  for (const codegen::GeneratedCode& c : code) o << "#include \"" << c.source().name << "\"\n";
   o << R"(
 #include <cstring>
 #include <vector>
@@ -61,7 +61,7 @@ struct Entry {
 
 const Entry kEntries[] = {
 )";
-  for (const GeneratedCode& c : code) {
+  for (const codegen::GeneratedCode& c : code) {
     const std::string& k = c.class_name;
     o << "    {&" << k << "::apply, &" << k << "::applyPlanes, &" << k << "::output, &" << k << "::planesFromFrame},\n";
   }
@@ -120,13 +120,13 @@ extern "C" int cgpip_test_planes(const unsigned char* frame, int channels, int r
 inline void build_filters(CompiledFilters& c) {
   for (const FilterCase& fc : c.cases) {
     c.programs.push_back(decode(fc.genome));
-    EmitOptions options;
+    codegen::EmitOptions options;
     options.name = fc.name;
     options.binary = fc.binary;
     options.inverted = fc.inverted;
     options.description = {"Test case " + fc.name + "."};
-    c.code.push_back(emit_filter(c.programs.back(), options, ExportTarget::plain));
-    write_generated(c.code.back(), c.dir.path());
+    c.code.push_back(codegen::emit_filter(c.programs.back(), options, codegen::ExportTarget::plain));
+    codegen::write_generated(c.code.back(), c.dir.path());
   }
   const auto shim = c.dir.path() / "shim.cpp";
   std::ofstream(shim) << shim_source(c.code);

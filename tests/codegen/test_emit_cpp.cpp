@@ -12,6 +12,7 @@
 #include "genome/genome_builder.hpp"
 
 using namespace cgpip;
+using namespace cgpip::codegen;
 using namespace cgpip::test;
 
 namespace {

@@ -6,18 +6,37 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cgpip/codegen/export_manifest.hpp"
 #include "cgpip/codegen/prune.hpp"
+#include "cgpip/datasets/dataset.hpp"
+#include "cgpip/island/evaluator.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cli/run_command.hpp"
 
 using namespace cgpip;
+using namespace cgpip::codegen;
 using namespace cgpip::test;
 namespace fs = std::filesystem;
 
 namespace {
 
 std::string q(const fs::path& p) { return std::string("'").append(p.string()).append("'"); }
+
+// The plugin ABI version as plugin_abi.h defines it, read from its text: codegen writes it into export.json.
+unsigned plugin_abi_version_in_header() {
+  const std::string text = read_file(fs::path(CGPIP_SOURCE_DIR) / "deploy/include/cgpip/deploy/plugin_abi.h");
+  std::smatch m;
+  REQUIRE(std::regex_search(text, m, std::regex(R"(#define CGPIP_PLUGIN_ABI_VERSION (\d+)u)")));
+  return static_cast<unsigned>(std::stoul(m[1]));
+}
+
+// Whether the program marks the object with inverted polarity on these images: its training MCC is negative.
+bool negative_mcc(const Genome& g, const fs::path& scenes) {
+  const Dataset d = load_dataset(scenes);
+  Evaluator e(d.train, FitnessType::mcc, EvaluatorOptions{.cache = false});
+  return e.evaluate(decode(g)).confusion.mcc() < 0;
+}
 
 // Every src= and href= of a self-contained page is a data: URI (or an anchor).
 std::vector<std::string> external_references(const std::string& html) {
@@ -67,6 +86,40 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK(meta["images"]["train"].size() == 3);
     CHECK(meta["images"]["validation"].size() == 2);
     CHECK(meta["dataset_root"] == fs::absolute(r.scenes).lexically_normal().generic_string());
+
+    // best.json is a version-2 detector file; polarity and fitness type are its fields, not meta's.
+    const auto best = nlohmann::json::parse(read_file(r.run / "best.json"));
+    CHECK(best["version"] == 2);
+    CHECK(best["detector"]["fitness_type"] == "mcc");
+    CHECK(best["detector"]["inverted"] == summary["inverted"]);
+    CHECK_FALSE(meta.contains("inverted"));
+    CHECK_FALSE(meta.contains("fitness_type"));
+    const Detector d = load_detector(r.run / "best.json").detector;
+    CHECK(d.inverted == negative_mcc(d.genome, r.scenes));
+
+    // export.json names every file by its role, and they are there.
+    const codegen::ExportManifest m = codegen::load_manifest(r.run / "export");
+    CHECK(m.class_name == "ScenesFilter");
+    CHECK(m.target == ExportTarget::plain);
+    CHECK(m.files.header == "ScenesFilter.hpp");
+    CHECK(m.files.source == "ScenesFilter.cpp");
+    CHECK(m.files.runtime == "cgpip_ops.hpp");
+    CHECK(m.files.detector == "pruned.json");
+    CHECK(m.files.graph == "graph.svg");
+    CHECK(m.files.report == "report.html");
+    CHECK(m.plugin_abi_version == plugin_abi_version_in_header());
+    // Its scores are the run's: before pruning best.json's training fitness, after it pruned.json's.
+    REQUIRE(m.before);
+    REQUIRE(m.after);
+    CHECK(m.before->training.fitness == meta["training_fitness"].get<double>());
+    CHECK(m.after->training.fitness == summary["export"]["pruning"]["fitness_after"].get<double>());
+    CHECK(m.after->training.fitness == load_genome_meta(r.run / "export" / "pruned.json")["training_fitness"].get<double>());
+    REQUIRE(m.after->training.mcc);
+    CHECK(1.0 - std::abs(*m.after->training.mcc) == Approx(m.after->training.fitness).margin(1e-12));
+    CHECK(m.after->validation);
+    // The pruned detector's polarity is its own, from the training images.
+    const Detector pruned = load_detector(r.run / "export" / "pruned.json").detector;
+    CHECK(pruned.inverted == negative_mcc(pruned.genome, r.scenes));
   }
 
   SECTION("cgpip export best.json --name BlueCup, pruning against the images recorded in best.json") {
@@ -109,6 +162,10 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     INFO(e.output);
     REQUIRE(e.status == 0);
     CHECK_THAT(read_file(out / "BlueCupFilter.h"), Catch::Contains("class BlueCupFilter : public EvolvedFilterModule"));
+    const codegen::ExportManifest m = codegen::load_manifest(out);
+    CHECK(m.target == ExportTarget::icvision);
+    CHECK(m.files.header == "BlueCupFilter.h");
+    CHECK_FALSE(m.plugin_abi_version);
   }
 
   SECTION("without a dataset it says it does not prune, and still writes the code and the graph") {
@@ -120,7 +177,11 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK_THAT(e.output, Catch::Contains("No dataset"));
     CHECK(fs::is_regular_file(out / "ScenesFilter.cpp"));
     CHECK(fs::is_regular_file(out / "graph.svg"));
-    CHECK(load_genome(out / "pruned.json") == load_genome(r.run / "best.json"));
+    CHECK(load_detector(out / "pruned.json").detector == load_detector(r.run / "best.json").detector);
+    const codegen::ExportManifest m = codegen::load_manifest(out);
+    CHECK_FALSE(m.before);
+    CHECK_FALSE(m.after);
+    CHECK(m.files.report);
   }
 
   SECTION("a dataset that has moved is named, with what to do") {
@@ -136,6 +197,28 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     INFO(ok.output);
     CHECK(ok.status == 0);
     CHECK_THAT(ok.output, Catch::Contains("pruning: "));
+  }
+}
+
+TEST_CASE("cgpip export takes a version-1 best.json of an earlier build, with the polarity its meta records") {
+  TempDir dir("export_v1");
+  const fs::path v1 = fs::path(CGPIP_SOURCE_DIR) / "tests/genome/data/best_v1.json";
+  for (const bool inverted : {false, true}) {
+    auto j = nlohmann::json::parse(read_file(v1));
+    REQUIRE(j["version"] == 1);
+    j["meta"]["inverted"] = inverted;
+    const fs::path file = dir.path() / "best.json", out = dir.path() / ("out" + std::to_string(inverted));
+    std::ofstream(file, std::ios::trunc) << j.dump(2);
+    const CommandResult e = run_cgpip("export " + q(file) + " --no-dataset --no-report --out " + q(out));
+    INFO(e.output);
+    REQUIRE(e.status == 0);
+    const auto pruned = nlohmann::json::parse(read_file(out / "pruned.json"));
+    CHECK(pruned["version"] == 2);
+    CHECK(pruned["detector"]["inverted"] == inverted);
+    CHECK(pruned["detector"]["fitness_type"] == "mcc");
+    CHECK(load_genome(out / "pruned.json") == load_genome(v1));
+    CHECK_THAT(read_file(out / (codegen::load_manifest(out).files.header)),
+               Catch::Contains(inverted ? "kInverse = true" : "kInverse = false"));
   }
 }
 

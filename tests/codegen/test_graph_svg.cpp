@@ -7,6 +7,7 @@
 #include "test_frames.hpp"
 
 using namespace cgpip;
+using namespace cgpip::codegen;
 using namespace cgpip::test;
 
 TEST_CASE("graph.svg shows the planes read, every operation with its genes and thumbnail, and the mask") {

@@ -16,6 +16,7 @@
 #include "test_genomes.hpp"
 
 using namespace cgpip;
+using namespace cgpip::codegen;
 using namespace cgpip::test;
 
 namespace {

@@ -38,7 +38,7 @@ struct DeployFixture {
   TempDir dir{"deploy"};
   std::filesystem::path run = dir.path() / "run", export_dir = run / "export";
   Genome genome;  // as pruned and exported (pruned.json)
-  nlohmann::json meta;
+  Detector detector;  // pruned.json's, with the polarity the export chose
   deploy::ExportedFilter filter;
   deploy::BuildResult build;
   std::unique_ptr<deploy::Plugin> plugin;
@@ -50,8 +50,7 @@ struct DeployFixture {
     data.root = dir.path() / "scenes";
     data.kind = TargetKind::mask;
     data.train = demo_training(3, {160, 120});
-    ExportRequest request;
-    request.meta = {{"fitness_type", "mcc"}};
+    codegen::ExportRequest request;
     request.source = (run / "best.json").string();
     request.dataset = &data;
     request.graph = false;
@@ -60,12 +59,12 @@ struct DeployFixture {
     // A short run may find that one plane, thresholded, is best, which pruning cuts down to no operation at all:
     // take the first seed whose pruned program still runs a few image operations, so the plugin has real work.
     for (std::uint64_t seed = 1;; ++seed) {
-      request.genome = evolve(data.train, seed, 600);
-      export_detector(request, export_dir);
-      genome = load_genome(export_dir / "pruned.json");
+      request.detector.genome = evolve(data.train, seed, 600);
+      codegen::export_detector(request, export_dir);
+      detector = load_detector(export_dir / "pruned.json").detector;
+      genome = detector.genome;
       if (decode(genome).ops.size() >= 3 || seed == 20) break;
     }
-    meta = load_genome_meta(export_dir / "pruned.json");
     filter = deploy::find_export(export_dir);
     build = deploy::build_plugin(filter);
     std::cerr << "deploy test: compiled " << filter.class_name << " in " << build.seconds << " s\n";

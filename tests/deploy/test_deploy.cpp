@@ -19,10 +19,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // The reference of these tests, independent of verify_plugin: the interpreter on cgpip's planes, thresholded as
-// the genome's meta says.
-cv::Mat interpreter_mask(const Genome& genome, const nlohmann::json& meta, const cv::Mat& frame) {
+// the detector file says.
+cv::Mat interpreter_mask(const Genome& genome, const Detector& detector, const cv::Mat& frame) {
   const Phenotype program = decode(genome);
-  return ops::binarize(run_program(program, frame_to_planes(frame)), program.threshold, meta.value("inverted", false));
+  return ops::binarize(run_program(program, frame_to_planes(frame)), program.threshold, detector.inverted);
 }
 
 std::int64_t differing(const cv::Mat& a, const cv::Mat& b) {
@@ -54,7 +54,7 @@ TEST_CASE("a deployed evolved detector computes the interpreter's masks on unsee
   CHECK(plugin.plane_count() == 7);
   CHECK(plugin.binary());
   CHECK(plugin.threshold() == f.genome.threshold);
-  CHECK(plugin.inverted() == f.meta.value("inverted", false));
+  CHECK(plugin.inverted() == f.detector.inverted);
   const Phenotype program = decode(f.genome);
   REQUIRE(program.ops.size() >= 3);  // an evolved program, not a bare input plane
 
@@ -63,7 +63,7 @@ TEST_CASE("a deployed evolved detector computes the interpreter's masks on unsee
   std::int64_t foreground = 0, pixels = 0;
   for (const TestFrame& t : frames) {
     INFO(t.name);
-    const cv::Mat expected = interpreter_mask(f.genome, f.meta, t.frame);
+    const cv::Mat expected = interpreter_mask(f.genome, f.detector, t.frame);
     const cv::Mat got = plugin.run(t.frame);
     CHECK(got.type() == CV_8UC1);
     CHECK(differing(got, expected) == 0);
@@ -79,12 +79,12 @@ TEST_CASE("a deployed evolved detector computes the interpreter's masks on unsee
     cv::Mat grey, bgra;
     cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
     cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
-    CHECK(differing(plugin.run(grey), interpreter_mask(f.genome, f.meta, grey)) == 0);
-    CHECK(differing(plugin.run(bgra), interpreter_mask(f.genome, f.meta, bgr)) == 0);
+    CHECK(differing(plugin.run(grey), interpreter_mask(f.genome, f.detector, grey)) == 0);
+    CHECK(differing(plugin.run(bgra), interpreter_mask(f.genome, f.detector, bgr)) == 0);
     const cv::Mat roi = bgr(cv::Rect(13, 7, 151, 99));  // rows with a stride wider than the row
     REQUIRE_FALSE(roi.isContinuous());
-    CHECK(differing(plugin.run(roi), interpreter_mask(f.genome, f.meta, roi.clone())) == 0);
-    CHECK(differing(plugin.run_planes(frame_to_planes(bgr)), interpreter_mask(f.genome, f.meta, bgr)) == 0);
+    CHECK(differing(plugin.run(roi), interpreter_mask(f.genome, f.detector, roi.clone())) == 0);
+    CHECK(differing(plugin.run_planes(frame_to_planes(bgr)), interpreter_mask(f.genome, f.detector, bgr)) == 0);
   }
 
   SECTION("bad input is an error from the plugin, not a crash") {
@@ -125,7 +125,7 @@ TEST_CASE("a deployed evolved detector computes the interpreter's masks on unsee
     CHECK(d.filter.dir == f.export_dir);
     CHECK_FALSE(d.build.compiled);
     CHECK(d.verification.passed());
-    CHECK(differing(d.plugin.run(frames.front().frame), interpreter_mask(f.genome, f.meta, frames.front().frame)) == 0);
+    CHECK(differing(d.plugin.run(frames.front().frame), interpreter_mask(f.genome, f.detector, frames.front().frame)) == 0);
   }
 
   SECTION("the build folder holds the wrapper and the ABI header cgpip embeds") {
@@ -158,7 +158,7 @@ TEST_CASE("a plugin that does not compute the export's genome is refused, saying
     // The same count as an independent comparison, on the frame where the threshold was taken from.
     const DeployFixture& good = deployed();
     const cv::Mat frame = deploy::demo_sample_frames(1).front().frame;
-    CHECK(v.frames.front().differing == differing(t.plugin->run(frame), interpreter_mask(good.genome, good.meta, frame)));
+    CHECK(v.frames.front().differing == differing(t.plugin->run(frame), interpreter_mask(good.genome, good.detector, frame)));
 
     // deploy_filter refuses it too, and removes the library so nothing loads it by mistake.
     try {
@@ -175,7 +175,7 @@ TEST_CASE("a plugin that does not compute the export's genome is refused, saying
     DeployFixture& f = deployed();
     Rng rng(5);
     const Genome other = single_function_genome(*find_function("sobelx"), 2, rng, 10.0);
-    const deploy::Reference reference = deploy::make_reference(other, {{"fitness_type", "mcc"}}, "other.json");
+    const deploy::Reference reference = deploy::make_reference(Detector{other}, "other.json");
     const deploy::Verification v = verify_plugin(*f.plugin, reference, deploy::demo_sample_frames(1));
     INFO(v.message());
     CHECK_FALSE(v.passed());
@@ -186,10 +186,10 @@ TEST_CASE("a plugin that does not compute the export's genome is refused, saying
 
   SECTION("with the opposite polarity recorded") {
     DeployFixture& f = deployed();
-    nlohmann::json meta = f.meta;
-    meta["inverted"] = !f.meta.value("inverted", false);
+    Detector flipped = f.detector;
+    flipped.inverted = !flipped.inverted;
     const deploy::Verification v =
-        verify_plugin(*f.plugin, deploy::make_reference(f.genome, meta, "flipped.json"), deploy::demo_sample_frames(1));
+        verify_plugin(*f.plugin, deploy::make_reference(flipped, "flipped.json"), deploy::demo_sample_frames(1));
     CHECK_FALSE(v.passed());
     CHECK_THAT(v.message(), Catch::Contains("inverted"));
     CHECK(v.frames.front().differing == v.frames.front().size.area());  // every pixel flips
@@ -201,24 +201,93 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
 
   SECTION("a missing folder") {
     CHECK_THROWS_WITH(deploy::find_export(dir.path() / "nowhere"), Catch::Contains("nowhere: no such folder"));
+    CHECK_THROWS_AS(deploy::find_export(dir.path() / "nowhere"), deploy::ExportError);
     CHECK_THROWS_WITH(deploy::deploy_filter(dir.path() / "nowhere"), Catch::Contains("no such folder"));
   }
   SECTION("a folder without a filter") {
     spit(dir.path() / "notes.txt", "hello");
     CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("no exported filter here"));
+    CHECK_THROWS_AS(deploy::find_export(dir.path()), deploy::ExportError);
+  }
+
+  // A copy of the good export whose export.json is changed by `edit`.
+  const auto copy_with = [&](auto&& edit) {
+    const DeployFixture& f = deployed();
+    for (const auto& e : fs::directory_iterator(f.export_dir))
+      if (e.is_regular_file()) fs::copy_file(e.path(), dir.path() / e.path().filename(), fs::copy_options::overwrite_existing);
+    nlohmann::json m = nlohmann::json::parse(slurp(dir.path() / "export.json"));
+    edit(m);
+    spit(dir.path() / "export.json", m.dump(2));
+  };
+  const auto export_error = [&]() -> std::string {
+    try {
+      deploy::find_export(dir.path());
+    } catch (const deploy::ExportError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+
+  SECTION("the manifest names the files: none is found by its name alone") {
+    copy_with([](nlohmann::json& m) {
+      m["files"]["runtime"] = "runtime/ops.hpp";
+      m["files"]["detector"] = "detector.json";
+    });
+    fs::create_directories(dir.path() / "runtime");
+    fs::rename(dir.path() / "cgpip_ops.hpp", dir.path() / "runtime" / "ops.hpp");
+    fs::rename(dir.path() / "pruned.json", dir.path() / "detector.json");
+    const deploy::ExportedFilter f = deploy::find_export(dir.path());
+    CHECK(f.runtime == dir.path() / "runtime" / "ops.hpp");
+    CHECK(f.genome == dir.path() / "detector.json");
+    CHECK(f.class_name == "BlueCupFilter");
+    CHECK(f.manifest.plugin_abi_version == CGPIP_PLUGIN_ABI_VERSION);
   }
   SECTION("an icVision export") {
-    spit(dir.path() / "BlueCupFilter.h", "");
-    spit(dir.path() / "BlueCupFilter.cpp", "");
-    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("icVision export") && Catch::Contains("--target plain"));
+    copy_with([](nlohmann::json& m) { m["target"] = "icvision", m["plugin_abi_version"] = nullptr; });
+    CHECK_THAT(export_error(), Catch::Contains("icVision export") && Catch::Contains("--target plain"));
   }
-  SECTION("two filters, or a filter without its runtime or genome") {
-    for (const char* f : {"AFilter.hpp", "AFilter.cpp"}) spit(dir.path() / f, "");
-    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("no cgpip_ops.hpp"));
-    spit(dir.path() / "cgpip_ops.hpp", "");
-    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("no pruned.json"));
-    for (const char* f : {"BFilter.hpp", "BFilter.cpp"}) spit(dir.path() / f, "");
-    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("several filters (AFilter, BFilter)"));
+  SECTION("an export of an earlier cgpip, without export.json, is refused with the command that re-exports it") {
+    copy_with([](nlohmann::json&) {});
+    fs::remove(dir.path() / "export.json");
+    CHECK_THAT(export_error(), Catch::Contains("no export.json") && Catch::Contains("earlier cgpip") &&
+                                   Catch::Contains("cgpip export"));
+  }
+  SECTION("a file the manifest names is missing") {
+    copy_with([](nlohmann::json&) {});
+    fs::remove(dir.path() / "cgpip_ops.hpp");
+    CHECK_THAT(export_error(), Catch::Contains("no cgpip_ops.hpp") && Catch::Contains("files.runtime"));
+  }
+  SECTION("paths that leave the export folder") {
+    for (const std::string bad : {"../run/cgpip_ops.hpp", "/etc/hostname", "sub/../../x.hpp", "./cgpip_ops.hpp", ""}) {
+      copy_with([&](nlohmann::json& m) { m["files"]["runtime"] = bad; });
+      INFO(bad);
+      CHECK_THAT(export_error(), Catch::Contains("files.runtime"));
+    }
+    // Through a symbolic link.
+    TempDir outside("deploy_outside");
+    spit(outside.path() / "ops.hpp", "");
+    copy_with([](nlohmann::json& m) { m["files"]["runtime"] = "linked.hpp"; });
+    fs::create_symlink(outside.path() / "ops.hpp", dir.path() / "linked.hpp");
+    CHECK_THAT(export_error(), Catch::Contains("outside the export folder"));
+  }
+  SECTION("a class name that is not an identifier, since deploy writes it into the wrapper") {
+    copy_with([](nlohmann::json& m) { m["class"] = "A;\nint main() { return system(\"rm -rf ~\"); }"; });
+    CHECK_THAT(export_error(), Catch::Contains("class") && Catch::Contains("not a C++ identifier"));
+    copy_with([](nlohmann::json& m) { m["class"] = "OtherFilter"; });
+    CHECK_THAT(export_error(), Catch::Contains("files.header"));
+  }
+  SECTION("a malformed manifest") {
+    copy_with([](nlohmann::json& m) { m["files"]["detector"] = 7; });
+    CHECK_THAT(export_error(), Catch::Contains("export.json") && Catch::Contains("files.detector"));
+    copy_with([](nlohmann::json& m) { m["version"] = 2; });
+    CHECK_THAT(export_error(), Catch::Contains("version"));
+    spit(dir.path() / "export.json", "{\"format\": \"cgpip-export\", ");
+    CHECK_THAT(export_error(), Catch::Contains("export.json") && Catch::Contains("not valid JSON"));
+  }
+  SECTION("an export for another plugin ABI version") {
+    copy_with([](nlohmann::json& m) { m["plugin_abi_version"] = CGPIP_PLUGIN_ABI_VERSION + 1; });
+    CHECK_THROWS_AS(deploy::find_export(dir.path()), deploy::PluginAbiError);
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("plugin ABI version 2") && Catch::Contains("export it again"));
   }
   SECTION("a corrupt pruned.json") {
     const DeployFixture& f = deployed();
@@ -226,6 +295,7 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
       if (e.is_regular_file()) fs::copy_file(e.path(), dir.path() / e.path().filename());
     spit(dir.path() / "pruned.json", "{\"format\": \"cgpip-genome\", ");
     CHECK_THROWS_WITH(deploy::deploy_filter(dir.path()), Catch::Contains("pruned.json"));
+    CHECK_THROWS_AS(deploy::deploy_filter(dir.path()), deploy::ExportError);
     CHECK_FALSE(fs::exists(dir.path() / "plugin"));  // refused before compiling
   }
   SECTION("a compile error shows the command and the compiler's output") {
@@ -253,12 +323,14 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
     spit(dir.path() / "cgpip_plugin_abi.h", std::string(deploy::plugin_abi_header_text()));
     const fs::path none = tiny_library(dir.path(), "none", "extern \"C\" int something_else() { return 1; }\n");
     CHECK_THROWS_WITH(deploy::Plugin::load(none), Catch::Contains("not a cgpip plugin") && Catch::Contains("cgpip_plugin"));
+    CHECK_THROWS_AS(deploy::Plugin::load(none), deploy::PluginLoadError);
 
     const fs::path v2 = tiny_library(dir.path(), "v2", R"(#include "cgpip_plugin_abi.h"
 static cgpip_plugin_v1 table = {2u, sizeof(cgpip_plugin_v1), "FutureFilter", "test", 7, 0x7fu, 1, 0, 1.0, nullptr, nullptr};
 extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return &table; }
 )");
     CHECK_THROWS_WITH(deploy::Plugin::load(v2), Catch::Contains("plugin ABI version 2") && Catch::Contains("loads version 1"));
+    CHECK_THROWS_AS(deploy::Plugin::load(v2), deploy::PluginAbiError);
 
     const fs::path null_table = tiny_library(dir.path(), "null", R"(#include "cgpip_plugin_abi.h"
 extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return nullptr; }
@@ -268,5 +340,23 @@ extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return nullptr; }
     spit(dir.path() / "garbage.so", "not an ELF file");
     CHECK_THROWS_WITH(deploy::Plugin::load(dir.path() / "garbage.so"), Catch::Contains("cannot load"));
     CHECK_THROWS_WITH(deploy::Plugin::load(dir.path() / "missing.so"), Catch::Contains("no such plugin file"));
+    CHECK_THROWS_AS(deploy::Plugin::load(dir.path() / "missing.so"), deploy::PluginLoadError);
   }
+}
+
+TEST_CASE("every failure of deploy is one named case of DeployError") {
+  // The base is for catching only: a throw site must say which case it is.
+  STATIC_REQUIRE_FALSE(std::is_constructible_v<deploy::DeployError, std::string>);
+  STATIC_REQUIRE(std::is_base_of_v<deploy::DeployError, deploy::ExportError>);
+  STATIC_REQUIRE(std::is_base_of_v<deploy::DeployError, deploy::BuildError>);
+  STATIC_REQUIRE(std::is_base_of_v<deploy::DeployError, deploy::PluginAbiError>);
+  STATIC_REQUIRE(std::is_base_of_v<deploy::DeployError, deploy::VerificationError>);
+  // Distinct cases: a handler of one does not catch another.
+  STATIC_REQUIRE_FALSE(std::is_base_of_v<deploy::PluginLoadError, deploy::PluginAbiError>);
+  STATIC_REQUIRE_FALSE(std::is_base_of_v<deploy::ExportError, deploy::BuildError>);
+
+  TempDir dir("deploy_samples");
+  CHECK_THROWS_AS(deploy::load_sample_frame(dir.path() / "none.png"), deploy::SampleFrameError);
+  spit(dir.path() / "bad.png", "not a PNG");
+  CHECK_THROWS_WITH(deploy::load_sample_frame(dir.path() / "bad.png"), Catch::Contains("bad.png: cannot read"));
 }

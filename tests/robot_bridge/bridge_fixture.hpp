@@ -73,14 +73,13 @@ inline Genome ball_colour_genome() {
 }
 
 inline void export_ball_filter(const std::filesystem::path& dir) {
-  ExportRequest request;
-  request.genome = ball_colour_genome();
-  request.meta = {{"fitness_type", "mcc"}};
+  codegen::ExportRequest request;
+  request.detector.genome = ball_colour_genome();
   request.name = "ball";
   request.graph = false;
   request.report = false;
   request.timing_seconds = 0;
-  export_detector(request, dir);
+  codegen::export_detector(request, dir);
 }
 
 }  // namespace cgpip::test

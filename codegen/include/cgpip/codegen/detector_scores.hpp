@@ -10,7 +10,7 @@
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/island/evaluator.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 struct DetectorScores {
   bool inverted = false;
@@ -21,4 +21,4 @@ struct DetectorScores {
 DetectorScores score_detector(const Phenotype& program, FitnessType type, std::span<const Sample> training,
                               std::span<const Sample> validation);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

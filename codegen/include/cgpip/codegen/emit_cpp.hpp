@@ -22,7 +22,7 @@
 
 #include "cgpip/genome/phenotype.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 enum class ExportTarget { plain, icvision };
 
@@ -43,6 +43,7 @@ struct GeneratedCode {
   std::vector<GeneratedFile> files;  // the header, the source and the runtime header
   const GeneratedFile& source() const { return files.at(1); }
   const GeneratedFile& header() const { return files.at(0); }
+  const GeneratedFile& runtime() const { return files.at(2); }
 };
 
 // "blue cup" -> "BlueCupFilter" (a valid C++ identifier ending in "Filter").
@@ -54,4 +55,4 @@ GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, 
 // Writes every file into dir (created if needed).
 void write_generated(const GeneratedCode& code, const std::filesystem::path& dir);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

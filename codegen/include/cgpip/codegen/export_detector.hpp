@@ -1,6 +1,7 @@
 #pragma once
-// `cgpip export` as a library call: prune a genome against its training images, write its C++ (plain
-// OpenCV or icVision), pruned.json, graph.svg and report.html into one folder.
+// `cgpip export` as a library call: prune a detector against its training images, write its C++ (plain
+// OpenCV or icVision), pruned.json, graph.svg, report.html and the manifest export.json (export_manifest.hpp,
+// the one place that says which file is which) into one folder.
 
 #include <filesystem>
 #include <optional>
@@ -11,15 +12,16 @@
 
 #include "cgpip/codegen/detector_scores.hpp"
 #include "cgpip/codegen/emit_cpp.hpp"
+#include "cgpip/codegen/export_manifest.hpp"
 #include "cgpip/codegen/prune.hpp"
 #include "cgpip/datasets/dataset.hpp"
-#include "cgpip/genome/genome.hpp"
+#include "cgpip/genome/detector.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 struct ExportRequest {
-  Genome genome;
-  nlohmann::json meta = nlohmann::json::object();  // best.json's meta: fitness_type, inverted, training_fitness, ...
+  Detector detector;
+  nlohmann::json meta = nlohmann::json::object();  // best.json's free-form meta: training_fitness, dataset, images, ...
   std::string source = "best.json";                // named in the generated comments and the report
   std::string name;                                // class <name>Filter; empty: from the dataset's name
   ExportTarget target = ExportTarget::plain;
@@ -28,14 +30,14 @@ struct ExportRequest {
   bool report = true;
   double timing_seconds = 0.4;                     // per frame size in the report; 0: no timing
   // Training and validation images: pruning, scores, thumbnails, overlays. Null: none of these, and the
-  // polarity comes from meta's "inverted".
+  // polarity is the detector's.
   const Dataset* dataset = nullptr;
 };
 
 struct ExportSummary {
   std::string class_name;
-  FitnessType type = FitnessType::mcc;
-  bool inverted = false;
+  Detector detector;  // as exported (pruned.json): pruned, with the polarity its training images give it
+  ExportManifest manifest;
   std::optional<PruneResult> pruning;
   std::optional<DetectorScores> before, after;
   int active_nodes = 0, operations = 0;  // of the exported program
@@ -48,4 +50,4 @@ ExportSummary export_detector(const ExportRequest& request, const std::filesyste
 // A few lines for the terminal: what was written, nodes before and after pruning, scores.
 std::string describe(const ExportSummary& summary, const std::filesystem::path& out_dir);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -10,7 +10,7 @@
 
 #include "cgpip/genome/phenotype.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 struct FrameTiming {
   cv::Size size;
@@ -30,4 +30,4 @@ std::vector<FrameTiming> time_per_frame_on_planes(const std::vector<const Phenot
                                                   const std::vector<cv::Mat>& planes, cv::Size size,
                                                   double budget_seconds = 0.4);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -11,7 +11,7 @@
 
 #include "cgpip/genome/phenotype.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 struct GraphSvg {
   std::string dot;      // the Graphviz source
@@ -29,4 +29,4 @@ struct GraphOptions {
 // sample_planes may be empty: then the nodes have no thumbnails.
 GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& sample_planes, const GraphOptions& options);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -4,9 +4,9 @@
 
 #include <opencv2/core/mat.hpp>
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 // The frame (BGR or grey, 8 bit) with the mask (CV_8UC1, non-zero = detected) tinted red and outlined.
 cv::Mat detection_overlay(const cv::Mat& frame, const cv::Mat& mask);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -19,7 +19,7 @@
 #include "cgpip/genome/genome.hpp"
 #include "cgpip/island/evaluator.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 enum class PruneReplacement { nop, black, white };
 
@@ -45,4 +45,4 @@ const char* to_string(PruneReplacement r);
 // Prunes `genome` against the images of `evaluator` (the training images).
 PruneResult prune(const Genome& genome, Evaluator& evaluator);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -14,7 +14,7 @@
 #include "cgpip/codegen/frame_timing.hpp"
 #include "cgpip/codegen/prune.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 struct ReportTiming {
   FrameTiming pruned, unpruned;
@@ -41,4 +41,4 @@ struct ReportData {
 
 std::string report_html(const ReportData& data);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

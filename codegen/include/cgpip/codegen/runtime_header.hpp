@@ -5,10 +5,10 @@
 
 #include <string_view>
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 inline constexpr std::string_view kRuntimeHeaderName = "cgpip_ops.hpp";
 
 std::string_view runtime_header_text();
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -17,7 +17,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 
-namespace cgpip {
+namespace cgpip::codegen {
 
 // The "dataset_root" and "images" members for best.json's meta.
 nlohmann::json training_images_meta(const Dataset& dataset);
@@ -28,4 +28,4 @@ nlohmann::json training_images_meta(const Dataset& dataset);
 // nullopt when meta names no dataset root and none is given.
 std::optional<Dataset> load_training_images(const nlohmann::json& meta, const std::optional<std::filesystem::path>& root);
 
-}  // namespace cgpip
+}  // namespace cgpip::codegen

@@ -1,9 +1,10 @@
 #pragma once
 // Compiling an exported filter into a plugin (plugin_abi.h) with the system compiler.
 //
-// The export is the folder `cgpip export` writes, or OUT/export of `cgpip train`: <Name>Filter.hpp and .cpp (the
-// plain target), cgpip_ops.hpp (their runtime) and pruned.json (the genome they were generated from, which
-// verify_plugin.hpp checks the plugin against). build_plugin() writes, into a build folder (default
+// The export is the folder `cgpip export` writes, or OUT/export of `cgpip train`. Its export.json
+// (codegen/export_manifest.hpp) names the files: the class's header and source (the plain target), their runtime,
+// and the detector file they were generated from, which verify_plugin.hpp checks the plugin against; deploy
+// knows no file name of the export beyond export.json. build_plugin() writes, into a build folder (default
 // <export>/plugin):
 //   cgpip_plugin_abi.h   plugin_abi.h, byte for byte, so the plugin and the host share one declaration;
 //   cgpip_plugin.cpp     the wrapper: the C ABI around <Name>Filter, catching every exception;
@@ -20,19 +21,22 @@
 #include <string_view>
 #include <vector>
 
-#include "cgpip/deploy/plugin.hpp"
+#include "cgpip/codegen/export_manifest.hpp"
+#include "cgpip/deploy/errors.hpp"
 
 namespace cgpip::deploy {
 
 struct ExportedFilter {
   std::filesystem::path dir;  // the folder holding the files below
   std::string class_name;     // e.g. "BlueCupFilter"
-  std::filesystem::path header, source, runtime, genome;  // <Name>Filter.hpp/.cpp, cgpip_ops.hpp, pruned.json
+  std::filesystem::path header, source, runtime, genome;  // by their roles in export.json; genome: "detector"
+  codegen::ExportManifest manifest;
 };
 
-// Finds the filter in dir, or in dir/export (a `cgpip train` folder). Throws DeployError naming the folder and what
-// is missing: no such folder, no <Name>Filter.hpp/.cpp pair, an icVision export (which needs icVision to build),
-// several filters in one folder, no cgpip_ops.hpp, no pruned.json.
+// Reads the export.json of dir, or of dir/export (a `cgpip train` folder). Throws ExportError naming the folder
+// and what is wrong: no such folder, no export.json (an export of an earlier cgpip, which had none, is refused
+// with the command that re-exports it), a malformed one, a file it names missing or outside the folder, an
+// icVision export (which needs icVision to build); PluginAbiError for an export of another plugin ABI version.
 ExportedFilter find_export(const std::filesystem::path& dir);
 
 struct BuildOptions {
@@ -49,18 +53,18 @@ struct BuildResult {
   bool compiled = false;             // false: an up-to-date plugin was reused
 };
 
-// A compile that failed; the message holds the command and the compiler's output.
+// A compile that failed, or could not be set up; the message holds the command and the compiler's output.
 class BuildError : public DeployError {
  public:
-  BuildError(const std::string& message, BuildResult result) : DeployError(message), result_(std::move(result)) {}
+  explicit BuildError(const std::string& message, BuildResult result = {}) : DeployError(message), result_(std::move(result)) {}
   const BuildResult& result() const { return result_; }
 
  private:
   BuildResult result_;
 };
 
-// Throws BuildError when the compiler cannot be run or fails, DeployError when pkg-config cannot give OpenCV's
-// flags or the build folder cannot be written.
+// Throws BuildError when the compiler cannot be run or fails, pkg-config cannot give OpenCV's flags, or the build
+// folder cannot be written.
 BuildResult build_plugin(const ExportedFilter& filter, const BuildOptions& options = {});
 
 // The wrapper's text for a class (what build_plugin writes as cgpip_plugin.cpp).

@@ -24,7 +24,8 @@ struct DeployedFilter {
   Verification verification;  // passed
 };
 
-// Throws DeployError (find_export), BuildError, PluginLoadError, or VerificationError. A refused plugin's library
+// Throws ExportError or PluginAbiError (find_export, the reference), BuildError, PluginLoadError, PluginAbiError, or
+// VerificationError. A refused plugin's library
 // and stamp are removed, so that nothing loads it by mistake and the next deploy compiles afresh.
 DeployedFilter deploy_filter(const std::filesystem::path& dir, const DeployOptions& options = {});
 

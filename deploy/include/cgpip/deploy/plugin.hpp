@@ -16,33 +16,15 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "cgpip/deploy/errors.hpp"
 #include "cgpip/deploy/plugin_abi.h"
 
 namespace cgpip::deploy {
 
-// Every failure of deploy (a folder that is not an export, a compile error, a library that is not a plugin, a
-// verification that fails); the message says what and where.
-class DeployError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// The library cannot be loaded, or is not a cgpip plugin of this ABI version.
-class PluginLoadError : public DeployError {
- public:
-  using DeployError::DeployError;
-};
-
-// The plugin reported a failure for one call (bad input, the filter threw).
-class PluginRunError : public DeployError {
- public:
-  using DeployError::DeployError;
-};
-
 class Plugin {
  public:
   // Throws PluginLoadError: no such file, dlopen fails (the message is dlerror's), no cgpip_plugin symbol, a null
-  // table, another ABI version, a table too short for this version, a missing name or entry point.
+  // table, a missing name or entry point; PluginAbiError: another ABI version, a table too short for this version.
   static Plugin load(const std::filesystem::path& library);
 
   // Copies share the loaded library, which is unloaded with the last copy. Moving copies too (no move members

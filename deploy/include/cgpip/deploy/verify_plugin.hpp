@@ -1,9 +1,10 @@
 #pragma once
-// Checking a plugin against the interpreter before it is used: the export's genome (pruned.json), decoded and run
-// by genome/'s interpreter on the same frames, with the polarity and kind pruned.json records, must give the very
-// same pixels as the plugin. pruned.json is the reference because it is the genome the export's code was generated
-// from; best.json (which pruned.json's meta.exported_from names) is the unpruned program, which may differ from
-// the pruned one in pixels that do not change its fitness.
+// Checking a plugin against the interpreter before it is used: the export's detector (the file export.json names
+// as "detector", pruned.json), its genome decoded and run by genome/'s interpreter on the same frames and its
+// output made a mask (or not) as the detector says, must give the very same pixels as the plugin. That file is the
+// reference because it is the detector the export's code was generated from; best.json (which its
+// meta.exported_from names) is the unpruned program, which may differ from the pruned one in pixels that do not
+// change its fitness.
 //
 // Colour programs (7 planes) run on the frame itself, so the plugin's own plane conversion is checked too.
 // Programs of other plane counts (multi-page inputs) run on planes made from the frame: plane k is colour plane
@@ -14,10 +15,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <opencv2/core/mat.hpp>
 
-#include "cgpip/genome/genome.hpp"
+#include "cgpip/genome/detector.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/deploy/build_plugin.hpp"
 #include "cgpip/deploy/plugin.hpp"
@@ -26,10 +26,10 @@ namespace cgpip::deploy {
 
 // What an exported genome computes, by the interpreter.
 struct Reference {
-  std::string source;  // where the genome came from, for messages
-  Phenotype program;
-  bool binary = true;     // meta.fitness_type "mcc" (or none): a mask; "mae": the output saturated to 8 bit
-  bool inverted = false;  // meta.inverted
+  std::string source;  // where the detector came from, for messages
+  Detector detector;
+  Phenotype program;   // decode(detector.genome)
+  bool binary() const { return detector.binary(); }
 
   // The planes of a frame as this program reads them (see above).
   std::vector<cv::Mat> planes_of(const cv::Mat& frame) const;
@@ -38,9 +38,9 @@ struct Reference {
   cv::Mat run(const cv::Mat& frame) const { return run_planes(planes_of(frame)); }
 };
 
-// Throws DeployError when the genome file is unreadable or invalid (the message names the file and field).
-Reference load_reference(const std::filesystem::path& genome_file);
-Reference make_reference(const Genome& genome, const nlohmann::json& meta, std::string source);
+// Throws ExportError when the detector file is unreadable or invalid (the message names the file and field).
+Reference load_reference(const std::filesystem::path& detector_file);
+Reference make_reference(const Detector& detector, std::string source);
 
 struct SampleFrame {
   std::string name;
@@ -49,7 +49,7 @@ struct SampleFrame {
 
 // Demo scenes 100, 101, ... (beyond the default training and validation scenes), BGR at `size`.
 std::vector<SampleFrame> demo_sample_frames(std::size_t count, cv::Size size = {320, 240});
-// An image file, brought to 8 bit (to_8bit_frame); throws DeployError when it cannot be read.
+// An image file, brought to 8 bit (to_8bit_frame); throws SampleFrameError when it cannot be read.
 SampleFrame load_sample_frame(const std::filesystem::path& image);
 
 struct FrameCheck {
@@ -73,13 +73,13 @@ struct Verification {
 };
 
 // Runs both on every frame and compares every pixel; also compares the plugin's plane count, kind, polarity
-// and threshold with the genome's. Throws DeployError for no frames.
+// and threshold with the detector's. Throws SampleFrameError for no frames.
 Verification verify_plugin(const Plugin& plugin, const Reference& reference, const std::vector<SampleFrame>& frames);
 
 // Throws VerificationError (with message()) unless the verification passed.
 class VerificationError : public DeployError {
  public:
-  using DeployError::DeployError;
+  explicit VerificationError(const std::string& message) : DeployError(message) {}
 };
 void require_passed(const Verification& v);
 

@@ -1,0 +1,83 @@
+#pragma once
+// export.json: the one description of an export folder's layout, written by export_detector and read by every
+// tool that takes an export (cgpip deploy, the bridge), so that no reader guesses file names or scans for them.
+//
+//   {"format": "cgpip-export", "version": 1,
+//    "class": "BlueCupFilter", "target": "plain",
+//    "files": {"header": "BlueCupFilter.hpp", "source": "BlueCupFilter.cpp", "runtime": "cgpip_ops.hpp",
+//              "detector": "pruned.json", "graph": "graph.svg", "report": "report.html"},
+//    "plugin_abi_version": 1,
+//    "scores": {"before": {"training": {"fitness": 0.21, "mcc": 0.79}, "validation": {"fitness": 0.3, "mcc": 0.7}},
+//               "after": {...}}}
+//
+// "files" names every file the export wrote, by role, relative to the folder; graph and report are null when
+// they were not written. "detector" is the genome file (genome_json.hpp) the code was generated from.
+// "plugin_abi_version" (plain target only; null for icvision) is the version of deploy/plugin_abi.h that the
+// generated class is shaped for: `cgpip deploy` refuses an export of another version rather than guess.
+// "scores" are null without images; a score set holds "mcc" (mcc detectors) or "mean_abs_error" (mae filters).
+//
+// Export folders are shared between people, so reading checks every field, bounds the file's size, and
+// refuses a path that leaves the folder (absolute, "..", or through a link) and a class name that is not a
+// C++ identifier (deploy writes it into the code it compiles).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/codegen/emit_cpp.hpp"
+
+namespace cgpip::codegen {
+
+inline constexpr std::string_view kExportManifestName = "export.json";
+inline constexpr std::string_view kExportManifestFormat = "cgpip-export";
+inline constexpr int kExportManifestVersion = 1;
+inline constexpr std::uintmax_t kMaxExportManifestBytes = 1u << 20;
+
+struct ExportFiles {
+  std::string header, source, runtime, detector;
+  std::optional<std::string> graph, report;
+};
+
+struct ScoreSummary {
+  double fitness = 1.0;
+  std::optional<double> mcc, mean_abs_error;
+  bool operator==(const ScoreSummary&) const = default;
+};
+
+struct ExportScores {
+  ScoreSummary training;
+  std::optional<ScoreSummary> validation;
+  bool operator==(const ExportScores&) const = default;
+};
+
+struct ExportManifest {
+  std::string class_name;
+  ExportTarget target = ExportTarget::plain;
+  ExportFiles files;
+  std::optional<unsigned> plugin_abi_version;
+  std::optional<ExportScores> before, after;  // before and after pruning
+};
+
+// The message names the field (and, from load_manifest, the file), never the bad value unbounded.
+class ExportManifestError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+nlohmann::json manifest_to_json(const ExportManifest& manifest);
+ExportManifest manifest_from_json(const nlohmann::json& json);
+
+// dir/export.json.
+void save_manifest(const std::filesystem::path& dir, const ExportManifest& manifest);
+ExportManifest load_manifest(const std::filesystem::path& dir);
+
+// dir/relative, refused (ExportManifestError) when relative is empty, absolute, holds "." or "..", or when an
+// existing file it names resolves outside dir through a symbolic link.
+std::filesystem::path export_file(const std::filesystem::path& dir, const std::string& relative);
+
+}  // namespace cgpip::codegen

@@ -60,7 +60,8 @@ void run(const ExportArgs& args) {
 void add_export_command(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   auto* cmd = app.add_subcommand(
-      "export", "Prune an evolved detector and write it as readable C++ (plus pruned.json, graph.svg, report.html)");
+      "export",
+      "Prune an evolved detector and write it as readable C++ (plus pruned.json, graph.svg, report.html, export.json)");
   cmd->add_option("GENOME", args->genome, "best.json of a training run")->required()->check(CLI::ExistingFile);
   cmd->add_option("--name", args->name, "Class name prefix: NAME gives NAMEFilter (default: the dataset's name)");
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();

@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A best.json written by `cgpip train` before the detector had its own fields (3 demo scenes of 160x120,
-// --islands 1 --max-evals 400 --seed 3), kept as it was written.
+// A best.json written by `cgpip train` before the detector had its own fields (`cgpip demo-scenes --train 3
+// --validation 2`, then --islands 1 --max-evals 400 --seed 3), kept as it was written. Its detector is inverted.
 const fs::path kVersion1File = fs::path(CGPIP_SOURCE_DIR) / "tests/genome/data/best_v1.json";
 
 json read(const fs::path& file) {

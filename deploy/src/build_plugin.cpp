@@ -119,8 +119,7 @@ ExportedFilter find_export(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) throw ExportError(dir.string() + ": not a folder (give the folder `cgpip export` wrote)");
   fs::path where = dir;
   // `cgpip train --out OUT` writes its export into OUT/export: take the run's folder too.
-  if (!fs::exists(dir / codegen::kExportManifestName, ec) && fs::exists(dir / "export" / codegen::kExportManifestName, ec))
-    where = dir / "export";
+  if (!fs::exists(dir / codegen::kExportManifestName, ec) && fs::is_directory(dir / "export", ec)) where = dir / "export";
   if (!fs::exists(where / codegen::kExportManifestName, ec)) no_manifest(where);
   ExportedFilter f;
   f.dir = where;

@@ -251,6 +251,12 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
     fs::remove(dir.path() / "export.json");
     CHECK_THAT(export_error(), Catch::Contains("no export.json") && Catch::Contains("earlier cgpip") &&
                                    Catch::Contains("cgpip export"));
+    // Also inside a `cgpip train` folder of an earlier cgpip, whose export/ has no export.json.
+    const fs::path run = dir.path() / "run";
+    fs::create_directories(run / "export");
+    for (const auto& e : fs::directory_iterator(dir.path()))
+      if (e.is_regular_file()) fs::copy_file(e.path(), run / "export" / e.path().filename());
+    CHECK_THROWS_WITH(deploy::find_export(run), Catch::Contains("export: no export.json") && Catch::Contains("earlier cgpip"));
   }
   SECTION("a file the manifest names is missing") {
     copy_with([](nlohmann::json&) {});

@@ -33,6 +33,4 @@ add_library(cgpip_codegen
   src/export_detector.cpp
   "${CGPIP_OPS_TEXT_CPP}")
 target_include_directories(cgpip_codegen PUBLIC include PRIVATE src)
-# The manifest records the plugin ABI version the plain target is shaped for; plugin_abi.h is a C header with
-# no dependencies, so this does not make codegen depend on the rest of deploy.
-target_link_libraries(cgpip_codegen PUBLIC cgpip_island PRIVATE cgpip_plugin_abi)
+target_link_libraries(cgpip_codegen PUBLIC cgpip_island)

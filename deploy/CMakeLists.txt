@@ -10,9 +10,6 @@ add_custom_command(
   DEPENDS "${CGPIP_PLUGIN_ABI_HEADER}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_plugin_abi.cmake"
   COMMENT "Embedding plugin_abi.h for cgpip deploy"
   VERBATIM)
-# plugin_abi.h alone, for codegen, which writes its version into export.json and is built before deploy.
-add_library(cgpip_plugin_abi INTERFACE)
-target_include_directories(cgpip_plugin_abi INTERFACE include)
 add_library(cgpip_deploy src/plugin.cpp src/command_line.cpp src/build_plugin.cpp
                          src/verify_plugin.cpp src/deploy_filter.cpp "${CGPIP_PLUGIN_ABI_TEXT_CPP}")
 target_include_directories(cgpip_deploy PUBLIC include)

@@ -14,7 +14,6 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "cgpip/codegen/overlay.hpp"
-#include "cgpip/deploy/plugin_abi.h"
 #include "markup.hpp"
 #include "thumbnails.hpp"
 
@@ -243,7 +242,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   if (r.report) m.files.report = "report.html";
   // Only the plain target is compiled into a plugin; its wrapper reads kThreshold and kInverse, the shape of
   // this version of the ABI.
-  if (r.target == ExportTarget::plain) m.plugin_abi_version = CGPIP_PLUGIN_ABI_VERSION;
+  if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
   m.before = export_scores(s.before, type);
   m.after = export_scores(s.after, type);
   save_manifest(out_dir, m);

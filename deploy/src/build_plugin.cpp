@@ -21,6 +21,9 @@ extern const char kPluginAbiText[];
 
 namespace fs = std::filesystem;
 
+static_assert(codegen::kPluginAbiVersion == CGPIP_PLUGIN_ABI_VERSION,
+              "codegen shapes the plain target for another plugin ABI than plugin_abi.h defines");
+
 namespace {
 
 constexpr const char* kAbiHeaderName = "cgpip_plugin_abi.h";

@@ -37,6 +37,10 @@ inline constexpr std::string_view kExportManifestName = "export.json";
 inline constexpr std::string_view kExportManifestFormat = "cgpip-export";
 inline constexpr int kExportManifestVersion = 1;
 inline constexpr std::uintmax_t kMaxExportManifestBytes = 1u << 20;
+// The plugin ABI (deploy/plugin_abi.h) whose wrapper the plain target's class is shaped for (kThreshold,
+// kInverse, apply, applyPlanes). Kept here because codegen sits below deploy; deploy static_asserts that it
+// equals CGPIP_PLUGIN_ABI_VERSION, so the two cannot drift apart.
+inline constexpr unsigned kPluginAbiVersion = 1;
 
 struct ExportFiles {
   std::string header, source, runtime, detector;

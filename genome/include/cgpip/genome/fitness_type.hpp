@@ -1,5 +1,5 @@
 #pragma once
-// The two fitness types of the spec ("Fitness"); island/fitness.hpp computes them. The type lives here, below
+// The two fitness types (Type B, mcc, for masks; Type A, mae, for image filtering); island/fitness.hpp computes them. The type lives here, below
 // the island, because it is also part of what a detector is (detector.hpp): it decides whether the program's
 // output becomes a mask or is the result itself, and the genome file records it.
 

@@ -29,6 +29,7 @@ add_library(cgpip_codegen
   src/frame_timing.cpp
   src/report_html.cpp
   src/training_images.cpp
+  src/export_manifest.cpp
   src/export_detector.cpp
   "${CGPIP_OPS_TEXT_CPP}")
 target_include_directories(cgpip_codegen PUBLIC include PRIVATE src)

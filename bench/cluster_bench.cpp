@@ -21,9 +21,9 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "cgpip/process/child_process.hpp"
 
@@ -39,7 +39,8 @@ struct WorkDir {
   fs::path path;
   WorkDir() {
     std::string name = (fs::temp_directory_path() / "cgpip_bench_cluster_XXXXXX").string();
-    if (!::mkdtemp(name.data())) throw std::runtime_error("cannot make a folder in " + fs::temp_directory_path().string());
+    if (!::mkdtemp(name.data()))
+      throw std::runtime_error("cannot make a folder in " + fs::temp_directory_path().string());
     path = name;
   }
   ~WorkDir() {
@@ -69,14 +70,13 @@ struct Bench {
     try {
       for (const auto& j : nlohmann::json::parse(r.out))
         if (j.value("id", std::int64_t{-1}) == id) return j;
-    } catch (const nlohmann::json::exception&) {
-    }
+    } catch (const nlohmann::json::exception&) {}
     return std::nullopt;
   }
   std::int64_t submit(const std::string& name, double time_limit) const {
     const auto r = run_child(cmd({"submit", (dir / "scenes").string(), "--name", name, "--max-evals", "1000000000",
-                                    "--time-limit", std::to_string(time_limit), "--seed", "7", "--timeout", "30"}),
-                               dir, 60);
+                                  "--time-limit", std::to_string(time_limit), "--seed", "7", "--timeout", "30"}),
+                             dir, 60);
     if (r.status != 0) throw std::runtime_error("cgpip submit failed: " + r.out + r.err);
     return std::stoll(r.out);
   }
@@ -128,7 +128,8 @@ std::string lines_with(const std::string& text, const std::string& what) {
 }  // namespace
 
 int run(int argc, char** argv) {
-  CLI::App app{"The cluster as processes: throughput of 1 against 2 island processes, and time to notice a killed island"};
+  CLI::App app{
+      "The cluster as processes: throughput of 1 against 2 island processes, and time to notice a killed island"};
   Bench b;
   double seconds = 30;
   int repeats = 3;
@@ -137,12 +138,14 @@ int run(int argc, char** argv) {
   app.add_option("--seconds", seconds, "Wall time of the one-process throughput run")->capture_default_str();
   app.add_option("--domain", b.domain, "DDS domain id (loopback only)")->capture_default_str();
   app.add_option("--repeats", repeats, "Island kills to time")->capture_default_str();
-  app.add_option("--island-timeout", island_timeout, "Passed to `cgpip server` (0: its default)")->capture_default_str();
+  app.add_option("--island-timeout", island_timeout, "Passed to `cgpip server` (0: its default)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const WorkDir tmp;
   b.dir = tmp.path;
-  if (run_child({b.cgpip, "demo-scenes", "--out", (b.dir / "scenes").string(), "--train", "10", "--validation", "4"}, b.dir)
+  if (run_child({b.cgpip, "demo-scenes", "--out", (b.dir / "scenes").string(), "--train", "10", "--validation", "4"},
+                b.dir)
           .status != 0) {
     std::fprintf(stderr, "cgpip demo-scenes failed\n");
     return 1;
@@ -150,15 +153,18 @@ int run(int argc, char** argv) {
   std::vector<std::string> server_args = b.cmd({"server", "--db", (b.dir / "jobs.db").string()});
   if (island_timeout > 0) server_args.insert(server_args.end(), {"--island-timeout", std::to_string(island_timeout)});
   Process server(server_args, b.dir / "server.out", b.dir / "server.err");
-  std::printf("workload: demo scenes, 10 training images at 320x240, graph length 50, MCC; one job at a time;\n"
-              "processes on the loopback interface, DDS domain %d, %u cores\n\n",
-              b.domain, std::thread::hardware_concurrency());
+  std::printf(
+      "workload: demo scenes, 10 training images at 320x240, graph length 50, MCC; one job at a time;\n"
+      "processes on the loopback interface, DDS domain %d, %u cores\n\n",
+      b.domain, std::thread::hardware_concurrency());
 
   // (a) Throughput. An evaluation costs more as a job's programs grow, so both runs are measured over the same
   // stretch of evolution: a fresh job on one island process for `seconds`, then a fresh job with the same
   // settings on two processes until it has done as many evaluations.
-  std::printf("(a) evaluations/s of a fresh job: 1 island process for %.0f s after its first evaluations, then 2\n"
-              "    island processes over as many evaluations:\n", seconds);
+  std::printf(
+      "(a) evaluations/s of a fresh job: 1 island process for %.0f s after its first evaluations, then 2\n"
+      "    island processes over as many evaluations:\n",
+      seconds);
   Process one = b.island("one-");
   const std::int64_t job1 = b.submit("one-process", seconds + 120);
   const std::uint64_t a0 = started(b, job1, 1);
@@ -173,9 +179,11 @@ int run(int argc, char** argv) {
   const double t1 = since(t0), cpu1 = cpu_seconds(server.pid()) - cpu0, islands1 = cpu_seconds(one.pid()) - islands0;
   b.cancel(job1);
   const double r1 = static_cast<double>(evaluations) / t1;
-  std::printf("  1 process:   %llu evaluations in %.1f s = %.0f/s (CPU: islands %.0f%%, server %.0f%%; %.0f per island CPU s)\n",
-              static_cast<unsigned long long>(evaluations), t1, r1, 100 * islands1 / t1, 100 * cpu1 / t1,
-              static_cast<double>(evaluations) / islands1);
+  std::printf(
+      "  1 process:   %llu evaluations in %.1f s = %.0f/s (CPU: islands %.0f%%, server %.0f%%; %.0f per island CPU "
+      "s)\n",
+      static_cast<unsigned long long>(evaluations), t1, r1, 100 * islands1 / t1, 100 * cpu1 / t1,
+      static_cast<double>(evaluations) / islands1);
 
   Process two = b.island("two-");
   const std::int64_t job = b.submit("two-processes", 4 * seconds + 300 + repeats * 30);
@@ -199,14 +207,17 @@ int run(int argc, char** argv) {
   t2 = t_before + (t2 - t_before) * static_cast<double>(evaluations - before) / static_cast<double>(done - before);
   done = evaluations;
   const double r2 = static_cast<double>(done) / t2;
-  std::printf("  2 processes: %llu evaluations in %.1f s = %.0f/s (CPU: islands %.0f%%, server %.0f%%; %.0f per island CPU s)\n",
-              static_cast<unsigned long long>(done), t2, r2, 100 * islands2 / wall2, 100 * cpu2 / wall2,
-              static_cast<double>(done) / (islands2 * t2 / wall2));
+  std::printf(
+      "  2 processes: %llu evaluations in %.1f s = %.0f/s (CPU: islands %.0f%%, server %.0f%%; %.0f per island CPU "
+      "s)\n",
+      static_cast<unsigned long long>(done), t2, r2, 100 * islands2 / wall2, 100 * cpu2 / wall2,
+      static_cast<double>(done) / (islands2 * t2 / wall2));
   std::printf("  ratio 2/1: %.2f\n\n", r2 / r1);
   two.stop(SIGTERM);
 
   // (b) Time to notice a killed island process.
-  std::printf("(b) SIGKILL of an island process until its island leaves the job in `status --json` (polled every 100 ms):\n");
+  std::printf(
+      "(b) SIGKILL of an island process until its island leaves the job in `status --json` (polled every 100 ms):\n");
   std::vector<double> times;
   for (int k = 0; k < repeats; ++k) {
     const std::string name = "victim" + std::to_string(k) + "-";

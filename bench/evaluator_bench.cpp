@@ -74,11 +74,12 @@ Measure run_island(std::span<const Sample> train, int index, std::uint64_t seed,
 }
 
 void print(const char* label, const Measure& m) {
-  std::printf("%-34s %8llu evals %7.2f s %9.1f evals/s  (%llu programs run, %llu ops computed, %llu reused)  best %.4f\n",
-              label, static_cast<unsigned long long>(m.evaluations), m.seconds, m.evaluations / m.seconds,
-              static_cast<unsigned long long>(m.stats.evaluations),
-              static_cast<unsigned long long>(m.stats.operations_computed),
-              static_cast<unsigned long long>(m.stats.operations_reused), m.fitness);
+  std::printf(
+      "%-34s %8llu evals %7.2f s %9.1f evals/s  (%llu programs run, %llu ops computed, %llu reused)  best %.4f\n",
+      label, static_cast<unsigned long long>(m.evaluations), m.seconds, m.evaluations / m.seconds,
+      static_cast<unsigned long long>(m.stats.evaluations),
+      static_cast<unsigned long long>(m.stats.operations_computed),
+      static_cast<unsigned long long>(m.stats.operations_reused), m.fitness);
 }
 
 }  // namespace
@@ -93,7 +94,9 @@ int main(int argc, char** argv) {
   app.add_option("--evals", evaluations, "Evaluations per island and run")->capture_default_str();
   app.add_option("--seed", seed, "Seed")->capture_default_str();
   app.add_option("--cache-mb", cache_mb, "Node cache per island")->capture_default_str();
-  app.add_option("--repeats", repeats, "Runs of each configuration, the fastest kept")->capture_default_str()->check(CLI::Range(1, 100));
+  app.add_option("--repeats", repeats, "Runs of each configuration, the fastest kept")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -116,9 +119,10 @@ int main(int argc, char** argv) {
   }
   print("1 island, cache on (fastest run)", on);
   print("1 island, cache off (fastest run)", off);
-  std::printf("  same lineage: %s (best fitness %.6f vs %.6f)\n", on.fitness == off.fitness ? "yes" : "NO",
-              on.fitness, off.fitness);
-  std::printf("  cache on/off throughput ratio: %.2f\n", (on.evaluations / on.seconds) / (off.evaluations / off.seconds));
+  std::printf("  same lineage: %s (best fitness %.6f vs %.6f)\n", on.fitness == off.fitness ? "yes" : "NO", on.fitness,
+              off.fitness);
+  std::printf("  cache on/off throughput ratio: %.2f\n",
+              (on.evaluations / on.seconds) / (off.evaluations / off.seconds));
   std::printf("  mean operations per program run: %.2f\n",
               static_cast<double>(on.stats.active_operations) / static_cast<double>(on.stats.evaluations));
   std::printf("  offspring with the parent's program (not run): %.1f%%\n",
@@ -140,8 +144,9 @@ int main(int argc, char** argv) {
   std::printf("time in functions: %.2f s of %.2f s; the most expensive:\n", total, prof.seconds);
   for (std::size_t i = 0; i < 8 && i < cost.size(); ++i) {
     const auto [sec, f] = cost[i];
-    std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n", std::string(function_info(static_cast<int>(f)).name).c_str(),
-                100 * sec / prof.seconds, static_cast<unsigned long long>(prof.stats.function_calls[f]),
+    std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n",
+                std::string(function_info(static_cast<int>(f)).name).c_str(), 100 * sec / prof.seconds,
+                static_cast<unsigned long long>(prof.stats.function_calls[f]),
                 1e6 * sec / std::max<double>(1, static_cast<double>(prof.stats.function_calls[f])));
   }
   std::printf("\n");
@@ -162,8 +167,8 @@ int main(int argc, char** argv) {
   const double single_rate = static_cast<double>(on.evaluations) / on.seconds;
   const double parallel_rate = static_cast<double>(pa.evaluations + pb.evaluations) / parallel_seconds;
   std::printf("1 island on one thread:               %8.1f evals/s (%.2f s)\n", single_rate, on.seconds);
-  std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s, fastest of %d)\n", parallel_rate, parallel_seconds,
-              repeats);
+  std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s, fastest of %d)\n", parallel_rate,
+              parallel_seconds, repeats);
   std::printf("  2-island/1-island throughput ratio: %.2f\n", parallel_rate / single_rate);
   std::printf("  per core: %.1f evals/s\n", parallel_rate / 2.0);
 

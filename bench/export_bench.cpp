@@ -130,11 +130,13 @@ int main(int argc, char** argv) {
       const TrainResult r = run_training(*dataset, settings, kRunToBudget);
       genome = r.best.best;
       meta = {{"inverted", r.best.inverted}};
-      std::printf("trained: training fitness %.4f, validation MCC %.4f\n", r.best.training.fitness, r.best.validation.mcc());
+      std::printf("trained: training fitness %.4f, validation MCC %.4f\n", r.best.training.fitness,
+                  r.best.validation.mcc());
     } else {
       genome = load_genome(genome_file);
       meta = load_genome_meta(genome_file);
-      dataset = codegen::load_training_images(meta, dataset_dir.empty() ? std::nullopt : std::optional<fs::path>(dataset_dir));
+      dataset = codegen::load_training_images(
+          meta, dataset_dir.empty() ? std::nullopt : std::optional<fs::path>(dataset_dir));
       if (!dataset) throw std::runtime_error(genome_file + " names no dataset; give --dataset DIR to prune against");
     }
     if (genome.input_count != 7) throw std::runtime_error("the bench runs colour detectors (7 planes)");
@@ -180,8 +182,8 @@ int main(int argc, char** argv) {
     const cv::Mat source = (dataset->validation.empty() ? dataset->train : dataset->validation).front().frame;
     std::printf("\none core, median (min) of %d runs of apply(frame): planes, operations and threshold\n",
                 std::max(1, runs / 10) * 10);
-    std::printf("%-9s %-9s %10s %22s %22s %10s\n", "size", "program", "ops", "compiled ms/frame", "interpreter ms/frame",
-                "same mask");
+    std::printf("%-9s %-9s %10s %22s %22s %10s\n", "size", "program", "ops", "compiled ms/frame",
+                "interpreter ms/frame", "same mask");
     for (const cv::Size size : {cv::Size(320, 240), cv::Size(640, 480)}) {
       cv::Mat frame;
       cv::resize(source, frame, size, 0, 0, cv::INTER_AREA);
@@ -200,13 +202,15 @@ int main(int argc, char** argv) {
         cv::Mat mask(size, CV_8UC1);
         if (mask_fn(which, frame.ptr(), frame.rows, frame.cols, mask.ptr()) != 0)
           throw std::runtime_error("the compiled filter failed");
-        const bool same = cv::countNonZero(mask != ops::binarize(run_program(p, frame_to_planes(frame)), p.threshold, inverted)) == 0;
+        const bool same =
+            cv::countNonZero(mask != ops::binarize(run_program(p, frame_to_planes(frame)), p.threshold, inverted)) == 0;
         const Stats compiled = stats(ms[which]);
         const Stats interpreted = interpreter_time(p, frame, inverted, std::min(runs, 50));
         char a[64], b[64];
         std::snprintf(a, sizeof a, "%.3f (%.3f)", compiled.median, compiled.min);
         std::snprintf(b, sizeof b, "%.3f (%.3f)", interpreted.median, interpreted.min);
-        std::printf("%-9s %-9s %10zu %22s %22s %10s\n", (std::to_string(size.width) + "x" + std::to_string(size.height)).c_str(),
+        std::printf("%-9s %-9s %10zu %22s %22s %10s\n",
+                    (std::to_string(size.width) + "x" + std::to_string(size.height)).c_str(),
                     which ? "pruned" : "unpruned", p.ops.size(), a, b, same ? "yes" : "NO");
       }
     }

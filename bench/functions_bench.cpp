@@ -44,7 +44,8 @@ int main() {
   std::vector<Row> rows;
   for (const FunctionInfo& f : function_set()) {
     if (!f.impl) continue;
-    rows.push_back({std::string(f.name), microseconds_per_call(f, a, b, typical), microseconds_per_call(f, a, b, largest)});
+    rows.push_back(
+        {std::string(f.name), microseconds_per_call(f, a, b, typical), microseconds_per_call(f, a, b, largest)});
   }
   std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.largest > y.largest; });
   double sum = 0;

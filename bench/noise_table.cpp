@@ -5,6 +5,7 @@
 // Prints a Markdown table; --json writes the same figures.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,10 +13,9 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
-#include <thread>
-#include <atomic>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -31,8 +31,8 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/genome/rng.hpp"
-#include "run_stats.hpp"
 #include "cgpip/training/run_training.hpp"
+#include "run_stats.hpp"
 
 using namespace cgpip;
 using bench::run_stats;
@@ -44,8 +44,9 @@ const std::atomic<bool> kRunToBudget{false};
 
 // The lossless images of SOURCE.txt, sorted by name; the first 4 train, the next 6 test (text.png, the odd
 // 448x172 one, and smarties/rubberwhale are left over). rocket, baboon and fruits are JPEG at the source.
-const std::vector<std::string> kImages = {"astronaut", "brick", "cameraman", "chelsea", "chicky", "coffee", "coins",
-                                          "grass", "gravel", "immunohistochemistry", "rubberwhale", "smarties", "text"};
+const std::vector<std::string> kImages = {"astronaut",   "brick",    "cameraman", "chelsea", "chicky",
+                                          "coffee",      "coins",    "grass",     "gravel",  "immunohistochemistry",
+                                          "rubberwhale", "smarties", "text"};
 constexpr std::size_t kTrain = 4, kTest = 6;
 
 enum class Noise { salt_pepper, gaussian };
@@ -89,7 +90,8 @@ struct Pair {
 // Mean absolute pixel error of each image.
 std::vector<double> image_errors(const std::vector<Pair>& set, const std::function<cv::Mat(const cv::Mat&)>& filter) {
   std::vector<double> out;
-  for (const Pair& p : set) out.push_back(cv::norm(filter(p.noisy), p.clean, cv::NORM_L1) / static_cast<double>(p.clean.total()));
+  for (const Pair& p : set)
+    out.push_back(cv::norm(filter(p.noisy), p.clean, cv::NORM_L1) / static_cast<double>(p.clean.total()));
   return out;
 }
 
@@ -128,7 +130,11 @@ std::vector<Baseline> baselines(Noise kind, const std::vector<Pair>& train, cons
   out.push_back({"noisy input (do nothing)", "", mean_error(test, [](const cv::Mat& m) { return m; })});
   using Grid = std::vector<std::pair<std::string, std::function<cv::Mat(const cv::Mat&)>>>;
   auto median = [](int k) {
-    return [k](const cv::Mat& m) { cv::Mat d; cv::medianBlur(m, d, k); return d; };
+    return [k](const cv::Mat& m) {
+      cv::Mat d;
+      cv::medianBlur(m, d, k);
+      return d;
+    };
   };
   if (kind == Noise::salt_pepper) {
     out.push_back({"median 3x3", "", mean_error(test, median(3))});
@@ -147,7 +153,11 @@ std::vector<Baseline> baselines(Noise kind, const std::vector<Pair>& train, cons
   Grid gauss, bilateral, nlm;
   for (double s : {0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0}) {
     std::snprintf(buf, sizeof buf, "sigma %.2g", s);
-    gauss.emplace_back(buf, [s](const cv::Mat& m) { cv::Mat d; cv::GaussianBlur(m, d, cv::Size(), s); return d; });
+    gauss.emplace_back(buf, [s](const cv::Mat& m) {
+      cv::Mat d;
+      cv::GaussianBlur(m, d, cv::Size(), s);
+      return d;
+    });
   }
   for (double sc : {15.0, 25.0, 35.0, 50.0, 75.0, 100.0})
     for (int d : {3, 5, 7, 9}) {  // d = the neighbourhood's diameter; sigmaSpace = d / 2 reaches its edge
@@ -160,7 +170,11 @@ std::vector<Baseline> baselines(Noise kind, const std::vector<Pair>& train, cons
     }
   for (float h : {6.f, 8.f, 10.f, 12.f, 14.f, 16.f, 18.f, 20.f, 24.f}) {  // OpenCV's default 7x7 patch, 21x21 search
     std::snprintf(buf, sizeof buf, "h %g", static_cast<double>(h));
-    nlm.emplace_back(buf, [h](const cv::Mat& m) { cv::Mat d; cv::fastNlMeansDenoising(m, d, h); return d; });
+    nlm.emplace_back(buf, [h](const cv::Mat& m) {
+      cv::Mat d;
+      cv::fastNlMeansDenoising(m, d, h);
+      return d;
+    });
   }
   out.push_back(best_on_training("Gaussian blur", train, test, gauss));
   out.push_back(best_on_training("bilateral filter", train, test, bilateral));
@@ -194,7 +208,7 @@ int main(int argc, char** argv) {
   int runs = 10;  // as the thesis
   std::uint64_t noise_seed = 2012;
   TrainSettings s;
-  s.islands = 1;                    // deterministic runs; the cores run several of them at once instead
+  s.islands = 1;  // deterministic runs; the cores run several of them at once instead
   // Salt and pepper needs long runs: the switching structure (replace only the extreme pixels) takes many
   // evaluations to assemble (150k gave test errors of 1.3), and a run that has not found it for both extremes
   // stays near 1.0. Beyond 600k the training error still falls but the test error does not (seed 1: 0.43 at
@@ -206,20 +220,27 @@ int main(int argc, char** argv) {
   s.graph_length = 50;
   s.progress = false;
   app.add_option("--dataset", dataset, "Folder of the clean noise images")->capture_default_str();
-  app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")->capture_default_str();
-  app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
-  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per salt-and-pepper run")->capture_default_str();
+  app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")
+      ->capture_default_str();
+  app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per salt-and-pepper run")
+      ->capture_default_str();
   app.add_option("--gaussian-max-evals", gaussian_max_evaluations, "Evaluation budget per Gaussian run")
       ->capture_default_str();
   app.add_option("--islands", s.islands, "Islands per run (more than 1 makes runs depend on thread timing)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  app.add_option("--parallel", parallel, "Runs at once (default: one per core)")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--parallel", parallel, "Runs at once (default: one per core)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   app.add_option("--noise-seed", noise_seed, "Seed of the noise generator (cgpip::Rng)")->capture_default_str();
   app.add_option("--json", json_path, "Also write the figures to this JSON file");
   std::string genomes_dir;
   bool only_sp = false, only_gauss = false;
-  app.add_flag("--salt-pepper-only", only_sp, "Run only the salt-and-pepper half (for exploring; the table needs both)");
+  app.add_flag("--salt-pepper-only", only_sp,
+               "Run only the salt-and-pepper half (for exploring; the table needs both)");
   app.add_flag("--gaussian-only", only_gauss, "Run only the Gaussian half");
   app.add_option("--save-genomes", genomes_dir, "Write each run's best genome as DIR/<kind>_seed<N>.json");
   CLI11_PARSE(app, argc, argv);
@@ -332,7 +353,8 @@ int main(int argc, char** argv) {
   const bench::RunStats a = run_stats(sp.test_errors), b = run_stats(ga.test_errors);
   auto evals_text = [](const KindResult& k) {
     const auto [lo, hi] = std::minmax_element(k.evaluations.begin(), k.evaluations.end());
-    return k.evaluations.empty() ? std::string("-") : std::to_string(*lo) + (*lo == *hi ? "" : ".." + std::to_string(*hi));
+    return k.evaluations.empty() ? std::string("-")
+                                 : std::to_string(*lo) + (*lo == *hi ? "" : ".." + std::to_string(*hi));
   };
   std::printf("Mean absolute pixel error on the 6 test images (lower is better)\n\n");
   std::printf("| approach | salt and pepper | Gaussian |\n|---|---|---|\n");
@@ -349,46 +371,64 @@ int main(int argc, char** argv) {
     for (const Baseline& bl : k->base) {
       char v[32];
       std::snprintf(v, sizeof v, "%.2f", bl.test);
-      const std::string label = (bl.name.starts_with("noisy") ? "" : "OpenCV ") + bl.name + (bl.params.empty() ? "" : " (" + bl.params + ")");
+      const std::string label =
+          (bl.name.starts_with("noisy") ? "" : "OpenCV ") + bl.name + (bl.params.empty() ? "" : " (" + bl.params + ")");
       if (k->kind == Noise::salt_pepper)
         std::printf("| %s | %s | |\n", label.c_str(), v);
       else
         std::printf("| %s | | %s |\n", label.c_str(), v);
     }
-  std::printf("\nsettings: images %s (grey, centre crop %dx%d), train %s %s %s %s, test %s %s %s %s %s %s; noise seed "
-              "%llu (cgpip::Rng); %d island(s) a run, graph length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations "
-              "(salt and pepper) and %llu (Gaussian) a run; baseline parameters chosen on the training images\n",
-              dataset.c_str(), size.width, size.height, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(),
-              kImages[3].c_str(), kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(),
-              kImages[8].c_str(), kImages[9].c_str(), static_cast<unsigned long long>(noise_seed), s.islands, runs,
-              static_cast<unsigned long long>(s.stop.max_evaluations),
-              static_cast<unsigned long long>(gaussian_max_evaluations));
+  std::printf(
+      "\nsettings: images %s (grey, centre crop %dx%d), train %s %s %s %s, test %s %s %s %s %s %s; noise seed "
+      "%llu (cgpip::Rng); %d island(s) a run, graph length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations "
+      "(salt and pepper) and %llu (Gaussian) a run; baseline parameters chosen on the training images\n",
+      dataset.c_str(), size.width, size.height, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(),
+      kImages[3].c_str(), kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(),
+      kImages[8].c_str(), kImages[9].c_str(), static_cast<unsigned long long>(noise_seed), s.islands, runs,
+      static_cast<unsigned long long>(s.stop.max_evaluations),
+      static_cast<unsigned long long>(gaussian_max_evaluations));
 
   if (!json_path.empty()) {
     nlohmann::json j;
-    j["settings"] = {{"dataset", dataset},
-                     {"size", {size.width, size.height}},
-                     {"train_images", std::vector<std::string>(kImages.begin(), kImages.begin() + kTrain)},
-                     {"test_images", std::vector<std::string>(kImages.begin() + kTrain, kImages.begin() + kTrain + kTest)},
-                     {"noise_seed", noise_seed},
-                     {"islands", s.islands},
-                     {"graph_length", s.graph_length},
-                     {"max_evaluations", {{"salt_and_pepper", s.stop.max_evaluations}, {"gaussian", gaussian_max_evaluations}}},
-                     {"runs", runs}};
+    j["settings"] = {
+        {"dataset", dataset},
+        {"size", {size.width, size.height}},
+        {"train_images", std::vector<std::string>(kImages.begin(), kImages.begin() + kTrain)},
+        {"test_images", std::vector<std::string>(kImages.begin() + kTrain, kImages.begin() + kTrain + kTest)},
+        {"noise_seed", noise_seed},
+        {"islands", s.islands},
+        {"graph_length", s.graph_length},
+        {"max_evaluations", {{"salt_and_pepper", s.stop.max_evaluations}, {"gaussian", gaussian_max_evaluations}}},
+        {"runs", runs}};
     for (const KindResult& k : results) {
       const bench::RunStats st = run_stats(k.test_errors);
       nlohmann::json bl = nlohmann::json::array();
       for (const Baseline& b2 : k.base) bl.push_back({{"name", b2.name}, {"params", b2.params}, {"test_mae", b2.test}});
       j[k.kind == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"] = {
-          {"cgpip", {{"mean", st.mean}, {"std_dev", st.sd}, {"best", st.min}, {"test_mae", k.test_errors},
-                     {"test_mae_per_image", k.test_errors_per_image},
-                     {"train_mae", k.train_errors}, {"evaluations", k.evaluations}, {"seconds", k.seconds}}},
+          {"cgpip",
+           {{"mean", st.mean},
+            {"std_dev", st.sd},
+            {"best", st.min},
+            {"test_mae", k.test_errors},
+            {"test_mae_per_image", k.test_errors_per_image},
+            {"train_mae", k.train_errors},
+            {"evaluations", k.evaluations},
+            {"seconds", k.seconds}}},
           {"baselines", bl}};
     }
-    j["thesis_table_3_1"] = {{"salt_and_pepper", {{"cgpip_mean", 0.57}, {"cgpip_std_dev", 0.16}, {"cgpip_best", 0.41},
-                                                  {"cgp_gpu_mean", 0.39}, {"cgp_fpga_best", 0.48}}},
-                             {"gaussian", {{"cgpip_mean", 11.00}, {"cgpip_std_dev", 0.53}, {"cgpip_best", 9.58},
-                                           {"cgp_fpga_best", 6.43}, {"ircgp_best", 6.32}, {"ecgp_best", 6.32}}}};
+    j["thesis_table_3_1"] = {{"salt_and_pepper",
+                              {{"cgpip_mean", 0.57},
+                               {"cgpip_std_dev", 0.16},
+                               {"cgpip_best", 0.41},
+                               {"cgp_gpu_mean", 0.39},
+                               {"cgp_fpga_best", 0.48}}},
+                             {"gaussian",
+                              {{"cgpip_mean", 11.00},
+                               {"cgpip_std_dev", 0.53},
+                               {"cgpip_best", 9.58},
+                               {"cgp_fpga_best", 6.43},
+                               {"ircgp_best", 6.32},
+                               {"ecgp_best", 6.32}}}};
     std::ofstream(json_path) << j.dump(2) << "\n";
   }
   return 0;

@@ -28,8 +28,8 @@
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/phenotype.hpp"
-#include "run_stats.hpp"
 #include "cgpip/training/run_training.hpp"
+#include "run_stats.hpp"
 
 using namespace cgpip;
 using bench::run_stats;
@@ -149,15 +149,18 @@ std::string verdict(const TaskResult& t) {
     s += m.min > best->validation.mcc() ? "; every run beats it." : "; its worst run (" + fixed(m.min) + ") does not.";
   } else {
     s += "below " + best->name + " (" + fixed(best->validation.mcc()) + ") by " + fixed(-margin) +
-         (m.max > best->validation.mcc() ? "; its best run (" + fixed(m.max) + ") is above it." : "; no run reaches it.");
+         (m.max > best->validation.mcc() ? "; its best run (" + fixed(m.max) + ") is above it."
+                                         : "; no run reaches it.");
   }
   return s;
 }
 
 void print_tables(const std::vector<TaskResult>& results) {
   std::printf("Validation MCC (higher is better; cgpip: mean, min..max over runs)\n\n");
-  std::printf("| task | train/val | cgpip mean ± sd | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes "
-              "| evaluations to best (mean) | pruned ops | pruned ms/frame |\n");
+  std::printf(
+      "| task | train/val | cgpip mean ± sd | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 "
+      "planes "
+      "| evaluations to best (mean) | pruned ops | pruned ms/frame |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const TaskResult& t : results) {
     std::vector<double> mcc, at_best, ops, ms;
@@ -169,16 +172,19 @@ void print_tables(const std::vector<TaskResult>& results) {
     }
     const auto m = run_stats(mcc);
     std::printf("| %s | %zu/%zu | **%.3f** ± %.3f | %.3f..%.3f | %.3f | %.3f | %.3f | %.0f | %.1f | %.2f |\n",
-                t.task.label.c_str(), t.train, t.validation, m.mean, m.sd, m.min, m.max, t.baselines[0].validation.mcc(),
-                t.baselines[1].validation.mcc(), t.baselines[2].validation.mcc(), run_stats(at_best).mean,
-                run_stats(ops).mean, run_stats(ms).mean);
+                t.task.label.c_str(), t.train, t.validation, m.mean, m.sd, m.min, m.max,
+                t.baselines[0].validation.mcc(), t.baselines[1].validation.mcc(), t.baselines[2].validation.mcc(),
+                run_stats(at_best).mean, run_stats(ops).mean, run_stats(ms).mean);
   }
   // The thesis' own segmentation table is on data that is not public (Mars rover panorama, 6 training and
   // 2 validation images): a scale to read the figures above by, not a comparison on the same task.
-  std::printf("\nthesis table 3.2 (Mars rock/sand, another dataset): MCC mean 0.78, min 0.61, max 0.86, std. dev. 0.07; "
-              "accuracy mean 0.903; 8,538 evaluations to convergence on average; filters run within 2 ms\n");
+  std::printf(
+      "\nthesis table 3.2 (Mars rock/sand, another dataset): MCC mean 0.78, min 0.61, max 0.86, std. dev. 0.07; "
+      "accuracy mean 0.903; 8,538 evaluations to convergence on average; filters run within 2 ms\n");
   std::printf("\nValidation accuracy (fraction of pixels right)\n\n");
-  std::printf("| task | cgpip mean | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes | baselines chosen |\n");
+  std::printf(
+      "| task | cgpip mean | cgpip min..max | plane + threshold | Otsu on best plane | RTrees on 7 planes | baselines "
+      "chosen |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const TaskResult& t : results) {
     std::vector<double> acc;
@@ -199,20 +205,35 @@ nlohmann::json to_json(const TaskResult& t) {
   std::vector<double> mcc, acc;
   for (const RunScore& r : t.runs) {
     mcc.push_back(r.val_mcc), acc.push_back(r.val_accuracy);
-    runs.push_back({{"seed", r.seed}, {"validation_mcc", r.val_mcc}, {"validation_accuracy", r.val_accuracy},
-                    {"training_mcc", r.train_mcc}, {"pruned_validation_mcc", r.pruned_val_mcc},
-                    {"evaluations", r.evaluations}, {"evaluations_at_best", r.evaluations_at_best},
-                    {"operations", r.operations}, {"pruned_operations", r.pruned_operations},
-                    {"seconds", r.seconds}, {"pruned_ms_per_frame", r.pruned_ms_per_frame}});
+    runs.push_back({{"seed", r.seed},
+                    {"validation_mcc", r.val_mcc},
+                    {"validation_accuracy", r.val_accuracy},
+                    {"training_mcc", r.train_mcc},
+                    {"pruned_validation_mcc", r.pruned_val_mcc},
+                    {"evaluations", r.evaluations},
+                    {"evaluations_at_best", r.evaluations_at_best},
+                    {"operations", r.operations},
+                    {"pruned_operations", r.pruned_operations},
+                    {"seconds", r.seconds},
+                    {"pruned_ms_per_frame", r.pruned_ms_per_frame}});
   }
   for (const BaselineScore& b : t.baselines)
-    base.push_back({{"name", b.name}, {"chosen", b.detail}, {"validation_mcc", b.validation.mcc()},
-                    {"validation_accuracy", b.validation.accuracy()}, {"seconds", b.seconds}});
-  return {{"task", t.task.label}, {"folder", t.task.folder}, {"prefix", t.task.prefix},
-          {"train_images", t.train}, {"validation_images", t.validation},
-          {"cgpip", {{"validation_mcc", bench::to_json(run_stats(mcc))},
-                     {"validation_accuracy", bench::to_json(run_stats(acc))}, {"runs", runs}}},
-          {"baselines", base}, {"verdict", verdict(t)}};
+    base.push_back({{"name", b.name},
+                    {"chosen", b.detail},
+                    {"validation_mcc", b.validation.mcc()},
+                    {"validation_accuracy", b.validation.accuracy()},
+                    {"seconds", b.seconds}});
+  return {{"task", t.task.label},
+          {"folder", t.task.folder},
+          {"prefix", t.task.prefix},
+          {"train_images", t.train},
+          {"validation_images", t.validation},
+          {"cgpip",
+           {{"validation_mcc", bench::to_json(run_stats(mcc))},
+            {"validation_accuracy", bench::to_json(run_stats(acc))},
+            {"runs", runs}}},
+          {"baselines", base},
+          {"verdict", verdict(t)}};
 }
 
 }  // namespace
@@ -229,7 +250,9 @@ int main(int argc, char** argv) {
   s.progress = false;
   std::vector<std::string> only;
   app.add_option("--datasets", shared, "Folder holding the shared datasets")->capture_default_str();
-  app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per run")->capture_default_str();
   app.add_option("--islands", s.islands, "Islands per run")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--size", size_text, "Every image is resized to WxH")->capture_default_str();
@@ -282,7 +305,8 @@ int main(int argc, char** argv) {
         save_genome(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"), run.best.best,
                     {{"inverted", run.best.inverted}, {"validation_mcc", rs.val_mcc}});
       }
-      std::fprintf(stderr, "%s run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, best at %llu of %llu "
+      std::fprintf(stderr,
+                   "%s run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, best at %llu of %llu "
                    "evaluations, %d -> %d operations, %.2f ms/frame, %.0f s\n",
                    task.label.c_str(), r, rs.val_mcc, rs.pruned_val_mcc, rs.train_mcc,
                    static_cast<unsigned long long>(rs.evaluations_at_best),
@@ -294,16 +318,20 @@ int main(int argc, char** argv) {
   }
 
   print_tables(results);
-  std::printf("\nsettings: %d islands, graph length 50, MCC fitness, runs with seeds 1..%d, budget %llu evaluations per "
-              "run, images resized to %dx%d, datasets from %s; baselines fitted on the training images only; time per "
-              "frame of the pruned filter on one core, frame to mask at %dx%d\n",
-              s.islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height,
-              shared.c_str(), size.width, size.height);
+  std::printf(
+      "\nsettings: %d islands, graph length 50, MCC fitness, runs with seeds 1..%d, budget %llu evaluations per "
+      "run, images resized to %dx%d, datasets from %s; baselines fitted on the training images only; time per "
+      "frame of the pruned filter on one core, frame to mask at %dx%d\n",
+      s.islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height, shared.c_str(),
+      size.width, size.height);
 
   if (!json_path.empty()) {
     nlohmann::json j;
-    j["settings"] = {{"islands", s.islands}, {"graph_length", s.graph_length}, {"runs", runs},
-                     {"max_evaluations", s.stop.max_evaluations}, {"size", {size.width, size.height}},
+    j["settings"] = {{"islands", s.islands},
+                     {"graph_length", s.graph_length},
+                     {"runs", runs},
+                     {"max_evaluations", s.stop.max_evaluations},
+                     {"size", {size.width, size.height}},
                      {"datasets", shared}};
     j["tasks"] = nlohmann::json::array();
     for (const TaskResult& t : results) j["tasks"].push_back(to_json(t));

@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <dds/dds.h>
+#include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include "cgpip/datasets/dataset.hpp"
@@ -100,11 +100,13 @@ int main(int argc, char** argv) {
   line("never syncs", a);
   line("syncs every 10 generations, local", b);
   line("syncs every 10 generations, DDS", c);
-  std::printf("  same lineage: %s\n", a.report.fitness == b.report.fitness && b.report.fitness == c.report.fitness ? "yes" : "NO");
-  std::printf("  local sync throughput / never: %.3f   (%llu syncs)\n", (b.report.evaluations / b.seconds) / (a.report.evaluations / a.seconds),
+  std::printf("  same lineage: %s\n",
+              a.report.fitness == b.report.fitness && b.report.fitness == c.report.fitness ? "yes" : "NO");
+  std::printf("  local sync throughput / never: %.3f   (%llu syncs)\n",
+              (b.report.evaluations / b.seconds) / (a.report.evaluations / a.seconds),
               static_cast<unsigned long long>(local.snapshot().syncs));
   std::printf("  DDS sync throughput / never:   %.3f   (%llu syncs served, %llu timeouts)\n",
-              (c.report.evaluations / c.seconds) / (a.report.evaluations / a.seconds), static_cast<unsigned long long>(served),
-              static_cast<unsigned long long>(timeouts));
+              (c.report.evaluations / c.seconds) / (a.report.evaluations / a.seconds),
+              static_cast<unsigned long long>(served), static_cast<unsigned long long>(timeouts));
   return 0;
 }

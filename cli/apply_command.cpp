@@ -5,8 +5,8 @@
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
-#include "commands.hpp"
 #include "cgpip/training/detections.hpp"
+#include "commands.hpp"
 
 namespace cgpip {
 

@@ -74,9 +74,13 @@ void add_bridge_command(CLI::App& app) {
   cmd->add_option("--calibration", args->calibration, "Head model calibration (JSON) for stereo triangulation")
       ->check(CLI::ExistingFile)
       ->excludes(loc);
-  cmd->add_option("--min-area", o.min_area, "Smallest blob, in pixels")->capture_default_str()->check(CLI::Range(1, 1 << 24));
-  cmd->add_option("--target", o.targets, "Filter NAME whose object is a target (def tgt at first sight); others are obstacles");
-  cmd->add_option("--record", args->record, "Save frames with the current masks as a dataset folder (DIR/<NAME>/images, masks)");
+  cmd->add_option("--min-area", o.min_area, "Smallest blob, in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1 << 24));
+  cmd->add_option("--target", o.targets,
+                  "Filter NAME whose object is a target (def tgt at first sight); others are obstacles");
+  cmd->add_option("--record", args->record,
+                  "Save frames with the current masks as a dataset folder (DIR/<NAME>/images, masks)");
   cmd->add_option("--record-interval", o.record_interval, "Seconds between recorded frames per filter")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

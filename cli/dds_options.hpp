@@ -3,8 +3,8 @@
 
 #include <cstdint>
 
-#include <CLI/CLI.hpp>
 #include <dds/dds.h>
+#include <CLI/CLI.hpp>
 
 namespace cgpip {
 

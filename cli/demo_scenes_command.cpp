@@ -6,7 +6,8 @@
 namespace cgpip {
 
 void add_demo_scenes_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("demo-scenes", "Generate the demo dataset: toy blocks and cups on a table; the target is the blue cup");
+  auto* cmd = app.add_subcommand(
+      "demo-scenes", "Generate the demo dataset: toy blocks and cups on a table; the target is the blue cup");
   auto options = std::make_shared<DemoSceneOptions>();
   auto out = std::make_shared<std::string>("demo-scenes");
   cmd->add_option("--out", *out, "Folder to write images/, masks/ and validation/ into")->capture_default_str();

@@ -29,7 +29,8 @@ std::string ms(double v) {
 }
 
 void run(const DeployArgs& args) {
-  if (args.scenes < 1 && args.samples.empty()) throw UsageError("--scenes must be at least 1 when no --sample is given");
+  if (args.scenes < 1 && args.samples.empty())
+    throw UsageError("--scenes must be at least 1 when no --sample is given");
   if (args.timing < 0) throw UsageError("--timing must not be negative");
   deploy::DeployOptions options;
   options.build.out_dir = args.out;
@@ -61,7 +62,8 @@ void run(const DeployArgs& args) {
   std::cout << "verified: " << d.verification.message() << "\n";
   if (args.timing > 0) {
     const cv::Mat& frame = options.samples.front().frame;
-    const deploy::FrameTimes t = deploy::time_per_frame(d.plugin, deploy::load_reference(d.filter.genome), frame, args.timing);
+    const deploy::FrameTimes t =
+        deploy::time_per_frame(d.plugin, deploy::load_reference(d.filter.genome), frame, args.timing);
     std::cout << "time per frame (" << frame.cols << "x" << frame.rows << ", median): plugin " << ms(t.plugin_ms)
               << " over " << t.plugin_runs << " runs, interpreter " << ms(t.interpreter_ms) << " over "
               << t.interpreter_runs << " runs\n";
@@ -81,7 +83,8 @@ void add_deploy_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "Build folder for the wrapper and the plugin (default: FILTER_DIR/plugin)");
   cmd->add_option("--sample", args->samples, "Image to verify on (repeatable; default: demo scenes)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--scenes", args->scenes, "Demo scenes to verify on when no --sample is given")->capture_default_str();
+  cmd->add_option("--scenes", args->scenes, "Demo scenes to verify on when no --sample is given")
+      ->capture_default_str();
   cmd->add_flag("--rebuild", args->rebuild, "Compile even when an up-to-date plugin is there");
   cmd->add_option("--timing", args->timing, "Seconds to time each of plugin and interpreter; 0: no timing")
       ->capture_default_str();

@@ -32,8 +32,9 @@ void run(const ExportArgs& args) {
       dataset = codegen::load_training_images(meta, root);
     } catch (const DatasetError& e) {
       throw UsageError(std::string(e.what()) +
-                       (root ? "" : "\n(the dataset recorded in " + args.genome +
-                                        "; give --dataset DIR, or --no-dataset to export without pruning)"));
+                       (root ? ""
+                             : "\n(the dataset recorded in " + args.genome +
+                                   "; give --dataset DIR, or --no-dataset to export without pruning)"));
     }
     if (dataset)
       for (const std::string& w : dataset->warnings) std::cerr << "cgpip: warning: " << w << "\n";

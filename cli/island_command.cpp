@@ -51,7 +51,9 @@ void run(const IslandArgs& args) {
 void add_island_command(CLI::App& app) {
   auto args = std::make_shared<IslandArgs>();
   auto* cmd = app.add_subcommand("island", "Run islands (1+4 evolution strategies) for any server on the DDS domain");
-  cmd->add_option("--threads", args->threads, "Islands, one thread each")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", args->threads, "Islands, one thread each")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--cache-mb", args->cache_mb, "Memory for cached node results, all islands together (0: no cache)")
       ->capture_default_str();
   cmd->add_option("--name", args->name, "Prefix of the island ids (default: HOST-PID-)");

@@ -41,7 +41,8 @@ void add_dataset_options(CLI::App& cmd, DatasetArgs& a) {
 }
 
 void add_job_options(CLI::App& cmd, JobArgs& a) {
-  cmd.add_option("--max-evals", a.stop.max_evaluations, "Stop after this many evaluations, all islands together (0: no limit)")
+  cmd.add_option("--max-evals", a.stop.max_evaluations,
+                 "Stop after this many evaluations, all islands together (0: no limit)")
       ->capture_default_str();
   cmd.add_option("--target", a.stop.target_fitness, "Stop at this training fitness or better (0 is perfect)")
       ->capture_default_str()
@@ -51,8 +52,11 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--fitness", a.fitness, "mcc (Type B, masks) or mae (Type A, target images); default from the dataset")
       ->check(CLI::IsMember({"mcc", "mae"}));
-  cmd.add_option("--graph-length", a.graph_length, "Nodes in the genome")->capture_default_str()->check(CLI::Range(1, 10000));
-  cmd.add_option("--seed", a.seed, "Random seed; the same seed on one island gives the same run")->capture_default_str();
+  cmd.add_option("--graph-length", a.graph_length, "Nodes in the genome")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  cmd.add_option("--seed", a.seed, "Random seed; the same seed on one island gives the same run")
+      ->capture_default_str();
 }
 
 Dataset load_dataset_args(const DatasetArgs& a) {
@@ -69,8 +73,8 @@ Dataset load_dataset_args(const DatasetArgs& a) {
   }
   Dataset dataset = load_dataset(root, load);
   for (const std::string& w : dataset.warnings) std::cerr << "cgpip: warning: " << w << "\n";
-  std::cerr << "cgpip: " << dataset.name << ": " << dataset.train.size() << " training and " << dataset.validation.size()
-            << " validation images, " << dataset.plane_count() << " planes\n";
+  std::cerr << "cgpip: " << dataset.name << ": " << dataset.train.size() << " training and "
+            << dataset.validation.size() << " validation images, " << dataset.plane_count() << " planes\n";
   return dataset;
 }
 

@@ -38,7 +38,8 @@ std::string number(std::optional<double> v, int precision) {
 void print_table(const std::vector<JobStatus>& jobs) {
   std::cout << std::left << std::setw(5) << "ID" << std::setw(22) << "NAME" << std::setw(11) << "STATE" << std::right
             << std::setw(11) << "EVALS" << std::setw(9) << "BEST" << std::setw(8) << "TRAIN" << std::setw(8) << "VAL"
-            << std::setw(9) << "ISLANDS" << std::setw(9) << "SECONDS" << "  REASON\n";
+            << std::setw(9) << "ISLANDS" << std::setw(9) << "SECONDS"
+            << "  REASON\n";
   for (const JobStatus& j : jobs) {
     std::cout << std::left << std::setw(5) << j.id << std::setw(22) << j.name.substr(0, 21) << std::setw(11)
               << to_string(j.state) << std::right << std::setw(11) << j.evaluations << std::setw(9)
@@ -121,8 +122,9 @@ void add_job_state_commands(CLI::App& app) {
       ->callback([wait_args] { wait(*wait_args); });
 
   auto cancel_args = std::make_shared<JobStateArgs>();
-  add(app, "cancel", "Stop a job now; its islands move to other jobs", cancel_args, true)
-      ->callback([cancel_args] { cancel(*cancel_args); });
+  add(app, "cancel", "Stop a job now; its islands move to other jobs", cancel_args, true)->callback([cancel_args] {
+    cancel(*cancel_args);
+  });
 }
 
 }  // namespace cgpip

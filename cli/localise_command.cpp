@@ -110,8 +110,8 @@ void run_predict(const LocalisePredictArgs& args) {
   for (int k = 0; k < localise::input_count; ++k) {
     if (!((p.clamped_mask >> k) & 1u)) continue;
     const auto& l = model.input_limits()[k];
-    std::cerr << "cgpip: warning: " << localise::sample_columns[k] << " = " << args.values[k] << " is outside "
-              << l.min << ".." << l.max << "; clamped\n";
+    std::cerr << "cgpip: warning: " << localise::sample_columns[k] << " = " << args.values[k] << " is outside " << l.min
+              << ".." << l.max << "; clamped\n";
   }
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.4f %.4f %.4f\n", p.position.x(), p.position.y(), p.position.z());
@@ -121,8 +121,9 @@ void run_predict(const LocalisePredictArgs& args) {
 }  // namespace
 
 void add_localise_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("localise", "Learn where objects are in 3D from both eyes and the robot's pose "
-                                             "(thesis 3.5: one 13-10-1 MLP per axis)");
+  auto* cmd = app.add_subcommand("localise",
+                                 "Learn where objects are in 3D from both eyes and the robot's pose "
+                                 "(thesis 3.5: one 13-10-1 MLP per axis)");
   cmd->require_subcommand(1);
 
   auto train = std::make_shared<LocaliseTrainArgs>();
@@ -137,8 +138,9 @@ void add_localise_command(CLI::App& app) {
   t->add_option("--image-size", train->image_size, "Camera image size WxH: the pixel limits")->capture_default_str();
   t->add_option("--seed", train->seed, "Seed of the split, the initial weights and the sample order")
       ->capture_default_str();
-  t->add_option("--output-limits", train->output_limits,
-                 "Scale positions by thesis table 3.4 (widened where the data leaves it), or by the training data's range")
+  t->add_option(
+       "--output-limits", train->output_limits,
+       "Scale positions by thesis table 3.4 (widened where the data leaves it), or by the training data's range")
       ->capture_default_str()
       ->check(CLI::IsMember({"table", "data"}));
   t->add_option("--max-epochs", train->max_epochs, "Stop here if the error has not converged (thesis: ~1800)")
@@ -148,7 +150,9 @@ void add_localise_command(CLI::App& app) {
 
   auto predict = std::make_shared<LocalisePredictArgs>();
   auto* p = cmd->add_subcommand("predict", "Print X Y Z (metres) for pixels in both eyes and the 9 joints (degrees)");
-  p->add_option("MODEL", predict->model, "Model file from `cgpip localise train`")->required()->check(CLI::ExistingFile);
+  p->add_option("MODEL", predict->model, "Model file from `cgpip localise train`")
+      ->required()
+      ->check(CLI::ExistingFile);
   p->add_option("VALUES", predict->values, "xL yL xR yR neck0 neck1 neck2 eye0 eye1 eye2 torso0 torso1 torso2")
       ->required()
       ->expected(13);

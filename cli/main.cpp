@@ -5,8 +5,9 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"cgpip: Cartesian Genetic Programming for Image Processing.\n"
-               "Evolves a graph of OpenCV operations that segments one object from a few images with rough masks."};
+  CLI::App app{
+      "cgpip: Cartesian Genetic Programming for Image Processing.\n"
+      "Evolves a graph of OpenCV operations that segments one object from a few images with rough masks."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cgpip 0.1.0");
   cgpip::add_train_command(app);

@@ -1,10 +1,10 @@
 #include <iostream>
 
+#include "cgpip/training/training_report.hpp"
+#include "cgpip/training/write_report.hpp"
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
-#include "cgpip/training/training_report.hpp"
-#include "cgpip/training/write_report.hpp"
 
 namespace cgpip {
 
@@ -27,7 +27,8 @@ void run(const ResultsArgs& a) {
     result = load_job_result(store, a.job);
   } else {
     DdsParticipant participant(a.dds);
-    transport::DdsControlClient client(participant.get(), std::chrono::milliseconds(static_cast<long>(a.timeout * 1000)));
+    transport::DdsControlClient client(participant.get(),
+                                       std::chrono::milliseconds(static_cast<long>(a.timeout * 1000)));
     result = client.result(a.job);
   }
   if (result.record.state == JobState::running)
@@ -41,7 +42,8 @@ void run(const ResultsArgs& a) {
 
 void add_results_command(CLI::App& app) {
   auto args = std::make_shared<ResultsArgs>();
-  auto* cmd = app.add_subcommand("results", "Write a job's results as `cgpip train` does: best.json, masks, overlays, export");
+  auto* cmd =
+      app.add_subcommand("results", "Write a job's results as `cgpip train` does: best.json, masks, overlays, export");
   cmd->add_option("JOB", args->job, "Job id")->required();
   cmd->add_option("--out", args->out, "Folder to write into")->required();
   cmd->add_option("--db", args->db, "Read the server's database file directly instead of asking the server");

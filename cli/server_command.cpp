@@ -43,9 +43,12 @@ void run(const ServerArgs& args) {
 
 void add_server_command(CLI::App& app) {
   auto args = std::make_shared<ServerArgs>();
-  auto* cmd = app.add_subcommand("server", "Run the coordinating server: jobs, shards and bests in SQLite, islands over DDS");
-  cmd->add_option("--db", args->db, "SQLite database (created when missing; jobs resume from it)")->capture_default_str();
-  cmd->add_option("--island-timeout", args->island_timeout, "Seconds of silence after which an island is taken for dead")
+  auto* cmd =
+      app.add_subcommand("server", "Run the coordinating server: jobs, shards and bests in SQLite, islands over DDS");
+  cmd->add_option("--db", args->db, "SQLite database (created when missing; jobs resume from it)")
+      ->capture_default_str();
+  cmd->add_option("--island-timeout", args->island_timeout,
+                  "Seconds of silence after which an island is taken for dead")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 3600.0));
   add_dds_options(*cmd, args->dds);

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <thread>
 
-#include "cgpip/localise/head_model.hpp"
 #include "cgpip/fake_robot/simulator.hpp"
 #include "cgpip/fake_robot/writers.hpp"
+#include "cgpip/localise/head_model.hpp"
 #include "commands.hpp"
 #include "event_log.hpp"
 #include "stop_signal.hpp"
@@ -56,7 +56,8 @@ void run(SimArgs& args) {
                 << " poses tried; the others did not show the whole ball to both eyes)\n";
     }
     if (!args.write_dataset.empty()) {
-      const std::size_t n = fake_robot::write_dataset(scene, args.write_dataset, {args.train, args.validation, args.options.seed});
+      const std::size_t n =
+          fake_robot::write_dataset(scene, args.write_dataset, {args.train, args.validation, args.options.seed});
       std::cout << "wrote " << n << " frames (" << args.train << " training, " << args.validation << " validation) to "
                 << args.write_dataset << "\n";
     }
@@ -69,10 +70,10 @@ void run(SimArgs& args) {
   fake_robot::Simulator simulator(args.options);
   simulator.start();
   const auto& sc = simulator.scene().options();
-  log("robot /" + args.options.robot + "; the ball (radius " + num(sc.ball_radius) + " m) circles an ellipse centred at (" +
-      num(sc.path_centre_x) + ", " + num(sc.path_centre_y) + ") with semi-axes " + num(sc.path_axis_x) + " x " +
-      num(sc.path_axis_y) + " m every " + num(sc.path_period) + " s" +
-      (args.log.empty() ? "" : "; logging requests to " + args.log));
+  log("robot /" + args.options.robot + "; the ball (radius " + num(sc.ball_radius) +
+      " m) circles an ellipse centred at (" + num(sc.path_centre_x) + ", " + num(sc.path_centre_y) +
+      ") with semi-axes " + num(sc.path_axis_x) + " x " + num(sc.path_axis_y) + " m every " + num(sc.path_period) +
+      " s" + (args.log.empty() ? "" : "; logging requests to " + args.log));
   const auto begin = std::chrono::steady_clock::now();
   while (!stop) {
     if (args.seconds > 0 &&
@@ -88,17 +89,21 @@ void run(SimArgs& args) {
 void add_sim_command(CLI::App& app) {
   auto args = std::make_shared<SimArgs>();
   auto* cmd = app.add_subcommand(
-      "sim", "Simulate the iCub on loopback over YARP: name server, stereo cameras on a table scene, head and torso "
-             "state, MoBeE world and arm, LEOGrasper; or write its ground truth");
+      "sim",
+      "Simulate the iCub on loopback over YARP: name server, stereo cameras on a table scene, head and torso "
+      "state, MoBeE world and arm, LEOGrasper; or write its ground truth");
   auto& o = args->options;
   cmd->add_option("--robot", o.robot, "Robot name in the port names (/<robot>/cam/left ...)")->capture_default_str();
   cmd->add_option("--yarp-port", o.yarp_port, "Port of the simulator's name server (0 = any free port)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--host", o.host, "Address every port listens on and registers")->capture_default_str();
-  cmd->add_option("--yarp-conf", args->yarp_conf, "Write DIR/yarp.conf naming the name server (e.g. for YARP_CONFIG_HOME)");
+  cmd->add_option("--yarp-conf", args->yarp_conf,
+                  "Write DIR/yarp.conf naming the name server (e.g. for YARP_CONFIG_HOME)");
   cmd->add_option("--log", args->log, "Append every RPC request, its reply and the true object position as JSON lines");
-  cmd->add_option("--fps", o.fps, "Camera frames (and joint states) per second")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--fps", o.fps, "Camera frames (and joint states) per second")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 100.0));
   cmd->add_option("--seconds", args->seconds, "Stop after this long (0 = until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -109,7 +114,8 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--hand-speed", o.hand_speed, "Speed of the simulated hand toward the target, m/s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--calibration", args->calibration, "Head model calibration (JSON) to simulate instead of the default")
+  cmd->add_option("--calibration", args->calibration,
+                  "Head model calibration (JSON) to simulate instead of the default")
       ->check(CLI::ExistingFile);
   cmd->add_option("--write-samples", args->write_samples, "Write localisation training samples (CSV) and exit");
   cmd->add_option("--samples", args->samples, "How many samples --write-samples writes")
@@ -124,7 +130,8 @@ void add_sim_command(CLI::App& app) {
                   "net trained on it is ~2 cm off in the operating regime)")
       ->capture_default_str()
       ->check(CLI::IsMember({"operating", "random"}));
-  cmd->add_option("--write-dataset", args->write_dataset, "Write a dataset folder of rendered frames and exact masks and exit");
+  cmd->add_option("--write-dataset", args->write_dataset,
+                  "Write a dataset folder of rendered frames and exact masks and exit");
   cmd->add_option("--train", args->train, "Training frames for --write-dataset")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));

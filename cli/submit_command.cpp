@@ -31,7 +31,8 @@ void run(const SubmitArgs& args) {
   if (!client.wait_for_server(timeout))
     throw std::runtime_error("no cgpip server found on DDS domain " + std::to_string(args.dds.domain) + " within " +
                              std::to_string(static_cast<int>(args.timeout)) + " s (is `cgpip server` running?)");
-  const std::int64_t id = client.submit(args.name.empty() ? dataset.name : args.name, settings, dataset, args.seed_from);
+  const std::int64_t id =
+      client.submit(args.name.empty() ? dataset.name : args.name, settings, dataset, args.seed_from);
   std::cerr << "cgpip: submitted job " << id << "\n";
   std::cout << id << "\n";
 }
@@ -46,7 +47,9 @@ void add_submit_command(CLI::App& app) {
   cmd->add_option("--name", args->name, "Job name (default: the dataset's)");
   add_job_options(*cmd, args->job);
   cmd->add_option("--seed-from", args->seed_from, "Start from this job's best individual (retrain with new images)");
-  cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   add_dds_options(*cmd, args->dds);
   cmd->callback([args] { run(*args); });
 }

@@ -1,11 +1,11 @@
 #include <iostream>
 
-#include "commands.hpp"
-#include "job_options.hpp"
-#include "stop_signal.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
+#include "commands.hpp"
+#include "job_options.hpp"
+#include "stop_signal.hpp"
 
 namespace cgpip {
 
@@ -26,7 +26,8 @@ void run(const TrainArgs& args) {
   settings.stop = args.job.stop;
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
-  std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations << " evaluations\n";
+  std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations
+            << " evaluations\n";
   TrainResult result = run_training(dataset, settings, stop_requested());
   write_report(args.out, training_report(dataset, settings, std::move(result)), {args.export_code, settings.progress});
   std::cout << "results: " << std::filesystem::absolute(args.out).string() << "\n";

@@ -129,8 +129,8 @@ PixelForest PixelForest::fit(std::span<const Sample> training, const PixelForest
   const cv::Mat types(static_cast<int>(planes) + 1, 1, CV_8U, cv::Scalar(cv::ml::VAR_ORDERED));
   {
     const SeededTheRng seeded(options.seed);
-    out.forest_->train(cv::ml::TrainData::create(sample.features, cv::ml::ROW_SAMPLE, sample.responses,
-                                                 cv::noArray(), cv::noArray(), cv::noArray(), types));
+    out.forest_->train(cv::ml::TrainData::create(sample.features, cv::ml::ROW_SAMPLE, sample.responses, cv::noArray(),
+                                                 cv::noArray(), cv::noArray(), types));
   }
 
   // The balanced sample shifted the prior towards the foreground; the threshold is chosen on the real one.

@@ -50,7 +50,8 @@ std::string fill_call(std::string_view call, const std::vector<std::string>& inp
     const std::string_view field = call.substr(i + 1, close - i - 1);
     if (field == "0" || field == "1") {
       const std::size_t k = field == "0" ? 0 : 1;
-      if (k >= inputs.size()) throw std::logic_error("fill_call: " + std::string(call) + " needs input " + std::string(field));
+      if (k >= inputs.size())
+        throw std::logic_error("fill_call: " + std::string(call) + " needs input " + std::string(field));
       out += inputs[k];
     } else if (field == "p0") {
       out += cpp_double(p.p0);

@@ -10,20 +10,18 @@
 
 namespace cgpip::codegen {
 
-
 namespace {
 
 std::string preamble(const std::string& class_name, const EmitOptions& options) {
-  std::vector<std::string> lines = {
-      class_name + ": " + (options.binary ? "an object detector" : "an image filter") +
-          " evolved by cgpip (Cartesian Genetic Programming for Image Processing)",
-      "and exported by `cgpip export`."};
+  std::vector<std::string> lines = {class_name + ": " + (options.binary ? "an object detector" : "an image filter") +
+                                        " evolved by cgpip (Cartesian Genetic Programming for Image Processing)",
+                                    "and exported by `cgpip export`."};
   if (!options.description.empty()) lines.emplace_back("");
   for (const std::string& d : options.description) lines.push_back(d);
-  lines.insert(lines.end(),
-               {"", "It depends only on OpenCV (core, imgproc) and on " + std::string(kRuntimeHeaderName) +
-                        ", written next to it: the very functions",
-                "cgpip trained it with, so it computes the same pixels. C++17."});
+  lines.insert(lines.end(), {"",
+                             "It depends only on OpenCV (core, imgproc) and on " + std::string(kRuntimeHeaderName) +
+                                 ", written next to it: the very functions",
+                             "cgpip trained it with, so it computes the same pixels. C++17."});
   return comment_lines(lines);
 }
 
@@ -32,7 +30,8 @@ std::vector<GeneratedFile> plain_files(const FilterShape& shape, const std::stri
   std::string header = top + "\n#pragma once\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n";
   header += "class " + c + " {\n public:\n" + public_member_declarations(shape) + "\n private:\n" +
             private_member_declarations(shape) + "};\n";
-  std::string source = top + "\n#include \"" + c + ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
+  std::string source = top + "\n#include \"" + c +
+                       ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
                        "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n#include \"" +
                        std::string(kRuntimeHeaderName) + "\"\n\n" + member_definitions(shape);
   return {{c + ".hpp", std::move(header)}, {c + ".cpp", std::move(source)}};

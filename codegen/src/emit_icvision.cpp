@@ -41,20 +41,24 @@ icImage* @C@::runFilter() {
 std::vector<GeneratedFile> icvision_files(const FilterShape& shape, const std::string& preamble) {
   const std::string& c = shape.class_name;
   const std::string guard = "CGPIP_" + c + "_H";
-  std::string header = preamble +
-                       "//\n// An icVision filter module (Juxi/icVision): put this folder next to icVision's src/icFilterModule,\n"
-                       "// e.g. as src/evolvedFilters, and compile it with C++17 and OpenCV 4.\n\n#ifndef " + guard +
-                       "\n#define " + guard + "\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n"
-                       "#include \"../icFilterModule/icEvolvedFilterModule.h\"\n#include \"../icFilterModule/icImage.h\"\n\n";
-  header += "class " + c + " : public EvolvedFilterModule {\n protected:\n  virtual void setUsedInputs();\n\n public:\n  " + c +
+  std::string header =
+      preamble +
+      "//\n// An icVision filter module (Juxi/icVision): put this folder next to icVision's src/icFilterModule,\n"
+      "// e.g. as src/evolvedFilters, and compile it with C++17 and OpenCV 4.\n\n#ifndef " +
+      guard + "\n#define " + guard +
+      "\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n"
+      "#include \"../icFilterModule/icEvolvedFilterModule.h\"\n#include \"../icFilterModule/icImage.h\"\n\n";
+  header += "class " + c +
+            " : public EvolvedFilterModule {\n protected:\n  virtual void setUsedInputs();\n\n public:\n  " + c +
             "();\n  // The evolved filter on icVision's input images: the mask as a 32F image, object 255.\n"
             "  icImage* runFilter();\n\n" +
-            public_member_declarations(shape) + "\n private:\n" + private_member_declarations(shape) + "};\n\n#endif  // " +
-            guard + "\n";
-  std::string source = preamble + "\n#include \"" + c + ".h\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
-                       "#include <opencv2/core/check.hpp>\n#include <opencv2/core/core_c.h>\n#include <opencv2/imgproc.hpp>\n\n"
-                       "#include \"" + std::string(kRuntimeHeaderName) + "\"\n\n" + replace_all(kRunFilter, "@C@", c) +
-                       member_definitions(shape);
+            public_member_declarations(shape) + "\n private:\n" + private_member_declarations(shape) +
+            "};\n\n#endif  // " + guard + "\n";
+  std::string source =
+      preamble + "\n#include \"" + c + ".h\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
+      "#include <opencv2/core/check.hpp>\n#include <opencv2/core/core_c.h>\n#include <opencv2/imgproc.hpp>\n\n"
+      "#include \"" +
+      std::string(kRuntimeHeaderName) + "\"\n\n" + replace_all(kRunFilter, "@C@", c) + member_definitions(shape);
   return {{c + ".h", std::move(header)}, {c + ".cpp", std::move(source)}};
 }
 

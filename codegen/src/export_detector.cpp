@@ -7,13 +7,13 @@
 
 #include "cgpip/codegen/frame_timing.hpp"
 #include "cgpip/codegen/graph_svg.hpp"
+#include "cgpip/codegen/overlay.hpp"
 #include "cgpip/codegen/report_html.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
-#include "cgpip/codegen/overlay.hpp"
 #include "markup.hpp"
 #include "thumbnails.hpp"
 
@@ -62,7 +62,8 @@ std::vector<ReportTiming> measure_times(const Phenotype& pruned, const Phenotype
   std::vector<ReportTiming> out;
   const bool colour = pruned.input_count == 7;
   if (!colour && !sample) {
-    note = "No timing: the program reads " + std::to_string(pruned.input_count) + " planes and no sample images were given.";
+    note = "No timing: the program reads " + std::to_string(pruned.input_count) +
+           " planes and no sample images were given.";
     return out;
   }
   cv::Mat frame;
@@ -72,8 +73,8 @@ std::vector<ReportTiming> measure_times(const Phenotype& pruned, const Phenotype
   std::vector<const Phenotype*> programs = {&pruned};
   if (!same) programs.push_back(&unpruned);
   for (const cv::Size s : sizes) {
-    const std::vector<FrameTiming> t =
-        colour ? time_per_frame(programs, frame, s, seconds) : time_per_frame_on_planes(programs, sample->planes, s, seconds);
+    const std::vector<FrameTiming> t = colour ? time_per_frame(programs, frame, s, seconds)
+                                              : time_per_frame_on_planes(programs, sample->planes, s, seconds);
     out.push_back({t[0], t[same ? 0 : 1]});
   }
   note = std::string("Median over repeated runs on one core, measured by `cgpip export` on ") +
@@ -130,10 +131,11 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   const Phenotype unpruned = decode(r.detector.genome);
   if (data) {
     s.before = score_detector(unpruned, type, data->train, data->validation);
-    if (const auto it = r.meta.find("training_fitness"); it != r.meta.end() && it->is_number() &&
-                                                       it->get<double>() != s.before->training.fitness)
-      s.notes.push_back("The training fitness on these images is " + num(s.before->training.fitness, "%.17g") + ", best.json says " +
-                        num(it->get<double>(), "%.17g") + ": the images differ from the ones it was trained on.");
+    if (const auto it = r.meta.find("training_fitness");
+        it != r.meta.end() && it->is_number() && it->get<double>() != s.before->training.fitness)
+      s.notes.push_back("The training fitness on these images is " + num(s.before->training.fitness, "%.17g") +
+                        ", best.json says " + num(it->get<double>(), "%.17g") +
+                        ": the images differ from the ones it was trained on.");
     if (r.prune) {
       Evaluator evaluator(data->train, type, EvaluatorOptions{});
       s.pruning = prune(r.detector.genome, evaluator);
@@ -157,13 +159,15 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   emit.name = default_name(r);
   emit.binary = exported.binary();
   emit.inverted = exported.inverted;
-  emit.description.push_back("From " + fs::path(r.source).filename().string() +
-                             (data ? ", trained on " + data->name : std::string()) + "; " + count(s.active_nodes, "active node") +
-                             " of " + std::to_string(r.detector.genome.graph_length()) + ", " + count(s.operations, "operation") + ".");
+  emit.description.push_back(
+      "From " + fs::path(r.source).filename().string() + (data ? ", trained on " + data->name : std::string()) + "; " +
+      count(s.active_nodes, "active node") + " of " + std::to_string(r.detector.genome.graph_length()) + ", " +
+      count(s.operations, "operation") + ".");
   if (s.pruning)
     emit.description.push_back("Pruned from " + count(s.pruning->active_before, "active node") + " (" +
                                count(s.pruning->operations_before, "operation") + "); training fitness " +
-                               num(s.pruning->fitness_before) + " before, " + num(s.pruning->fitness_after) + " after.");
+                               num(s.pruning->fitness_before) + " before, " + num(s.pruning->fitness_after) +
+                               " after.");
   if (s.after) emit.description.push_back("Scores: " + scores_line(*s.after, type) + ".");
   const GeneratedCode code = emit_filter(program, emit, r.target);
   s.class_name = code.class_name;
@@ -174,9 +178,10 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   meta["exported_from"] = r.source;
   if (s.pruning) {
     meta["training_fitness"] = s.pruning->fitness_after;
-    meta["pruning"] = {{"active_nodes_before", s.pruning->active_before}, {"active_nodes_after", s.pruning->active_after},
-                       {"operations_before", s.pruning->operations_before}, {"operations_after", s.pruning->operations_after},
-                       {"fitness_before", s.pruning->fitness_before}, {"fitness_after", s.pruning->fitness_after}};
+    meta["pruning"] = {
+        {"active_nodes_before", s.pruning->active_before},   {"active_nodes_after", s.pruning->active_after},
+        {"operations_before", s.pruning->operations_before}, {"operations_after", s.pruning->operations_after},
+        {"fitness_before", s.pruning->fitness_before},       {"fitness_after", s.pruning->fitness_after}};
   } else {
     meta["pruning"] = nullptr;
   }
@@ -263,10 +268,11 @@ std::string describe(const ExportSummary& s, const fs::path& out_dir) {
       << s.pruning->operations_before << " -> " << s.pruning->operations_after << " operations (" << by[0] << " NOP, "
       << by[1] << " black, " << by[2] << " white of " << s.pruning->tried << " nodes tried); training fitness "
       << num(s.pruning->fitness_before) << " -> " << num(s.pruning->fitness_after) << "\n";
-  }
-  else
+  } else
     o << "not pruned: " << s.active_nodes << " active nodes, " << s.operations << " operations\n";
-  if (s.after) o << "scores: " << scores_line(*s.after, s.detector.fitness_type) << (s.detector.inverted ? " (inverted)" : "") << "\n";
+  if (s.after)
+    o << "scores: " << scores_line(*s.after, s.detector.fitness_type) << (s.detector.inverted ? " (inverted)" : "")
+      << "\n";
   for (const std::string& n : s.notes) o << "note: " << n << "\n";
   return o.str();
 }

@@ -85,7 +85,8 @@ std::string checked_path(const std::string& p, const std::string& field) {
   if (p.empty()) fail(field, "an empty path");
   if (p.size() > 255) fail(field, "a path of " + std::to_string(p.size()) + " characters");
   const fs::path path(p);
-  if (path.is_absolute() || path.has_root_path()) fail(field, "'" + bounded(p) + "' is absolute; files must be inside the export folder");
+  if (path.is_absolute() || path.has_root_path())
+    fail(field, "'" + bounded(p) + "' is absolute; files must be inside the export folder");
   for (const fs::path& part : path)
     if (part == ".." || part == "." || part.empty())
       fail(field, "'" + bounded(p) + "' leaves the export folder or is not a plain relative path");
@@ -234,7 +235,8 @@ fs::path export_file(const fs::path& dir, const std::string& relative) {
   if (ec) return file;
   const fs::path inside = real.lexically_relative(root);
   if (inside.empty() || *inside.begin() == "..")
-    throw ExportManifestError(file.string() + ": resolves to " + bounded(real.string()) + ", outside the export folder");
+    throw ExportManifestError(file.string() + ": resolves to " + bounded(real.string()) +
+                              ", outside the export folder");
   return file;
 }
 

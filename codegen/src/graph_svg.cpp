@@ -11,14 +11,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "base64.hpp"
+#include "cgpip/codegen/run_process.hpp"
 #include "cgpip/functions/function_set.hpp"
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/interpreter.hpp"
-#include "base64.hpp"
 #include "cpp_text.hpp"
-#include "cgpip/codegen/run_process.hpp"
-#include "program_listing.hpp"
 #include "markup.hpp"
+#include "program_listing.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip::codegen {
@@ -95,8 +95,8 @@ GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& planes
   if (pictures) results = run_operations(program, planes);
 
   auto picture = [&](const std::string& id, const cv::Mat& image, std::string* range, bool as_is) {
-    const cv::Mat thumb = as_is ? scaled_to_width(image, options.thumbnail_width)
-                                : thumbnail(image, options.thumbnail_width, range);
+    const cv::Mat thumb =
+        as_is ? scaled_to_width(image, options.thumbnail_width) : thumbnail(image, options.thumbnail_width, range);
     const std::string file = (scratch.path() / (id + ".png")).string();
     const std::string png = png_bytes(thumb);
     std::ofstream(file, std::ios::binary) << png;
@@ -148,7 +148,8 @@ GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& planes
       const cv::Mat out = program.output.kind == Operand::Kind::plane
                               ? planes[static_cast<std::size_t>(program.output.index)]
                               : results[static_cast<std::size_t>(program.output.index)];
-      const cv::Mat shown = options.binary ? ops::binarize(out, program.threshold, options.inverted) : ops::saturate8(out);
+      const cv::Mat shown =
+          options.binary ? ops::binarize(out, program.threshold, options.inverted) : ops::saturate8(out);
       l.image = picture("out", shown, nullptr, true);
     }
     dot << "  out [label=" << label_html(l) << "];\n";

@@ -58,7 +58,8 @@ std::string program_body(const Phenotype& program) {
   return o.str();
 }
 
-constexpr const char* kPlanesFromFrame = R"(std::vector<cv::Mat> @C@::planesFromFrame(const cv::Mat& frame, unsigned which) {
+constexpr const char* kPlanesFromFrame =
+    R"(std::vector<cv::Mat> @C@::planesFromFrame(const cv::Mat& frame, unsigned which) {
   // cgpip's frame_to_planes: an 8-bit BGR frame (grey as three equal channels, BGRA without alpha); grey by
   // BGR2GRAY, hue, saturation and value by BGR2HSV_FULL (the hue circle spans 0..255), each plane as float.
   cv::Mat bgr;
@@ -166,14 +167,17 @@ std::string public_member_declarations(const FilterShape& s) {
   const char* result = s.binary ? "The object mask (CV_8UC1: object 255, background 0)"
                                 : "The filtered image (CV_8UC1: the output rounded and saturated to 0..255)";
   if (s.frame_entry()) {
-    o << "  // " << result << " of a BGR frame (CV_8UC3;\n"
+    o << "  // " << result
+      << " of a BGR frame (CV_8UC3;\n"
          "  // CV_8UC1 grey and CV_8UC4 BGRA frames are accepted too).\n"
          "  static cv::Mat apply(const cv::Mat& frame);\n";
   }
   o << "  // " << (s.frame_entry() ? "The same from planes built already" : result)
     << " (kPlaneCount CV_32FC1 images of one size).\n"
        "  static cv::Mat applyPlanes(const std::vector<cv::Mat>& planes);\n"
-       "  // The program's output before the " << (s.binary ? "threshold" : "saturation") << " (CV_32FC1).\n"
+       "  // The program's output before the "
+    << (s.binary ? "threshold" : "saturation")
+    << " (CV_32FC1).\n"
        "  static cv::Mat output(const std::vector<cv::Mat>& planes);\n";
   if (s.frame_entry()) {
     o << "  // The planes of a frame, computed exactly as cgpip computed them in training. Only the planes whose\n"
@@ -211,8 +215,10 @@ std::string member_definitions(const FilterShape& s) {
   o << "};\n"
        "  for (const int k : used) {\n"
        "    const cv::Mat& plane = planes[static_cast<std::size_t>(k)];\n"
-       "    if (plane.empty() || plane.type() != CV_32FC1 || plane.size() != planes[static_cast<std::size_t>(used[0])].size())\n"
-       "      throw std::invalid_argument(\"@C@: plane \" + std::to_string(k) + \" must be a CV_32FC1 image of the frame size\");\n"
+       "    if (plane.empty() || plane.type() != CV_32FC1 || plane.size() != "
+       "planes[static_cast<std::size_t>(used[0])].size())\n"
+       "      throw std::invalid_argument(\"@C@: plane \" + std::to_string(k) + \" must be a CV_32FC1 image of the "
+       "frame size\");\n"
        "  }\n"
        "}\n";
   return replace_all(o.str(), "@C@", s.class_name);

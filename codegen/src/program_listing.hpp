@@ -24,7 +24,7 @@ std::vector<int> planes_read(const Phenotype& program);
 struct FilterShape {
   std::string class_name;
   const Phenotype* program = nullptr;
-  bool binary = true;    // Type B: a mask; Type A: the output saturated to 8 bit
+  bool binary = true;  // Type B: a mask; Type A: the output saturated to 8 bit
   bool inverted = false;
   bool frame_entry() const { return program->input_count == 7; }
 };

@@ -25,9 +25,12 @@ bool is_active(const Genome& g, int node) {
 
 const char* to_string(PruneReplacement r) {
   switch (r) {
-    case PruneReplacement::nop: return "NOP";
-    case PruneReplacement::black: return "const 0";
-    case PruneReplacement::white: return "const 255";
+    case PruneReplacement::nop:
+      return "NOP";
+    case PruneReplacement::black:
+      return "const 0";
+    case PruneReplacement::white:
+      return "const 255";
   }
   return "?";
 }

@@ -9,7 +9,6 @@
 
 namespace cgpip::codegen {
 
-
 namespace {
 
 // The SVG without its XML prolog and DOCTYPE, which are not allowed inside HTML.
@@ -25,13 +24,14 @@ std::string score_cells(const std::optional<DetectorScores>& s, FitnessType type
     o << "<td>fitness " << num(s->training.fitness) << ", MCC " << num(s->training.mcc()) << ", accuracy "
       << num(100 * s->training.confusion.accuracy(), "%.2f") << "%</td>";
     if (s->validation)
-      o << "<td>MCC " << num(s->validation->mcc()) << ", accuracy " << num(100 * s->validation->confusion.accuracy(), "%.2f")
-        << "%</td>";
+      o << "<td>MCC " << num(s->validation->mcc()) << ", accuracy "
+        << num(100 * s->validation->confusion.accuracy(), "%.2f") << "%</td>";
     else
       o << "<td>no validation images</td>";
   } else {
     o << "<td>mean abs. error " << num(s->training.mean_abs_error) << "</td>";
-    o << "<td>" << (s->validation ? "mean abs. error " + num(s->validation->mean_abs_error) : "no validation images") << "</td>";
+    o << "<td>" << (s->validation ? "mean abs. error " + num(s->validation->mean_abs_error) : "no validation images")
+      << "</td>";
   }
   return o.str();
 }
@@ -55,12 +55,13 @@ std::string report_html(const ReportData& d) {
     << (d.dataset.empty() ? std::string() : ", trained on " + html_escape(d.dataset)) << ".</p>\n";
   for (const std::string& n : d.notes) o << "<p class=\"note\">" << html_escape(n) << "</p>\n";
 
-  o << "<h2>Scores</h2>\n<table><tr><th></th><th>training</th><th>validation</th><th>active nodes</th><th>operations</th></tr>\n";
+  o << "<h2>Scores</h2>\n<table><tr><th></th><th>training</th><th>validation</th><th>active "
+       "nodes</th><th>operations</th></tr>\n";
   if (d.pruning) {
     o << "<tr><th>as evolved</th>" << score_cells(d.before, d.type) << "<td>" << d.pruning->active_before << "</td><td>"
       << d.pruning->operations_before << "</td></tr>\n";
-    o << "<tr><th>pruned (exported)</th>" << score_cells(d.after, d.type) << "<td>" << d.pruning->active_after << "</td><td>"
-      << d.pruning->operations_after << "</td></tr>\n";
+    o << "<tr><th>pruned (exported)</th>" << score_cells(d.after, d.type) << "<td>" << d.pruning->active_after
+      << "</td><td>" << d.pruning->operations_after << "</td></tr>\n";
   } else {
     o << "<tr><th>exported (not pruned)</th>" << score_cells(d.after, d.type) << "<td>" << d.active_nodes << "</td><td>"
       << d.operations << "</td></tr>\n";
@@ -69,25 +70,26 @@ std::string report_html(const ReportData& d) {
        "statements of the exported code.</p>\n";
   if (d.type == FitnessType::mcc)
     o << "<p>Threshold: a pixel is the object when the output is " << (d.inverted ? "at or below " : "above ")
-      << html_escape(num(d.threshold, "%.17g")) << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "")
-      << ".</p>\n";
+      << html_escape(num(d.threshold, "%.17g"))
+      << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "") << ".</p>\n";
   if (d.pruning && !d.pruning->steps.empty()) {
     o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";
     for (const PruneStep& s : d.pruning->steps)
-      o << "<li>node" << s.node << " (" << html_escape(function_info(s.original_function).name) << ") &rarr; " << to_string(s.replacement)
-        << ", fitness " << num(s.fitness) << "</li>\n";
+      o << "<li>node" << s.node << " (" << html_escape(function_info(s.original_function).name) << ") &rarr; "
+        << to_string(s.replacement) << ", fitness " << num(s.fitness) << "</li>\n";
     o << "</ul>\n";
   }
 
   o << "<h2>Time per frame</h2>\n";
   if (!d.timings.empty()) {
-    o << "<table><tr><th>frame size</th><th>planes</th><th>pruned program</th><th>pruned total</th><th>unpruned program</th>"
+    o << "<table><tr><th>frame size</th><th>planes</th><th>pruned program</th><th>pruned total</th><th>unpruned "
+         "program</th>"
          "<th>unpruned total</th></tr>\n";
     for (const ReportTiming& t : d.timings)
-      o << "<tr><td>" << t.pruned.size.width << "&times;" << t.pruned.size.height << "</td><td>" << num(t.pruned.planes_ms, "%.3f")
-        << " ms</td><td>" << num(t.pruned.program_ms, "%.3f") << " ms</td><td>" << num(t.pruned.total_ms(), "%.3f")
-        << " ms</td><td>" << num(t.unpruned.program_ms, "%.3f") << " ms</td><td>" << num(t.unpruned.total_ms(), "%.3f")
-        << " ms</td></tr>\n";
+      o << "<tr><td>" << t.pruned.size.width << "&times;" << t.pruned.size.height << "</td><td>"
+        << num(t.pruned.planes_ms, "%.3f") << " ms</td><td>" << num(t.pruned.program_ms, "%.3f") << " ms</td><td>"
+        << num(t.pruned.total_ms(), "%.3f") << " ms</td><td>" << num(t.unpruned.program_ms, "%.3f") << " ms</td><td>"
+        << num(t.unpruned.total_ms(), "%.3f") << " ms</td></tr>\n";
     o << "</table>\n";
   }
   if (!d.timing_note.empty()) o << "<p>" << html_escape(d.timing_note) << "</p>\n";
@@ -101,13 +103,14 @@ std::string report_html(const ReportData& d) {
   if (!d.overlays.empty()) {
     o << "<h2>Detections</h2>\n<div class=\"overlays\">\n";
     for (const auto& [name, picture] : d.overlays)
-      o << "<figure><img alt=\"" << html_escape(name) << "\" src=\"" << jpeg_data_uri(picture) << "\"><figcaption>" << html_escape(name)
-        << "</figcaption></figure>\n";
+      o << "<figure><img alt=\"" << html_escape(name) << "\" src=\"" << jpeg_data_uri(picture) << "\"><figcaption>"
+        << html_escape(name) << "</figcaption></figure>\n";
     o << "</div>\n";
   }
 
   o << "<h2>Code</h2>\n";
-  for (const auto& [name, text] : d.code) o << "<h3>" << html_escape(name) << "</h3>\n<pre>" << html_escape(text) << "</pre>\n";
+  for (const auto& [name, text] : d.code)
+    o << "<h3>" << html_escape(name) << "</h3>\n<pre>" << html_escape(text) << "</pre>\n";
   o << "</body></html>\n";
   return o.str();
 }

@@ -44,7 +44,8 @@ std::string png_data_uri(const cv::Mat& image) { return "data:image/png;base64,"
 
 std::string jpeg_data_uri(const cv::Mat& image) {
   std::vector<unsigned char> buf;
-  if (!cv::imencode(".jpg", image, buf, {cv::IMWRITE_JPEG_QUALITY, 88})) throw std::runtime_error("cannot encode a JPEG image");
+  if (!cv::imencode(".jpg", image, buf, {cv::IMWRITE_JPEG_QUALITY, 88}))
+    throw std::runtime_error("cannot encode a JPEG image");
   return "data:image/jpeg;base64," + base64(std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 

@@ -12,13 +12,15 @@ namespace {
 
 bool is_image_file(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff";
 }
 
 json relative_paths(const std::vector<Sample>& samples, const fs::path& root) {
   json list = json::array();
-  for (const Sample& s : samples) list.push_back(fs::absolute(s.image_path).lexically_normal().lexically_relative(root).generic_string());
+  for (const Sample& s : samples)
+    list.push_back(fs::absolute(s.image_path).lexically_normal().lexically_relative(root).generic_string());
   return list;
 }
 
@@ -32,14 +34,18 @@ fs::path target_of(const fs::path& image, TargetKind kind) {
                      dir.string());
 }
 
-std::vector<Sample> load_list(const json& list, const fs::path& root, TargetKind kind, const std::optional<cv::Size>& size,
-                              std::vector<std::string>& warnings, const std::string& field) {
+std::vector<Sample> load_list(const json& list, const fs::path& root, TargetKind kind,
+                              const std::optional<cv::Size>& size, std::vector<std::string>& warnings,
+                              const std::string& field) {
   if (!list.is_array()) throw DatasetError("best.json: meta.images." + field + ": expected a list of image paths");
   std::vector<Sample> samples;
   for (const json& entry : list) {
-    if (!entry.is_string()) throw DatasetError("best.json: meta.images." + field + ": expected image paths, got a value that is not a string");
+    if (!entry.is_string())
+      throw DatasetError("best.json: meta.images." + field +
+                         ": expected image paths, got a value that is not a string");
     const fs::path image = root / entry.get<std::string>();
-    if (!fs::is_regular_file(image)) throw DatasetError(image.string() + ": the image this detector was trained with is missing");
+    if (!fs::is_regular_file(image))
+      throw DatasetError(image.string() + ": the image this detector was trained with is missing");
     const fs::path target = target_of(image, kind);
     samples.push_back(load_sample(image, &target, kind, size, &warnings));
   }

@@ -83,8 +83,8 @@ std::vector<Pair> pair_files(const Layout& layout, const std::string& prefix, st
   return pairs;
 }
 
-std::vector<Sample> load_pairs(const std::vector<Pair>& pairs, const std::vector<std::size_t>& indices,
-                               TargetKind kind, const LoadOptions& options, std::vector<std::string>& warnings) {
+std::vector<Sample> load_pairs(const std::vector<Pair>& pairs, const std::vector<std::size_t>& indices, TargetKind kind,
+                               const LoadOptions& options, std::vector<std::string>& warnings) {
   std::vector<Sample> samples;
   for (std::size_t index : indices) {
     const Pair& pair = pairs[index];
@@ -150,9 +150,10 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
   }
   const std::size_t asked = options.train_count + (is_folder(validation_dir) ? 0 : options.validation_count);
   if (options.train_count > 0 && asked > pairs.size()) {
-    dataset.warnings.push_back(layout.images.string() + ": asked for " + std::to_string(asked) + " images but it holds " +
-                               std::to_string(pairs.size()) + "; using " + std::to_string(dataset.train.size()) +
-                               " for training and " + std::to_string(dataset.validation.size()) + " for validation");
+    dataset.warnings.push_back(layout.images.string() + ": asked for " + std::to_string(asked) +
+                               " images but it holds " + std::to_string(pairs.size()) + "; using " +
+                               std::to_string(dataset.train.size()) + " for training and " +
+                               std::to_string(dataset.validation.size()) + " for validation");
   }
   if (dataset.train.empty()) {
     throw DatasetError(layout.images.string() + ": no image left for training (" + std::to_string(pairs.size()) +

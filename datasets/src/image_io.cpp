@@ -23,9 +23,7 @@ std::string lower_extension(const fs::path& file) {
   return ext;
 }
 
-[[noreturn]] void fail(const fs::path& file, const std::string& why) {
-  throw DatasetError(file.string() + ": " + why);
-}
+[[noreturn]] void fail(const fs::path& file, const std::string& why) { throw DatasetError(file.string() + ": " + why); }
 
 void require_regular_file(const fs::path& file) {
   std::error_code ec;
@@ -98,7 +96,8 @@ InputImage read_input_image(const fs::path& file) {
 cv::Mat read_mask_file(const fs::path& file) {
   const cv::Mat raw = read_or_fail(file, cv::IMREAD_UNCHANGED);
   if (raw.channels() == 1) return raw;
-  if (raw.channels() != 3 && raw.channels() != 4) fail(file, "mask has " + std::to_string(raw.channels()) + " channels");
+  if (raw.channels() != 3 && raw.channels() != 4)
+    fail(file, "mask has " + std::to_string(raw.channels()) + " channels");
   std::vector<cv::Mat> channels;
   cv::split(raw, channels);
   cv::Mat largest = cv::max(cv::max(channels[0], channels[1]), channels[2]);
@@ -109,9 +108,14 @@ cv::Mat read_target_image(const fs::path& file) {
   const cv::Mat grey = read_or_fail(file, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
   cv::Mat target;
   switch (grey.depth()) {
-    case CV_8U: grey.convertTo(target, CV_32F); break;
-    case CV_16U: grey.convertTo(target, CV_32F, 255.0 / 65535.0); break;
-    default: fail(file, "unsupported target image depth " + cv::typeToString(grey.type()));
+    case CV_8U:
+      grey.convertTo(target, CV_32F);
+      break;
+    case CV_16U:
+      grey.convertTo(target, CV_32F, 255.0 / 65535.0);
+      break;
+    default:
+      fail(file, "unsupported target image depth " + cv::typeToString(grey.type()));
   }
   return target;
 }

@@ -10,8 +10,8 @@
 namespace cgpip {
 namespace {
 
-constexpr std::array<std::string_view, kColourPlanes> kPlaneNames{
-    "grey", "red", "green", "blue", "hue", "saturation", "value"};
+constexpr std::array<std::string_view, kColourPlanes> kPlaneNames{"grey", "red",        "green", "blue",
+                                                                  "hue",  "saturation", "value"};
 
 [[noreturn]] void reject(const cv::Mat& frame, const char* why) {
   throw std::invalid_argument(std::string("unsupported frame type ") + cv::typeToString(frame.type()) + ": " + why);
@@ -41,9 +41,14 @@ cv::Mat to_8bit_frame(const cv::Mat& frame) {
   if (channels != 1 && channels != 3 && channels != 4) reject(frame, "expected 1, 3 or 4 channels");
   cv::Mat eight;
   switch (frame.depth()) {
-    case CV_8U: eight = frame; break;
-    case CV_16U: frame.convertTo(eight, CV_8U, 255.0 / 65535.0); break;
-    default: reject(frame, "expected 8 or 16 bit unsigned");
+    case CV_8U:
+      eight = frame;
+      break;
+    case CV_16U:
+      frame.convertTo(eight, CV_8U, 255.0 / 65535.0);
+      break;
+    default:
+      reject(frame, "expected 8 or 16 bit unsigned");
   }
   if (channels == 4) {
     cv::Mat bgr;

@@ -66,7 +66,8 @@ Sample load_sample(const fs::path& image, const fs::path* target, TargetKind kin
   if (input.pages.empty()) {
     sample.planes = frame_to_planes(sample.frame);
   } else {
-    for (const cv::Mat& page : input.pages) sample.planes.push_back(resized(page_to_plane(page), resize, cv::INTER_AREA));
+    for (const cv::Mat& page : input.pages)
+      sample.planes.push_back(resized(page_to_plane(page), resize, cv::INTER_AREA));
   }
   return sample;
 }

@@ -30,9 +30,7 @@ double SceneRng::uniform() { return double(next() >> 11) * 0x1.0p-53; }
 
 double SceneRng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
-int SceneRng::uniform_int(int lo, int hi) {
-  return lo + int(next() % std::uint64_t(hi - lo + 1));
-}
+int SceneRng::uniform_int(int lo, int hi) { return lo + int(next() % std::uint64_t(hi - lo + 1)); }
 
 double SceneRng::gaussian() {
   const double u1 = 1.0 - uniform();  // (0, 1], so the log is finite

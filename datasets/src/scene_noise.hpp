@@ -12,11 +12,11 @@ class SceneRng {
  public:
   explicit SceneRng(std::uint64_t seed) : state_(seed) {}
   std::uint64_t next();
-  double uniform();                         // [0, 1)
-  double uniform(double lo, double hi);     // [lo, hi)
-  int uniform_int(int lo, int hi);          // lo..hi inclusive
+  double uniform();                      // [0, 1)
+  double uniform(double lo, double hi);  // [lo, hi)
+  int uniform_int(int lo, int hi);       // lo..hi inclusive
   bool chance(double p) { return uniform() < p; }
-  double gaussian();                        // mean 0, sd 1 (Box-Muller)
+  double gaussian();  // mean 0, sd 1 (Box-Muller)
 
  private:
   std::uint64_t state_;

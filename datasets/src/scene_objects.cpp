@@ -9,7 +9,7 @@ namespace cgpip::detail {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-constexpr int kShift = 4;  // fixed-point bits for fillPoly: sub-pixel outlines keep small toys round
+constexpr int kShift = 4;       // fixed-point bits for fillPoly: sub-pixel outlines keep small toys round
 constexpr double kView = 0.32;  // vertical squash of circles on the table: the camera looks slightly down
 
 using Outline = std::vector<cv::Point2d>;
@@ -76,9 +76,10 @@ Block block_geometry(const SceneObject& o) {
 std::vector<Part> block_parts(const SceneObject& o) {
   const Block b = block_geometry(o);
   const double edge = b.side > 0 ? b.right : b.left;
-  return {{1, {{b.left, b.top}, {b.right, b.top}, {b.right, b.bottom}, {b.left, b.bottom}}},
-          {2, {{b.left, b.top}, {b.right, b.top}, {b.right + b.side, b.top - b.depth}, {b.left + b.side, b.top - b.depth}}},
-          {3, {{edge, b.bottom}, {edge, b.top}, {edge + b.side, b.top - b.depth}, {edge + b.side, b.bottom - b.depth}}}};
+  return {
+      {1, {{b.left, b.top}, {b.right, b.top}, {b.right, b.bottom}, {b.left, b.bottom}}},
+      {2, {{b.left, b.top}, {b.right, b.top}, {b.right + b.side, b.top - b.depth}, {b.left + b.side, b.top - b.depth}}},
+      {3, {{edge, b.bottom}, {edge, b.top}, {edge + b.side, b.top - b.depth}, {edge + b.side, b.bottom - b.depth}}}};
 }
 
 struct Pen {
@@ -115,10 +116,14 @@ std::vector<Part> marble_parts(const SceneObject& o) {
 
 std::vector<Part> parts_of(const SceneObject& o) {
   switch (o.shape) {
-    case Shape::cup: return cup_parts(o);
-    case Shape::block: return block_parts(o);
-    case Shape::pen: return pen_parts(o);
-    case Shape::marble: return marble_parts(o);
+    case Shape::cup:
+      return cup_parts(o);
+    case Shape::block:
+      return block_parts(o);
+    case Shape::pen:
+      return pen_parts(o);
+    case Shape::marble:
+      return marble_parts(o);
   }
   return {};
 }
@@ -207,10 +212,14 @@ cv::Vec3d shade_marble(const SceneObject& o, double px, double py, double light_
 
 cv::Vec3d shade(const SceneObject& o, int label, double px, double py, double light_x) {
   switch (o.shape) {
-    case Shape::cup: return shade_cup(o, label, px, py, light_x);
-    case Shape::block: return shade_block(o, label, py);
-    case Shape::pen: return shade_pen(o, label, px, py, light_x);
-    case Shape::marble: return shade_marble(o, px, py, light_x);
+    case Shape::cup:
+      return shade_cup(o, label, px, py, light_x);
+    case Shape::block:
+      return shade_block(o, label, py);
+    case Shape::pen:
+      return shade_pen(o, label, px, py, light_x);
+    case Shape::marble:
+      return shade_marble(o, px, py, light_x);
   }
   return o.colour;
 }
@@ -224,7 +233,8 @@ Outline shadow_outline(const SceneObject& o, double light_x) {
     }
     case Shape::block: {
       const Block b = block_geometry(o);
-      return ellipse_outline({o.x + b.side / 2 + away, b.bottom - b.depth / 2}, o.width * 0.68, b.depth * 0.75 + 2, 0, 360);
+      return ellipse_outline({o.x + b.side / 2 + away, b.bottom - b.depth / 2}, o.width * 0.68, b.depth * 0.75 + 2, 0,
+                             360);
     }
     case Shape::pen: {
       const Pen p = pen_geometry(o);

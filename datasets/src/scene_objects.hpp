@@ -14,15 +14,15 @@ enum class Shape { cup, block, pen, marble };
 // to near, so a nearer object occludes a farther one.
 struct SceneObject {
   Shape shape = Shape::block;
-  cv::Vec3d colour;      // BGR in full light
-  bool target = false;   // part of the mask
-  double x = 0;          // horizontal centre
+  cv::Vec3d colour;     // BGR in full light
+  bool target = false;  // part of the mask
+  double x = 0;         // horizontal centre
   double base_y = 0;
-  double width = 0;      // cup body and block front: width; pen: length; marble: diameter
-  double height = 0;     // cup body and block front: height; pen: thickness
-  double depth = 0;      // block: visible depth of the top face, as a fraction of its width
-  double angle = 0;      // pen: direction in radians; block: > 0 shows the right side, < 0 the left
-  int handle_side = 1;   // cup: -1 handle on the left, +1 on the right
+  double width = 0;     // cup body and block front: width; pen: length; marble: diameter
+  double height = 0;    // cup body and block front: height; pen: thickness
+  double depth = 0;     // block: visible depth of the top face, as a fraction of its width
+  double angle = 0;     // pen: direction in radians; block: > 0 shows the right side, < 0 the left
+  int handle_side = 1;  // cup: -1 handle on the left, +1 on the right
 };
 
 // The pixel rectangle the object covers (a pixel of margin included), for placement without overlaps.

@@ -48,17 +48,19 @@ Plugin Plugin::load(const fs::path& library) {
     dlerror();
     void* entry = dlsym(h, CGPIP_PLUGIN_ENTRY_SYMBOL);
     if (!entry)
-      throw PluginLoadError(where + "not a cgpip plugin: it has no " CGPIP_PLUGIN_ENTRY_SYMBOL " symbol (" + dl_error() + ")");
+      throw PluginLoadError(where + "not a cgpip plugin: it has no " CGPIP_PLUGIN_ENTRY_SYMBOL " symbol (" +
+                            dl_error() + ")");
     // A data pointer from dlsym to a function pointer: POSIX guarantees this conversion works.
     table = reinterpret_cast<cgpip_plugin_entry_fn>(entry)();
   }
   if (!table) throw PluginLoadError(where + CGPIP_PLUGIN_ENTRY_SYMBOL "() returned no plugin table");
   if (table->abi_version != CGPIP_PLUGIN_ABI_VERSION)
-    throw PluginAbiError(where + "plugin ABI version " + std::to_string(table->abi_version) + ", this cgpip loads version " +
-                          std::to_string(CGPIP_PLUGIN_ABI_VERSION) + ": rebuild it with `cgpip deploy`");
+    throw PluginAbiError(where + "plugin ABI version " + std::to_string(table->abi_version) +
+                         ", this cgpip loads version " + std::to_string(CGPIP_PLUGIN_ABI_VERSION) +
+                         ": rebuild it with `cgpip deploy`");
   if (table->struct_size < sizeof(cgpip_plugin_v1))
     throw PluginAbiError(where + "plugin table of " + std::to_string(table->struct_size) + " bytes, version " +
-                          std::to_string(CGPIP_PLUGIN_ABI_VERSION) + " has " + std::to_string(sizeof(cgpip_plugin_v1)));
+                         std::to_string(CGPIP_PLUGIN_ABI_VERSION) + " has " + std::to_string(sizeof(cgpip_plugin_v1)));
   if (!table->name || !table->name[0]) throw PluginLoadError(where + "the plugin table has no name");
   if (!table->run || !table->run_planes) throw PluginLoadError(where + "the plugin table lacks run or run_planes");
   if (table->plane_count < 1 || table->plane_count > 32)
@@ -68,10 +70,13 @@ Plugin Plugin::load(const fs::path& library) {
 
 cv::Mat Plugin::run(const cv::Mat& frame) const {
   if (!takes_frames())
-    throw PluginRunError(name() + " reads " + std::to_string(plane_count()) + " planes, not a colour frame: use run_planes");
-  if (frame.empty() || frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4))
+    throw PluginRunError(name() + " reads " + std::to_string(plane_count()) +
+                         " planes, not a colour frame: use run_planes");
+  if (frame.empty() || frame.depth() != CV_8U ||
+      (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4))
     throw PluginRunError(name() + ": expected a non-empty 8-bit frame with 1, 3 or 4 channels, got " +
-                         cv::typeToString(frame.type()) + " " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows));
+                         cv::typeToString(frame.type()) + " " + std::to_string(frame.cols) + "x" +
+                         std::to_string(frame.rows));
   cv::Mat out(frame.size(), CV_8UC1);
   char error[512] = {0};
   check_call(table_->run(frame.data, frame.cols, frame.rows, frame.channels(), frame.step, out.data, out.step, error,
@@ -82,7 +87,8 @@ cv::Mat Plugin::run(const cv::Mat& frame) const {
 
 cv::Mat Plugin::run_planes(const std::vector<cv::Mat>& planes) const {
   if (planes.size() != static_cast<std::size_t>(plane_count()))
-    throw PluginRunError(name() + ": expected " + std::to_string(plane_count()) + " planes, got " + std::to_string(planes.size()));
+    throw PluginRunError(name() + ": expected " + std::to_string(plane_count()) + " planes, got " +
+                         std::to_string(planes.size()));
   // One stride for all planes, as the ABI has it: continuous copies of any plane that differs.
   cv::Size size;
   for (const cv::Mat& p : planes)
@@ -96,8 +102,8 @@ cv::Mat Plugin::run_planes(const std::vector<cv::Mat>& planes) const {
       continue;
     }
     if (p.type() != CV_32FC1 || p.size() != size)
-      throw PluginRunError(name() + ": every plane must be CV_32FC1 of one size, got " + cv::typeToString(p.type()) + " " +
-                           std::to_string(p.cols) + "x" + std::to_string(p.rows));
+      throw PluginRunError(name() + ": every plane must be CV_32FC1 of one size, got " + cv::typeToString(p.type()) +
+                           " " + std::to_string(p.cols) + "x" + std::to_string(p.rows));
     held.push_back(p.isContinuous() ? p : p.clone());
     pointers.push_back(held.back().ptr<float>());
   }

@@ -85,7 +85,8 @@ cv::Mat Reference::run_planes(const std::vector<cv::Mat>& planes) const {
 }
 
 Reference make_reference(const Detector& detector, std::string source) {
-  if (const std::string problem = validate(detector.genome); !problem.empty()) throw ExportError(source + ": " + problem);
+  if (const std::string problem = validate(detector.genome); !problem.empty())
+    throw ExportError(source + ": " + problem);
   Reference r;
   r.source = std::move(source);
   r.detector = detector;
@@ -124,8 +125,9 @@ SampleFrame load_sample_frame(const fs::path& image) {
 }
 
 bool Verification::passed() const {
-  return problems.empty() && !frames.empty() &&
-         std::all_of(frames.begin(), frames.end(), [](const FrameCheck& f) { return f.differing == 0 && f.error.empty(); });
+  return problems.empty() && !frames.empty() && std::all_of(frames.begin(), frames.end(), [](const FrameCheck& f) {
+           return f.differing == 0 && f.error.empty();
+         });
 }
 
 std::int64_t Verification::differing() const {
@@ -150,7 +152,8 @@ std::string Verification::message() const {
       o << "\n  " << f.name << " (" << size_text(f.size) << "): " << f.error;
     } else if (f.differing > 0) {
       char pct[32];
-      std::snprintf(pct, sizeof pct, "%.2f", 100.0 * static_cast<double>(f.differing) / static_cast<double>(f.size.area()));
+      std::snprintf(pct, sizeof pct, "%.2f",
+                    100.0 * static_cast<double>(f.differing) / static_cast<double>(f.size.area()));
       o << "\n  " << f.name << " (" << size_text(f.size) << "): " << f.differing << " of " << f.size.area()
         << " pixels differ (" << pct << "%), first at x=" << f.first.x << " y=" << f.first.y << " (plugin "
         << f.plugin_value << ", interpreter " << f.reference_value << "), all within x " << f.bounds.x << ".."
@@ -173,13 +176,16 @@ Verification verify_plugin(const Plugin& plugin, const Reference& reference, con
                          std::to_string(p.input_count));
   if (plugin.binary() != reference.binary())
     v.problems.push_back(std::string("the plugin is ") + (plugin.binary() ? "a detector (mask)" : "a filter (Type A)") +
-                         ", the genome " + (reference.binary() ? "a detector (fitness mcc)" : "a filter (fitness mae)"));
+                         ", the genome " +
+                         (reference.binary() ? "a detector (fitness mcc)" : "a filter (fitness mae)"));
   if (plugin.binary() && reference.binary()) {
     if (!same_double(plugin.threshold(), p.threshold))
-      v.problems.push_back("the plugin's threshold is " + exact(plugin.threshold()) + ", the genome's " + exact(p.threshold));
+      v.problems.push_back("the plugin's threshold is " + exact(plugin.threshold()) + ", the genome's " +
+                           exact(p.threshold));
     if (plugin.inverted() != reference.detector.inverted)
-      v.problems.push_back(std::string("the plugin's threshold is ") + (plugin.inverted() ? "inverted" : "not inverted") +
-                           ", the detector's " + (reference.detector.inverted ? "inverted" : "not inverted"));
+      v.problems.push_back(std::string("the plugin's threshold is ") +
+                           (plugin.inverted() ? "inverted" : "not inverted") + ", the detector's " +
+                           (reference.detector.inverted ? "inverted" : "not inverted"));
   }
   // Nothing more can be compared when the plugin cannot even take the genome's planes.
   if (plugin.plane_count() != p.input_count) return v;
@@ -209,11 +215,12 @@ void require_passed(const Verification& v) {
 FrameTimes time_per_frame(const Plugin& plugin, const Reference& reference, const cv::Mat& frame, double seconds) {
   FrameTimes t;
   const std::vector<cv::Mat> planes = plugin.takes_frames() ? std::vector<cv::Mat>() : reference.planes_of(frame);
-  t.plugin_ms = median_ms([&] { return plugin.takes_frames() ? plugin.run(frame) : plugin.run_planes(planes); }, seconds,
-                          t.plugin_runs);
+  t.plugin_ms = median_ms([&] { return plugin.takes_frames() ? plugin.run(frame) : plugin.run_planes(planes); },
+                          seconds, t.plugin_runs);
   // Both from the same starting point: the frame for colour programs, the planes otherwise.
-  t.interpreter_ms = median_ms([&] { return plugin.takes_frames() ? reference.run(frame) : reference.run_planes(planes); },
-                               seconds, t.interpreter_runs);
+  t.interpreter_ms =
+      median_ms([&] { return plugin.takes_frames() ? reference.run(frame) : reference.run_planes(planes); }, seconds,
+                t.interpreter_runs);
   return t;
 }
 

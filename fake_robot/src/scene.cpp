@@ -109,7 +109,8 @@ double value_noise(double x, double y) {
 }
 
 Vector3d wood(double x, double y) {
-  const double grain = 0.5 + 0.5 * std::sin(kTwoPi * (x * 9 + 1.2 * value_noise(x * 6, y * 25) + 0.15 * std::sin(y * 40)));
+  const double grain =
+      0.5 + 0.5 * std::sin(kTwoPi * (x * 9 + 1.2 * value_noise(x * 6, y * 25) + 0.15 * std::sin(y * 40)));
   const double blotch = value_noise(x * 30, y * 4);
   return kWood * (0.86 + 0.14 * grain + 0.10 * (blotch - 0.5));
 }

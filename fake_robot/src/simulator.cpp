@@ -43,7 +43,9 @@ std::optional<Eigen::Vector3d> trailing_position(const Bottle& b) {
 // its own port (and loses frames, as a YARP reader that falls behind does), never the render loop.
 class Simulator::Publisher {
  public:
-  explicit Publisher(cgpip::yarp::Port& port) : port_(port) { thread_ = std::thread([this] { loop(); }); }
+  explicit Publisher(cgpip::yarp::Port& port) : port_(port) {
+    thread_ = std::thread([this] { loop(); });
+  }
   ~Publisher() { stop(); }
   void publish(cgpip::yarp::Message m) {
     {
@@ -104,8 +106,8 @@ cgpip::yarp::NameServerAddress Simulator::name_server() const {
 
 std::vector<std::string> Simulator::port_names() const {
   const std::string r = "/" + options_.robot;
-  return {r + "/cam/left",     r + "/cam/right",          r + "/head/state:o", r + "/torso/state:o",
-          "/MoBeE/world", "/MoBeE/right_arm/rpc", r + "/right_arm/grasp"};
+  return {r + "/cam/left", r + "/cam/right",       r + "/head/state:o",   r + "/torso/state:o",
+          "/MoBeE/world",  "/MoBeE/right_arm/rpc", r + "/right_arm/grasp"};
 }
 
 void Simulator::start() {
@@ -116,7 +118,8 @@ void Simulator::start() {
     if (!log_) throw std::runtime_error(options_.log.string() + ": cannot open the log for writing");
   }
   try {
-    name_server_ = std::make_unique<cgpip::yarp::NameServer>(cgpip::yarp::NameServer::Options{options_.host, options_.yarp_port, 0});
+    name_server_ = std::make_unique<cgpip::yarp::NameServer>(
+        cgpip::yarp::NameServer::Options{options_.host, options_.yarp_port, 0});
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot start the name server on " + options_.host + ":" +
                              std::to_string(options_.yarp_port) + ": " + e.what());
@@ -223,7 +226,9 @@ void Simulator::tick(double t, std::int32_t seq) {
     std::optional<Scene::View> view_right;
     std::thread right_thread;
     if (right)
-      right_thread = std::thread([&] { view_right = scene_.render(object, pose, localise::Eye::right, options_.seed * 1000003 + seq * 2 + 1); });
+      right_thread = std::thread([&] {
+        view_right = scene_.render(object, pose, localise::Eye::right, options_.seed * 1000003 + seq * 2 + 1);
+      });
     if (left) {
       const Scene::View view = scene_.render(object, pose, localise::Eye::left, options_.seed * 1000003 + seq * 2);
       publishers_[0]->publish(cgpip::yarp::image_message(view.image, envelope));

@@ -58,23 +58,23 @@ Bottle World::handle(const Bottle& c) {
   if (c.empty()) return reply;  // MoBeE ignores empty commands (it replies nothing)
   const std::string cmd = word(c[0]);
   if (cmd == "help") {
-    return many({"\nMoBeE world interface, arguments within brackets: \n", "ls: list objects",
-                 "mk sph [radius] [xpos] [ypos] [zpos]: create sphere",
-                 "mk cyl [radius] [height] [xpos] [ypos] [zpos]: create sphere",
-                 "mk box [xsize] [ysize] [zsize] [xpos] [ypos] [zpos]: create sphere",
-                 "set [objectname] [xpos] [ypos] [zpos]: set object location (m)",
-                 "def [objectname] [targ/obs]: set object class to target or obstacle",
-                 "get [objectname]: return object state",
-                 "rot [objectname] [xrot] [yrot] [zrot]: set object rotation (degrees)",
-                 "rot [objectname] [1*9 rotation matrix]: set object rotation cosine matrix",
-                 "rm [objectname]: remove object (persistent objects cannot be removed)",
-                 "clr: remove all but persistent objects from the world, and reset object counters",
-                 "grab [objectname] [robotname] [markername]: attach object to robot marker",
-                 "grab [objectname] [robotname]: detach object from robot", "\niCub simulator synchronization commands:",
-                 "sim [objectname] [xpos] [ypos] [zpos] [xrot] [yrot] [zrot]: set rototranslation as returned in iCubSim "
-                 "coordinates",
-                 "srun [period]: run iCubSim synchronization thread", "sstp: stop iCubSim synchronization thread",
-                 "sync: do one iCubSim synchronization step"});
+    return many(
+        {"\nMoBeE world interface, arguments within brackets: \n", "ls: list objects",
+         "mk sph [radius] [xpos] [ypos] [zpos]: create sphere",
+         "mk cyl [radius] [height] [xpos] [ypos] [zpos]: create sphere",
+         "mk box [xsize] [ysize] [zsize] [xpos] [ypos] [zpos]: create sphere",
+         "set [objectname] [xpos] [ypos] [zpos]: set object location (m)",
+         "def [objectname] [targ/obs]: set object class to target or obstacle", "get [objectname]: return object state",
+         "rot [objectname] [xrot] [yrot] [zrot]: set object rotation (degrees)",
+         "rot [objectname] [1*9 rotation matrix]: set object rotation cosine matrix",
+         "rm [objectname]: remove object (persistent objects cannot be removed)",
+         "clr: remove all but persistent objects from the world, and reset object counters",
+         "grab [objectname] [robotname] [markername]: attach object to robot marker",
+         "grab [objectname] [robotname]: detach object from robot", "\niCub simulator synchronization commands:",
+         "sim [objectname] [xpos] [ypos] [zpos] [xrot] [yrot] [zrot]: set rototranslation as returned in iCubSim "
+         "coordinates",
+         "srun [period]: run iCubSim synchronization thread", "sstp: stop iCubSim synchronization thread",
+         "sync: do one iCubSim synchronization step"});
   }
   std::size_t n = 1;
   if (cmd == "ls") {
@@ -254,11 +254,12 @@ Bottle Grasper::handle(const Bottle& c) {
   } else if (cmd == "get") {
     // No trajectory: an empty list of poses.
   } else if (cmd == "help") {
-    reply = many({"Grasp Controller: \n", "pre [duration]: perform pregrasp for DURATION seconds.\n",
-                  "cls [speed] [duration] [maxpid]: close with SPEED (angles per \n    second) for DURATION seconds, with "
-                  "proportion MAXPID (0 - 1)\n    squeezing force.\n",
-                  "opn [speed] [duration] [maxpid]: open with SPEED (angles per \n    second) for DURATION seconds, with "
-                  "proportion MAXPID (0 - 1)\n    opening force.\n"});
+    reply =
+        many({"Grasp Controller: \n", "pre [duration]: perform pregrasp for DURATION seconds.\n",
+              "cls [speed] [duration] [maxpid]: close with SPEED (angles per \n    second) for DURATION seconds, with "
+              "proportion MAXPID (0 - 1)\n    squeezing force.\n",
+              "opn [speed] [duration] [maxpid]: open with SPEED (angles per \n    second) for DURATION seconds, with "
+              "proportion MAXPID (0 - 1)\n    opening force.\n"});
   } else {
     reply.add("Unknown Command. Type help for more information.");
   }

@@ -30,7 +30,8 @@ class Rng {
 
 localise::Pose random_pose(Rng& rng) {
   std::array<double, 9> v{};
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = rng.uniform(localise::kJointLimits[i].min, localise::kJointLimits[i].max);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = rng.uniform(localise::kJointLimits[i].min, localise::kJointLimits[i].max);
   return localise::pose_from_vector(v);
 }
 
@@ -49,7 +50,8 @@ std::string frame_stem(std::size_t i, std::size_t total) {
 
 }  // namespace
 
-std::optional<LocalisationSample> make_sample(const Scene& scene, const Vector3d& position, const localise::Pose& pose) {
+std::optional<LocalisationSample> make_sample(const Scene& scene, const Vector3d& position,
+                                              const localise::Pose& pose) {
   LocalisationSample s;
   s.pose = pose;
   s.position = position;
@@ -96,7 +98,8 @@ std::vector<LocalisationSample> make_samples(const Scene& scene, const SampleOpt
       // A ball low enough to touch a prop would sit inside it.
       if (z < z0 + 0.08 + r && collides_with_props(x, y, r)) continue;
       // Operating: the head as it moves at some instant, its eyes on the ball wherever it is.
-      const localise::Pose pose = operating ? scene.tracking_pose(rng.uniform(0, o.time_span), {x, y, z}) : random_pose(rng);
+      const localise::Pose pose =
+          operating ? scene.tracking_pose(rng.uniform(0, o.time_span), {x, y, z}) : random_pose(rng);
       s = make_sample(scene, {x, y, z}, pose);
     }
     out.push_back(*s);
@@ -132,7 +135,8 @@ std::size_t write_dataset(const Scene& scene, const fs::path& dir, const Dataset
   for (std::size_t i = 0; i < total; ++i) {
     Scene::View view;
     for (int tries = 0;; ++tries) {
-      if (tries > 1000) throw std::runtime_error("cannot place the ball in view for dataset frame " + std::to_string(i));
+      if (tries > 1000)
+        throw std::runtime_error("cannot place the ball in view for dataset frame " + std::to_string(i));
       const double x = so.path_centre_x + rng.uniform(-0.12, 0.12), y = so.path_centre_y + rng.uniform(-0.22, 0.22);
       if (collides_with_props(x, y, so.ball_radius)) continue;
       const Vector3d ball(x, y, so.table_z + so.ball_radius);

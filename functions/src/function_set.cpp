@@ -16,8 +16,8 @@ namespace cgpip {
 namespace {
 
 // An adapter from (in0, in1, NodeParams) to one ops call: `a` is in0, `b` in1, `p` the genes.
-#define CGPIP_IMPL(expr)                                                                          \
-  +[]([[maybe_unused]] const cv::Mat& a, [[maybe_unused]] const cv::Mat& b,                        \
+#define CGPIP_IMPL(expr)                                                    \
+  +[]([[maybe_unused]] const cv::Mat& a, [[maybe_unused]] const cv::Mat& b, \
       [[maybe_unused]] const NodeParams& p) -> cv::Mat { return (expr); }
 
 // Canonical genes (FunctionInfo::canonical): one representative of each class of genes that the
@@ -61,6 +61,8 @@ NodeParams canonical_gabor_down(const NodeParams& p) { return canonical_rescale(
 constexpr std::uint8_t kGeneP1P2 = kGeneP1 | kGeneP2;
 constexpr std::uint8_t kGeneOF = kGeneOrientation | kGeneFrequency;
 
+// The table keeps one function to a line or two, in appendix A's order, so a reader can scan it.
+// clang-format off
 constexpr FunctionInfo kTable[] = {
     // ---- flow and inputs: resolved away by decoding, no image work ----
     {.name = "NOP", .arity = 1, .is_nop = true, .call = "{0}",
@@ -196,6 +198,7 @@ constexpr FunctionInfo kTable[] = {
     {.name = "canny", .arity = 1, .impl = CGPIP_IMPL(ops::canny(a)), .call = "cgpip::ops::canny({0})",
      .doc = "Canny edges (50/150, aperture 3) of the 8-bit saturated input: 0 or 255."},
 };
+// clang-format on
 
 #undef CGPIP_IMPL
 

@@ -66,8 +66,7 @@ std::string validate(const Genome& g) {
     if (p.frequency < 0 || p.frequency > GeneRanges::kFrequencyMax)
       return out_of_range(at + "frequency", p.frequency, 0, GeneRanges::kFrequencyMax);
     if (std::abs(p.orientation) > GeneRanges::kOrientationMax)
-      return out_of_range(at + "orientation", p.orientation, -GeneRanges::kOrientationMax,
-                          GeneRanges::kOrientationMax);
+      return out_of_range(at + "orientation", p.orientation, -GeneRanges::kOrientationMax, GeneRanges::kOrientationMax);
   }
   return {};
 }

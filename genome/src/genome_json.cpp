@@ -73,7 +73,9 @@ std::string shown(const json& v) {
 
 std::string bounded(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 40) + "..."; }
 
-std::string path_of(const std::string& field, const std::string& key) { return field.empty() ? key : field + "." + key; }
+std::string path_of(const std::string& field, const std::string& key) {
+  return field.empty() ? key : field + "." + key;
+}
 
 const json& member(const json& object, const std::string& key, const std::string& field) {
   if (!object.is_object()) fail(field.empty() ? "(top level)" : field, "expected an object, got " + shown(object));
@@ -167,7 +169,9 @@ void read_detector_fields(const json& j, Detector& d) {
     fail("detector.inverted", "true, but a mae detector (a filter) has no threshold to invert");
   const json& endpoint = member(fields, "endpoint", "detector");
   const auto e = endpoint.is_string() ? parse_endpoint(endpoint.get<std::string>()) : std::nullopt;
-  if (!e) fail("detector.endpoint", "expected \"" + std::string(to_string(Endpoint::genome_threshold)) + "\", got " + shown(endpoint));
+  if (!e)
+    fail("detector.endpoint",
+         "expected \"" + std::string(to_string(Endpoint::genome_threshold)) + "\", got " + shown(endpoint));
   d.endpoint = *e;
   for (const auto& [key, value] : fields.items())
     if (key != "fitness_type" && key != "inverted" && key != "endpoint")

@@ -19,9 +19,15 @@ namespace {
 void mutate_gene(Node& n, int gene, int graph_length, int function_count, Rng& rng) {
   NodeParams& p = n.params;
   switch (gene) {
-    case 0: n.function = rng.uniform_int(0, function_count - 1); break;
-    case 1: n.connections[0] = rng.uniform_int(1, graph_length); break;
-    case 2: n.connections[1] = rng.uniform_int(1, graph_length); break;
+    case 0:
+      n.function = rng.uniform_int(0, function_count - 1);
+      break;
+    case 1:
+      n.connections[0] = rng.uniform_int(1, graph_length);
+      break;
+    case 2:
+      n.connections[1] = rng.uniform_int(1, graph_length);
+      break;
     case 3:
       // Half of the time a fresh value, half of the time a relative nudge of up to ±10%.
       if (rng.chance(0.5))
@@ -29,10 +35,18 @@ void mutate_gene(Node& n, int gene, int graph_length, int function_count, Rng& r
       else
         p.p0 = std::clamp(p.p0 * (1.0 + rng.uniform_real(-0.1, 0.1)), -GeneRanges::kP0Max, GeneRanges::kP0Max);
       break;
-    case 4: p.p1 = rng.uniform_int(-GeneRanges::kP12Max, GeneRanges::kP12Max); break;
-    case 5: p.p2 = rng.uniform_int(-GeneRanges::kP12Max, GeneRanges::kP12Max); break;
-    case 6: p.frequency = rng.uniform_int(0, GeneRanges::kFrequencyMax); break;
-    default: p.orientation = rng.uniform_int(-GeneRanges::kOrientationMax, GeneRanges::kOrientationMax); break;
+    case 4:
+      p.p1 = rng.uniform_int(-GeneRanges::kP12Max, GeneRanges::kP12Max);
+      break;
+    case 5:
+      p.p2 = rng.uniform_int(-GeneRanges::kP12Max, GeneRanges::kP12Max);
+      break;
+    case 6:
+      p.frequency = rng.uniform_int(0, GeneRanges::kFrequencyMax);
+      break;
+    default:
+      p.orientation = rng.uniform_int(-GeneRanges::kOrientationMax, GeneRanges::kOrientationMax);
+      break;
   }
 }
 

@@ -97,7 +97,8 @@ Phenotype decode(const Genome& genome) {
         pointer = wrap(pointer + static_cast<long long>(n.params.p0), genome.input_count);
         out = Operand::plane(pointer);
         continue;
-      case InputMove::none: break;
+      case InputMove::none:
+        break;
     }
     if (f.is_nop) {
       out = inputs[0];

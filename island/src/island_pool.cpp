@@ -25,7 +25,9 @@ struct IslandTotals {
 // `stop_flag` is the caller's flag, `abort` another island's failure; either ends this island.
 void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, const std::atomic<bool>& stop_flag,
                  const std::atomic<bool>& abort, IslandTotals& totals) {
-  const auto stopping = [&] { return stop_flag.load(std::memory_order_relaxed) || abort.load(std::memory_order_relaxed); };
+  const auto stopping = [&] {
+    return stop_flag.load(std::memory_order_relaxed) || abort.load(std::memory_order_relaxed);
+  };
   const std::string id = settings.id_prefix + std::to_string(k);
   auto last_report = Clock::now() - kReportEvery;
   auto report = [&](std::int64_t job, std::uint64_t evaluations, double fitness) {
@@ -57,8 +59,11 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     });
     if (settings.log)
       settings.log(id + ": left job " + std::to_string(brief->id) + " after " + std::to_string(run.generations) +
-                   " generations, " + std::to_string(run.evaluations) + " evaluations, fitness " + std::to_string(run.fitness) +
-                   (moved ? " (moved)" : stopping() ? " (stopping)" : " (job ended)"));
+                   " generations, " + std::to_string(run.evaluations) + " evaluations, fitness " +
+                   std::to_string(run.fitness) +
+                   (moved        ? " (moved)"
+                    : stopping() ? " (stopping)"
+                                 : " (job ended)"));
     totals.runs.push_back(run);
     add_counters(totals.stats, evaluator.stats());
     totals.peak_cache_bytes = std::max(totals.peak_cache_bytes, evaluator.cache().peak_bytes());

@@ -87,8 +87,10 @@ Calibration calibration_from_json(const std::string& text, const std::string& so
   const auto& in = group_field(j, "intrinsics", source);
   const double w = number_field(in, "intrinsics", "width", source, true);
   const double h = number_field(in, "intrinsics", "height", source, true);
-  if (w != std::floor(w) || w > 16384) throw CalibrationError(source + ": intrinsics.width: must be a whole number of pixels");
-  if (h != std::floor(h) || h > 16384) throw CalibrationError(source + ": intrinsics.height: must be a whole number of pixels");
+  if (w != std::floor(w) || w > 16384)
+    throw CalibrationError(source + ": intrinsics.width: must be a whole number of pixels");
+  if (h != std::floor(h) || h > 16384)
+    throw CalibrationError(source + ": intrinsics.height: must be a whole number of pixels");
   c.intrinsics.width = static_cast<int>(w);
   c.intrinsics.height = static_cast<int>(h);
   c.intrinsics.fx = number_field(in, "intrinsics", "fx", source, true);
@@ -142,9 +144,9 @@ Eigen::Isometry3d HeadModel::eyes_pose(const Pose& p) const {
 Eigen::Isometry3d HeadModel::camera_pose(const Pose& p, Eye eye) const {
   const double half = calibration_.geometry.baseline / 2;
   const double version = p.head[4], vergence = p.head[5];
-  const Eigen::Isometry3d eye_frame =
-      eye == Eye::left ? transform(Eigen::Vector3d(0, half, 0), rz(version - vergence / 2))
-                       : transform(Eigen::Vector3d(0, -half, 0), rz(version + vergence / 2));
+  const Eigen::Isometry3d eye_frame = eye == Eye::left
+                                          ? transform(Eigen::Vector3d(0, half, 0), rz(version - vergence / 2))
+                                          : transform(Eigen::Vector3d(0, -half, 0), rz(version + vergence / 2));
   return eyes_pose(p) * eye_frame * transform(Eigen::Vector3d::Zero(), optical_from_eye());
 }
 
@@ -169,8 +171,8 @@ Ray HeadModel::ray(const Eigen::Vector2d& px, const Pose& p, Eye eye) const {
   return {cam.translation(), (cam.linear() * d).normalized()};
 }
 
-std::optional<Triangulation> HeadModel::triangulate(const Eigen::Vector2d& pixel_left, const Eigen::Vector2d& pixel_right,
-                                                    const Pose& p) const {
+std::optional<Triangulation> HeadModel::triangulate(const Eigen::Vector2d& pixel_left,
+                                                    const Eigen::Vector2d& pixel_right, const Pose& p) const {
   const Ray l = ray(pixel_left, p, Eye::left), r = ray(pixel_right, p, Eye::right);
   // Closest points o_l + s d_l and o_r + t d_r: the normal equations of min |o_l + s d_l - o_r - t d_r|^2.
   const Eigen::Vector3d w = l.origin - r.origin;

@@ -27,8 +27,8 @@ std::string fmt(double x) {
 
 void check_limits(const Limits& l, const std::string& name) {
   if (!std::isfinite(l.min) || !std::isfinite(l.max) || !(l.min < l.max))
-    throw std::invalid_argument("localiser: limits of " + name + " must be finite with min < max (got " +
-                                fmt(l.min) + ".." + fmt(l.max) + ")");
+    throw std::invalid_argument("localiser: limits of " + name + " must be finite with min < max (got " + fmt(l.min) +
+                                ".." + fmt(l.max) + ")");
 }
 
 // Each axis's net gets its own seed, so training one axis alone, or in another order, gives the same net.
@@ -41,10 +41,19 @@ std::uint64_t axis_seed(std::uint64_t seed, int axis) {
 std::array<Limits, input_count> default_input_limits(int image_width, int image_height) {
   if (image_width < 1 || image_height < 1) throw std::invalid_argument("localiser: image size must be positive");
   const double w = image_width, h = image_height;
-  return {{{0, w}, {0, h}, {0, w}, {0, h},         // xL yL xR yR
-           {-25, 25}, {-25, 25}, {-10, 10},        // neck 0-2
-           {-20, 20}, {-15, 15}, {0, 5},           // eyes 0-2
-           {-20, 20}, {-20, 20}, {0, 50}}};        // torso 0-2
+  return {{{0, w},
+           {0, h},
+           {0, w},
+           {0, h},  // xL yL xR yR
+           {-25, 25},
+           {-25, 25},
+           {-10, 10},  // neck 0-2
+           {-20, 20},
+           {-15, 15},
+           {0, 5},  // eyes 0-2
+           {-20, 20},
+           {-20, 20},
+           {0, 50}}};  // torso 0-2
 }
 
 std::array<Limits, 3> default_output_limits() { return {{{0.1, 0.6}, {-0.7, 0.3}, {-1.2, -0.2}}}; }
@@ -183,8 +192,8 @@ Localiser Localiser::train(const std::vector<Sample>& samples, const LocaliserSe
     if (hi > l.max) l.max = hi + margin;
     if (!(l == before))
       report.warnings.push_back(std::string(axis_names[a]) + ": training positions span " + fmt(lo) + ".." + fmt(hi) +
-                                " m, outside the limits " + fmt(before.min) + ".." + fmt(before.max) +
-                                "; widened to " + fmt(l.min) + ".." + fmt(l.max));
+                                " m, outside the limits " + fmt(before.min) + ".." + fmt(before.max) + "; widened to " +
+                                fmt(l.min) + ".." + fmt(l.max));
   }
 
   Eigen::MatrixXd x_train(input_count, static_cast<Eigen::Index>(train_set.size()));
@@ -244,13 +253,11 @@ Localiser Localiser::train(const std::vector<Sample>& samples, const LocaliserSe
                          {"max_epochs", settings.mlp.max_epochs},
                          {"warnings", report.warnings}};
   for (int a = 0; a < 3; ++a) {
-    info["axes"][axis_names[a]] = {{"epochs", report.training[a].epochs},
-                                   {"best_epoch", report.training[a].best_epoch},
-                                   {"converged", report.training[a].converged},
-                                   {"train_mae_mm", report.train.axes[a].mae_mm},
-                                   {"test_mae_mm", report.test.axes[a].mae_mm},
-                                   {"test_rms_mm", report.test.axes[a].rms_mm},
-                                   {"test_max_mm", report.test.axes[a].max_mm}};
+    info["axes"][axis_names[a]] = {
+        {"epochs", report.training[a].epochs},       {"best_epoch", report.training[a].best_epoch},
+        {"converged", report.training[a].converged}, {"train_mae_mm", report.train.axes[a].mae_mm},
+        {"test_mae_mm", report.test.axes[a].mae_mm}, {"test_rms_mm", report.test.axes[a].rms_mm},
+        {"test_max_mm", report.test.axes[a].max_mm}};
   }
   info["test_mean_euclidean_mm"] = report.test.mean_euclidean_mm;
   model.training_info_ = std::move(info);

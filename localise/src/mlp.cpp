@@ -109,8 +109,8 @@ MlpTrainReport Mlp::train(const Eigen::MatrixXd& inputs, const Eigen::VectorXd& 
   if (inputs.cols() != targets.size() || inputs.cols() == 0)
     throw std::invalid_argument("mlp: needs one target per sample and at least one sample");
   if (!inputs.allFinite() || !targets.allFinite()) throw std::invalid_argument("mlp: samples must be finite");
-  if (!(s.learning_rate > 0) || !(s.momentum >= 0 && s.momentum < 1) || s.max_epochs < 1 ||
-      s.convergence_window < 0 || !(s.convergence_tolerance >= 0))
+  if (!(s.learning_rate > 0) || !(s.momentum >= 0 && s.momentum < 1) || s.max_epochs < 1 || s.convergence_window < 0 ||
+      !(s.convergence_tolerance >= 0))
     throw std::invalid_argument("mlp: learning rate > 0, momentum in [0, 1), max_epochs >= 1 required");
 
   const Eigen::Index n = inputs.cols();
@@ -219,8 +219,8 @@ Mlp mlp_from_json(const nlohmann::json& j) {
   const nlohmann::json& bo = field("b_out");
   if (!bo.is_number() || !std::isfinite(bo.get<double>())) throw std::runtime_error("mlp: 'b_out' is not a number");
   Mlp net;
-  net.set_weights(std::move(w), numbers(field("b_hidden"), hidden, "b_hidden"), numbers(field("w_out"), hidden, "w_out"),
-                  bo.get<double>());
+  net.set_weights(std::move(w), numbers(field("b_hidden"), hidden, "b_hidden"),
+                  numbers(field("w_out"), hidden, "w_out"), bo.get<double>());
   return net;
 }
 

@@ -79,9 +79,9 @@ std::vector<Sample> parse_samples(std::istream& in, const std::string& name) {
       if (fields.size() != sample_columns.size()) throw column_count_error(name, line_no, fields.size(), "header");
       for (std::size_t c = 0; c < fields.size(); ++c)
         if (fields[c] != sample_columns[c])
-          throw SampleFileError(name, line_no, c + 1,
-                                "header column is '" + shown(fields[c]) + "', expected '" +
-                                    std::string(sample_columns[c]) + "'");
+          throw SampleFileError(
+              name, line_no, c + 1,
+              "header column is '" + shown(fields[c]) + "', expected '" + std::string(sample_columns[c]) + "'");
       have_header = true;
       continue;
     }

@@ -101,8 +101,10 @@ bool ChildProcess::poll() {
   if (pid_ <= 0) return false;
   int raw = 0;
   const pid_t r = ::waitpid(pid_, &raw, WNOHANG);
-  if (r == pid_) status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : WIFSIGNALED(raw) ? -WTERMSIG(raw) : -1;
-  else if (r < 0) status_ = -1;
+  if (r == pid_)
+    status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : WIFSIGNALED(raw) ? -WTERMSIG(raw) : -1;
+  else if (r < 0)
+    status_ = -1;
   return status_.has_value();
 }
 

@@ -33,7 +33,10 @@ class Bridge::Reader {
  public:
   using Handler = std::function<void(const cgpip::yarp::Message&)>;
   Reader(Bridge& bridge, std::string port, std::string reader_name, Handler on_message)
-      : bridge_(bridge), port_(std::move(port)), reader_name_(std::move(reader_name)), on_message_(std::move(on_message)) {
+      : bridge_(bridge),
+        port_(std::move(port)),
+        reader_name_(std::move(reader_name)),
+        on_message_(std::move(on_message)) {
     thread_ = std::thread([this] { loop(); });
   }
   ~Reader() {
@@ -50,8 +53,9 @@ class Bridge::Reader {
     while (!stop_) {
       std::optional<cgpip::yarp::StreamReader> reader;
       try {
-        reader = cgpip::yarp::StreamReader::open(bridge_.names_, port_, reader_name_,
-                                          {cgpip::yarp::Carrier::fast_tcp, cgpip::yarp::YarpVersion::v3, cgpip::yarp::Millis(2000)});
+        reader = cgpip::yarp::StreamReader::open(
+            bridge_.names_, port_, reader_name_,
+            {cgpip::yarp::Carrier::fast_tcp, cgpip::yarp::YarpVersion::v3, cgpip::yarp::Millis(2000)});
       } catch (const std::exception& e) {
         if (!warned) bridge_.log("cannot connect to " + port_ + ": " + reason(e) + "; retrying");
         warned = true;
@@ -131,18 +135,23 @@ Bridge::Bridge(BridgeOptions options)
   cgpip::yarp::Port::Options po;
   po.host = options_.host;
   control_ = std::make_unique<cgpip::yarp::Port>("/cgpip/bridge/rpc", &names_, po);
-  control_->set_replier([this](const cgpip::yarp::Bottle& request, const cgpip::yarp::Received&) { return control(request); });
+  control_->set_replier(
+      [this](const cgpip::yarp::Bottle& request, const cgpip::yarp::Received&) { return control(request); });
 
   const std::string r = "/" + options_.robot;
-  readers_.push_back(std::make_unique<Reader>(*this, options_.left_port, "cgpip_bridge_left",
-                                              [this, p = options_.left_port](const cgpip::yarp::Message& m) { on_camera(true, m, p); }));
-  readers_.push_back(std::make_unique<Reader>(*this, options_.right_port, "cgpip_bridge_right",
-                                              [this, p = options_.right_port](const cgpip::yarp::Message& m) { on_camera(false, m, p); }));
+  readers_.push_back(std::make_unique<Reader>(
+      *this, options_.left_port, "cgpip_bridge_left",
+      [this, p = options_.left_port](const cgpip::yarp::Message& m) { on_camera(true, m, p); }));
+  readers_.push_back(std::make_unique<Reader>(
+      *this, options_.right_port, "cgpip_bridge_right",
+      [this, p = options_.right_port](const cgpip::yarp::Message& m) { on_camera(false, m, p); }));
   if (estimator_) {
-    readers_.push_back(std::make_unique<Reader>(*this, r + "/head/state:o", "cgpip_bridge_head",
-                                                [this, p = r + "/head/state:o"](const cgpip::yarp::Message& m) { on_state(true, m, p); }));
-    readers_.push_back(std::make_unique<Reader>(*this, r + "/torso/state:o", "cgpip_bridge_torso",
-                                                [this, p = r + "/torso/state:o"](const cgpip::yarp::Message& m) { on_state(false, m, p); }));
+    readers_.push_back(std::make_unique<Reader>(
+        *this, r + "/head/state:o", "cgpip_bridge_head",
+        [this, p = r + "/head/state:o"](const cgpip::yarp::Message& m) { on_state(true, m, p); }));
+    readers_.push_back(std::make_unique<Reader>(
+        *this, r + "/torso/state:o", "cgpip_bridge_torso",
+        [this, p = r + "/torso/state:o"](const cgpip::yarp::Message& m) { on_state(false, m, p); }));
   }
 }
 
@@ -267,8 +276,8 @@ void Bridge::process(const StereoPair& pair) {
       }
     }
     if (pose && !bl.empty() && !br.empty()) {
-      const auto p = estimator_->locate({bl[0].centroid.x, bl[0].centroid.y}, {br[0].centroid.x, br[0].centroid.y},
-                                        *pose);
+      const auto p =
+          estimator_->locate({bl[0].centroid.x, bl[0].centroid.y}, {br[0].centroid.x, br[0].centroid.y}, *pose);
       if (p && p->allFinite()) {
         ++stats_.localised;
         world_.observe(name, *p, t);

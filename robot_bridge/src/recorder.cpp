@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <stdexcept>
 
-
 namespace cgpip::robot_bridge {
 
-Recorder::Recorder(std::filesystem::path dir, double min_interval) : dir_(std::move(dir)), min_interval_(min_interval) {}
+Recorder::Recorder(std::filesystem::path dir, double min_interval)
+    : dir_(std::move(dir)), min_interval_(min_interval) {}
 
 bool Recorder::record(const std::string& folder, const std::string& eye, const cv::Mat& frame, const cv::Mat& mask,
                       double now) {
@@ -17,7 +17,10 @@ bool Recorder::record(const std::string& folder, const std::string& eye, const c
   auto writer = writers_.find(root.string());
   if (writer == writers_.end()) {
     // No validation folder and no owned prefix: a session adds to what earlier sessions recorded.
-    writer = writers_.emplace(root.string(), DatasetWriter(root, {.kind = TargetKind::mask, .validation = false, .owned_prefix = ""})).first;
+    writer = writers_
+                 .emplace(root.string(),
+                          DatasetWriter(root, {.kind = TargetKind::mask, .validation = false, .owned_prefix = ""}))
+                 .first;
   }
   // Names sort in time order and never collide across runs of one session (the counter restarts, the time
   // does not).

@@ -107,10 +107,9 @@ void Cluster::start_job_locked(std::int64_t id, const std::string& name, const J
   auto data = std::make_shared<const Dataset>(std::move(dataset));
   job->training = std::shared_ptr<const std::vector<Sample>>(data, &data->train);
   job->dataset = data;
-  job->coordinator =
-      std::make_unique<JobCoordinator>(data->train, data->validation, settings.fitness, settings.stop);
-  job->coordinator->resume(resume_best ? std::optional<Genome>(resume_best->genome) : std::nullopt, progress.evaluations,
-                           progress.seconds, progress.rejected_claims);
+  job->coordinator = std::make_unique<JobCoordinator>(data->train, data->validation, settings.fitness, settings.stop);
+  job->coordinator->resume(resume_best ? std::optional<Genome>(resume_best->genome) : std::nullopt,
+                           progress.evaluations, progress.seconds, progress.rejected_claims);
   // Every accepted best is stored before the island hears of it, so a killed server loses none.
   JobCoordinator* coordinator = job->coordinator.get();
   coordinator->on_sync([this, id, coordinator](const SyncRecord& record) {
@@ -135,8 +134,9 @@ std::int64_t Cluster::submit(const std::string& name, const JobSettings& setting
     seed = store_.best(*seed_from);
     if (!seed) throw ClusterError("job " + std::to_string(*seed_from) + " has no best individual to start from");
     if (seed->genome.input_count != static_cast<int>(dataset.train.front().planes.size()))
-      throw ClusterError("job " + std::to_string(*seed_from) + "'s best reads " + std::to_string(seed->genome.input_count) +
-                         " planes, these images have " + std::to_string(dataset.train.front().planes.size()));
+      throw ClusterError("job " + std::to_string(*seed_from) + "'s best reads " +
+                         std::to_string(seed->genome.input_count) + " planes, these images have " +
+                         std::to_string(dataset.train.front().planes.size()));
   }
   const std::int64_t id = store_.create_job(name, to_json(settings), dataset);
   start_job_locked(id, name, settings, dataset, seed, JobProgress{});
@@ -145,8 +145,8 @@ std::int64_t Cluster::submit(const std::string& name, const JobSettings& setting
     const JobSnapshot s = jobs_.at(id)->coordinator->snapshot();
     if (s.has_best) store_.record_best(id, {s.best, s.training.fitness, 0, 0});
   }
-  log("job " + std::to_string(id) + " (" + name + ") submitted: " + std::to_string(dataset.train.size()) + " training, " +
-      std::to_string(dataset.validation.size()) + " validation images" +
+  log("job " + std::to_string(id) + " (" + name + ") submitted: " + std::to_string(dataset.train.size()) +
+      " training, " + std::to_string(dataset.validation.size()) + " validation images" +
       (seed_from ? ", seeded from job " + std::to_string(*seed_from) : std::string()));
   return id;
 }
@@ -201,7 +201,8 @@ void Cluster::tick() {
   bool lost = false;
   for (auto it = islands_.begin(); it != islands_.end();) {
     if (now - it->second.last_seen > timeout) {
-      log("island " + it->first + " silent for " + std::to_string(options_.island_timeout_seconds) + " s: taken for dead");
+      log("island " + it->first + " silent for " + std::to_string(options_.island_timeout_seconds) +
+          " s: taken for dead");
       it = islands_.erase(it);
       lost = true;
     } else {

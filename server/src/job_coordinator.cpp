@@ -16,8 +16,8 @@ constexpr std::size_t kVerifierCacheBytes = std::size_t{64} << 20;
 
 }  // namespace
 
-JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation,
-                               FitnessType type, StopCriteria stop)
+JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation, FitnessType type,
+                               StopCriteria stop)
     : training_(training),
       validation_(validation),
       type_(type),
@@ -59,7 +59,8 @@ void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, 
 std::optional<std::string> JobCoordinator::stop_reason_locked() const {
   if (cancelled_) return cancelled_;
   if (state_.has_best && state_.training.fitness <= stop_.target_fitness) return std::string("target fitness reached");
-  if (stop_.max_evaluations && state_.evaluations >= stop_.max_evaluations) return std::string("evaluation budget spent");
+  if (stop_.max_evaluations && state_.evaluations >= stop_.max_evaluations)
+    return std::string("evaluation budget spent");
   if (stop_.time_limit_seconds > 0 && elapsed() >= stop_.time_limit_seconds) return std::string("time limit reached");
   return std::nullopt;
 }
@@ -77,8 +78,8 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
       const Evaluation truth = verifier_.evaluate(program);
       if (truth.fitness > request.fitness + kClaimTolerance) {
         ++state_.rejected_claims;
-        std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed "
-                  << request.fitness << ", measured " << truth.fitness << "\n";
+        std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed " << request.fitness
+                  << ", measured " << truth.fitness << "\n";
       } else if (!state_.has_best || truth.fitness < state_.training.fitness) {
         adopt_locked(request.best, program, truth);
         state_.evaluations_at_best = state_.evaluations;

@@ -42,7 +42,8 @@ double real_field(const nlohmann::json& j, const char* field, double fallback, d
   const auto& v = j.at(field);
   if (!v.is_number()) bad(field, "expected a number, got " + v.dump());
   const double d = v.get<double>();
-  if (!std::isfinite(d) || d < low || d > high) bad(field, v.dump() + " is outside " + std::to_string(low) + ".." + std::to_string(high));
+  if (!std::isfinite(d) || d < low || d > high)
+    bad(field, v.dump() + " is outside " + std::to_string(low) + ".." + std::to_string(high));
   return d;
 }
 

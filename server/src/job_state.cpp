@@ -6,17 +6,23 @@ namespace cgpip {
 
 namespace {
 
-constexpr JobState kAll[] = {JobState::queued, JobState::running, JobState::done, JobState::cancelled, JobState::failed};
+constexpr JobState kAll[] = {JobState::queued, JobState::running, JobState::done, JobState::cancelled,
+                             JobState::failed};
 
 }  // namespace
 
 std::string_view to_string(JobState state) {
   switch (state) {
-    case JobState::queued: return "queued";
-    case JobState::running: return "running";
-    case JobState::done: return "done";
-    case JobState::cancelled: return "cancelled";
-    case JobState::failed: return "failed";
+    case JobState::queued:
+      return "queued";
+    case JobState::running:
+      return "running";
+    case JobState::done:
+      return "done";
+    case JobState::cancelled:
+      return "cancelled";
+    case JobState::failed:
+      return "failed";
   }
   return "?";
 }

@@ -227,7 +227,9 @@ JobStore::~JobStore() { sqlite3_close(db_); }
 std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset) {
   Transaction tx(db_, file_);
   Statement insert(db_, file_, "INSERT INTO jobs (name, settings, dataset_kind) VALUES (?, ?, ?)");
-  insert.bind(1, name).bind(2, settings.dump()).bind(3, std::string(dataset.kind == TargetKind::mask ? "mask" : "image"));
+  insert.bind(1, name)
+      .bind(2, settings.dump())
+      .bind(3, std::string(dataset.kind == TargetKind::mask ? "mask" : "image"));
   insert.step();
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
   std::int64_t index = 0;
@@ -236,7 +238,8 @@ std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json&
     for (const Sample& s : *part) {
       Statement row(db_, file_, "INSERT INTO shards VALUES (?, ?, ?, ?, ?, ?)");
       row.bind(1, id).bind(2, index++).bind(3, role).bind(4, s.name);
-      row.bind_blob(5, png_of(s.frame, s.name + " (image)")).bind_blob(6, png_of(target8(s, dataset.kind), s.name + " (target)"));
+      row.bind_blob(5, png_of(s.frame, s.name + " (image)"))
+          .bind_blob(6, png_of(target8(s, dataset.kind), s.name + " (target)"));
       row.step();
     }
   }
@@ -314,7 +317,8 @@ bool JobStore::record_best(std::int64_t id, const StoredBest& best) {
     if (!(best.fitness < last.real(0))) return false;
     seq = last.integer(1) + 1;
   }
-  Statement insert(db_, file_, "INSERT INTO bests (job_id, seq, genome, fitness, evaluations, seconds) VALUES (?, ?, ?, ?, ?, ?)");
+  Statement insert(db_, file_,
+                   "INSERT INTO bests (job_id, seq, genome, fitness, evaluations, seconds) VALUES (?, ?, ?, ?, ?, ?)");
   insert.bind(1, id).bind(2, seq).bind(3, genome_to_json(best.genome).dump()).bind(4, best.fitness);
   insert.bind(5, static_cast<std::int64_t>(best.evaluations)).bind(6, best.seconds);
   insert.step();
@@ -340,7 +344,8 @@ StoredBest best_of(const Statement& q, const std::filesystem::path& file) {
 }  // namespace
 
 std::optional<StoredBest> JobStore::best(std::int64_t id) const {
-  Statement q(db_, file_, "SELECT genome, fitness, evaluations, seconds FROM bests WHERE job_id = ? ORDER BY seq DESC LIMIT 1");
+  Statement q(db_, file_,
+              "SELECT genome, fitness, evaluations, seconds FROM bests WHERE job_id = ? ORDER BY seq DESC LIMIT 1");
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   return best_of(q, file_);
@@ -367,7 +372,11 @@ void JobStore::save_progress(std::int64_t id, const JobProgress& p, const std::v
   std::int64_t seq = next.integer(0);
   for (const SyncRecord& r : new_syncs) {
     Statement row(db_, file_, "INSERT INTO syncs VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    row.bind(1, id).bind(2, seq++).bind(3, r.seconds).bind(4, static_cast<std::int64_t>(r.evaluations)).bind(5, r.island);
+    row.bind(1, id)
+        .bind(2, seq++)
+        .bind(3, r.seconds)
+        .bind(4, static_cast<std::int64_t>(r.evaluations))
+        .bind(5, r.island);
     row.bind(6, r.claimed_fitness).bind(7, r.best_fitness).bind(8, r.validation).bind(9, std::int64_t{r.improved});
     row.step();
   }
@@ -375,8 +384,10 @@ void JobStore::save_progress(std::int64_t id, const JobProgress& p, const std::v
 }
 
 JobProgress JobStore::progress(std::int64_t id) const {
-  Statement q(db_, file_, "SELECT evaluations, seconds, rejected_claims, stop_reason, training_score, validation_score FROM progress "
-                         "WHERE job_id = ?");
+  Statement q(
+      db_, file_,
+      "SELECT evaluations, seconds, rejected_claims, stop_reason, training_score, validation_score FROM progress "
+      "WHERE job_id = ?");
   q.bind(1, id);
   JobProgress p;
   if (!q.step()) return p;

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <regex>
 #include <set>
@@ -12,6 +14,8 @@
 #include <vector>
 
 #include "support/files.hpp"
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -187,4 +191,36 @@ TEST_CASE("architecture: code outside yarp/ names cgpip's YARP as cgpip::yarp, n
       }
     }
   }
+}
+
+TEST_CASE("architecture: the code follows .clang-format") {
+  if (std::system("command -v clang-format > /dev/null 2>&1") != 0) {
+    WARN("skipped: clang-format is not installed (scripts/install-deps.sh installs it)");
+    return;
+  }
+  std::vector<std::string> dirs;
+  for (const auto& [part, deps] : kParts) dirs.push_back(part);
+  for (const char* other : {"cli", "bench", "tests"}) dirs.push_back(other);
+  const fs::path list = fs::temp_directory_path() / ("cgpip_format_list_" + std::to_string(::getpid()));
+  std::size_t files = 0;
+  {
+    std::ofstream out(list);
+    for (const auto& dir : dirs) {
+      for (const fs::path& file : sources_under(kRoot / dir)) {
+        if (file.generic_string().find("/tests/data/") != std::string::npos) continue;
+        out << file.string() << '\n';
+        ++files;
+      }
+    }
+  }
+  // --dry-run -Werror names every file and line that differs; the exit status says whether any did.
+  const std::string command = "cd '" + kRoot.string() + "' && xargs -d '\\n' clang-format --dry-run -Werror < '" +
+                              list.string() + "' > '" + list.string() + ".out' 2>&1";
+  const int status = std::system(command.c_str());
+  const std::string report = cgpip::test::read_file(list.string() + ".out");
+  fs::remove(list);
+  fs::remove(list.string() + ".out");
+  INFO("bash scripts/format.sh fixes it:\n" << report.substr(0, 4000));
+  CHECK(files > 200);
+  CHECK(status == 0);
 }

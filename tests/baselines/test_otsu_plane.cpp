@@ -83,7 +83,8 @@ cv::Mat reference_mask(const Sample& s, int plane, bool inverted) {
   const int t = brute_force_otsu(p8);
   cv::Mat out(p8.size(), CV_8UC1);
   for (int r = 0; r < p8.rows; ++r)
-    for (int c = 0; c < p8.cols; ++c) out.at<unsigned char>(r, c) = (p8.at<unsigned char>(r, c) > t) != inverted ? 255 : 0;
+    for (int c = 0; c < p8.cols; ++c)
+      out.at<unsigned char>(r, c) = (p8.at<unsigned char>(r, c) > t) != inverted ? 255 : 0;
   return out;
 }
 
@@ -102,7 +103,6 @@ Confusion reference_score(std::span<const Sample> samples, int plane, bool inver
   for (const Sample& s : samples) total += count(reference_mask(s, plane, inverted), s.target);
   return total;
 }
-
 
 // Plane and polarity of the best summed MCC, by brute force over the reference masks.
 std::pair<int, bool> reference_choice(std::span<const Sample> training) {

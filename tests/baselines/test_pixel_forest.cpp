@@ -2,9 +2,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "baselines/same_confusion.hpp"
 #include "cgpip/baselines/pixel_forest.hpp"
 #include "cgpip/baselines/plane_threshold.hpp"
-#include "baselines/same_confusion.hpp"
 #include "island/synthetic.hpp"
 
 using namespace cgpip;
@@ -72,7 +72,6 @@ Confusion count_above(const PixelForest& forest, std::span<const Sample> samples
   for (const Sample& s : samples) total += count_above(forest.probability(s), s.target, t);
   return total;
 }
-
 
 PixelForestOptions small_forest() {
   PixelForestOptions o;
@@ -162,7 +161,5 @@ TEST_CASE("pixel forest: training without foreground, without background or with
     samples.back().planes.pop_back();
     CHECK_THROWS_AS(PixelForest::fit(samples), std::invalid_argument);
   }
-  SECTION("no images") {
-    CHECK_THROWS_AS(PixelForest::fit({}), std::invalid_argument);
-  }
+  SECTION("no images") { CHECK_THROWS_AS(PixelForest::fit({}), std::invalid_argument); }
 }

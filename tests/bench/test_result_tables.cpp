@@ -47,8 +47,8 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
   const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets";
   REQUIRE(fs::exists(data / "magnetic_tile"));  // ../shared beside the repository, as CI has it
   test::TempDir dir("bench_seg");
-  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" +
-                              data.string() + "' --only \"magnetic_tile crack\" --runs 2 --max-evals 150 --islands 1 " +
+  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" + data.string() +
+                              "' --only \"magnetic_tile crack\" --runs 2 --max-evals 150 --islands 1 " +
                               "--size 96x72 --json '" + (dir.path() / "t.json").string() + "' --save-genomes '" +
                               (dir.path() / "g").string() + "'";
   REQUIRE(run(command, dir.path() / "log") == 0);
@@ -69,14 +69,16 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
   REQUIRE(base.size() == 3);
   CHECK(base[0]["validation_mcc"].get<double>() ==
         Approx(score_plane_threshold(fit_plane_threshold(d.train), d.validation).mcc()));
-  CHECK(base[1]["validation_mcc"].get<double>() == Approx(score_otsu_plane(fit_otsu_plane(d.train), d.validation).mcc()));
+  CHECK(base[1]["validation_mcc"].get<double>() ==
+        Approx(score_otsu_plane(fit_otsu_plane(d.train), d.validation).mcc()));
   // Another process, the same seed: the forest is the same one.
   CHECK(base[2]["validation_mcc"].get<double>() == Approx(PixelForest::fit(d.train).score(d.validation).mcc()));
 
   const auto& runs = t["cgpip"]["runs"];
   REQUIRE(runs.size() == 2);
   for (const auto& r : runs) {
-    const fs::path file = dir.path() / "g" / ("magnetic_tile_crack_seed" + std::to_string(r["seed"].get<int>()) + ".json");
+    const fs::path file =
+        dir.path() / "g" / ("magnetic_tile_crack_seed" + std::to_string(r["seed"].get<int>()) + ".json");
     const Genome g = load_genome(file);
     const bool inverted = load_genome_meta(file).at("inverted").get<bool>();
     Evaluator val(d.validation, FitnessType::mcc, EvaluatorOptions{.cache = false});
@@ -97,8 +99,8 @@ TEST_CASE("bench_noise gives the same table one run at a time as two at once, wi
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir.path() / ("n" + std::to_string(k) + ".json");
     const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_noise --dataset '" + data.string() +
-                                "' --size 32x32 --runs 2 --max-evals 300 --islands 1 --parallel " + std::to_string(k + 1) +
-                                " --json '" + out.string() + "'";
+                                "' --size 32x32 --runs 2 --max-evals 300 --islands 1 --parallel " +
+                                std::to_string(k + 1) + " --json '" + out.string() + "'";
     REQUIRE(run(command, dir.path() / "log") == 0);
     j[k] = read_json(out);
   }

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "cli/run_command.hpp"
+#include "support/run_cgpip.hpp"
 
 using namespace cgpip::test;
 
@@ -25,7 +25,8 @@ TEST_CASE("cluster commands without a server, or with bad input, fail with a mes
   CHECK(bad_db.status == 1);
   CHECK_THAT(bad_db.output, Catch::Contains("x.db: cannot open the database"));
 
-  const CommandResult no_dataset = run_cgpip("submit '" + (dir.path() / "nothing").string() + "' --domain 53 --loopback");
+  const CommandResult no_dataset =
+      run_cgpip("submit '" + (dir.path() / "nothing").string() + "' --domain 53 --loopback");
   CHECK(no_dataset.status != 0);
   CHECK_THAT(no_dataset.output, Catch::Contains("nothing"));
 }

@@ -4,7 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cgpip/datasets/demo_scenes.hpp"
-#include "cli/run_command.hpp"
+#include "support/run_cgpip.hpp"
 
 using namespace cgpip;
 using namespace cgpip::test;
@@ -27,7 +27,8 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
   scenes.validation = 2;
   scenes.size = {160, 120};
   write_demo_scenes(tmp.path() / "scenes", scenes);
-  const std::string common = "train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals 400 --seed 3 --no-progress";
+  const std::string common =
+      "train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals 400 --seed 3 --no-progress";
   const CommandResult a = run_cgpip(common + " --out '" + (tmp.path() / "a").string() + "'");
   REQUIRE(a.status == 0);
   CHECK_THAT(a.output, Catch::Contains("results: "));
@@ -46,7 +47,8 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
   CHECK(mcc <= 1.0);
   const auto& t = summary["validation"];
   CHECK(t["tp"].get<long>() + t["fp"].get<long>() + t["tn"].get<long>() + t["fn"].get<long>() == 2 * 160 * 120);
-  CHECK(summary["training"]["fitness"].get<double>() == Approx(1.0 - std::abs(summary["training"]["mcc"].get<double>())));
+  CHECK(summary["training"]["fitness"].get<double>() ==
+        Approx(1.0 - std::abs(summary["training"]["mcc"].get<double>())));
 
   const std::string history = read_file(tmp.path() / "a" / "history.csv");
   CHECK(std::count(history.begin(), history.end(), '\n') >= 10);  // a sync every 40 evaluations
@@ -61,7 +63,8 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
     const CommandResult r = run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" + image.string() +
                                       "' --out '" + (tmp.path() / "applied").string() + "'");
     REQUIRE(r.status == 0);
-    const cv::Mat applied = cv::imread((tmp.path() / "applied" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat applied =
+        cv::imread((tmp.path() / "applied" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
     REQUIRE(applied.size() == mask.size());
     CHECK(cv::countNonZero(applied != mask) == 0);
   }
@@ -86,10 +89,12 @@ TEST_CASE("cgpip refuses bad input with a message naming the cause") {
     CHECK_THAT(r.output, Catch::Contains("scene_01"));
   }
   SECTION("a corrupt genome") {
-    std::ofstream(tmp.path() / "g.json") << R"({"format":"cgpip-genome","version":1,"input_count":7,"threshold":5,)"
-                                       << R"("nodes":[{"function":"nope","connections":[1,1],"p0":0,"p1":0,"p2":0,"frequency":0,"orientation":0}]})";
+    std::ofstream(tmp.path() / "g.json")
+        << R"({"format":"cgpip-genome","version":1,"input_count":7,"threshold":5,)"
+        << R"("nodes":[{"function":"nope","connections":[1,1],"p0":0,"p1":0,"p2":0,"frequency":0,"orientation":0}]})";
     cv::imwrite((tmp.path() / "x.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
-    const CommandResult r = run_cgpip("apply '" + (tmp.path() / "g.json").string() + "' '" + (tmp.path() / "x.png").string() + "'");
+    const CommandResult r =
+        run_cgpip("apply '" + (tmp.path() / "g.json").string() + "' '" + (tmp.path() / "x.png").string() + "'");
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("nodes[0].function") && Catch::Contains("nope"));
   }

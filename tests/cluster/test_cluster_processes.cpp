@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
+#include <sqlite3.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <sqlite3.h>
 
 #include "cgpip/process/child_process.hpp"
 #include "support/run_cgpip.hpp"
@@ -56,8 +56,7 @@ std::optional<nlohmann::json> cluster_status(const fs::path& dir) {
   try {
     auto j = nlohmann::json::parse(r.out);
     if (j.is_array()) return j;
-  } catch (const nlohmann::json::exception&) {
-  }
+  } catch (const nlohmann::json::exception&) {}
   return std::nullopt;
 }
 
@@ -155,21 +154,24 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   LogsOnFailure logs{{log("server1.err"), log("server2.err"), log("alpha.err"), log("bravo.err")}};
   const auto t_start = Clock::now();
 
-  const auto demo = run_child(command({"demo-scenes", "--out", scenes.string(), "--train", "6", "--validation", "4"}, false), dir);
+  const auto demo =
+      run_child(command({"demo-scenes", "--out", scenes.string(), "--train", "6", "--validation", "4"}, false), dir);
   REQUIRE(demo.status == 0);
 
   const auto server_args = command({"server", "--db", db.string(), "--island-timeout", "5"});
   auto server = std::make_unique<Process>(server_args, log("server1.out"), log("server1.err"));
   // One island process is killed later; each has two threads so both jobs keep an island after that.
-  Process alpha(command({"island", "--threads", "2", "--cache-mb", "64", "--name", "alpha"}), log("alpha.out"), log("alpha.err"));
-  Process bravo(command({"island", "--threads", "2", "--cache-mb", "64", "--name", "bravo"}), log("bravo.out"), log("bravo.err"));
+  Process alpha(command({"island", "--threads", "2", "--cache-mb", "64", "--name", "alpha"}), log("alpha.out"),
+                log("alpha.err"));
+  Process bravo(command({"island", "--threads", "2", "--cache-mb", "64", "--name", "bravo"}), log("bravo.out"),
+                log("bravo.err"));
 
   std::vector<std::int64_t> jobs;
   for (const std::string name : {"first", "second"}) {
-    const auto r = run_child(command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget),
-                                        "--graph-length", "30", "--resize", "160x120", "--seed", std::to_string(jobs.size() + 1),
-                                        "--timeout", "30"}),
-                               dir, 60);
+    const auto r = run_child(
+        command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget), "--graph-length",
+                 "30", "--resize", "160x120", "--seed", std::to_string(jobs.size() + 1), "--timeout", "30"}),
+        dir, 60);
     INFO("submit: " << r.out << r.err);
     REQUIRE(r.status == 0);
     jobs.push_back(std::stoll(r.out));
@@ -236,7 +238,8 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
       grown = true;
       for (const auto id : jobs) {
         const auto* j = find_job(*s, id);
-        grown = grown && j && ((*j)["state"] != "running" || (*j)["evaluations"].get<std::uint64_t>() > evals_after_kill[id]);
+        grown = grown && j &&
+                ((*j)["state"] != "running" || (*j)["evaluations"].get<std::uint64_t>() > evals_after_kill[id]);
       }
       last = *s;
     }
@@ -257,7 +260,8 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
                   << d.evaluations(id).value_or(-1) << " evaluations saved");
     }
   }
-  WARN(running_at_kill << " of 2 jobs were running when the server was killed, " << since(t_start) << " s into the test");
+  WARN(running_at_kill << " of 2 jobs were running when the server was killed, " << since(t_start)
+                       << " s into the test");
   REQUIRE(running_at_kill > 0);
   sleep_s(2);
   server = std::make_unique<Process>(server_args, log("server2.out"), log("server2.err"));
@@ -306,7 +310,8 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   CHECK(bravo.stop(SIGTERM, 15) == 0);
   for (const auto id : jobs) {
     const fs::path out = dir / ("results_db_" + std::to_string(id));
-    const auto r = run_child(command({"results", std::to_string(id), "--out", out.string(), "--db", db.string()}, false), dir, 120);
+    const auto r = run_child(
+        command({"results", std::to_string(id), "--out", out.string(), "--db", db.string()}, false), dir, 120);
     INFO("results --db for job " << id << ": " << r.out << r.err);
     CHECK(r.status == 0);
     CHECK(fs::exists(out / "best.json"));

@@ -22,7 +22,8 @@ struct CompileResult {
 };
 
 // c++ -std=c++17 -O2 -Wall -Wextra -shared -fPIC -I<dir>... SOURCE -o LIBRARY, with OpenCV core and imgproc.
-inline CompileResult compile_shared_library(const std::filesystem::path& source, const std::vector<std::filesystem::path>& includes,
+inline CompileResult compile_shared_library(const std::filesystem::path& source,
+                                            const std::vector<std::filesystem::path>& includes,
                                             const std::filesystem::path& library) {
   CompileResult r;
   const std::filesystem::path log = library.string() + ".log";

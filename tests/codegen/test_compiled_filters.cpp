@@ -130,11 +130,13 @@ TEST_CASE("exported filters, compiled by the system compiler, compute what the i
         const cv::Mat expected = fc.binary ? ops::binarize(expected_out, c.programs[i].threshold, fc.inverted)
                                            : ops::saturate8(expected_out);
         cv::Mat out(frame.size(), CV_32FC1), mask(frame.size(), CV_8UC1);
-        REQUIRE(c.run_frame(static_cast<int>(i), frame.ptr(), 3, frame.rows, frame.cols, out.ptr<float>(), mask.ptr()) == 0);
+        REQUIRE(c.run_frame(static_cast<int>(i), frame.ptr(), 3, frame.rows, frame.cols, out.ptr<float>(),
+                            mask.ptr()) == 0);
         const Comparison from_frame = compare(out, mask, expected_out, expected);
         CHECK(from_frame.mask_pixels_differing == 0);
         CHECK(from_frame.worst_relative <= 1e-5);
-        REQUIRE(c.run_planes(static_cast<int>(i), plane_data.data(), 7, frame.rows, frame.cols, out.ptr<float>(), mask.ptr()) == 0);
+        REQUIRE(c.run_planes(static_cast<int>(i), plane_data.data(), 7, frame.rows, frame.cols, out.ptr<float>(),
+                             mask.ptr()) == 0);
         const Comparison from_planes = compare(out, mask, expected_out, expected);
         CHECK(from_planes.mask_pixels_differing == 0);
         CHECK(from_planes.worst_relative <= 1e-5);

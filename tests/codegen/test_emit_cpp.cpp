@@ -34,7 +34,8 @@ double literal_after(const std::string& code, const std::string& name) {
 }  // namespace
 
 TEST_CASE("the runtime header written next to generated code is functions/ops.hpp byte for byte") {
-  const std::string ops = file_text(std::filesystem::path(CGPIP_SOURCE_DIR) / "functions/include/cgpip/functions/ops.hpp");
+  const std::string ops =
+      file_text(std::filesystem::path(CGPIP_SOURCE_DIR) / "functions/include/cgpip/functions/ops.hpp");
   REQUIRE(ops.size() > 10000);
   CHECK(std::string(runtime_header_text()) == ops);
   const Genome g = genome({node("gauss", 1, 1)});
@@ -46,8 +47,8 @@ TEST_CASE("the runtime header written next to generated code is functions/ops.hp
 
 TEST_CASE("one statement per operation, named after its genome node, with the function's doc and genes") {
   // node0 INP (grey), node1 INP (red), node2 gauss2(red), node3 sub(gauss2, grey), node4 threshold.
-  const Genome g = genome({node("INP"), node("INP"), node("gauss2", 1, 1, {.p1 = -4, .p2 = 6}),
-                           node("sub", 1, 3), node("threshold", 1, 1, {.p0 = 12.5})},
+  const Genome g = genome({node("INP"), node("INP"), node("gauss2", 1, 1, {.p1 = -4, .p2 = 6}), node("sub", 1, 3),
+                           node("threshold", 1, 1, {.p0 = 12.5})},
                           101.75);
   const Phenotype p = decode(g);
   REQUIRE(p.ops.size() == 3);
@@ -74,7 +75,8 @@ TEST_CASE("one statement per operation, named after its genome node, with the fu
   CHECK_THAT(src, Catch::Contains("#include \"cgpip_ops.hpp\""));
   CHECK(std::regex_search(src, std::regex("const cv::Mat node\\d+ =")));
   std::size_t statements = 0;
-  for (std::size_t at = src.find("const cv::Mat node"); at != std::string::npos; at = src.find("const cv::Mat node", at + 1))
+  for (std::size_t at = src.find("const cv::Mat node"); at != std::string::npos;
+       at = src.find("const cv::Mat node", at + 1))
     ++statements;
   CHECK(statements == p.ops.size());
   CHECK_THAT(hdr, Catch::Contains("static constexpr double kThreshold = 101.75;"));
@@ -130,7 +132,8 @@ TEST_CASE("a program whose output is an input plane, and a program of another pl
 TEST_CASE("a Type A filter returns the saturated output instead of a mask") {
   EmitOptions options;
   options.binary = false;
-  const GeneratedCode code = emit_filter(decode(genome({node("smoothMedian", 1, 1, {.p1 = 5})})), options, ExportTarget::plain);
+  const GeneratedCode code =
+      emit_filter(decode(genome({node("smoothMedian", 1, 1, {.p1 = 5})})), options, ExportTarget::plain);
   CHECK_THAT(code.source().text, Catch::Contains("return cgpip::ops::saturate8(output(planes));"));
   CHECK_THAT(code.header().text, !Catch::Contains("kThreshold"));
 }

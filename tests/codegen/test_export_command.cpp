@@ -9,10 +9,10 @@
 #include "cgpip/codegen/export_manifest.hpp"
 #include "cgpip/codegen/prune.hpp"
 #include "cgpip/datasets/dataset.hpp"
-#include "cgpip/island/evaluator.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/genome/genome_json.hpp"
-#include "cli/run_command.hpp"
+#include "cgpip/island/evaluator.hpp"
+#include "support/run_cgpip.hpp"
 
 using namespace cgpip;
 using namespace cgpip::codegen;
@@ -77,11 +77,13 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
   REQUIRE(r.train.status == 0);
 
   SECTION("the run's export/ folder") {
-    for (const char* f : {"ScenesFilter.hpp", "ScenesFilter.cpp", "cgpip_ops.hpp", "pruned.json", "graph.svg", "report.html"})
+    for (const char* f :
+         {"ScenesFilter.hpp", "ScenesFilter.cpp", "cgpip_ops.hpp", "pruned.json", "graph.svg", "report.html"})
       CHECK(fs::is_regular_file(r.run / "export" / f));
     const auto summary = nlohmann::json::parse(read_file(r.run / "summary.json"));
     CHECK(summary["export"]["class"] == "ScenesFilter");
-    CHECK(summary["export"]["pruning"]["fitness_after"].get<double>() <= summary["export"]["pruning"]["fitness_before"].get<double>());
+    CHECK(summary["export"]["pruning"]["fitness_after"].get<double>() <=
+          summary["export"]["pruning"]["fitness_before"].get<double>());
     const auto meta = load_genome_meta(r.run / "best.json");
     CHECK(meta["images"]["train"].size() == 3);
     CHECK(meta["images"]["validation"].size() == 2);
@@ -113,7 +115,8 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     REQUIRE(m.after);
     CHECK(m.before->training.fitness == meta["training_fitness"].get<double>());
     CHECK(m.after->training.fitness == summary["export"]["pruning"]["fitness_after"].get<double>());
-    CHECK(m.after->training.fitness == load_genome_meta(r.run / "export" / "pruned.json")["training_fitness"].get<double>());
+    CHECK(m.after->training.fitness ==
+          load_genome_meta(r.run / "export" / "pruned.json")["training_fitness"].get<double>());
     REQUIRE(m.after->training.mcc);
     CHECK(1.0 - std::abs(*m.after->training.mcc) == Approx(m.after->training.fitness).margin(1e-12));
     CHECK(m.after->validation);
@@ -131,20 +134,23 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK_THAT(e.output, Catch::Contains("active nodes"));
     const std::string cpp = read_file(out / "BlueCupFilter.cpp");
     CHECK_THAT(cpp, Catch::Contains("cv::Mat BlueCupFilter::output(const std::vector<cv::Mat>& planes)"));
-    CHECK(read_file(out / "cgpip_ops.hpp") == read_file(fs::path(CGPIP_SOURCE_DIR) / "functions/include/cgpip/functions/ops.hpp"));
+    CHECK(read_file(out / "cgpip_ops.hpp") ==
+          read_file(fs::path(CGPIP_SOURCE_DIR) / "functions/include/cgpip/functions/ops.hpp"));
 
     // pruned.json is a valid genome, not worse on the training images than best.json.
     const Genome pruned = load_genome(out / "pruned.json");
     const auto pruned_meta = load_genome_meta(out / "pruned.json");
     const auto best_meta = load_genome_meta(r.run / "best.json");
     CHECK(pruned_meta["training_fitness"].get<double>() <= best_meta["training_fitness"].get<double>());
-    CHECK(pruned_meta["pruning"]["active_nodes_after"].get<int>() == static_cast<int>(decode(pruned).active_nodes.size()));
+    CHECK(pruned_meta["pruning"]["active_nodes_after"].get<int>() ==
+          static_cast<int>(decode(pruned).active_nodes.size()));
 
     const std::string svg = read_file(out / "graph.svg");
     CHECK_THAT(svg, Catch::Contains("<svg"));
     CHECK_THAT(svg, Catch::Contains("data:image/png;base64,"));
     CHECK(external_references(svg).empty());
-    for (const Operation& op : decode(pruned).ops) CHECK_THAT(svg, Catch::Contains("node" + std::to_string(op.genome_node)));
+    for (const Operation& op : decode(pruned).ops)
+      CHECK_THAT(svg, Catch::Contains("node" + std::to_string(op.genome_node)));
 
     const std::string html = read_file(out / "report.html");
     CHECK_THAT(html, Catch::Contains("<svg"));
@@ -158,7 +164,8 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
 
   SECTION("--target icvision writes an EvolvedFilterModule") {
     const fs::path out = r.dir.path() / "icv";
-    const CommandResult e = run_cgpip("export " + q(r.run / "best.json") + " --name BlueCup --target icvision --out " + q(out));
+    const CommandResult e =
+        run_cgpip("export " + q(r.run / "best.json") + " --name BlueCup --target icvision --out " + q(out));
     INFO(e.output);
     REQUIRE(e.status == 0);
     CHECK_THAT(read_file(out / "BlueCupFilter.h"), Catch::Contains("class BlueCupFilter : public EvolvedFilterModule"));
@@ -193,7 +200,8 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK(e.status != 0);
     CHECK_THAT(e.output, Catch::Contains("gone"));
     CHECK_THAT(e.output, Catch::Contains("--dataset"));
-    const CommandResult ok = run_cgpip("export " + q(moved) + " --dataset " + q(r.scenes) + " --out " + q(r.dir.path() / "x"));
+    const CommandResult ok =
+        run_cgpip("export " + q(moved) + " --dataset " + q(r.scenes) + " --out " + q(r.dir.path() / "x"));
     INFO(ok.output);
     CHECK(ok.status == 0);
     CHECK_THAT(ok.output, Catch::Contains("pruning: "));

@@ -88,11 +88,13 @@ TEST_CASE("every bad manifest field is refused with its name") {
   CHECK_THAT(with([](json& j) { j["files"] = "all"; }), Contains("files") && Contains("object"));
   for (const char* role : {"header", "source", "runtime", "detector"}) {
     INFO(role);
-    CHECK_THAT(with([&](json& j) { j["files"].erase(role); }), Contains(std::string("files.") + role) && Contains("missing"));
+    CHECK_THAT(with([&](json& j) { j["files"].erase(role); }),
+               Contains(std::string("files.") + role) && Contains("missing"));
     CHECK_THAT(with([&](json& j) { j["files"][role] = nullptr; }), Contains(std::string("files.") + role));
     CHECK_THAT(with([&](json& j) { j["files"][role] = "../" + j["files"][role].get<std::string>(); }),
                Contains(std::string("files.") + role) && Contains("leaves the export folder"));
-    CHECK_THAT(with([&](json& j) { j["files"][role] = "/tmp/x"; }), Contains(std::string("files.") + role) && Contains("absolute"));
+    CHECK_THAT(with([&](json& j) { j["files"][role] = "/tmp/x"; }),
+               Contains(std::string("files.") + role) && Contains("absolute"));
     CHECK_THAT(with([&](json& j) { j["files"][role] = ""; }), Contains(std::string("files.") + role));
   }
   CHECK_THAT(with([](json& j) { j["files"]["graph"] = 3; }), Contains("files.graph"));
@@ -101,7 +103,8 @@ TEST_CASE("every bad manifest field is refused with its name") {
   CHECK_THAT(with([](json& j) { j["plugin_abi_version"] = nullptr; }), Contains("plugin_abi_version"));
   CHECK_THAT(with([](json& j) { j["plugin_abi_version"] = -1; }), Contains("plugin_abi_version"));
   CHECK_THAT(with([](json& j) { j["plugin_abi_version"] = 0; }), Contains("plugin_abi_version"));
-  CHECK_THAT(with([](json& j) { j.erase("plugin_abi_version"); }), Contains("plugin_abi_version") && Contains("missing"));
+  CHECK_THAT(with([](json& j) { j.erase("plugin_abi_version"); }),
+             Contains("plugin_abi_version") && Contains("missing"));
   CHECK_THAT(with([](json& j) { j["target"] = "icvision"; }), Contains("plugin_abi_version") && Contains("icVision"));
   CHECK(with([](json& j) { j["target"] = "icvision", j["plugin_abi_version"] = nullptr; }).empty());
   CHECK_THAT(with([](json& j) { j.erase("scores"); }), Contains("scores") && Contains("missing"));
@@ -137,7 +140,8 @@ TEST_CASE("a manifest file is read with its name in every message, and bounded i
   CHECK_THROWS_WITH(load_manifest(dir.path()), Catch::Contains("export.json"));
   std::ofstream(dir.path() / "export.json") << "{\"format\": ";
   CHECK_THROWS_WITH(load_manifest(dir.path()), Catch::Contains("export.json") && Catch::Contains("not valid JSON"));
-  std::ofstream(dir.path() / "export.json") << manifest_to_json(example()).dump() << std::string(kMaxExportManifestBytes, ' ');
+  std::ofstream(dir.path() / "export.json")
+      << manifest_to_json(example()).dump() << std::string(kMaxExportManifestBytes, ' ');
   CHECK_THROWS_WITH(load_manifest(dir.path()), Catch::Contains("export.json") && Catch::Contains("bytes"));
   json j = manifest_to_json(example());
   j["files"]["detector"] = "../pruned.json";

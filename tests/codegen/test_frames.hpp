@@ -9,10 +9,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "support/demo_samples.hpp"
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/datasets/planes.hpp"
+#include "support/demo_samples.hpp"
 
 namespace cgpip::test {
 
@@ -28,7 +28,8 @@ inline std::vector<TestFrame> unseen_frames() {
     o.size = {160, 120};
     frames.push_back({"scene" + std::to_string(i), render_demo_scene(i, o).frame});
   }
-  const std::filesystem::path horses = std::filesystem::path(CGPIP_SHARED_DIR) / "datasets" / "weizmann_horse" / "images";
+  const std::filesystem::path horses =
+      std::filesystem::path(CGPIP_SHARED_DIR) / "datasets" / "weizmann_horse" / "images";
   for (const char* name : {"horse016.png", "horse010.png"}) {
     const cv::Mat f = cv::imread((horses / name).string(), cv::IMREAD_COLOR);
     if (!f.empty()) frames.push_back({name, f});

@@ -23,7 +23,8 @@ TEST_CASE("graph.svg shows the planes read, every operation with its genes and t
   const GraphSvg svg = draw_graph(p, samples[0].planes, options);
   INFO(svg.problem);
   REQUIRE(!svg.svg.empty());
-  for (const char* text : {"red", "hue", "node1", "gauss2", "P1=5 P2=3", "node3", "avg", "mask", "output &lt;= 90 (inverted)"})
+  for (const char* text :
+       {"red", "hue", "node1", "gauss2", "P1=5 P2=3", "node3", "avg", "mask", "output &lt;= 90 (inverted)"})
     CHECK_THAT(svg.svg, Catch::Contains(text));
   CHECK_THAT(svg.svg, !Catch::Contains("grey"));  // planes the program does not read are not drawn
   // Two planes, two operations and the mask, each with its picture, all inlined.

@@ -1,4 +1,4 @@
-// Pruning (spec "Pruning"): never worse on the training images, and it does remove what is redundant.
+// Pruning (CGP-IP.md "Pruning"): never worse on the training images, and it does remove what is redundant.
 
 #include <catch2/catch.hpp>
 
@@ -83,7 +83,8 @@ TEST_CASE("pruning never makes a Type A (mean absolute error) fitness worse") {
 TEST_CASE("pruning removes redundant nodes: addc 0 and mulc 1 become NOP, the plane they pass on stays") {
   const std::vector<Sample> train = demo_training(2, {80, 60});
   // node0 selects the blue plane, nodes 1 and 2 leave it unchanged; the detector is blue > 128.
-  const Genome g = genome({node("SKIP", 1, 1, {.p0 = 3}), node("addc", 1, 1, {.p0 = 0}), node("mulc", 1, 1, {.p0 = 1})}, 128.0);
+  const Genome g =
+      genome({node("SKIP", 1, 1, {.p0 = 3}), node("addc", 1, 1, {.p0 = 0}), node("mulc", 1, 1, {.p0 = 1})}, 128.0);
   REQUIRE(decode(g).ops.size() == 2);
   Evaluator evaluator(train, FitnessType::mcc);
   const PruneResult r = prune(g, evaluator);

@@ -3,9 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <opencv2/imgproc.hpp>
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
-#include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
 
@@ -153,8 +153,8 @@ TEST_CASE("demo scenes are solvable by colour plus size, not by colour alone") {
     for (const auto& s : scenes) c.add(blueness(s.frame) > t, s.mask);
     if (c.mcc() > colour_only) colour_only = c.mcc(), best_threshold = t;
   }
-  WARN("demo calibration (validation scenes): blue-ness > 20 + opening 13x13 MCC " << detector.mcc()
-       << "; best colour threshold (blue-ness > " << best_threshold << ") MCC " << colour_only);
+  WARN("demo calibration (validation scenes): blue-ness > 20 + opening 13x13 MCC "
+       << detector.mcc() << "; best colour threshold (blue-ness > " << best_threshold << ") MCC " << colour_only);
   CHECK(detector.mcc() > 0.8);
   CHECK(colour_only < 0.99);
   CHECK(colour_only < detector.mcc());

@@ -2,10 +2,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "support/files.hpp"
-#include "support/temp_dir.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
 
 #include <unistd.h>
 
@@ -185,7 +185,9 @@ TEST_CASE("loading errors name the offending file") {
   TempDir tmp;
   const fs::path d = tmp.path() / "bad";
 
-  SECTION("missing folder") { CHECK_THAT(error_of(d), Catch::Contains(d.string()) && Catch::Contains("does not exist")); }
+  SECTION("missing folder") {
+    CHECK_THAT(error_of(d), Catch::Contains(d.string()) && Catch::Contains("does not exist"));
+  }
   SECTION("no images folder") {
     fs::create_directories(d / "masks");
     CHECK_THAT(error_of(d), Catch::Contains((d / "images").string()));
@@ -208,8 +210,8 @@ TEST_CASE("loading errors name the offending file") {
     write_image(d / "images" / "a.png", frame_for(1, {8, 6}));
     write_image(d / "masks" / "a.png", mask_for(1, {9, 6}));
     const std::string e = error_of(d);
-    CHECK_THAT(e, Catch::Contains((d / "masks" / "a.png").string()) && Catch::Contains("8x6") &&
-                      Catch::Contains("9x6"));
+    CHECK_THAT(e,
+               Catch::Contains((d / "masks" / "a.png").string()) && Catch::Contains("8x6") && Catch::Contains("9x6"));
   }
   SECTION("corrupt image") {
     write_pairs(d, 1);

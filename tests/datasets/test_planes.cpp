@@ -35,8 +35,15 @@ TEST_CASE("colour plane names are in the spec's order") {
 }
 
 TEST_CASE("frame_to_planes matches per-pixel formulas") {
-  const cv::Mat frame = bgr_image({{0, 0, 255}, {0, 255, 0}, {255, 0, 0}, {30, 92, 200}, {200, 92, 30},
-                                   {17, 130, 64}, {250, 250, 250}, {0, 0, 0}, {120, 10, 90}});
+  const cv::Mat frame = bgr_image({{0, 0, 255},
+                                   {0, 255, 0},
+                                   {255, 0, 0},
+                                   {30, 92, 200},
+                                   {200, 92, 30},
+                                   {17, 130, 64},
+                                   {250, 250, 250},
+                                   {0, 0, 0},
+                                   {120, 10, 90}});
   const std::vector<cv::Mat> planes = cgpip::frame_to_planes(frame);
   REQUIRE(planes.size() == 7u);
   for (const cv::Mat& plane : planes) {

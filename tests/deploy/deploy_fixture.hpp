@@ -12,11 +12,11 @@
 #include <opencv2/core.hpp>
 
 #include "cgpip/codegen/export_detector.hpp"
-#include "cgpip/genome/genome_json.hpp"
-#include "cgpip/genome/interpreter.hpp"
 #include "cgpip/deploy/build_plugin.hpp"
 #include "cgpip/deploy/plugin.hpp"
 #include "cgpip/deploy/verify_plugin.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
 #include "codegen/test_frames.hpp"
 #include "codegen/test_genomes.hpp"
 #include "support/temp_dir.hpp"
@@ -37,7 +37,7 @@ inline void spit(const std::filesystem::path& file, const std::string& text) {
 struct DeployFixture {
   TempDir dir{"deploy"};
   std::filesystem::path run = dir.path() / "run", export_dir = run / "export";
-  Genome genome;  // as pruned and exported (pruned.json)
+  Genome genome;      // as pruned and exported (pruned.json)
   Detector detector;  // pruned.json's, with the polarity the export chose
   deploy::ExportedFilter filter;
   deploy::BuildResult build;
@@ -92,7 +92,8 @@ struct TamperedFixture {
     for (const auto& e : std::filesystem::directory_iterator(good.export_dir))
       if (e.is_regular_file()) std::filesystem::copy_file(e.path(), export_dir / e.path().filename());
     const Phenotype program = decode(good.genome);
-    cv::Mat out = run_program(program, frame_to_planes(deploy::demo_sample_frames(1).front().frame)).reshape(1, 1).clone();
+    cv::Mat out =
+        run_program(program, frame_to_planes(deploy::demo_sample_frames(1).front().frame)).reshape(1, 1).clone();
     std::vector<float> v(out.begin<float>(), out.end<float>());
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
     threshold = v[v.size() / 2];

@@ -7,8 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "cgpip/functions/ops.hpp"
 #include "cgpip/deploy/deploy_filter.hpp"
+#include "cgpip/functions/ops.hpp"
 #include "codegen/compiled_library.hpp"
 #include "deploy_fixture.hpp"
 
@@ -125,7 +125,8 @@ TEST_CASE("a deployed evolved detector computes the interpreter's masks on unsee
     CHECK(d.filter.dir == f.export_dir);
     CHECK_FALSE(d.build.compiled);
     CHECK(d.verification.passed());
-    CHECK(differing(d.plugin.run(frames.front().frame), interpreter_mask(f.genome, f.detector, frames.front().frame)) == 0);
+    CHECK(differing(d.plugin.run(frames.front().frame), interpreter_mask(f.genome, f.detector, frames.front().frame)) ==
+          0);
   }
 
   SECTION("the build folder holds the wrapper and the ABI header cgpip embeds") {
@@ -158,7 +159,8 @@ TEST_CASE("a plugin that does not compute the export's genome is refused, saying
     // The same count as an independent comparison, on the frame where the threshold was taken from.
     const DeployFixture& good = deployed();
     const cv::Mat frame = deploy::demo_sample_frames(1).front().frame;
-    CHECK(v.frames.front().differing == differing(t.plugin->run(frame), interpreter_mask(good.genome, good.detector, frame)));
+    CHECK(v.frames.front().differing ==
+          differing(t.plugin->run(frame), interpreter_mask(good.genome, good.detector, frame)));
 
     // deploy_filter refuses it too, and removes the library so nothing loads it by mistake.
     try {
@@ -214,7 +216,8 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
   const auto copy_with = [&](auto&& edit) {
     const DeployFixture& f = deployed();
     for (const auto& e : fs::directory_iterator(f.export_dir))
-      if (e.is_regular_file()) fs::copy_file(e.path(), dir.path() / e.path().filename(), fs::copy_options::overwrite_existing);
+      if (e.is_regular_file())
+        fs::copy_file(e.path(), dir.path() / e.path().filename(), fs::copy_options::overwrite_existing);
     nlohmann::json m = nlohmann::json::parse(slurp(dir.path() / "export.json"));
     edit(m);
     spit(dir.path() / "export.json", m.dump(2));
@@ -256,7 +259,8 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
     fs::create_directories(run / "export");
     for (const auto& e : fs::directory_iterator(dir.path()))
       if (e.is_regular_file()) fs::copy_file(e.path(), run / "export" / e.path().filename());
-    CHECK_THROWS_WITH(deploy::find_export(run), Catch::Contains("export: no export.json") && Catch::Contains("earlier cgpip"));
+    CHECK_THROWS_WITH(deploy::find_export(run),
+                      Catch::Contains("export: no export.json") && Catch::Contains("earlier cgpip"));
   }
   SECTION("a file the manifest names is missing") {
     copy_with([](nlohmann::json&) {});
@@ -293,7 +297,8 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
   SECTION("an export for another plugin ABI version") {
     copy_with([](nlohmann::json& m) { m["plugin_abi_version"] = CGPIP_PLUGIN_ABI_VERSION + 1; });
     CHECK_THROWS_AS(deploy::find_export(dir.path()), deploy::PluginAbiError);
-    CHECK_THROWS_WITH(deploy::find_export(dir.path()), Catch::Contains("plugin ABI version 2") && Catch::Contains("export it again"));
+    CHECK_THROWS_WITH(deploy::find_export(dir.path()),
+                      Catch::Contains("plugin ABI version 2") && Catch::Contains("export it again"));
   }
   SECTION("a corrupt pruned.json") {
     const DeployFixture& f = deployed();
@@ -328,14 +333,16 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
   SECTION("a library that is not a plugin, or of another ABI version") {
     spit(dir.path() / "cgpip_plugin_abi.h", std::string(deploy::plugin_abi_header_text()));
     const fs::path none = tiny_library(dir.path(), "none", "extern \"C\" int something_else() { return 1; }\n");
-    CHECK_THROWS_WITH(deploy::Plugin::load(none), Catch::Contains("not a cgpip plugin") && Catch::Contains("cgpip_plugin"));
+    CHECK_THROWS_WITH(deploy::Plugin::load(none),
+                      Catch::Contains("not a cgpip plugin") && Catch::Contains("cgpip_plugin"));
     CHECK_THROWS_AS(deploy::Plugin::load(none), deploy::PluginLoadError);
 
     const fs::path v2 = tiny_library(dir.path(), "v2", R"(#include "cgpip_plugin_abi.h"
 static cgpip_plugin_v1 table = {2u, sizeof(cgpip_plugin_v1), "FutureFilter", "test", 7, 0x7fu, 1, 0, 1.0, nullptr, nullptr};
 extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return &table; }
 )");
-    CHECK_THROWS_WITH(deploy::Plugin::load(v2), Catch::Contains("plugin ABI version 2") && Catch::Contains("loads version 1"));
+    CHECK_THROWS_WITH(deploy::Plugin::load(v2),
+                      Catch::Contains("plugin ABI version 2") && Catch::Contains("loads version 1"));
     CHECK_THROWS_AS(deploy::Plugin::load(v2), deploy::PluginAbiError);
 
     const fs::path null_table = tiny_library(dir.path(), "null", R"(#include "cgpip_plugin_abi.h"

@@ -2,8 +2,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "cli/run_command.hpp"
 #include "deploy_fixture.hpp"
+#include "support/run_cgpip.hpp"
 
 using namespace cgpip;
 using namespace cgpip::test;

@@ -35,13 +35,14 @@ namespace {
 using cgpip::test::slow;
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
   return s;
 }
 
 // One raw indexed message as bytes (YarpInt(10), index, lengths, body), to compare byte forms.
 struct RawFrame {
-  std::string prefix;              // YarpInt(10) + the 10-byte index
+  std::string prefix;  // YarpInt(10) + the 10-byte index
   std::vector<std::int32_t> lengths;
   std::int32_t reply_length = 0;
   std::string body;
@@ -145,7 +146,8 @@ TEST_CASE("sim scene: the path, the head's motion and the views", "[sim][scene]"
       CHECK(v[i] >= localise::kJointLimits[i].min);
       CHECK(v[i] <= localise::kJointLimits[i].max);
     }
-    for (auto eye : {localise::Eye::left, localise::Eye::right}) CHECK(scene.ball_in_view(scene.object_position(t), p, eye, 20));
+    for (auto eye : {localise::Eye::left, localise::Eye::right})
+      CHECK(scene.ball_in_view(scene.object_position(t), p, eye, 20));
   }
   // The rendered mask's centroid is where the head model projects the ball's centre (perspective shifts an
   // ellipse's centroid only a little at this distance), and the frame shows an orange ball there.
@@ -292,7 +294,8 @@ TEST_CASE("sim: name server, stereo frames, joint states and RPC over loopback",
     const Vector3d hand0(h0[0].as_double(), h0[1].as_double(), h0[2].as_double());
     CHECK((hand0 - rs.options.hand_rest).norm() < 1e-9);  // no target yet: the hand rests
     const Vector3d target = rs.sim->world().object("sph1")->position;
-    CHECK(tcp.rpc(Bottle::from_text("def sph1 tgt")).to_text() == "\"Object sph1 found.\" \"Changed object type to 'target'.\"");
+    CHECK(tcp.rpc(Bottle::from_text("def sph1 tgt")).to_text() ==
+          "\"Object sph1 found.\" \"Changed object type to 'target'.\"");
     std::this_thread::sleep_for(std::chrono::milliseconds(600));
     const Bottle h1 = arm.rpc(Bottle{"get", "right_hand"});
     const Vector3d hand1(h1[0].as_double(), h1[1].as_double(), h1[2].as_double());
@@ -413,7 +416,8 @@ TEST_CASE("sim: malformed requests and readers that vanish mid-frame leave it ru
     a.write_all("GET / HTTP/1.0\r\n\r\n");
     Socket b = Socket::connect("127.0.0.1", world.port, slow(Millis(2000)));
     b.write_all(encode_handshake(Carrier::tcp, "bad") + yarp_int(10) + std::string("\x01\x01\xff\xff", 4));
-    OutputConnection c = OutputConnection::open(world, "bad_text", {Carrier::text_ack, YarpVersion::v3, slow(Millis(1000))});
+    OutputConnection c =
+        OutputConnection::open(world, "bad_text", {Carrier::text_ack, YarpVersion::v3, slow(Millis(1000))});
     c.socket().write_all("d\r\nmk (sph\r\n");
     c.socket().close();
   }
@@ -452,7 +456,8 @@ TEST_CASE("sim writers: localisation samples, a dataset folder, the calibration"
     o.poses = GENERATE(fake_robot::SamplePoses::operating, fake_robot::SamplePoses::random);
     const bool operating = o.poses == fake_robot::SamplePoses::operating;
     INFO((operating ? "operating" : "random") << " poses");
-    const fake_robot::SampleWorkspace w = operating ? fake_robot::operating_workspace(scene) : fake_robot::kRandomWorkspace;
+    const fake_robot::SampleWorkspace w =
+        operating ? fake_robot::operating_workspace(scene) : fake_robot::kRandomWorkspace;
     double torso_pitch_lo = 1e9, torso_pitch_hi = -1e9;
     const std::size_t tried = fake_robot::write_samples(scene, file, o);
     CHECK(tried >= 60);

@@ -37,10 +37,11 @@ struct Expected {
   std::uint8_t genes;
 };
 
-constexpr std::uint8_t P0 = cgpip::kGeneP0, P1 = cgpip::kGeneP1, P2 = cgpip::kGeneP2,
-                       F = cgpip::kGeneFrequency, O = cgpip::kGeneOrientation;
+constexpr std::uint8_t P0 = cgpip::kGeneP0, P1 = cgpip::kGeneP1, P2 = cgpip::kGeneP2, F = cgpip::kGeneFrequency,
+                       O = cgpip::kGeneOrientation;
 
 const std::vector<Expected>& expected_table() {
+  // clang-format off
   static const std::vector<Expected> t = {
       {"NOP", 1, 0},           {"INP", 0, 0},
       {"INPP", 0, 0},          {"SKIP", 0, P0},
@@ -70,6 +71,7 @@ const std::vector<Expected>& expected_table() {
       {"localAvg", 1, P1 | P2}, {"erode", 1, P1 | P2},
       {"dilate", 1, P1 | P2},  {"canny", 1, 0},
   };
+  // clang-format on
   return t;
 }
 
@@ -177,14 +179,22 @@ cv::Mat evaluate_call(std::string_view call, const cv::Mat& in0, const cv::Mat& 
     auto comma = inside.find(',', start);
     if (comma == std::string_view::npos) comma = inside.size();
     const std::string a = trim(inside.substr(start, comma - start));
-    if (a == "{0}") args.emplace_back(in0);
-    else if (a == "{1}") args.emplace_back(in1);
-    else if (a == "{p0}") args.emplace_back(p.p0);
-    else if (a == "{p1}") args.emplace_back(p.p1);
-    else if (a == "{p2}") args.emplace_back(p.p2);
-    else if (a == "{f}") args.emplace_back(p.frequency);
-    else if (a == "{o}") args.emplace_back(p.orientation);
-    else throw std::runtime_error("unknown argument '" + a + "'");
+    if (a == "{0}")
+      args.emplace_back(in0);
+    else if (a == "{1}")
+      args.emplace_back(in1);
+    else if (a == "{p0}")
+      args.emplace_back(p.p0);
+    else if (a == "{p1}")
+      args.emplace_back(p.p1);
+    else if (a == "{p2}")
+      args.emplace_back(p.p2);
+    else if (a == "{f}")
+      args.emplace_back(p.frequency);
+    else if (a == "{o}")
+      args.emplace_back(p.orientation);
+    else
+      throw std::runtime_error("unknown argument '" + a + "'");
     start = comma + 1;
   }
   const auto it = bindings().find(fn);
@@ -308,11 +318,21 @@ TEST_CASE("function set: genes a function does not read do not change its output
       if (f.genes & (1u << gene)) continue;
       NodeParams q = base;
       switch (gene) {
-        case 0: q.p0 = -201.0; break;
-        case 1: q.p1 = 13; break;
-        case 2: q.p2 = -15; break;
-        case 3: q.frequency = 11; break;
-        default: q.orientation = -6; break;
+        case 0:
+          q.p0 = -201.0;
+          break;
+        case 1:
+          q.p1 = 13;
+          break;
+        case 2:
+          q.p2 = -15;
+          break;
+        case 3:
+          q.frequency = 11;
+          break;
+        default:
+          q.orientation = -6;
+          break;
       }
       INFO("changed gene " << gene);
       CHECK(bitwise_equal(ref, f.impl(a, b, q)));
@@ -340,11 +360,21 @@ TEST_CASE("function set: genes a function reads do change its output for some va
       for (int v : {-16, -8, -4, 0, 1, 2, 5, 8, 9, 12, 16}) {
         NodeParams q = base;
         switch (gene) {
-          case 0: q.p0 = v * 15.0; break;
-          case 1: q.p1 = v; break;
-          case 2: q.p2 = v; break;
-          case 3: q.frequency = v < 0 ? -v : v; break;
-          default: q.orientation = v / 2; break;
+          case 0:
+            q.p0 = v * 15.0;
+            break;
+          case 1:
+            q.p1 = v;
+            break;
+          case 2:
+            q.p2 = v;
+            break;
+          case 3:
+            q.frequency = v < 0 ? -v : v;
+            break;
+          default:
+            q.orientation = v / 2;
+            break;
         }
         if (!bitwise_equal(ref, f.impl(a, b, q))) changed = true;
       }

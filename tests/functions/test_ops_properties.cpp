@@ -12,8 +12,8 @@
 #include <limits>
 #include <random>
 #include <set>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -171,9 +171,9 @@ TEST_CASE("non-continuous inputs (ROIs) give the same result as continuous copie
     REQUIRE(got.size() == roi.size());
     if (f.name == "canny") continue;  // hysteresis can follow an edge in from outside the ROI
     static const std::set<std::string_view> neighbourhood = {
-        "localNormalize", "laplace", "gauss", "gauss2", "sobelx", "sobely", "sobel", "smoothMedian",
-        "smoothBilateral", "smoothBlur", "unsharpen", "gabor", "gabor2", "localMin", "localMax",
-        "localAvg", "erode", "dilate"};
+        "localNormalize", "laplace",      "gauss",           "gauss2",     "sobelx",    "sobely",
+        "sobel",          "smoothMedian", "smoothBilateral", "smoothBlur", "unsharpen", "gabor",
+        "gabor2",         "localMin",     "localMax",        "localAvg",   "erode",     "dilate"};
     if (neighbourhood.count(f.name)) {
       // Filters may read the real pixels around a ROI instead of extrapolating: compare the interior.
       const cv::Rect inner(8, 8, roi.width - 16, roi.height - 16);

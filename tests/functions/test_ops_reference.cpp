@@ -97,8 +97,8 @@ void check_image(const cv::Mat& got, const Ref& want, double abs_tol, double rel
   std::ostringstream msg;
   if (bad) {
     msg.precision(10);
-    msg << bad << " of " << want.rows * want.cols << " pixels differ; worst at (" << br << ", " << bc
-        << "): got " << got.at<float>(br, bc) << ", want " << want(br, bc);
+    msg << bad << " of " << want.rows * want.cols << " pixels differ; worst at (" << br << ", " << bc << "): got "
+        << got.at<float>(br, bc) << ", want " << want(br, bc);
   }
   INFO(msg.str());
   CHECK(bad == 0);
@@ -166,7 +166,7 @@ double gabor_value(double x, double y, double theta, double lambda) {
   return std::exp(-(xr * xr + gamma * gamma * yr * yr) / (2 * sigma * sigma)) * std::cos(2 * kPi * xr / lambda);
 }
 
-// Gene sanitising, written from the spec: orientation clamped to -8..8, frequency to 0..16.
+// Gene sanitising, written from CGP-IP.md: orientation clamped to -8..8, frequency to 0..16.
 std::vector<double> gabor_kernel_ref(int orientation, int frequency, int kw, int kh) {
   const int o = std::min(std::max(orientation, -8), 8), f = std::min(std::max(frequency, 0), 16);
   const double theta = o * kPi / 8, lambda = 2.0 + f;
@@ -231,7 +231,7 @@ Ref linear_up(const Ref& in, int w, int h) {
 int factor_ref(double p0) { return 1 + std::min(7, static_cast<int>(std::min(std::abs(p0), 1000.0)) / 32); }
 int ceil_div(int a, int f) { return std::max(1, (a + f - 1) / f); }
 
-// Neighbourhood size, from the spec: |p| clamped to 16, forced odd, at least 3.
+// Neighbourhood size, from CGP-IP.md: |p| clamped to 16, forced odd, at least 3.
 int size_ref(int p) {
   const long long a = std::min<long long>(std::llabs(static_cast<long long>(p)), 16);
   return std::max<int>(3, static_cast<int>(a) | 1);
@@ -267,7 +267,9 @@ Ref morph_ref(const Ref& in, const std::vector<std::vector<bool>>& mask, bool ta
   return out;
 }
 
-std::vector<std::vector<bool>> rect_mask(int w, int h) { return std::vector<std::vector<bool>>(h, std::vector<bool>(w, true)); }
+std::vector<std::vector<bool>> rect_mask(int w, int h) {
+  return std::vector<std::vector<bool>>(h, std::vector<bool>(w, true));
+}
 
 }  // namespace
 
@@ -373,8 +375,8 @@ TEST_CASE("two-input arithmetic against per-pixel formulas", "[functions][refere
     check_image(ops::add(a, b), make_ref(R, C, [&](int r, int c) { return clampd(A(r, c) + B(r, c)); }), 1e-6, 1e-6);
     check_image(ops::sub(a, b), make_ref(R, C, [&](int r, int c) { return clampd(A(r, c) - B(r, c)); }), 1e-6, 1e-6);
     check_image(ops::mul(a, b), make_ref(R, C, [&](int r, int c) { return clampd(A(r, c) * B(r, c)); }), 1e-6, 1e-6);
-    check_image(ops::absDiff(a, b),
-                make_ref(R, C, [&](int r, int c) { return clampd(std::abs(A(r, c) - B(r, c))); }), 1e-6, 1e-6);
+    check_image(ops::absDiff(a, b), make_ref(R, C, [&](int r, int c) { return clampd(std::abs(A(r, c) - B(r, c))); }),
+                1e-6, 1e-6);
     check_image(ops::avg(a, b), make_ref(R, C, [&](int r, int c) { return (A(r, c) + B(r, c)) / 2; }), 1e-6, 1e-6);
     check_image(ops::max(a, b), make_ref(R, C, [&](int r, int c) { return std::max(A(r, c), B(r, c)); }), 0.0);
     check_image(ops::min(a, b), make_ref(R, C, [&](int r, int c) { return std::min(A(r, c), B(r, c)); }), 0.0);
@@ -384,8 +386,8 @@ TEST_CASE("two-input arithmetic against per-pixel formulas", "[functions][refere
 TEST_CASE("const: every pixel P0, NaN -> 0, clamped to +-kLimit", "[functions][reference]") {
   const cv::Mat like = filled(5, 7, 42.0f);
   const std::vector<std::pair<double, double>> cases = {
-      {0.0, 0.0},      {12.5, 12.5},       {-255.0, -255.0}, {255.0, 255.0}, {3e6, kLimit},
-      {-3e6, -kLimit}, {kNaN, 0.0},        {kInf, kLimit},   {-kInf, -kLimit}, {0.1, double(0.1f)}};
+      {0.0, 0.0},      {12.5, 12.5}, {-255.0, -255.0}, {255.0, 255.0},   {3e6, kLimit},
+      {-3e6, -kLimit}, {kNaN, 0.0},  {kInf, kLimit},   {-kInf, -kLimit}, {0.1, double(0.1f)}};
   for (const auto& [p0, want] : cases) {
     INFO("p0 " << p0);
     check_image(ops::constant(like, p0), make_ref(5, 7, [&](int, int) { return want; }), 0.0);
@@ -400,9 +402,12 @@ TEST_CASE("addc, subc, mulc against per-pixel formulas", "[functions][reference]
     for (double p0 : {-255.0, -3.7, 0.0, 100.25, 255.0, 5e6, -5e6, kNaN}) {
       INFO("p0 " << p0);
       const double c = std::isnan(p0) ? 0.0 : clampd(p0);
-      check_image(ops::addc(a, p0), make_ref(a.rows, a.cols, [&](int r, int k) { return clampd(A(r, k) + c); }), 1e-4, 1e-6);
-      check_image(ops::subc(a, p0), make_ref(a.rows, a.cols, [&](int r, int k) { return clampd(A(r, k) - c); }), 1e-4, 1e-6);
-      check_image(ops::mulc(a, p0), make_ref(a.rows, a.cols, [&](int r, int k) { return clampd(A(r, k) * c); }), 1e-4, 1e-6);
+      check_image(ops::addc(a, p0), make_ref(a.rows, a.cols, [&](int r, int k) { return clampd(A(r, k) + c); }), 1e-4,
+                  1e-6);
+      check_image(ops::subc(a, p0), make_ref(a.rows, a.cols, [&](int r, int k) { return clampd(A(r, k) - c); }), 1e-4,
+                  1e-6);
+      check_image(ops::mulc(a, p0), make_ref(a.rows, a.cols, [&](int r, int k) { return clampd(A(r, k) * c); }), 1e-4,
+                  1e-6);
     }
   }
 }
@@ -412,8 +417,10 @@ TEST_CASE("log, exp, sqrt against per-pixel formulas", "[functions][reference]")
   for (const cv::Mat& a : {random_image(rng, 15, 21, -255, 255), random_image(rng, 15, 21, -kLimit, kLimit),
                            random_image(rng, 15, 21, -1e-3f, 1e-3f)}) {
     const Ref A = to_ref(a);
-    check_image(ops::log(a), make_ref(a.rows, a.cols, [&](int r, int c) { return std::log1p(std::abs(A(r, c))); }), 1e-6, 1e-5);
-    check_image(ops::sqrt(a), make_ref(a.rows, a.cols, [&](int r, int c) { return std::sqrt(std::abs(A(r, c))); }), 1e-6, 1e-5);
+    check_image(ops::log(a), make_ref(a.rows, a.cols, [&](int r, int c) { return std::log1p(std::abs(A(r, c))); }),
+                1e-6, 1e-5);
+    check_image(ops::sqrt(a), make_ref(a.rows, a.cols, [&](int r, int c) { return std::sqrt(std::abs(A(r, c))); }),
+                1e-6, 1e-5);
   }
   // exp below the cap, compared tightly.
   const cv::Mat e = random_image(rng, 15, 21, -60.0f, 13.0f);
@@ -451,7 +458,8 @@ TEST_CASE("threshold: 255 where x > P0 (exactly), else 0", "[functions][referenc
       a.at<float>(0, 2) = std::nextafter(f, -1e9f);
     }
     const Ref A = to_ref(a);
-    check_image(ops::threshold(a, p0), make_ref(a.rows, a.cols, [&](int r, int c) { return A(r, c) > t ? 255.0 : 0.0; }), 0.0);
+    check_image(ops::threshold(a, p0),
+                make_ref(a.rows, a.cols, [&](int r, int c) { return A(r, c) > t ? 255.0 : 0.0; }), 0.0);
   }
 }
 
@@ -462,7 +470,8 @@ TEST_CASE("thresholdbw: 255 where x > 64, else 0", "[functions][reference]") {
   a.at<float>(0, 1) = std::nextafter(64.0f, 100.0f);
   a.at<float>(0, 2) = std::nextafter(64.0f, 0.0f);
   const Ref A = to_ref(a);
-  check_image(ops::thresholdbw(a), make_ref(a.rows, a.cols, [&](int r, int c) { return A(r, c) > 64 ? 255.0 : 0.0; }), 0.0);
+  check_image(ops::thresholdbw(a), make_ref(a.rows, a.cols, [&](int r, int c) { return A(r, c) > 64 ? 255.0 : 0.0; }),
+              0.0);
 }
 
 TEST_CASE("normalize: min-max to 0..255, constant image gives 0", "[functions][reference]") {
@@ -474,7 +483,8 @@ TEST_CASE("normalize: min-max to 0..255, constant image gives 0", "[functions][r
       mn = std::min(mn, v);
       mx = std::max(mx, v);
     }
-    check_image(ops::normalize(a), make_ref(a.rows, a.cols, [&](int r, int c) { return 255 * (A(r, c) - mn) / (mx - mn); }), 1e-3);
+    check_image(ops::normalize(a),
+                make_ref(a.rows, a.cols, [&](int r, int c) { return 255 * (A(r, c) - mn) / (mx - mn); }), 1e-3);
   };
   check_norm(random_image(rng, 19, 14, -1000, 3000));
   check_norm(random_image(rng, 19, 14, -kLimit, kLimit));
@@ -514,7 +524,8 @@ TEST_CASE("localNormalize: 128 + 64(x - mean)/(stddev + 1) over the box", "[func
     const Ref want = make_ref(a.rows, a.cols, [&](int r, int c) {
       std::vector<double> win;
       for (int i = 0; i < h; ++i)
-        for (int j = 0; j < w; ++j) win.push_back(A(reflect101(r + i - h / 2, a.rows), reflect101(c + j - w / 2, a.cols)));
+        for (int j = 0; j < w; ++j)
+          win.push_back(A(reflect101(r + i - h / 2, a.rows), reflect101(c + j - w / 2, a.cols)));
       double mean = 0.0;
       for (double v : win) mean += v;
       mean /= win.size();
@@ -555,9 +566,12 @@ TEST_CASE("gauss: a 9x9 impulse gives the 5x5 sampled Gaussian with sigma 1.1", 
   for (int i = 0; i < 5; ++i) s += g[i] = std::exp(-(i - 2.0) * (i - 2.0) / (2 * sigma * sigma));
   for (double& v : g) v /= s;
   const cv::Mat out = ops::gauss(impulse(9, 9, 4, 4, 1.0f));
-  check_image(out, make_ref(9, 9, [&](int r, int c) {
-                return (std::abs(r - 4) <= 2 && std::abs(c - 4) <= 2) ? g[r - 2] * g[c - 2] : 0.0;
-              }), 1e-6);
+  check_image(out,
+              make_ref(9, 9,
+                       [&](int r, int c) {
+                         return (std::abs(r - 4) <= 2 && std::abs(c - 4) <= 2) ? g[r - 2] * g[c - 2] : 0.0;
+                       }),
+              1e-6);
   std::mt19937 rng(10);
   const cv::Mat a = random_image(rng, 12, 15, 0, 255);
   check_image(ops::gauss(a), correlate(to_ref(a), outer(gaussian(5), gaussian(5)), 5, 5), 1e-3);
@@ -584,7 +598,8 @@ TEST_CASE("sobelx and sobely: a 5x5 impulse, worked out by hand", "[functions][r
   // d/dy is positive above the impulse and negative below it.
   check_image(ops::sobely(impulse(5, 5, 2, 2, 1.0f)), make_ref(5, 5, [&](int r, int c) { return wx[c][r]; }), 1e-6);
   // Clamped.
-  check_image(ops::sobelx(impulse(5, 5, 2, 2, kLimit)), make_ref(5, 5, [&](int r, int c) { return clampd(wx[r][c] * kLimit); }), 0.0);
+  check_image(ops::sobelx(impulse(5, 5, 2, 2, kLimit)),
+              make_ref(5, 5, [&](int r, int c) { return clampd(wx[r][c] * kLimit); }), 0.0);
 }
 
 TEST_CASE("sobel: orders |P1| mod 3 and |P2| mod 3, both 0 -> dx 1", "[functions][reference]") {
@@ -592,7 +607,7 @@ TEST_CASE("sobel: orders |P1| mod 3 and |P2| mod 3, both 0 -> dx 1", "[functions
   std::mt19937 rng(12);
   const cv::Mat a = random_image(rng, 16, 13, 0, 255);
   const Ref A = to_ref(a);
-  const std::vector<std::pair<int, int>> genes = {{1, 0}, {0, 1}, {2, 0},  {0, 2},       {1, 1},        {2, 2},
+  const std::vector<std::pair<int, int>> genes = {{1, 0},  {0, 1}, {2, 0}, {0, 2},       {1, 1},         {2, 2},
                                                   {-5, 4}, {3, 3}, {0, 0}, {INT_MIN, 7}, {-16, INT_MAX}, {16, -11}};
   for (auto [p1, p2] : genes) {
     int dx = static_cast<int>(std::llabs(static_cast<long long>(p1)) % 3);
@@ -651,7 +666,8 @@ TEST_CASE("smoothBilateral: d 5 (disc of radius 2), sigmaColor 25, sigmaSpace 5"
 TEST_CASE("smoothBlur: 5x5 box mean", "[functions][reference]") {
   // An impulse of 25 spreads to 1 over the 5x5 square around it.
   check_image(ops::smoothBlur(impulse(9, 9, 4, 4, 25.0f)),
-              make_ref(9, 9, [](int r, int c) { return (std::abs(r - 4) <= 2 && std::abs(c - 4) <= 2) ? 1.0 : 0.0; }), 1e-5);
+              make_ref(9, 9, [](int r, int c) { return (std::abs(r - 4) <= 2 && std::abs(c - 4) <= 2) ? 1.0 : 0.0; }),
+              1e-5);
   std::mt19937 rng(15);
   const cv::Mat a = random_image(rng, 12, 16, 0, 255);
   check_image(ops::smoothBlur(a), correlate(to_ref(a), box_kernel(5, 5), 5, 5), 1e-3);
@@ -662,7 +678,8 @@ TEST_CASE("unsharpen: 2x - gauss(x), clamped", "[functions][reference]") {
   for (const cv::Mat& a : {random_image(rng, 13, 18, 0, 255), impulse(9, 9, 4, 4, kLimit)}) {
     const Ref A = to_ref(a);
     const Ref g = correlate(A, outer(gaussian(5), gaussian(5)), 5, 5);
-    check_image(ops::unsharpen(a), make_ref(a.rows, a.cols, [&](int r, int c) { return clampd(2 * A(r, c) - g(r, c)); }), 2e-3, 1e-6);
+    check_image(ops::unsharpen(a),
+                make_ref(a.rows, a.cols, [&](int r, int c) { return clampd(2 * A(r, c) - g(r, c)); }), 2e-3, 1e-6);
   }
 }
 
@@ -708,20 +725,25 @@ TEST_CASE("shifts wrap around, by any amount", "[functions][reference]") {
 
 TEST_CASE("gabor: the impulse response is the Gabor function of the spec", "[functions][reference]") {
   const cv::Mat imp = impulse(31, 31, 15, 15, 1.0f);
-  for (auto [o, f] : {std::pair{0, 0}, {2, 3}, {-3, 7}, {4, 16}, {8, 1}, {-8, 5}, {100, -5}, {INT_MIN, INT_MAX}, {1, 10}}) {
+  for (auto [o, f] :
+       {std::pair{0, 0}, {2, 3}, {-3, 7}, {4, 16}, {8, 1}, {-8, 5}, {100, -5}, {INT_MIN, INT_MAX}, {1, 10}}) {
     INFO("O " << o << " F " << f);
     const std::vector<double> k = gabor_kernel_ref(o, f, 11, 11);
-    check_image(ops::gabor(imp, o, f), make_ref(31, 31, [&](int r, int c) {
-                  const int x = c - 15, y = r - 15;
-                  return (std::abs(x) <= 5 && std::abs(y) <= 5) ? k[(y + 5) * 11 + (x + 5)] : 0.0;
-                }), 1e-6);
+    check_image(ops::gabor(imp, o, f),
+                make_ref(31, 31,
+                         [&](int r, int c) {
+                           const int x = c - 15, y = r - 15;
+                           return (std::abs(x) <= 5 && std::abs(y) <= 5) ? k[(y + 5) * 11 + (x + 5)] : 0.0;
+                         }),
+                1e-6);
   }
   // Orientation 4 (theta = pi/2) puts the carrier along y: on the vertical axis through the centre
   // x' = y and y' = 0, so the response is exp(-y^2 / (2 sigma^2)) cos(2 pi y / lambda).
   const cv::Mat v = ops::gabor(imp, 4, 2);  // lambda 4, sigma 2.24
   for (int y = -5; y <= 5; ++y) {
     const double sigma = 0.56 * 4;
-    CHECK(v.at<float>(15 + y, 15) == Approx(std::exp(-y * y / (2 * sigma * sigma)) * std::cos(2 * kPi * y / 4)).margin(1e-6));
+    CHECK(v.at<float>(15 + y, 15) ==
+          Approx(std::exp(-y * y / (2 * sigma * sigma)) * std::cos(2 * kPi * y / 4)).margin(1e-6));
   }
   // Random image against a direct correlation.
   std::mt19937 rng(18);
@@ -736,10 +758,14 @@ TEST_CASE("gabor2: kernel odd_size(P1) wide and odd_size(P2) high", "[functions]
     const int w = size_ref(p1), h = size_ref(p2);
     INFO("P1 " << p1 << " P2 " << p2 << " -> " << w << "x" << h);
     const std::vector<double> k = gabor_kernel_ref(-2, 4, w, h);
-    check_image(ops::gabor2(imp, -2, 4, p1, p2), make_ref(31, 31, [&](int r, int c) {
-                  const int x = c - 15, y = r - 15;
-                  return (std::abs(x) <= w / 2 && std::abs(y) <= h / 2) ? k[(y + h / 2) * w + (x + w / 2)] : 0.0;
-                }), 1e-6);
+    check_image(ops::gabor2(imp, -2, 4, p1, p2),
+                make_ref(31, 31,
+                         [&](int r, int c) {
+                           const int x = c - 15, y = r - 15;
+                           return (std::abs(x) <= w / 2 && std::abs(y) <= h / 2) ? k[(y + h / 2) * w + (x + w / 2)]
+                                                                                 : 0.0;
+                         }),
+                1e-6);
   }
   // Random images, including large kernels and images smaller than the kernel.
   std::mt19937 rng(19);
@@ -839,8 +865,7 @@ TEST_CASE("localAvg: box mean of odd_size(P1) x odd_size(P2)", "[functions][refe
   }
 }
 
-TEST_CASE("erode, dilate: ellipse of odd_size(P1) x odd_size(P2), outside pixels ignored",
-          "[functions][reference]") {
+TEST_CASE("erode, dilate: ellipse of odd_size(P1) x odd_size(P2), outside pixels ignored", "[functions][reference]") {
   // The 3x3 ellipse is a cross, the 5x5 one a disc without its corners.
   const auto e3 = ellipse_mask(3, 3);
   CHECK(e3 == std::vector<std::vector<bool>>{{false, true, false}, {true, true, true}, {false, true, false}});
@@ -863,8 +888,7 @@ TEST_CASE("erode, dilate: ellipse of odd_size(P1) x odd_size(P2), outside pixels
   }
 }
 
-TEST_CASE("canny: a vertical step gives one edge column; weak steps and flat images none",
-          "[functions][reference]") {
+TEST_CASE("canny: a vertical step gives one edge column; weak steps and flat images none", "[functions][reference]") {
   auto step = [](float left, float right) {
     cv::Mat m(16, 20, CV_32FC1);
     for (int r = 0; r < 16; ++r)

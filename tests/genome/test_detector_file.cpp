@@ -156,17 +156,25 @@ TEST_CASE("every bad detector field is refused with its name, and with the file'
   using Catch::Contains;
   CHECK_THAT(with([](json& j) { j.erase("detector"); }), Contains("detector") && Contains("missing"));
   CHECK_THAT(with([](json& j) { j["detector"] = "mcc"; }), Contains("detector") && Contains("expected an object"));
-  CHECK_THAT(with([](json& j) { j["detector"].erase("fitness_type"); }), Contains("detector.fitness_type") && Contains("missing"));
-  CHECK_THAT(with([](json& j) { j["detector"]["fitness_type"] = "f1"; }), Contains("detector.fitness_type") && Contains("\"f1\""));
+  CHECK_THAT(with([](json& j) { j["detector"].erase("fitness_type"); }),
+             Contains("detector.fitness_type") && Contains("missing"));
+  CHECK_THAT(with([](json& j) { j["detector"]["fitness_type"] = "f1"; }),
+             Contains("detector.fitness_type") && Contains("\"f1\""));
   CHECK_THAT(with([](json& j) { j["detector"]["fitness_type"] = 1; }), Contains("detector.fitness_type"));
-  CHECK_THAT(with([](json& j) { j["detector"].erase("inverted"); }), Contains("detector.inverted") && Contains("missing"));
-  CHECK_THAT(with([](json& j) { j["detector"]["inverted"] = "yes"; }), Contains("detector.inverted") && Contains("true or false"));
+  CHECK_THAT(with([](json& j) { j["detector"].erase("inverted"); }),
+             Contains("detector.inverted") && Contains("missing"));
+  CHECK_THAT(with([](json& j) { j["detector"]["inverted"] = "yes"; }),
+             Contains("detector.inverted") && Contains("true or false"));
   CHECK_THAT(with([](json& j) { j["detector"]["inverted"] = 1; }), Contains("detector.inverted"));
-  CHECK_THAT(with([](json& j) { j["detector"]["fitness_type"] = "mae"; }), Contains("detector.inverted") && Contains("mae"));
-  CHECK_THAT(with([](json& j) { j["detector"].erase("endpoint"); }), Contains("detector.endpoint") && Contains("missing"));
-  CHECK_THAT(with([](json& j) { j["detector"]["endpoint"] = "otsu"; }), Contains("detector.endpoint") && Contains("\"otsu\""));
+  CHECK_THAT(with([](json& j) { j["detector"]["fitness_type"] = "mae"; }),
+             Contains("detector.inverted") && Contains("mae"));
+  CHECK_THAT(with([](json& j) { j["detector"].erase("endpoint"); }),
+             Contains("detector.endpoint") && Contains("missing"));
+  CHECK_THAT(with([](json& j) { j["detector"]["endpoint"] = "otsu"; }),
+             Contains("detector.endpoint") && Contains("\"otsu\""));
   CHECK_THAT(with([](json& j) { j["detector"]["endpoint"] = nullptr; }), Contains("detector.endpoint"));
-  CHECK_THAT(with([](json& j) { j["detector"]["colour"] = "red"; }), Contains("detector.colour") && Contains("unknown"));
+  CHECK_THAT(with([](json& j) { j["detector"]["colour"] = "red"; }),
+             Contains("detector.colour") && Contains("unknown"));
   CHECK_THAT(with([](json& j) { j["meta"] = json::array(); }), Contains("meta") && Contains("expected an object"));
   CHECK_THAT(with([](json& j) { j["version"] = 3; }), Contains("version") && Contains("3"));
   // Version 1 keeps them in meta: wrong there, they are errors too, not silently the defaults.
@@ -224,5 +232,6 @@ TEST_CASE("a genome file larger than any genome is refused unread") {
     const std::string chunk(1 << 20, ' ');
     for (std::uintmax_t i = 0; i <= kMaxGenomeFileBytes >> 20; ++i) out << chunk;
   }
-  CHECK_THROWS_WITH(load_detector(file.path), Catch::Contains(file.path.filename().string()) && Catch::Contains("bytes"));
+  CHECK_THROWS_WITH(load_detector(file.path),
+                    Catch::Contains(file.path.filename().string()) && Catch::Contains("bytes"));
 }

@@ -30,8 +30,8 @@ TEST_CASE("the interpreter computes the program on the resolved input planes") {
   skip2.p0 = 2;
   // 0: INP -> plane 0 (ptr 1); 1: SKIP 2 -> plane 3; 2: sub(node 0, node 1); 3: mulc(node 2) by 0.5;
   // 4: max(node 3, past the start -> plane 3)
-  const Genome g = genome({node("INP"), node("SKIP", 1, 1, skip2), node("sub", 2, 1), node("mulc", 1, 1, half),
-                           node("max", 1, 5)});
+  const Genome g =
+      genome({node("INP"), node("SKIP", 1, 1, skip2), node("sub", 2, 1), node("mulc", 1, 1, half), node("max", 1, 5)});
   const auto planes = random_planes(7, {9, 6}, 3);
   const cv::Mat out = run_program(decode(g), planes);
   REQUIRE(out.type() == CV_32FC1);

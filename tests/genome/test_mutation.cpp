@@ -79,9 +79,12 @@ TEST_CASE("every gene position is equally likely to be mutated") {
     const Genome child = mutate(parent, rng);
     for (std::size_t i = 0; i < parent.nodes.size(); ++i) {
       const Node &x = parent.nodes[i], &y = child.nodes[i];
-      const bool changed[kGenesPerNode] = {x.function != y.function, x.connections[0] != y.connections[0],
-                                           x.connections[1] != y.connections[1], x.params.p0 != y.params.p0,
-                                           x.params.p1 != y.params.p1, x.params.p2 != y.params.p2,
+      const bool changed[kGenesPerNode] = {x.function != y.function,
+                                           x.connections[0] != y.connections[0],
+                                           x.connections[1] != y.connections[1],
+                                           x.params.p0 != y.params.p0,
+                                           x.params.p1 != y.params.p1,
+                                           x.params.p2 != y.params.p2,
                                            x.params.frequency != y.params.frequency,
                                            x.params.orientation != y.params.orientation};
       for (int g = 0; g < kGenesPerNode; ++g) hits[i * kGenesPerNode + static_cast<std::size_t>(g)] += changed[g];

@@ -16,8 +16,8 @@ TEST_CASE("MCC follows the formula and is 0 where the denominator vanishes") {
   CHECK(c.accuracy() == Approx(85.0 / 100));
   CHECK(c.precision() == Approx(40.0 / 50));
   CHECK(c.recall() == Approx(40.0 / 45));
-  CHECK(Confusion{0, 0, 10, 5}.mcc() == 0.0);   // nothing predicted
-  CHECK(Confusion{10, 5, 0, 0}.mcc() == 0.0);   // everything predicted
+  CHECK(Confusion{0, 0, 10, 5}.mcc() == 0.0);  // nothing predicted
+  CHECK(Confusion{10, 5, 0, 0}.mcc() == 0.0);  // everything predicted
   CHECK(Confusion{7, 0, 9, 0}.mcc() == Approx(1.0));
   CHECK(Confusion{0, 9, 0, 7}.mcc() == Approx(-1.0));
   CHECK(mcc_fitness(Confusion{0, 9, 0, 7}) == Approx(0.0).margin(1e-12));

@@ -28,8 +28,10 @@ struct OfferOnce : Coordinator {
   SyncReply sync(const SyncRequest& request) override {
     evaluations += request.new_evaluations;
     SyncReply reply;
-    if (syncs++ == 0) reply.better = offer;
-    else reply.stop = true;
+    if (syncs++ == 0)
+      reply.better = offer;
+    else
+      reply.stop = true;
     return reply;
   }
   Genome offer;

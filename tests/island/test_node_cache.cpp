@@ -21,7 +21,7 @@ TEST_CASE("the node cache keeps the most recently used entries within its byte b
   cache.insert(key(1), images(400, 1, 1));
   cache.insert(key(2), images(400, 1, 2));
   REQUIRE(cache.bytes() == 800);
-  REQUIRE(cache.find(key(1)));  // 1 is now the most recent
+  REQUIRE(cache.find(key(1)));              // 1 is now the most recent
   cache.insert(key(3), images(400, 1, 3));  // evicts 2
   CHECK(cache.find(key(2)) == nullptr);
   REQUIRE(cache.find(key(1)));

@@ -2,8 +2,8 @@
 // image the way its documented sign says, and calibration files round-trip and name what is wrong.
 #include <catch2/catch.hpp>
 
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "cgpip/localise/head_model.hpp"
@@ -64,7 +64,7 @@ TEST_CASE("head model: frames, baseline and image centre", "[head_model]") {
   const auto l = model.camera_pose(zero, Eye::left), r = model.camera_pose(zero, Eye::right);
   CHECK((l.translation() - r.translation()).norm() == Approx(0.068));
   CHECK(l.translation().y() > r.translation().y());  // the left eye is at +Y
-  CHECK(l.translation().z() == Approx(0.40));       // neck 0.30 + eyes 0.10 above the waist
+  CHECK(l.translation().z() == Approx(0.40));        // neck 0.30 + eyes 0.10 above the waist
   // The optical axis looks along +X at the zero pose; image x is -Y and image y is -Z.
   CHECK((l.linear().col(2) - Vector3d::UnitX()).norm() < 1e-12);
   CHECK((l.linear().col(0) + Vector3d::UnitY()).norm() < 1e-12);

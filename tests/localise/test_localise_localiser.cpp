@@ -29,8 +29,8 @@ TEST_CASE("localise: the default limits are those of thesis tables 3.3 and 3.4")
   CHECK(in[1] == Limits{0, 480});
   CHECK(in[2] == Limits{0, 640});
   CHECK(in[3] == Limits{0, 480});
-  const std::array<Limits, 9> joints{{{-25, 25}, {-25, 25}, {-10, 10}, {-20, 20}, {-15, 15}, {0, 5}, {-20, 20},
-                                      {-20, 20}, {0, 50}}};
+  const std::array<Limits, 9> joints{
+      {{-25, 25}, {-25, 25}, {-10, 10}, {-20, 20}, {-15, 15}, {0, 5}, {-20, 20}, {-20, 20}, {0, 50}}};
   for (int k = 0; k < 9; ++k) CHECK(in[4 + k] == joints[k]);
   const auto out = default_output_limits();
   CHECK(out[0] == Limits{0.1, 0.6});
@@ -70,7 +70,8 @@ TEST_CASE("localise: outputs map through the limits, and the net's sigmoid cover
   CHECK(m.scale_output(1, 0.3) == Approx(1));
   CHECK(m.scale_output(2, -0.7) == Approx(0));
   for (int a = 0; a < 3; ++a)
-    for (double s : {-1.0, -0.3, 0.0, 0.8, 1.0}) CHECK(m.scale_output(a, m.unscale_output(a, s)) == Approx(s).margin(1e-12));
+    for (double s : {-1.0, -0.3, 0.0, 0.8, 1.0})
+      CHECK(m.scale_output(a, m.unscale_output(a, s)) == Approx(s).margin(1e-12));
   // Every prediction lies inside the output limits: the net's output is a sigmoid.
   const Eigen::Vector3d p = m.predict(centre_pixels, zero_joints);
   for (int a = 0; a < 3; ++a) {
@@ -114,7 +115,8 @@ TEST_CASE("localise: learns a stereo head on a rotating neck to a few millimetre
     CHECK(back.input_limits() == m.input_limits());
     CHECK(back.output_limits() == m.output_limits());
     for (int a = 0; a < 3; ++a) CHECK(back.networks()[a] == m.networks()[a]);
-    for (const Sample& x : head.samples(50, 5)) CHECK(back.predict(x.pixels, x.joints) == m.predict(x.pixels, x.joints));
+    for (const Sample& x : head.samples(50, 5))
+      CHECK(back.predict(x.pixels, x.joints) == m.predict(x.pixels, x.joints));
     CHECK(back.training_info()["axes"]["Y"]["test_mae_mm"].get<double>() == r.test.axes[1].mae_mm);
   }
 }
@@ -178,7 +180,7 @@ TEST_CASE("localise: output limits can follow the training positions' own range 
 
 TEST_CASE("localise: clamped training inputs and a wrong image size are reported") {
   auto samples = testing::StereoHead{}.samples(40, 3);
-  samples[3].joints[2] = 14;   // neck2 beyond +-10
+  samples[3].joints[2] = 14;  // neck2 beyond +-10
   samples[4].joints[2] = -12;
   LocaliserSettings s;
   s.mlp.max_epochs = 1;

@@ -101,8 +101,9 @@ TEST_CASE("localise mlp: two online epochs on one sample are plain back-propagat
   // dw(1) = -eta g(w0); dw(2) = -eta g(w1) + alpha dw(1)
   const auto g0 = start.gradient(x.col(0), t(0));
   Mlp after_one = start;
-  after_one.set_weights(start.w_hidden() - s.learning_rate * g0.w_hidden, start.b_hidden() - s.learning_rate * g0.b_hidden,
-                        start.w_out() - s.learning_rate * g0.w_out, start.b_out() - s.learning_rate * g0.b_out);
+  after_one.set_weights(start.w_hidden() - s.learning_rate * g0.w_hidden,
+                        start.b_hidden() - s.learning_rate * g0.b_hidden, start.w_out() - s.learning_rate * g0.w_out,
+                        start.b_out() - s.learning_rate * g0.b_out);
   const auto g1 = after_one.gradient(x.col(0), t(0));
   const double eta = s.learning_rate, alpha = s.momentum;
   const Eigen::MatrixXd w = after_one.w_hidden() - eta * g1.w_hidden - alpha * eta * g0.w_hidden;
@@ -129,7 +130,7 @@ TEST_CASE("localise mlp: learns a sum of sines of three inputs") {
 
 TEST_CASE("localise mlp: learns a linear function of 13 inputs") {
   Eigen::VectorXd a(13);
-  for (int i = 0; i < 13; ++i) a(i) = 0.12 * std::cos(1.0 + i) ;  // sum |a| < 1: targets stay inside (-1, 1)
+  for (int i = 0; i < 13; ++i) a(i) = 0.12 * std::cos(1.0 + i);  // sum |a| < 1: targets stay inside (-1, 1)
   auto linear = [&](const Eigen::VectorXd& x) { return 0.6 * a.dot(x); };
   const Data train = make_data(13, 500, 4, linear), test = make_data(13, 200, 5, linear);
   Mlp net(13, 10, 6);
@@ -148,7 +149,8 @@ TEST_CASE("localise mlp: the held-out error falls as the epochs go by, and train
   s.max_epochs = 200;
   s.convergence_window = 0;
   std::vector<double> held_out;
-  const auto report = net.train(train.x, train.t, s, [&](int, const Mlp& m) { held_out.push_back(rms_error(m, test)); });
+  const auto report =
+      net.train(train.x, train.t, s, [&](int, const Mlp& m) { held_out.push_back(rms_error(m, test)); });
   REQUIRE(held_out.size() == 200);
   CHECK(report.train_error.size() == 200);
   CHECK(held_out[9] < held_out[0]);

@@ -14,7 +14,8 @@ using cgpip::localise::SampleFileError;
 namespace {
 
 const std::string header = "xL,yL,xR,yR,neck0,neck1,neck2,eye0,eye1,eye2,torso0,torso1,torso2,X,Y,Z\n";
-const std::string row = "479,411,429,401,-10.0,0.0,0.0,-19.9,-19.9,0.0,-0.1,-9.9,10.1,0.42,0.27,-0.12\n";  // table 3.3/3.4
+const std::string row =
+    "479,411,429,401,-10.0,0.0,0.0,-19.9,-19.9,0.0,-0.1,-9.9,10.1,0.42,0.27,-0.12\n";  // table 3.3/3.4
 
 // The error a text raises, for checking where it points.
 SampleFileError error_of(const std::string& text) {
@@ -76,8 +77,8 @@ TEST_CASE("localise samples: a malformed file names file, line and column") {
     const auto e = error_of(header + row + "1,2,3,4,5,6,7,8,9,10,11,12,13,0.1,0.2\n");
     CHECK(e.line() == 3);
     CHECK(e.column() == 16);
-    CHECK_THAT(e.what(), Catch::StartsWith("s.csv:3:16: ") && Catch::Contains("15 columns, expected 16") &&
-                             Catch::Contains("Z"));
+    CHECK_THAT(e.what(),
+               Catch::StartsWith("s.csv:3:16: ") && Catch::Contains("15 columns, expected 16") && Catch::Contains("Z"));
   }
   SECTION("too many columns") {
     const auto e = error_of(header + "1,2,3,4,5,6,7,8,9,10,11,12,13,0.1,0.2,0.3,7\n");

@@ -13,7 +13,7 @@ namespace cgpip::test {
 struct RecordingRpc {
   std::vector<std::string> requests;
   int made = 0;
-  bool fail = false;  // throw instead of answering, as an unreachable peer does
+  bool fail = false;                 // throw instead of answering, as an unreachable peer does
   cgpip::yarp::Bottle reply_to_get;  // what `get ...` returns
 
   robot_bridge::Rpc rpc() {
@@ -63,11 +63,11 @@ inline Genome ball_colour_genome() {
   Genome g;
   g.input_count = 7;
   g.threshold = 150;
-  g.nodes = {node("SKIP", 1, 1, 1),    // 0: plane 1, red
-             node("SKIP", 1, 1, 2),    // 1: plane 3, blue
-             node("sub", 2, 1, 0),     // 2: R - B
-             node("SKIP", 1, 1, 2),    // 3: plane 5, saturation
-             node("mul", 2, 1, 0),     // 4: (R - B) * S
+  g.nodes = {node("SKIP", 1, 1, 1),      // 0: plane 1, red
+             node("SKIP", 1, 1, 2),      // 1: plane 3, blue
+             node("sub", 2, 1, 0),       // 2: R - B
+             node("SKIP", 1, 1, 2),      // 3: plane 5, saturation
+             node("mul", 2, 1, 0),       // 4: (R - B) * S
              node("mulc", 1, 1, 0.02)};  // 5: / 50, the output
   return g;
 }

@@ -71,9 +71,9 @@ void check_same(const std::vector<Blob>& got, const std::vector<Blob>& want) {
 
 TEST_CASE("bridge blobs: shapes, largest first, minimum area, diagonal connectivity", "[bridge][blobs]") {
   cv::Mat m = cv::Mat::zeros(120, 160, CV_8UC1);
-  cv::circle(m, {40, 40}, 15, 255, cv::FILLED);              // the largest
-  cv::rectangle(m, cv::Rect(100, 20, 20, 10), 200, cv::FILLED);  // any non-zero value is foreground
-  cv::rectangle(m, cv::Rect(100, 80, 3, 3), 255, cv::FILLED);  // 9 pixels: below a min area of 10
+  cv::circle(m, {40, 40}, 15, 255, cv::FILLED);                           // the largest
+  cv::rectangle(m, cv::Rect(100, 20, 20, 10), 200, cv::FILLED);           // any non-zero value is foreground
+  cv::rectangle(m, cv::Rect(100, 80, 3, 3), 255, cv::FILLED);             // 9 pixels: below a min area of 10
   m.at<uchar>(60, 60) = m.at<uchar>(61, 61) = m.at<uchar>(62, 62) = 255;  // a diagonal line: one blob
   const auto blobs = find_blobs(m, 3);
   check_same(blobs, reference_blobs(m, 3));

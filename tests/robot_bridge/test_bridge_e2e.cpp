@@ -13,13 +13,13 @@
 
 #include "bridge_fixture.hpp"
 #include "cgpip/datasets/planes.hpp"
-#include "cgpip/genome/interpreter.hpp"
-#include "cgpip/genome/phenotype.hpp"
-#include "cgpip/robot_bridge/blobs.hpp"
-#include "cgpip/robot_bridge/bridge.hpp"
-#include "cgpip/localise/localiser.hpp"
 #include "cgpip/fake_robot/simulator.hpp"
 #include "cgpip/fake_robot/writers.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/genome/phenotype.hpp"
+#include "cgpip/localise/localiser.hpp"
+#include "cgpip/robot_bridge/blobs.hpp"
+#include "cgpip/robot_bridge/bridge.hpp"
 #include "cgpip/yarp/port.hpp"
 #include "support/json_lines.hpp"
 #include "support/sanitizer_slowdown.hpp"
@@ -49,8 +49,6 @@ struct RunningBridge {
   }
 };
 
-
-
 // Every log line, for the test to wait on.
 struct Lines {
   std::mutex mutex;
@@ -62,8 +60,8 @@ struct Lines {
   }
   std::size_t count(const std::string& part) {
     std::lock_guard lock(mutex);
-    return static_cast<std::size_t>(
-        std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; }));
+    return static_cast<std::size_t>(std::count_if(
+        lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; }));
   }
 };
 
@@ -86,8 +84,7 @@ class Relay {
               s->write_all(cgpip::yarp::handshake_reply(h.carrier, h.sender, listener_.port()));
               cgpip::yarp::read_message(*s);  // the reader's 'r' (fast_tcp: no acks either way)
               client = std::move(*s);
-            } catch (const std::exception&) {
-            }
+            } catch (const std::exception&) {}
           }
         }
         std::optional<cgpip::yarp::Message> m;
@@ -202,7 +199,8 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 
   // mk, then sets that follow the ball.
   REQUIRE(eventually([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
-  REQUIRE(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; }, slow(8000ms)));
+  REQUIRE(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 4; },
+                     slow(8000ms)));
 
   // What the bridge publishes, read as `yarp read ... /cgpip/ball/position:o` would.
   {
@@ -226,7 +224,8 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
 
   // Cut the right camera's connection, as `yarp disconnect /icub/cam/right cgpip_bridge_right` would.
   {
-    auto admin = cgpip::yarp::OutputConnection::open(names, "/icub/cam/right", "/test/admin", {cgpip::yarp::Carrier::tcp});
+    auto admin =
+        cgpip::yarp::OutputConnection::open(names, "/icub/cam/right", "/test/admin", {cgpip::yarp::Carrier::tcp});
     const Bottle r = admin.admin(Bottle{"del", "cgpip_bridge_right"});
     INFO(r.to_text());
     CHECK(r[0].as_int32() == 0);
@@ -244,10 +243,12 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   CHECK(eventually([&] { return bridge.stats().pairs >= pairs + 10; }, slow(5000ms)));  // and it goes on
 
   // The control port, as `yarp rpc /cgpip/bridge/rpc` drives it.
-  auto control = cgpip::yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {cgpip::yarp::Carrier::text_ack});
+  auto control =
+      cgpip::yarp::OutputConnection::open(names, "/cgpip/bridge/rpc", "/test/rpc", {cgpip::yarp::Carrier::text_ack});
   Bottle r = control.rpc(Bottle{"def", "ball", "tgt"});
   CHECK(r.to_text().find("ok") == 0);
-  CHECK(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; }, slow(2000ms)));
+  CHECK(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->type == "tgt"; },
+                   slow(2000ms)));
   const double hand_start = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
   CHECK(eventually([&] { return simulator.grasp_state() == "closed"; }, slow(10000ms)));
   const double hand_end = (simulator.hand_position() - simulator.scene().object_position(simulator.now())).norm();
@@ -264,8 +265,9 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   running.thread.join();  // `quit` ends run()
   const robot_bridge::BridgeStats stats = bridge.stats();
   std::cerr << "bridge e2e: " << stats.pairs << " pairs in " << stats.seconds << " s (" << stats.pairs_per_second()
-            << " per second, the sim sends 10; " << stats.ms_per_pair() << " ms of processing each), " << stats.localised << " localised, " << stats.bad_frames
-            << " bad frames, " << stats.reconnects << " reconnects\n";
+            << " per second, the sim sends 10; " << stats.ms_per_pair() << " ms of processing each), "
+            << stats.localised << " localised, " << stats.bad_frames << " bad frames, " << stats.reconnects
+            << " reconnects\n";
   // The rate is reported above, not asserted: the machine is shared, and a sanitizer build is slower.
   CHECK(stats.pairs > 10);
   CHECK(stats.bad_frames >= 1);
@@ -299,8 +301,8 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   double mean = 0;
   for (double x : errors) mean += x;
   mean /= errors.size();
-  std::cerr << "bridge e2e: " << errors.size() << " world positions, error vs truth mean " << mean * 1000
-            << " mm, max " << worst * 1000 << " mm\n";
+  std::cerr << "bridge e2e: " << errors.size() << " world positions, error vs truth mean " << mean * 1000 << " mm, max "
+            << worst * 1000 << " mm\n";
   // The error is against the ball's position when the command arrives; at a sanitizer build's frame rate
   // (under 1 per second) the ball moves up to 1.3 cm between a frame and its `set`, so that bound is for
   // normal builds only.
@@ -374,8 +376,8 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
       INFO("blob centroid " << c.transpose() << ", sample " << want.transpose());
       CHECK((c - want).norm() < 1.0);
     }
-    const Eigen::Vector3d p = localiser.predict({sample->left.x(), sample->left.y(), sample->right.x(), sample->right.y()},
-                                                localise::joint_vector(pose));
+    const Eigen::Vector3d p = localiser.predict(
+        {sample->left.x(), sample->left.y(), sample->right.x(), sample->right.y()}, localise::joint_vector(pose));
     INFO("predicted " << p.transpose() << ", truth " << ball.transpose());
     CHECK((p - ball).norm() < 0.02);
   }
@@ -389,7 +391,7 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
     RunningBridge running(bridge);
     REQUIRE(eventually([&] { return lines.count("mk ball -> sph1") == 1; }, slow(8000ms)));
     REQUIRE(eventually([&] { return simulator.world().object("sph1") && simulator.world().object("sph1")->sets >= 6; },
-                     slow(10000ms)));
+                       slow(10000ms)));
   }
   simulator.stop();
 
@@ -414,5 +416,5 @@ TEST_CASE("bridge end to end: learned localiser trained on operating-regime sim 
             << " mm, max " << worst * 1000 << " mm; max path distance " << worst_path * 1000 << " mm; "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s in all\n";
   if (kSlowdown == 1) CHECK(worst < 0.02);  // see the first end-to-end test
-  CHECK(worst_path < 0.02);  // the issue's criterion: within 2 cm of the true path, at any frame rate
+  CHECK(worst_path < 0.02);                 // the issue's criterion: within 2 cm of the true path, at any frame rate
 }

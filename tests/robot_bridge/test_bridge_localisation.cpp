@@ -2,8 +2,8 @@
 // answers what its model file answers.
 #include <catch2/catch.hpp>
 
-#include "cgpip/robot_bridge/localisation.hpp"
 #include "cgpip/localise/localiser.hpp"
+#include "cgpip/robot_bridge/localisation.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;

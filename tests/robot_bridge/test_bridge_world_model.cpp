@@ -9,8 +9,8 @@
 #include "cgpip/robot_bridge/world_model.hpp"
 
 using namespace cgpip;
-using robot_bridge::WorldModel;
 using Eigen::Vector3d;
+using robot_bridge::WorldModel;
 
 TEST_CASE("bridge world model: mk once, set rate-limited and only on motion, rm after the timeout", "[bridge][world]") {
   test::RecordingRpc mobee;
@@ -97,7 +97,8 @@ TEST_CASE("bridge world model: a failing MoBeE is retried, not flooded", "[bridg
   mobee.fail = false;
   world.observe("ball", Vector3d(0.4, 0, 0.03), 0.25);
   CHECK(world.object("ball")->name == "sph1");
-  CHECK(std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return l.find("failed") != std::string::npos; }));
+  CHECK(std::any_of(lines.begin(), lines.end(),
+                    [](const std::string& l) { return l.find("failed") != std::string::npos; }));
 }
 
 TEST_CASE("bridge grasp: cls once when the hand nears the target, opn on release", "[bridge][grasp]") {

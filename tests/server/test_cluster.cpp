@@ -212,7 +212,8 @@ TEST_CASE("job settings survive JSON, and bad settings name their field") {
   CHECK(back.stop.time_limit_seconds == 12.5);
   CHECK(job_settings_from_json(nlohmann::json::object()).graph_length == kDefaultGraphLength);
   CHECK_THROWS_WITH(job_settings_from_json({{"graph_length", 0}}), Catch::Contains("graph_length"));
-  CHECK_THROWS_WITH(job_settings_from_json({{"graph_length", "50"}}), Catch::Contains("graph_length: expected an integer"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"graph_length", "50"}}),
+                    Catch::Contains("graph_length: expected an integer"));
   CHECK_THROWS_WITH(job_settings_from_json({{"fitness", "rmse"}}), Catch::Contains("fitness"));
   CHECK_THROWS_WITH(job_settings_from_json({{"sync_interval", -3}}), Catch::Contains("sync_interval"));
   CHECK_THROWS_WITH(job_settings_from_json({{"target_fitness", -1.0}}), Catch::Contains("target_fitness"));

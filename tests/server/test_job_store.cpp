@@ -54,7 +54,8 @@ TEST_CASE("a job and its shards survive closing and reopening the database, pixe
     CHECK(back.train[i].name == d.train[i].name);
     CHECK(same(back.train[i].frame, d.train[i].frame));
     CHECK(same(back.train[i].target, d.train[i].target));
-    for (int k = 0; k < kColourPlanes; ++k) CHECK(same(back.train[i].planes[static_cast<std::size_t>(k)], d.train[i].planes[static_cast<std::size_t>(k)]));
+    for (int k = 0; k < kColourPlanes; ++k)
+      CHECK(same(back.train[i].planes[static_cast<std::size_t>(k)], d.train[i].planes[static_cast<std::size_t>(k)]));
   }
   store.set_state(id, JobState::running);
   CHECK(store.job(id)->state == JobState::running);
@@ -109,8 +110,9 @@ TEST_CASE("a job whose stored state is no job state is refused with the file, th
   REQUIRE(sqlite3_exec(db, "UPDATE jobs SET state = 'paused'", nullptr, nullptr, nullptr) == SQLITE_OK);
   sqlite3_close(db);
   JobStore store(file);
-  CHECK_THROWS_MATCHES(store.job(id), StoreError,
-                       Catch::Message(file.string() + ": job " + std::to_string(id) +
-                                      ": unknown job state 'paused' (expected queued, running, done, cancelled or failed)"));
+  CHECK_THROWS_MATCHES(
+      store.job(id), StoreError,
+      Catch::Message(file.string() + ": job " + std::to_string(id) +
+                     ": unknown job state 'paused' (expected queued, running, done, cancelled or failed)"));
   CHECK_THROWS_AS(store.jobs(), StoreError);
 }

@@ -65,9 +65,7 @@ constexpr const char* kVersion0Schema = R"sql(
 // The file through SQLite itself, as the sqlite3 shell would see it.
 class Raw {
  public:
-  explicit Raw(const std::filesystem::path& file) {
-    REQUIRE(sqlite3_open(file.string().c_str(), &db_) == SQLITE_OK);
-  }
+  explicit Raw(const std::filesystem::path& file) { REQUIRE(sqlite3_open(file.string().c_str(), &db_) == SQLITE_OK); }
   ~Raw() { sqlite3_close(db_); }
   void exec(const std::string& sql) {
     char* error = nullptr;
@@ -94,8 +92,9 @@ void write_version0(const std::filesystem::path& file, const Genome& best) {
   Raw db(file);
   db.exec("PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON; PRAGMA synchronous=NORMAL;");
   db.exec(kVersion0Schema);
-  db.exec("INSERT INTO jobs (name, state, settings, dataset_kind) VALUES ('old cup', 'running', "
-          "'{\"max_evaluations\":5000}', 'mask')");
+  db.exec(
+      "INSERT INTO jobs (name, state, settings, dataset_kind) VALUES ('old cup', 'running', "
+      "'{\"max_evaluations\":5000}', 'mask')");
   db.exec("INSERT INTO progress VALUES (1, 1200, 3.5, 2, '', 0.75, 0.5)");
   db.exec("INSERT INTO bests (job_id, seq, genome, fitness, evaluations, seconds) VALUES (1, 0, '" +
           genome_to_json(best).dump() + "', 0.25, 800, 2.0)");
@@ -172,8 +171,10 @@ TEST_CASE("a database of a newer schema is refused with both versions named, and
   const std::string before = read_file(file);
   REQUIRE(!before.empty());
   CHECK_THROWS_MATCHES(JobStore(file), StoreError,
-                       Catch::Message(file.string() + ": the database has schema version 99, this cgpip supports "
-                                      "versions up to " + std::to_string(JobStore::kSchemaVersion) +
+                       Catch::Message(file.string() +
+                                      ": the database has schema version 99, this cgpip supports "
+                                      "versions up to " +
+                                      std::to_string(JobStore::kSchemaVersion) +
                                       "; it was left untouched (open it with the cgpip that made it, or a newer one)"));
   CHECK(read_file(file) == before);
   CHECK(Raw(file).integer("PRAGMA user_version") == 99);

@@ -41,8 +41,7 @@ class ReplayPeer {
           s->read(buf, 1, "replay");
           captured_ += buf[0];
         }
-      } catch (const std::exception&) {
-      }
+      } catch (const std::exception&) {}
     });
   }
   ~ReplayPeer() {
@@ -74,8 +73,7 @@ inline std::string raw_exchange(int port, const std::string& c2s, std::size_t wa
       s.read(&c, 1, "reply");
       got += c;
     }
-  } catch (const cgpip::yarp::NetworkError&) {
-  }
+  } catch (const cgpip::yarp::NetworkError&) {}
   return got;
 }
 

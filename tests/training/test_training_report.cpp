@@ -58,7 +58,8 @@ JobResult as_cluster_job(const Dataset& dataset, const TrainSettings& settings, 
   job.progress.seconds = run.best.seconds;
   job.progress.rejected_claims = run.best.rejected_claims;
   job.progress.stop_reason = run.best.stop_reason;
-  job.best = StoredBest{run.best.best, run.best.training.fitness, run.best.evaluations_at_best, run.best.seconds_at_best};
+  job.best =
+      StoredBest{run.best.best, run.best.training.fitness, run.best.evaluations_at_best, run.best.seconds_at_best};
   job.history = run.history;
   job.dataset = dataset;
   return job;
@@ -113,8 +114,9 @@ TEST_CASE("a cluster job's report writes what the run's report writes, apart fro
   CHECK(from_job.dataset.root == cluster / "dataset");
   write_report(cluster, from_job, {false, false});
 
-  for (const char* file : {"best.json", "history.csv", "summary.json", "overview.png", "masks/scene_03.png",
-                           "overlays/scene_04.png", "dataset/images/scene_00.png", "dataset/validation/masks/scene_04.png"}) {
+  for (const char* file :
+       {"best.json", "history.csv", "summary.json", "overview.png", "masks/scene_03.png", "overlays/scene_04.png",
+        "dataset/images/scene_00.png", "dataset/validation/masks/scene_04.png"}) {
     INFO(file);
     CHECK(fs::exists(cluster / file));
   }

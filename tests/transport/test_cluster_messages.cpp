@@ -90,13 +90,15 @@ TEST_CASE("job status survives the status reply, and its JSON is what `cgpip sta
   const std::vector<JobStatus> sent = some_status();
   const nlohmann::json body = status_body(sent);
   // Scripts read these keys and values; the text is pinned here so that they keep working.
-  CHECK(body.dump() ==
-        R"([{"best_fitness":0.1875,"evaluations":1240,"id":3,"islands":["host-a/0","host-b/3"],"name":"cells",)"
-        R"("rejected_claims":2,"seconds":12.75,"settings":)" + to_json(JobSettings{}).dump() +
-        R"(,"shards":5,"state":"running","stop_reason":"","training_score":0.8125,"validation_score":null},)"
-        R"({"best_fitness":null,"evaluations":0,"id":4,"islands":[],"name":"cups","rejected_claims":0,"seconds":0.0,)"
-        R"("settings":{"graph_length":0},"shards":0,"state":"failed","stop_reason":"evaluation budget spent",)"
-        R"("training_score":0.0,"validation_score":0.0}])");
+  CHECK(
+      body.dump() ==
+      R"([{"best_fitness":0.1875,"evaluations":1240,"id":3,"islands":["host-a/0","host-b/3"],"name":"cells",)"
+      R"("rejected_claims":2,"seconds":12.75,"settings":)" +
+          to_json(JobSettings{}).dump() +
+          R"(,"shards":5,"state":"running","stop_reason":"","training_score":0.8125,"validation_score":null},)"
+          R"({"best_fitness":null,"evaluations":0,"id":4,"islands":[],"name":"cups","rejected_claims":0,"seconds":0.0,)"
+          R"("settings":{"graph_length":0},"shards":0,"state":"failed","stop_reason":"evaluation budget spent",)"
+          R"("training_score":0.0,"validation_score":0.0}])");
   const std::vector<JobStatus> back = status_through(body);
   REQUIRE(back.size() == 2);
   CHECK(back[0].id == 3);
@@ -139,7 +141,8 @@ TEST_CASE("a malformed status reply is refused with the field named and nothing 
   CHECK(refusal([&](auto& b) { b[0].erase("id"); }) == "body[0].id: missing");
   CHECK(refusal([&](auto& b) { b[0]["id"] = 0; }) == "body[0].id: not a job id");
   CHECK(refusal([&](auto& b) { b[1]["id"] = 3; }) == "body[1].id: job 3 appears twice");
-  CHECK(refusal([&](auto& b) { b[0]["name"] = secret + "/x"; }) == "body[0].name: contains a path separator or a control character");
+  CHECK(refusal([&](auto& b) { b[0]["name"] = secret + "/x"; }) ==
+        "body[0].name: contains a path separator or a control character");
   CHECK(refusal([&](auto& b) { b[0]["name"] = std::string(kMaxNameBytes + 1, 'n'); }) ==
         "body[0].name: longer than " + std::to_string(kMaxNameBytes) + " bytes");
   CHECK(refusal([&](auto& b) { b[0]["state"] = "paused"; }) ==
@@ -467,7 +470,8 @@ TEST_CASE("malformed cluster messages are refused with the field named") {
     CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.progress.seconds: missing"));
     r = good;
     r.body["record"]["state"] = "paused";
-    CHECK_THROWS_WITH(through(r), Catch::Equals("body.record.state: not a job state (queued, running, done, cancelled or failed)"));
+    CHECK_THROWS_WITH(through(r),
+                      Catch::Equals("body.record.state: not a job state (queued, running, done, cancelled or failed)"));
     r.body["record"]["state"] = std::string(17, 'x');
     CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.record.state: longer than 16 bytes"));
     r = good;

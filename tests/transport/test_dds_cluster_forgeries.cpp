@@ -60,7 +60,8 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
   Forger syncs(forger, &cgpip_msg_SyncRequest_desc, kSyncRequestTopic);
   // Rejected requests are answered too, so a client learns why.
   const dds_entity_t replies = dds_create_reader(
-      forger, dds_create_topic(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic, nullptr, nullptr), nullptr, nullptr);
+      forger, dds_create_topic(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic, nullptr, nullptr), nullptr,
+      nullptr);
   REQUIRE(controls.matched());
   REQUIRE(heartbeats.matched());
   REQUIRE(syncs.matched());
@@ -174,7 +175,8 @@ TEST_CASE("an island process drops forged jobs and images and keeps its islands 
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-    const dds_entity_t w = dds_create_writer(forger, dds_create_topic(forger, type, name, nullptr, nullptr), q, nullptr);
+    const dds_entity_t w =
+        dds_create_writer(forger, dds_create_topic(forger, type, name, nullptr, nullptr), q, nullptr);
     dds_delete_qos(q);
     return w;
   };
@@ -216,7 +218,8 @@ TEST_CASE("the control client refuses a status reply that is malformed, or not o
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   const dds_entity_t requests = dds_create_reader(
-      forger, dds_create_topic(forger, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, nullptr, nullptr), q, nullptr);
+      forger, dds_create_topic(forger, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, nullptr, nullptr), q,
+      nullptr);
   dds_delete_qos(q);
   Forger replies(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic);
   DdsControlClient control(dds.participant(id), std::chrono::seconds(5));

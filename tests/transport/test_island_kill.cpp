@@ -56,7 +56,8 @@ TEST_CASE("the server notices an island process killed with SIGKILL within about
   int status = 0;
   waitpid(child, &status, 0);
   const bool noticed = eventually([&] { return server.cluster.assignments().count(kChildIsland) == 0; });
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - killed).count();
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - killed).count();
   std::cout << "island process killed with SIGKILL: noticed after " << ms << " ms\n";
   CHECK(noticed);
   CHECK(ms < 2500);

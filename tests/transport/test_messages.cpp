@@ -92,8 +92,10 @@ TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
   REQUIRE(island > 0);
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  const dds_entity_t server_topic = dds_create_topic(server, &cgpip_msg_SyncRequest_desc, "cgpip_test_sync", nullptr, nullptr);
-  const dds_entity_t island_topic = dds_create_topic(island, &cgpip_msg_SyncRequest_desc, "cgpip_test_sync", nullptr, nullptr);
+  const dds_entity_t server_topic =
+      dds_create_topic(server, &cgpip_msg_SyncRequest_desc, "cgpip_test_sync", nullptr, nullptr);
+  const dds_entity_t island_topic =
+      dds_create_topic(island, &cgpip_msg_SyncRequest_desc, "cgpip_test_sync", nullptr, nullptr);
   const dds_entity_t reader = dds_create_reader(server, server_topic, qos, nullptr);
   const dds_entity_t writer = dds_create_writer(island, island_topic, qos, nullptr);
   dds_delete_qos(qos);

@@ -18,7 +18,8 @@ namespace {
 struct Topic {
   dds_entity_t writer = 0, reader = 0;
   explicit Topic(dds_entity_t participant) {
-    const dds_entity_t t = dds_create_topic(participant, &cgpip_msg_Assignment_desc, "cgpip_take_each_test", nullptr, nullptr);
+    const dds_entity_t t =
+        dds_create_topic(participant, &cgpip_msg_Assignment_desc, "cgpip_take_each_test", nullptr, nullptr);
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
@@ -59,13 +60,15 @@ TEST_CASE("take_each hands every sample to its callback in order, a batch at a t
   for (int k = 1; k <= 7; ++k) topic.write(k);
   topic.wait_for(7);
   std::vector<std::int64_t> jobs;
-  const std::size_t taken = detail::take_each<Message, 3>(topic.reader, [&](const Message& m, const dds_sample_info_t& info) {
-    CHECK(info.valid_data);
-    jobs.push_back(m.job);
-  });
+  const std::size_t taken =
+      detail::take_each<Message, 3>(topic.reader, [&](const Message& m, const dds_sample_info_t& info) {
+        CHECK(info.valid_data);
+        jobs.push_back(m.job);
+      });
   CHECK(taken == 7);
   CHECK(jobs == std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 7});
-  CHECK(detail::take_each<Message, 3>(topic.reader, [&](const Message&, const dds_sample_info_t&) { FAIL("empty"); }) == 0);
+  CHECK(detail::take_each<Message, 3>(topic.reader, [&](const Message&, const dds_sample_info_t&) { FAIL("empty"); }) ==
+        0);
 }
 
 TEST_CASE("take_each stops when its callback says so, dropping the rest of that batch only") {
@@ -100,7 +103,8 @@ TEST_CASE("take_each lets an exception through, and the reader goes on with the 
   }
   CHECK(thrown == "bad sample");
   std::vector<std::int64_t> jobs;
-  CHECK(detail::take_each<Message, 2>(topic.reader, [&](const Message& m, const dds_sample_info_t&) { jobs.push_back(m.job); }) == 2);
+  CHECK(detail::take_each<Message, 2>(topic.reader,
+                                      [&](const Message& m, const dds_sample_info_t&) { jobs.push_back(m.job); }) == 2);
   CHECK(jobs == std::vector<std::int64_t>{3, 4});
 }
 

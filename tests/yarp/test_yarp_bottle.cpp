@@ -60,7 +60,13 @@ TEST_CASE("the spec's example Bottles encode exactly", "[yarp][bottle]") {
 }
 
 TEST_CASE("Bottle items of every kind round-trip, nested", "[yarp][bottle]") {
-  const Bottle b{1, std::int64_t{1} << 40, 2.25, 0.5f, vocab("ok"), "a string", Blob{std::string("\0\x01\xff", 3)},
+  const Bottle b{1,
+                 std::int64_t{1} << 40,
+                 2.25,
+                 0.5f,
+                 vocab("ok"),
+                 "a string",
+                 Blob{std::string("\0\x01\xff", 3)},
                  Bottle{1, 2, Bottle{"deep", Bottle{}}}};
   for (auto v : {YarpVersion::v3, YarpVersion::v4}) {
     std::size_t used = 0;
@@ -121,7 +127,7 @@ TEST_CASE("malformed Bottles are refused with a message", "[yarp][bottle][malfor
       CHECK_THAT(e.what(), Catch::Contains(words));
     }
   };
-  fails_with(bytes({0x00, 0x01, 0, 0, 0xFF, 0xFF, 0xFF, 0x7F}), "count");       // 2^31-1 items in 0 bytes
+  fails_with(bytes({0x00, 0x01, 0, 0, 0xFF, 0xFF, 0xFF, 0x7F}), "count");  // 2^31-1 items in 0 bytes
   fails_with(bytes({0x00, 0x01, 0, 0, 0xFF, 0xFF, 0xFF, 0xFF}), "negative");
   fails_with(bytes({0x00, 0x01, 0, 0, 1, 0, 0, 0, 4, 0, 0, 0, 0xFF, 0xFF, 0xFF, 0x7F}), "length");
   fails_with(bytes({0x00, 0x01, 0, 0, 1, 0, 0, 0, 0x63, 0, 0, 0}), "unknown Bottle item tag 99");
@@ -145,8 +151,7 @@ TEST_CASE("malformed Bottles are refused with a message", "[yarp][bottle][malfor
     for (int k = 0; k < 3; ++k) bad[rng() % bad.size()] = static_cast<char>(rng());
     try {
       (void)Bottle::decode(bad);
-    } catch (const ProtocolError&) {
-    }
+    } catch (const ProtocolError&) {}
   }
 
   for (const char* text : {"(1 2", "a )", "\"unterminated", "[vocab_too_long]", "{1 2", "{300}", "[abc"})

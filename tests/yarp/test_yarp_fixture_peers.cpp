@@ -76,9 +76,11 @@ TEST_CASE("the name-server peer answers like yarpserver (fixtures nameserver/*)"
   const std::string auto_reply = raw_exchange(server.port(), fixture("nameserver/register_auto.c2s.bin"));
   CHECK(form(auto_reply) == form(fixture("nameserver/register_auto.s2c.bin")));
   CHECK(auto_reply.find("port " + std::to_string(server.port() + 2) + " ") != std::string::npos);
-  CHECK(raw_exchange(server.port(), fixture("nameserver/set_offers.c2s.bin")) == fixture("nameserver/set_offers.s2c.bin"));
+  CHECK(raw_exchange(server.port(), fixture("nameserver/set_offers.c2s.bin")) ==
+        fixture("nameserver/set_offers.s2c.bin"));
   CHECK(raw_exchange(server.port(), fixture("nameserver/announce.c2s.bin")) == fixture("nameserver/announce.s2c.bin"));
-  CHECK(raw_exchange(server.port(), fixture("nameserver/unregister.c2s.bin")) == fixture("nameserver/unregister.s2c.bin"));
+  CHECK(raw_exchange(server.port(), fixture("nameserver/unregister.c2s.bin")) ==
+        fixture("nameserver/unregister.s2c.bin"));
   CHECK(raw_exchange(server.port(), fixture("nameserver/query_known.c2s.bin")) ==
         fixture("nameserver/query_unknown.s2c.bin"));
 }
@@ -127,7 +129,8 @@ TEST_CASE("output connections send the real sender's bytes (fixtures data/*)", "
     };
     const Case cases[] = {
         {"admin/list_out_empty", Bottle{vocab("list"), vocab("out"), "/cap/r"}, ""},
-        {"admin/add_tcp", Bottle{vocab("add"), "tcp://cap/r"}, "0 \"Added connection from /cap/w to tcp://cap/r\\r\\n\""},
+        {"admin/add_tcp", Bottle{vocab("add"), "tcp://cap/r"},
+         "0 \"Added connection from /cap/w to tcp://cap/r\\r\\n\""},
         {"admin/list_out_one", Bottle{vocab("list"), vocab("out"), "/cap/img"},
          "(from \"/cap/grabber\") (to \"/cap/img\") (carrier tcp)"},
         {"admin/del", Bottle{vocab("del"), "/cap/img"}, "0 \"Removed connection from /cap/grabber to /cap/img\\r\\n\""},
@@ -138,8 +141,7 @@ TEST_CASE("output connections send the real sender's bytes (fixtures data/*)", "
       INFO(c.file);
       ReplayPeer peer(fixture(std::string(c.file) + ".s2c.bin"));
       {
-        OutputConnection out =
-            OutputConnection::open({"/src", "127.0.0.1", peer.port()}, "admin", {Carrier::text_ack});
+        OutputConnection out = OutputConnection::open({"/src", "127.0.0.1", peer.port()}, "admin", {Carrier::text_ack});
         CHECK(out.admin(c.command).to_text() == c.reply);
         out.socket().close();  // yarp connect hangs up without a q
       }

@@ -121,8 +121,9 @@ TEST_CASE("a reverse ('r') read of a streaming port", "[yarp][loopback][port][im
     REQUIRE(cam.wait_for_outputs(1, Millis(2000)));
     for (int seq = 0; seq < 3; ++seq) {
       // On tcp the write waits for the reader's ack, so it runs beside the read.
-      auto sent = std::async(std::launch::async,
-                             [&] { return cam.write_message(image_message(frame, Stamp{seq, 100.0 + seq}.text())); });
+      auto sent = std::async(std::launch::async, [&] {
+        return cam.write_message(image_message(frame, Stamp{seq, 100.0 + seq}.text()));
+      });
       auto m = reader.read(Millis(2000));
       CHECK(sent.get() == 1);
       REQUIRE(m);
@@ -203,10 +204,11 @@ TEST_CASE("a port survives garbage and broken peers", "[yarp][loopback][malforme
   NameServer server;
   NameClient names(server.address());
   Port in("/test/robust", &names);
-  for (const std::string& junk : {std::string("GET / HTTP/1.1\r\n\r\n"), carrier_magic(Carrier::tcp) + "\xff\xff\xff\x7f",
-                                 encode_handshake(Carrier::tcp, "/x") + yarp_int(10) + std::string(30, '\xff'),
-                                 encode_handshake(Carrier::fast_tcp, "/x") + encode_message(Message::data(std::string("\x00\x01", 2))),
-                                 encode_handshake(Carrier::text_ack, "/x") + "d\r\n(unbalanced\r\n"}) {
+  for (const std::string& junk :
+       {std::string("GET / HTTP/1.1\r\n\r\n"), carrier_magic(Carrier::tcp) + "\xff\xff\xff\x7f",
+        encode_handshake(Carrier::tcp, "/x") + yarp_int(10) + std::string(30, '\xff'),
+        encode_handshake(Carrier::fast_tcp, "/x") + encode_message(Message::data(std::string("\x00\x01", 2))),
+        encode_handshake(Carrier::text_ack, "/x") + "d\r\n(unbalanced\r\n"}) {
     Socket s = Socket::connect("127.0.0.1", in.contact().port);
     s.write_all(junk);
     s.close();

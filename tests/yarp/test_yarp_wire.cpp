@@ -31,8 +31,8 @@ TEST_CASE("carrier magics and YarpInt", "[yarp][wire]") {
   CHECK(carrier_magic(Carrier::text_ack) == "CONNACK ");
   CHECK(carrier_magic(Carrier::name_ser) == "NAME_SER");
   CHECK(carrier_magic(Carrier::local) == "LOCALITY");
-  for (Carrier c : {Carrier::tcp, Carrier::fast_tcp, Carrier::text, Carrier::text_ack, Carrier::name_ser,
-                    Carrier::udp, Carrier::mcast, Carrier::shmem, Carrier::local})
+  for (Carrier c : {Carrier::tcp, Carrier::fast_tcp, Carrier::text, Carrier::text_ack, Carrier::name_ser, Carrier::udp,
+                    Carrier::mcast, Carrier::shmem, Carrier::local})
     CHECK(identify_carrier(carrier_magic(c)) == c);
   CHECK(identify_carrier(bytes({0x59, 0x41, 0xE1, 0x1E, 0, 0, 0x52, 0x50})) == Carrier::udp);  // udp with acks bit
   CHECK_FALSE(identify_carrier("GET / HT"));
@@ -43,8 +43,8 @@ TEST_CASE("carrier magics and YarpInt", "[yarp][wire]") {
 
 TEST_CASE("the spec's handshake, index and command examples", "[yarp][wire]") {
   // 0B 00 00 00 "/cgpip/out" 00
-  CHECK(encode_handshake(Carrier::tcp, "/cgpip/out") == carrier_magic(Carrier::tcp) + bytes({0x0B, 0, 0, 0}) +
-                                                             "/cgpip/out" + std::string(1, '\0'));
+  CHECK(encode_handshake(Carrier::tcp, "/cgpip/out") ==
+        carrier_magic(Carrier::tcp) + bytes({0x0B, 0, 0, 0}) + "/cgpip/out" + std::string(1, '\0'));
   CHECK(encode_handshake(Carrier::text_ack, "admin") == "CONNACK admin\r\n");
   CHECK(PortCommand::simple('D').encode() == bytes({0, 0, 0, 0, 0x7E, 0x44, 0, 1}));
   CHECK(PortCommand::simple('r').encode() == bytes({0, 0, 0, 0, 0x7E, 0x72, 0, 1}));
@@ -69,9 +69,10 @@ TEST_CASE("the spec's 320x240 RGB frame from a native sender", "[yarp][wire][ima
   const std::string frame = encode_message(image_message(black));
   const std::string want_head =
       bytes({0x59, 0x41, 0x0A, 0, 0, 0, 0x52, 0x50, 0x01, 0x01, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x44,
-             0x84, 0x03, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x7E, 0x44, 0, 1, 0, 1, 0, 0, 4, 0, 0, 0, 9, 0, 0, 0, 0x6D, 0x61,
-             0x74, 0, 9, 0, 0, 0, 0x72, 0x67, 0x62, 0, 1, 1, 0, 0, 5, 0, 0, 0, 3, 0, 0, 0, 0, 0x84, 3, 0, 8, 0, 0, 0,
-             0x40, 1, 0, 0, 0xF0, 0, 0, 0, 0x0C, 0, 0, 0, 0, 0x84, 3, 0});
+             0x84, 0x03, 0,    0, 0, 0, 0,    0,    0,    0,    0,    0x7E, 0x44, 0,    1,    0,    1,    0,    0,
+             4,    0,    0,    0, 9, 0, 0,    0,    0x6D, 0x61, 0x74, 0,    9,    0,    0,    0,    0x72, 0x67, 0x62,
+             0,    1,    1,    0, 0, 5, 0,    0,    0,    3,    0,    0,    0,    0,    0x84, 3,    0,    8,    0,
+             0,    0,    0x40, 1, 0, 0, 0xF0, 0,    0,    0,    0x0C, 0,    0,    0,    0,    0x84, 3,    0});
   // The spec's example puts command, header and pixels in one block (8+60+230400 = 0x038444).
   Message one = image_message(black);
   one.single_block = true;
@@ -234,8 +235,7 @@ void check_image_stream(const std::string& file, Carrier carrier, std::initializ
 }  // namespace
 
 TEST_CASE("fixture data/image_tcp_2frames and image_fast_tcp_2frames", "[yarp][fixture][image]") {
-  check_image_stream("data/image_tcp_2frames.c2s.bin", Carrier::tcp,
-                     {"163 1797164468.28251", "164 1797164468.31259"});
+  check_image_stream("data/image_tcp_2frames.c2s.bin", Carrier::tcp, {"163 1797164468.28251", "164 1797164468.31259"});
   check_image_stream("data/image_fast_tcp_2frames.c2s.bin", Carrier::fast_tcp,
                      {"239 1797164470.57303", "240 1797164470.6031"});
   CHECK(fixture("data/image_tcp_2frames.s2c.bin") == yarp_int(10009) + encode_ack() + encode_ack());
@@ -270,7 +270,8 @@ TEST_CASE("fixture admin/*: yarp connect's text_ack admin blocks", "[yarp][fixtu
   const std::string add_reply = fixture("admin/add_tcp.s2c.bin");
   MemorySource add(add_reply);
   CHECK(read_line(add, 100, "welcome") == "Welcome admin");
-  CHECK(Bottle::from_text(read_line(add, 1000, "reply")) == Bottle{0, "Added connection from /cap/w to tcp://cap/r\r\n"});
+  CHECK(Bottle::from_text(read_line(add, 1000, "reply")) ==
+        Bottle{0, "Added connection from /cap/w to tcp://cap/r\r\n"});
   CHECK(read_line(add, 100, "ack") == "<ACK>");
   const std::string one_reply = fixture("admin/list_out_one.s2c.bin");
   MemorySource one(one_reply);
@@ -319,19 +320,18 @@ TEST_CASE("truncated and corrupted fixture streams fail cleanly", "[yarp][fixtur
         for (int k = 0; k < 2; ++k) bad[rng() % limit] = static_cast<char>(rng());
         try {
           decode_all(bad);
-        } catch (const ProtocolError&) {
-        }
+        } catch (const ProtocolError&) {}
       }
     }
   }
 
   SECTION("absurd index values, a missing '~', a bad sender name and an unknown carrier are named") {
-    std::string huge =
-        yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0x7F, 0, 0, 0, 0});
+    std::string huge = yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,
+                                             0x7F, 0, 0, 0, 0});
     MemorySource h1(huge);
     CHECK_THROWS_WITH(read_message(h1), Catch::Contains("limit") || Catch::Contains("left"));
-    std::string no_tilde = yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 8, 0, 0, 0,
-                                                 0, 0, 0, 0, 0, 0, 0, 0, 'x', 'D', 0, 1});
+    std::string no_tilde = yarp_int(10) + bytes({1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 8,   0, 0,
+                                                 0, 0, 0,    0,    0,    0,    0,    0,    0,    'x',  'D', 0, 1});
     MemorySource h2(no_tilde);
     CHECK_THROWS_WITH(read_message(h2), Catch::Contains("'~'"));
     const std::string bad_name = bytes({0x59, 0x41, 0xE4, 0x1E, 0, 0, 0x52, 0x50, 0xFF, 0xFF, 0, 0});

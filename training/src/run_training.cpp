@@ -79,8 +79,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
       interrupted = true;
       try {
         cluster.cancel(id, "interrupted");
-      } catch (const ClusterError&) {
-      }  // it ended meanwhile
+      } catch (const ClusterError&) {}  // it ended meanwhile
     }
     cluster.tick();
     if (!cluster.is_running(id) || failure) break;
@@ -99,7 +98,8 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   result.history = store.sync_history(id);
   result.islands = std::move(islands);
   if (settings.progress) {
-    const double rate = result.best.seconds > 0 ? static_cast<double>(result.best.evaluations) / result.best.seconds : 0;
+    const double rate =
+        result.best.seconds > 0 ? static_cast<double>(result.best.evaluations) / result.best.seconds : 0;
     std::cerr << (tty ? "\r\033[K" : "") << progress_line(result.best, result.fitness, rate) << "  ("
               << result.best.stop_reason << ")\n";
   }

@@ -53,7 +53,8 @@ TrainingReport job_report(const JobResult& job, const std::filesystem::path& ima
   r.best.evaluations_at_best = job.best->evaluations;
   r.best.seconds_at_best = job.best->seconds;
   r.best.syncs = job.history.size();
-  r.best.stop_reason = job.progress.stop_reason.empty() ? std::string(to_string(job.record.state)) : job.progress.stop_reason;
+  r.best.stop_reason =
+      job.progress.stop_reason.empty() ? std::string(to_string(job.record.state)) : job.progress.stop_reason;
   r.history = job.history;
   r.dataset = std::move(images);
   return r;

@@ -23,10 +23,15 @@ namespace {
 
 nlohmann::json scores_json(const Scores& s, FitnessType type) {
   if (type == FitnessType::mae) return {{"mean_abs_error", s.mean_abs_error}};
-  return {{"fitness", s.fitness},       {"mcc", s.mcc()},
-          {"accuracy", s.confusion.accuracy()}, {"precision", s.confusion.precision()},
-          {"recall", s.confusion.recall()},     {"tp", s.confusion.tp}, {"fp", s.confusion.fp},
-          {"tn", s.confusion.tn},               {"fn", s.confusion.fn}};
+  return {{"fitness", s.fitness},
+          {"mcc", s.mcc()},
+          {"accuracy", s.confusion.accuracy()},
+          {"precision", s.confusion.precision()},
+          {"recall", s.confusion.recall()},
+          {"tp", s.confusion.tp},
+          {"fp", s.confusion.fp},
+          {"tn", s.confusion.tn},
+          {"fn", s.confusion.fn}};
 }
 
 void write_text(const std::filesystem::path& file, const std::string& text) {
@@ -88,8 +93,9 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       request.dataset = &dataset;
       const codegen::ExportSummary e = codegen::export_detector(request, dir / "export");
       if (options.progress) std::cerr << "cgpip: " << codegen::describe(e, dir / "export");
-      exported = {{"folder", (dir / "export").string()}, {"class", e.class_name}, {"active_nodes", e.active_nodes},
-                  {"operations", e.operations}, {"inverted", e.detector.inverted}, {"notes", e.notes}};
+      exported = {{"folder", (dir / "export").string()}, {"class", e.class_name},
+                  {"active_nodes", e.active_nodes},      {"operations", e.operations},
+                  {"inverted", e.detector.inverted},     {"notes", e.notes}};
       if (e.pruning)
         exported["pruning"] = {{"active_nodes_before", e.pruning->active_before},
                                {"operations_before", e.pruning->operations_before},
@@ -104,8 +110,12 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   // A cluster job's islands keep their counters to themselves, so its summary shows zeros here.
   const IslandPoolReport isl = r.islands.value_or(IslandPoolReport{});
   nlohmann::json summary = {
-      {"dataset", {{"name", dataset.name}, {"root", dataset.root.string()}, {"training_images", dataset.train.size()},
-                   {"validation_images", dataset.validation.size()}, {"planes", dataset.plane_count()}}},
+      {"dataset",
+       {{"name", dataset.name},
+        {"root", dataset.root.string()},
+        {"training_images", dataset.train.size()},
+        {"validation_images", dataset.validation.size()},
+        {"planes", dataset.plane_count()}}},
       {"fitness_type", std::string(to_string(r.fitness))},
       {"training", scores_json(b.training, r.fitness)},
       {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(b.validation, r.fitness)},
@@ -120,12 +130,19 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       {"rejected_claims", b.rejected_claims},
       {"active_nodes", program.active_nodes.size()},
       {"operations", program.ops.size()},
-      {"settings", {{"islands", settings.islands}, {"graph_length", settings.graph_length}, {"seed", settings.seed},
-                    {"max_evaluations", settings.stop.max_evaluations}, {"target_fitness", settings.stop.target_fitness},
-                    {"time_limit_seconds", settings.stop.time_limit_seconds}, {"cache_mb", settings.cache_mb}}},
-      {"evaluator", {{"programs_run", isl.stats.evaluations}, {"operations_computed", isl.stats.operations_computed},
-                     {"operations_reused", isl.stats.operations_reused},
-                     {"peak_cache_bytes", isl.peak_cache_bytes}}},
+      {"settings",
+       {{"islands", settings.islands},
+        {"graph_length", settings.graph_length},
+        {"seed", settings.seed},
+        {"max_evaluations", settings.stop.max_evaluations},
+        {"target_fitness", settings.stop.target_fitness},
+        {"time_limit_seconds", settings.stop.time_limit_seconds},
+        {"cache_mb", settings.cache_mb}}},
+      {"evaluator",
+       {{"programs_run", isl.stats.evaluations},
+        {"operations_computed", isl.stats.operations_computed},
+        {"operations_reused", isl.stats.operations_reused},
+        {"peak_cache_bytes", isl.peak_cache_bytes}}},
       {"warnings", dataset.warnings},
       {"export", exported}};
   write_text(dir / "summary.json", summary.dump(2) + "\n");

@@ -76,10 +76,12 @@ EncodedShard shard_of(const cgpip_msg_ShardData& m, std::int64_t index, const st
 }
 
 std::vector<EncodedShard> shards_of(const dds_sequence_cgpip_msg_ShardData& seq) {
-  if (seq._length > kMaxShards) fail("shards", std::to_string(seq._length) + " is more than " + std::to_string(kMaxShards));
+  if (seq._length > kMaxShards)
+    fail("shards", std::to_string(seq._length) + " is more than " + std::to_string(kMaxShards));
   if (seq._length > 0 && !seq._buffer) fail("shards", "missing");
   std::uint64_t total = 0;
-  for (std::uint32_t i = 0; i < seq._length; ++i) total += std::uint64_t{seq._buffer[i].image._length} + seq._buffer[i].target._length;
+  for (std::uint32_t i = 0; i < seq._length; ++i)
+    total += std::uint64_t{seq._buffer[i].image._length} + seq._buffer[i].target._length;
   if (total > kMaxShardBytes) fail("shards", "more than " + std::to_string(kMaxShardBytes) + " bytes in all");
   std::vector<EncodedShard> out;
   out.reserve(seq._length);
@@ -178,7 +180,8 @@ JobState state_at(const nlohmann::json& object, const char* key, const std::stri
 }
 
 ControlCommand command_of(const std::string& s) {
-  for (const ControlCommand c : {ControlCommand::submit, ControlCommand::status, ControlCommand::cancel, ControlCommand::result})
+  for (const ControlCommand c :
+       {ControlCommand::submit, ControlCommand::status, ControlCommand::cancel, ControlCommand::result})
     if (s == to_string(c)) return c;
   fail("command", "'" + s + "' is not submit, status, cancel or result");
 }
@@ -211,10 +214,14 @@ std::string_view to_string(TargetKind kind) { return kind == TargetKind::mask ? 
 
 std::string_view to_string(ControlCommand command) {
   switch (command) {
-    case ControlCommand::submit: return "submit";
-    case ControlCommand::status: return "status";
-    case ControlCommand::cancel: return "cancel";
-    case ControlCommand::result: return "result";
+    case ControlCommand::submit:
+      return "submit";
+    case ControlCommand::status:
+      return "status";
+    case ControlCommand::cancel:
+      return "cancel";
+    case ControlCommand::result:
+      return "result";
   }
   return "?";
 }
@@ -232,7 +239,8 @@ void to_message(const JobNotice& job, WireText& text, cgpip_msg_JobInfo& out) {
   out.training_shards = job.training_shards;
 }
 
-void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard, WireText& text, cgpip_msg_Shard& out) {
+void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard, WireText& text,
+                cgpip_msg_Shard& out) {
   out = {};
   out.version = kProtocolVersion;
   out.job = job;
@@ -301,7 +309,8 @@ ShardNotice from_message(const cgpip_msg_Shard& m) {
   ShardNotice s;
   if (m.job <= 0) fail("job", std::to_string(m.job) + " is not a job id");
   s.job = m.job;
-  if (m.count == 0 || m.count > kMaxShards) fail("count", std::to_string(m.count) + " is outside 1.." + std::to_string(kMaxShards));
+  if (m.count == 0 || m.count > kMaxShards)
+    fail("count", std::to_string(m.count) + " is outside 1.." + std::to_string(kMaxShards));
   if (m.index >= m.count) fail("index", std::to_string(m.index) + " is not below the count " + std::to_string(m.count));
   s.count = m.count;
   if (m.data.validation) fail("data.validation", "validation images are not published");
@@ -378,7 +387,8 @@ Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::strin
   Sample s;
   s.name = name_of(shard.name.c_str(), field + ".name");
   s.frame = decoded(shard.image_png, field + ".image");
-  if (s.frame.type() != CV_8UC1 && s.frame.type() != CV_8UC3) fail(field + ".image", "not an 8-bit grey or colour image");
+  if (s.frame.type() != CV_8UC1 && s.frame.type() != CV_8UC3)
+    fail(field + ".image", "not an 8-bit grey or colour image");
   const cv::Mat target = decoded(shard.target_png, field + ".target");
   if (target.type() != CV_8UC1) fail(field + ".target", "not an 8-bit grey image");
   if (target.size() != s.frame.size()) fail(field + ".target", "not the size of the image");
@@ -492,21 +502,34 @@ std::vector<JobStatus> status_of(const nlohmann::json& body) {
 nlohmann::json result_body(const JobResult& r) {
   nlohmann::json history = nlohmann::json::array();
   for (const SyncRecord& h : r.history)
-    history.push_back({{"seconds", h.seconds}, {"evaluations", h.evaluations}, {"island", h.island},
-                       {"claimed_fitness", h.claimed_fitness}, {"best_fitness", h.best_fitness},
-                       {"validation", h.validation}, {"improved", h.improved}});
+    history.push_back({{"seconds", h.seconds},
+                       {"evaluations", h.evaluations},
+                       {"island", h.island},
+                       {"claimed_fitness", h.claimed_fitness},
+                       {"best_fitness", h.best_fitness},
+                       {"validation", h.validation},
+                       {"improved", h.improved}});
   nlohmann::json best = nullptr;
   if (r.best)
-    best = {{"genome", genome_to_json(r.best->genome).dump()}, {"fitness", r.best->fitness},
-            {"evaluations", r.best->evaluations}, {"seconds", r.best->seconds}};
-  return {{"record", {{"id", r.record.id}, {"name", r.record.name}, {"state", to_string(r.record.state)},
-                      {"settings", r.record.settings}, {"shards", r.record.shards}}},
+    best = {{"genome", genome_to_json(r.best->genome).dump()},
+            {"fitness", r.best->fitness},
+            {"evaluations", r.best->evaluations},
+            {"seconds", r.best->seconds}};
+  return {{"record",
+           {{"id", r.record.id},
+            {"name", r.record.name},
+            {"state", to_string(r.record.state)},
+            {"settings", r.record.settings},
+            {"shards", r.record.shards}}},
           {"settings", to_json(r.settings)},
           {"kind", to_string(r.dataset.kind)},
-          {"progress", {{"evaluations", r.progress.evaluations}, {"seconds", r.progress.seconds},
-                        {"rejected_claims", r.progress.rejected_claims}, {"stop_reason", r.progress.stop_reason},
-                        {"training_score", r.progress.training_score},
-                        {"validation_score", r.progress.validation_score}}},
+          {"progress",
+           {{"evaluations", r.progress.evaluations},
+            {"seconds", r.progress.seconds},
+            {"rejected_claims", r.progress.rejected_claims},
+            {"stop_reason", r.progress.stop_reason},
+            {"training_score", r.progress.training_score},
+            {"validation_score", r.progress.validation_score}}},
           {"best", best},
           {"history", history}};
 }

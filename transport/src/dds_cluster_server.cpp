@@ -8,8 +8,8 @@
 #include <set>
 
 #include "cgpip/transport/cluster_messages.hpp"
-#include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/dds_sync.hpp"
+#include "cgpip/transport/detail/take_each.hpp"
 #include "dds_entities.hpp"
 #include "qos.hpp"
 #include "server_presence.hpp"
@@ -115,7 +115,8 @@ DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function
   reply_writer = detail::writer(participant, &cgpip_msg_ControlReply_desc, kControlReplyTopic, replies.get());
   island_waitset = detail::data_waitset(participant, {island_reader});
   request_waitset = detail::data_waitset(participant, {request_reader});
-  sync = std::make_unique<DdsSyncServer>(participant, [this](std::int64_t job) { return cluster.find_coordinator(job); });
+  sync =
+      std::make_unique<DdsSyncServer>(participant, [this](std::int64_t job) { return cluster.find_coordinator(job); });
   islands_thread = std::thread([this] { follow_islands(); });
   requests_thread = std::thread([this] { serve_requests(); });
 }
@@ -162,29 +163,31 @@ void DdsClusterServer::Impl::serve_requests() {
 }
 
 void DdsClusterServer::Impl::take_heartbeats() {
-  detail::take_each<cgpip_msg_IslandStatus, 16>(island_reader, [&](const cgpip_msg_IslandStatus& m, const dds_sample_info_t& info) {
-    if (info.valid_data) {
-      try {
-        const IslandHeartbeat h = from_message(m);
-        island_of[info.instance_handle] = h.island;
-        cluster.report(h);
-      } catch (const MessageError& e) {
-        ++heartbeats_rejected;
-        say("rejected a heartbeat from '" + claimed_id(m.island) + "': " + e.what());
-      }
-    }
-    // No writer any more: the island's process ended, or missed its liveliness lease (killed).
-    if (info.instance_state != DDS_IST_ALIVE) {
-      const auto it = island_of.find(info.instance_handle);
-      if (it != island_of.end()) {
-        cluster.island_lost(it->second);
-        island_of.erase(it);
-      }
-    }
-  });
+  detail::take_each<cgpip_msg_IslandStatus, 16>(
+      island_reader, [&](const cgpip_msg_IslandStatus& m, const dds_sample_info_t& info) {
+        if (info.valid_data) {
+          try {
+            const IslandHeartbeat h = from_message(m);
+            island_of[info.instance_handle] = h.island;
+            cluster.report(h);
+          } catch (const MessageError& e) {
+            ++heartbeats_rejected;
+            say("rejected a heartbeat from '" + claimed_id(m.island) + "': " + e.what());
+          }
+        }
+        // No writer any more: the island's process ended, or missed its liveliness lease (killed).
+        if (info.instance_state != DDS_IST_ALIVE) {
+          const auto it = island_of.find(info.instance_handle);
+          if (it != island_of.end()) {
+            cluster.island_lost(it->second);
+            island_of.erase(it);
+          }
+        }
+      });
 }
 
-bool DdsClusterServer::Impl::attempt(const std::function<void()>& step, const std::string& sender, ControlReply& reply) {
+bool DdsClusterServer::Impl::attempt(const std::function<void()>& step, const std::string& sender,
+                                     ControlReply& reply) {
   try {
     step();
     return true;
@@ -210,18 +213,19 @@ void DdsClusterServer::Impl::take_controls() {
     std::string sender;  // for logs, also once the sample is returned
     std::optional<dds_guid_t> client;
     ControlReply reply;
-    detail::take_each<cgpip_msg_ControlRequest, 1>(request_reader, [&](const cgpip_msg_ControlRequest& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) return true;
-      received = true;
-      address = reply_address(m.client);
-      sender = claimed_id(m.client);
-      client = participant_of_writer(request_reader, info.publication_handle);
-      reply.client = address.value_or("");
-      reply.seq = m.seq;
-      attempt([&] { request = from_message(m); }, sender, reply);
-      // Served once the sample is returned, so that a submit's images are not held twice meanwhile.
-      return false;
-    });
+    detail::take_each<cgpip_msg_ControlRequest, 1>(
+        request_reader, [&](const cgpip_msg_ControlRequest& m, const dds_sample_info_t& info) {
+          if (!info.valid_data) return true;
+          received = true;
+          address = reply_address(m.client);
+          sender = claimed_id(m.client);
+          client = participant_of_writer(request_reader, info.publication_handle);
+          reply.client = address.value_or("");
+          reply.seq = m.seq;
+          attempt([&] { request = from_message(m); }, sender, reply);
+          // Served once the sample is returned, so that a submit's images are not held twice meanwhile.
+          return false;
+        });
     if (!received) return;
     if (request && attempt([&] { serve(*request, reply); }, sender, reply)) ++controls_served;
     if (address) send(reply, client);
@@ -328,7 +332,8 @@ void DdsClusterServer::Impl::publish_job(const Cluster::RunningJob& job) {
     dds_instance_handle_t ih = 0;
     dds_register_instance(shard_writer, &ih, &out);
     const dds_return_t rc = dds_write(shard_writer, &out);
-    if (rc != DDS_RETCODE_OK) say("job " + std::to_string(job.id) + ": cannot publish image " + s.name + ": " + dds_strretcode(rc));
+    if (rc != DDS_RETCODE_OK)
+      say("job " + std::to_string(job.id) + ": cannot publish image " + s.name + ": " + dds_strretcode(rc));
     p.shards.push_back(ih);
   }
   WireText text;
@@ -356,7 +361,8 @@ void DdsClusterServer::Impl::end_job(std::int64_t id) {
   jobs.erase(id);
 }
 
-DdsClusterServer::DdsClusterServer(dds_entity_t participant, Cluster& cluster, std::function<void(const std::string&)> log)
+DdsClusterServer::DdsClusterServer(dds_entity_t participant, Cluster& cluster,
+                                   std::function<void(const std::string&)> log)
     : impl_(std::make_unique<Impl>(participant, cluster, std::move(log))) {}
 
 DdsClusterServer::~DdsClusterServer() = default;

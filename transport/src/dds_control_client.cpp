@@ -77,17 +77,18 @@ ControlReply DdsControlClient::Impl::request(ControlRequest request, std::size_t
   }
   while (Clock::now() < end) {
     std::optional<ControlReply> reply;
-    detail::take_each<cgpip_msg_ControlReply, 1>(reader, [&](const cgpip_msg_ControlReply& m, const dds_sample_info_t& info) {
-      // Replies to other clients, and stale ones, pass by; only this request's reply is read in full.
-      const bool ours = info.valid_data && m.client && client == m.client && m.seq == request.seq;
-      if (!ours) return true;
-      try {
-        reply = from_message(m, body_limit);
-      } catch (const MessageError& e) {
-        throw ControlError(std::string("the server's reply is malformed: ") + e.what());
-      }
-      return false;
-    });
+    detail::take_each<cgpip_msg_ControlReply, 1>(
+        reader, [&](const cgpip_msg_ControlReply& m, const dds_sample_info_t& info) {
+          // Replies to other clients, and stale ones, pass by; only this request's reply is read in full.
+          const bool ours = info.valid_data && m.client && client == m.client && m.seq == request.seq;
+          if (!ours) return true;
+          try {
+            reply = from_message(m, body_limit);
+          } catch (const MessageError& e) {
+            throw ControlError(std::string("the server's reply is malformed: ") + e.what());
+          }
+          return false;
+        });
     if (reply) {
       if (!reply->ok) throw ControlError("the server refused: " + reply->error);
       return std::move(*reply);
@@ -133,7 +134,8 @@ std::vector<JobStatus> DdsControlClient::status(std::optional<std::int64_t> job)
     throw ControlError(std::string("the server's reply is malformed: ") + e.what());
   }
   if (job && (jobs.size() != 1 || jobs[0].id != *job))
-    throw ControlError("the server's reply is malformed: body: not the status of job " + std::to_string(*job) + " alone");
+    throw ControlError("the server's reply is malformed: body: not the status of job " + std::to_string(*job) +
+                       " alone");
   return jobs;
 }
 

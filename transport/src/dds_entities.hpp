@@ -19,10 +19,12 @@ inline dds_entity_t topic(dds_entity_t participant, const dds_topic_descriptor_t
 }
 
 // A reader or writer of its own topic `name` (one participant may hold a topic several times).
-inline dds_entity_t reader(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* name, const dds_qos_t* qos) {
+inline dds_entity_t reader(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* name,
+                           const dds_qos_t* qos) {
   return checked(dds_create_reader(participant, topic(participant, type, name), qos, nullptr), name);
 }
-inline dds_entity_t writer(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* name, const dds_qos_t* qos) {
+inline dds_entity_t writer(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* name,
+                           const dds_qos_t* qos) {
   return checked(dds_create_writer(participant, topic(participant, type, name), qos, nullptr), name);
 }
 

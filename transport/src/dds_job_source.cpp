@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "cgpip/transport/cluster_messages.hpp"
-#include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/dds_sync.hpp"
+#include "cgpip/transport/detail/take_each.hpp"
 #include "dds_entities.hpp"
 #include "message_checks.hpp"
 #include "qos.hpp"
@@ -119,7 +119,8 @@ void DdsJobSource::Impl::take_shards() {
       Arriving& a = arriving[s.job];
       if (a.done) return;
       if (a.notice && s.count != a.notice->training_shards)
-        throw MessageError("count: " + std::to_string(s.count) + ", the job has " + std::to_string(a.notice->training_shards));
+        throw MessageError("count: " + std::to_string(s.count) + ", the job has " +
+                           std::to_string(a.notice->training_shards));
       const auto index = static_cast<std::uint32_t>(s.shard.index);
       a.shards[index] = std::move(s.shard);
       complete(s.job);
@@ -130,22 +131,23 @@ void DdsJobSource::Impl::take_shards() {
 }
 
 void DdsJobSource::Impl::take_assignments() {
-  detail::take_each<cgpip_msg_Assignment, 16>(assignment_reader, [&](const cgpip_msg_Assignment& m, const dds_sample_info_t& info) {
-    try {
-      if (info.valid_data) {
-        const AssignmentNotice a = from_message(m);
-        std::lock_guard lock(mutex);
-        assignments[a.island] = a.job;
-      } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
-        // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
-        const std::string island = detail::id_of(m.island, "island");
-        std::lock_guard lock(mutex);
-        assignments.erase(island);
-      }
-    } catch (const MessageError& e) {
-      reject("an assignment", m.island, e);
-    }
-  });
+  detail::take_each<cgpip_msg_Assignment, 16>(assignment_reader,
+                                              [&](const cgpip_msg_Assignment& m, const dds_sample_info_t& info) {
+                                                try {
+                                                  if (info.valid_data) {
+                                                    const AssignmentNotice a = from_message(m);
+                                                    std::lock_guard lock(mutex);
+                                                    assignments[a.island] = a.job;
+                                                  } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
+                                                    // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
+                                                    const std::string island = detail::id_of(m.island, "island");
+                                                    std::lock_guard lock(mutex);
+                                                    assignments.erase(island);
+                                                  }
+                                                } catch (const MessageError& e) {
+                                                  reject("an assignment", m.island, e);
+                                                }
+                                              });
 }
 
 // Decodes a job's images once all of them are here, once for every island of this process.
@@ -156,7 +158,8 @@ void DdsJobSource::Impl::complete(std::int64_t id) {
   auto training = std::make_shared<std::vector<Sample>>();
   try {
     for (const auto& [index, shard] : a.shards) {
-      if (index >= notice.training_shards) throw MessageError("index " + std::to_string(index) + " is beyond the job's images");
+      if (index >= notice.training_shards)
+        throw MessageError("index " + std::to_string(index) + " is beyond the job's images");
       training->push_back(decode_shard(shard, notice.kind, "images[" + std::to_string(index) + "]"));
     }
   } catch (const MessageError& e) {

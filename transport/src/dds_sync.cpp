@@ -71,20 +71,21 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   const auto end = std::chrono::steady_clock::now() + (away_ ? std::min(timeout_, kAwayTimeout) : timeout_);
   while (std::chrono::steady_clock::now() < end) {
     std::optional<SyncReply> answer;
-    const std::size_t taken = detail::take_each<cgpip_msg_SyncReply, 4>(dds_.reader, [&](const cgpip_msg_SyncReply& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) return true;
-      try {
-        ReceivedReply r = from_message(m);
-        if (r.job == job_ && r.island == request.island && r.seq == seq) {
-          answer = std::move(r.reply);
-          return false;
-        }
-      } catch (const MessageError& e) {
-        ++rejected_;
-        std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
-      }
-      return true;
-    });
+    const std::size_t taken = detail::take_each<cgpip_msg_SyncReply, 4>(
+        dds_.reader, [&](const cgpip_msg_SyncReply& m, const dds_sample_info_t& info) {
+          if (!info.valid_data) return true;
+          try {
+            ReceivedReply r = from_message(m);
+            if (r.job == job_ && r.island == request.island && r.seq == seq) {
+              answer = std::move(r.reply);
+              return false;
+            }
+          } catch (const MessageError& e) {
+            ++rejected_;
+            std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
+          }
+          return true;
+        });
     if (answer) {
       away_ = false;
       return std::move(*answer);
@@ -110,25 +111,26 @@ DdsSyncServer::~DdsSyncServer() {
 
 void DdsSyncServer::serve() {
   while (!stop_) {
-    const std::size_t taken = detail::take_each<cgpip_msg_SyncRequest, 8>(dds_.reader, [&](const cgpip_msg_SyncRequest& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) return;
-      try {
-        const ReceivedRequest r = from_message(m);
-        Coordinator* job = coordinator_of_(r.job);
-        if (!job) throw MessageError("unknown job " + std::to_string(r.job));
-        const SyncReply reply = job->sync(r.request);
-        MessageText text;
-        cgpip_msg_SyncReply out;
-        to_message(reply, r.job, r.request.island, r.seq, text, out);
-        dds_write(dds_.writer, &out);
-        ++served_;
-      } catch (const MessageError& e) {
-        ++rejected_;
-        // The sender's id as it claims it, cut to the longest a valid id can be.
-        const std::string sender = m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?";
-        std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
-      }
-    });
+    const std::size_t taken = detail::take_each<cgpip_msg_SyncRequest, 8>(
+        dds_.reader, [&](const cgpip_msg_SyncRequest& m, const dds_sample_info_t& info) {
+          if (!info.valid_data) return;
+          try {
+            const ReceivedRequest r = from_message(m);
+            Coordinator* job = coordinator_of_(r.job);
+            if (!job) throw MessageError("unknown job " + std::to_string(r.job));
+            const SyncReply reply = job->sync(r.request);
+            MessageText text;
+            cgpip_msg_SyncReply out;
+            to_message(reply, r.job, r.request.island, r.seq, text, out);
+            dds_write(dds_.writer, &out);
+            ++served_;
+          } catch (const MessageError& e) {
+            ++rejected_;
+            // The sender's id as it claims it, cut to the longest a valid id can be.
+            const std::string sender = m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?";
+            std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
+          }
+        });
     // Wakes on data, and every 50 ms to notice a stop.
     if (taken == 0) dds_waitset_wait(dds_.waitset, nullptr, 0, DDS_MSECS(50));
   }

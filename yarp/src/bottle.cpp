@@ -95,11 +95,21 @@ void encode_list(const Bottle& b, std::string& out, YarpVersion v) {
 
 void encode_body(const Value& x, std::string& out, YarpVersion v) {
   switch (x.kind()) {
-    case Value::Kind::int32: put_int32(out, x.as_int32()); break;
-    case Value::Kind::int64: put_int64(out, x.as_int64()); break;
-    case Value::Kind::float64: put_float64(out, x.as_double()); break;
-    case Value::Kind::float32: put_float32(out, static_cast<float>(x.as_double())); break;
-    case Value::Kind::vocab: put_int32(out, static_cast<std::int32_t>(x.as_vocab().code)); break;
+    case Value::Kind::int32:
+      put_int32(out, x.as_int32());
+      break;
+    case Value::Kind::int64:
+      put_int64(out, x.as_int64());
+      break;
+    case Value::Kind::float64:
+      put_float64(out, x.as_double());
+      break;
+    case Value::Kind::float32:
+      put_float32(out, static_cast<float>(x.as_double()));
+      break;
+    case Value::Kind::vocab:
+      put_int32(out, static_cast<std::int32_t>(x.as_vocab().code));
+      break;
     case Value::Kind::string:
       put_int32(out, static_cast<std::int32_t>(x.as_string().size()));  // no NUL since YARP 2.3.72
       out += x.as_string();
@@ -108,7 +118,9 @@ void encode_body(const Value& x, std::string& out, YarpVersion v) {
       put_int32(out, static_cast<std::int32_t>(x.as_blob().bytes.size()));
       out += x.as_blob().bytes;
       break;
-    case Value::Kind::list: encode_list(x.as_list(), out, v); break;
+    case Value::Kind::list:
+      encode_list(x.as_list(), out, v);
+      break;
   }
 }
 
@@ -159,8 +171,8 @@ Value classify(std::string_view t) {
   if (t == "false") return Value(Vocab{0});
   if (t == "null") return Value(vocab("null"));
   const char c = t[0];
-  const bool numeric_start = (c >= '0' && c <= '9') || c == '+' || c == '-' || (c == '.' && t.size() > 1) ||
-                             t == "inf" || t == "nan";
+  const bool numeric_start =
+      (c >= '0' && c <= '9') || c == '+' || c == '-' || (c == '.' && t.size() > 1) || t == "inf" || t == "nan";
   if (!numeric_start) return Value(std::string(t));
   std::string_view body = t;
   if (body[0] == '+') body.remove_prefix(1);
@@ -255,7 +267,8 @@ class TextParser {
       if (i == inner.size()) break;
       unsigned v = 0;
       auto r = std::from_chars(inner.data() + i, inner.data() + inner.size(), v);
-      if (r.ec != std::errc() || v > 255) throw ProtocolError("Bottle text: blob byte is not 0..255 in {" + inner + "}");
+      if (r.ec != std::errc() || v > 255)
+        throw ProtocolError("Bottle text: blob byte is not 0..255 in {" + inner + "}");
       out.bytes.push_back(static_cast<char>(v));
       i = static_cast<std::size_t>(r.ptr - inner.data());
     }
@@ -297,14 +310,22 @@ std::string vocab_text(Vocab v) {
 
 const char* kind_name(Value::Kind k) {
   switch (k) {
-    case Value::Kind::int32: return "int32";
-    case Value::Kind::int64: return "int64";
-    case Value::Kind::float64: return "float64";
-    case Value::Kind::float32: return "float32";
-    case Value::Kind::vocab: return "vocab";
-    case Value::Kind::string: return "string";
-    case Value::Kind::blob: return "blob";
-    case Value::Kind::list: return "list";
+    case Value::Kind::int32:
+      return "int32";
+    case Value::Kind::int64:
+      return "int64";
+    case Value::Kind::float64:
+      return "float64";
+    case Value::Kind::float32:
+      return "float32";
+    case Value::Kind::vocab:
+      return "vocab";
+    case Value::Kind::string:
+      return "string";
+    case Value::Kind::blob:
+      return "blob";
+    case Value::Kind::list:
+      return "list";
   }
   return "?";
 }
@@ -425,24 +446,36 @@ const Bottle& Value::as_list() const {
 
 std::int32_t Value::tag(YarpVersion v) const {
   switch (kind()) {
-    case Kind::int32: return tag::int32;
-    case Kind::int64: return tag::int64;
-    case Kind::float64: return tag::float64(v);
-    case Kind::float32: return tag::float32(v);
-    case Kind::vocab: return tag::vocab32;
-    case Kind::string: return tag::string;
-    case Kind::blob: return tag::blob;
-    case Kind::list: return tag::list | as_list().sub_tag(v);
+    case Kind::int32:
+      return tag::int32;
+    case Kind::int64:
+      return tag::int64;
+    case Kind::float64:
+      return tag::float64(v);
+    case Kind::float32:
+      return tag::float32(v);
+    case Kind::vocab:
+      return tag::vocab32;
+    case Kind::string:
+      return tag::string;
+    case Kind::blob:
+      return tag::blob;
+    case Kind::list:
+      return tag::list | as_list().sub_tag(v);
   }
   return 0;
 }
 
 std::string Value::to_text() const {
   switch (kind()) {
-    case Kind::int32: return std::to_string(std::get<std::int32_t>(v_));
-    case Kind::int64: return std::to_string(std::get<std::int64_t>(v_));
-    case Kind::float64: return shortest(std::get<double>(v_));
-    case Kind::float32: return shortest(std::get<float>(v_));
+    case Kind::int32:
+      return std::to_string(std::get<std::int32_t>(v_));
+    case Kind::int64:
+      return std::to_string(std::get<std::int64_t>(v_));
+    case Kind::float64:
+      return shortest(std::get<double>(v_));
+    case Kind::float32:
+      return shortest(std::get<float>(v_));
     case Kind::vocab: {
       const Vocab x = std::get<Vocab>(v_);
       if (x.code == 0) return "false";  // YARP's bools are the vocabs 0 and '1'

@@ -12,8 +12,8 @@ void expect(std::int32_t got, std::int32_t want, const char* field) {
 }
 
 // Copies rows between two strided buffers, optionally reversing the channel order of 3/4-channel pixels.
-void copy_rows(const unsigned char* src, std::size_t src_stride, unsigned char* dst, std::size_t dst_stride,
-               int width, int height, int depth, bool swap_rb, bool flip) {
+void copy_rows(const unsigned char* src, std::size_t src_stride, unsigned char* dst, std::size_t dst_stride, int width,
+               int height, int depth, bool swap_rb, bool flip) {
   const std::size_t row_bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(depth);
   for (int y = 0; y < height; ++y) {
     const unsigned char* s = src + static_cast<std::size_t>(flip ? height - 1 - y : y) * src_stride;
@@ -127,12 +127,23 @@ ImageHeader ImageHeader::decode(std::string_view bytes60) {
 ImageHeader header_for(const cv::Mat& image, int quantum) {
   Vocab code;
   switch (image.type()) {
-    case CV_8UC3: code = pixel::rgb; break;
-    case CV_8UC1: code = pixel::mono; break;
-    case CV_8UC4: code = pixel::rgba; break;
-    case CV_16UC1: code = pixel::mono16; break;
-    case CV_32FC1: code = pixel::mono_float; break;
-    default: throw ProtocolError("image: no YARP pixel code for this cv::Mat type");
+    case CV_8UC3:
+      code = pixel::rgb;
+      break;
+    case CV_8UC1:
+      code = pixel::mono;
+      break;
+    case CV_8UC4:
+      code = pixel::rgba;
+      break;
+    case CV_16UC1:
+      code = pixel::mono16;
+      break;
+    case CV_32FC1:
+      code = pixel::mono_float;
+      break;
+    default:
+      throw ProtocolError("image: no YARP pixel code for this cv::Mat type");
   }
   return ImageHeader::make(code, image.cols, image.rows, quantum);
 }

@@ -96,7 +96,8 @@ std::optional<NameServerAddress> read_yarp_conf(const std::filesystem::path& fil
   return parse_yarp_conf(ss.str());
 }
 
-NameClient::NameClient(std::string host, int port, Millis timeout) : host_(std::move(host)), port_(port), timeout_(timeout) {}
+NameClient::NameClient(std::string host, int port, Millis timeout)
+    : host_(std::move(host)), port_(port), timeout_(timeout) {}
 NameClient::NameClient(const NameServerAddress& a, Millis timeout) : NameClient(a.host, a.port, timeout) {}
 
 NameClient NameClient::from_config(Millis timeout) {

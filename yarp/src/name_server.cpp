@@ -12,7 +12,6 @@ namespace cgpip::yarp {
 namespace {
 constexpr const char* kEnd = "*** end of message\r\n";
 
-
 // Strips the "VER " left after the 8-byte NAME_SER magic and any "NAME_SERVER " prefix.
 std::string_view strip_prefixes(std::string_view line) {
   for (;;) {
@@ -105,9 +104,8 @@ int NameServer::allocate_port_locked(const std::string& host) {
   for (int tries = 0; tries < 1000; ++tries) {
     const int p = next_port_++;
     if (next_port_ > 65535) next_port_ = 10002;
-    const bool taken = std::any_of(ports_.begin(), ports_.end(), [&](const auto& kv) {
-      return kv.second.port == p && kv.second.host == host;
-    });
+    const bool taken = std::any_of(ports_.begin(), ports_.end(),
+                                   [&](const auto& kv) { return kv.second.port == p && kv.second.host == host; });
     if (!taken && port_is_free(options_.host, p)) return p;
   }
   throw NetworkError("name server: no free port to allocate");

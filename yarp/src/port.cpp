@@ -70,12 +70,12 @@ OutputConnection OutputConnection::adopt(Socket socket, Carrier carrier, std::st
 OutputConnection::~OutputConnection() {
   try {
     close();
-  } catch (...) {
-  }
+  } catch (...) {}
 }
 
 void OutputConnection::write_message(const Message& m) {
-  if (carrier_is_text(carrier_)) throw NetworkError("a text connection to " + target_ + " cannot carry binary messages");
+  if (carrier_is_text(carrier_))
+    throw NetworkError("a text connection to " + target_ + " cannot carry binary messages");
   socket_.write_all(encode_message(m));
   if (carrier_ == Carrier::tcp) read_ack(socket_);
 }
@@ -330,9 +330,9 @@ void Port::handle_text(Socket& s, const Handshake& h) {
     const bool data = (key == 'd' || key == 'D') && (line->size() == 1 || (*line)[1] == ' ');
     if (data) {
       const Bottle b = read_text_bottle(s);
-      Message m = Message::data(b.encode(options_.version),
-                                line->size() > 2 ? std::optional<std::string>(line->substr(2)) : std::nullopt,
-                                key == 'd');
+      Message m =
+          Message::data(b.encode(options_.version),
+                        line->size() > 2 ? std::optional<std::string>(line->substr(2)) : std::nullopt, key == 'd');
       Received r{std::move(m), h.sender, h.carrier};
       if (key == 'd' && acks) s.write_all(reply_for(r).to_text() + "\r\n");
       deliver(std::move(r));
@@ -393,8 +393,9 @@ void Port::add_output(std::string target, OutputConnection c) {
   {
     std::lock_guard lock(outputs_mutex_);
     // One connection per target, as YARP replaces an existing route.
-    outputs_.erase(std::remove_if(outputs_.begin(), outputs_.end(), [&](const Output& o) { return o.target == target; }),
-                   outputs_.end());
+    outputs_.erase(
+        std::remove_if(outputs_.begin(), outputs_.end(), [&](const Output& o) { return o.target == target; }),
+        outputs_.end());
     outputs_.push_back(Output{std::move(target), std::move(c)});
   }
   outputs_cv_.notify_all();
@@ -476,7 +477,8 @@ Bottle Port::admin(const Bottle& cmd) {
       std::lock_guard lock(outputs_mutex_);
       for (const auto& o : outputs_)
         if (o.target == which)
-          return Bottle{Bottle{"from", name_}, Bottle{"to", o.target}, Bottle{"carrier", carrier_name(o.connection.carrier())}};
+          return Bottle{Bottle{"from", name_}, Bottle{"to", o.target},
+                        Bottle{"carrier", carrier_name(o.connection.carrier())}};
     }
     return reply;  // nothing matches: an empty reply
   }

@@ -1,8 +1,6 @@
 #include "cgpip/yarp/socket.hpp"
 
 #include <arpa/inet.h>
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
@@ -10,6 +8,8 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 
 namespace cgpip::yarp {
 
@@ -120,7 +120,8 @@ std::size_t Socket::fill(const char* what) {
   }
   const int rc = poll_one(fd_, POLLIN, timeout_);
   if (rc == 0)
-    throw TimeoutError("timed out after " + std::to_string(timeout_.count()) + " ms reading " + what + " from " + peer_);
+    throw TimeoutError("timed out after " + std::to_string(timeout_.count()) + " ms reading " + what + " from " +
+                       peer_);
   if (rc < 0) throw NetworkError("cannot read from " + peer_ + ": " + errno_text());
   char tmp[65536];
   for (;;) {

@@ -1,8 +1,8 @@
 #include "cgpip/yarp/wire.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -33,15 +33,24 @@ constexpr std::int32_t kTcpCode = 7777 + 3, kAck = 128;
 
 std::string carrier_magic(Carrier c) {
   switch (c) {
-    case Carrier::tcp: return yarp_int(kTcpCode + kAck);
-    case Carrier::fast_tcp: return yarp_int(kTcpCode);
-    case Carrier::udp: return yarp_int(7777 + 0);
-    case Carrier::mcast: return yarp_int(7777 + 1);
-    case Carrier::shmem: return yarp_int(7777 + 2);
-    case Carrier::text: return "CONNECT ";
-    case Carrier::text_ack: return "CONNACK ";
-    case Carrier::name_ser: return "NAME_SER";
-    case Carrier::local: return "LOCALITY";
+    case Carrier::tcp:
+      return yarp_int(kTcpCode + kAck);
+    case Carrier::fast_tcp:
+      return yarp_int(kTcpCode);
+    case Carrier::udp:
+      return yarp_int(7777 + 0);
+    case Carrier::mcast:
+      return yarp_int(7777 + 1);
+    case Carrier::shmem:
+      return yarp_int(7777 + 2);
+    case Carrier::text:
+      return "CONNECT ";
+    case Carrier::text_ack:
+      return "CONNACK ";
+    case Carrier::name_ser:
+      return "NAME_SER";
+    case Carrier::local:
+      return "LOCALITY";
   }
   return {};
 }
@@ -55,32 +64,46 @@ std::optional<Carrier> identify_carrier(std::string_view b) {
   if (b[0] != 'Y' || b[1] != 'A' || b[6] != 'R' || b[7] != 'P') return std::nullopt;
   const std::int32_t code = get_int32(b.data() + 2);
   switch (code & ~kAck) {
-    case kTcpCode: return (code & kAck) ? Carrier::tcp : Carrier::fast_tcp;
-    case 7777: return Carrier::udp;
-    case 7778: return Carrier::mcast;
-    case 7779: return Carrier::shmem;
-    default: return std::nullopt;
+    case kTcpCode:
+      return (code & kAck) ? Carrier::tcp : Carrier::fast_tcp;
+    case 7777:
+      return Carrier::udp;
+    case 7778:
+      return Carrier::mcast;
+    case 7779:
+      return Carrier::shmem;
+    default:
+      return std::nullopt;
   }
 }
 
 const char* carrier_name(Carrier c) {
   switch (c) {
-    case Carrier::tcp: return "tcp";
-    case Carrier::fast_tcp: return "fast_tcp";
-    case Carrier::text: return "text";
-    case Carrier::text_ack: return "text_ack";
-    case Carrier::name_ser: return "name_ser";
-    case Carrier::udp: return "udp";
-    case Carrier::mcast: return "mcast";
-    case Carrier::shmem: return "shmem";
-    case Carrier::local: return "local";
+    case Carrier::tcp:
+      return "tcp";
+    case Carrier::fast_tcp:
+      return "fast_tcp";
+    case Carrier::text:
+      return "text";
+    case Carrier::text_ack:
+      return "text_ack";
+    case Carrier::name_ser:
+      return "name_ser";
+    case Carrier::udp:
+      return "udp";
+    case Carrier::mcast:
+      return "mcast";
+    case Carrier::shmem:
+      return "shmem";
+    case Carrier::local:
+      return "local";
   }
   return "?";
 }
 
 std::optional<Carrier> carrier_from_name(std::string_view n) {
-  for (Carrier c : {Carrier::tcp, Carrier::fast_tcp, Carrier::text, Carrier::text_ack, Carrier::name_ser,
-                    Carrier::udp, Carrier::mcast, Carrier::shmem, Carrier::local})
+  for (Carrier c : {Carrier::tcp, Carrier::fast_tcp, Carrier::text, Carrier::text_ack, Carrier::name_ser, Carrier::udp,
+                    Carrier::mcast, Carrier::shmem, Carrier::local})
     if (n == carrier_name(c)) return c;
   return std::nullopt;
 }

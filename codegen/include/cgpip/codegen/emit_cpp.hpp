@@ -1,5 +1,5 @@
 #pragma once
-// Readable C++ from a decoded program (spec "Generated code"; thesis listings 3.1 to 3.5).
+// Readable C++ from a decoded program (CGP-IP.md "Generated code"; thesis listings 3.1 to 3.5).
 //
 // The generated filter is one class, <Name>Filter, with one statement per operation, named after its genome
 // node (`const cv::Mat node12 = cgpip::ops::gauss2(node7, 5, 3);`) and commented with the function, its
@@ -27,9 +27,9 @@ namespace cgpip::codegen {
 enum class ExportTarget { plain, icvision };
 
 struct EmitOptions {
-  std::string name = "Evolved";  // the class is <camel-cased name>Filter
-  bool binary = true;            // Type B (mask) or Type A (filtered image)
-  bool inverted = false;         // the detector's training MCC is negative: invert the threshold
+  std::string name = "Evolved";          // the class is <camel-cased name>Filter
+  bool binary = true;                    // Type B (mask) or Type A (filtered image)
+  bool inverted = false;                 // the detector's training MCC is negative: invert the threshold
   std::vector<std::string> description;  // comment lines at the top of each file (origin, scores)
 };
 

@@ -28,7 +28,7 @@ struct ExportRequest {
   bool prune = true;
   bool graph = true;
   bool report = true;
-  double timing_seconds = 0.4;                     // per frame size in the report; 0: no timing
+  double timing_seconds = 0.4;  // per frame size in the report; 0: no timing
   // Training and validation images: pruning, scores, thumbnails, overlays. Null: none of these, and the
   // polarity is the detector's.
   const Dataset* dataset = nullptr;
@@ -42,7 +42,7 @@ struct ExportSummary {
   std::optional<DetectorScores> before, after;
   int active_nodes = 0, operations = 0;  // of the exported program
   std::vector<std::filesystem::path> files;
-  std::vector<std::string> notes;        // what was skipped and why, mismatches with meta
+  std::vector<std::string> notes;  // what was skipped and why, mismatches with meta
 };
 
 ExportSummary export_detector(const ExportRequest& request, const std::filesystem::path& out_dir);

@@ -20,7 +20,7 @@ struct GraphSvg {
 };
 
 struct GraphOptions {
-  bool binary = true;    // end with the threshold (Type B) or with the 8-bit output (Type A)
+  bool binary = true;  // end with the threshold (Type B) or with the 8-bit output (Type A)
   bool inverted = false;
   int thumbnail_width = 112;
   std::string dot_program = "dot";

@@ -1,5 +1,5 @@
 #pragma once
-// Pruning of an evolved genome (spec "Pruning", thesis 3.3.1 "Pruning Generated Programs").
+// Pruning of an evolved genome (CGP-IP.md "Pruning", thesis 3.3.1 "Pruning Generated Programs").
 //
 // For each node that is active at its turn, in ascending genome order, the node is replaced by
 //   1. NOP (its first input passed through: NOP reads connection 0),
@@ -24,10 +24,10 @@ namespace cgpip::codegen {
 enum class PruneReplacement { nop, black, white };
 
 struct PruneStep {
-  int node = 0;                 // genome index
-  int original_function = 0;    // function index before the change
+  int node = 0;               // genome index
+  int original_function = 0;  // function index before the change
   PruneReplacement replacement = PruneReplacement::nop;
-  double fitness = 1.0;         // training fitness after the change
+  double fitness = 1.0;  // training fitness after the change
 };
 
 struct PruneResult {
@@ -37,7 +37,7 @@ struct PruneResult {
   int operations_before = 0, operations_after = 0;  // image operations of the decoded programs
   int tried = 0;                                    // nodes for which replacements were tried
   std::uint64_t evaluations = 0;
-  std::vector<PruneStep> steps;                     // the kept changes, in order
+  std::vector<PruneStep> steps;  // the kept changes, in order
 };
 
 const char* to_string(PruneReplacement r);

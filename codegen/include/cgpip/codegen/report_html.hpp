@@ -22,17 +22,17 @@ struct ReportTiming {
 
 struct ReportData {
   std::string class_name;
-  std::string source;       // the genome file exported
-  std::string dataset;      // name and root, or empty
+  std::string source;   // the genome file exported
+  std::string dataset;  // name and root, or empty
   FitnessType type = FitnessType::mcc;
   double threshold = 0;
   bool inverted = false;
   std::optional<PruneResult> pruning;
   std::optional<DetectorScores> before, after;  // scores of the unpruned and the pruned program
-  int active_nodes = 0, operations = 0;          // of the exported program
+  int active_nodes = 0, operations = 0;         // of the exported program
   std::vector<ReportTiming> timings;
   std::string timing_note;
-  std::string svg;          // empty: svg_problem says why
+  std::string svg;  // empty: svg_problem says why
   std::string svg_problem;
   std::vector<std::pair<std::string, cv::Mat>> overlays;  // name, BGR picture
   std::vector<std::pair<std::string, std::string>> code;  // file name, text

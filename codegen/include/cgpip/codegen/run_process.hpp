@@ -10,7 +10,7 @@ namespace cgpip::codegen {
 struct ProcessResult {
   bool started = false;  // false when the program could not be run at all (e.g. not installed)
   int exit_code = -1;
-  std::string output;    // stdout and stderr together, or why it could not start
+  std::string output;  // stdout and stderr together, or why it could not start
 };
 
 // argv[0] is looked up on PATH.

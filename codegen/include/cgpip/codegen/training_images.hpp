@@ -26,6 +26,7 @@ nlohmann::json training_images_meta(const Dataset& dataset);
 // Without an "images" record, the folder `root` is loaded as `cgpip train` would by default (half of the
 // images held out unless it has validation/). Throws DatasetError naming the missing file or folder; returns
 // nullopt when meta names no dataset root and none is given.
-std::optional<Dataset> load_training_images(const nlohmann::json& meta, const std::optional<std::filesystem::path>& root);
+std::optional<Dataset> load_training_images(const nlohmann::json& meta,
+                                            const std::optional<std::filesystem::path>& root);
 
 }  // namespace cgpip::codegen

@@ -47,10 +47,10 @@ struct Dataset {
 };
 
 struct LoadOptions {
-  std::optional<cv::Size> resize;     // resize frames and Type A targets (INTER_AREA) and masks (INTER_NEAREST)
-  std::string name_prefix;            // keep only files whose stem starts with this (e.g. "stain_")
-  std::size_t train_count = 0;        // 0 = all
-  std::size_t validation_count = 0;   // used only when the folder has no validation/ subfolder
+  std::optional<cv::Size> resize;    // resize frames and Type A targets (INTER_AREA) and masks (INTER_NEAREST)
+  std::string name_prefix;           // keep only files whose stem starts with this (e.g. "stain_")
+  std::size_t train_count = 0;       // 0 = all
+  std::size_t validation_count = 0;  // used only when the folder has no validation/ subfolder
 };
 
 // Every loading failure: the message starts with the offending file or folder and says what is wrong.

@@ -27,8 +27,8 @@
 namespace cgpip::deploy {
 
 struct ExportedFilter {
-  std::filesystem::path dir;  // the folder holding the files below
-  std::string class_name;     // e.g. "BlueCupFilter"
+  std::filesystem::path dir;                              // the folder holding the files below
+  std::string class_name;                                 // e.g. "BlueCupFilter"
   std::filesystem::path header, source, runtime, genome;  // by their roles in export.json; genome: "detector"
   codegen::ExportManifest manifest;
 };
@@ -56,7 +56,8 @@ struct BuildResult {
 // A compile that failed, or could not be set up; the message holds the command and the compiler's output.
 class BuildError : public DeployError {
  public:
-  explicit BuildError(const std::string& message, BuildResult result = {}) : DeployError(message), result_(std::move(result)) {}
+  explicit BuildError(const std::string& message, BuildResult result = {})
+      : DeployError(message), result_(std::move(result)) {}
   const BuildResult& result() const { return result_; }
 
  private:

@@ -17,10 +17,10 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "cgpip/genome/detector.hpp"
-#include "cgpip/genome/phenotype.hpp"
 #include "cgpip/deploy/build_plugin.hpp"
 #include "cgpip/deploy/plugin.hpp"
+#include "cgpip/genome/detector.hpp"
+#include "cgpip/genome/phenotype.hpp"
 
 namespace cgpip::deploy {
 
@@ -28,7 +28,7 @@ namespace cgpip::deploy {
 struct Reference {
   std::string source;  // where the detector came from, for messages
   Detector detector;
-  Phenotype program;   // decode(detector.genome)
+  Phenotype program;  // decode(detector.genome)
   bool binary() const { return detector.binary(); }
 
   // The planes of a frame as this program reads them (see above).
@@ -55,17 +55,17 @@ SampleFrame load_sample_frame(const std::filesystem::path& image);
 struct FrameCheck {
   std::string name;
   cv::Size size;
-  std::int64_t differing = 0;  // pixels where plugin and interpreter differ
-  cv::Point first{-1, -1};     // the first of them in row order
+  std::int64_t differing = 0;                 // pixels where plugin and interpreter differ
+  cv::Point first{-1, -1};                    // the first of them in row order
   int plugin_value = 0, reference_value = 0;  // at `first`
-  cv::Rect bounds;             // the box around all of them
-  std::string error;           // the plugin failed on this frame
+  cv::Rect bounds;                            // the box around all of them
+  std::string error;                          // the plugin failed on this frame
 };
 
 struct Verification {
-  std::string plugin, reference;        // names for messages: the library, the genome file
+  std::string plugin, reference;  // names for messages: the library, the genome file
   std::vector<FrameCheck> frames;
-  std::vector<std::string> problems;    // what the plugin reports about itself that the genome contradicts
+  std::vector<std::string> problems;  // what the plugin reports about itself that the genome contradicts
   bool passed() const;
   std::int64_t differing() const;
   // One line when passed; otherwise every problem and every differing frame, each with where.

@@ -32,8 +32,8 @@ struct SceneOptions {
   double ball_radius = 0.03;
   double path_centre_x = 0.42, path_centre_y = 0.0;
   double path_axis_x = 0.05, path_axis_y = 0.12;  // semi-axes
-  double path_period = 60.0;                       // seconds per lap
-  double noise_sigma = 2.0;                        // sensor noise, grey levels (0 = none)
+  double path_period = 60.0;                      // seconds per lap
+  double noise_sigma = 2.0;                       // sensor noise, grey levels (0 = none)
 };
 
 class Scene {
@@ -64,7 +64,8 @@ class Scene {
   cv::Mat object_mask(const Eigen::Vector3d& object, const localise::Pose& pose, localise::Eye eye,
                       bool occluders = true) const;
   // Whether the whole ball lies inside the eye's image, `margin` pixels from the border.
-  bool ball_in_view(const Eigen::Vector3d& object, const localise::Pose& pose, localise::Eye eye, double margin = 1) const;
+  bool ball_in_view(const Eigen::Vector3d& object, const localise::Pose& pose, localise::Eye eye,
+                    double margin = 1) const;
 
  private:
   struct Hit;

@@ -28,9 +28,9 @@
 #include <thread>
 #include <vector>
 
-#include "cgpip/localise/head_model.hpp"
 #include "cgpip/fake_robot/scene.hpp"
 #include "cgpip/fake_robot/world.hpp"
+#include "cgpip/localise/head_model.hpp"
 #include "cgpip/yarp/name_client.hpp"
 
 namespace cgpip::yarp {
@@ -42,17 +42,17 @@ namespace cgpip::fake_robot {
 
 struct SimOptions {
   std::string robot = "icub";
-  std::string host = "127.0.0.1";  // where every port listens and what it registers
+  std::string host = "127.0.0.1";                       // where every port listens and what it registers
   int yarp_port = cgpip::yarp::kDefaultNameServerPort;  // the name server's port; 0 = any free port
   double fps = 10;
   std::filesystem::path log;            // RPC log (JSON lines); empty = none
   std::filesystem::path yarp_conf_dir;  // write <dir>/yarp.conf naming the name server; empty = don't
   localise::Calibration calibration;
   SceneOptions scene;
-  double hand_speed = 0.10;                            // m/s
-  Eigen::Vector3d hand_rest{0.15, -0.25, 0.12};        // root frame, to the robot's right
-  std::uint64_t seed = 1;                              // sensor noise
-  std::function<void(const std::string&)> on_event;    // human-readable events (may be called from any thread)
+  double hand_speed = 0.10;                          // m/s
+  Eigen::Vector3d hand_rest{0.15, -0.25, 0.12};      // root frame, to the robot's right
+  std::uint64_t seed = 1;                            // sensor noise
+  std::function<void(const std::string&)> on_event;  // human-readable events (may be called from any thread)
 };
 
 class Simulator {
@@ -74,7 +74,7 @@ class Simulator {
   std::vector<std::string> port_names() const;
 
   double start_epoch() const { return start_epoch_; }
-  double now() const;                                   // sim seconds since start
+  double now() const;                                                   // sim seconds since start
   double sim_time(double epoch) const { return epoch - start_epoch_; }  // of a stamp's time
 
   Eigen::Vector3d hand_position() const { return hand_.position(); }
@@ -88,7 +88,7 @@ class Simulator {
   void run();
   void tick(double t, std::int32_t seq);
   cgpip::yarp::Bottle serve(const std::string& port, const cgpip::yarp::Bottle& request,
-                     const std::function<cgpip::yarp::Bottle(const cgpip::yarp::Bottle&)>& handler);
+                            const std::function<cgpip::yarp::Bottle(const cgpip::yarp::Bottle&)>& handler);
   void event(const std::string& line) const;
 
   SimOptions options_;

@@ -31,11 +31,11 @@ std::string word(const cgpip::yarp::Value& v);
 
 struct WorldObject {
   std::string name;
-  std::string shape;          // sph, cyl, box (or ssph, scyl, sbox)
-  std::vector<double> size;   // R | R H | SX SY SZ
+  std::string shape;         // sph, cyl, box (or ssph, scyl, sbox)
+  std::vector<double> size;  // R | R H | SX SY SZ
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  std::string type = "obs";   // obs, tgt, gho: new objects are obstacles, as in MoBeE
-  std::uint64_t sets = 0;     // how many `set` commands it got
+  std::string type = "obs";  // obs, tgt, gho: new objects are obstacles, as in MoBeE
+  std::uint64_t sets = 0;    // how many `set` commands it got
 };
 
 class World {

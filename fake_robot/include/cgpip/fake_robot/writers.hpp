@@ -66,8 +66,8 @@ struct SampleOptions {
   std::size_t count = 1000;
   std::uint64_t seed = 1;
   SamplePoses poses = SamplePoses::operating;
-  std::optional<SampleWorkspace> workspace;     // none: the mode's own (operating_workspace or kRandomWorkspace)
-  double time_span = 3600;                      // operating: the head's looking-around is taken at t in [0, span)
+  std::optional<SampleWorkspace> workspace;    // none: the mode's own (operating_workspace or kRandomWorkspace)
+  double time_span = 3600;                     // operating: the head's looking-around is taken at t in [0, span)
   std::size_t max_attempts_per_sample = 2000;  // a workspace nobody can see fails instead of looping forever
 };
 

@@ -35,8 +35,8 @@ enum class InputMove : std::uint8_t { none, next, previous, skip };
 using FunctionImpl = cv::Mat (*)(const cv::Mat& in0, const cv::Mat& in1, const NodeParams& p);
 
 struct FunctionInfo {
-  std::string_view name;        // stable identifier, stored in genome files
-  int arity = 1;                // 0, 1 or 2 image inputs
+  std::string_view name;           // stable identifier, stored in genome files
+  int arity = 1;                   // 0, 1 or 2 image inputs
   std::uint8_t genes = kGeneNone;  // GeneBits read by impl
   InputMove input_move = InputMove::none;
   bool is_nop = false;          // pass-through of the first input
@@ -44,7 +44,7 @@ struct FunctionInfo {
   // C++ call for generated code: "{0}" and "{1}" are the input expressions, "{p0}", "{p1}", "{p2}",
   // "{f}" and "{o}" the gene values. Calls name functions of cgpip::ops (ops.hpp).
   std::string_view call;
-  std::string_view doc;         // one line: what it computes and how it sanitises its genes
+  std::string_view doc;  // one line: what it computes and how it sanitises its genes
   // The genes as impl effectively uses them (e.g. P1 = -4 and 5 both give a 5-pixel kernel):
   // impl(canonical(p)) == impl(p), bit for bit except for Gabor orientations O and O ± 8, whose kernels
   // agree up to float rounding. Decoding stores these, so genomes that differ only in such genes have

@@ -674,9 +674,7 @@ inline cv::Mat localMax(const cv::Mat& a, int p1, int p2) {
 
 /// localAvg: mean over the odd_size(P1)×odd_size(P2) box around each pixel (detail::box_mean,
 /// BORDER_REFLECT_101).
-inline cv::Mat localAvg(const cv::Mat& a, int p1, int p2) {
-  return detail::box_mean(a, odd_size(p1), odd_size(p2));
-}
+inline cv::Mat localAvg(const cv::Mat& a, int p1, int p2) { return detail::box_mean(a, odd_size(p1), odd_size(p2)); }
 
 /// erode: cv::erode with an odd_size(P1)×odd_size(P2) MORPH_ELLIPSE structuring element (pixels outside
 /// the image are ignored).

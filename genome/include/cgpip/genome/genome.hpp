@@ -1,5 +1,5 @@
 #pragma once
-// The CGP-IP genotype (spec "Genotype"): a fixed-length list of nodes and a threshold.
+// The CGP-IP genotype (CGP-IP.md "Genotype"): a fixed-length list of nodes and a threshold.
 
 #include <array>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // Decoding a genome into the program it runs (Algorithm 1 and 2 of the thesis).
 //
-// Rules fixed here (spec: "yours to fix"), used by the interpreter, the evaluator and generated code:
+// Rules fixed here (CGP-IP.md: "yours to fix"), used by the interpreter, the evaluator and generated code:
 // - Only active nodes run, in ascending genome order. The input pointer starts at plane 0 for every
 //   frame and only active INP/INPP/SKIP nodes move it:
 //     INP  returns plane[ptr], then ptr = ptr + 1;
@@ -34,11 +34,11 @@ struct Operand {
 };
 
 struct Operation {
-  int function = 0;     // index into function_set(); never NOP or an input-pointer function
-  NodeParams params;    // genes the function does not read are zero
+  int function = 0;             // index into function_set(); never NOP or an input-pointer function
+  NodeParams params;            // genes the function does not read are zero
   std::vector<Operand> inputs;  // exactly arity operands
-  int genome_node = 0;  // first genome node that computes it (names it in generated code)
-  StructureKey key;     // structure of the whole subgraph ending here
+  int genome_node = 0;          // first genome node that computes it (names it in generated code)
+  StructureKey key;             // structure of the whole subgraph ending here
 };
 
 struct Phenotype {

@@ -12,16 +12,16 @@
 namespace cgpip {
 
 struct SyncRequest {
-  std::string island;              // sender id, for logs and for rejecting false claims
-  Genome best;                     // the island's best (its parent)
-  double fitness = 1.0;            // the island's claim for it
+  std::string island;                 // sender id, for logs and for rejecting false claims
+  Genome best;                        // the island's best (its parent)
+  double fitness = 1.0;               // the island's claim for it
   std::uint64_t new_evaluations = 0;  // evaluations since the island's previous sync
 };
 
 struct SyncReply {
   std::optional<Genome> better;  // the coordinator's best, when it is better than the offer
   double better_fitness = 1.0;
-  bool stop = false;             // the job is over: target, budget or time reached, or cancelled
+  bool stop = false;  // the job is over: target, budget or time reached, or cancelled
 };
 
 class Coordinator {

@@ -23,16 +23,16 @@ struct EvaluatorOptions {
 
 struct Evaluation {
   double fitness = 1.0;
-  Confusion confusion;       // Type B
+  Confusion confusion;        // Type B
   double mean_abs_error = 0;  // Type A
 };
 
 // A detector's scores on one image set, with the polarity chosen on the training images: what the server
 // reports and what an export states.
 struct Scores {
-  double fitness = 1.0;        // the engine's fitness (1 - |MCC| or MAE); on held-out images see below
-  Confusion confusion;         // Type B, after inversion when the detector is inverted
-  double mean_abs_error = 0;   // Type A
+  double fitness = 1.0;       // the engine's fitness (1 - |MCC| or MAE); on held-out images see below
+  Confusion confusion;        // Type B, after inversion when the detector is inverted
+  double mean_abs_error = 0;  // Type A
   double mcc() const { return confusion.mcc(); }
 };
 
@@ -79,8 +79,8 @@ class Evaluator {
   FitnessType type_;
   EvaluatorOptions options_;
   int plane_count_ = 0;
-  std::vector<SharedImageSet> planes_;   // planes_[k] = plane k of every sample
-  std::vector<cv::Mat> targets8_;        // Type A targets as 8 bit
+  std::vector<SharedImageSet> planes_;  // planes_[k] = plane k of every sample
+  std::vector<cv::Mat> targets8_;       // Type A targets as 8 bit
   std::uint64_t pixel_count_ = 0;
   NodeCache cache_;
   EvaluatorStats stats_;

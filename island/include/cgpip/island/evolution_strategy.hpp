@@ -18,8 +18,8 @@ struct StrategySettings {
 
 struct StrategyCounters {
   std::uint64_t generations = 0;
-  std::uint64_t offspring = 0;   // every offspring has a fitness: these are the evaluations
-  std::uint64_t computed = 0;    // offspring whose program differed from the parent's and ran
+  std::uint64_t offspring = 0;  // every offspring has a fitness: these are the evaluations
+  std::uint64_t computed = 0;   // offspring whose program differed from the parent's and ran
   std::uint64_t improvements = 0;
 };
 

@@ -21,14 +21,14 @@ struct IslandPoolSettings {
   // Island k draws from Rng::derive(job seed, first_stream + k), so one seed gives one run in-process,
   // and islands of different processes (different first_stream) search differently.
   std::uint64_t first_stream = 0;
-  EvaluatorOptions evaluator;  // cache_bytes is per island
-  std::uint64_t max_generations = 0;  // per job, 0: until the job ends
+  EvaluatorOptions evaluator;                   // cache_bytes is per island
+  std::uint64_t max_generations = 0;            // per job, 0: until the job ends
   std::function<void(const std::string&)> log;  // an island starts or leaves a job
 };
 
 struct IslandPoolReport {
-  std::vector<IslandReport> runs;  // one per job an island worked on, in no particular order
-  EvaluatorStats stats;            // summed over every island and job
+  std::vector<IslandReport> runs;    // one per job an island worked on, in no particular order
+  EvaluatorStats stats;              // summed over every island and job
   std::size_t peak_cache_bytes = 0;  // summed over islands (each island's largest)
   std::uint64_t evaluations() const;
 };

@@ -29,7 +29,7 @@ struct JobBrief {
 // An island's news for the server: it is alive, and what it is doing.
 struct IslandHeartbeat {
   std::string island;
-  std::int64_t job = 0;  // 0: idle
+  std::int64_t job = 0;           // 0: idle
   std::uint64_t evaluations = 0;  // on its current job
   double fitness = 1.0;
 };

@@ -45,10 +45,10 @@ struct Intrinsics {
 };
 
 struct HeadGeometry {
-  double neck_height = 0.30;   // waist -> neck base, along the torso's Z
-  double eye_forward = 0.06;   // neck -> cyclopean eye point, along the neck's X
-  double eye_height = 0.10;    // ... and along the neck's Z
-  double baseline = 0.068;     // between the two eyes' optical centres
+  double neck_height = 0.30;  // waist -> neck base, along the torso's Z
+  double eye_forward = 0.06;  // neck -> cyclopean eye point, along the neck's X
+  double eye_height = 0.10;   // ... and along the neck's Z
+  double baseline = 0.068;    // between the two eyes' optical centres
   friend bool operator==(const HeadGeometry&, const HeadGeometry&) = default;
 };
 
@@ -84,10 +84,16 @@ struct Pose {
 struct JointRange {
   double min, max;
 };
-inline constexpr std::array<JointRange, 9> kJointLimits{{{-25, 25}, {-25, 25}, {-10, 10},  // neck pitch, roll, yaw
-                                                          {-20, 20}, {-15, 15}, {0, 5},     // eye tilt, version, vergence
-                                                          {-20, 20}, {-20, 20}, {0, 50}}};  // torso yaw, roll, pitch
-std::array<double, 9> joint_vector(const Pose& p);  // neck0..2, eye0..2, torso0..2
+inline constexpr std::array<JointRange, 9> kJointLimits{{{-25, 25},
+                                                         {-25, 25},
+                                                         {-10, 10},  // neck pitch, roll, yaw
+                                                         {-20, 20},
+                                                         {-15, 15},
+                                                         {0, 5},  // eye tilt, version, vergence
+                                                         {-20, 20},
+                                                         {-20, 20},
+                                                         {0, 50}}};  // torso yaw, roll, pitch
+std::array<double, 9> joint_vector(const Pose& p);                   // neck0..2, eye0..2, torso0..2
 Pose pose_from_vector(const std::array<double, 9>& v);
 
 struct Ray {

@@ -50,7 +50,7 @@ struct LocaliserSettings {
   double test_fraction = 0.2;  // the thesis' 80/20 split
   std::uint64_t seed = 1;      // the split and all three nets (mlp.seed is ignored: each axis derives its own)
   MlpSettings mlp;
-  bool parallel = true;        // the axes are independent (as the thesis notes), so they train on three threads
+  bool parallel = true;  // the axes are independent (as the thesis notes), so they train on three threads
 };
 
 struct AxisError {
@@ -71,7 +71,7 @@ struct LocaliserReport {
   std::array<MlpTrainReport, 3> training;
   LocaliserErrors train, test;
   std::array<std::size_t, input_count> clamped_per_input{};  // over all samples
-  std::vector<std::string> warnings;                        // for the user: clamped inputs, widened limits, ...
+  std::vector<std::string> warnings;                         // for the user: clamped inputs, widened limits, ...
 };
 
 class Localiser {
@@ -82,8 +82,8 @@ class Localiser {
                          LocaliserReport* report = nullptr);
 
   struct Prediction {
-    Eigen::Vector3d position;  // metres
-    int clamped = 0;           // how many of the 13 inputs lay outside their limits and were clamped
+    Eigen::Vector3d position;        // metres
+    int clamped = 0;                 // how many of the 13 inputs lay outside their limits and were clamped
     std::uint32_t clamped_mask = 0;  // bit k: input k (in sample_columns order) was clamped
   };
   // Throws std::invalid_argument for a NaN or infinite input: clamping it would invent a position.
@@ -113,8 +113,8 @@ class Localiser {
   static Localiser load(const std::filesystem::path& file);
 
   // For tests and hand-made models: limits and nets must be consistent (13 inputs each, min < max).
-  Localiser(std::array<Limits, input_count> input_limits, std::array<Limits, 3> output_limits,
-            std::array<Mlp, 3> nets, int image_width = 640, int image_height = 480);
+  Localiser(std::array<Limits, input_count> input_limits, std::array<Limits, 3> output_limits, std::array<Mlp, 3> nets,
+            int image_width = 640, int image_height = 480);
 
  private:
   Localiser() = default;

@@ -9,8 +9,8 @@
 // momentum 0.1 act on the gradients they were tuned for. The error that is back-propagated is E = 1/2 (y - y*)^2
 // in the (0, 1) space for the same reason.
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <random>
 #include <vector>
@@ -21,23 +21,23 @@
 namespace cgpip::localise {
 
 struct MlpSettings {
-  int hidden = 10;               // thesis figure 3.33: ten gave the lowest error (for whoever builds the net)
-  double learning_rate = 0.35;   // thesis section 3.6.3
+  int hidden = 10;              // thesis figure 3.33: ten gave the lowest error (for whoever builds the net)
+  double learning_rate = 0.35;  // thesis section 3.6.3
   double momentum = 0.1;
-  int max_epochs = 5000;         // the thesis converged after ~1700-1800 epochs; this is only a backstop
+  int max_epochs = 5000;  // the thesis converged after ~1700-1800 epochs; this is only a backstop
   // Converged when the best training error has improved by less than `convergence_tolerance` (relative) over the
   // last `convergence_window` epochs. Online updates make the error jitter from epoch to epoch, so one epoch's
   // change says little; a window does. A window of 0 disables early stopping.
   int convergence_window = 200;
   double convergence_tolerance = 0.01;
-  std::uint64_t seed = 1;        // weight initialisation and the order of samples in each epoch
+  std::uint64_t seed = 1;  // weight initialisation and the order of samples in each epoch
 };
 
 struct MlpTrainReport {
-  int epochs = 0;                    // epochs run
-  int best_epoch = 0;                // the epoch whose weights were kept (1-based)
-  bool converged = false;            // stopped by the convergence rule rather than by max_epochs
-  std::vector<double> train_error;   // per epoch: mean of E = 1/2 (y - y*)^2 over the training set, after the epoch
+  int epochs = 0;                   // epochs run
+  int best_epoch = 0;               // the epoch whose weights were kept (1-based)
+  bool converged = false;           // stopped by the convergence rule rather than by max_epochs
+  std::vector<double> train_error;  // per epoch: mean of E = 1/2 (y - y*)^2 over the training set, after the epoch
 };
 
 // The derivatives of E for one sample, shaped like the parameters.

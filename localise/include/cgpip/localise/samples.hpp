@@ -20,8 +20,8 @@
 namespace cgpip::localise {
 
 inline constexpr std::array<std::string_view, 16> sample_columns = {
-    "xL", "yL", "xR", "yR", "neck0", "neck1", "neck2", "eye0", "eye1", "eye2",
-    "torso0", "torso1", "torso2", "X", "Y", "Z"};
+    "xL",   "yL",   "xR",     "yR",     "neck0",  "neck1", "neck2", "eye0",
+    "eye1", "eye2", "torso0", "torso1", "torso2", "X",     "Y",     "Z"};
 
 struct Sample {
   std::array<double, 4> pixels{};  // xL, yL, xR, yR

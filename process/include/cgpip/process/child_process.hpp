@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include <csignal>
 #include <sys/types.h>
+#include <csignal>
 
 namespace cgpip {
 
@@ -26,7 +26,8 @@ class ChildProcess {
   ChildProcess() = default;
   // Starts `argv` (argv[0] is the program's path) with stdin from /dev/null and stdout and stderr
   // appended to the two files.
-  ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& out, const std::filesystem::path& err);
+  ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& out,
+               const std::filesystem::path& err);
   ~ChildProcess();
   ChildProcess(ChildProcess&& o) noexcept;
   ChildProcess& operator=(ChildProcess&& o) noexcept;

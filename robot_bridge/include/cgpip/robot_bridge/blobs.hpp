@@ -10,10 +10,10 @@
 namespace cgpip::robot_bridge {
 
 struct Blob {
-  cv::Point2d centroid;      // mean of the pixel centres (pixel (i, j) at (i, j)), as cv::moments gives it
-  cv::Point bottom_centre;   // (box.x + box.width / 2, box.y + box.height - 1): the box's lowest row, centred
+  cv::Point2d centroid;     // mean of the pixel centres (pixel (i, j) at (i, j)), as cv::moments gives it
+  cv::Point bottom_centre;  // (box.x + box.width / 2, box.y + box.height - 1): the box's lowest row, centred
   cv::Rect box;
-  int area = 0;              // pixels
+  int area = 0;  // pixels
 };
 
 // Non-zero pixels of a CV_8UC1 mask are foreground. Ties in area go to the upper-left blob first, so the order

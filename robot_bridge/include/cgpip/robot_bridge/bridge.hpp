@@ -29,6 +29,8 @@
 #include <utility>
 #include <vector>
 
+#include "cgpip/deploy/deploy_filter.hpp"
+#include "cgpip/localise/head_model.hpp"
 #include "cgpip/robot_bridge/blobs.hpp"
 #include "cgpip/robot_bridge/grasp.hpp"
 #include "cgpip/robot_bridge/localisation.hpp"
@@ -36,8 +38,6 @@
 #include "cgpip/robot_bridge/rpc.hpp"
 #include "cgpip/robot_bridge/stereo_pairing.hpp"
 #include "cgpip/robot_bridge/world_model.hpp"
-#include "cgpip/deploy/deploy_filter.hpp"
-#include "cgpip/localise/head_model.hpp"
 #include "cgpip/yarp/name_client.hpp"
 #include "cgpip/yarp/port.hpp"
 
@@ -45,10 +45,10 @@ namespace cgpip::robot_bridge {
 
 struct BridgeOptions {
   std::string robot = "icub";
-  std::optional<cgpip::yarp::NameServerAddress> yarp;  // nullopt: yarp.conf
+  std::optional<cgpip::yarp::NameServerAddress> yarp;                  // nullopt: yarp.conf
   std::vector<std::pair<std::string, std::filesystem::path>> filters;  // NAME, FILTER_DIR
-  std::filesystem::path localiser;    // learned model (JSON), or
-  std::filesystem::path calibration;  // head-model calibration (JSON) for triangulation, or
+  std::filesystem::path localiser;                                     // learned model (JSON), or
+  std::filesystem::path calibration;                       // head-model calibration (JSON) for triangulation, or
   std::optional<localise::Calibration> calibration_value;  // the same in-process
   int min_area = 50;
   std::vector<std::string> targets;   // filters whose objects are `def tgt` at first sight
@@ -58,22 +58,22 @@ struct BridgeOptions {
   std::string host = "127.0.0.1";     // where our ports listen and what they register
   std::string left_port, right_port;  // default /<robot>/cam/left, /<robot>/cam/right
   std::string part = "right_arm";     // the arm whose hand grasps
-  cgpip::yarp::Millis silence{1500};         // a stream silent this long is reconnected
+  cgpip::yarp::Millis silence{1500};  // a stream silent this long is reconnected
   WorldModelOptions world;
   GraspOptions grasp;
   PairingOptions pairing;
   deploy::DeployOptions deploy;
-  Log log;                            // one line per event (the command adds the time stamp)
+  Log log;  // one line per event (the command adds the time stamp)
 };
 
 struct BridgeStats {
-  std::uint64_t pairs = 0;          // stereo pairs processed
-  std::uint64_t frames = 0;         // camera frames received
-  std::uint64_t bad_frames = 0;     // malformed or undecodable messages, skipped
-  std::uint64_t reconnects = 0;     // stream connections re-established
-  std::uint64_t localised = 0;      // 3D positions sent to the world model
-  double seconds = 0;               // since run() started
-  double busy_seconds = 0;          // of that, processing pairs (filters, blobs, publishing, localising, RPC)
+  std::uint64_t pairs = 0;       // stereo pairs processed
+  std::uint64_t frames = 0;      // camera frames received
+  std::uint64_t bad_frames = 0;  // malformed or undecodable messages, skipped
+  std::uint64_t reconnects = 0;  // stream connections re-established
+  std::uint64_t localised = 0;   // 3D positions sent to the world model
+  double seconds = 0;            // since run() started
+  double busy_seconds = 0;       // of that, processing pairs (filters, blobs, publishing, localising, RPC)
   double ms_per_pair() const { return pairs ? 1000 * busy_seconds / pairs : 0; }
   double pairs_per_second() const { return seconds > 0 ? pairs / seconds : 0; }
 };

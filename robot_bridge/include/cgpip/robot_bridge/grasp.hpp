@@ -15,8 +15,8 @@
 namespace cgpip::robot_bridge {
 
 struct GraspOptions {
-  double distance = 0.05;       // m between the hand marker and the object's centre
-  double poll_interval = 0.1;   // s between two `get right_hand`
+  double distance = 0.05;      // m between the hand marker and the object's centre
+  double poll_interval = 0.1;  // s between two `get right_hand`
   std::string marker = "right_hand";
 };
 
@@ -41,7 +41,7 @@ class Grasp {
   Rpc hand_rpc_, grasper_;
   GraspOptions options_;
   Log log_;
-  std::string target_;          // the filter whose object is (or was last) the target
+  std::string target_;  // the filter whose object is (or was last) the target
   bool closed_ = false;
   double last_poll_ = -1e300;
   std::optional<Eigen::Vector3d> hand_;

@@ -28,10 +28,13 @@ std::string reply_word(const cgpip::yarp::Value& v);
 class RpcLink {
  public:
   RpcLink(cgpip::yarp::NameClient& names, std::string port_name, std::string sender,
-          cgpip::yarp::Millis timeout = cgpip::yarp::Millis(3000), cgpip::yarp::Carrier carrier = cgpip::yarp::Carrier::tcp);
+          cgpip::yarp::Millis timeout = cgpip::yarp::Millis(3000),
+          cgpip::yarp::Carrier carrier = cgpip::yarp::Carrier::tcp);
   // Thread-safe; a failed call closes the connection, so the next one reconnects.
   cgpip::yarp::Bottle call(const cgpip::yarp::Bottle& request);
-  Rpc as_rpc() { return [this](const cgpip::yarp::Bottle& b) { return call(b); }; }
+  Rpc as_rpc() {
+    return [this](const cgpip::yarp::Bottle& b) { return call(b); };
+  }
   const std::string& port_name() const { return port_name_; }
 
  private:

@@ -20,16 +20,16 @@
 namespace cgpip::robot_bridge {
 
 struct WorldModelOptions {
-  double radius = 0.03;        // m, of the sphere made for each object
-  double min_interval = 0.2;   // s between two `set` of one object (5 Hz)
-  double min_move = 0.005;     // m since the last position sent
-  double forget_after = 2.0;   // s unseen before `rm`
+  double radius = 0.03;       // m, of the sphere made for each object
+  double min_interval = 0.2;  // s between two `set` of one object (5 Hz)
+  double min_move = 0.005;    // m since the last position sent
+  double forget_after = 2.0;  // s unseen before `rm`
 };
 
 struct WorldObjectState {
   std::string filter;
-  std::string name;                 // MoBeE's; empty while unseen
-  bool target = false;              // configured or commanded
+  std::string name;                                    // MoBeE's; empty while unseen
+  bool target = false;                                 // configured or commanded
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // last observed
   Eigen::Vector3d sent = Eigen::Vector3d::Zero();      // last sent (mk or set)
   double last_seen = 0, last_sent = 0;

@@ -101,7 +101,7 @@ class Cluster : public JobSource {
 
   JobStore& store_;
   ClusterOptions options_;
-  mutable std::mutex mutex_;  // guards everything below, and every use of store_
+  mutable std::mutex mutex_;                           // guards everything below, and every use of store_
   std::map<std::int64_t, std::shared_ptr<Job>> jobs_;  // running jobs
   std::map<std::int64_t, JobSnapshot> ended_;          // final state of jobs that ended in this process
   // One per job ever synced with, never deleted: islands hold on to them across a job's end.

@@ -22,7 +22,8 @@ void write_detection(const std::filesystem::path& dir, const std::string& name, 
 
 // One picture of many: the images side by side in rows of `columns`, each scaled to `tile_width` and
 // labelled with its name.
-cv::Mat contact_sheet(const std::vector<std::pair<std::string, cv::Mat>>& images, int columns = 4, int tile_width = 240);
+cv::Mat contact_sheet(const std::vector<std::pair<std::string, cv::Mat>>& images, int columns = 4,
+                      int tile_width = 240);
 
 // Type A: writes DIR/outputs/NAME.png, the output saturated to 8 bit.
 void write_filtered(const std::filesystem::path& dir, const std::string& name, const cv::Mat& output);

@@ -20,7 +20,7 @@ struct TrainSettings {
   int graph_length = kDefaultGraphLength;
   std::uint64_t seed = 1;
   std::size_t cache_mb = 1024;  // node cache for all islands together
-  bool progress = true;  // a live progress line on stderr
+  bool progress = true;         // a live progress line on stderr
 };
 
 struct TrainResult {

@@ -21,11 +21,11 @@ namespace cgpip::transport {
 
 struct ServerCounters {
   std::uint64_t syncs_served = 0;
-  std::uint64_t syncs_rejected = 0;     // malformed sync requests and requests for jobs not running
+  std::uint64_t syncs_rejected = 0;  // malformed sync requests and requests for jobs not running
   std::uint64_t controls_served = 0;
   std::uint64_t controls_rejected = 0;  // malformed control requests (bad version, sizes, settings, images)
   std::uint64_t heartbeats_rejected = 0;
-  std::uint64_t islands_lost = 0;       // by liveliness or silence
+  std::uint64_t islands_lost = 0;  // by liveliness or silence
 };
 
 class DdsClusterServer {

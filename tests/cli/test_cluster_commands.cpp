@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "support/run_cgpip.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip::test;
 

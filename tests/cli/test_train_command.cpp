@@ -5,6 +5,7 @@
 
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "support/run_cgpip.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip;
 using namespace cgpip::test;

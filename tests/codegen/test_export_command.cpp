@@ -13,6 +13,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "support/run_cgpip.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip;
 using namespace cgpip::codegen;

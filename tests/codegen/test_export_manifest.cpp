@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "support/error_message.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -28,12 +30,7 @@ ExportManifest example() {
 }
 
 std::string error_of(const json& j) {
-  try {
-    manifest_from_json(j);
-  } catch (const ExportManifestError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_message<ExportManifestError>([&] { manifest_from_json(j); });
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "deploy_fixture.hpp"
 #include "support/run_cgpip.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace cgpip;
 using namespace cgpip::test;

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "support/error_message.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -39,12 +41,7 @@ struct TempFile {
 };
 
 std::string error_of(const json& j) {
-  try {
-    detector_from_json(j);
-  } catch (const GenomeFormatError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_message<GenomeFormatError>([&] { detector_from_json(j); });
 }
 
 Detector some_detector(FitnessType type, bool inverted) {

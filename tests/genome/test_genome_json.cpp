@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "support/error_message.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -14,12 +16,7 @@ using nlohmann::json;
 namespace {
 
 std::string error_of(const json& j) {
-  try {
-    genome_from_json(j);
-  } catch (const GenomeFormatError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_message<GenomeFormatError>([&] { genome_from_json(j); });
 }
 
 }  // namespace

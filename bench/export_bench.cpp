@@ -112,7 +112,6 @@ int main(int argc, char** argv) {
 
   try {
     Genome genome;
-    nlohmann::json meta;
     std::optional<Dataset> dataset;
     if (genome_file.empty()) {
       LoadOptions load;
@@ -129,14 +128,14 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(evals), static_cast<unsigned long long>(seed));
       const TrainResult r = run_training(*dataset, settings, kRunToBudget);
       genome = r.best.best;
-      meta = {{"inverted", r.best.inverted}};
       std::printf("trained: training fitness %.4f, validation MCC %.4f\n", r.best.training.fitness,
                   r.best.validation.mcc());
     } else {
-      genome = load_genome(genome_file);
-      meta = load_genome_meta(genome_file);
+      // The one reader of detector files: version 1 and 2 alike, bounded and checked.
+      const DetectorFile file = load_detector(genome_file);
+      genome = file.detector.genome;
       dataset = codegen::load_training_images(
-          meta, dataset_dir.empty() ? std::nullopt : std::optional<fs::path>(dataset_dir));
+          file.meta, dataset_dir.empty() ? std::nullopt : std::optional<fs::path>(dataset_dir));
       if (!dataset) throw std::runtime_error(genome_file + " names no dataset; give --dataset DIR to prune against");
     }
     if (genome.input_count != 7) throw std::runtime_error("the bench runs colour detectors (7 planes)");

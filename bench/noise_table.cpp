@@ -312,8 +312,9 @@ int main(int argc, char** argv) {
         const double err = pooled_error(h.test, per_image);
         if (!genomes_dir.empty()) {
           std::filesystem::create_directories(genomes_dir);
-          save_genome(std::filesystem::path(genomes_dir) / (h.d.name + "_seed" + std::to_string(rs.seed) + ".json"),
-                      tr.best.best, {{"train_mae", tr.best.training.mean_abs_error}, {"test_mae", err}});
+          save_detector(std::filesystem::path(genomes_dir) / (h.d.name + "_seed" + std::to_string(rs.seed) + ".json"),
+                        Detector{tr.best.best, FitnessType::mae, false},
+                        {{"train_mae", tr.best.training.mean_abs_error}, {"test_mae", err}});
         }
         h.result.test_errors[r] = err;
         h.result.test_errors_per_image[r] = per_image;

@@ -302,8 +302,8 @@ int main(int argc, char** argv) {
         std::string stem = task.label;
         std::replace(stem.begin(), stem.end(), ' ', '_');
         std::filesystem::create_directories(genomes_dir);
-        save_genome(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"), run.best.best,
-                    {{"inverted", run.best.inverted}, {"validation_mcc", rs.val_mcc}});
+        save_detector(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"),
+                      Detector{run.best.best, FitnessType::mcc, run.best.inverted}, {{"validation_mcc", rs.val_mcc}});
       }
       std::fprintf(stderr,
                    "%s run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, best at %llu of %llu "

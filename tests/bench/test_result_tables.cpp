@@ -82,8 +82,10 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
   for (const auto& r : runs) {
     const fs::path file =
         dir.path() / "g" / ("magnetic_tile_crack_seed" + std::to_string(r["seed"].get<int>()) + ".json");
-    const Genome g = load_genome(file);
-    const bool inverted = load_genome_meta(file).at("inverted").get<bool>();
+    const Detector saved = load_detector(file).detector;
+    CHECK(saved.fitness_type == FitnessType::mcc);
+    const Genome& g = saved.genome;
+    const bool inverted = saved.inverted;
     Evaluator val(d.validation, FitnessType::mcc, EvaluatorOptions{.cache = false});
     const double mcc = held_out_scores_of(val.evaluate(decode(g)), FitnessType::mcc, inverted).mcc();
     CHECK(r["validation_mcc"].get<double>() == Approx(mcc).margin(1e-9));

@@ -12,20 +12,11 @@ std::optional<FitnessType> parse_fitness_type(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view to_string(Endpoint) { return "genome-threshold"; }
-
-std::optional<Endpoint> parse_endpoint(std::string_view name) {
-  if (name == "genome-threshold") return Endpoint::genome_threshold;
-  return std::nullopt;
-}
+EndpointKind endpoint_kind(const Detector& d) { return d.genome.endpoint.kind; }
 
 cv::Mat detector_result(const Detector& d, const cv::Mat& program_output) {
   if (!d.binary()) return ops::saturate8(program_output);
-  switch (d.endpoint) {
-    case Endpoint::genome_threshold:
-      break;
-  }
-  return ops::binarize(program_output, d.genome.threshold, d.inverted);
+  return endpoint_mask(program_output, d.genome.endpoint, d.genome.threshold, d.inverted);
 }
 
 }  // namespace cgpip

@@ -7,7 +7,7 @@
 
 namespace cgpip {
 
-Genome random_genome(int graph_length, int input_count, Rng& rng) {
+Genome random_genome(int graph_length, int input_count, Rng& rng, EndpointKinds endpoints) {
   const int function_count = static_cast<int>(function_set().size());
   Genome g;
   g.input_count = input_count;
@@ -25,6 +25,10 @@ Genome random_genome(int graph_length, int input_count, Rng& rng) {
   // 0..255, and since the threshold barely moves (1% of offspring, by up to 10%), a start near either end
   // would make every program rescale its output before it could score at all.
   g.threshold = kInitialThreshold;
+  if (!endpoints.only_global()) {
+    g.endpoint.kind = endpoints.nth(rng.uniform_int(0, endpoints.count() - 1));
+    g.endpoint.block_radius = rng.uniform_int(1, EndpointGenes::kBlockRadiusMax);
+  }
   return g;
 }
 
@@ -47,6 +51,7 @@ std::string validate(const Genome& g) {
     return out_of_range("input_count", g.input_count, 1, GeneRanges::kMaxInputs);
   if (!std::isfinite(g.threshold) || g.threshold < 0.0 || g.threshold > GeneRanges::kThresholdMax)
     return out_of_range("threshold", g.threshold, 0.0, GeneRanges::kThresholdMax);
+  if (std::string problem = validate(g.endpoint); !problem.empty()) return problem;
   const int function_count = static_cast<int>(function_set().size());
   for (int i = 0; i < length; ++i) {
     const Node& n = g.nodes[static_cast<std::size_t>(i)];

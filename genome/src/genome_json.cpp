@@ -24,6 +24,15 @@ json nodes_to_json(const Genome& g) {
   return nodes;
 }
 
+// Written only when the genes differ from their defaults, so that the genome of a thesis run (which never
+// touches them) is written byte for byte as before they existed.
+void put_endpoint(json& j, const Genome& g) {
+  if (g.endpoint == EndpointGenes{}) return;
+  j["endpoint"] = {{"kind", std::string(to_string(g.endpoint.kind))},
+                   {"block_radius", g.endpoint.block_radius},
+                   {"offset", g.endpoint.offset}};
+}
+
 }  // namespace
 
 json genome_to_json(const Genome& g, const json& meta) {
@@ -32,6 +41,7 @@ json genome_to_json(const Genome& g, const json& meta) {
             {"input_count", g.input_count},
             {"threshold", g.threshold},
             {"nodes", nodes_to_json(g)}};
+  put_endpoint(j, g);
   if (!meta.empty()) j["meta"] = meta;
   return j;
 }
@@ -45,7 +55,8 @@ json detector_to_json(const Detector& d, const json& meta) {
             {"detector",
              {{"fitness_type", std::string(to_string(d.fitness_type))},
               {"inverted", d.inverted},
-              {"endpoint", std::string(to_string(d.endpoint))}}}};
+              {"endpoint", std::string(to_string(d.genome.endpoint.kind))}}}};
+  put_endpoint(j, d.genome);
   json m = meta.is_object() ? meta : json::object();
   m.erase("inverted");
   m.erase("fitness_type");
@@ -143,6 +154,19 @@ Genome genome_of(const json& j) {
     node.params.orientation = get_int(n, "orientation", at);
     g.nodes.push_back(node);
   }
+  if (const auto it = j.find("endpoint"); it != j.end()) {
+    const json& e = *it;
+    if (!e.is_object()) fail("endpoint", "expected an object, got " + shown(e));
+    const json& kind = member(e, "kind", "endpoint");
+    const auto k = kind.is_string() ? parse_endpoint_kind(kind.get<std::string>()) : std::nullopt;
+    if (!k) fail("endpoint.kind", "expected \"genome-threshold\", \"otsu\" or \"adaptive\", got " + shown(kind));
+    g.endpoint.kind = *k;
+    g.endpoint.block_radius = get_int(e, "block_radius", "endpoint");
+    g.endpoint.offset = get_int(e, "offset", "endpoint");
+    for (const auto& [key, value] : e.items())
+      if (key != "kind" && key != "block_radius" && key != "offset")
+        fail("endpoint." + bounded(key), "unknown field (this build knows kind, block_radius and offset)");
+  }
   if (const std::string problem = validate(g); !problem.empty()) throw GenomeFormatError("genome: " + problem);
   return g;
 }
@@ -167,12 +191,16 @@ void read_detector_fields(const json& j, Detector& d) {
   d.inverted = inverted.get<bool>();
   if (d.inverted && d.fitness_type == FitnessType::mae)
     fail("detector.inverted", "true, but a mae detector (a filter) has no threshold to invert");
+  // The endpoint's genes are the genome's; this field repeats its kind, so that a build that does not know the
+  // kind refuses the file instead of running the program with another endpoint.
   const json& endpoint = member(fields, "endpoint", "detector");
-  const auto e = endpoint.is_string() ? parse_endpoint(endpoint.get<std::string>()) : std::nullopt;
-  if (!e)
+  const auto e = endpoint.is_string() ? parse_endpoint_kind(endpoint.get<std::string>()) : std::nullopt;
+  if (!e) fail("detector.endpoint", "expected \"genome-threshold\", \"otsu\" or \"adaptive\", got " + shown(endpoint));
+  if (*e != d.genome.endpoint.kind)
     fail("detector.endpoint",
-         "expected \"" + std::string(to_string(Endpoint::genome_threshold)) + "\", got " + shown(endpoint));
-  d.endpoint = *e;
+         shown(endpoint) + ", but the genome's endpoint is \"" + std::string(to_string(d.genome.endpoint.kind)) + "\"");
+  if (*e != EndpointKind::global_threshold && d.fitness_type == FitnessType::mae)
+    fail("detector.endpoint", shown(endpoint) + ", but a mae detector (a filter) makes no mask");
   for (const auto& [key, value] : fields.items())
     if (key != "fitness_type" && key != "inverted" && key != "endpoint")
       fail("detector." + bounded(key), "unknown field (this build knows fitness_type, inverted and endpoint)");

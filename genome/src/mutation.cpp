@@ -50,6 +50,27 @@ void mutate_gene(Node& n, int gene, int graph_length, int function_count, Rng& r
   }
 }
 
+// Half of the time a fresh value, half of the time a step of up to ±step: the offset and the block radius act
+// like thresholds, which are found by small moves once roughly right.
+int redraw_or_step(int value, int lo, int hi, int step, Rng& rng) {
+  if (rng.chance(0.5)) return rng.uniform_int(lo, hi);
+  return std::clamp(value + rng.uniform_int(-step, step), lo, hi);
+}
+
+void mutate_endpoint(EndpointGenes& e, const EndpointKinds& kinds, Rng& rng) {
+  switch (rng.uniform_int(0, 2)) {
+    case 0:
+      e.kind = kinds.nth(rng.uniform_int(0, kinds.count() - 1));
+      break;
+    case 1:
+      e.block_radius = redraw_or_step(e.block_radius, 1, EndpointGenes::kBlockRadiusMax, 4, rng);
+      break;
+    default:
+      e.offset = redraw_or_step(e.offset, -EndpointGenes::kOffsetMax, EndpointGenes::kOffsetMax, 4, rng);
+      break;
+  }
+}
+
 }  // namespace
 
 Genome mutate(const Genome& parent, Rng& rng, const MutationSettings& settings) {
@@ -71,6 +92,8 @@ Genome mutate(const Genome& parent, Rng& rng, const MutationSettings& settings) 
   }
   if (rng.chance(settings.threshold_rate))
     child.threshold = std::clamp(child.threshold * (1.0 + rng.uniform_real(-0.1, 0.1)), 0.0, GeneRanges::kThresholdMax);
+  if (!settings.endpoints.only_global() && rng.chance(settings.endpoint_rate))
+    mutate_endpoint(child.endpoint, settings.endpoints, rng);
   return child;
 }
 

@@ -65,6 +65,7 @@ std::vector<int> active_nodes(const Genome& genome) {
 Phenotype decode(const Genome& genome) {
   Phenotype ph;
   ph.threshold = genome.threshold;
+  ph.endpoint = genome.endpoint;
   ph.input_count = genome.input_count;
   ph.active_nodes = active_nodes(genome);
 
@@ -120,7 +121,20 @@ Phenotype decode(const Genome& genome) {
   ph.output = value.empty() ? Operand::plane(0) : value.back();
   ph.output_key = key_of(ph.output);
   ph.key = ph.output_key;
-  ph.key.mix(ph.threshold);
+  // The global threshold's key is the thesis' (output and threshold), so a run limited to it is unchanged.
+  switch (ph.endpoint.kind) {
+    case EndpointKind::global_threshold:
+      ph.key.mix(ph.threshold);
+      break;
+    case EndpointKind::otsu:
+      ph.key.mix(std::uint64_t{0x6f747375});
+      break;
+    case EndpointKind::adaptive:
+      ph.key.mix(std::uint64_t{0x61647074})
+          .mix(static_cast<std::uint64_t>(ph.endpoint.block_radius))
+          .mix(static_cast<std::uint64_t>(static_cast<std::int64_t>(ph.endpoint.offset)));
+      break;
+  }
   return ph;
 }
 

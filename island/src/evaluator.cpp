@@ -84,8 +84,12 @@ Evaluation Evaluator::evaluate(const Phenotype& program) {
   stats_.active_operations += program.ops.size();
   Evaluation e;
   if (type_ == FitnessType::mcc) {
+    // The global threshold counts in one pass without making the mask; the other endpoints make it.
     for (std::size_t s = 0; s < samples_.size(); ++s)
-      e.confusion += confusion((*out)[s], samples_[s].target, program.threshold);
+      e.confusion += program.endpoint.kind == EndpointKind::global_threshold
+                         ? confusion((*out)[s], samples_[s].target, program.threshold)
+                         : confusion_of_masks(endpoint_mask((*out)[s], program.endpoint, program.threshold, false),
+                                              samples_[s].target);
     e.fitness = mcc_fitness(e.confusion);
   } else {
     double sum = 0;

@@ -75,7 +75,7 @@ TEST_CASE("a version-1 best.json of an earlier build loads as the detector its m
   }
   CHECK(f.detector.fitness_type == parse_fitness_type(raw["meta"]["fitness_type"].get<std::string>()));
   CHECK(f.detector.inverted == raw["meta"]["inverted"].get<bool>());
-  CHECK(f.detector.endpoint == Endpoint::genome_threshold);
+  CHECK(f.detector.genome.endpoint.kind == EndpointKind::global_threshold);
   CHECK(f.meta == raw["meta"]);
 
   SECTION("its detector gives the masks the earlier code computed from the genome and meta") {

@@ -85,3 +85,26 @@ TEST_CASE("the evaluator refuses targets that do not fit") {
   CHECK_THROWS_WITH(Evaluator(samples, FitnessType::mcc), Catch::Contains("target of 0"));
   CHECK_THROWS(Evaluator(std::span<const Sample>{}, FitnessType::mcc));
 }
+
+TEST_CASE("with an Otsu or adaptive endpoint, the fitness is the interpreter's output masked by it") {
+  const auto samples = synthetic_samples(3, {40, 30}, 5);
+  Evaluator ev(samples, FitnessType::mcc);
+  Rng rng(6);
+  MutationSettings all;
+  all.endpoints = EndpointKinds::all();
+  int masked = 0;
+  for (int t = 0; t < 60; ++t) {
+    const Genome g = random_genome(20, 7, rng, all.endpoints);
+    const Phenotype p = decode(g);
+    const Evaluation e = ev.evaluate(p);
+    Confusion ref;
+    for (const Sample& s : samples)
+      ref += confusion_of_masks(endpoint_mask(run_program(p, s.planes), g.endpoint, g.threshold, false), s.target);
+    masked += g.endpoint.kind != EndpointKind::global_threshold;
+    REQUIRE(e.confusion.tp == ref.tp);
+    REQUIRE(e.confusion.fp == ref.fp);
+    REQUIRE(e.confusion.fn == ref.fn);
+    REQUIRE(e.fitness == Approx(1.0 - std::abs(ref.mcc())));
+  }
+  CHECK(masked > 20);
+}

@@ -128,6 +128,30 @@ inline cv::Mat saturate8(const cv::Mat& out) {
   return u8;
 }
 
+/// Binary mask by Otsu's threshold, chosen anew on every image: a program that ends in one global
+/// constant fails on images whose brightness differs from the training images, and Otsu re-thresholds
+/// each one. Computed on saturate8(out), because OpenCV's Otsu takes 8-bit images only: 255 where
+/// saturate8(out) > t (inverse: <= t), t being Otsu's threshold of that image.
+inline cv::Mat otsu_mask(const cv::Mat& out, bool inverse) {
+  cv::Mat mask;
+  cv::threshold(saturate8(out), mask, 0.0, 255.0,
+                (inverse ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY) | cv::THRESH_OTSU);
+  return mask;
+}
+
+/// Binary mask by a local adaptive threshold: 255 where saturate8(out) > (the mean of its
+/// (2·block_radius+1)² neighbourhood) − offset (inverse: the complement), as cv::adaptiveThreshold with
+/// ADAPTIVE_THRESH_MEAN_C computes it (the mean rounded to 8 bit, the border replicated). This follows
+/// shading across one image, which neither a global nor a per-image threshold can. block_radius is
+/// clamped to 1..255.
+inline cv::Mat adaptive_mask(const cv::Mat& out, int block_radius, int offset, bool inverse) {
+  cv::Mat mask;
+  const int r = std::clamp(block_radius, 1, 255);
+  cv::adaptiveThreshold(saturate8(out), mask, 255.0, cv::ADAPTIVE_THRESH_MEAN_C,
+                        inverse ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY, 2 * r + 1, static_cast<double>(offset));
+  return mask;
+}
+
 namespace detail {
 
 /// dst(p) = f(a(p)) for every pixel, one pass, into a new CV_32FC1 image.

@@ -13,24 +13,19 @@
 
 namespace cgpip {
 
-// How a Type B program's output becomes a mask. One kind today: the global threshold evolved in the genome
-// (pixel > genome.threshold, or <= when inverted). An enum, because a per-image (Otsu) or adaptive threshold is
-// another way to end the same program, and the file names it.
-enum class Endpoint { genome_threshold };
-
-std::string_view to_string(Endpoint endpoint);
-std::optional<Endpoint> parse_endpoint(std::string_view name);
-
 struct Detector {
   Genome genome;
   FitnessType fitness_type = FitnessType::mcc;
-  bool inverted = false;  // mcc only: the object is where the output is at or below the threshold
-  Endpoint endpoint = Endpoint::genome_threshold;
+  bool inverted = false;  // mcc only: the object is the complement of what the endpoint marks
 
   // A mask (Type B), or a filtered image (Type A).
   bool binary() const { return fitness_type == FitnessType::mcc; }
   bool operator==(const Detector&) const = default;
 };
+
+// How its output becomes a mask is the genome's endpoint (endpoint.hpp): an evolved gene, so it is part of the
+// genome that islands exchange, not a setting of the detector.
+EndpointKind endpoint_kind(const Detector& d);
 
 // What the detector gives for one output of its program (run_program of decode(d.genome), which the caller
 // decodes once for many frames): CV_8UC1, the mask (0/255) when binary(), else the output saturated to 8 bit.

@@ -10,6 +10,12 @@
 //    "detector": {"fitness_type": "mcc", "inverted": false, "endpoint": "genome-threshold"},
 //    "meta": {...}}
 //
+// A genome whose endpoint genes (endpoint.hpp) are not the defaults also holds
+//    "endpoint": {"kind": "adaptive", "block_radius": 12, "offset": -3}
+// and a detector's "endpoint" then repeats that kind. Genomes of the thesis' search never have the member, so
+// their files are what builds before endpoints wrote; a file with an "otsu" or "adaptive" detector is refused by
+// those builds, which would otherwise run it with the global threshold.
+//
 // Version 1 is the same without "detector": a genome alone. It is what genome_to_json writes for the messages
 // between server and islands and for the job store, which carry genomes, not detectors. Version-1 files
 // written as best.json by earlier builds still load as detectors: their polarity and fitness type come from

@@ -14,7 +14,8 @@
 //   operations over input planes.
 // - Nodes with the same structure (function, genes read, inputs) are merged and computed once.
 // - Two genomes have the same phenotype when their programs have the same structure and the same
-//   threshold: inactive genes and genes a function does not read make no difference.
+//   endpoint (the threshold, for the global threshold; the block radius and offset, for the adaptive one; nothing,
+//   for Otsu): inactive genes and genes a function does not read make no difference.
 
 #include <vector>
 
@@ -45,10 +46,11 @@ struct Phenotype {
   std::vector<Operation> ops;  // topological order
   Operand output;
   double threshold = 0.0;
+  EndpointGenes endpoint;
   int input_count = 0;
   std::vector<int> active_nodes;  // genome indices marked active by Algorithm 1, ascending
   StructureKey output_key;        // structure of the output image, before thresholding
-  StructureKey key;               // identity: output structure and threshold
+  StructureKey key;               // identity: output structure and endpoint (with the threshold when it reads it)
 
   bool operator==(const Phenotype& other) const { return key == other.key; }
 };

@@ -33,6 +33,8 @@ add_subdirectory(datasets)
 add_subdirectory(process)
 add_subdirectory(island)
 add_subdirectory(baselines)
+# Instances and their matched score stand alone on OpenCV, for an endpoint, a fitness or a benchmark to use.
+add_subdirectory(instances)
 add_subdirectory(server)
 add_subdirectory(transport)
 add_subdirectory(codegen)

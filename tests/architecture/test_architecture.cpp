@@ -32,6 +32,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"process", {}},
     {"island", {"functions", "genome", "datasets"}},
     {"baselines", {"island"}},
+    {"instances", {}},
     {"server", {"island"}},
     {"transport", {"server"}},
     {"codegen", {"island"}},

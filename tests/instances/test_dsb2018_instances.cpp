@@ -3,6 +3,7 @@
 // The figures are printed, not hard-coded: they are measurements of the two methods, not of cgpip's programs.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -2,18 +2,18 @@
 // output against the clean image) learns a filter on 4 noisy grey images and is scored on 6 others, for
 // salt-and-pepper noise on 5% of the pixels and for Gaussian noise with sigma 16. Beside it: the thesis' figures,
 // the noisy input itself, and OpenCV filters whose parameters are chosen on the same training images.
-// Prints a Markdown table; --json writes the same figures.
+// Two protocols (noise_images.hpp): the thesis' centre crops, and training images that cover the test images'
+// grey range; the test images are the same in both. Prints a Markdown table for each; --json writes the same
+// figures.
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <mutex>
-#include <numeric>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,6 +32,7 @@
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/genome/rng.hpp"
 #include "cgpip/training/run_training.hpp"
+#include "noise_images.hpp"
 #include "run_stats.hpp"
 
 using namespace cgpip;
@@ -49,43 +50,13 @@ const std::vector<std::string> kImages = {"astronaut",   "brick",    "cameraman"
                                           "rubberwhale", "smarties", "text"};
 constexpr std::size_t kTrain = 4, kTest = 6;
 
-enum class Noise { salt_pepper, gaussian };
+using bench::Noise;
+using bench::Protocol;
+using Pair = bench::NoisyPair;
 const char* noise_name(Noise n) { return n == Noise::salt_pepper ? "salt and pepper" : "Gaussian"; }
 
-// A centre crop instead of a resize: shrinking an image changes its fine detail, which is what a denoiser
-// must keep, and equal sizes make the mean over all test pixels the mean of the per-image errors.
-cv::Mat centre_crop(const cv::Mat& m, cv::Size size) {
-  const int w = std::min(size.width, m.cols), h = std::min(size.height, m.rows);
-  return m(cv::Rect((m.cols - w) / 2, (m.rows - h) / 2, w, h)).clone();
-}
-
-// cgpip::Rng rather than std:: distributions, so the noisy images are the same with every standard library.
-cv::Mat add_noise(const cv::Mat& clean, Noise kind, Rng& rng) {
-  cv::Mat noisy = clean.clone();
-  const int n = static_cast<int>(noisy.total());
-  uchar* p = noisy.ptr<uchar>();
-  if (kind == Noise::salt_pepper) {
-    // Exactly 5% of the pixels, distinct (partial Fisher-Yates): the first half black, the rest white.
-    const int count = static_cast<int>(std::lround(0.05 * n));
-    std::vector<int> idx(static_cast<std::size_t>(n));
-    std::iota(idx.begin(), idx.end(), 0);
-    for (int i = 0; i < count; ++i) {
-      std::swap(idx[static_cast<std::size_t>(i)], idx[static_cast<std::size_t>(rng.uniform_int(i, n - 1))]);
-      p[idx[static_cast<std::size_t>(i)]] = i < count / 2 ? 0 : 255;
-    }
-  } else {
-    for (int i = 0; i < n; ++i) {  // Box-Muller; one normal draw per pixel
-      const double u1 = 1.0 - rng.uniform01(), u2 = rng.uniform01();
-      const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-      p[i] = cv::saturate_cast<uchar>(std::lround(p[i] + 16.0 * z));
-    }
-  }
-  return noisy;
-}
-
-struct Pair {
-  cv::Mat clean, noisy;  // CV_8UC1
-};
+// The reason the covering protocol exists, measured: how much of the bright end each set of images holds.
+constexpr int kBright = 240;
 
 // Mean absolute pixel error of each image.
 std::vector<double> image_errors(const std::vector<Pair>& set, const std::function<cv::Mat(const cv::Mat&)>& filter) {
@@ -204,7 +175,7 @@ struct KindResult {
 int main(int argc, char** argv) {
   CLI::App app{"Table 3.1 of the thesis: CGP-IP noise removal against OpenCV filters on the shared noise images"};
   std::string dataset = std::string(CGPIP_SHARED_DIR) + "/datasets/noise";
-  std::string size_text = "128x128", json_path;
+  std::string size_text = "128x128", json_path, protocol_text = "both";
   int runs = 10;  // as the thesis
   std::uint64_t noise_seed = 2012;
   TrainSettings s;
@@ -220,9 +191,16 @@ int main(int argc, char** argv) {
   s.graph_length = 50;
   s.progress = false;
   app.add_option("--dataset", dataset, "Folder of the clean noise images")->capture_default_str();
-  app.add_option("--size", size_text, "Centre crop WxH of every image (smaller images kept whole)")
+  app.add_option("--size", size_text,
+                 "Centre crop WxH of every image (smaller images kept whole); the covering protocol's training "
+                 "images are the whole images scaled to it")
       ->capture_default_str();
-  app.add_option("--runs", runs, "Independent runs per noise kind (seeds 1..N)")
+  app.add_option("--protocol", protocol_text,
+                 "thesis: every image a centre crop; covering: the training images whole, scaled down, the test "
+                 "images as in thesis; both: a table for each")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"thesis", "covering", "both"}));
+  app.add_option("--runs", runs, "Independent runs per noise kind and protocol (seeds 1..N)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--max-evals", s.stop.max_evaluations, "Evaluation budget per salt-and-pepper run")
@@ -242,7 +220,7 @@ int main(int argc, char** argv) {
   app.add_flag("--salt-pepper-only", only_sp,
                "Run only the salt-and-pepper half (for exploring; the table needs both)");
   app.add_flag("--gaussian-only", only_gauss, "Run only the Gaussian half");
-  app.add_option("--save-genomes", genomes_dir, "Write each run's best genome as DIR/<kind>_seed<N>.json");
+  app.add_option("--save-genomes", genomes_dir, "Write each run's best genome as DIR/<protocol>/<kind>_seed<N>.json");
   CLI11_PARSE(app, argc, argv);
   const std::optional<cv::Size> parsed = parse_image_size(size_text);
   if (!parsed || parsed->width < 8 || parsed->height < 8) {
@@ -250,8 +228,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   const cv::Size size = *parsed;
+  std::vector<Protocol> protocols;
+  if (protocol_text != "covering") protocols.push_back(Protocol::thesis);
+  if (protocol_text != "thesis") protocols.push_back(Protocol::covering);
 
-  std::vector<cv::Mat> clean;
+  std::vector<cv::Mat> whole;
   for (std::size_t i = 0; i < kTrain + kTest; ++i) {
     const std::string path = dataset + "/" + kImages[i] + ".png";
     const cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);  // BGR2GRAY weights, as frame_to_planes' grey
@@ -259,37 +240,42 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: cannot read\n", path.c_str());
       return 1;
     }
-    clean.push_back(centre_crop(grey, size));
+    whole.push_back(grey);
   }
 
-  // Both halves' images and baselines first, then every (noise kind, seed) run as one job for a pool of
-  // `parallel` workers: single-island runs are deterministic (the same seed gives the same run), so the
-  // table is the same however many run at once.
+  // Every half's images and baselines first, then every (protocol, noise kind, seed) run as one job for a pool
+  // of `parallel` workers: single-island runs are deterministic (the same seed gives the same run), so the
+  // tables are the same however many run at once, and the same for a protocol run alone as beside the other.
   struct Half {
+    Protocol protocol;
     Noise kind;
     Dataset d;
     std::vector<Pair> test;
     KindResult result;
   };
+  struct Bright {  // the fractions of the clean training and test pixels above kBright
+    double train = 0, test = 0;
+  };
   std::vector<Half> halves;
-  for (Noise kind : {Noise::salt_pepper, Noise::gaussian}) {
-    if ((only_sp && kind != Noise::salt_pepper) || (only_gauss && kind != Noise::gaussian)) continue;
-    Half h{kind, {}, {}, {}};
-    std::vector<Pair> train;
-    h.d.name = kind == Noise::salt_pepper ? "noise_salt_pepper" : "noise_gaussian";
-    h.d.kind = TargetKind::image;
-    for (std::size_t i = 0; i < clean.size(); ++i) {
-      Rng rng = Rng::derive(noise_seed, 2 * i + (kind == Noise::gaussian ? 1 : 0));  // one stream per image and kind
-      Pair p{clean[i], add_noise(clean[i], kind, rng)};
-      (i < kTrain ? train : h.test).push_back(p);
-      if (i < kTrain) h.d.train.push_back(to_sample(kImages[i], p));
+  std::vector<Bright> bright(protocols.size());
+  for (std::size_t pi = 0; pi < protocols.size(); ++pi) {
+    const Protocol protocol = protocols[pi];
+    for (Noise kind : {Noise::salt_pepper, Noise::gaussian}) {
+      if ((only_sp && kind != Noise::salt_pepper) || (only_gauss && kind != Noise::gaussian)) continue;
+      bench::NoiseImages images = bench::noise_images(whole, kTrain, protocol, kind, size, noise_seed);
+      // Of the clean pixels, so the same for both kinds.
+      bright[pi] = {bench::fraction_above(images.train, kBright), bench::fraction_above(images.test, kBright)};
+      Half h{protocol, kind, {}, std::move(images.test), {}};
+      h.d.name = kind == Noise::salt_pepper ? "noise_salt_pepper" : "noise_gaussian";
+      h.d.kind = TargetKind::image;
+      for (std::size_t i = 0; i < kTrain; ++i) h.d.train.push_back(to_sample(kImages[i], images.train[i]));
+      // No validation set: the test images stay unseen by the run and are scored here, with the interpreter.
+      h.result = {kind, {}, {}, {}, {}, {}, baselines(kind, images.train, h.test)};
+      for (auto* v : {&h.result.test_errors, &h.result.train_errors, &h.result.seconds}) v->resize(runs);
+      h.result.evaluations.resize(static_cast<std::size_t>(runs));
+      h.result.test_errors_per_image.resize(static_cast<std::size_t>(runs));
+      halves.push_back(std::move(h));
     }
-    // No validation set: the test images stay unseen by the run and are scored here, with the interpreter.
-    h.result = {kind, {}, {}, {}, {}, {}, baselines(kind, train, h.test)};
-    for (auto* v : {&h.result.test_errors, &h.result.train_errors, &h.result.seconds}) v->resize(runs);
-    h.result.evaluations.resize(static_cast<std::size_t>(runs));
-    h.result.test_errors_per_image.resize(static_cast<std::size_t>(runs));
-    halves.push_back(std::move(h));
   }
   std::atomic<std::size_t> next{0};
   std::mutex print;
@@ -311,8 +297,9 @@ int main(int argc, char** argv) {
         });
         const double err = pooled_error(h.test, per_image);
         if (!genomes_dir.empty()) {
-          std::filesystem::create_directories(genomes_dir);
-          save_detector(std::filesystem::path(genomes_dir) / (h.d.name + "_seed" + std::to_string(rs.seed) + ".json"),
+          const std::filesystem::path dir = std::filesystem::path(genomes_dir) / bench::protocol_name(h.protocol);
+          std::filesystem::create_directories(dir);
+          save_detector(dir / (h.d.name + "_seed" + std::to_string(rs.seed) + ".json"),
                         Detector{tr.best.best, FitnessType::mae, false},
                         {{"train_mae", tr.best.training.mean_abs_error}, {"test_mae", err}});
         }
@@ -322,12 +309,14 @@ int main(int argc, char** argv) {
         h.result.evaluations[r] = static_cast<unsigned long long>(tr.best.evaluations);
         h.result.seconds[r] = secs;
         const std::lock_guard lock(print);
-        std::fprintf(stderr, "%s run %zu (seed %llu): train %.3f test %.3f, %llu evaluations, %.1f s\n",
-                     noise_name(h.kind), r + 1, static_cast<unsigned long long>(rs.seed),
-                     tr.best.training.mean_abs_error, err, h.result.evaluations[r], secs);
+        std::fprintf(stderr, "%s protocol, %s run %zu (seed %llu): train %.3f test %.3f, %llu evaluations, %.1f s\n",
+                     bench::protocol_name(h.protocol), noise_name(h.kind), r + 1,
+                     static_cast<unsigned long long>(rs.seed), tr.best.training.mean_abs_error, err,
+                     h.result.evaluations[r], secs);
       } catch (const std::exception& e) {
         const std::lock_guard lock(print);
-        failure = std::string(noise_name(h.kind)) + " run " + std::to_string(r + 1) + ": " + e.what();
+        failure = std::string(bench::protocol_name(h.protocol)) + " protocol, " + noise_name(h.kind) + " run " +
+                  std::to_string(r + 1) + ": " + e.what();
         next = halves.size() * static_cast<std::size_t>(runs);
       }
     }
@@ -339,61 +328,83 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", failure.c_str());
     return 1;
   }
-  std::vector<KindResult> results;
-  for (Half& h : halves) results.push_back(std::move(h.result));
 
-  if (results.size() != 2) {  // an exploring run of one half: its figures, no table
-    for (const KindResult& k : results) {
-      const bench::RunStats st = run_stats(k.test_errors);
-      std::printf("%s: test error mean %.3f, std. dev. %.3f, best %.3f over %zu runs\n", noise_name(k.kind), st.mean,
-                  st.sd, st.min, k.test_errors.size());
+  if (only_sp || only_gauss) {  // an exploring run of one half: its figures, no table
+    for (const Half& h : halves) {
+      const bench::RunStats st = run_stats(h.result.test_errors);
+      std::printf("%s protocol, %s: test error mean %.3f, std. dev. %.3f, best %.3f over %zu runs\n",
+                  bench::protocol_name(h.protocol), noise_name(h.kind), st.mean, st.sd, st.min,
+                  h.result.test_errors.size());
     }
     return 0;
   }
-  const KindResult &sp = results[0], &ga = results[1];
-  const bench::RunStats a = run_stats(sp.test_errors), b = run_stats(ga.test_errors);
   auto evals_text = [](const KindResult& k) {
     const auto [lo, hi] = std::minmax_element(k.evaluations.begin(), k.evaluations.end());
     return k.evaluations.empty() ? std::string("-")
                                  : std::to_string(*lo) + (*lo == *hi ? "" : ".." + std::to_string(*hi));
   };
-  std::printf("Mean absolute pixel error on the 6 test images (lower is better)\n\n");
-  std::printf("| approach | salt and pepper | Gaussian |\n|---|---|---|\n");
-  std::printf("| **cgpip CGP-IP (average)** | **%.2f** | **%.2f** |\n", a.mean, b.mean);
-  std::printf("| cgpip CGP-IP (std. dev.) | %.2f | %.2f |\n", a.sd, b.sd);
-  std::printf("| cgpip CGP-IP (best) | %.2f | %.2f |\n", a.min, b.min);
-  std::printf("| cgpip runs x evaluations | %zu x %s | %zu x %s |\n", sp.test_errors.size(), evals_text(sp).c_str(),
-              ga.test_errors.size(), evals_text(ga).c_str());
-  std::printf("| thesis CGP-IP (average) | 0.57 | 11.00 |\n| thesis CGP-IP (std. dev.) | 0.16 | 0.53 |\n");
-  std::printf("| thesis CGP-IP (best) | 0.41 | 9.58 |\n| thesis: CGP on GPU (average) | 0.39 | n/a |\n");
-  std::printf("| thesis: CGP on FPGA (best) | 0.48 | 6.43 |\n| thesis: IRCGP (best) | n/a | 6.32 |\n");
-  std::printf("| thesis: ECGP (best) | n/a | 6.32 |\n");
-  for (const KindResult* k : {&sp, &ga})
-    for (const Baseline& bl : k->base) {
-      char v[32];
-      std::snprintf(v, sizeof v, "%.2f", bl.test);
-      const std::string label =
-          (bl.name.starts_with("noisy") ? "" : "OpenCV ") + bl.name + (bl.params.empty() ? "" : " (" + bl.params + ")");
-      if (k->kind == Noise::salt_pepper)
-        std::printf("| %s | %s | |\n", label.c_str(), v);
-      else
-        std::printf("| %s | | %s |\n", label.c_str(), v);
-    }
-  std::printf(
-      "\nsettings: images %s (grey, centre crop %dx%d), train %s %s %s %s, test %s %s %s %s %s %s; noise seed "
-      "%llu (cgpip::Rng); %d island(s) a run, graph length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations "
-      "(salt and pepper) and %llu (Gaussian) a run; baseline parameters chosen on the training images\n",
-      dataset.c_str(), size.width, size.height, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(),
-      kImages[3].c_str(), kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(),
-      kImages[8].c_str(), kImages[9].c_str(), static_cast<unsigned long long>(noise_seed), s.islands, runs,
-      static_cast<unsigned long long>(s.stop.max_evaluations),
-      static_cast<unsigned long long>(gaussian_max_evaluations));
+  nlohmann::json protocols_json;
+  for (std::size_t pi = 0; pi < protocols.size(); ++pi) {
+    const Protocol protocol = protocols[pi];
+    const KindResult &sp = halves[2 * pi].result, &ga = halves[2 * pi + 1].result;
+    const bench::RunStats a = run_stats(sp.test_errors), b = run_stats(ga.test_errors);
+    if (pi > 0) std::printf("\n");
+    if (protocol == Protocol::thesis)
+      std::printf("### Thesis protocol: every image a %dx%d centre crop\n\n", size.width, size.height);
+    else
+      std::printf(
+          "### Covering protocol: the training images whole, scaled to %dx%d; the test images as in the thesis "
+          "protocol\n\n",
+          size.width, size.height);
+    std::printf("Mean absolute pixel error on the 6 test images (lower is better)\n\n");
+    std::printf("| approach | salt and pepper | Gaussian |\n|---|---|---|\n");
+    std::printf("| **cgpip CGP-IP (average)** | **%.2f** | **%.2f** |\n", a.mean, b.mean);
+    std::printf("| cgpip CGP-IP (std. dev.) | %.2f | %.2f |\n", a.sd, b.sd);
+    std::printf("| cgpip CGP-IP (best) | %.2f | %.2f |\n", a.min, b.min);
+    std::printf("| cgpip runs x evaluations | %zu x %s | %zu x %s |\n", sp.test_errors.size(), evals_text(sp).c_str(),
+                ga.test_errors.size(), evals_text(ga).c_str());
+    std::printf("| thesis CGP-IP (average) | 0.57 | 11.00 |\n| thesis CGP-IP (std. dev.) | 0.16 | 0.53 |\n");
+    std::printf("| thesis CGP-IP (best) | 0.41 | 9.58 |\n| thesis: CGP on GPU (average) | 0.39 | n/a |\n");
+    std::printf("| thesis: CGP on FPGA (best) | 0.48 | 6.43 |\n| thesis: IRCGP (best) | n/a | 6.32 |\n");
+    std::printf("| thesis: ECGP (best) | n/a | 6.32 |\n");
+    for (const KindResult* k : {&sp, &ga})
+      for (const Baseline& bl : k->base) {
+        char v[32];
+        std::snprintf(v, sizeof v, "%.2f", bl.test);
+        const std::string label = (bl.name.starts_with("noisy") ? "" : "OpenCV ") + bl.name +
+                                  (bl.params.empty() ? "" : " (" + bl.params + ")");
+        if (k->kind == Noise::salt_pepper)
+          std::printf("| %s | %s | |\n", label.c_str(), v);
+        else
+          std::printf("| %s | | %s |\n", label.c_str(), v);
+      }
+    char images[160];
+    if (protocol == Protocol::thesis)
+      std::snprintf(images, sizeof images, "grey, centre crop %dx%d", size.width, size.height);
+    else
+      std::snprintf(images, sizeof images,
+                    "grey; training images whole, scaled to %dx%d (INTER_AREA); test images centre crop %dx%d",
+                    size.width, size.height, size.width, size.height);
+    std::printf(
+        "\nsettings: images %s (%s), train %s %s %s %s, test %s %s %s %s %s %s; clean pixels above %d: %.2f%% of "
+        "the training pixels, %.2f%% of the test pixels; noise seed %llu (cgpip::Rng); %d island(s) a run, graph "
+        "length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations (salt and pepper) and %llu (Gaussian) a "
+        "run; baseline parameters chosen on the training images\n",
+        dataset.c_str(), images, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(), kImages[3].c_str(),
+        kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(), kImages[8].c_str(),
+        kImages[9].c_str(), kBright, 100 * bright[pi].train, 100 * bright[pi].test,
+        static_cast<unsigned long long>(noise_seed), s.islands, runs,
+        static_cast<unsigned long long>(s.stop.max_evaluations),
+        static_cast<unsigned long long>(gaussian_max_evaluations));
 
-  if (!json_path.empty()) {
-    nlohmann::json j;
+    nlohmann::json& j = protocols_json[bench::protocol_name(protocol)];
     j["settings"] = {
         {"dataset", dataset},
         {"size", {size.width, size.height}},
+        {"protocol", bench::protocol_name(protocol)},
+        {"train_image_preparation", protocol == Protocol::thesis ? "centre crop" : "whole, scaled (INTER_AREA)"},
+        {"test_image_preparation", "centre crop"},
+        {"clean_fraction_above_" + std::to_string(kBright), {{"train", bright[pi].train}, {"test", bright[pi].test}}},
         {"train_images", std::vector<std::string>(kImages.begin(), kImages.begin() + kTrain)},
         {"test_images", std::vector<std::string>(kImages.begin() + kTrain, kImages.begin() + kTrain + kTest)},
         {"noise_seed", noise_seed},
@@ -401,20 +412,21 @@ int main(int argc, char** argv) {
         {"graph_length", s.graph_length},
         {"max_evaluations", {{"salt_and_pepper", s.stop.max_evaluations}, {"gaussian", gaussian_max_evaluations}}},
         {"runs", runs}};
-    for (const KindResult& k : results) {
-      const bench::RunStats st = run_stats(k.test_errors);
+    for (const KindResult* k : {&sp, &ga}) {
+      const bench::RunStats st = run_stats(k->test_errors);
       nlohmann::json bl = nlohmann::json::array();
-      for (const Baseline& b2 : k.base) bl.push_back({{"name", b2.name}, {"params", b2.params}, {"test_mae", b2.test}});
-      j[k.kind == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"] = {
+      for (const Baseline& b2 : k->base)
+        bl.push_back({{"name", b2.name}, {"params", b2.params}, {"test_mae", b2.test}});
+      j[k->kind == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"] = {
           {"cgpip",
            {{"mean", st.mean},
             {"std_dev", st.sd},
             {"best", st.min},
-            {"test_mae", k.test_errors},
-            {"test_mae_per_image", k.test_errors_per_image},
-            {"train_mae", k.train_errors},
-            {"evaluations", k.evaluations},
-            {"seconds", k.seconds}}},
+            {"test_mae", k->test_errors},
+            {"test_mae_per_image", k->test_errors_per_image},
+            {"train_mae", k->train_errors},
+            {"evaluations", k->evaluations},
+            {"seconds", k->seconds}}},
           {"baselines", bl}};
     }
     j["thesis_table_3_1"] = {{"salt_and_pepper",
@@ -430,7 +442,7 @@ int main(int argc, char** argv) {
                                {"cgp_fpga_best", 6.43},
                                {"ircgp_best", 6.32},
                                {"ecgp_best", 6.32}}}};
-    std::ofstream(json_path) << j.dump(2) << "\n";
   }
+  if (!json_path.empty()) std::ofstream(json_path) << nlohmann::json{{"protocols", protocols_json}}.dump(2) << "\n";
   return 0;
 }

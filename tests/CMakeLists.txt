@@ -71,4 +71,5 @@ cgpip_test_suite(architecture)
 if(TARGET bench_segmentation AND TARGET bench_noise)
   cgpip_test_suite(bench cgpip_baselines cgpip_datasets nlohmann_json::nlohmann_json)
   add_dependencies(test_bench bench_segmentation bench_noise)
+  target_include_directories(test_bench PRIVATE "${PROJECT_SOURCE_DIR}")  # bench/noise_images.hpp
 endif()

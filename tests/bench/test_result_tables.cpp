@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numeric>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -96,42 +97,67 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
   CHECK(t["cgpip"]["validation_mcc"]["mean"].get<double>() == Approx(mean_of(runs, "validation_mcc")));
 }
 
-TEST_CASE("bench_noise gives the same table one run at a time as two at once, with baselines in their expected order") {
+TEST_CASE(
+    "bench_noise gives the same tables one run at a time as two at once, with baselines in their expected order") {
   const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets" / "noise";
   if (!fs::exists(data)) {
     WARN("skipped: " << data.string() << " is absent");
     return;
   }
   test::TempDir dir("bench_noise");
-  nlohmann::json j[2];
-  for (int k = 0; k < 2; ++k) {
+  // Both protocols one run at a time, both two at once, and the thesis protocol alone.
+  const std::vector<std::string> extra = {"--parallel 1", "--parallel 2", "--parallel 2 --protocol thesis"};
+  std::vector<nlohmann::json> j;
+  for (std::size_t k = 0; k < extra.size(); ++k) {
     const fs::path out = dir.path() / ("n" + std::to_string(k) + ".json");
     const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_noise --dataset '" + data.string() +
-                                "' --size 32x32 --runs 2 --max-evals 300 --islands 1 --parallel " +
-                                std::to_string(k + 1) + " --json '" + out.string() + "'";
+                                "' --size 32x32 --runs 2 --max-evals 300 --gaussian-max-evals 300 --islands 1 " +
+                                extra[k] + " --json '" + out.string() + "' --save-genomes '" +
+                                (dir.path() / "g").string() + "'";
     REQUIRE(run(command, dir.path() / "log") == 0);
-    j[k] = read_json(out);
+    j.push_back(read_json(out)["protocols"]);
   }
+  REQUIRE(j[0].size() == 2);
+  REQUIRE(j[2].size() == 1);
+  for (const char* protocol : {"thesis", "covering"}) {
+    INFO(protocol);
+    CHECK(j[0][protocol]["settings"]["protocol"] == protocol);
+    for (const char* kind : {"salt_and_pepper", "gaussian"}) {
+      INFO(kind);
+      const auto& a = j[0][protocol][kind]["cgpip"];
+      CHECK(a["test_mae"] == j[1][protocol][kind]["cgpip"]["test_mae"]);  // one island, one seed: one run, anywhere
+      const std::vector<double> e = a["test_mae"].get<std::vector<double>>();
+      REQUIRE(e.size() == 2);
+      CHECK(a["mean"].get<double>() == Approx((e[0] + e[1]) / 2));
+      CHECK(a["best"].get<double>() == Approx(std::min(e[0], e[1])));
+      const auto& base = j[0][protocol][kind]["baselines"];
+      REQUIRE(base.size() == 4);
+      CHECK(base[0]["name"] == "noisy input (do nothing)");
+      // The test images are the same in both protocols, so doing nothing scores the same.
+      CHECK(base[0]["test_mae"] == j[0]["thesis"][kind]["baselines"][0]["test_mae"]);
+      for (int seed = 1; seed <= 2; ++seed) {
+        const std::string name = std::string(std::string(kind) == "gaussian" ? "noise_gaussian" : "noise_salt_pepper") +
+                                 "_seed" + std::to_string(seed) + ".json";
+        CHECK(fs::is_regular_file(dir.path() / "g" / protocol / name));
+      }
+    }
+    // Salt and pepper: the plain 3x3 median helps, and the switching median, which leaves the clean pixels
+    // alone, helps more. (A 5x5 median blurs the textured test images more than the noise hurts them.)
+    const auto& sp = j[0][protocol]["salt_and_pepper"]["baselines"];
+    CHECK(sp[1]["name"] == "median 3x3");
+    CHECK(sp[3]["name"] == "switching median 3x3");
+    CHECK(sp[1]["test_mae"].get<double>() < sp[0]["test_mae"].get<double>());
+    CHECK(sp[3]["test_mae"].get<double>() < sp[1]["test_mae"].get<double>());
+    // Gaussian: every filter chosen on the training images is better than doing nothing.
+    const auto& ga = j[0][protocol]["gaussian"]["baselines"];
+    for (std::size_t b = 1; b < ga.size(); ++b)
+      CHECK(ga[b]["test_mae"].get<double>() < ga[0]["test_mae"].get<double>());
+  }
+  // The covering protocol's runs beside them do not change the thesis protocol's figures.
   for (const char* kind : {"salt_and_pepper", "gaussian"}) {
     INFO(kind);
-    const auto& a = j[0][kind]["cgpip"];
-    CHECK(a["test_mae"] == j[1][kind]["cgpip"]["test_mae"]);  // one island, one seed: one run, wherever it ran
-    const std::vector<double> e = a["test_mae"].get<std::vector<double>>();
-    REQUIRE(e.size() == 2);
-    CHECK(a["mean"].get<double>() == Approx((e[0] + e[1]) / 2));
-    CHECK(a["best"].get<double>() == Approx(std::min(e[0], e[1])));
-    const auto& base = j[0][kind]["baselines"];
-    REQUIRE(base.size() == 4);
-    CHECK(base[0]["name"] == "noisy input (do nothing)");
+    for (const char* field : {"test_mae", "test_mae_per_image", "train_mae", "evaluations"})
+      CHECK(j[2]["thesis"][kind]["cgpip"][field] == j[0]["thesis"][kind]["cgpip"][field]);
+    CHECK(j[2]["thesis"][kind]["baselines"] == j[0]["thesis"][kind]["baselines"]);
   }
-  // Salt and pepper: the plain 3x3 median helps, and the switching median, which leaves the clean pixels
-  // alone, helps more. (A 5x5 median blurs the textured test images more than the noise hurts them.)
-  const auto& sp = j[0]["salt_and_pepper"]["baselines"];
-  CHECK(sp[1]["name"] == "median 3x3");
-  CHECK(sp[3]["name"] == "switching median 3x3");
-  CHECK(sp[1]["test_mae"].get<double>() < sp[0]["test_mae"].get<double>());
-  CHECK(sp[3]["test_mae"].get<double>() < sp[1]["test_mae"].get<double>());
-  // Gaussian: every filter chosen on the training images is better than doing nothing.
-  const auto& ga = j[0]["gaussian"]["baselines"];
-  for (std::size_t b = 1; b < ga.size(); ++b) CHECK(ga[b]["test_mae"].get<double>() < ga[0]["test_mae"].get<double>());
 }

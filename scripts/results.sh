@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (just under an hour on 2 cores).
+# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 75 minutes on 2 cores, 50 of them
+# for bench_noise's two protocols).
 # Every figure in RESULTS.md comes from bench_noise and bench_segmentation, run here with the settings below;
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
 #   --only noise|segmentation   run one benchmark again; the other table is kept from its last run (each
@@ -23,7 +24,7 @@ while [ $# -gt 0 ]; do
     --render) only=none ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift

@@ -10,7 +10,7 @@ target_link_libraries(bench_functions PRIVATE cgpip_functions)
 
 # Table 3.2 and section 3.4.4 (issue 6): segmentation against the simple baselines.
 add_executable(bench_segmentation segmentation_table.cpp)
-target_link_libraries(bench_segmentation PRIVATE cgpip_training cgpip_baselines CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_segmentation PRIVATE cgpip_training cgpip_baselines cgpip_instances CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
 add_executable(bench_export export_bench.cpp)

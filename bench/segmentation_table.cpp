@@ -6,6 +6,12 @@
 //   - Otsu's threshold (per image) on the best plane,
 //   - a per-pixel random forest on the 7 planes (OpenCV ml::RTrees).
 // Prints Markdown tables and one sentence per task; --json writes every figure.
+//
+// --ablation runs each lever of the search (search_settings.hpp) alone beside the thesis' search and the default,
+// and prints a table of them. --inner replaces the validation images by half of the training images, so that a
+// choice between settings can be made without ever looking at the validation images.
+// For the dsb2018 tasks, the detector's validation masks are also split into nuclei and matched against the
+// instance labels (labels16/): AP at IoU 0.5.
 
 #include <algorithm>
 #include <atomic>
@@ -27,7 +33,11 @@
 #include "cgpip/datasets/image_size.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/instances/instance_labels_file.hpp"
+#include "cgpip/instances/label_instances.hpp"
+#include "cgpip/instances/match_instances.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "run_stats.hpp"
 
@@ -60,7 +70,9 @@ struct BaselineScore {
 
 struct RunScore {
   std::uint64_t seed = 0;
+  // train_mcc: on every training image as loaded (not the photometric copies, and with the held-out ones)
   double val_mcc = 0, val_accuracy = 0, train_mcc = 0, pruned_val_mcc = 0;
+  std::optional<double> ap50_components, ap50_watershed;  // dsb2018 tasks, on the validation images
   std::uint64_t evaluations = 0, evaluations_at_best = 0;
   int operations = 0, pruned_operations = 0;
   double seconds = 0, pruned_ms_per_frame = 0;
@@ -71,7 +83,53 @@ struct TaskResult {
   std::size_t train = 0, validation = 0;
   std::vector<BaselineScore> baselines;
   std::vector<RunScore> runs;
+  std::optional<double> otsu_ap50_watershed;  // dsb2018: the Otsu baseline's masks split the same way
 };
+
+// A search to compare: a name for the tables and its settings.
+struct Config {
+  std::string name;
+  SearchSettings search;
+};
+
+std::vector<Config> ablation_configs() {
+  const SearchSettings thesis = SearchSettings::thesis(), all = SearchSettings::generalising();
+  std::vector<Config> c = {{"thesis", thesis}};
+  SearchSettings s = thesis;
+  s.endpoints = all.endpoints;
+  c.push_back({"+ endpoints", s});
+  s = thesis;
+  s.parsimony = true;
+  c.push_back({"+ parsimony", s});
+  s = thesis;
+  s.augment = all.augment;
+  c.push_back({"+ photometric copies", s});
+  s = thesis;
+  s.selection_share = all.selection_share;
+  c.push_back({"+ selection", s});
+  c.push_back({"default", all});
+  return c;
+}
+
+// The instance labels of a dsb2018 sample (labels16/<stem>.png beside images/), at the sample's size.
+std::optional<std::filesystem::path> labels_of(const Sample& s) {
+  const std::filesystem::path p = s.image_path.parent_path().parent_path() / "labels16" / (s.name + ".png");
+  if (!std::filesystem::exists(p)) return std::nullopt;
+  return p;
+}
+
+// Mean AP at IoU 0.5 of masks against the samples' instance labels; nullopt when a sample has none.
+std::optional<double> ap50(const std::vector<cv::Mat>& masks, std::span<const Sample> samples,
+                           instances::InstanceMethod method) {
+  std::vector<instances::InstanceCounts> counts;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const auto path = labels_of(samples[i]);
+    if (!path) return std::nullopt;
+    const cv::Mat truth = instances::read_instance_labels(*path, samples[i].target.size());
+    counts.push_back(instances::match_instances(instances::label_instances(masks[i], method), truth));
+  }
+  return instances::mean_ap(counts);
+}
 
 template <class Fit>
 BaselineScore timed_baseline(const std::string& name, Fit&& fit) {
@@ -90,7 +148,7 @@ std::vector<BaselineScore> baselines(const Dataset& d) {
     return BaselineScore{"", plane_name(p.plane) + (p.inverted ? " <= " : " > ") + std::to_string(p.threshold),
                          score_plane_threshold(p, d.validation)};
   }));
-  out.push_back(timed_baseline("Otsu on best plane", [&] {
+  out.push_back(timed_baseline("Otsu on best plane", [&] {  // also used for AP50 below: keep second
     const OtsuPlane p = fit_otsu_plane(d.train);
     return BaselineScore{"", plane_name(p.plane) + (p.inverted ? ", inverted" : ""), score_otsu_plane(p, d.validation)};
   }));
@@ -110,7 +168,18 @@ RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
   RunScore s;
   s.val_mcc = r.best.validation.mcc();
   s.val_accuracy = r.best.validation.confusion.accuracy();
-  s.train_mcc = r.best.training.mcc();
+  {
+    Evaluator all_train(d.train, FitnessType::mcc, EvaluatorOptions{.cache = false});
+    s.train_mcc = held_out_scores_of(all_train.evaluate(decode(r.best.best)), FitnessType::mcc, r.best.inverted).mcc();
+  }
+  if (labels_of(d.validation.front())) {
+    const Detector detector{r.best.best, FitnessType::mcc, r.best.inverted};
+    const Phenotype program = decode(detector.genome);
+    std::vector<cv::Mat> masks;
+    for (const Sample& v : d.validation) masks.push_back(detector_result(detector, run_program(program, v.planes)));
+    s.ap50_components = ap50(masks, d.validation, instances::InstanceMethod::components);
+    s.ap50_watershed = ap50(masks, d.validation, instances::InstanceMethod::watershed);
+  }
   s.evaluations = r.best.evaluations;
   s.evaluations_at_best = r.best.evaluations_at_best;
   s.seconds = r.best.seconds;
@@ -215,7 +284,9 @@ nlohmann::json to_json(const TaskResult& t) {
                     {"operations", r.operations},
                     {"pruned_operations", r.pruned_operations},
                     {"seconds", r.seconds},
-                    {"pruned_ms_per_frame", r.pruned_ms_per_frame}});
+                    {"pruned_ms_per_frame", r.pruned_ms_per_frame},
+                    {"ap50_components", r.ap50_components ? nlohmann::json(*r.ap50_components) : nlohmann::json()},
+                    {"ap50_watershed", r.ap50_watershed ? nlohmann::json(*r.ap50_watershed) : nlohmann::json()}});
   }
   for (const BaselineScore& b : t.baselines)
     base.push_back({{"name", b.name},
@@ -236,6 +307,65 @@ nlohmann::json to_json(const TaskResult& t) {
           {"verdict", verdict(t)}};
 }
 
+// Each lever alone against the thesis' search: mean and worst validation MCC, and the mean gap between the
+// training and the validation MCC, per task and over all tasks.
+void print_ablation(const std::vector<Config>& configs, const std::vector<std::vector<TaskResult>>& results,
+                    bool inner) {
+  const char* held = inner ? "inner held-out training images" : "validation images";
+  std::printf("\nAblation: MCC on the %s, mean (worst run) over runs; gap = training MCC − that MCC\n\n", held);
+  std::printf("| task |");
+  for (const Config& c : configs) std::printf(" %s | gap |", c.name.c_str());
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < configs.size(); ++i) std::printf("---|---|");
+  std::printf("\n");
+  std::vector<std::vector<double>> means(configs.size()), worsts(configs.size()), gaps(configs.size());
+  for (std::size_t t = 0; t < results.front().size(); ++t) {
+    std::printf("| %s |", results.front()[t].task.label.c_str());
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+      std::vector<double> mcc, gap;
+      for (const RunScore& r : results[c][t].runs) mcc.push_back(r.val_mcc), gap.push_back(r.train_mcc - r.val_mcc);
+      const auto m = run_stats(mcc);
+      const double g = run_stats(gap).mean;
+      means[c].push_back(m.mean), worsts[c].push_back(m.min), gaps[c].push_back(g);
+      std::printf(" %.3f (%.3f) | %.3f |", m.mean, m.min, g);
+    }
+    std::printf("\n");
+  }
+  std::printf("| **mean over tasks** |");
+  for (std::size_t c = 0; c < configs.size(); ++c)
+    std::printf(" **%.3f** (%.3f) | %.3f |", run_stats(means[c]).mean, run_stats(worsts[c]).mean,
+                run_stats(gaps[c]).mean);
+  std::printf("\n\nsearches: ");
+  for (std::size_t c = 0; c < configs.size(); ++c)
+    std::printf("%s%s = %s", c ? "; " : "", configs[c].name.c_str(), describe(configs[c].search).c_str());
+  std::printf("\n");
+}
+
+// AP at IoU 0.5 of the nuclei, beside the pixel MCC, where instance labels exist.
+void print_instances(const std::vector<TaskResult>& results) {
+  bool any = false;
+  for (const TaskResult& t : results) any = any || t.otsu_ap50_watershed.has_value();
+  if (!any) return;
+  std::printf(
+      "\nInstances (dsb2018): AP at IoU 0.5 on the validation images, mean (min..max) over runs; the mask split into "
+      "nuclei by connected components or by a marker-controlled watershed\n\n");
+  std::printf(
+      "| task | pixel MCC | AP50 components | AP50 watershed | Otsu on best plane, AP50 watershed |\n"
+      "|---|---|---|---|---|\n");
+  for (const TaskResult& t : results) {
+    if (!t.otsu_ap50_watershed) continue;
+    std::vector<double> mcc, comp, water;
+    for (const RunScore& r : t.runs) {
+      mcc.push_back(r.val_mcc);
+      if (r.ap50_components) comp.push_back(*r.ap50_components);
+      if (r.ap50_watershed) water.push_back(*r.ap50_watershed);
+    }
+    const auto m = run_stats(mcc), c = run_stats(comp), w = run_stats(water);
+    std::printf("| %s | %.3f | %.3f (%.3f..%.3f) | %.3f (%.3f..%.3f) | %.3f |\n", t.task.label.c_str(), m.mean, c.mean,
+                c.min, c.max, w.mean, w.min, w.max, *t.otsu_ap50_watershed);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -249,6 +379,11 @@ int main(int argc, char** argv) {
   s.fitness = FitnessType::mcc;
   s.progress = false;
   std::vector<std::string> only;
+  std::string preset = "default";
+  std::optional<std::string> endpoints, parsimony;
+  std::optional<int> augment;
+  std::optional<double> selection_share;
+  bool ablation = false, inner = false;
   app.add_option("--datasets", shared, "Folder holding the shared datasets")->capture_default_str();
   app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")
       ->capture_default_str()
@@ -259,6 +394,20 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "Run only the tasks with these labels (e.g. \"dsb2018 stained\")");
   app.add_option("--json", json_path, "Also write every figure to this JSON file");
   app.add_option("--save-genomes", genomes_dir, "Write each run's best genome to this folder");
+  app.add_option("--preset", preset, "The search: default or thesis")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "thesis"}));
+  app.add_option("--endpoints", endpoints, "Endpoints the evolution may choose, over the preset");
+  app.add_option("--parsimony", parsimony, "on or off, over the preset")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--augment", augment, "Photometric copies per training image, over the preset")
+      ->check(CLI::Range(0, SearchSettings::kMaxAugment));
+  app.add_option("--select-share", selection_share, "Share of training images held out for selection, over the preset")
+      ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
+  app.add_flag("--ablation", ablation,
+               "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
+  app.add_flag("--inner", inner,
+               "Never load the validation images' scores: score on the second half of the training images instead, "
+               "and train on the first half");
   CLI11_PARSE(app, argc, argv);
   const std::optional<cv::Size> parsed = parse_image_size(size_text);
   if (!parsed || parsed->width < 8 || parsed->height < 8) {
@@ -273,8 +422,27 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\n");
       return 2;
     }
+  std::vector<Config> configs;
+  if (ablation) {
+    configs = ablation_configs();
+  } else {
+    SearchSettings search = *search_preset(preset);
+    if (endpoints) {
+      const auto kinds = EndpointKinds::parse(*endpoints);
+      if (!kinds) {
+        std::fprintf(stderr, "--endpoints: expected a list of genome-threshold, otsu and adaptive, got '%s'\n",
+                     endpoints->c_str());
+        return 2;
+      }
+      search.endpoints = *kinds;
+    }
+    if (parsimony) search.parsimony = *parsimony == "on";
+    if (augment) search.augment = *augment;
+    if (selection_share) search.selection_share = *selection_share;
+    configs.push_back({preset, search});
+  }
 
-  std::vector<TaskResult> results;
+  std::vector<std::vector<TaskResult>> results(configs.size());
   for (const Task& task : kTasks) {
     if (!only.empty() && std::find(only.begin(), only.end(), task.label) == only.end()) continue;
     LoadOptions load;
@@ -289,41 +457,67 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", task.label.c_str(), e.what());
       return 1;
     }
-    TaskResult tr{task, d.train.size(), d.validation.size(), baselines(d), {}};
-    for (const BaselineScore& b : tr.baselines)
+    if (inner) {
+      // The validation images go unused; the training images' second half stands in for them.
+      d.validation.assign(d.train.begin() + static_cast<std::ptrdiff_t>((d.train.size() + 1) / 2), d.train.end());
+      d.train.resize((d.train.size() + 1) / 2);
+    }
+    const std::vector<BaselineScore> base = baselines(d);
+    for (const BaselineScore& b : base)
       std::fprintf(stderr, "%s: %s (%s) validation MCC %.3f, %.1f s\n", task.label.c_str(), b.name.c_str(),
                    b.detail.c_str(), b.validation.mcc(), b.seconds);
-    for (int r = 1; r <= runs; ++r) {
-      s.seed = static_cast<std::uint64_t>(r);
-      const TrainResult run = run_training(d, s, kRunToBudget);
-      RunScore rs = score_run(d, run, size);
-      rs.seed = s.seed;
-      if (!genomes_dir.empty()) {
-        std::string stem = task.label;
-        std::replace(stem.begin(), stem.end(), ' ', '_');
-        std::filesystem::create_directories(genomes_dir);
-        save_detector(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"),
-                      Detector{run.best.best, FitnessType::mcc, run.best.inverted}, {{"validation_mcc", rs.val_mcc}});
-      }
-      std::fprintf(stderr,
-                   "%s run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, best at %llu of %llu "
-                   "evaluations, %d -> %d operations, %.2f ms/frame, %.0f s\n",
-                   task.label.c_str(), r, rs.val_mcc, rs.pruned_val_mcc, rs.train_mcc,
-                   static_cast<unsigned long long>(rs.evaluations_at_best),
-                   static_cast<unsigned long long>(rs.evaluations), rs.operations, rs.pruned_operations,
-                   rs.pruned_ms_per_frame, rs.seconds);
-      tr.runs.push_back(rs);
+    std::optional<double> otsu_ap;
+    if (labels_of(d.validation.front())) {
+      const OtsuPlane otsu = fit_otsu_plane(d.train);
+      std::vector<cv::Mat> masks;
+      for (const Sample& v : d.validation) masks.push_back(otsu_plane_mask(otsu, v));
+      otsu_ap = ap50(masks, d.validation, instances::InstanceMethod::watershed);
     }
-    results.push_back(std::move(tr));
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+      TaskResult tr{task, d.train.size(), d.validation.size(), base, {}, otsu_ap};
+      s.search = configs[c].search;
+      for (int r = 1; r <= runs; ++r) {
+        s.seed = static_cast<std::uint64_t>(r);
+        const TrainResult run = run_training(d, s, kRunToBudget);
+        RunScore rs = score_run(d, run, size);
+        rs.seed = s.seed;
+        if (!genomes_dir.empty()) {
+          std::string stem = task.label + (configs.size() > 1 ? "_" + configs[c].name : "");
+          for (char& ch : stem)
+            if (ch == ' ' || ch == '+') ch = '_';
+          std::filesystem::create_directories(genomes_dir);
+          save_detector(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"),
+                        Detector{run.best.best, FitnessType::mcc, run.best.inverted}, {{"validation_mcc", rs.val_mcc}});
+        }
+        std::fprintf(stderr,
+                     "%s [%s] run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, endpoint %s, best at %llu "
+                     "of %llu evaluations, %d -> %d operations, %.2f ms/frame, %.0f s\n",
+                     task.label.c_str(), configs[c].name.c_str(), r, rs.val_mcc, rs.pruned_val_mcc, rs.train_mcc,
+                     std::string(to_string(run.best.best.endpoint.kind)).c_str(),
+                     static_cast<unsigned long long>(rs.evaluations_at_best),
+                     static_cast<unsigned long long>(rs.evaluations), rs.operations, rs.pruned_operations,
+                     rs.pruned_ms_per_frame, rs.seconds);
+        tr.runs.push_back(rs);
+      }
+      results[c].push_back(std::move(tr));
+    }
   }
 
-  print_tables(results);
+  // The main tables are those of the last search: the default in an ablation.
+  const std::vector<TaskResult>& main_results = results.back();
+  if (inner)
+    std::printf(
+        "Inner protocol: trained on the first half of each task's training images and scored on the second half; "
+        "no validation image was used.\n\n");
+  print_tables(main_results);
+  print_instances(main_results);
+  if (configs.size() > 1) print_ablation(configs, results, inner);
   std::printf(
       "\nsettings: %d islands, graph length 50, MCC fitness, runs with seeds 1..%d, budget %llu evaluations per "
-      "run, images resized to %dx%d, datasets from %s; baselines fitted on the training images only; time per "
-      "frame of the pruned filter on one core, frame to mask at %dx%d\n",
+      "run, images resized to %dx%d, datasets from %s; search: %s; baselines fitted on the training images only; "
+      "time per frame of the pruned filter on one core, frame to mask at %dx%d\n",
       s.islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height, shared.c_str(),
-      size.width, size.height);
+      describe(configs.back().search).c_str(), size.width, size.height);
 
   if (!json_path.empty()) {
     nlohmann::json j;
@@ -332,9 +526,19 @@ int main(int argc, char** argv) {
                      {"runs", runs},
                      {"max_evaluations", s.stop.max_evaluations},
                      {"size", {size.width, size.height}},
-                     {"datasets", shared}};
+                     {"datasets", shared},
+                     {"inner", inner},
+                     {"search", describe(configs.back().search)}};
     j["tasks"] = nlohmann::json::array();
-    for (const TaskResult& t : results) j["tasks"].push_back(to_json(t));
+    for (const TaskResult& t : main_results) j["tasks"].push_back(to_json(t));
+    if (configs.size() > 1) {
+      j["ablation"] = nlohmann::json::array();
+      for (std::size_t c = 0; c < configs.size(); ++c) {
+        nlohmann::json tasks = nlohmann::json::array();
+        for (const TaskResult& t : results[c]) tasks.push_back(to_json(t));
+        j["ablation"].push_back({{"name", configs[c].name}, {"search", describe(configs[c].search)}, {"tasks", tasks}});
+      }
+    }
     std::ofstream(json_path) << j.dump(2) << "\n";
   }
   return 0;

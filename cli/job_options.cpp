@@ -57,6 +57,37 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
       ->check(CLI::Range(1, 10000));
   cmd.add_option("--seed", a.seed, "Random seed; the same seed on one island gives the same run")
       ->capture_default_str();
+  cmd.add_option("--preset", a.preset,
+                 "The search: 'default' (endpoints evolved, parsimony, photometric copies, selection on held-out "
+                 "training images; see docs/generalisation.md) or 'thesis' (the thesis' algorithm, draw for draw)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "thesis"}));
+  cmd.add_option("--endpoints", a.endpoints,
+                 "Endpoints the evolution may choose, over the preset: a list of genome-threshold (or global), otsu "
+                 "and adaptive");
+  cmd.add_option("--parsimony", a.parsimony, "on or off, over the preset: the smaller of equally fit programs wins")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--augment", a.augment, "Photometric copies of each training image, over the preset (0..4)")
+      ->check(CLI::Range(0, SearchSettings::kMaxAugment));
+  cmd.add_option("--select-share", a.selection_share,
+                 "Share of the training images held out to choose the returned detector, over the preset (0..0.5)")
+      ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
+}
+
+SearchSettings search_of(const JobArgs& a) {
+  const std::optional<SearchSettings> preset = search_preset(a.preset);
+  if (!preset) throw UsageError("--preset must be default or thesis, got '" + a.preset + "'");
+  SearchSettings s = *preset;
+  if (a.endpoints) {
+    const auto kinds = EndpointKinds::parse(*a.endpoints);
+    if (!kinds)
+      throw UsageError("--endpoints expects a list of genome-threshold, otsu and adaptive, got '" + *a.endpoints + "'");
+    s.endpoints = *kinds;
+  }
+  if (a.parsimony) s.parsimony = *a.parsimony == "on";
+  if (a.augment) s.augment = *a.augment;
+  if (a.selection_share) s.selection_share = *a.selection_share;
+  return s;
 }
 
 Dataset load_dataset_args(const DatasetArgs& a) {

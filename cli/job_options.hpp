@@ -9,6 +9,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/island/fitness.hpp"
+#include "cgpip/island/search_settings.hpp"
 #include "cgpip/server/stop_criteria.hpp"
 
 namespace cgpip {
@@ -26,6 +27,11 @@ struct JobArgs {
   std::string fitness;  // empty: from the dataset
   int graph_length = 50;
   std::uint64_t seed = 1;
+  // The search: a preset, then any lever set on its own over it.
+  std::string preset = "default";
+  std::optional<std::string> endpoints, parsimony;
+  std::optional<int> augment;
+  std::optional<double> selection_share;
 };
 
 void add_dataset_options(CLI::App& cmd, DatasetArgs& args);
@@ -36,5 +42,7 @@ void add_job_options(CLI::App& cmd, JobArgs& args);
 Dataset load_dataset_args(const DatasetArgs& args);
 // The fitness type: the one asked for, or mcc for masks and mae for target images.
 FitnessType fitness_of(const JobArgs& args, const Dataset& dataset);
+// The search settings the options ask for.
+SearchSettings search_of(const JobArgs& args);
 
 }  // namespace cgpip

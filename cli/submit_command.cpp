@@ -25,6 +25,7 @@ void run(const SubmitArgs& args) {
   settings.stop = args.job.stop;
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
+  settings.search = search_of(args.job);
   DdsParticipant participant(args.dds);
   const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout * 1000));
   transport::DdsControlClient client(participant.get(), timeout);

@@ -26,6 +26,7 @@ void run(const TrainArgs& args) {
   settings.stop = args.job.stop;
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
+  settings.search = search_of(args.job);
   std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations
             << " evaluations\n";
   TrainResult result = run_training(dataset, settings, stop_requested());

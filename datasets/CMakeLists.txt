@@ -7,6 +7,7 @@ add_library(cgpip_datasets
   src/dataset.cpp
   src/dataset_writer.cpp
   src/split.cpp
+  src/augment.cpp
   src/image_size.cpp
   src/scene_noise.cpp
   src/scene_table.cpp

@@ -34,11 +34,10 @@ std::string validate(const EndpointGenes& g) {
 
 std::optional<EndpointKinds> EndpointKinds::parse(std::string_view list) {
   unsigned bits = 0;
-  while (!list.empty()) {
+  for (;;) {
     const std::size_t comma = list.find(',');
-    const std::string_view name = list.substr(0, comma);
-    const std::optional<EndpointKind> k = parse_endpoint_kind(name);
-    if (!k) return std::nullopt;
+    const std::optional<EndpointKind> k = parse_endpoint_kind(list.substr(0, comma));
+    if (!k) return std::nullopt;  // also an empty name, as in "otsu," or ""
     bits |= bit(*k);
     if (comma == std::string_view::npos) break;
     list.remove_prefix(comma + 1);

@@ -4,6 +4,12 @@
 
 namespace cgpip {
 
+namespace {
+
+std::size_t size_of(const Individual& i) { return i.program.ops.size(); }
+
+}  // namespace
+
 EvolutionStrategy::EvolutionStrategy(Evaluator& evaluator, Rng rng, StrategySettings settings)
     : evaluator_(evaluator), rng_(rng), settings_(settings) {}
 
@@ -21,12 +27,17 @@ bool EvolutionStrategy::step() {
       child.evaluation = evaluator_.evaluate(child.program);
       ++counters_.computed;
     }
-    // The first of equally fit offspring wins, so the run depends on the seed alone.
-    if (!best || child.fitness() < best->fitness()) best = std::move(child);
+    // The first of equally fit (and, with parsimony, equally large) offspring wins, so the run depends on the
+    // seed alone.
+    if (!best || child.fitness() < best->fitness() ||
+        (settings_.parsimony && child.fitness() == best->fitness() && size_of(child) < size_of(*best)))
+      best = std::move(child);
   }
   ++counters_.generations;
   const bool improved = best->fitness() < parent_.fitness();
-  if (best->fitness() <= parent_.fitness()) parent_ = std::move(*best);
+  const bool replaces = improved || (best->fitness() == parent_.fitness() &&
+                                     (!settings_.parsimony || size_of(*best) <= size_of(parent_)));
+  if (replaces) parent_ = std::move(*best);
   if (improved) ++counters_.improvements;
   return improved;
 }

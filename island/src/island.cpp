@@ -40,7 +40,9 @@ IslandReport Island::run(const std::atomic<bool>* cancel, const std::optional<Ge
 
 IslandReport Island::run(const std::function<bool()>& cancelled, const std::optional<Genome>& start) {
   IslandReport report;
-  Genome first = start ? *start : random_genome(settings_.graph_length, evaluator_.plane_count(), strategy_.rng());
+  Genome first = start ? *start
+                       : random_genome(settings_.graph_length, evaluator_.plane_count(), strategy_.rng(),
+                                       settings_.strategy.mutation.endpoints);
   strategy_.set_parent(make_individual(std::move(first), evaluator_));
   bool stop = sync(report);
   while (!stop && !cancelled()) {

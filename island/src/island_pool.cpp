@@ -48,6 +48,9 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     is.graph_length = brief->graph_length;
     is.sync_interval = brief->sync_interval;
     is.max_generations = settings.max_generations;
+    is.strategy.parsimony = brief->search.parsimony;
+    // A filter (Type A) makes no mask, so it has no endpoint to choose.
+    if (brief->fitness == FitnessType::mcc) is.strategy.mutation.endpoints = brief->search.endpoints;
     Island island(id, evaluator, source.coordinator(id, brief->id),
                   Rng::derive(brief->seed, settings.first_stream + static_cast<std::uint64_t>(k)), is);
     if (settings.log) settings.log(id + ": working on job " + std::to_string(brief->id));

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "cgpip/island/search_samples.hpp"
+
 namespace cgpip {
 
 struct Cluster::Job {
@@ -10,7 +12,8 @@ struct Cluster::Job {
   std::string name;
   JobSettings settings;
   std::shared_ptr<const Dataset> dataset;
-  std::shared_ptr<const std::vector<Sample>> training;  // points into dataset
+  std::shared_ptr<const SearchSamples> search;          // made from the dataset's training images
+  std::shared_ptr<const std::vector<Sample>> training;  // points into search: what islands evolve on
   std::unique_ptr<JobCoordinator> coordinator;
   std::size_t saved_syncs = 0;  // history records already in the store
 };
@@ -105,9 +108,12 @@ void Cluster::start_job_locked(std::int64_t id, const std::string& name, const J
   job->name = name;
   job->settings = settings;
   auto data = std::make_shared<const Dataset>(std::move(dataset));
-  job->training = std::shared_ptr<const std::vector<Sample>>(data, &data->train);
+  auto search = std::make_shared<const SearchSamples>(search_samples(data->train, settings.search, settings.seed));
+  job->training = std::shared_ptr<const std::vector<Sample>>(search, &search->evolution);
+  job->search = search;
   job->dataset = data;
-  job->coordinator = std::make_unique<JobCoordinator>(data->train, data->validation, settings.fitness, settings.stop);
+  job->coordinator = std::make_unique<JobCoordinator>(search->evolution, data->validation, settings.fitness,
+                                                      settings.stop, search->selection);
   job->coordinator->resume(resume_best ? std::optional<Genome>(resume_best->genome) : std::nullopt,
                            progress.evaluations, progress.seconds, progress.rejected_claims);
   // Every accepted best is stored before the island hears of it, so a killed server loses none.
@@ -285,6 +291,7 @@ std::optional<JobBrief> Cluster::assigned(const std::string& island) {
   brief.graph_length = job.settings.graph_length;
   brief.sync_interval = job.settings.sync_interval;
   brief.seed = job.settings.seed;
+  brief.search = job.settings.search;
   brief.training = job.training;
   return brief;
 }

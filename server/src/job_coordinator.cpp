@@ -17,14 +17,16 @@ constexpr std::size_t kVerifierCacheBytes = std::size_t{64} << 20;
 }  // namespace
 
 JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation, FitnessType type,
-                               StopCriteria stop)
+                               StopCriteria stop, std::span<const Sample> selection)
     : training_(training),
       validation_(validation),
+      selection_(selection),
       type_(type),
       stop_(stop),
       start_(std::chrono::steady_clock::now()),
       verifier_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}) {
   if (!validation_.empty()) validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});
+  if (!selection_.empty()) selector_.emplace(selection_, type, EvaluatorOptions{true, kVerifierCacheBytes});
 }
 
 double JobCoordinator::elapsed() const {
@@ -54,6 +56,11 @@ void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, 
   if (validator_) {
     state_.validation = held_out_scores_of(validator_->evaluate(program), type_, flip);
   }
+  state_.evolution_fitness = state_.training.fitness;
+  if (!selector_) return;
+  state_.selection = held_out_scores_of(selector_->evaluate(program), type_, flip);
+  // Ties go to the newer best, which is the fitter on the evolution's images.
+  if (!returned_.has_best || state_.selection.fitness <= returned_.selection.fitness) returned_ = state_;
 }
 
 std::optional<std::string> JobCoordinator::stop_reason_locked() const {
@@ -81,9 +88,9 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
         std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed " << request.fitness
                   << ", measured " << truth.fitness << "\n";
       } else if (!state_.has_best || truth.fitness < state_.training.fitness) {
-        adopt_locked(request.best, program, truth);
         state_.evaluations_at_best = state_.evaluations;
         state_.seconds_at_best = elapsed();
+        adopt_locked(request.best, program, truth);
         record.improved = true;
       }
     } else if (better_claim) {
@@ -123,9 +130,9 @@ void JobCoordinator::resume(const std::optional<Genome>& best, std::uint64_t eva
   if (!best || !validate(*best).empty()) return;
   const Phenotype program = decode(*best);
   const Evaluation truth = verifier_.evaluate(program);
-  adopt_locked(*best, program, truth);
   state_.evaluations_at_best = evaluations;
   state_.seconds_at_best = seconds;
+  adopt_locked(*best, program, truth);
 }
 
 bool JobCoordinator::check_stop() {
@@ -153,6 +160,15 @@ void JobCoordinator::cancel(const std::string& reason) {
 JobSnapshot JobCoordinator::snapshot() const {
   std::lock_guard lock(mutex_);
   JobSnapshot s = state_;
+  if (returned_.has_best) {
+    s.best = returned_.best;
+    s.inverted = returned_.inverted;
+    s.training = returned_.training;
+    s.validation = returned_.validation;
+    s.selection = returned_.selection;
+    s.evaluations_at_best = returned_.evaluations_at_best;
+    s.seconds_at_best = returned_.seconds_at_best;
+  }
   s.seconds = elapsed();
   return s;
 }

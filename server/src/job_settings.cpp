@@ -11,7 +11,11 @@ nlohmann::json to_json(const JobSettings& s) {
           {"sync_interval", s.sync_interval},
           {"max_evaluations", s.stop.max_evaluations},
           {"target_fitness", s.stop.target_fitness},
-          {"time_limit_seconds", s.stop.time_limit_seconds}};
+          {"time_limit_seconds", s.stop.time_limit_seconds},
+          {"endpoints", s.search.endpoints.to_string()},
+          {"parsimony", s.search.parsimony},
+          {"augment", s.search.augment},
+          {"selection_share", s.search.selection_share}};
 }
 
 namespace {
@@ -64,6 +68,22 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
   s.stop.max_evaluations = integer_field<std::uint64_t>(j, "max_evaluations", s.stop.max_evaluations, 0, UINT64_MAX);
   s.stop.target_fitness = real_field(j, "target_fitness", s.stop.target_fitness, 0.0, 1e9);
   s.stop.time_limit_seconds = real_field(j, "time_limit_seconds", s.stop.time_limit_seconds, 0.0, 1e9);
+  if (j.contains("endpoints")) {
+    const auto& e = j.at("endpoints");
+    // Bounded before parsing: the list of three names is short, and the text may come from the network.
+    const auto kinds = e.is_string() && e.get_ref<const std::string&>().size() <= 64
+                           ? EndpointKinds::parse(e.get_ref<const std::string&>())
+                           : std::nullopt;
+    if (!kinds) bad("endpoints", "expected a list of genome-threshold, otsu and adaptive, such as \"otsu,adaptive\"");
+    s.search.endpoints = *kinds;
+  }
+  if (j.contains("parsimony")) {
+    if (!j.at("parsimony").is_boolean()) bad("parsimony", "expected true or false");
+    s.search.parsimony = j.at("parsimony").get<bool>();
+  }
+  s.search.augment = integer_field<int>(j, "augment", s.search.augment, 0, SearchSettings::kMaxAugment);
+  s.search.selection_share =
+      real_field(j, "selection_share", s.search.selection_share, 0.0, SearchSettings::kMaxSelectionShare);
   return s;
 }
 

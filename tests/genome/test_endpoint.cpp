@@ -72,8 +72,8 @@ TEST_CASE("endpoints: Otsu follows a change of brightness that defeats the globa
   CHECK(cv::countNonZero(m1 != m2) == 0);
   // The global threshold, right on the first image, loses the object on the second.
   const EndpointGenes global{};
-  CHECK(cv::countNonZero(endpoint_mask(out, global, 115.0, false)) == 15 * 15);
-  CHECK(cv::countNonZero(endpoint_mask(darker, global, 115.0, false)) == 0);
+  CHECK(cv::countNonZero(endpoint_mask(out, global, 125.0, false)) == 15 * 15);
+  CHECK(cv::countNonZero(endpoint_mask(darker, global, 125.0, false)) == 0);
   CHECK(cv::countNonZero((endpoint_mask(out, otsu, 0.0, true) ^ m1) != 255) == 0);
 }
 

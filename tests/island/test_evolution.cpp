@@ -42,3 +42,31 @@ TEST_CASE("the same seed gives the same lineage") {
   CHECK(run(5) == run(5));
   CHECK_FALSE(run(5) == run(6));
 }
+
+TEST_CASE("with parsimony, neutral drift never grows the program, and programs end smaller") {
+  const auto samples = synthetic_samples(3, {32, 24}, 11);
+  auto run = [&](bool parsimony, std::uint64_t seed, std::size_t* max_growth) {
+    Evaluator ev(samples, FitnessType::mcc);
+    StrategySettings s;
+    s.parsimony = parsimony;
+    EvolutionStrategy es(ev, Rng(seed), s);
+    Rng init(seed + 100);
+    es.set_parent(make_individual(random_genome(50, 7, init), ev));
+    for (int g = 0; g < 400; ++g) {
+      const double fitness = es.parent().fitness();
+      const std::size_t ops = es.parent().program.ops.size();
+      es.step();
+      if (es.parent().fitness() == fitness && es.parent().program.ops.size() > ops)
+        *max_growth = std::max(*max_growth, es.parent().program.ops.size() - ops);
+    }
+    return es.parent();
+  };
+  std::size_t growth_with = 0, growth_without = 0, ops_with = 0, ops_without = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    ops_with += run(true, seed, &growth_with).program.ops.size();
+    ops_without += run(false, seed, &growth_without).program.ops.size();
+  }
+  CHECK(growth_with == 0);
+  CHECK(growth_without > 0);  // without it, drift does grow programs at equal fitness
+  CHECK(ops_with < ops_without);
+}

@@ -220,6 +220,19 @@ TEST_CASE("job settings survive JSON, and bad settings name their field") {
   CHECK_THROWS_WITH(job_settings_from_json(nlohmann::json::array()), Catch::Contains("object"));
 }
 
+TEST_CASE("a job's search settings survive JSON; a stored job without them resumes with the thesis' search") {
+  JobSettings s;
+  s.search = SearchSettings::generalising();
+  s.search.augment = 3;
+  CHECK(job_settings_from_json(to_json(s)).search == s.search);
+  CHECK(job_settings_from_json(nlohmann::json::object()).search == SearchSettings::thesis());
+  CHECK_THROWS_WITH(job_settings_from_json({{"endpoints", "otsu,median"}}), Catch::Contains("endpoints"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"endpoints", std::string(100000, 'o')}}), Catch::Contains("endpoints"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"parsimony", 1}}), Catch::Contains("parsimony"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"augment", 5}}), Catch::Contains("augment"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"selection_share", 0.9}}), Catch::Contains("selection_share"));
+}
+
 TEST_CASE("the status of a job says its state, counters, best and islands as the store and cluster know them") {
   test::TempDir dir("cluster");
   JobStore store(dir.path() / "jobs.db");

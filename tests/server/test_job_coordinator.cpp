@@ -108,3 +108,38 @@ TEST_CASE("one island with the same seed gives the same best genome; the target 
   CHECK(easy.training.fitness <= 0.9);
   CHECK(easy.evaluations < 1200);
 }
+
+TEST_CASE("with selection images, the job returns the best that scored best on them, not the last") {
+  const auto train = synthetic_samples(3, {24, 24}, 21), select = synthetic_samples(2, {24, 24}, 22),
+             val = synthetic_samples(2, {24, 24}, 23);
+  JobCoordinator job(train, val, FitnessType::mcc, StopCriteria{0.0, 0, 0}, select);
+  Evaluator on_train(train, FitnessType::mcc), on_select(select, FitnessType::mcc);
+  Rng rng(24);
+  // Genomes of strictly improving training fitness, as an evolution finds them.
+  std::vector<std::pair<double, Genome>> found;
+  for (int t = 0; t < 400 && found.size() < 12; ++t) {
+    Genome g = random_genome(20, 7, rng);
+    const double f = on_train.evaluate(decode(g)).fitness;
+    if (std::none_of(found.begin(), found.end(), [&](const auto& p) { return p.first == f; }))
+      found.emplace_back(f, std::move(g));
+  }
+  REQUIRE(found.size() >= 5);
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  double best_selection = 2.0;
+  Genome expected;
+  for (const auto& [fitness, genome] : found) {
+    job.sync({"i", genome, fitness, 10});
+    const Evaluation e = on_train.evaluate(decode(genome));
+    const double s =
+        held_out_scores_of(on_select.evaluate(decode(genome)), FitnessType::mcc, e.confusion.mcc() < 0).fitness;
+    if (s <= best_selection) best_selection = s, expected = genome;
+  }
+  const JobSnapshot snap = job.snapshot();
+  CHECK(snap.evolution_fitness == found.back().first);
+  CHECK(snap.best == expected);
+  CHECK(snap.selection.fitness == best_selection);
+  // The islands still hear of the evolution's best.
+  const SyncReply r = job.sync({"j", found.front().second, found.front().first, 10});
+  REQUIRE(r.better);
+  CHECK(*r.better == found.back().second);
+}

@@ -49,6 +49,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   job.fitness = result.fitness;
   job.graph_length = settings.graph_length;
   job.seed = settings.seed;
+  job.search = settings.search;
   job.stop = settings.stop;
   const std::int64_t id = cluster.submit(dataset.name, job, dataset);
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cgpip/datasets/dataset_writer.hpp"
+#include "cgpip/island/search_samples.hpp"
 
 namespace cgpip {
 
@@ -28,6 +29,7 @@ TrainingReport training_report(const Dataset& dataset, const TrainSettings& sett
   r.settings.seed = settings.seed;
   r.settings.stop = settings.stop;
   r.settings.cache_mb = settings.cache_mb;
+  r.settings.search = settings.search;
   r.fitness = result.fitness;
   r.best = std::move(result.best);
   r.history = std::move(result.history);
@@ -43,10 +45,13 @@ TrainingReport job_report(const JobResult& job, const std::filesystem::path& ima
   r.settings.graph_length = job.settings.graph_length;
   r.settings.seed = job.settings.seed;
   r.settings.stop = job.settings.stop;
+  r.settings.search = job.settings.search;
   // The job's islands chose their own caches; summary.json has always shown train's default here.
   r.settings.cache_mb = TrainSettings{}.cache_mb;
   r.fitness = job.settings.fitness;
-  JobCoordinator scorer(images.train, images.validation, job.settings.fitness, job.settings.stop);
+  // Scored as the server scored it: on the images it evolved on, and chosen on the held-out ones.
+  const SearchSamples search = search_samples(images.train, job.settings.search, job.settings.seed);
+  JobCoordinator scorer(search.evolution, images.validation, job.settings.fitness, job.settings.stop, search.selection);
   scorer.resume(job.best->genome, job.progress.evaluations, job.progress.seconds, job.progress.rejected_claims);
   r.best = scorer.snapshot();
   r.best.seconds = job.progress.seconds;

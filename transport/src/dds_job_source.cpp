@@ -1,5 +1,7 @@
 #include "cgpip/transport/dds_job_source.hpp"
 
+#include "cgpip/island/search_samples.hpp"
+
 #include <atomic>
 #include <iostream>
 #include <map>
@@ -176,7 +178,10 @@ void DdsJobSource::Impl::complete(std::int64_t id) {
   brief.graph_length = notice.settings.graph_length;
   brief.sync_interval = notice.settings.sync_interval;
   brief.seed = notice.settings.seed;
-  brief.training = std::move(training);
+  brief.search = notice.settings.search;
+  // The server makes the same set from the same images to check claims on (cluster.cpp).
+  brief.training = std::make_shared<const std::vector<Sample>>(
+      search_samples(*training, notice.settings.search, notice.settings.seed).evolution);
   a.done = true;
   a.shards.clear();
   std::lock_guard lock(mutex);

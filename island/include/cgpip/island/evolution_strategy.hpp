@@ -14,6 +14,9 @@ namespace cgpip {
 struct StrategySettings {
   int lambda = 4;
   MutationSettings mutation;
+  // At equal fitness the program with fewer operations wins, and an equally fit offspring replaces the parent
+  // only when it is no larger: drift stays neutral in fitness but cannot grow the program.
+  bool parsimony = false;
 };
 
 struct StrategyCounters {

@@ -13,6 +13,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/island/coordinator.hpp"
 #include "cgpip/island/fitness.hpp"
+#include "cgpip/island/search_settings.hpp"
 
 namespace cgpip {
 
@@ -23,7 +24,9 @@ struct JobBrief {
   int graph_length = 50;
   int sync_interval = 10;
   std::uint64_t seed = 1;
-  std::shared_ptr<const std::vector<Sample>> training;  // never empty
+  SearchSettings search;
+  // The images to evolve on: search_samples(...).evolution of the job's training images, never empty.
+  std::shared_ptr<const std::vector<Sample>> training;
 };
 
 // An island's news for the server: it is alive, and what it is doing.

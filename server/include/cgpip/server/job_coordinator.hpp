@@ -2,7 +2,8 @@
 // The coordinator of one job: the thesis' server side of the sync. It holds the job's best individual,
 // checks every claimed improvement by evaluating it on its own copy of the training images (an island
 // is never trusted), scores each new best on the validation images, keeps a history of syncs and
-// decides when the job stops. Thread-safe; local islands call it directly, and the distributed server
+// decides when the job stops. With selection images (search_settings.hpp), every new best is also scored on
+// them, and what the job returns is the best that scored best there, not the last. Thread-safe; local islands call it directly, and the distributed server
 // puts the same object behind the network.
 
 #include <chrono>
@@ -24,9 +25,13 @@ namespace cgpip {
 
 struct JobSnapshot {
   bool has_best = false;
+  // What the job returns. Without selection images, the evolution's best; with them, the one of the evolution's
+  // successive bests that scored best on them.
   Genome best;
-  Scores training, validation;
-  bool inverted = false;  // the detector marks the background; exported code inverts its threshold
+  Scores training, validation;     // training: on the images the evolution ran on
+  Scores selection;                // on the held-out training images, when there are any
+  double evolution_fitness = 1.0;  // the evolution's best fitness, which the stop criteria and islands see
+  bool inverted = false;           // the detector marks the background; exported code inverts its threshold
   std::uint64_t evaluations = 0;
   std::uint64_t syncs = 0;
   std::uint64_t rejected_claims = 0;
@@ -39,8 +44,9 @@ struct JobSnapshot {
 
 class JobCoordinator : public Coordinator {
  public:
+  // `training`: the images the islands evolve on; `selection`: the held-out training images, or none.
   JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation, FitnessType type,
-                 StopCriteria stop);
+                 StopCriteria stop, std::span<const Sample> selection = {});
 
   SyncReply sync(const SyncRequest& request) override;
 
@@ -71,14 +77,16 @@ class JobCoordinator : public Coordinator {
   // Makes `best`, measured as `truth`, the job's best, with its polarity and validation scores.
   void adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth);
 
-  std::span<const Sample> training_, validation_;
+  std::span<const Sample> training_, validation_, selection_;
   FitnessType type_;
   StopCriteria stop_;
   std::chrono::steady_clock::time_point start_;
   mutable std::mutex mutex_;
   Evaluator verifier_;
   std::optional<Evaluator> validator_;
-  JobSnapshot state_;
+  std::optional<Evaluator> selector_;
+  JobSnapshot state_;     // the evolution's best
+  JobSnapshot returned_;  // with selection images: the best so far on them (only its best and scores are used)
   std::optional<std::string> cancelled_;
   std::vector<SyncRecord> history_;
   std::function<void(const SyncRecord&)> on_sync_;

@@ -10,6 +10,7 @@
 
 #include "cgpip/genome/genome.hpp"
 #include "cgpip/island/fitness.hpp"
+#include "cgpip/island/search_settings.hpp"
 #include "cgpip/server/stop_criteria.hpp"
 
 namespace cgpip {
@@ -25,6 +26,9 @@ struct JobSettings {
   std::uint64_t seed = 1;
   int sync_interval = 10;  // generations between an island's syncs (the thesis: 10)
   StopCriteria stop;
+  // The thesis' search unless a submitter says otherwise: a job stored by an earlier build, which knew no other,
+  // resumes as it began.
+  SearchSettings search;
 };
 
 nlohmann::json to_json(const JobSettings& settings);

@@ -19,6 +19,7 @@ struct TrainSettings {
   std::optional<FitnessType> fitness;  // default: mcc for masks, mae for target images
   int graph_length = kDefaultGraphLength;
   std::uint64_t seed = 1;
+  SearchSettings search;        // the thesis' search unless set (`cgpip train` sets its --preset)
   std::size_t cache_mb = 1024;  // node cache for all islands together
   bool progress = true;         // a live progress line on stderr
 };

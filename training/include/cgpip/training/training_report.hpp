@@ -24,6 +24,7 @@ struct ReportSettings {
   std::uint64_t seed = 1;
   StopCriteria stop;
   std::size_t cache_mb = 0;
+  SearchSettings search;
 };
 
 struct TrainingReport {

@@ -1,0 +1,39 @@
+#pragma once
+// How a job searches, beyond the thesis' algorithm: the levers against overfitting 5 to 20 images. Each is off in
+// thesis(), which is the algorithm of the thesis draw for draw (CGP-IP.md), so its table can be rerun as it ran.
+//   endpoints        which endpoints (endpoint.hpp) the evolution may give a program;
+//   parsimony        of two equally fit programs, the smaller wins: selection and the parent's replacement compare
+//                    fitness, then the number of operations, so neutral drift may not grow the program;
+//   augment          photometric copies (augment.hpp) of every evolution image, drawn from the job's seed;
+//   selection_share  the share of the training images held out of the evolution: the job returns, of the bests
+//                    the evolution found, the one that scores best on them (job_coordinator.hpp).
+// The validation images are never among them: no lever looks at them.
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "cgpip/genome/endpoint.hpp"
+
+namespace cgpip {
+
+struct SearchSettings {
+  EndpointKinds endpoints = EndpointKinds::thesis();
+  bool parsimony = false;
+  int augment = 0;               // copies per image, 0..kMaxAugment
+  double selection_share = 0.0;  // 0..kMaxSelectionShare
+  static constexpr int kMaxAugment = 4;
+  static constexpr double kMaxSelectionShare = 0.5;
+
+  static SearchSettings thesis() { return {}; }
+  // The default of `cgpip train` and `cgpip submit`: see docs/generalisation.md for how it was chosen.
+  static SearchSettings generalising();
+  bool operator==(const SearchSettings&) const = default;
+};
+
+// "thesis" or "default"; nullopt for another name.
+std::optional<SearchSettings> search_preset(std::string_view name);
+// One line for logs and reports, e.g. "endpoints otsu,adaptive; parsimony; 1 photometric copy; 30% for selection".
+std::string describe(const SearchSettings& s);
+
+}  // namespace cgpip

@@ -1,0 +1,32 @@
+#include "cgpip/island/search_settings.hpp"
+
+#include <cmath>
+
+namespace cgpip {
+
+SearchSettings SearchSettings::generalising() {
+  SearchSettings s;
+  s.endpoints = EndpointKinds::all();
+  s.parsimony = true;
+  s.augment = 1;
+  s.selection_share = 0.3;
+  return s;
+}
+
+std::optional<SearchSettings> search_preset(std::string_view name) {
+  if (name == "thesis") return SearchSettings::thesis();
+  if (name == "default") return SearchSettings::generalising();
+  return std::nullopt;
+}
+
+std::string describe(const SearchSettings& s) {
+  std::string d = "endpoints " + s.endpoints.to_string();
+  if (s.parsimony) d += "; parsimony";
+  if (s.augment > 0) d += "; " + std::to_string(s.augment) + " photometric cop" + (s.augment == 1 ? "y" : "ies");
+  if (s.selection_share > 0)
+    d += "; " + std::to_string(static_cast<int>(std::lround(100 * s.selection_share))) + "% held out for selection";
+  if (s == SearchSettings::thesis()) d += " (the thesis' search)";
+  return d;
+}
+
+}  // namespace cgpip

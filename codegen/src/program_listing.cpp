@@ -58,6 +58,51 @@ std::string program_body(const Phenotype& program) {
   return o.str();
 }
 
+// The constants of the endpoint, with what an engineer tuning the robot needs to know about the mask. The global
+// threshold's text is the one exports had before endpoints were genes, so that their code does not change.
+std::string endpoint_declarations(const EndpointGenes& e, double threshold, bool inverted) {
+  std::ostringstream o;
+  switch (e.kind) {
+    case EndpointKind::global_threshold:
+      o << "  // A pixel belongs to the object when the output is above kThreshold (with kInverse: at or below it),\n"
+           "  // compared exactly as a double, as in training.\n";
+      o << "  static constexpr double kThreshold = " << cpp_double(threshold) << ";\n";
+      break;
+    case EndpointKind::otsu:
+      o << "  // A pixel belongs to the object when the output, rounded and saturated to 0..255, is above Otsu's\n"
+        << "  // threshold (with kInverse: at or below it). Otsu's threshold is chosen anew on each image from\n"
+        << "  // its own histogram, so the mask follows scenes brighter or darker than the training images;\n"
+        << "  // there is no threshold constant to tune.\n";
+      break;
+    case EndpointKind::adaptive: {
+      const int side = 2 * e.block_radius + 1;
+      o << "  // A pixel belongs to the object when the output, rounded and saturated to 0..255, is above the mean of\n"
+        << "  // the (2 * kBlockRadius + 1)-pixel square around it (" << side << "x" << side
+        << " pixels, the image border\n"
+        << "  // replicated) minus kOffset (with kInverse: at or below it). The threshold follows shading across the\n"
+        << "  // image; a negative kOffset asks for pixels brighter than their surroundings, a positive one lets\n"
+        << "  // slightly darker ones in.\n";
+      o << "  static constexpr int kBlockRadius = " << e.block_radius << ";\n";
+      o << "  static constexpr int kOffset = " << e.offset << ";\n";
+      break;
+    }
+  }
+  o << "  static constexpr bool kInverse = " << (inverted ? "true" : "false") << ";\n";
+  return o.str();
+}
+
+std::string endpoint_call(EndpointKind kind) {
+  switch (kind) {
+    case EndpointKind::otsu:
+      return "cgpip::ops::otsu_mask(output(planes), kInverse)";
+    case EndpointKind::adaptive:
+      return "cgpip::ops::adaptive_mask(output(planes), kBlockRadius, kOffset, kInverse)";
+    case EndpointKind::global_threshold:
+      break;
+  }
+  return "cgpip::ops::binarize(output(planes), kThreshold, kInverse)";
+}
+
 constexpr const char* kPlanesFromFrame =
     R"(std::vector<cv::Mat> @C@::planesFromFrame(const cv::Mat& frame, unsigned which) {
   // cgpip's frame_to_planes: an 8-bit BGR frame (grey as three equal channels, BGRA without alpha); grey by
@@ -142,6 +187,24 @@ std::vector<int> planes_read(const Phenotype& program) {
   return planes;
 }
 
+std::string endpoint_label(const EndpointGenes& e, const std::string& threshold, bool inverted) {
+  std::string text;
+  switch (e.kind) {
+    case EndpointKind::global_threshold:
+      text = (inverted ? "output <= " : "output > ") + threshold;
+      break;
+    case EndpointKind::otsu:
+      text = "Otsu per image";
+      break;
+    case EndpointKind::adaptive: {
+      const std::string side = std::to_string(2 * e.block_radius + 1);
+      text = "adaptive " + side + "x" + side + ", offset " + std::to_string(e.offset);
+      break;
+    }
+  }
+  return inverted ? text + " (inverted)" : text;
+}
+
 std::string public_member_declarations(const FilterShape& s) {
   const Phenotype& p = *s.program;
   const std::vector<int> used = planes_read(p);
@@ -157,12 +220,7 @@ std::string public_member_declarations(const FilterShape& s) {
       << "); the others may be left empty.\n";
     o << "  static constexpr unsigned kUsedPlanes = " << hex_mask(plane_mask(used)) << ";\n";
   }
-  if (s.binary) {
-    o << "  // A pixel belongs to the object when the output is above kThreshold (with kInverse: at or below it),\n"
-         "  // compared exactly as a double, as in training.\n";
-    o << "  static constexpr double kThreshold = " << cpp_double(p.threshold) << ";\n";
-    o << "  static constexpr bool kInverse = " << (s.inverted ? "true" : "false") << ";\n";
-  }
+  if (s.binary) o << endpoint_declarations(p.endpoint, p.threshold, s.inverted);
   o << "\n";
   const char* result = s.binary ? "The object mask (CV_8UC1: object 255, background 0)"
                                 : "The filtered image (CV_8UC1: the output rounded and saturated to 0..255)";
@@ -200,7 +258,7 @@ std::string member_definitions(const FilterShape& s) {
     o << "cv::Mat @C@::apply(const cv::Mat& frame) { return applyPlanes(planesFromFrame(frame, kUsedPlanes)); }\n\n";
   o << "cv::Mat @C@::applyPlanes(const std::vector<cv::Mat>& planes) {\n";
   if (s.binary)
-    o << "  return cgpip::ops::binarize(output(planes), kThreshold, kInverse);\n";
+    o << "  return " << endpoint_call(p.endpoint.kind) << ";\n";
   else
     o << "  return cgpip::ops::saturate8(output(planes));\n";
   o << "}\n\n";

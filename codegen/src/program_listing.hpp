@@ -29,6 +29,10 @@ struct FilterShape {
   bool frame_entry() const { return program->input_count == 7; }
 };
 
+// The endpoint in a few words, for pictures and reports: "output > 90", "Otsu per image", "adaptive 25x25,
+// offset -3", with " (inverted)" after an inverted one. `threshold` is the global threshold as it is to be shown.
+std::string endpoint_label(const EndpointGenes& endpoint, const std::string& threshold, bool inverted);
+
 // The public static members, as declared in the class body (indented by two spaces).
 std::string public_member_declarations(const FilterShape& shape);
 // The private static members.

@@ -1,17 +1,19 @@
 // Generated C++ compiled with the system compiler must compute what the interpreter computes: the same
-// masks pixel for pixel and the same unthresholded outputs (within 1e-5 relative), on frames that no test
-// genome was trained on, for genomes that together use every function of the table.
+// masks pixel for pixel, under every endpoint, and the same unthresholded outputs (within 1e-5 relative), on frames
+// that no test genome was trained on, for genomes that together use every function of the table.
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include <opencv2/imgproc.hpp>
 
 #include "cgpip/codegen/prune.hpp"
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/endpoint.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "compiled_filters.hpp"
 #include "test_frames.hpp"
@@ -44,7 +46,20 @@ std::vector<FilterCase> make_cases() {
     c.inverted = k % 2 == 1;
     cases.push_back(c);
   }
-  // Evolved genomes, as evolved and pruned.
+  // Random genomes ending in Otsu's or an adaptive threshold, each with both polarities, the adaptive ones with
+  // random block radius and offset over their whole ranges.
+  for (int k = 0; k < 8; ++k) {
+    FilterCase c;
+    c.name = "RandomEndpoint" + std::to_string(k);
+    c.genome = random_genome(kDefaultGraphLength, 7, rng);
+    c.genome.endpoint.kind = k % 2 == 0 ? EndpointKind::otsu : EndpointKind::adaptive;
+    c.genome.endpoint.block_radius = rng.uniform_int(1, EndpointGenes::kBlockRadiusMax);
+    c.genome.endpoint.offset = rng.uniform_int(-EndpointGenes::kOffsetMax, EndpointGenes::kOffsetMax);
+    c.inverted = k % 4 >= 2;
+    cases.push_back(c);
+  }
+  // Evolved genomes, as evolved and pruned; the pruned ones also with the other endpoints, for outputs that look
+  // like objects rather than noise.
   const std::vector<Sample> train = demo_training(3, {96, 72});
   for (const std::uint64_t seed : {1, 2}) {
     FilterCase c;
@@ -54,6 +69,14 @@ std::vector<FilterCase> make_cases() {
     Evaluator evaluator(train, FitnessType::mcc);
     c.name += "Pruned";
     c.genome = prune(c.genome, evaluator).genome;
+    cases.push_back(c);
+    const std::string pruned = c.name;
+    c.name = pruned + "Otsu";
+    c.genome.endpoint.kind = EndpointKind::otsu;
+    cases.push_back(c);
+    c.name = pruned + "Adaptive";
+    c.genome.endpoint = {EndpointKind::adaptive, rng.uniform_int(1, 20), rng.uniform_int(-8, 8)};
+    c.inverted = seed == 2;
     cases.push_back(c);
   }
   return cases;
@@ -113,11 +136,31 @@ TEST_CASE("exported filters, compiled by the system compiler, compute what the i
     CHECK(used.size() == 50);  // 54 minus NOP, INP, INPP and SKIP, which decoding resolves away
   }
 
+  SECTION("every endpoint is compiled, in both polarities, and the code calls its own mask") {
+    std::map<std::pair<EndpointKind, bool>, int> count;
+    for (std::size_t i = 0; i < c.cases.size(); ++i) {
+      if (!c.cases[i].binary) continue;
+      const EndpointKind kind = c.programs[i].endpoint.kind;
+      ++count[{kind, c.cases[i].inverted}];
+      const std::string& source = c.code[i].source().text;
+      INFO(c.cases[i].name);
+      CHECK((source.find("cgpip::ops::otsu_mask(") != std::string::npos) == (kind == EndpointKind::otsu));
+      CHECK((source.find("cgpip::ops::adaptive_mask(") != std::string::npos) == (kind == EndpointKind::adaptive));
+      CHECK((source.find("cgpip::ops::binarize(") != std::string::npos) == (kind == EndpointKind::global_threshold));
+    }
+    for (const EndpointKind kind : {EndpointKind::global_threshold, EndpointKind::otsu, EndpointKind::adaptive})
+      for (const bool inverted : {false, true}) {
+        INFO(to_string(kind) << (inverted ? ", inverted" : ""));
+        CHECK(count[{kind, inverted}] >= 2);
+      }
+  }
+
   SECTION("masks equal pixel for pixel, outputs within 1e-5 relative, from the frame and from the planes") {
     const std::vector<TestFrame> frames = unseen_frames();
     REQUIRE(frames.size() >= 2);
     double worst = 0;
     int exact = 0, compared = 0;
+    std::map<EndpointKind, int> mixed_masks;
     for (const TestFrame& tf : frames) {
       const cv::Mat& frame = tf.frame;
       const std::vector<cv::Mat> planes = frame_to_planes(frame);
@@ -127,8 +170,13 @@ TEST_CASE("exported filters, compiled by the system compiler, compute what the i
         const FilterCase& fc = c.cases[i];
         INFO(fc.name << " on " << tf.name << " (" << frame.cols << "x" << frame.rows << ")");
         const cv::Mat expected_out = run_program(c.programs[i], planes);
-        const cv::Mat expected = fc.binary ? ops::binarize(expected_out, c.programs[i].threshold, fc.inverted)
+        const Phenotype& p = c.programs[i];
+        const cv::Mat expected = fc.binary ? endpoint_mask(expected_out, p.endpoint, p.threshold, fc.inverted)
                                            : ops::saturate8(expected_out);
+        // A mask of one colour would agree with a wrong endpoint too: count the endpoints that drew a real one.
+        const int foreground = cv::countNonZero(expected);
+        if (fc.binary && foreground > 0 && foreground < static_cast<int>(expected.total()))
+          ++mixed_masks[p.endpoint.kind];
         cv::Mat out(frame.size(), CV_32FC1), mask(frame.size(), CV_8UC1);
         REQUIRE(c.run_frame(static_cast<int>(i), frame.ptr(), 3, frame.rows, frame.cols, out.ptr<float>(),
                             mask.ptr()) == 0);
@@ -146,6 +194,10 @@ TEST_CASE("exported filters, compiled by the system compiler, compute what the i
       }
     }
     WARN("outputs bit-identical in " << exact << " of " << compared << " runs; worst relative difference " << worst);
+    for (const EndpointKind kind : {EndpointKind::global_threshold, EndpointKind::otsu, EndpointKind::adaptive}) {
+      INFO("masks with both object and background under " << to_string(kind));
+      CHECK(mixed_masks[kind] >= 4);
+    }
   }
 
   SECTION("the generated plane conversion is frame_to_planes bit for bit, for BGR, grey and BGRA frames") {

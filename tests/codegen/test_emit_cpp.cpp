@@ -137,3 +137,81 @@ TEST_CASE("a Type A filter returns the saturated output instead of a mask") {
   CHECK_THAT(code.source().text, Catch::Contains("return cgpip::ops::saturate8(output(planes));"));
   CHECK_THAT(code.header().text, !Catch::Contains("kThreshold"));
 }
+
+namespace {
+
+// The detector of the statement test above: three operations, inverted, ending in the global threshold.
+Phenotype blue_cup_program(const EndpointGenes& endpoint) {
+  Genome g = genome({node("INP"), node("INP"), node("gauss2", 1, 1, {.p1 = -4, .p2 = 6}), node("sub", 1, 3),
+                     node("threshold", 1, 1, {.p0 = 12.5})},
+                    101.75);
+  g.endpoint = endpoint;
+  return decode(g);
+}
+
+GeneratedCode blue_cup_code(const EndpointGenes& endpoint) {
+  EmitOptions options;
+  options.name = "blue cup";
+  options.inverted = true;
+  options.description = {"From best.json; a fixed test genome."};
+  return emit_filter(blue_cup_program(endpoint), options, ExportTarget::plain);
+}
+
+}  // namespace
+
+TEST_CASE("a global-threshold detector's code is byte for byte what it was before endpoints were genes") {
+  // tests/data/codegen/global_threshold holds what the export emitted for this genome at the commit that made the
+  // endpoint a gene, before the export knew of endpoints: exports of such detectors must not change.
+  const std::filesystem::path golden = std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/data/codegen/global_threshold";
+  const GeneratedCode code = blue_cup_code(EndpointGenes{});
+  REQUIRE(std::filesystem::exists(golden / "BlueCupFilter.hpp"));
+  CHECK(code.header().text == file_text(golden / "BlueCupFilter.hpp"));
+  CHECK(code.source().text == file_text(golden / "BlueCupFilter.cpp"));
+  // What a reader of the diff would look for, should the files above ever be regenerated.
+  CHECK_THAT(code.header().text, Catch::Contains("  static constexpr double kThreshold = 101.75;\n"
+                                                 "  static constexpr bool kInverse = true;\n"));
+  CHECK_THAT(code.source().text,
+             Catch::Contains("  return cgpip::ops::binarize(output(planes), kThreshold, kInverse);\n"));
+  for (const char* other : {"kBlockRadius", "kOffset", "otsu", "Otsu", "adaptive", "endpoint"}) {
+    CHECK_THAT(code.header().text, !Catch::Contains(other));
+    CHECK_THAT(code.source().text, !Catch::Contains(other));
+  }
+}
+
+TEST_CASE("an Otsu or adaptive detector's code declares only the constants its endpoint reads and calls its mask") {
+  SECTION("Otsu: no threshold constant, the mask chosen on each image") {
+    const GeneratedCode code = blue_cup_code(EndpointGenes{EndpointKind::otsu, 8, 0});
+    const std::string& hdr = code.header().text;
+    INFO(hdr);
+    CHECK_THAT(hdr, Catch::Contains("Otsu's\n  // threshold (with kInverse: at or below it)"));
+    CHECK_THAT(hdr, Catch::Contains("chosen anew on each image"));
+    CHECK_THAT(hdr, Catch::Contains("static constexpr bool kInverse = true;"));
+    CHECK_THAT(hdr, !Catch::Contains("kThreshold"));
+    CHECK_THAT(hdr, !Catch::Contains("kBlockRadius"));
+    CHECK_THAT(code.source().text, Catch::Contains("  return cgpip::ops::otsu_mask(output(planes), kInverse);\n"));
+    CHECK_THAT(code.source().text, !Catch::Contains("binarize"));
+  }
+  SECTION("adaptive: the block radius and offset genes, and the block's size in the comment") {
+    const GeneratedCode code = blue_cup_code(EndpointGenes{EndpointKind::adaptive, 12, -3});
+    const std::string& hdr = code.header().text;
+    INFO(hdr);
+    CHECK_THAT(hdr, Catch::Contains("static constexpr int kBlockRadius = 12;"));
+    CHECK_THAT(hdr, Catch::Contains("static constexpr int kOffset = -3;"));
+    CHECK_THAT(hdr, Catch::Contains("static constexpr bool kInverse = true;"));
+    CHECK_THAT(hdr, Catch::Contains("25x25 pixels"));
+    CHECK_THAT(hdr, !Catch::Contains("kThreshold"));
+    CHECK_THAT(
+        code.source().text,
+        Catch::Contains("  return cgpip::ops::adaptive_mask(output(planes), kBlockRadius, kOffset, kInverse);\n"));
+    CHECK_THAT(code.source().text, !Catch::Contains("binarize"));
+  }
+  SECTION("a Type A filter has no endpoint, whatever its genome says") {
+    EmitOptions options;
+    options.binary = false;
+    const GeneratedCode code =
+        emit_filter(blue_cup_program(EndpointGenes{EndpointKind::adaptive, 12, -3}), options, ExportTarget::plain);
+    CHECK_THAT(code.header().text, !Catch::Contains("kBlockRadius"));
+    CHECK_THAT(code.header().text, !Catch::Contains("kInverse"));
+    CHECK_THAT(code.source().text, Catch::Contains("cgpip::ops::saturate8(output(planes))"));
+  }
+}

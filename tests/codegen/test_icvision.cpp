@@ -73,8 +73,10 @@ TEST_CASE("the icVision filter compiles against icVision's declarations and give
   TempDir dir("icvision");
   const std::vector<Sample> train = demo_training(3, {96, 72});
   Rng rng(5);
-  // An evolved detector, plus a random genome for a longer program; both inverted and not.
+  // An evolved detector, plus a random genome for a longer program, ending in an adaptive threshold (the endpoint
+  // is applyPlanes', which runFilter calls); both inverted and not.
   std::vector<std::pair<Genome, bool>> genomes = {{evolve(train, 7, 300), false}, {random_genome(50, 7, rng), true}};
+  genomes[1].first.endpoint = {EndpointKind::adaptive, 6, 2};
   for (std::size_t g = 0; g < genomes.size(); ++g) {
     const Phenotype program = decode(genomes[g].first);
     const bool inverted = genomes[g].second;
@@ -109,7 +111,8 @@ TEST_CASE("the icVision filter compiles against icVision's declarations and give
       CHECK(used[1] + used[2] + used[3] == 3);
       CHECK(used[0] + used[4] + used[5] + used[6] == 0);
       cv::Mat expected;
-      ops::binarize(run_program(program, planes), program.threshold, inverted).convertTo(expected, CV_32F);
+      endpoint_mask(run_program(program, planes), program.endpoint, program.threshold, inverted)
+          .convertTo(expected, CV_32F);
       CHECK(cv::countNonZero(result != expected) == 0);
     }
   }

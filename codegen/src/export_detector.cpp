@@ -80,8 +80,8 @@ std::vector<ReportTiming> measure_times(const Phenotype& pruned, const Phenotype
   note = std::string("Median over repeated runs on one core, measured by `cgpip export` on ") +
          (sample ? "the sample image " + sample->name + " (resized)" : "a demo scene") +
          ". The program time runs the same cgpip::ops calls as the generated code, in its order, plus the "
-         "threshold; 'planes' converts the frame to all 7 planes (the generated apply() converts only the "
-         "planes it reads). bench_export measures the compiled generated code.";
+         "endpoint that makes the mask; 'planes' converts the frame to all 7 planes (the generated apply() "
+         "converts only the planes it reads). bench_export measures the compiled generated code.";
   return out;
 }
 
@@ -211,6 +211,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
     if (data) d.dataset = data->name + " (" + data->root.string() + ")";
     d.type = type;
     d.threshold = program.threshold;
+    d.endpoint = program.endpoint;
     d.inverted = exported.inverted;
     d.pruning = s.pruning;
     d.before = s.before;
@@ -248,6 +249,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   // Only the plain target is compiled into a plugin; its wrapper reads kThreshold and kInverse, the shape of
   // this version of the ABI.
   if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
+  if (exported.binary()) m.endpoint = exported.genome.endpoint;
   m.before = export_scores(s.before, type);
   m.after = export_scores(s.after, type);
   save_manifest(out_dir, m);

@@ -126,6 +126,37 @@ std::optional<ExportScores> scores_from(const json& scores, const char* key) {
   return s;
 }
 
+json endpoint_json(const std::optional<EndpointGenes>& e) {
+  if (!e) return nullptr;
+  return {{"kind", std::string(to_string(e->kind))}, {"block_radius", e->block_radius}, {"offset", e->offset}};
+}
+
+int int_member(const json& object, const char* key, const std::string& field) {
+  const json& v = member(object, key, field);
+  if (!v.is_number_integer()) fail(field + "." + key, "expected an integer, got " + shown(v));
+  const long long i = v.get<long long>();
+  if (i < -1'000'000 || i > 1'000'000) fail(field + "." + key, shown(v) + " is out of range");
+  return static_cast<int>(i);
+}
+
+std::optional<EndpointGenes> endpoint_from(const json& j) {
+  const auto it = j.find("endpoint");
+  // Written before endpoints were genes: every detector ended in the global threshold.
+  if (it == j.end()) return EndpointGenes{};
+  if (it->is_null()) return std::nullopt;
+  if (!it->is_object()) fail("endpoint", "expected an object or null, got " + shown(*it));
+  only_keys(*it, {"kind", "block_radius", "offset"}, "endpoint");
+  EndpointGenes e;
+  const json& kind = member(*it, "kind", "endpoint");
+  const auto k = kind.is_string() ? parse_endpoint_kind(kind.get<std::string>()) : std::nullopt;
+  if (!k) fail("endpoint.kind", "expected \"genome-threshold\", \"otsu\" or \"adaptive\", got " + shown(kind));
+  e.kind = *k;
+  e.block_radius = int_member(*it, "block_radius", "endpoint");
+  e.offset = int_member(*it, "offset", "endpoint");
+  if (const std::string problem = validate(e); !problem.empty()) fail("endpoint", problem);
+  return e;
+}
+
 bool is_identifier(const std::string& s) {
   if (s.empty() || s.size() > 128) return false;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -151,6 +182,7 @@ json manifest_to_json(const ExportManifest& m) {
             {"graph", optional_text(m.files.graph)},
             {"report", optional_text(m.files.report)}}},
           {"plugin_abi_version", m.plugin_abi_version ? json(*m.plugin_abi_version) : json(nullptr)},
+          {"endpoint", endpoint_json(m.endpoint)},
           {"scores", {{"before", scores_json(m.before)}, {"after", scores_json(m.after)}}}};
 }
 
@@ -163,7 +195,7 @@ ExportManifest manifest_from_json(const json& j) {
   if (!version.is_number_integer() || version.get<long long>() != kExportManifestVersion)
     fail("version", "unsupported version " + shown(version) + " (this build reads " +
                         std::to_string(kExportManifestVersion) + "; re-export with this cgpip)");
-  only_keys(j, {"format", "version", "class", "target", "files", "plugin_abi_version", "scores"}, "");
+  only_keys(j, {"format", "version", "class", "target", "files", "plugin_abi_version", "endpoint", "scores"}, "");
   ExportManifest m;
   m.class_name = text_member(j, "class", "");
   if (!is_identifier(m.class_name)) fail("class", shown(j["class"]) + " is not a C++ identifier");
@@ -190,6 +222,7 @@ ExportManifest manifest_from_json(const json& j) {
   } else if (!abi.is_null()) {
     fail("plugin_abi_version", "expected null for an icVision export, got " + shown(abi));
   }
+  m.endpoint = endpoint_from(j);
   const json& scores = object_member(j, "scores", "");
   only_keys(scores, {"before", "after"}, "scores");
   m.before = scores_from(scores, "before");

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cgpip/datasets/planes.hpp"
-#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/endpoint.hpp"
 #include "cgpip/genome/interpreter.hpp"
 
 namespace cgpip::codegen {
@@ -64,9 +64,10 @@ std::vector<FrameTiming> measure(std::size_t count, cv::Size size, double budget
   return out;
 }
 
-// The threshold is part of the filter's cost (for Type A filters saturate8 costs about the same).
+// The endpoint is part of the filter's cost, and not a small one: an adaptive threshold box-filters the whole image
+// (for Type A filters saturate8 costs about what the global threshold does).
 void run_program_and_threshold(const Phenotype& p, const std::vector<cv::Mat>& planes) {
-  const cv::Mat mask = ops::binarize(run_program(p, planes), p.threshold, false);
+  const cv::Mat mask = endpoint_mask(run_program(p, planes), p.endpoint, p.threshold, false);
 }
 
 }  // namespace

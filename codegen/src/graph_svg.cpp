@@ -15,6 +15,7 @@
 #include "cgpip/codegen/run_process.hpp"
 #include "cgpip/functions/function_set.hpp"
 #include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/endpoint.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cpp_text.hpp"
 #include "markup.hpp"
@@ -138,8 +139,7 @@ GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& planes
     l.colour = "#e2f3dc";
     if (options.binary) {
       l.title = "mask";
-      l.subtitle = std::string(options.inverted ? "output <= " : "output > ") + short_number(program.threshold) +
-                   (options.inverted ? " (inverted)" : "");
+      l.subtitle = endpoint_label(program.endpoint, short_number(program.threshold), options.inverted);
     } else {
       l.title = "filtered image";
       l.subtitle = "output saturated to 0..255";
@@ -148,8 +148,8 @@ GraphSvg draw_graph(const Phenotype& program, const std::vector<cv::Mat>& planes
       const cv::Mat out = program.output.kind == Operand::Kind::plane
                               ? planes[static_cast<std::size_t>(program.output.index)]
                               : results[static_cast<std::size_t>(program.output.index)];
-      const cv::Mat shown =
-          options.binary ? ops::binarize(out, program.threshold, options.inverted) : ops::saturate8(out);
+      const cv::Mat shown = options.binary ? endpoint_mask(out, program.endpoint, program.threshold, options.inverted)
+                                           : ops::saturate8(out);
       l.image = picture("out", shown, nullptr, true);
     }
     dot << "  out [label=" << label_html(l) << "];\n";

@@ -5,6 +5,7 @@
 
 #include "cgpip/functions/function_set.hpp"
 #include "markup.hpp"
+#include "program_listing.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip::codegen {
@@ -43,6 +44,32 @@ pre{background:#f6f6f6;border:1px solid #ddd;padding:8px;overflow-x:auto;font-si
 .graph svg{max-width:100%;height:auto}.overlays figure{display:inline-block;margin:4px}
 .overlays figcaption{font-size:11px}.note{color:#8a5300})";
 
+// How the output becomes the mask: with the adaptive and Otsu endpoints there is no threshold constant, so the
+// reader is told what the mask is compared with instead.
+std::string endpoint_paragraph(const ReportData& d) {
+  const char* side = d.inverted ? "at or below " : "above ";
+  std::ostringstream o;
+  o << "<p>Endpoint (" << html_escape(endpoint_label(d.endpoint, num(d.threshold, "%.17g"), d.inverted)) << "): ";
+  switch (d.endpoint.kind) {
+    case EndpointKind::global_threshold:
+      o << "a pixel is the object when the output is " << side << html_escape(num(d.threshold, "%.17g"));
+      break;
+    case EndpointKind::otsu:
+      o << "a pixel is the object when the output, rounded and saturated to 0..255, is " << side
+        << "Otsu's threshold, chosen anew on each image";
+      break;
+    case EndpointKind::adaptive: {
+      const int n = 2 * d.endpoint.block_radius + 1;
+      o << "a pixel is the object when the output, rounded and saturated to 0..255, is " << side << "the mean of the "
+        << n << "&times;" << n << " pixels around it minus " << d.endpoint.offset << " (block radius "
+        << d.endpoint.block_radius << ")";
+      break;
+    }
+  }
+  o << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "") << ".</p>\n";
+  return o.str();
+}
+
 }  // namespace
 
 std::string report_html(const ReportData& d) {
@@ -68,10 +95,7 @@ std::string report_html(const ReportData& d) {
   }
   o << "</table>\n<p>Active nodes are the genome's (Algorithm 1), pass-through NOPs included; operations are the "
        "statements of the exported code.</p>\n";
-  if (d.type == FitnessType::mcc)
-    o << "<p>Threshold: a pixel is the object when the output is " << (d.inverted ? "at or below " : "above ")
-      << html_escape(num(d.threshold, "%.17g"))
-      << (d.inverted ? " (the detector is inverted: its training MCC is negative)" : "") << ".</p>\n";
+  if (d.type == FitnessType::mcc) o << endpoint_paragraph(d);
   if (d.pruning && !d.pruning->steps.empty()) {
     o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";
     for (const PruneStep& s : d.pruning->steps)

@@ -111,6 +111,7 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK(m.files.graph == "graph.svg");
     CHECK(m.files.report == "report.html");
     CHECK(m.plugin_abi_version == plugin_abi_version_in_header());
+    CHECK(m.endpoint == load_detector(r.run / "export" / "pruned.json").detector.genome.endpoint);
     // Its scores are the run's: before pruning best.json's training fitness, after it pruned.json's.
     REQUIRE(m.before);
     REQUIRE(m.after);

@@ -24,6 +24,7 @@ ExportManifest example() {
   m.target = ExportTarget::plain;
   m.files = {"BlueCupFilter.hpp", "BlueCupFilter.cpp", "cgpip_ops.hpp", "pruned.json", "graph.svg", std::nullopt};
   m.plugin_abi_version = 1;
+  m.endpoint = EndpointGenes{EndpointKind::adaptive, 12, -3};
   m.before = ExportScores{{0.25, 0.75, std::nullopt}, ScoreSummary{0.5, 0.5, std::nullopt}};
   m.after = ExportScores{{0.25, -0.75, std::nullopt}, std::nullopt};
   return m;
@@ -54,6 +55,8 @@ TEST_CASE("an export manifest round-trips, in the documented layout") {
   CHECK(back.files.graph == m.files.graph);
   CHECK_FALSE(back.files.report);
   CHECK(back.plugin_abi_version == m.plugin_abi_version);
+  CHECK(j["endpoint"] == json({{"kind", "adaptive"}, {"block_radius", 12}, {"offset", -3}}));
+  CHECK(back.endpoint == m.endpoint);
   CHECK(back.before == m.before);
   CHECK(back.after == m.after);
 
@@ -61,6 +64,26 @@ TEST_CASE("an export manifest round-trips, in the documented layout") {
   save_manifest(dir.path(), m);
   CHECK(fs::is_regular_file(dir.path() / "export.json"));
   CHECK(load_manifest(dir.path()).after == m.after);
+}
+
+TEST_CASE("the manifest records the endpoint, and one written before endpoints were genes reads as global threshold") {
+  ExportManifest m = example();
+  for (const EndpointKind kind : {EndpointKind::global_threshold, EndpointKind::otsu, EndpointKind::adaptive}) {
+    m.endpoint = EndpointGenes{kind, 5, 7};
+    const json j = manifest_to_json(m);
+    CHECK(j["endpoint"]["kind"] == std::string(to_string(kind)));
+    CHECK(manifest_from_json(j).endpoint == m.endpoint);
+  }
+  m.endpoint.reset();  // a filter (Type A) makes no mask
+  CHECK(manifest_to_json(m)["endpoint"].is_null());
+  CHECK_FALSE(manifest_from_json(manifest_to_json(m)).endpoint);
+  json old = manifest_to_json(example());
+  old.erase("endpoint");
+  old["plugin_abi_version"] = 1u;  // as a file holds it
+  const ExportManifest back = manifest_from_json(old);
+  REQUIRE(back.endpoint);
+  CHECK(*back.endpoint == EndpointGenes{});
+  CHECK(back.endpoint->kind == EndpointKind::global_threshold);
 }
 
 TEST_CASE("every bad manifest field is refused with its name") {
@@ -104,6 +127,14 @@ TEST_CASE("every bad manifest field is refused with its name") {
              Contains("plugin_abi_version") && Contains("missing"));
   CHECK_THAT(with([](json& j) { j["target"] = "icvision"; }), Contains("plugin_abi_version") && Contains("icVision"));
   CHECK(with([](json& j) { j["target"] = "icvision", j["plugin_abi_version"] = nullptr; }).empty());
+  CHECK_THAT(with([](json& j) { j["endpoint"] = "otsu"; }), Contains("endpoint") && Contains("object"));
+  CHECK_THAT(with([](json& j) { j["endpoint"]["kind"] = "median"; }), Contains("endpoint.kind"));
+  CHECK_THAT(with([](json& j) { j["endpoint"].erase("kind"); }), Contains("endpoint.kind") && Contains("missing"));
+  CHECK_THAT(with([](json& j) { j["endpoint"]["block_radius"] = 0; }), Contains("block_radius"));
+  CHECK_THAT(with([](json& j) { j["endpoint"]["block_radius"] = 2.5; }), Contains("endpoint.block_radius"));
+  CHECK_THAT(with([](json& j) { j["endpoint"]["offset"] = 1e12; }), Contains("endpoint.offset"));
+  CHECK_THAT(with([](json& j) { j["endpoint"]["offset"] = 65; }), Contains("offset"));
+  CHECK_THAT(with([](json& j) { j["endpoint"]["mean"] = 1; }), Contains("endpoint.mean") && Contains("unknown"));
   CHECK_THAT(with([](json& j) { j.erase("scores"); }), Contains("scores") && Contains("missing"));
   CHECK_THAT(with([](json& j) { j["scores"]["before"] = 0.3; }), Contains("scores.before"));
   CHECK_THAT(with([](json& j) { j["scores"]["after"]["training"]["fitness"] = "low"; }),

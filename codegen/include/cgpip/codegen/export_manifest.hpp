@@ -7,6 +7,7 @@
 //    "files": {"header": "BlueCupFilter.hpp", "source": "BlueCupFilter.cpp", "runtime": "cgpip_ops.hpp",
 //              "detector": "pruned.json", "graph": "graph.svg", "report": "report.html"},
 //    "plugin_abi_version": 1,
+//    "endpoint": {"kind": "adaptive", "block_radius": 12, "offset": -3},
 //    "scores": {"before": {"training": {"fitness": 0.21, "mcc": 0.79}, "validation": {"fitness": 0.3, "mcc": 0.7}},
 //               "after": {...}}}
 //
@@ -14,6 +15,10 @@
 // they were not written. "detector" is the genome file (genome_json.hpp) the code was generated from.
 // "plugin_abi_version" (plain target only; null for icvision) is the version of deploy/plugin_abi.h that the
 // generated class is shaped for: `cgpip deploy` refuses an export of another version rather than guess.
+// "endpoint" is how the detector's output becomes its mask, the genome's endpoint genes (endpoint.hpp; kind
+// "genome-threshold", "otsu" or "adaptive"), so that a reader knows what the code runs without decoding the genome;
+// null for a filter (Type A). Manifests written before endpoints were genes have no such field: they ended in the
+// global threshold, and read back so.
 // "scores" are null without images; a score set holds "mcc" (mcc detectors) or "mean_abs_error" (mae filters).
 //
 // Export folders are shared between people, so reading checks every field, bounds the file's size, and
@@ -30,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cgpip/codegen/emit_cpp.hpp"
+#include "cgpip/genome/endpoint.hpp"
 
 namespace cgpip::codegen {
 
@@ -64,6 +70,7 @@ struct ExportManifest {
   ExportTarget target = ExportTarget::plain;
   ExportFiles files;
   std::optional<unsigned> plugin_abi_version;
+  std::optional<EndpointGenes> endpoint;      // detectors only
   std::optional<ExportScores> before, after;  // before and after pruning
 };
 

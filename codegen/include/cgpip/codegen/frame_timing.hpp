@@ -1,7 +1,7 @@
 #pragma once
 // Time per frame of programs, measured in this process: the planes of the frame, the program's operations
-// and the threshold. The operations are the cgpip::ops calls that the generated code makes, in the same
-// order, so this is the exported filter's cost (bench_export measures the compiled generated code itself).
+// and the endpoint that makes the mask. The operations are the cgpip::ops calls that the generated code makes, in
+// the same order, so this is the exported filter's cost (bench_export measures the compiled generated code itself).
 // Measured on one core (OpenCV's thread pool is set to 1 thread meanwhile), as the thesis quotes its filters.
 
 #include <vector>
@@ -15,7 +15,7 @@ namespace cgpip::codegen {
 struct FrameTiming {
   cv::Size size;
   double planes_ms = 0;   // frame -> the 7 planes (frame_to_planes); 0 when timed on planes
-  double program_ms = 0;  // the operations and the threshold
+  double program_ms = 0;  // the operations and the endpoint
   double total_ms() const { return planes_ms + program_ms; }
   int runs = 0;
 };

@@ -1,8 +1,9 @@
 #pragma once
 // The picture of a filter (thesis figure 3.21): the input planes it reads, its operations and their edges,
 // each node labelled with its function and genes and, given a sample frame's planes, a thumbnail of its
-// output on them; last the threshold with the mask. Drawn by Graphviz `dot` (Debian package graphviz),
-// with the thumbnails inlined as data: URIs so that the SVG is one self-contained file.
+// output on them; last the mask, subtitled with its endpoint ("output > 90", "Otsu per image", "adaptive 25x25,
+// offset -3"). Drawn by Graphviz `dot` (Debian package graphviz), with the thumbnails inlined as data: URIs so
+// that the SVG is one self-contained file.
 
 #include <string>
 #include <vector>
@@ -20,7 +21,7 @@ struct GraphSvg {
 };
 
 struct GraphOptions {
-  bool binary = true;  // end with the threshold (Type B) or with the 8-bit output (Type A)
+  bool binary = true;  // end with the program's endpoint (Type B) or with the 8-bit output (Type A)
   bool inverted = false;
   int thumbnail_width = 112;
   std::string dot_program = "dot";

@@ -13,6 +13,7 @@
 #include "cgpip/codegen/detector_scores.hpp"
 #include "cgpip/codegen/frame_timing.hpp"
 #include "cgpip/codegen/prune.hpp"
+#include "cgpip/genome/endpoint.hpp"
 
 namespace cgpip::codegen {
 
@@ -25,7 +26,8 @@ struct ReportData {
   std::string source;   // the genome file exported
   std::string dataset;  // name and root, or empty
   FitnessType type = FitnessType::mcc;
-  double threshold = 0;
+  double threshold = 0;    // the genome's; read by the global threshold only
+  EndpointGenes endpoint;  // how the output becomes the mask (mcc detectors)
   bool inverted = false;
   std::optional<PruneResult> pruning;
   std::optional<DetectorScores> before, after;  // scores of the unpruned and the pruned program

@@ -246,8 +246,8 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   m.files.detector = relative_name(detector_file);
   if (r.graph && !graph.svg.empty()) m.files.graph = "graph.svg";
   if (r.report) m.files.report = "report.html";
-  // Only the plain target is compiled into a plugin; its wrapper reads kThreshold and kInverse, the shape of
-  // this version of the ABI.
+  // Only the plain target is compiled into a plugin; its wrapper reads the endpoint's constants (kThreshold,
+  // kBlockRadius, kOffset, kInverse), the shape of this version of the ABI.
   if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
   if (exported.binary()) m.endpoint = exported.genome.endpoint;
   m.before = export_scores(s.before, type);

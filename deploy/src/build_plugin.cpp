@@ -178,18 +178,43 @@ namespace {
 using Filter = @C@;
 
 // What the filter was compiled with, read from the class itself rather than from any record of the export, so that
-// the host sees what this library really runs. Detection idioms, because a Type A filter has no threshold and a
+// the host sees what this library really runs. Detection idioms, because a Type A filter has no kInverse, each
+// endpoint declares only the constants it reads (kThreshold; none for Otsu; kBlockRadius and kOffset), and a
 // filter of other than 7 planes has no apply(frame) and no kUsedPlanes.
 template <class F, class = void>
-struct Threshold {
+struct Mask {
   static constexpr int binary = 0, inverted = 0;
+};
+template <class F>
+struct Mask<F, std::void_t<decltype(F::kInverse)>> {
+  static constexpr int binary = 1, inverted = F::kInverse ? 1 : 0;
+};
+template <class F, class = void>
+struct Threshold {
+  static constexpr bool present = false;
   static constexpr double value = 0.0;
 };
 template <class F>
-struct Threshold<F, std::void_t<decltype(F::kThreshold), decltype(F::kInverse)>> {
-  static constexpr int binary = 1, inverted = F::kInverse ? 1 : 0;
+struct Threshold<F, std::void_t<decltype(F::kThreshold)>> {
+  static constexpr bool present = true;
   static constexpr double value = F::kThreshold;
 };
+template <class F, class = void>
+struct Adaptive {
+  static constexpr bool present = false;
+  static constexpr int block_radius = 0, offset = 0;
+};
+template <class F>
+struct Adaptive<F, std::void_t<decltype(F::kBlockRadius), decltype(F::kOffset)>> {
+  static constexpr bool present = true;
+  static constexpr int block_radius = F::kBlockRadius, offset = F::kOffset;
+};
+// A mask of neither a threshold nor a local mean is Otsu's, the one endpoint without constants.
+template <class F>
+constexpr int endpoint() {
+  if (!Mask<F>::binary || Threshold<F>::present) return CGPIP_PLUGIN_ENDPOINT_THRESHOLD;
+  return Adaptive<F>::present ? CGPIP_PLUGIN_ENDPOINT_ADAPTIVE : CGPIP_PLUGIN_ENDPOINT_OTSU;
+}
 template <class F, class = void>
 struct UsedPlanes {
   static constexpr unsigned value = F::kPlaneCount >= 32 ? ~0u : (1u << F::kPlaneCount) - 1u;
@@ -262,24 +287,27 @@ int run_planes(const float* const* planes, int count, int width, int height, std
   }
 }
 
-const cgpip_plugin_v1 kPlugin = {
+const cgpip_plugin_v2 kPlugin = {
     CGPIP_PLUGIN_ABI_VERSION,
-    sizeof(cgpip_plugin_v1),
+    sizeof(cgpip_plugin_v2),
     "@C@",
     "cgpip deploy",
     Filter::kPlaneCount,
     UsedPlanes<Filter>::value,
-    Threshold<Filter>::binary,
-    Threshold<Filter>::inverted,
+    Mask<Filter>::binary,
+    Mask<Filter>::inverted,
     Threshold<Filter>::value,
     &run,
     &run_planes,
+    endpoint<Filter>(),
+    Adaptive<Filter>::block_radius,
+    Adaptive<Filter>::offset,
 };
 
 }  // namespace
 
 // The plugin's only exported symbol (it is compiled with -fvisibility=hidden).
-extern "C" __attribute__((visibility("default"))) const cgpip_plugin_v1* cgpip_plugin(void) { return &kPlugin; }
+extern "C" __attribute__((visibility("default"))) const cgpip_plugin_v2* cgpip_plugin(void) { return &kPlugin; }
 )";
   std::string out;
   for (std::size_t i = 0;;) {

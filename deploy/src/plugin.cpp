@@ -36,7 +36,7 @@ Plugin Plugin::load(const fs::path& library) {
   const std::string where = library.string() + ": ";
   if (!fs::is_regular_file(library)) throw PluginLoadError(where + "no such plugin file");
   std::shared_ptr<void> handle;
-  const cgpip_plugin_v1* table = nullptr;
+  const cgpip_plugin_v2* table = nullptr;
   {
     std::lock_guard lock(dl_mutex());
     dlerror();
@@ -58,9 +58,9 @@ Plugin Plugin::load(const fs::path& library) {
     throw PluginAbiError(where + "plugin ABI version " + std::to_string(table->abi_version) +
                          ", this cgpip loads version " + std::to_string(CGPIP_PLUGIN_ABI_VERSION) +
                          ": rebuild it with `cgpip deploy`");
-  if (table->struct_size < sizeof(cgpip_plugin_v1))
+  if (table->struct_size < sizeof(cgpip_plugin_v2))
     throw PluginAbiError(where + "plugin table of " + std::to_string(table->struct_size) + " bytes, version " +
-                         std::to_string(CGPIP_PLUGIN_ABI_VERSION) + " has " + std::to_string(sizeof(cgpip_plugin_v1)));
+                         std::to_string(CGPIP_PLUGIN_ABI_VERSION) + " has " + std::to_string(sizeof(cgpip_plugin_v2)));
   if (!table->name || !table->name[0]) throw PluginLoadError(where + "the plugin table has no name");
   if (!table->run || !table->run_planes) throw PluginLoadError(where + "the plugin table lacks run or run_planes");
   if (table->plane_count < 1 || table->plane_count > 32)

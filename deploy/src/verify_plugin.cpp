@@ -30,6 +30,42 @@ std::string exact(double v) {
 // Threshold equality as the filter uses it: bit for bit (NaN equals NaN, the compiled code would keep it).
 bool same_double(double a, double b) { return a == b || (a != a && b != b); }
 
+static_assert(CGPIP_PLUGIN_ENDPOINT_THRESHOLD == static_cast<int>(EndpointKind::global_threshold) &&
+                  CGPIP_PLUGIN_ENDPOINT_OTSU == static_cast<int>(EndpointKind::otsu) &&
+                  CGPIP_PLUGIN_ENDPOINT_ADAPTIVE == static_cast<int>(EndpointKind::adaptive),
+              "plugin_abi.h numbers the endpoints as EndpointKind does");
+
+// As genome files and export.json name it.
+std::string endpoint_name(int endpoint) {
+  if (endpoint < 0 || endpoint >= kEndpointKindCount) return "unknown (" + std::to_string(endpoint) + ")";
+  return std::string(to_string(static_cast<EndpointKind>(endpoint)));
+}
+
+// The differences between the endpoint the plugin reports and the genome's, each naming what differs.
+void compare_endpoints(const Plugin& plugin, const Detector& detector, const Phenotype& p,
+                       std::vector<std::string>& problems) {
+  const EndpointGenes& e = p.endpoint;
+  if (plugin.endpoint() != static_cast<int>(e.kind)) {
+    problems.push_back("the plugin's endpoint is " + endpoint_name(plugin.endpoint()) + ", the genome's " +
+                       endpoint_name(static_cast<int>(e.kind)));
+  } else if (e.kind == EndpointKind::global_threshold) {
+    if (!same_double(plugin.threshold(), p.threshold))
+      problems.push_back("the plugin's threshold is " + exact(plugin.threshold()) + ", the genome's " +
+                         exact(p.threshold));
+  } else if (e.kind == EndpointKind::adaptive) {
+    if (plugin.block_radius() != e.block_radius)
+      problems.push_back("the plugin's adaptive endpoint has block radius " + std::to_string(plugin.block_radius()) +
+                         ", the genome's " + std::to_string(e.block_radius));
+    if (plugin.offset() != e.offset)
+      problems.push_back("the plugin's adaptive endpoint has offset " + std::to_string(plugin.offset()) +
+                         ", the genome's " + std::to_string(e.offset));
+  }
+  if (plugin.inverted() != detector.inverted)
+    problems.push_back("the plugin's " + endpoint_name(plugin.endpoint()) + " mask is " +
+                       (plugin.inverted() ? "inverted" : "not inverted") + ", the detector's " +
+                       (detector.inverted ? "inverted" : "not inverted"));
+}
+
 std::string size_text(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 FrameCheck compare(const std::string& name, const cv::Mat& plugin, const cv::Mat& reference) {
@@ -178,15 +214,7 @@ Verification verify_plugin(const Plugin& plugin, const Reference& reference, con
     v.problems.push_back(std::string("the plugin is ") + (plugin.binary() ? "a detector (mask)" : "a filter (Type A)") +
                          ", the genome " +
                          (reference.binary() ? "a detector (fitness mcc)" : "a filter (fitness mae)"));
-  if (plugin.binary() && reference.binary()) {
-    if (!same_double(plugin.threshold(), p.threshold))
-      v.problems.push_back("the plugin's threshold is " + exact(plugin.threshold()) + ", the genome's " +
-                           exact(p.threshold));
-    if (plugin.inverted() != reference.detector.inverted)
-      v.problems.push_back(std::string("the plugin's threshold is ") +
-                           (plugin.inverted() ? "inverted" : "not inverted") + ", the detector's " +
-                           (reference.detector.inverted ? "inverted" : "not inverted"));
-  }
+  if (plugin.binary() && reference.binary()) compare_endpoints(plugin, reference.detector, p, v.problems);
   // Nothing more can be compared when the plugin cannot even take the genome's planes.
   if (plugin.plane_count() != p.input_count) return v;
   for (const SampleFrame& s : frames) {

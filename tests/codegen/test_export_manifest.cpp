@@ -23,7 +23,7 @@ ExportManifest example() {
   m.class_name = "BlueCupFilter";
   m.target = ExportTarget::plain;
   m.files = {"BlueCupFilter.hpp", "BlueCupFilter.cpp", "cgpip_ops.hpp", "pruned.json", "graph.svg", std::nullopt};
-  m.plugin_abi_version = 1;
+  m.plugin_abi_version = 2;
   m.endpoint = EndpointGenes{EndpointKind::adaptive, 12, -3};
   m.before = ExportScores{{0.25, 0.75, std::nullopt}, ScoreSummary{0.5, 0.5, std::nullopt}};
   m.after = ExportScores{{0.25, -0.75, std::nullopt}, std::nullopt};

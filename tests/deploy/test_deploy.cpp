@@ -18,12 +18,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The reference of these tests, independent of verify_plugin: the interpreter on cgpip's planes, thresholded as
-// the detector file says.
+// The reference of these tests, independent of verify_plugin: the interpreter on cgpip's planes, made a mask by the
+// genome's endpoint with the polarity the detector file says.
 cv::Mat interpreter_mask(const Genome& genome, const Detector& detector, const cv::Mat& frame) {
   const Phenotype program = decode(genome);
-  return ops::binarize(run_program(program, frame_to_planes(frame)), program.threshold, detector.inverted);
+  return endpoint_mask(run_program(program, frame_to_planes(frame)), program.endpoint, program.threshold,
+                       detector.inverted);
 }
+
+// The fixture's evolved program ending in another endpoint, exported without images (so neither pruned nor
+// re-polarised: the genes and the polarity stay as given) and compiled.
+struct EndpointPlugin {
+  TempDir dir{"deploy_endpoint"};
+  Detector detector;
+  deploy::BuildResult build;
+  std::unique_ptr<deploy::Plugin> plugin;
+
+  EndpointPlugin(const EndpointGenes& endpoint, bool inverted) {
+    detector = deployed().detector;
+    detector.genome.endpoint = endpoint;
+    detector.inverted = inverted;
+    codegen::ExportRequest request;
+    request.detector = detector;
+    request.name = "blue cup";
+    request.graph = false;
+    request.report = false;
+    request.timing_seconds = 0;
+    codegen::export_detector(request, dir.path() / "export");
+    build = deploy::build_plugin(deploy::find_export(dir.path() / "export"));
+    std::cerr << "deploy test: compiled the " << to_string(endpoint.kind) << " detector in " << build.seconds << " s\n";
+    plugin = std::make_unique<deploy::Plugin>(deploy::Plugin::load(build.library));
+  }
+};
 
 std::int64_t differing(const cv::Mat& a, const cv::Mat& b) {
   REQUIRE(a.size() == b.size());
@@ -55,6 +81,8 @@ TEST_CASE("a deployed evolved detector computes the interpreter's masks on unsee
   CHECK(plugin.binary());
   CHECK(plugin.threshold() == f.genome.threshold);
   CHECK(plugin.inverted() == f.detector.inverted);
+  REQUIRE(f.genome.endpoint.kind == EndpointKind::global_threshold);
+  CHECK(plugin.endpoint() == CGPIP_PLUGIN_ENDPOINT_THRESHOLD);
   const Phenotype program = decode(f.genome);
   REQUIRE(program.ops.size() >= 3);  // an evolved program, not a bare input plane
 
@@ -198,6 +226,60 @@ TEST_CASE("a plugin that does not compute the export's genome is refused, saying
   }
 }
 
+TEST_CASE("plugins of Otsu and adaptive detectors compute the interpreter's masks, and refuse another endpoint") {
+  // Built once for all sections: each compile takes seconds.
+  static const EndpointPlugin otsu(EndpointGenes{EndpointKind::otsu, EndpointGenes::kInitialBlockRadius, 0}, false);
+  static const EndpointPlugin adaptive(EndpointGenes{EndpointKind::adaptive, 7, -3}, true);
+  const std::vector<deploy::SampleFrame> frames = deploy::demo_sample_frames(2);
+
+  SECTION("each reports its endpoint and matches the interpreter on every pixel") {
+    CHECK(otsu.plugin->binary());
+    CHECK(otsu.plugin->endpoint() == CGPIP_PLUGIN_ENDPOINT_OTSU);
+    CHECK_FALSE(otsu.plugin->inverted());
+    CHECK(adaptive.plugin->endpoint() == CGPIP_PLUGIN_ENDPOINT_ADAPTIVE);
+    CHECK(adaptive.plugin->block_radius() == 7);
+    CHECK(adaptive.plugin->offset() == -3);
+    CHECK(adaptive.plugin->inverted());
+    for (const EndpointPlugin* e : {&otsu, &adaptive}) {
+      const deploy::Verification v =
+          verify_plugin(*e->plugin, deploy::make_reference(e->detector, "endpoint.json"), frames);
+      INFO(v.message());
+      CHECK(v.passed());
+      for (const deploy::SampleFrame& s : frames)
+        CHECK(differing(e->plugin->run(s.frame), interpreter_mask(e->detector.genome, e->detector, s.frame)) == 0);
+    }
+  }
+
+  SECTION("a plugin checked against a detector of another endpoint is refused, naming both endpoints") {
+    const deploy::Verification v =
+        verify_plugin(*otsu.plugin, deploy::make_reference(adaptive.detector, "adaptive.json"), frames);
+    INFO(v.message());
+    CHECK_FALSE(v.passed());
+    CHECK_THAT(v.message(), Catch::Contains("the plugin's endpoint is otsu, the genome's adaptive"));
+
+    const deploy::Verification global =
+        verify_plugin(*deployed().plugin, deploy::make_reference(otsu.detector, "otsu.json"), frames);
+    CHECK_FALSE(global.passed());
+    CHECK_THAT(global.message(), Catch::Contains("the plugin's endpoint is genome-threshold, the genome's otsu"));
+  }
+
+  SECTION("an adaptive plugin whose block radius or offset differs from the genome's is refused, naming the gene") {
+    Detector wider = adaptive.detector;
+    wider.genome.endpoint.block_radius = 8;
+    const deploy::Verification v = verify_plugin(*adaptive.plugin, deploy::make_reference(wider, "wider.json"), frames);
+    CHECK_FALSE(v.passed());
+    CHECK_THAT(v.message(), Catch::Contains("the plugin's adaptive endpoint has block radius 7, the genome's 8"));
+    CHECK_THAT(v.message(), !Catch::Contains("offset"));
+
+    Detector shifted = adaptive.detector;
+    shifted.genome.endpoint.offset = 5;
+    const deploy::Verification w =
+        verify_plugin(*adaptive.plugin, deploy::make_reference(shifted, "shifted.json"), frames);
+    CHECK_FALSE(w.passed());
+    CHECK_THAT(w.message(), Catch::Contains("the plugin's adaptive endpoint has offset -3, the genome's 5"));
+  }
+}
+
 TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a library") {
   TempDir dir("deploy_errors");
 
@@ -298,7 +380,8 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
     copy_with([](nlohmann::json& m) { m["plugin_abi_version"] = CGPIP_PLUGIN_ABI_VERSION + 1; });
     CHECK_THROWS_AS(deploy::find_export(dir.path()), deploy::PluginAbiError);
     CHECK_THROWS_WITH(deploy::find_export(dir.path()),
-                      Catch::Contains("plugin ABI version 2") && Catch::Contains("export it again"));
+                      Catch::Contains("plugin ABI version " + std::to_string(CGPIP_PLUGIN_ABI_VERSION + 1)) &&
+                          Catch::Contains("export it again"));
   }
   SECTION("a corrupt pruned.json") {
     const DeployFixture& f = deployed();
@@ -337,16 +420,17 @@ TEST_CASE("deploy says clearly what is wrong with a folder, a compile or a libra
                       Catch::Contains("not a cgpip plugin") && Catch::Contains("cgpip_plugin"));
     CHECK_THROWS_AS(deploy::Plugin::load(none), deploy::PluginLoadError);
 
-    const fs::path v2 = tiny_library(dir.path(), "v2", R"(#include "cgpip_plugin_abi.h"
-static cgpip_plugin_v1 table = {2u, sizeof(cgpip_plugin_v1), "FutureFilter", "test", 7, 0x7fu, 1, 0, 1.0, nullptr, nullptr};
-extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return &table; }
+    const fs::path v3 = tiny_library(dir.path(), "v3", R"(#include "cgpip_plugin_abi.h"
+static cgpip_plugin_v2 table = {3u, sizeof(cgpip_plugin_v2), "FutureFilter", "test", 7, 0x7fu, 1, 0, 1.0,
+                                nullptr, nullptr, 0, 0, 0};
+extern "C" const cgpip_plugin_v2* cgpip_plugin(void) { return &table; }
 )");
-    CHECK_THROWS_WITH(deploy::Plugin::load(v2),
-                      Catch::Contains("plugin ABI version 2") && Catch::Contains("loads version 1"));
-    CHECK_THROWS_AS(deploy::Plugin::load(v2), deploy::PluginAbiError);
+    CHECK_THROWS_WITH(deploy::Plugin::load(v3),
+                      Catch::Contains("plugin ABI version 3") && Catch::Contains("loads version 2"));
+    CHECK_THROWS_AS(deploy::Plugin::load(v3), deploy::PluginAbiError);
 
     const fs::path null_table = tiny_library(dir.path(), "null", R"(#include "cgpip_plugin_abi.h"
-extern "C" const cgpip_plugin_v1* cgpip_plugin(void) { return nullptr; }
+extern "C" const cgpip_plugin_v2* cgpip_plugin(void) { return nullptr; }
 )");
     CHECK_THROWS_WITH(deploy::Plugin::load(null_table), Catch::Contains("no plugin table"));
 

@@ -6,7 +6,7 @@
 //    "class": "BlueCupFilter", "target": "plain",
 //    "files": {"header": "BlueCupFilter.hpp", "source": "BlueCupFilter.cpp", "runtime": "cgpip_ops.hpp",
 //              "detector": "pruned.json", "graph": "graph.svg", "report": "report.html"},
-//    "plugin_abi_version": 1,
+//    "plugin_abi_version": 2,
 //    "endpoint": {"kind": "adaptive", "block_radius": 12, "offset": -3},
 //    "scores": {"before": {"training": {"fitness": 0.21, "mcc": 0.79}, "validation": {"fitness": 0.3, "mcc": 0.7}},
 //               "after": {...}}}
@@ -43,10 +43,10 @@ inline constexpr std::string_view kExportManifestName = "export.json";
 inline constexpr std::string_view kExportManifestFormat = "cgpip-export";
 inline constexpr int kExportManifestVersion = 1;
 inline constexpr std::uintmax_t kMaxExportManifestBytes = 1u << 20;
-// The plugin ABI (deploy/plugin_abi.h) whose wrapper the plain target's class is shaped for (kThreshold,
-// kInverse, apply, applyPlanes). Kept here because codegen sits below deploy; deploy static_asserts that it
-// equals CGPIP_PLUGIN_ABI_VERSION, so the two cannot drift apart.
-inline constexpr unsigned kPluginAbiVersion = 1;
+// The plugin ABI (deploy/plugin_abi.h) whose wrapper the plain target's class is shaped for (the endpoint's
+// kThreshold or kBlockRadius and kOffset, kInverse, apply, applyPlanes). Kept here because codegen sits below deploy;
+// deploy static_asserts that it equals CGPIP_PLUGIN_ABI_VERSION, so the two cannot drift apart.
+inline constexpr unsigned kPluginAbiVersion = 2;
 
 struct ExportFiles {
   std::string header, source, runtime, detector;

@@ -42,7 +42,11 @@ class Plugin {
   bool binary() const { return table_->binary != 0; }
   bool inverted() const { return table_->inverted != 0; }
   double threshold() const { return table_->threshold; }
-  const cgpip_plugin_v1& table() const { return *table_; }
+  // CGPIP_PLUGIN_ENDPOINT_*, as the table has it: a value this build does not know is verify_plugin's to name.
+  int endpoint() const { return table_->endpoint; }
+  int block_radius() const { return table_->block_radius; }
+  int offset() const { return table_->offset; }
+  const cgpip_plugin_v2& table() const { return *table_; }
 
   // The mask (or filtered image), CV_8UC1, of an 8-bit frame: CV_8UC3 BGR, CV_8UC1 grey or CV_8UC4 BGRA, any
   // row stride. Throws PluginRunError for another type, an empty frame, a plugin that does not take frames, or
@@ -52,12 +56,12 @@ class Plugin {
   cv::Mat run_planes(const std::vector<cv::Mat>& planes) const;
 
  private:
-  Plugin(std::filesystem::path path, std::shared_ptr<void> handle, const cgpip_plugin_v1* table)
+  Plugin(std::filesystem::path path, std::shared_ptr<void> handle, const cgpip_plugin_v2* table)
       : path_(std::move(path)), handle_(std::move(handle)), table_(table) {}
 
   std::filesystem::path path_;
   std::shared_ptr<void> handle_;  // dlclose'd by its deleter; table_ points into the library
-  const cgpip_plugin_v1* table_ = nullptr;
+  const cgpip_plugin_v2* table_ = nullptr;
 };
 
 }  // namespace cgpip::deploy

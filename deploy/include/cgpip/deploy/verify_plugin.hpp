@@ -73,7 +73,8 @@ struct Verification {
 };
 
 // Runs both on every frame and compares every pixel; also compares the plugin's plane count, kind, polarity
-// and threshold with the detector's. Throws SampleFrameError for no frames.
+// and endpoint (its kind, and the threshold or the adaptive block radius and offset) with the detector's. Throws
+// SampleFrameError for no frames.
 Verification verify_plugin(const Plugin& plugin, const Reference& reference, const std::vector<SampleFrame>& frames);
 
 // Throws VerificationError (with message()) unless the verification passed.

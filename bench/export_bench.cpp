@@ -29,7 +29,7 @@
 #include "cgpip/codegen/prune.hpp"
 #include "cgpip/codegen/training_images.hpp"
 #include "cgpip/datasets/planes.hpp"
-#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/endpoint.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/training/run_training.hpp"
@@ -88,7 +88,8 @@ Stats interpreter_time(const Phenotype& program, const cv::Mat& frame, bool inve
   std::vector<double> ms;
   for (int i = 0; i < runs + 1; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const cv::Mat m = ops::binarize(run_program(program, frame_to_planes(frame)), program.threshold, inverted);
+    const cv::Mat m =
+        endpoint_mask(run_program(program, frame_to_planes(frame)), program.endpoint, program.threshold, inverted);
     if (i > 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   return stats(ms);
@@ -201,8 +202,9 @@ int main(int argc, char** argv) {
         cv::Mat mask(size, CV_8UC1);
         if (mask_fn(which, frame.ptr(), frame.rows, frame.cols, mask.ptr()) != 0)
           throw std::runtime_error("the compiled filter failed");
-        const bool same =
-            cv::countNonZero(mask != ops::binarize(run_program(p, frame_to_planes(frame)), p.threshold, inverted)) == 0;
+        const cv::Mat expected =
+            endpoint_mask(run_program(p, frame_to_planes(frame)), p.endpoint, p.threshold, inverted);
+        const bool same = cv::countNonZero(mask != expected) == 0;
         const Stats compiled = stats(ms[which]);
         const Stats interpreted = interpreter_time(p, frame, inverted, std::min(runs, 50));
         char a[64], b[64];

@@ -61,7 +61,10 @@ EndpointKind EndpointKinds::nth(int i) const {
 std::string EndpointKinds::to_string() const {
   std::string s;
   for (int k = 0; k < kEndpointKindCount; ++k)
-    if ((bits_ >> k) & 1u) s += (s.empty() ? "" : ",") + std::string(kNames[static_cast<std::size_t>(k)]);
+    if ((bits_ >> k) & 1u) {
+      if (!s.empty()) s += ',';
+      s += kNames[static_cast<std::size_t>(k)];
+    }
   return s;
 }
 

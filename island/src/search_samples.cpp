@@ -26,11 +26,13 @@ SearchSamples search_samples(std::span<const Sample> training, const SearchSetti
   std::vector<int> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   Rng pick = Rng::derive(seed, kSelectionStream);
-  for (int k = 0; k < held; ++k) std::swap(order[static_cast<std::size_t>(k)], order[static_cast<std::size_t>(pick.uniform_int(k, n - 1))]);
+  for (int k = 0; k < held; ++k)
+    std::swap(order[static_cast<std::size_t>(k)], order[static_cast<std::size_t>(pick.uniform_int(k, n - 1))]);
   std::vector<bool> is_held(static_cast<std::size_t>(n), false);
   for (int k = 0; k < held; ++k) is_held[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = true;
   for (int i = 0; i < n; ++i)
-    (is_held[static_cast<std::size_t>(i)] ? out.selection : out.evolution).push_back(training[static_cast<std::size_t>(i)]);
+    (is_held[static_cast<std::size_t>(i)] ? out.selection : out.evolution)
+        .push_back(training[static_cast<std::size_t>(i)]);
 
   Rng draw = Rng::derive(seed, kAugmentStream);
   const std::size_t originals = out.evolution.size();

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "support/run_cgpip.hpp"
@@ -68,6 +69,26 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
         cv::imread((tmp.path() / "applied" / "masks" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
     REQUIRE(applied.size() == mask.size());
     CHECK(cv::countNonZero(applied != mask) == 0);
+  }
+
+  SECTION("cgpip apply --instances labels the objects of the mask and counts them") {
+    const fs::path image = tmp.path() / "scenes" / "validation" / "images" / "scene_03.png";
+    const CommandResult r = run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" + image.string() +
+                                      "' --instances components --out '" + (tmp.path() / "inst").string() + "'");
+    REQUIRE(r.status == 0);
+    const cv::Mat labels =
+        cv::imread((tmp.path() / "inst" / "instances" / "scene_03.png").string(), cv::IMREAD_UNCHANGED);
+    REQUIRE(labels.type() == CV_16UC1);
+    // Labelled exactly where the mask is, and as many labels as the count printed.
+    CHECK(cv::countNonZero((labels != 0) != (mask != 0)) == 0);
+    double most = 0;
+    cv::minMaxLoc(labels, nullptr, &most);
+    cv::Mat components;
+    CHECK(static_cast<int>(most) == cv::connectedComponents(mask != 0, components, 8) - 1);
+    CHECK_THAT(r.output, Catch::Contains("scene_03: " + std::to_string(static_cast<int>(most)) + " objects"));
+    CHECK(run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" + image.string() +
+                    "' --instances blobs")
+              .status != 0);
   }
 }
 

@@ -62,7 +62,8 @@ TEST_CASE("search samples: held-out images leave the evolution, chosen by the se
   CHECK(all.size() == 10);
   // Other seeds hold out other images: of the 120 possible sets, ten seeds find several.
   std::set<std::set<std::string>> chosen;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) chosen.insert(names(search_samples(train, settings, seed).selection));
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+    chosen.insert(names(search_samples(train, settings, seed).selection));
   CHECK(chosen.size() >= 6);
   // Always at least one held out, and two left to evolve on; none from fewer than 3.
   settings.selection_share = 0.01;

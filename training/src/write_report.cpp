@@ -51,7 +51,13 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   // Only what the seed and settings determine goes into best.json, so one island and one seed give the
   // same file byte for byte; times go to summary.json.
   const Detector detector{b.best, r.fitness, b.inverted};
-  nlohmann::json meta = {{"training_fitness", b.training.fitness}, {"dataset", dataset.name}, {"seed", settings.seed}};
+  // The training scores that best.json and the summary state are on the training images as given: the search may
+  // have evolved on fewer (some held out) or more (photometric copies), and `cgpip export` prunes against these.
+  const Scores training = [&] {
+    Evaluator on_training(dataset.train, r.fitness, EvaluatorOptions{.cache = false});
+    return scores_of(on_training.evaluate(decode(b.best)), b.inverted);
+  }();
+  nlohmann::json meta = {{"training_fitness", training.fitness}, {"dataset", dataset.name}, {"seed", settings.seed}};
   meta.update(codegen::training_images_meta(dataset));
   save_detector(dir / "best.json", detector, meta);
 
@@ -117,7 +123,8 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
         {"validation_images", dataset.validation.size()},
         {"planes", dataset.plane_count()}}},
       {"fitness_type", std::string(to_string(r.fitness))},
-      {"training", scores_json(b.training, r.fitness)},
+      {"training", scores_json(training, r.fitness)},
+      {"evolution", scores_json(b.training, r.fitness)},
       {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(b.validation, r.fitness)},
       {"selection",
        settings.search.selection_share > 0 ? scores_json(b.selection, r.fitness) : nlohmann::json(nullptr)},

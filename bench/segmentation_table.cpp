@@ -7,7 +7,8 @@
 //   - a per-pixel random forest on the 7 planes (OpenCV ml::RTrees).
 // Prints Markdown tables and one sentence per task; --json writes every figure.
 //
-// --ablation runs each lever of the search (search_settings.hpp) alone beside the thesis' search and the default,
+// --ablation runs each lever of the search (search_settings.hpp) alone beside the thesis' search and the default
+// (--ablation-over default: each lever added to the default instead),
 // and prints a table of them. --inner replaces the validation images by half of the training images, so that a
 // choice between settings can be made without ever looking at the validation images.
 // For the dsb2018 tasks, the detector's validation masks are also split into nuclei and matched against the
@@ -92,22 +93,37 @@ struct Config {
   SearchSettings search;
 };
 
-std::vector<Config> ablation_configs() {
-  const SearchSettings thesis = SearchSettings::thesis(), all = SearchSettings::generalising();
-  std::vector<Config> c = {{"thesis", thesis}};
-  SearchSettings s = thesis;
-  s.endpoints = all.endpoints;
-  c.push_back({"+ endpoints", s});
-  s = thesis;
-  s.parsimony = true;
-  c.push_back({"+ parsimony", s});
-  s = thesis;
-  s.augment = all.augment;
-  c.push_back({"+ photometric copies", s});
-  s = thesis;
-  s.selection_share = all.selection_share;
-  c.push_back({"+ selection", s});
-  c.push_back({"default", all});
+// The base search, then each lever the base lacks added to it alone, then every lever, then the default where it
+// is none of those. Over the thesis this is the ablation; over the default it is the next greedy step.
+std::vector<Config> ablation_configs(const std::string& base_name) {
+  const SearchSettings base = *search_preset(base_name), all = SearchSettings::all_levers();
+  const std::string prefix = base_name == "thesis" ? "+ " : base_name + " + ";
+  std::vector<Config> c = {{base_name, base}};
+  SearchSettings s = base;
+  if (!(s.endpoints == all.endpoints)) {
+    s.endpoints = all.endpoints;
+    c.push_back({prefix + "endpoints", s});
+  }
+  s = base;
+  if (!s.parsimony) {
+    s.parsimony = true;
+    c.push_back({prefix + "parsimony", s});
+  }
+  s = base;
+  if (s.augment != all.augment) {
+    s.augment = all.augment;
+    c.push_back({prefix + "photometric copies", s});
+  }
+  s = base;
+  if (s.selection_share != all.selection_share) {
+    s.selection_share = all.selection_share;
+    c.push_back({prefix + "selection", s});
+  }
+  const auto listed = [&](const SearchSettings& x) {
+    return std::any_of(c.begin(), c.end(), [&](const Config& k) { return k.search == x; });
+  };
+  if (!listed(all)) c.push_back({"all levers", all});
+  if (!listed(SearchSettings::generalising())) c.push_back({"default", SearchSettings::generalising()});
   return c;
 }
 
@@ -384,6 +400,7 @@ int main(int argc, char** argv) {
   std::optional<int> augment;
   std::optional<double> selection_share;
   bool ablation = false, inner = false;
+  std::string ablation_over = "thesis";
   app.add_option("--datasets", shared, "Folder holding the shared datasets")->capture_default_str();
   app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")
       ->capture_default_str()
@@ -394,9 +411,9 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "Run only the tasks with these labels (e.g. \"dsb2018 stained\")");
   app.add_option("--json", json_path, "Also write every figure to this JSON file");
   app.add_option("--save-genomes", genomes_dir, "Write each run's best genome to this folder");
-  app.add_option("--preset", preset, "The search: default or thesis")
+  app.add_option("--preset", preset, "The search: default, thesis or all (every lever)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "thesis"}));
+      ->check(CLI::IsMember({"default", "thesis", "all"}));
   app.add_option("--endpoints", endpoints, "Endpoints the evolution may choose, over the preset");
   app.add_option("--parsimony", parsimony, "on or off, over the preset")->check(CLI::IsMember({"on", "off"}));
   app.add_option("--augment", augment, "Photometric copies per training image, over the preset")
@@ -405,6 +422,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
   app.add_flag("--ablation", ablation,
                "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
+  app.add_option("--ablation-over", ablation_over,
+                 "The search the ablation adds each lever to: thesis (each lever alone) or default (the next lever "
+                 "to add to the default)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "thesis", "all"}));
   app.add_flag("--inner", inner,
                "Never load the validation images' scores: score on the second half of the training images instead, "
                "and train on the first half");
@@ -424,7 +446,7 @@ int main(int argc, char** argv) {
     }
   std::vector<Config> configs;
   if (ablation) {
-    configs = ablation_configs();
+    configs = ablation_configs(ablation_over);
   } else {
     SearchSettings search = *search_preset(preset);
     if (endpoints) {
@@ -503,8 +525,11 @@ int main(int argc, char** argv) {
     }
   }
 
-  // The main tables are those of the last search: the default in an ablation.
-  const std::vector<TaskResult>& main_results = results.back();
+  // The main tables are those of the default search when an ablation ran it, else of the last search.
+  std::size_t main_index = configs.size() - 1;
+  for (std::size_t c = 0; c < configs.size(); ++c)
+    if (ablation && configs[c].search == SearchSettings::generalising()) main_index = c;
+  const std::vector<TaskResult>& main_results = results[main_index];
   if (inner)
     std::printf(
         "Inner protocol: trained on the first half of each task's training images and scored on the second half; "
@@ -517,7 +542,7 @@ int main(int argc, char** argv) {
       "run, images resized to %dx%d, datasets from %s; search: %s; baselines fitted on the training images only; "
       "time per frame of the pruned filter on one core, frame to mask at %dx%d\n",
       s.islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height, shared.c_str(),
-      describe(configs.back().search).c_str(), size.width, size.height);
+      describe(configs[main_index].search).c_str(), size.width, size.height);
 
   if (!json_path.empty()) {
     nlohmann::json j;
@@ -528,7 +553,8 @@ int main(int argc, char** argv) {
                      {"size", {size.width, size.height}},
                      {"datasets", shared},
                      {"inner", inner},
-                     {"search", describe(configs.back().search)}};
+                     {"ablation_over", ablation ? nlohmann::json(ablation_over) : nlohmann::json()},
+                     {"search", describe(configs[main_index].search)}};
     j["tasks"] = nlohmann::json::array();
     for (const TaskResult& t : main_results) j["tasks"].push_back(to_json(t));
     if (configs.size() > 1) {

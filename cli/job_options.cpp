@@ -58,10 +58,11 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
   cmd.add_option("--seed", a.seed, "Random seed; the same seed on one island gives the same run")
       ->capture_default_str();
   cmd.add_option("--preset", a.preset,
-                 "The search: 'default' (endpoints evolved, parsimony, photometric copies, selection on held-out "
-                 "training images; see docs/generalisation.md) or 'thesis' (the thesis' algorithm, draw for draw)")
+                 "The search: 'default' (the thesis' with parsimony; see docs/generalisation.md), 'thesis' (the "
+                 "thesis' algorithm, draw for draw) or 'all' (every lever: endpoints, parsimony, photometric copies, "
+                 "selection on held-out training images)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "thesis"}));
+      ->check(CLI::IsMember({"default", "thesis", "all"}));
   cmd.add_option("--endpoints", a.endpoints,
                  "Endpoints the evolution may choose, over the preset: a list of genome-threshold (or global), otsu "
                  "and adaptive");
@@ -76,7 +77,7 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
 
 SearchSettings search_of(const JobArgs& a) {
   const std::optional<SearchSettings> preset = search_preset(a.preset);
-  if (!preset) throw UsageError("--preset must be default or thesis, got '" + a.preset + "'");
+  if (!preset) throw UsageError("--preset must be default, thesis or all, got '" + a.preset + "'");
   SearchSettings s = *preset;
   if (a.endpoints) {
     const auto kinds = EndpointKinds::parse(*a.endpoints);

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 75 minutes on 2 cores, 50 of them
-# for bench_noise's two protocols).
+# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 4 hours on 2 cores; --only runs one part).
 # Every figure in RESULTS.md comes from bench_noise and bench_segmentation, run here with the settings below;
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|segmentation   run one benchmark again; the other table is kept from its last run (each
+#   --only noise|segmentation|ablation|inner[,...]
+#                               run these benchmarks again (ablation: each lever of the search alone, on the
+#                               validation images; inner: the same on halves of the training images, which
+#                               chose the default); the other table is kept from its last run (each
 #                               section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
 #   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
@@ -24,24 +26,33 @@ while [ $# -gt 0 ]; do
     --render) only=none ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
-case "$only" in
-  ""|noise|segmentation|none) ;;
-  *) echo "results.sh: --only takes noise or segmentation, not '$only'" >&2; exit 2 ;;
-esac
+IFS=, read -r -a parts <<< "$only"
+for part in "${parts[@]}"; do
+  case "$part" in
+    noise|segmentation|ablation|inner|none) ;;
+    *) echo "results.sh: --only takes noise, segmentation, ablation or inner (or a list of them), not '$part'" >&2
+       exit 2 ;;
+  esac
+done
+wanted() { [ -z "$only" ] || [[ ",$only," == *",$1,"* ]]; }
 
 # The settings of the published tables. Each bench's --help explains its options.
 noise_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
+ablation_args=(--ablation --runs 3 --max-evals 30000 --islands 8 --size 320x240)
+inner_args=(--ablation --inner --runs 3 --max-evals 30000 --islands 8 --size 320x240)
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
   noise_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1)
   seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
+  ablation_args=(--ablation --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
+  inner_args=(--ablation --inner --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
   out=bench/results/quick
   report=$out/RESULTS.md
 fi
@@ -64,14 +75,16 @@ run_bench() {  # name, then the command: its Markdown, JSON, genomes and how it 
   local name=$1; shift
   echo "results.sh: $*" >&2
   rm -rf "$out/genomes/$name"
-  local t0=$SECONDS
+  local t0=$SECONDS made_at
+  # The commit is read before the run: the tree may change while a long run goes on.
+  made_at=$(commit)
   "$@" --json "$out/$name.json" --save-genomes "$out/genomes/$name" > "$out/$name.md"
-  echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(commit))" > "$out/$name.made"
+  echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $made_at)" > "$out/$name.made"
 }
-if [ -z "$only" ] || [ "$only" = noise ]; then run_bench noise build/bench/bench_noise "${noise_args[@]}"; fi
-if [ -z "$only" ] || [ "$only" = segmentation ]; then
-  run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"
-fi
+if wanted noise; then run_bench noise build/bench/bench_noise "${noise_args[@]}"; fi
+if wanted segmentation; then run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"; fi
+if wanted ablation; then run_bench ablation build/bench/bench_segmentation "${ablation_args[@]}"; fi
+if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_args[@]}"; fi
 for name in noise segmentation; do
   if [ ! -f "$out/$name.made" ]; then
     echo "results.sh: no $out/$name.md yet; run without --only first" >&2
@@ -100,6 +113,19 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
+  for name in inner ablation; do
+    [ -f "$out/$name.made" ] || continue
+    echo
+    if [ "$name" = inner ]; then
+      echo "## Choosing the default search (training images only)"
+    else
+      echo "## Each lever of the search alone (validation images)"
+    fi
+    echo
+    cat "$out/$name.made"
+    echo
+    sed -n '/^Ablation:/,$p' "$out/$name.md"
+  done
   if [ "$quick" = 0 ] && [ -f bench/results_discussion.md ]; then
     echo
     cat bench/results_discussion.md

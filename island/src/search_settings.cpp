@@ -4,7 +4,16 @@
 
 namespace cgpip {
 
+// Chosen on training images alone (docs/generalisation.md): of the searches measured by
+// `bench_segmentation --ablation --inner`, parsimony alone had the highest mean MCC on the held-out halves of the
+// training images, and the highest worst run. The other levers stay a flag away.
 SearchSettings SearchSettings::generalising() {
+  SearchSettings s;
+  s.parsimony = true;
+  return s;
+}
+
+SearchSettings SearchSettings::all_levers() {
   SearchSettings s;
   s.endpoints = EndpointKinds::all();
   s.parsimony = true;
@@ -16,6 +25,7 @@ SearchSettings SearchSettings::generalising() {
 std::optional<SearchSettings> search_preset(std::string_view name) {
   if (name == "thesis") return SearchSettings::thesis();
   if (name == "default") return SearchSettings::generalising();
+  if (name == "all") return SearchSettings::all_levers();
   return std::nullopt;
 }
 

@@ -222,7 +222,7 @@ TEST_CASE("job settings survive JSON, and bad settings name their field") {
 
 TEST_CASE("a job's search settings survive JSON; a stored job without them resumes with the thesis' search") {
   JobSettings s;
-  s.search = SearchSettings::generalising();
+  s.search = SearchSettings::all_levers();
   s.search.augment = 3;
   CHECK(job_settings_from_json(to_json(s)).search == s.search);
   CHECK(job_settings_from_json(nlohmann::json::object()).search == SearchSettings::thesis());

@@ -48,8 +48,8 @@ TEST_CASE("the thesis preset reproduces a run of the build before the levers, by
   REQUIRE_FALSE(reference.empty());
   CHECK(bytes_of(written) == reference);
 
-  // The default search is another search: the same run ends elsewhere.
-  s.search = *search_preset("default");
+  // Every lever on is another search: the same run ends elsewhere.
+  s.search = *search_preset("all");
   const TrainResult other = run_training(d, s, stop);
   CHECK_FALSE(other.best.best == r.best.best);
 }

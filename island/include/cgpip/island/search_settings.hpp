@@ -28,10 +28,12 @@ struct SearchSettings {
   static SearchSettings thesis() { return {}; }
   // The default of `cgpip train` and `cgpip submit`: see docs/generalisation.md for how it was chosen.
   static SearchSettings generalising();
+  // Every lever on: the endpoints, parsimony, one photometric copy, 30% held out for selection.
+  static SearchSettings all_levers();
   bool operator==(const SearchSettings&) const = default;
 };
 
-// "thesis" or "default"; nullopt for another name.
+// "thesis", "default" or "all"; nullopt for another name.
 std::optional<SearchSettings> search_preset(std::string_view name);
 // One line for logs and reports, e.g. "endpoints otsu,adaptive; parsimony; 1 photometric copy; 30% for selection".
 std::string describe(const SearchSettings& s);

@@ -1,9 +1,12 @@
 // Time of every function of the table on one 320x240 CV_32FC1 image, with typical and largest
-// neighbourhood genes: which functions dominate evaluation time.
+// neighbourhood genes: which functions dominate evaluation time. The time is the thread's CPU time, the median of
+// 5 repetitions, so that other work on a shared machine inflates it little.
+// --table prints the rows of functions/src/function_costs.cpp, the costs the time objective estimates with.
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -15,28 +18,42 @@ using namespace cgpip;
 
 namespace {
 
+double thread_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double microseconds_per_call(const FunctionInfo& f, const cv::Mat& a, const cv::Mat& b, const NodeParams& p) {
-  int calls = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  double elapsed = 0;
-  do {
-    cv::Mat out = f.impl(a, b, p);
-    ++calls;
-    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  } while (elapsed < 0.05 && calls < 2000);
-  return 1e6 * elapsed / calls;
+  std::vector<double> repetitions;
+  for (int r = 0; r < 5; ++r) {
+    int calls = 0;
+    const double t0 = thread_seconds();
+    double elapsed = 0;
+    do {
+      cv::Mat out = f.impl(a, b, p);
+      ++calls;
+      elapsed = thread_seconds() - t0;
+    } while (elapsed < 0.02 && calls < 1000);
+    repetitions.push_back(1e6 * elapsed / calls);
+  }
+  std::nth_element(repetitions.begin(), repetitions.begin() + 2, repetitions.end());
+  return repetitions[2];
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const bool table = argc > 1 && std::strcmp(argv[1], "--table") == 0;
   cv::setNumThreads(1);
   cv::RNG rng(1);
   cv::Mat a(240, 320, CV_32FC1), b(240, 320, CV_32FC1);
   rng.fill(a, cv::RNG::UNIFORM, 0, 255);
   rng.fill(b, cv::RNG::UNIFORM, 0, 255);
   NodeParams typical{40.0, 3, 5, 4, 2}, largest{255.0, 16, 16, 16, 8};
-  std::printf("%-16s %12s %12s   (microseconds per call on 320x240, one thread)\n", "function", "typical", "largest");
+  if (!table)
+    std::printf("%-16s %12s %12s   (microseconds of CPU per call on 320x240, one thread)\n", "function", "typical",
+                "largest");
   struct Row {
     std::string name;
     double typical, largest;
@@ -50,9 +67,13 @@ int main() {
   std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.largest > y.largest; });
   double sum = 0;
   for (const Row& r : rows) {
+    if (table) {
+      std::printf("    {\"%s\", %.0f, %.0f},\n", r.name.c_str(), r.typical, r.largest);
+      continue;
+    }
     std::printf("%-16s %12.1f %12.1f\n", r.name.c_str(), r.typical, r.largest);
     sum += r.typical;
   }
-  std::printf("mean over functions (typical genes): %.1f us\n", sum / static_cast<double>(rows.size()));
+  if (!table) std::printf("mean over functions (typical genes): %.1f us\n", sum / static_cast<double>(rows.size()));
   return 0;
 }

@@ -1,5 +1,8 @@
+#include <cstdio>
 #include <iostream>
+#include <optional>
 
+#include "cgpip/codegen/detector_front.hpp"
 #include "cgpip/codegen/export_detector.hpp"
 #include "cgpip/codegen/training_images.hpp"
 #include "cgpip/genome/genome_json.hpp"
@@ -19,11 +22,48 @@ struct ExportArgs {
   bool no_prune = false;
   bool no_graph = false;
   bool no_report = false;
+  std::optional<double> max_ms;
+  std::string front;  // empty: front.json beside GENOME
 };
 
+std::string ms_text(double ms) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f ms", ms);
+  return b;
+}
+
 void run(const ExportArgs& args) {
-  const DetectorFile file = load_detector(args.genome);
-  const nlohmann::json& meta = file.meta;
+  DetectorFile file = load_detector(args.genome);
+  nlohmann::json& meta = file.meta;
+  std::string front_svg, front_note;
+  if (args.max_ms) {
+    // The choice reads the training fitness and the time measured after the run, never the validation scores.
+    const std::filesystem::path path = args.front.empty()
+                                           ? std::filesystem::path(args.genome).parent_path() / "front.json"
+                                           : std::filesystem::path(args.front);
+    if (!std::filesystem::exists(path))
+      throw UsageError("--max-ms: no " + path.string() + " (a front is written by `cgpip train --objectives " +
+                       "quality,time`; give --front FILE for another)");
+    const std::vector<codegen::FrontEntry> front = codegen::load_front(path);
+    const std::optional<std::size_t> pick = codegen::pick_by_time(front, *args.max_ms);
+    if (!pick) {
+      double fastest = front.empty() ? 0 : front.front().measured_ms;
+      for (const auto& e : front) fastest = std::min(fastest, e.measured_ms);
+      throw UsageError("--max-ms " + ms_text(*args.max_ms) + ": no detector of " + path.string() + " runs within it" +
+                       (front.empty() ? " (the front is empty)" : "; the fastest measured " + ms_text(fastest)));
+    }
+    const codegen::FrontEntry& e = front[*pick];
+    file.detector = e.detector;
+    meta["training_fitness"] = e.training_fitness;
+    std::cerr << "cgpip: --max-ms " << ms_text(*args.max_ms) << ": point " << *pick + 1 << " of " << front.size()
+              << " in " << path.string() << ", " << e.operations << " operations, measured " << ms_text(e.measured_ms)
+              << " a frame at " << e.size.width << "x" << e.size.height << ", training fitness " << e.training_fitness
+              << "\n";
+    front_svg = codegen::front_svg(front, pick);
+    front_note = "The ringed point is this detector: the best training fitness of the " + std::to_string(front.size()) +
+                 " programs of " + path.string() + " measured within " + ms_text(*args.max_ms) +
+                 " a frame (measured by `cgpip train` after the run, on its machine).";
+  }
   std::optional<Dataset> dataset;
   if (!args.no_dataset) {
     std::optional<std::filesystem::path> root;
@@ -49,6 +89,8 @@ void run(const ExportArgs& args) {
   request.graph = !args.no_graph;
   request.report = !args.no_report;
   request.dataset = dataset ? &*dataset : nullptr;
+  request.front_svg = front_svg;
+  request.front_note = front_note;
   if (dataset)
     std::cerr << "cgpip: pruning against " << dataset->train.size() << " training images of " << dataset->name << "\n";
   const codegen::ExportSummary summary = codegen::export_detector(request, args.out);
@@ -76,6 +118,12 @@ void add_export_command(CLI::App& app) {
   cmd->add_flag("--no-prune", args->no_prune, "Export the program as evolved");
   cmd->add_flag("--no-graph", args->no_graph, "Do not draw graph.svg");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
+  cmd->add_option("--max-ms", args->max_ms,
+                  "Export, instead of the best, the fittest program of the run's front (train --objectives "
+                  "quality,time) whose measured time per frame is within this many milliseconds")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--front", args->front, "The front to pick from with --max-ms (default: front.json beside GENOME)")
+      ->check(CLI::ExistingFile);
   cmd->callback([args] { run(*args); });
 }
 

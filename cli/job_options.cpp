@@ -73,6 +73,11 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
   cmd.add_option("--select-share", a.selection_share,
                  "Share of the training images held out to choose the returned detector, over the preset (0..0.5)")
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
+  cmd.add_option("--objectives", a.objectives,
+                 "quality, or quality,time: also keep the front of programs that no other beats in both fitness and "
+                 "estimated time per frame (front.json, front.svg, report.html; `cgpip export --max-ms` picks one)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"quality", "quality,time"}));
 }
 
 SearchSettings search_of(const JobArgs& a) {
@@ -88,6 +93,9 @@ SearchSettings search_of(const JobArgs& a) {
   if (a.parsimony) s.parsimony = *a.parsimony == "on";
   if (a.augment) s.augment = *a.augment;
   if (a.selection_share) s.selection_share = *a.selection_share;
+  if (a.objectives != "quality" && a.objectives != "quality,time")
+    throw UsageError("--objectives must be quality or quality,time, got '" + a.objectives + "'");
+  s.time_objective = a.objectives == "quality,time";
   return s;
 }
 

@@ -30,6 +30,7 @@ struct JobArgs {
   // The search: a preset, then any lever set on its own over it.
   std::string preset = "default";
   std::optional<std::string> endpoints, parsimony;
+  std::string objectives = "quality";
   std::optional<int> augment;
   std::optional<double> selection_share;
 };

@@ -26,6 +26,9 @@ void run(const SubmitArgs& args) {
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
   settings.search = search_of(args.job);
+  if (settings.search.time_objective)
+    std::cerr << "cgpip: warning: --objectives quality,time: a cluster job's islands break fitness ties by time, "
+                 "but only `cgpip train` gathers the front (front.json); the job returns its best detector\n";
   DdsParticipant participant(args.dds);
   const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout * 1000));
   transport::DdsControlClient client(participant.get(), timeout);

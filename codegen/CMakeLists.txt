@@ -31,6 +31,7 @@ add_library(cgpip_codegen
   src/training_images.cpp
   src/export_manifest.cpp
   src/export_detector.cpp
+  src/detector_front.cpp
   "${CGPIP_OPS_TEXT_CPP}")
 target_include_directories(cgpip_codegen PUBLIC include PRIVATE src)
 target_link_libraries(cgpip_codegen PUBLIC cgpip_island)

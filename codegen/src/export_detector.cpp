@@ -232,6 +232,8 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
     }
     d.code = {{code.header().name, code.header().text}, {code.source().name, code.source().text}};
     d.notes = s.notes;
+    d.front_svg = r.front_svg;
+    d.front_note = r.front_note;
     write_text(out_dir / "report.html", report_html(d));
     s.files.push_back(out_dir / "report.html");
   }

@@ -118,6 +118,11 @@ std::string report_html(const ReportData& d) {
   }
   if (!d.timing_note.empty()) o << "<p>" << html_escape(d.timing_note) << "</p>\n";
 
+  if (!d.front_svg.empty()) {
+    o << "<h2>Quality against time</h2>\n<div class=\"graph\">" << inline_svg(d.front_svg) << "</div>\n";
+    if (!d.front_note.empty()) o << "<p>" << html_escape(d.front_note) << "</p>\n";
+  }
+
   o << "<h2>Graph</h2>\n";
   if (!d.svg.empty())
     o << "<div class=\"graph\">" << inline_svg(d.svg) << "</div>\n";

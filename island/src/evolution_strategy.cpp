@@ -2,18 +2,24 @@
 
 #include <optional>
 
+#include "cgpip/genome/program_cost.hpp"
+
 namespace cgpip {
-
-namespace {
-
-std::size_t size_of(const Individual& i) { return i.program.ops.size(); }
-
-}  // namespace
 
 EvolutionStrategy::EvolutionStrategy(Evaluator& evaluator, Rng rng, StrategySettings settings)
     : evaluator_(evaluator), rng_(rng), settings_(settings) {}
 
+void EvolutionStrategy::set_parent(Individual parent) {
+  parent_ = std::move(parent);
+  if (settings_.time_objective) front_.offer(parent_, estimated_program_ms(parent_.program));
+}
+
 bool EvolutionStrategy::step() {
+  // What decides between equally fit programs: the estimated time with the time objective, else the size.
+  const bool tie_break = settings_.parsimony || settings_.time_objective;
+  const auto size_of = [&](const Individual& i) {
+    return settings_.time_objective ? estimated_program_ms(i.program) : static_cast<double>(i.program.ops.size());
+  };
   std::optional<Individual> best;
   for (int k = 0; k < settings_.lambda; ++k) {
     Individual child;
@@ -26,17 +32,18 @@ bool EvolutionStrategy::step() {
     } else {
       child.evaluation = evaluator_.evaluate(child.program);
       ++counters_.computed;
+      if (settings_.time_objective) front_.offer(child, estimated_program_ms(child.program));
     }
     // The first of equally fit (and, with parsimony, equally large) offspring wins, so the run depends on the
     // seed alone.
     if (!best || child.fitness() < best->fitness() ||
-        (settings_.parsimony && child.fitness() == best->fitness() && size_of(child) < size_of(*best)))
+        (tie_break && child.fitness() == best->fitness() && size_of(child) < size_of(*best)))
       best = std::move(child);
   }
   ++counters_.generations;
   const bool improved = best->fitness() < parent_.fitness();
-  const bool replaces = improved || (best->fitness() == parent_.fitness() &&
-                                     (!settings_.parsimony || size_of(*best) <= size_of(parent_)));
+  const bool replaces =
+      improved || (best->fitness() == parent_.fitness() && (!tie_break || size_of(*best) <= size_of(parent_)));
   if (replaces) parent_ = std::move(*best);
   if (improved) ++counters_.improvements;
   return improved;

@@ -55,6 +55,7 @@ IslandReport Island::run(const std::function<bool()>& cancelled, const std::opti
   report.evaluations = evaluations_of(strategy_.counters(), report.offers + 1);
   report.computed = strategy_.counters().computed;
   report.fitness = strategy_.parent().fitness();
+  report.front = strategy_.front();
   return report;
 }
 

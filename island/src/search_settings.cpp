@@ -35,6 +35,7 @@ std::string describe(const SearchSettings& s) {
   if (s.augment > 0) d += "; " + std::to_string(s.augment) + " photometric cop" + (s.augment == 1 ? "y" : "ies");
   if (s.selection_share > 0)
     d += "; " + std::to_string(static_cast<int>(std::lround(100 * s.selection_share))) + "% held out for selection";
+  if (s.time_objective) d += "; objectives quality,time";
   if (s == SearchSettings::thesis()) d += " (the thesis' search)";
   return d;
 }

@@ -15,7 +15,8 @@ nlohmann::json to_json(const JobSettings& s) {
           {"endpoints", s.search.endpoints.to_string()},
           {"parsimony", s.search.parsimony},
           {"augment", s.search.augment},
-          {"selection_share", s.search.selection_share}};
+          {"selection_share", s.search.selection_share},
+          {"objectives", s.search.time_objective ? "quality,time" : "quality"}};
 }
 
 namespace {
@@ -84,6 +85,12 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
   s.search.augment = integer_field<int>(j, "augment", s.search.augment, 0, SearchSettings::kMaxAugment);
   s.search.selection_share =
       real_field(j, "selection_share", s.search.selection_share, 0.0, SearchSettings::kMaxSelectionShare);
+  if (j.contains("objectives")) {
+    const auto& o = j.at("objectives");
+    if (!o.is_string() || (o != "quality" && o != "quality,time"))
+      bad("objectives", "expected quality or quality,time");
+    s.search.time_objective = o == "quality,time";
+  }
   return s;
 }
 

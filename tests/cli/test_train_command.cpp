@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -90,6 +91,55 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
                     "' --instances blobs")
               .status != 0);
   }
+}
+
+TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip export --max-ms picks from it") {
+  TempDir tmp("front");
+  DemoSceneOptions scenes;
+  scenes.train = 3;
+  scenes.validation = 2;
+  scenes.size = {96, 72};
+  write_demo_scenes(tmp.path() / "scenes", scenes);
+  const fs::path run = tmp.path() / "run";
+  const CommandResult t = run_cgpip("train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals 1500 " +
+                                    "--seed 4 --no-progress --objectives quality,time --out '" + run.string() + "'");
+  REQUIRE(t.status == 0);
+  const auto front = nlohmann::json::parse(read_file(run / "front.json"));
+  const auto& entries = front["entries"];
+  REQUIRE(entries.size() >= 2);
+  // The independent reference: the fittest entry measured within the budget, by reading the file.
+  double slowest = 0;
+  for (const auto& e : entries) slowest = std::max(slowest, e["measured_ms"].get<double>());
+  const double budget = entries[entries.size() / 2]["measured_ms"].get<double>() + 1e-6;
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto& e = entries[i];
+    if (e["measured_ms"].get<double>() > budget) continue;
+    const auto& b = entries[expected];
+    if (b["measured_ms"].get<double>() > budget || e["training_fitness"] < b["training_fitness"] ||
+        (e["training_fitness"] == b["training_fitness"] && e["measured_ms"] < b["measured_ms"]))
+      expected = i;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6f", budget);
+  const CommandResult x = run_cgpip("export '" + (run / "best.json").string() + "' --max-ms " + text + " --out '" +
+                                    (tmp.path() / "x").string() + "'");
+  REQUIRE(x.status == 0);
+  CHECK_THAT(x.output,
+             Catch::Contains("point " + std::to_string(expected + 1) + " of " + std::to_string(entries.size())));
+  CHECK_THAT(read_file(tmp.path() / "x" / "report.html"), Catch::Contains("Quality against time"));
+
+  const CommandResult none = run_cgpip("export '" + (run / "best.json").string() + "' --max-ms 0.000001");
+  CHECK(none.status != 0);
+  CHECK_THAT(none.output, Catch::Contains("the fastest measured"));
+  // A run without the objective has no front to pick from, and says so.
+  const CommandResult plain = run_cgpip("train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals " +
+                                        "100 --no-progress --out '" + (tmp.path() / "plain").string() + "'");
+  REQUIRE(plain.status == 0);
+  const CommandResult missing = run_cgpip("export '" + (tmp.path() / "plain" / "best.json").string() + "' --max-ms 5");
+  CHECK(missing.status != 0);
+  CHECK_THAT(missing.output, Catch::Contains("--objectives quality,time"));
+  CHECK(run_cgpip("train x --objectives speed").status != 0);
 }
 
 TEST_CASE("cgpip refuses bad input with a message naming the cause") {

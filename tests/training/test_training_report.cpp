@@ -9,7 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cgpip/codegen/detector_front.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/island/evaluator.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
@@ -141,4 +143,46 @@ TEST_CASE("a cluster job's report writes what the run's report writes, apart fro
     j->erase("evaluator");
   }
   CHECK(s == t);
+}
+
+TEST_CASE("a run with the time objective writes its front, scored and timed, and report.html plots it") {
+  TempDir tmp("training_front");
+  const Dataset dataset = small_scenes(tmp.path() / "scenes");
+  TrainSettings settings;
+  settings.islands = 1;
+  settings.stop.max_evaluations = 1500;
+  settings.seed = 2;
+  settings.progress = false;
+  settings.search.time_objective = true;
+  const std::atomic<bool> never{false};
+  const TrainResult run = run_training(dataset, settings, never);
+  const fs::path out = tmp.path() / "out";
+  write_report(out, training_report(dataset, settings, run), {true, false});
+
+  const std::vector<codegen::FrontEntry> front = codegen::load_front(out / "front.json");
+  REQUIRE(front.size() >= 2);
+  Evaluator on_training(dataset.train, FitnessType::mcc, EvaluatorOptions{.cache = false});
+  double fittest = 1;
+  for (const codegen::FrontEntry& e : front) {
+    // Each point's stated fitness is what its detector scores on the training images.
+    const Evaluation ev = on_training.evaluate(decode(e.detector.genome));
+    CHECK(e.training_fitness == Approx(scores_of(ev, e.detector.inverted).fitness));
+    CHECK(e.detector.inverted == (ev.confusion.mcc() < 0));
+    CHECK(e.measured_ms > 0);
+    fittest = std::min(fittest, e.training_fitness);
+  }
+  // One island evolving on every training image: the front's fittest end is as fit as the run's best.
+  const auto summary = read_json(out / "summary.json");
+  CHECK(fittest == Approx(summary["training"]["fitness"].get<double>()));
+  CHECK(summary["front"]["points"] == front.size());
+  CHECK(summary["settings"]["search"]["objectives"] == "quality,time");
+  CHECK_THAT(read_text(out / "export" / "report.html"), Catch::Contains("Quality against time"));
+  CHECK_THAT(read_text(out / "front.svg"), Catch::StartsWith("<svg"));
+
+  // Without the objective there is no front.
+  settings.search.time_objective = false;
+  const fs::path plain = tmp.path() / "plain";
+  write_report(plain, training_report(dataset, settings, run_training(dataset, settings, never)), {false, false});
+  CHECK_FALSE(fs::exists(plain / "front.json"));
+  CHECK(read_json(plain / "summary.json")["front"].is_null());
 }

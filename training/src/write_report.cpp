@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cgpip/codegen/detector_front.hpp"
 #include "cgpip/codegen/export_detector.hpp"
 #include "cgpip/codegen/overlay.hpp"
 #include "cgpip/codegen/training_images.hpp"
@@ -87,6 +88,19 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   if (!sheet.empty() && !cv::imwrite((dir / "overview.png").string(), contact_sheet(sheet)))
     throw std::runtime_error("cannot write " + (dir / "overview.png").string());
 
+  // The front of a run with the time objective: only islands of this process report theirs.
+  std::vector<codegen::FrontEntry> front;
+  std::optional<std::size_t> best_in_front;
+  if (settings.search.time_objective && r.islands) {
+    ParetoFront merged;
+    for (const IslandReport& run : r.islands->runs) merged.merge(run.front);
+    front = codegen::front_entries(merged, dataset, r.fitness);
+    for (std::size_t i = 0; i < front.size(); ++i)
+      if (front[i].detector.genome == b.best) best_in_front = i;
+    codegen::save_front(dir / "front.json", front);
+    write_text(dir / "front.svg", codegen::front_svg(front, best_in_front));
+  }
+
   // Every trained detector leaves with its code, graph and report. A failure here must not lose the run's
   // results, which are written already, so it is reported and the run goes on.
   nlohmann::json exported = nullptr;
@@ -97,6 +111,15 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       request.meta = meta;
       request.source = (dir / "best.json").string();
       request.dataset = &dataset;
+      if (!front.empty()) {
+        request.front_svg = codegen::front_svg(front, best_in_front);
+        request.front_note =
+            std::to_string(front.size()) + " programs of the run that no other beats in both " +
+            "training quality and time per frame (front.json); " +
+            (best_in_front ? "the ringed one is this detector, the run's best. "
+                           : "this detector, chosen on held-out training images, is not among them. ") +
+            "`cgpip export best.json --max-ms N` exports the best of those measured within N ms.";
+      }
       const codegen::ExportSummary e = codegen::export_detector(request, dir / "export");
       if (options.progress) std::cerr << "cgpip: " << codegen::describe(e, dir / "export");
       exported = {{"folder", (dir / "export").string()}, {"class", e.class_name},
@@ -156,7 +179,12 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
           {"parsimony", settings.search.parsimony},
           {"augment", settings.search.augment},
           {"selection_share", settings.search.selection_share},
+          {"objectives", settings.search.time_objective ? "quality,time" : "quality"},
           {"described", describe(settings.search)}}}}},
+      {"front", settings.search.time_objective ? nlohmann::json{{"file", "front.json"},
+                                                                {"points", front.size()},
+                                                                {"best_on_front", best_in_front.has_value()}}
+                                               : nlohmann::json()},
       {"evaluator",
        {{"programs_run", isl.stats.evaluations},
         {"operations_computed", isl.stats.operations_computed},

@@ -32,6 +32,8 @@ struct ExportRequest {
   // Training and validation images: pruning, scores, thumbnails, overlays. Null: none of these, and the
   // polarity is the detector's.
   const Dataset* dataset = nullptr;
+  // The run's quality-against-time front for report.html (detector_front.hpp), and what it says of this detector.
+  std::string front_svg, front_note;
 };
 
 struct ExportSummary {

@@ -39,6 +39,8 @@ struct ReportData {
   std::vector<std::pair<std::string, cv::Mat>> overlays;  // name, BGR picture
   std::vector<std::pair<std::string, std::string>> code;  // file name, text
   std::vector<std::string> notes;
+  // --objectives quality,time: the run's front (detector_front.hpp's front_svg) and a line on which point this is.
+  std::string front_svg, front_note;
 };
 
 std::string report_html(const ReportData& data);

@@ -8,6 +8,7 @@
 #include "cgpip/genome/mutation.hpp"
 #include "cgpip/genome/rng.hpp"
 #include "cgpip/island/individual.hpp"
+#include "cgpip/island/pareto_front.hpp"
 
 namespace cgpip {
 
@@ -17,6 +18,9 @@ struct StrategySettings {
   // At equal fitness the program with fewer operations wins, and an equally fit offspring replaces the parent
   // only when it is no larger: drift stays neutral in fitness but cannot grow the program.
   bool parsimony = false;
+  // --objectives quality,time: every offspring is offered to a Pareto front of fitness against estimated time
+  // (pareto_front.hpp), and at equal fitness the faster program wins, as the smaller does under parsimony.
+  bool time_objective = false;
 };
 
 struct StrategyCounters {
@@ -30,13 +34,15 @@ class EvolutionStrategy {
  public:
   EvolutionStrategy(Evaluator& evaluator, Rng rng, StrategySettings settings = {});
 
-  void set_parent(Individual parent) { parent_ = std::move(parent); }
+  void set_parent(Individual parent);
   const Individual& parent() const { return parent_; }
   // One generation; returns true when the parent's fitness improved.
   bool step();
 
   const StrategyCounters& counters() const { return counters_; }
   Rng& rng() { return rng_; }
+  // Empty unless settings.time_objective.
+  const ParetoFront& front() const { return front_; }
 
  private:
   Evaluator& evaluator_;
@@ -44,6 +50,7 @@ class EvolutionStrategy {
   StrategySettings settings_;
   Individual parent_;
   StrategyCounters counters_;
+  ParetoFront front_;
 };
 
 }  // namespace cgpip

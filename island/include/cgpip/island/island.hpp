@@ -29,6 +29,7 @@ struct IslandReport {
   std::uint64_t offers = 0;
   std::uint64_t adoptions = 0;  // the offers that replaced the island's parent
   double fitness = 1.0;
+  ParetoFront front;  // the island's front with the time objective, else empty
 };
 
 class Island {

@@ -22,6 +22,9 @@ struct SearchSettings {
   bool parsimony = false;
   int augment = 0;               // copies per image, 0..kMaxAugment
   double selection_share = 0.0;  // 0..kMaxSelectionShare
+  // --objectives quality,time: a Pareto front of fitness against estimated time beside the search, which breaks
+  // fitness ties by time (evolution_strategy.hpp). The preset leaves it off.
+  bool time_objective = false;
   static constexpr int kMaxAugment = 4;
   static constexpr double kMaxSelectionShare = 0.5;
 

@@ -9,8 +9,8 @@
 //
 // --ablation runs each lever of the search (search_settings.hpp) alone beside the thesis' search and the default
 // (--ablation-over default: each lever added to the default instead),
-// and prints a table of them. --inner replaces the validation images by half of the training images, so that a
-// choice between settings can be made without ever looking at the validation images.
+// and prints a table of them. --inner replaces the validation images by halves of the training images (two folds,
+// alternate runs), so that a choice between settings can be made without ever looking at the validation images.
 // For the dsb2018 tasks, the detector's validation masks are also split into nuclei and matched against the
 // instance labels (labels16/): AP at IoU 0.5.
 
@@ -428,8 +428,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "thesis", "all"}));
   app.add_flag("--inner", inner,
-               "Never load the validation images' scores: score on the second half of the training images instead, "
-               "and train on the first half");
+               "Never load the validation images' scores: split the training images in two halves, and let odd runs "
+               "train on the first and score on the second, even runs the other way round");
   CLI11_PARSE(app, argc, argv);
   const std::optional<cv::Size> parsed = parse_image_size(size_text);
   if (!parsed || parsed->width < 8 || parsed->height < 8) {
@@ -479,29 +479,56 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", task.label.c_str(), e.what());
       return 1;
     }
+    // The datasets the runs score on: the task itself, or with --inner its training images in two folds, each
+    // half trained on and scored on in turn (run r uses fold (r - 1) % 2), so that every training image is
+    // held out by some runs and the choice does not rest on one split.
+    std::vector<Dataset> folds;
     if (inner) {
-      // The validation images go unused; the training images' second half stands in for them.
-      d.validation.assign(d.train.begin() + static_cast<std::ptrdiff_t>((d.train.size() + 1) / 2), d.train.end());
-      d.train.resize((d.train.size() + 1) / 2);
+      const auto half = static_cast<std::ptrdiff_t>((d.train.size() + 1) / 2);
+      Dataset a = d, b = d;
+      a.validation.assign(d.train.begin() + half, d.train.end());
+      a.train.assign(d.train.begin(), d.train.begin() + half);
+      b.validation.assign(d.train.begin(), d.train.begin() + half);
+      b.train.assign(d.train.begin() + half, d.train.end());
+      folds = {std::move(a), std::move(b)};
+    } else {
+      folds = {d};
     }
-    const std::vector<BaselineScore> base = baselines(d);
+    // Each baseline is fitted on each fold's training images; its confusions on the folds' held-out images add up.
+    std::vector<BaselineScore> base;
+    for (const Dataset& f : folds) {
+      const std::vector<BaselineScore> fb = baselines(f);
+      if (base.empty()) {
+        base = fb;
+        continue;
+      }
+      for (std::size_t i = 0; i < base.size(); ++i) {
+        base[i].validation += fb[i].validation;
+        base[i].detail += " | " + fb[i].detail;
+        base[i].seconds += fb[i].seconds;
+      }
+    }
     for (const BaselineScore& b : base)
       std::fprintf(stderr, "%s: %s (%s) validation MCC %.3f, %.1f s\n", task.label.c_str(), b.name.c_str(),
                    b.detail.c_str(), b.validation.mcc(), b.seconds);
     std::optional<double> otsu_ap;
-    if (labels_of(d.validation.front())) {
-      const OtsuPlane otsu = fit_otsu_plane(d.train);
+    if (labels_of(folds.front().validation.front())) {
       std::vector<cv::Mat> masks;
-      for (const Sample& v : d.validation) masks.push_back(otsu_plane_mask(otsu, v));
-      otsu_ap = ap50(masks, d.validation, instances::InstanceMethod::watershed);
+      std::vector<Sample> held;
+      for (const Dataset& f : folds) {
+        const OtsuPlane otsu = fit_otsu_plane(f.train);
+        for (const Sample& v : f.validation) masks.push_back(otsu_plane_mask(otsu, v)), held.push_back(v);
+      }
+      otsu_ap = ap50(masks, held, instances::InstanceMethod::watershed);
     }
     for (std::size_t c = 0; c < configs.size(); ++c) {
-      TaskResult tr{task, d.train.size(), d.validation.size(), base, {}, otsu_ap};
+      TaskResult tr{task, folds.front().train.size(), folds.front().validation.size(), base, {}, otsu_ap};
       s.search = configs[c].search;
       for (int r = 1; r <= runs; ++r) {
         s.seed = static_cast<std::uint64_t>(r);
-        const TrainResult run = run_training(d, s, kRunToBudget);
-        RunScore rs = score_run(d, run, size);
+        const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
+        const TrainResult run = run_training(fold, s, kRunToBudget);
+        RunScore rs = score_run(fold, run, size);
         rs.seed = s.seed;
         if (!genomes_dir.empty()) {
           std::string stem = task.label + (configs.size() > 1 ? "_" + configs[c].name : "");
@@ -532,7 +559,8 @@ int main(int argc, char** argv) {
   const std::vector<TaskResult>& main_results = results[main_index];
   if (inner)
     std::printf(
-        "Inner protocol: trained on the first half of each task's training images and scored on the second half; "
+        "Inner protocol: each task's training images in two halves; odd runs trained on the first and scored on "
+        "the second, even runs the other way round (baselines: fitted on each half, scored on the other, pooled); "
         "no validation image was used.\n\n");
   print_tables(main_results);
   print_instances(main_results);

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 4 hours on 2 cores; --only runs one part).
+# Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 7 hours on 2 cores; --only runs one part).
 # Every figure in RESULTS.md comes from bench_noise and bench_segmentation, run here with the settings below;
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|segmentation|ablation|inner[,...]
-#                               run these benchmarks again (ablation: each lever of the search alone, on the
-#                               validation images; inner: the same on halves of the training images, which
-#                               chose the default); the other table is kept from its last run (each
+#   --only noise|covering|segmentation|ablation|inner[,...]
+#                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
+#                               the same with training images that cover the test images' grey range;
+#                               ablation: each lever of the search alone, on the validation images; inner:
+#                               the same on halves of the training images, which chose the default); the other table is kept from its last run (each
 #                               section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
 #   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
@@ -34,22 +35,24 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|segmentation|ablation|inner|none) ;;
-    *) echo "results.sh: --only takes noise, segmentation, ablation or inner (or a list of them), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation or inner (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
 wanted() { [ -z "$only" ] || [[ ",$only," == *",$1,"* ]]; }
 
 # The settings of the published tables. Each bench's --help explains its options.
-noise_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1)
+noise_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1 --protocol thesis)
+covering_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1 --protocol covering)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 ablation_args=(--ablation --runs 3 --max-evals 30000 --islands 8 --size 320x240)
-inner_args=(--ablation --inner --runs 3 --max-evals 30000 --islands 8 --size 320x240)
+inner_args=(--ablation --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240)
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
-  noise_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1)
+  noise_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1 --protocol thesis)
+  covering_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1 --protocol covering)
   seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
   ablation_args=(--ablation --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
   inner_args=(--ablation --inner --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
@@ -58,6 +61,8 @@ if [ "$quick" = 1 ]; then
 fi
 # shellcheck disable=SC2206  # the extra arguments are meant to split on spaces
 noise_args+=($noise_extra)
+# shellcheck disable=SC2206
+covering_args+=($noise_extra)
 # shellcheck disable=SC2206
 seg_args+=($seg_extra)
 
@@ -82,6 +87,7 @@ run_bench() {  # name, then the command: its Markdown, JSON, genomes and how it 
   echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $made_at)" > "$out/$name.made"
 }
 if wanted noise; then run_bench noise build/bench/bench_noise "${noise_args[@]}"; fi
+if wanted covering; then run_bench covering build/bench/bench_noise "${covering_args[@]}"; fi
 if wanted segmentation; then run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"; fi
 if wanted ablation; then run_bench ablation build/bench/bench_segmentation "${ablation_args[@]}"; fi
 if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_args[@]}"; fi
@@ -108,6 +114,14 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   echo
   cat "$out/noise.md"
   echo
+  if [ -f "$out/covering.made" ]; then
+    echo "### The covering protocol: training images that cover the test images' grey range"
+    echo
+    cat "$out/covering.made"
+    echo
+    cat "$out/covering.md"
+    echo
+  fi
   echo "## Segmentation (thesis table 3.2, section 3.4.4)"
   echo
   cat "$out/segmentation.made"

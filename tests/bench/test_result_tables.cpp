@@ -97,6 +97,50 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
   CHECK(t["cgpip"]["validation_mcc"]["mean"].get<double>() == Approx(mean_of(runs, "validation_mcc")));
 }
 
+TEST_CASE("bench_segmentation --inner scores on the training images only, in two folds that alternate by run") {
+  const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets";
+  if (!fs::exists(data / "magnetic_tile")) {
+    WARN("skipped: " << (data / "magnetic_tile").string() << " is absent");
+    return;
+  }
+  test::TempDir dir("bench_inner");
+  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" + data.string() +
+                              "' --only \"magnetic_tile crack\" --inner --runs 2 --max-evals 150 --islands 1 " +
+                              "--size 96x72 --json '" + (dir.path() / "t.json").string() + "' --save-genomes '" +
+                              (dir.path() / "g").string() + "'";
+  REQUIRE(run(command, dir.path() / "log") == 0);
+  const nlohmann::json t = read_json(dir.path() / "t.json")["tasks"][0];
+
+  LoadOptions load;
+  load.resize = cv::Size(96, 72);
+  load.name_prefix = "crack_";
+  load.train_count = 10;
+  load.validation_count = 10;
+  const Dataset d = load_dataset(data / "magnetic_tile", load);
+  const auto half = static_cast<std::ptrdiff_t>((d.train.size() + 1) / 2);
+  const std::vector<Sample> first(d.train.begin(), d.train.begin() + half),
+      second(d.train.begin() + half, d.train.end());
+  // Fold 1 trains on the first half and scores on the second; fold 2 the other way round.
+  const std::vector<std::pair<const std::vector<Sample>*, const std::vector<Sample>*>> folds = {{&first, &second},
+                                                                                                {&second, &first}};
+  Confusion pooled;
+  for (const auto& [train, held] : folds) pooled += score_plane_threshold(fit_plane_threshold(*train), *held);
+  CHECK(t["baselines"][0]["validation_mcc"].get<double>() == Approx(pooled.mcc()));
+
+  const auto& runs = t["cgpip"]["runs"];
+  REQUIRE(runs.size() == 2);
+  for (const auto& r : runs) {
+    const int seed = r["seed"].get<int>();
+    const Detector saved =
+        load_detector(dir.path() / "g" / ("magnetic_tile_crack_seed" + std::to_string(seed) + ".json")).detector;
+    const std::vector<Sample>& held = *folds[static_cast<std::size_t>(seed - 1) % 2].second;
+    Evaluator ev(held, FitnessType::mcc, EvaluatorOptions{.cache = false});
+    CHECK(r["validation_mcc"].get<double>() ==
+          Approx(held_out_scores_of(ev.evaluate(decode(saved.genome)), FitnessType::mcc, saved.inverted).mcc())
+              .margin(1e-9));
+  }
+}
+
 TEST_CASE(
     "bench_noise gives the same tables one run at a time as two at once, with baselines in their expected order") {
   const fs::path data = fs::path(CGPIP_SHARED_DIR) / "datasets" / "noise";

@@ -115,8 +115,6 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/noise.md"
   echo
   if [ -f "$out/covering.made" ]; then
-    echo "### The covering protocol: training images that cover the test images' grey range"
-    echo
     cat "$out/covering.made"
     echo
     cat "$out/covering.md"

@@ -91,14 +91,21 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   // The front of a run with the time objective: only islands of this process report theirs.
   std::vector<codegen::FrontEntry> front;
   std::optional<std::size_t> best_in_front;
+  // A failure here must not lose the run's results either: it is reported, and the rest is written.
   if (settings.search.time_objective && r.islands) {
-    ParetoFront merged;
-    for (const IslandReport& run : r.islands->runs) merged.merge(run.front);
-    front = codegen::front_entries(merged, dataset, r.fitness);
-    for (std::size_t i = 0; i < front.size(); ++i)
-      if (front[i].detector.genome == b.best) best_in_front = i;
-    codegen::save_front(dir / "front.json", front);
-    write_text(dir / "front.svg", codegen::front_svg(front, best_in_front));
+    try {
+      ParetoFront merged;
+      for (const IslandReport& run : r.islands->runs) merged.merge(run.front);
+      front = codegen::front_entries(merged, dataset, r.fitness);
+      for (std::size_t i = 0; i < front.size(); ++i)
+        if (front[i].detector.genome == b.best) best_in_front = i;
+      codegen::save_front(dir / "front.json", front);
+      write_text(dir / "front.svg", codegen::front_svg(front, best_in_front));
+    } catch (const std::exception& e) {
+      std::cerr << "cgpip: warning: the quality-against-time front was not written: " << e.what() << "\n";
+      front.clear();
+      best_in_front.reset();
+    }
   }
 
   // Every trained detector leaves with its code, graph and report. A failure here must not lose the run's

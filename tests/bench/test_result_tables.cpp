@@ -36,6 +36,25 @@ nlohmann::json read_json(const fs::path& file) {
   return nlohmann::json::parse(in);
 }
 
+// bench_segmentation on magnetic_tile crack at a tiny budget, writing t.json and g/ into dir; extra options added.
+int run_crack(const fs::path& data, const fs::path& dir, const std::string& extra) {
+  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" + data.string() +
+                              "' --only \"magnetic_tile crack\" " + extra + " --runs 2 --max-evals 150 --islands 1 " +
+                              "--size 96x72 --json '" + (dir / "t.json").string() + "' --save-genomes '" +
+                              (dir / "g").string() + "'";
+  return run(command, dir / "log");
+}
+
+// The task as bench_segmentation loads it.
+Dataset crack_task(const fs::path& data) {
+  LoadOptions load;
+  load.resize = cv::Size(96, 72);
+  load.name_prefix = "crack_";
+  load.train_count = 10;
+  load.validation_count = 10;
+  return load_dataset(data / "magnetic_tile", load);
+}
+
 double mean_of(const nlohmann::json& runs, const char* field) {
   double sum = 0;
   for (const auto& r : runs) sum += r[field].get<double>();
@@ -51,21 +70,12 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
     return;
   }
   test::TempDir dir("bench_seg");
-  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" + data.string() +
-                              "' --only \"magnetic_tile crack\" --runs 2 --max-evals 150 --islands 1 " +
-                              "--size 96x72 --json '" + (dir.path() / "t.json").string() + "' --save-genomes '" +
-                              (dir.path() / "g").string() + "'";
-  REQUIRE(run(command, dir.path() / "log") == 0);
+  REQUIRE(run_crack(data, dir.path(), "") == 0);
   const nlohmann::json j = read_json(dir.path() / "t.json");
   REQUIRE(j["tasks"].size() == 1);
   const nlohmann::json& t = j["tasks"][0];
 
-  LoadOptions load;
-  load.resize = cv::Size(96, 72);
-  load.name_prefix = "crack_";
-  load.train_count = 10;
-  load.validation_count = 10;
-  const Dataset d = load_dataset(data / "magnetic_tile", load);
+  const Dataset d = crack_task(data);
   CHECK(t["train_images"] == d.train.size());
   CHECK(t["validation_images"] == d.validation.size());
 
@@ -104,19 +114,10 @@ TEST_CASE("bench_segmentation --inner scores on the training images only, in two
     return;
   }
   test::TempDir dir("bench_inner");
-  const std::string command = std::string(CGPIP_BINARY_DIR) + "/bench/bench_segmentation --datasets '" + data.string() +
-                              "' --only \"magnetic_tile crack\" --inner --runs 2 --max-evals 150 --islands 1 " +
-                              "--size 96x72 --json '" + (dir.path() / "t.json").string() + "' --save-genomes '" +
-                              (dir.path() / "g").string() + "'";
-  REQUIRE(run(command, dir.path() / "log") == 0);
+  REQUIRE(run_crack(data, dir.path(), "--inner") == 0);
   const nlohmann::json t = read_json(dir.path() / "t.json")["tasks"][0];
 
-  LoadOptions load;
-  load.resize = cv::Size(96, 72);
-  load.name_prefix = "crack_";
-  load.train_count = 10;
-  load.validation_count = 10;
-  const Dataset d = load_dataset(data / "magnetic_tile", load);
+  const Dataset d = crack_task(data);
   const auto half = static_cast<std::ptrdiff_t>((d.train.size() + 1) / 2);
   const std::vector<Sample> first(d.train.begin(), d.train.begin() + half),
       second(d.train.begin() + half, d.train.end());

@@ -86,29 +86,33 @@ std::vector<const MeasuredCost*> costs_by_function() {
   return table;
 }
 
+// The table's entry for each function of function_set(), by index; null where the table lacks it.
+const MeasuredCost* measured(int function) {
+  static const std::vector<const MeasuredCost*> table = costs_by_function();
+  return table.at(static_cast<std::size_t>(function));
+}
+
+double mean_typical_us() {
+  double sum = 0;
+  for (const MeasuredCost& c : kMeasured) sum += c.typical_us;
+  return sum / static_cast<double>(std::size(kMeasured));
+}
+
 }  // namespace
 
 double estimated_call_us(int function, const NodeParams& p) {
-  static const std::vector<const MeasuredCost*> table = costs_by_function();
   const FunctionInfo& f = function_info(function);
   if (!f.impl) return 0;
-  const MeasuredCost* m = table.at(static_cast<std::size_t>(function));
+  const MeasuredCost* m = measured(function);
   // A function added after the table was measured costs the mean of the others until it is measured.
-  if (!m) {
-    double sum = 0;
-    for (const MeasuredCost& c : kMeasured) sum += c.typical_us;
-    return sum / static_cast<double>(std::size(kMeasured));
-  }
+  static const double fallback_us = mean_typical_us();
+  if (!m) return fallback_us;
   if (!(f.genes & (kGeneP1 | kGeneP2))) return m->typical_us;
   const double kernel = std::max(std::abs(p.p1), std::abs(p.p2));
   const double t = std::clamp((kernel - kTypicalKernel) / (kLargestKernel - kTypicalKernel), 0.0, 1.0);
   return m->typical_us + t * std::max(0.0, m->largest_us - m->typical_us);
 }
 
-bool has_measured_cost(int function) {
-  const FunctionInfo& f = function_info(function);
-  return std::any_of(std::begin(kMeasured), std::end(kMeasured),
-                     [&](const MeasuredCost& m) { return m.name == f.name; });
-}
+bool has_measured_cost(int function) { return measured(function) != nullptr; }
 
 }  // namespace cgpip

@@ -148,15 +148,7 @@ void save_front(const std::filesystem::path& file, std::span<const FrontEntry> e
 }
 
 std::vector<FrontEntry> load_front(const std::filesystem::path& file) {
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(file, ec);
-  if (ec) throw GenomeFormatError(file.string() + ": cannot read: " + ec.message());
-  if (bytes > kMaxFrontFileBytes)
-    throw GenomeFormatError(file.string() + ": " + std::to_string(bytes) + " bytes, larger than a front can be (" +
-                            std::to_string(kMaxFrontFileBytes) + ")");
-  std::ifstream in(file, std::ios::binary);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw GenomeFormatError(file.string() + ": not JSON");
+  const nlohmann::json j = read_json_file(file, kMaxFrontFileBytes, "a front file");
   try {
     return front_from_json(j);
   } catch (const GenomeFormatError& e) {

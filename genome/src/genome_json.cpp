@@ -249,21 +249,6 @@ void write_json(const std::filesystem::path& file, const json& j) {
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-json read_json(const std::filesystem::path& file) {
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (!ec && size > kMaxGenomeFileBytes)
-    throw GenomeFormatError(file.string() + ": " + std::to_string(size) + " bytes, more than a genome file may hold (" +
-                            std::to_string(kMaxGenomeFileBytes) + ")");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw GenomeFormatError(file.string() + ": cannot open the file");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw GenomeFormatError(file.string() + ": not valid JSON (" + e.what() + ")");
-  }
-}
-
 template <class F>
 auto with_file_name(const std::filesystem::path& file, F&& read) {
   try {
@@ -284,19 +269,40 @@ void save_detector(const std::filesystem::path& file, const Detector& detector, 
 }
 
 Genome load_genome(const std::filesystem::path& file) {
-  const json j = read_json(file);
+  const json j = read_json_file(file, kMaxGenomeFileBytes, "a genome file");
   return with_file_name(file, [&] { return genome_from_json(j); });
 }
 
 DetectorFile load_detector(const std::filesystem::path& file) {
-  const json j = read_json(file);
+  const json j = read_json_file(file, kMaxGenomeFileBytes, "a genome file");
   return with_file_name(file, [&] { return detector_from_json(j); });
 }
 
 json load_genome_meta(const std::filesystem::path& file) {
-  const json j = read_json(file);
+  const json j = read_json_file(file, kMaxGenomeFileBytes, "a genome file");
   const auto it = j.find("meta");
   return it != j.end() && it->is_object() ? *it : json::object();
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& file, std::uintmax_t max_bytes, const std::string& what) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > max_bytes)
+    throw GenomeFormatError(file.string() + ": " + std::to_string(size) + " bytes, more than " + what + " may hold (" +
+                            std::to_string(max_bytes) + ")");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw GenomeFormatError(file.string() + ": cannot open the file");
+  // The parser keeps its own stack, but a document nested deeper than any cgpip file is refused while it is read.
+  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t, json&) {
+    if (depth >= kMaxJsonDepth)  // depth counts from 0
+      throw GenomeFormatError(file.string() + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    return true;
+  };
+  try {
+    return json::parse(in, bounded);
+  } catch (const json::parse_error& e) {
+    throw GenomeFormatError(file.string() + ": not valid JSON (" + e.what() + ")");
+  }
 }
 
 }  // namespace cgpip

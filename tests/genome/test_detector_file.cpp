@@ -232,3 +232,26 @@ TEST_CASE("a genome file larger than any genome is refused unread") {
   CHECK_THROWS_WITH(load_detector(file.path),
                     Catch::Contains(file.path.filename().string()) && Catch::Contains("bytes"));
 }
+
+TEST_CASE("a shared file nested deeper than any cgpip file is refused as it is read, naming the cause") {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("cgpip_deep_" + std::to_string(::getpid()) + ".json");
+  for (const int depth : {kMaxJsonDepth, kMaxJsonDepth + 1, 100000}) {
+    {
+      std::ofstream out(file, std::ios::binary | std::ios::trunc);
+      out << "{\"a\":" << std::string(static_cast<std::size_t>(depth - 1), '[')
+          << std::string(static_cast<std::size_t>(depth - 1), ']') << "}";
+    }
+    try {
+      load_detector(file);
+      FAIL("accepted");
+    } catch (const GenomeFormatError& e) {
+      // Within the bound the document is read, and refused for what it lacks instead.
+      if (depth <= kMaxJsonDepth)
+        CHECK_THAT(e.what(), !Catch::Contains("nested deeper"));
+      else
+        CHECK_THAT(e.what(), Catch::Contains("nested deeper than 32 levels"));
+    }
+  }
+  std::filesystem::remove(file);
+}

@@ -41,6 +41,9 @@ inline constexpr int kDetectorFormatVersion = 2;  // a genome with its detector 
 // Larger files are refused unread: a genome of kMaxGraphLength nodes takes about 15 MB.
 inline constexpr std::uintmax_t kMaxGenomeFileBytes = 64u << 20;
 
+// No cgpip file nests deeper than a few levels; a document that does is refused as it is read.
+inline constexpr int kMaxJsonDepth = 32;
+
 // Thrown for a corrupt or out-of-range genome; the message names the field, e.g.
 // "genome: nodes[4].function: unknown function 'blur9'".
 class GenomeFormatError : public std::runtime_error {
@@ -74,6 +77,9 @@ void save_genome(const std::filesystem::path& file, const Genome& genome,
                  const nlohmann::json& meta = nlohmann::json::object());
 // The genome of a version 1 or 2 file; the message of a GenomeFormatError thrown here starts with the file name.
 Genome load_genome(const std::filesystem::path& file);
+// The JSON of a file that people share: refused unread when larger than max_bytes ("... more than <what> may
+// hold"), and when nested deeper than kMaxJsonDepth or not JSON; each message starts with the file name.
+nlohmann::json read_json_file(const std::filesystem::path& file, std::uintmax_t max_bytes, const std::string& what);
 // The "meta" object of a genome file, or an empty object.
 nlohmann::json load_genome_meta(const std::filesystem::path& file);
 

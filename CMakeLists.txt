@@ -27,6 +27,7 @@ find_package(SQLite3 REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 
 # The layers, in dependency order: each folder only links the ones above it.
+add_subdirectory(json_input)
 add_subdirectory(functions)
 add_subdirectory(genome)
 add_subdirectory(datasets)

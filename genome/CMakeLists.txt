@@ -2,4 +2,4 @@
 add_library(cgpip_genome src/genome.cpp src/mutation.cpp src/phenotype.cpp src/genome_json.cpp src/interpreter.cpp
                          src/detector.cpp src/endpoint.cpp src/program_cost.cpp)
 target_include_directories(cgpip_genome PUBLIC include)
-target_link_libraries(cgpip_genome PUBLIC cgpip_functions nlohmann_json::nlohmann_json)
+target_link_libraries(cgpip_genome PUBLIC cgpip_functions cgpip_json_input)

@@ -4,4 +4,4 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(cgpip_localise src/mlp.cpp src/localiser.cpp src/samples.cpp src/head_model.cpp)
 target_include_directories(cgpip_localise PUBLIC include)
-target_link_libraries(cgpip_localise PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+target_link_libraries(cgpip_localise PUBLIC Eigen3::Eigen cgpip_json_input PRIVATE Threads::Threads)

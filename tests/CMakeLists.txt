@@ -23,6 +23,7 @@ function(cgpip_test_suite part)
   catch_discover_tests(test_${part} TEST_PREFIX "${part}: " PROPERTIES TIMEOUT 600)
 endfunction()
 
+cgpip_test_suite(json_input cgpip_json_input)
 cgpip_test_suite(functions cgpip_functions)
 cgpip_test_suite(genome cgpip_genome)
 cgpip_test_suite(datasets cgpip_datasets)

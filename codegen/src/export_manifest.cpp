@@ -31,17 +31,6 @@ json optional_text(const std::optional<std::string>& s) { return s ? json(*s) : 
   throw ExportManifestError("export manifest: " + field + ": " + why);
 }
 
-// A value for a message, bounded (see the header).
-std::string shown(const json& v) {
-  if (v.is_object()) return "an object";
-  if (v.is_array()) return "an array";
-  if (v.is_string()) {
-    const std::string& s = v.get_ref<const std::string&>();
-    return s.size() <= 40 ? json(s).dump() : json(s.substr(0, 40)).dump() + "...";
-  }
-  return v.dump();
-}
-
 std::string bounded(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 40) + "..."; }
 
 void only_keys(const json& object, std::initializer_list<const char*> keys, const std::string& field) {
@@ -248,9 +237,9 @@ ExportManifest load_manifest(const fs::path& dir) {
   if (!in) throw ExportManifestError(file.string() + ": cannot open it");
   json j;
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw ExportManifestError(file.string() + ": not valid JSON (" + e.what() + ")");
+    j = parse_bounded_json(in);
+  } catch (const JsonInputError& e) {
+    throw ExportManifestError(file.string() + ": " + e.what());
   }
   try {
     return manifest_from_json(j);

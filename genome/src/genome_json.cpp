@@ -70,18 +70,6 @@ namespace {
   throw GenomeFormatError("genome: " + field + ": " + why);
 }
 
-// A value for an error message, bounded: files are shared between people, and dump() of a deep or huge value
-// would recurse and fill the message.
-std::string shown(const json& v) {
-  if (v.is_object()) return "an object";
-  if (v.is_array()) return "an array of " + std::to_string(v.size());
-  if (v.is_string()) {
-    const std::string& s = v.get_ref<const std::string&>();
-    return s.size() <= 40 ? json(s).dump() : json(s.substr(0, 40)).dump() + "...";
-  }
-  return v.dump();  // a number, boolean or null: short, and no recursion
-}
-
 std::string bounded(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 40) + "..."; }
 
 std::string path_of(const std::string& field, const std::string& key) {
@@ -292,16 +280,10 @@ nlohmann::json read_json_file(const std::filesystem::path& file, std::uintmax_t 
                             std::to_string(max_bytes) + ")");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw GenomeFormatError(file.string() + ": cannot open the file");
-  // The parser keeps its own stack, but a document nested deeper than any cgpip file is refused while it is read.
-  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t, json&) {
-    if (depth >= kMaxJsonDepth)  // depth counts from 0
-      throw GenomeFormatError(file.string() + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    return true;
-  };
   try {
-    return json::parse(in, bounded);
-  } catch (const json::parse_error& e) {
-    throw GenomeFormatError(file.string() + ": not valid JSON (" + e.what() + ")");
+    return parse_bounded_json(in);
+  } catch (const JsonInputError& e) {
+    throw GenomeFormatError(file.string() + ": " + e.what());
   }
 }
 

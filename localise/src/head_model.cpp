@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cgpip/json_input/bounded_json.hpp"
+
 namespace cgpip::localise {
 
 namespace {
@@ -45,10 +47,10 @@ double number_field(const nlohmann::json& group, const std::string& group_name, 
   const std::string where = source + ": " + group_name + "." + key;
   if (!group.contains(key)) throw CalibrationError(where + ": missing");
   const auto& v = group.at(key);
-  if (!v.is_number()) throw CalibrationError(where + ": must be a number, not " + v.dump());
+  if (!v.is_number()) throw CalibrationError(where + ": must be a number, not " + shown(v));
   const double x = v.get<double>();
   if (!std::isfinite(x)) throw CalibrationError(where + ": must be finite");
-  if (positive && !(x > 0)) throw CalibrationError(where + ": must be positive, not " + v.dump());
+  if (positive && !(x > 0)) throw CalibrationError(where + ": must be positive, not " + shown(v));
   return x;
 }
 
@@ -78,8 +80,8 @@ std::string calibration_to_json(const Calibration& c) {
 Calibration calibration_from_json(const std::string& text, const std::string& source) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    j = parse_bounded_json(text);
+  } catch (const JsonInputError& e) {
     throw CalibrationError(source + ": not JSON: " + e.what());
   }
   if (!j.is_object()) throw CalibrationError(source + ": must be a JSON object");

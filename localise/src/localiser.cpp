@@ -11,6 +11,8 @@
 #include <tuple>
 #include <utility>
 
+#include "cgpip/json_input/bounded_json.hpp"
+
 namespace cgpip::localise {
 
 namespace {
@@ -302,7 +304,7 @@ Localiser Localiser::from_json(const nlohmann::json& j) {
   if (!j.is_object() || j.value("format", "") != format_name)
     throw std::runtime_error(std::string("localiser model: not a '") + format_name + "' file");
   if (j.value("version", 0) != format_version)
-    throw std::runtime_error("localiser model: version " + need(j, "version", "the model").dump() +
+    throw std::runtime_error("localiser model: version " + shown(need(j, "version", "the model")) +
                              " is not supported (this build reads version " + std::to_string(format_version) + ")");
   const auto& size = need(j, "image_size", "the model");
   if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
@@ -351,8 +353,8 @@ Localiser Localiser::load(const std::filesystem::path& file) {
   if (!in) throw std::runtime_error(file.string() + ": cannot open the model");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+    j = parse_bounded_json(in);
+  } catch (const JsonInputError& e) {
     throw std::runtime_error(file.string() + ": not JSON: " + e.what());
   }
   try {

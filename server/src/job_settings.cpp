@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cgpip/json_input/bounded_json.hpp"
+
 namespace cgpip {
 
 nlohmann::json to_json(const JobSettings& s) {
@@ -29,7 +31,7 @@ template <typename T>
 T integer_field(const nlohmann::json& j, const char* field, T fallback, T low, T high) {
   if (!j.contains(field)) return fallback;
   const auto& v = j.at(field);
-  if (!v.is_number_integer()) bad(field, "expected an integer, got " + v.dump());
+  if (!v.is_number_integer()) bad(field, "expected an integer, got " + shown(v));
   if (v.is_number_unsigned()) {
     const auto u = v.get<std::uint64_t>();
     if (u > static_cast<std::uint64_t>(high)) bad(field, std::to_string(u) + " is above " + std::to_string(high));
@@ -45,10 +47,10 @@ T integer_field(const nlohmann::json& j, const char* field, T fallback, T low, T
 double real_field(const nlohmann::json& j, const char* field, double fallback, double low, double high) {
   if (!j.contains(field)) return fallback;
   const auto& v = j.at(field);
-  if (!v.is_number()) bad(field, "expected a number, got " + v.dump());
+  if (!v.is_number()) bad(field, "expected a number, got " + shown(v));
   const double d = v.get<double>();
   if (!std::isfinite(d) || d < low || d > high)
-    bad(field, v.dump() + " is outside " + std::to_string(low) + ".." + std::to_string(high));
+    bad(field, shown(v) + " is outside " + std::to_string(low) + ".." + std::to_string(high));
   return d;
 }
 
@@ -60,7 +62,7 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
   if (j.contains("fitness")) {
     const auto& f = j.at("fitness");
     const auto type = f.is_string() ? parse_fitness_type(f.get<std::string>()) : std::nullopt;
-    if (!type) bad("fitness", "expected \"mcc\" or \"mae\", got " + f.dump());
+    if (!type) bad("fitness", "expected \"mcc\" or \"mae\", got " + shown(f));
     s.fitness = *type;
   }
   s.graph_length = integer_field<int>(j, "graph_length", s.graph_length, 1, 10000);

@@ -195,7 +195,11 @@ JobRecord record_of(const Statement& q, const std::filesystem::path& file) {
   } catch (const JobStateError& e) {
     throw StoreError(file.string() + ": job " + std::to_string(r.id) + ": " + e.what());
   }
-  r.settings = nlohmann::json::parse(q.text(3), nullptr, false);
+  try {
+    r.settings = parse_bounded_json(q.text(3));
+  } catch (const JsonInputError&) {
+    r.settings = nlohmann::json(nlohmann::json::value_t::discarded);  // the job is then failed as it resumes
+  }
   r.shards = static_cast<std::size_t>(q.integer(4));
   return r;
 }
@@ -331,7 +335,7 @@ namespace {
 StoredBest best_of(const Statement& q, const std::filesystem::path& file) {
   StoredBest b;
   try {
-    b.genome = genome_from_json(nlohmann::json::parse(q.text(0)));
+    b.genome = genome_from_json(parse_bounded_json(q.text(0)));
   } catch (const std::exception& e) {
     throw StoreError(file.string() + ": a stored genome is corrupt: " + e.what());
   }

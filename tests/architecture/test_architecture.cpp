@@ -26,8 +26,9 @@ const fs::path kRoot = CGPIP_SOURCE_DIR;
 // Each library part and the parts it may include directly. Dependencies point one way: this table is in
 // dependency order, and a part names only parts above it.
 const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
+    {"json_input", {}},
     {"functions", {}},
-    {"genome", {"functions"}},
+    {"genome", {"functions", "json_input"}},
     {"datasets", {}},
     {"process", {}},
     {"island", {"functions", "genome", "datasets"}},
@@ -38,7 +39,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"codegen", {"island"}},
     {"training", {"server", "codegen"}},
     {"yarp", {}},
-    {"localise", {}},
+    {"localise", {"json_input"}},
     {"deploy", {"codegen"}},
     {"robot_bridge", {"yarp", "localise", "deploy"}},
     {"fake_robot", {"yarp", "localise", "datasets"}},

@@ -283,6 +283,11 @@ TEST_CASE("malformed cluster messages are refused with the field named") {
     CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings") && Catch::Contains("graph_length"));
     bad.settings = text.text("{\"graph_length\": ");
     CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings: not valid JSON"));
+    // Deep nesting in a value that the settings reader would show in its error: refused while parsing, where
+    // before it parsed and then overflowed the stack in that error's dump().
+    const std::size_t levels = (kMaxJsonBytes - 64) / 2;
+    bad.settings = text.text("{\"fitness\": " + std::string(levels, '[') + std::string(levels, ']') + "}");
+    CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings: nested deeper than"));
     bad.settings = text.text(std::string(kMaxJsonBytes + 1, ' '));
     CHECK_THROWS_WITH(from_message(bad), Catch::Contains("settings: longer than"));
     bad = m;

@@ -57,6 +57,12 @@ TEST_CASE("malformed and forged messages are refused with the cause named") {
   CHECK_THROWS_WITH(from_message(bad), Catch::Contains("not valid JSON"));
 
   bad = m;
+  const std::size_t levels = (kMaxGenomeBytes - 64) / 2;
+  std::string deep = "{\"format\": " + std::string(levels, '[') + std::string(levels, ']') + "}";
+  bad.genome = deep.data();
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("genome: nested deeper than"));
+
+  bad = m;
   std::string huge(kMaxGenomeBytes + 10, ' ');
   bad.genome = huge.data();
   CHECK_THROWS_WITH(from_message(bad), Catch::Contains("longer than"));

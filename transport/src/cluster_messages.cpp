@@ -35,9 +35,9 @@ std::string name_of(const char* text, const std::string& field) {
 nlohmann::json json_of(const char* text, std::size_t limit, const std::string& field) {
   const std::string s = bounded(text, limit, field.c_str());
   try {
-    return nlohmann::json::parse(s);
-  } catch (const nlohmann::json::exception& e) {
-    fail(field, std::string("not valid JSON (") + e.what() + ")");
+    return parse_bounded_json(s);
+  } catch (const JsonInputError& e) {
+    fail(field, e.what());
   }
 }
 
@@ -95,7 +95,7 @@ std::uint32_t be32(const unsigned char* p) {
 }
 
 // The size from the PNG header, before anything is decoded.
-void check_png_header(const std::vector<unsigned char>& png, const std::string& field) {
+std::uint64_t png_header_pixels(const std::vector<unsigned char>& png, const std::string& field) {
   static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (png.size() < 33 || std::memcmp(png.data(), signature, 8) != 0 || std::memcmp(png.data() + 12, "IHDR", 4) != 0)
     fail(field, "not a PNG file");
@@ -103,10 +103,11 @@ void check_png_header(const std::vector<unsigned char>& png, const std::string& 
   if (width == 0 || height == 0 || width * height > kMaxImagePixels)
     fail(field, std::to_string(width) + "x" + std::to_string(height) + " pixels is empty or more than " +
                     std::to_string(kMaxImagePixels));
+  return width * height;
 }
 
 cv::Mat decoded(const std::vector<unsigned char>& png, const std::string& field) {
-  check_png_header(png, field);
+  png_header_pixels(png, field);
   cv::Mat m = cv::imdecode(png, cv::IMREAD_UNCHANGED);
   if (m.empty()) fail(field, "not a decodable PNG image");
   return m;
@@ -400,7 +401,21 @@ Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::strin
   return s;
 }
 
+std::uint64_t shard_pixels(const EncodedShard& shard, const std::string& field) {
+  return png_header_pixels(shard.image_png, field + ".image");
+}
+
+void check_job_pixels(const std::vector<EncodedShard>& shards, const std::string& field) {
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < shards.size(); ++i)
+    total += shard_pixels(shards[i], field + "[" + std::to_string(i) + "]");
+  if (total > kMaxJobPixels)
+    fail(field,
+         std::to_string(total) + " pixels in all, more than a job may hold (" + std::to_string(kMaxJobPixels) + ")");
+}
+
 Dataset decode_dataset(const std::vector<EncodedShard>& shards, TargetKind kind, const std::string& name) {
+  check_job_pixels(shards, "shards");
   Dataset d;
   d.name = name;
   d.kind = kind;

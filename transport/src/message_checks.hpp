@@ -40,9 +40,9 @@ inline std::string id_of(const char* text, const char* field) {
 inline Genome genome_of(const char* text) {
   const std::string json = bounded(text, kMaxGenomeBytes, "genome");
   try {
-    return genome_from_json(nlohmann::json::parse(json));
-  } catch (const nlohmann::json::exception& e) {
-    throw MessageError(std::string("genome: not valid JSON (") + e.what() + ")");
+    return genome_from_json(parse_bounded_json(json));
+  } catch (const JsonInputError& e) {
+    throw MessageError(std::string("genome: ") + e.what());
   } catch (const GenomeFormatError& e) {
     throw MessageError(e.what());
   }

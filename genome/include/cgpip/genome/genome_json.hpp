@@ -33,6 +33,7 @@
 
 #include "cgpip/genome/detector.hpp"
 #include "cgpip/genome/genome.hpp"
+#include "cgpip/json_input/bounded_json.hpp"
 
 namespace cgpip {
 
@@ -40,9 +41,6 @@ inline constexpr int kGenomeFormatVersion = 1;    // a genome alone
 inline constexpr int kDetectorFormatVersion = 2;  // a genome with its detector fields
 // Larger files are refused unread: a genome of kMaxGraphLength nodes takes about 15 MB.
 inline constexpr std::uintmax_t kMaxGenomeFileBytes = 64u << 20;
-
-// No cgpip file nests deeper than a few levels; a document that does is refused as it is read.
-inline constexpr int kMaxJsonDepth = 32;
 
 // Thrown for a corrupt or out-of-range genome; the message names the field, e.g.
 // "genome: nodes[4].function: unknown function 'blur9'".

@@ -39,6 +39,10 @@ inline constexpr std::size_t kMaxShards = 1000;                            // pe
 inline constexpr std::size_t kMaxShardBytes = std::size_t{512} << 20;      // all images of one message
 // Checked in the PNG header before decoding, so a small file cannot unpack into gigabytes.
 inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 25;
+// All images of one job together, also checked in the headers before decoding: each image is capped, but a
+// thousand of them would still unpack into tens of GiB on the server and on every island. 2^26 pixels is
+// some 200 camera frames of 640x480, about 1 GiB once decoded into planes.
+inline constexpr std::uint64_t kMaxJobPixels = std::uint64_t{1} << 26;
 
 // Text and sequences a message to be written points into; keep it until dds_write returns. Image bytes
 // are not copied: they point into the EncodedShards given to to_message, which must live as long.
@@ -125,6 +129,11 @@ std::vector<EncodedShard> encode_dataset(const Dataset& dataset, bool with_valid
 // shard in errors, e.g. "shards[3]".
 Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::string& field);
 // At least one training shard.
+// The pixels of a shard's image, from its PNG header; a MessageError naming `field` when it is not a PNG or
+// larger than kMaxImagePixels.
+std::uint64_t shard_pixels(const EncodedShard& shard, const std::string& field);
+// Throws when `shards` hold more than kMaxJobPixels, before any is decoded.
+void check_job_pixels(const std::vector<EncodedShard>& shards, const std::string& field);
 Dataset decode_dataset(const std::vector<EncodedShard>& shards, TargetKind kind, const std::string& name);
 
 // submit: the request without client and seq, and what the server reads from it.

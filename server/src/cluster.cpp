@@ -71,22 +71,39 @@ Cluster::Cluster(JobStore& store, ClusterOptions options) : store_(store), optio
   std::lock_guard lock(mutex_);
   for (const JobRecord& r : store_.jobs()) {
     if (has_ended(r.state)) continue;
-    JobSettings settings;
     try {
-      settings = job_settings_from_json(r.settings);
-    } catch (const SettingsError& e) {
-      store_.set_state(r.id, JobState::failed);
-      log("job " + std::to_string(r.id) + " cannot resume: " + e.what());
-      continue;
+      resume_locked(r);
+    } catch (const std::exception& e) {
+      // One job whose rows no longer load (a corrupt shard, a genome of another format, settings this build
+      // refuses) must not keep the server and every other job down: it fails, saying why, and its rows stay.
+      fail_unloadable_locked(r.id, e.what());
     }
-    const JobProgress progress = store_.progress(r.id);
-    const std::optional<StoredBest> best = store_.best(r.id);
-    start_job_locked(r.id, r.name, settings, store_.load_dataset(r.id), best, progress);
-    std::ostringstream line;
-    line << "job " << r.id << " (" << r.name << ") resumed after " << progress.evaluations << " evaluations";
-    if (best) line << " from its stored best, fitness " << best->fitness;
-    log(line.str());
   }
+}
+
+void Cluster::resume_locked(const JobRecord& r) {
+  const JobSettings settings = job_settings_from_json(r.settings);
+  const JobProgress progress = store_.progress(r.id);
+  const std::optional<StoredBest> best = store_.best(r.id);
+  start_job_locked(r.id, r.name, settings, store_.load_dataset(r.id), best, progress);
+  std::ostringstream line;
+  line << "job " << r.id << " (" << r.name << ") resumed after " << progress.evaluations << " evaluations";
+  if (best) line << " from its stored best, fitness " << best->fitness;
+  log(line.str());
+}
+
+void Cluster::fail_unloadable_locked(std::int64_t id, const std::string& why) {
+  jobs_.erase(id);
+  const std::string reason = "cannot resume: " + why;
+  try {
+    JobProgress progress = store_.progress(id);
+    progress.stop_reason = reason;
+    store_.save_progress(id, progress, {});
+  } catch (const std::exception&) {
+    // The progress row is what failed to load; the state and the log still say so.
+  }
+  store_.set_state(id, JobState::failed);
+  log("job " + std::to_string(id) + " " + reason);
 }
 
 Cluster::~Cluster() = default;
@@ -139,6 +156,8 @@ std::int64_t Cluster::submit(const std::string& name, const JobSettings& setting
   if (seed_from) {
     seed = store_.best(*seed_from);
     if (!seed) throw ClusterError("job " + std::to_string(*seed_from) + " has no best individual to start from");
+    if (const std::string why = validate(seed->genome); !why.empty())
+      throw ClusterError("job " + std::to_string(*seed_from) + "'s best cannot be used: " + why);
     if (seed->genome.input_count != static_cast<int>(dataset.train.front().planes.size()))
       throw ClusterError("job " + std::to_string(*seed_from) + "'s best reads " +
                          std::to_string(seed->genome.input_count) + " planes, these images have " +

@@ -1,7 +1,9 @@
 #include "cgpip/server/job_coordinator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 
 #include "cgpip/genome/phenotype.hpp"
 
@@ -24,13 +26,22 @@ JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const
       type_(type),
       stop_(stop),
       start_(std::chrono::steady_clock::now()),
-      verifier_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}) {
+      verifier_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}),
+      claims_(start_) {
   if (!validation_.empty()) validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});
   if (!selection_.empty()) selector_.emplace(selection_, type, EvaluatorOptions{true, kVerifierCacheBytes});
 }
 
 double JobCoordinator::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+std::string JobCoordinator::unfit(const Genome& genome) const {
+  std::string why = validate(genome);
+  if (why.empty() && genome.input_count != verifier_.plane_count())
+    why = "it reads " + std::to_string(genome.input_count) + " input planes, the job's images have " +
+          std::to_string(verifier_.plane_count());
+  return why;
 }
 
 Scores JobCoordinator::score_training(const Genome& genome, bool* inverted) {
@@ -77,10 +88,20 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
   SyncRecord record;
   {
     std::lock_guard lock(mutex_);
-    state_.evaluations += request.new_evaluations;
+    const std::uint64_t counted =
+        claims_.admit(request.island, request.new_evaluations, std::chrono::steady_clock::now());
+    if (counted < request.new_evaluations) {
+      ++state_.rejected_claims;
+      state_.clipped_claims = claims_.clipped();
+      std::cerr << "cgpip: " << request.island << " claimed " << request.new_evaluations
+                << " evaluations since its last sync, more than it can have run; counted " << counted << "\n";
+    }
+    // Saturating: the budget check compares against this counter, which must never wrap.
+    state_.evaluations += std::min(counted, UINT64_MAX - state_.evaluations);
     ++state_.syncs;
     const bool better_claim = !state_.has_best || request.fitness < state_.training.fitness;
-    if (better_claim && validate(request.best).empty()) {
+    const std::string why_unfit = better_claim ? unfit(request.best) : std::string();
+    if (better_claim && why_unfit.empty()) {
       const Phenotype program = decode(request.best);
       const Evaluation truth = verifier_.evaluate(program);
       if (truth.fitness > request.fitness + kClaimTolerance) {
@@ -95,7 +116,7 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
       }
     } else if (better_claim) {
       ++state_.rejected_claims;
-      std::cerr << "cgpip: rejected a malformed genome from " << request.island << "\n";
+      std::cerr << "cgpip: rejected a genome from " << request.island << ": " << why_unfit << "\n";
     }
     if (state_.has_best && state_.training.fitness < request.fitness) {
       reply.better = state_.best;
@@ -127,7 +148,8 @@ void JobCoordinator::resume(const std::optional<Genome>& best, std::uint64_t eva
            std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
   state_.evaluations = evaluations;
   state_.rejected_claims = rejected_claims;
-  if (!best || !validate(*best).empty()) return;
+  if (!best) return;
+  if (const std::string why = unfit(*best); !why.empty()) throw std::invalid_argument("the stored best: " + why);
   const Phenotype program = decode(*best);
   const Evaluation truth = verifier_.evaluate(program);
   state_.evaluations_at_best = evaluations;

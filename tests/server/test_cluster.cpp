@@ -1,9 +1,13 @@
 #include <catch2/catch.hpp>
 
 #include <set>
+#include <string>
 #include <thread>
 
+#include <sqlite3.h>
+
 #include "cgpip/genome/genome.hpp"
+#include "cgpip/genome/genome_json.hpp"
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/cluster.hpp"
 #include "support/demo_samples.hpp"
@@ -160,6 +164,60 @@ TEST_CASE("two jobs run side by side to their budgets; a restarted cluster resum
   cluster.cancel(b);
   CHECK(store.best(b)->fitness <= best_before->fitness);
   CHECK(store.best(a)->fitness == stored_a);
+}
+
+// Changes the store's file behind its back, as a disk fault or another build would.
+void corrupt(const std::filesystem::path& db, const std::string& sql) {
+  sqlite3* raw = nullptr;
+  REQUIRE(sqlite3_open(db.c_str(), &raw) == SQLITE_OK);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &error);
+  INFO((error ? error : ""));
+  sqlite3_free(error);
+  sqlite3_close(raw);
+  REQUIRE(rc == SQLITE_OK);
+}
+
+TEST_CASE("a stored job that no longer loads is failed with the reason, and the server starts with the others") {
+  test::TempDir dir("cluster_corrupt");
+  const auto db = dir.path() / "jobs.db";
+  std::int64_t good = 0, broken_shard = 0, broken_best = 0, other_planes = 0;
+  {
+    JobStore store(db);
+    Cluster cluster(store);
+    good = cluster.submit("good", small_job(1000000), small_dataset(0));
+    broken_shard = cluster.submit("shard", small_job(1000000), small_dataset(5));
+    broken_best = cluster.submit("best", small_job(1000000), small_dataset(5));
+    other_planes = cluster.submit("planes", small_job(1000000), small_dataset(5));
+    Rng rng(4);
+    store.record_best(broken_best, {random_genome(20, 7, rng), 0.5, 10, 1.0});
+    store.record_best(other_planes, {random_genome(20, 3, rng), 0.5, 10, 1.0});  // a genome of 3 planes
+  }
+  corrupt(db,
+          "UPDATE shards SET image_png = x'00112233' WHERE job_id = " + std::to_string(broken_shard) + " AND idx = 1");
+  corrupt(db, "UPDATE bests SET genome = '{\"format\": \"cgpip-genome\", \"version\": 9}' WHERE job_id = " +
+                  std::to_string(broken_best));
+  JobStore store(db);
+  std::vector<std::string> lines;
+  Cluster cluster(store, ClusterOptions{5.0, [&](const std::string& line) { lines.push_back(line); }});
+  // Before, the first of these threw out of the constructor and no job ran at all.
+  CHECK(cluster.is_running(good));
+  for (const std::int64_t id : {broken_shard, broken_best, other_planes}) {
+    INFO("job " << id);
+    CHECK_FALSE(cluster.is_running(id));
+    CHECK(store.job(id)->state == JobState::failed);
+    CHECK(store.progress(id).stop_reason.starts_with("cannot resume: "));
+    CHECK(store.job(id)->shards == 5);  // the rows stay for whoever looks into them
+  }
+  CHECK(store.progress(broken_best).stop_reason.find("version") != std::string::npos);
+  CHECK(store.progress(other_planes).stop_reason.find("reads 3 input planes, the job's images have 7") !=
+        std::string::npos);
+  std::size_t said = 0;
+  for (const std::string& line : lines) said += line.find("cannot resume") != std::string::npos;
+  CHECK(said == 3);
+  // A failed job is not resumed again by the next server.
+  Cluster again(store);
+  CHECK(again.running_jobs().size() == 1);
 }
 
 TEST_CASE("a job seeded from another starts from that job's best, scored on its own images") {

@@ -3,7 +3,11 @@
 #include <cstring>
 #include <future>
 #include <limits>
+#include <mutex>
 #include <optional>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
@@ -208,6 +212,94 @@ TEST_CASE("an island process drops forged jobs and images and keeps its islands 
   CHECK(eventually([&] { return source.counters().messages_rejected == 2; }));
   CHECK_FALSE(source.assigned("i-0"));
   CHECK_FALSE(source.assigned("i-1"));
+}
+
+namespace {
+
+// A PNG header claiming width x height grey pixels, and nothing decodable after it.
+std::vector<unsigned char> png_header(std::uint32_t width, std::uint32_t height) {
+  std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+  for (const std::uint32_t v : {width, height})
+    for (int shift = 24; shift >= 0; shift -= 8) png.push_back(static_cast<unsigned char>(v >> shift));
+  png.insert(png.end(), {8, 0, 0, 0, 0, 0, 0, 0, 0});
+  return png;
+}
+
+}  // namespace
+
+TEST_CASE("an island process decodes only the jobs assigned to it, and no job larger than a job may be") {
+  const dds_domainid_t id = 51;
+  DdsDomain dds(id);
+  const dds_entity_t forger = dds.participant(id);
+  auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    const dds_entity_t w =
+        dds_create_writer(forger, dds_create_topic(forger, type, name, nullptr, nullptr), q, nullptr);
+    dds_delete_qos(q);
+    return w;
+  };
+  const dds_entity_t jobs = writer(&cgpip_msg_JobInfo_desc, kJobTopic);
+  const dds_entity_t shards = writer(&cgpip_msg_Shard_desc, kShardTopic);
+  const dds_entity_t assignments = writer(&cgpip_msg_Assignment_desc, kAssignmentTopic);
+  std::mutex log_mutex;
+  std::vector<std::string> lines;
+  DdsJobSource source(dds.participant(id), std::chrono::seconds(1), [&](const std::string& line) {
+    std::lock_guard lock(log_mutex);
+    lines.push_back(line);
+  });
+  auto said = [&](const std::string& what) {
+    std::lock_guard lock(log_mutex);
+    for (const std::string& line : lines)
+      if (line.find(what) != std::string::npos) return true;
+    return false;
+  };
+  WireText text;
+  // Job 3: a valid job, its images all there, but no island of this process is assigned to it.
+  cgpip_msg_JobInfo j;
+  to_message(JobNotice{3, "someone-elses", true, small_job(), TargetKind::mask, 3}, text, j);
+  dds_write(jobs, &j);
+  const std::vector<EncodedShard> images = encode_dataset(small_dataset(), false);
+  cgpip_msg_Shard sm;
+  for (const EncodedShard& e : images) {
+    to_message(3, 3, e, text, sm);
+    dds_write(shards, &sm);
+  }
+  // Job 4: three images of 8192x4096, each allowed on its own; together 3 x 2^25 pixels, more than a job.
+  to_message(JobNotice{4, "too-large", true, small_job(), TargetKind::mask, 3}, text, j);
+  dds_write(jobs, &j);
+  for (std::int64_t i = 0; i < 3; ++i) {
+    EncodedShard e = images[0];
+    e.index = i;
+    e.name = "huge" + std::to_string(i);
+    e.image_png = png_header(8192, 4096);
+    to_message(4, 3, e, text, sm);
+    dds_write(shards, &sm);
+  }
+  cgpip_msg_Assignment a;
+  to_message(AssignmentNotice{"i-0", 4}, text, a);
+  dds_write(assignments, &a);
+  CHECK(eventually([&] { return said("more than a job may hold"); }));
+  CHECK_FALSE(source.assigned("i-0"));
+  // Before, job 3 was decoded as soon as its images were here, on every island process.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CHECK(source.counters().jobs_decoded == 0);
+
+  to_message(AssignmentNotice{"i-1", 3}, text, a);
+  dds_write(assignments, &a);
+  CHECK(eventually([&] { return source.assigned("i-1").has_value(); }));
+  CHECK(source.counters().jobs_decoded == 1);
+  CHECK(source.assigned("i-1")->training->size() == 3);
+  // Off the job, its decoded images go; back on it, they are decoded again from the images kept as they came.
+  to_message(AssignmentNotice{"i-1", 0}, text, a);
+  dds_write(assignments, &a);
+  CHECK(eventually([&] { return !source.assigned("i-1").has_value(); }));
+  to_message(AssignmentNotice{"i-1", 3}, text, a);
+  dds_write(assignments, &a);
+  CHECK(eventually([&] { return source.assigned("i-1").has_value(); }));
+  CHECK(source.counters().jobs_decoded == 2);
 }
 
 TEST_CASE("the control client refuses a status reply that is malformed, or not of the job it asked for") {

@@ -2,6 +2,10 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+
 #include "../island/single_job.hpp"
 #include "../island/synthetic.hpp"
 #include "cgpip/server/job_coordinator.hpp"
@@ -98,11 +102,56 @@ TEST_CASE("the DDS server counts forged requests and applies none of them") {
   send(unknown_job, "f3");
   // A fitness claim better than the truth reaches the coordinator, which rejects it by re-evaluating.
   send(m, "f4");
+  // A well-formed genome that reads 3 planes where the job's images have 7: before, the evaluator threw
+  // std::invalid_argument on the server's sync thread, and the process ended in std::terminate.
+  MessageText text3;
+  cgpip_msg_SyncRequest three_planes;
+  to_message(SyncRequest{"forger", random_genome(20, 3, rng), 0.0, 10}, 1, 2, text3, three_planes);
+  send(three_planes, "f5");
+  // A count of evaluations no island can have run: before, it was added as it came and spent the budget.
+  MessageText text4;
+  cgpip_msg_SyncRequest all_of_them;
+  to_message(SyncRequest{"forger", random_genome(20, 7, rng), 1.0, UINT64_MAX}, 1, 3, text4, all_of_them);
+  send(all_of_them, "f6");
 
-  eventually([&] { return server.rejected() + server.served() >= 4; }, std::chrono::seconds(5));
+  eventually([&] { return server.rejected() + server.served() >= 6; }, std::chrono::seconds(5));
   CHECK(server.rejected() == 3);
-  CHECK(server.served() == 1);
+  CHECK(server.served() == 3);
   const JobSnapshot s = job.snapshot();
-  CHECK(s.rejected_claims == 1);
-  CHECK_FALSE(s.has_best);
+  CHECK(s.rejected_claims == 3);
+  CHECK(s.clipped_claims == 1);
+  CHECK(s.evaluations < 1'000'000);
+  // f6's genome itself is honest, and may be the job's first best; f4's and f5's are not.
+  if (s.has_best) {
+    CHECK(s.best.input_count == 7);
+    CHECK(s.training.fitness > 0.0);
+  }
+}
+
+// A coordinator that fails as a store does when its disk is full.
+class FailingCoordinator : public Coordinator {
+ public:
+  SyncReply sync(const SyncRequest&) override {
+    ++calls;
+    if (calls % 2 == 1) throw std::runtime_error("database or disk is full");
+    return {};
+  }
+  std::atomic<int> calls{0};
+};
+
+TEST_CASE("the DDS sync server survives any exception a request causes, and goes on serving") {
+  Domain dds(50);
+  FailingCoordinator job;
+  DdsSyncServer server(dds.server, [&](std::int64_t id) -> Coordinator* { return id == 1 ? &job : nullptr; });
+  DdsSyncClient client(dds.islands, 1, std::chrono::milliseconds(500));
+  REQUIRE(client.wait_for_server(std::chrono::seconds(5)));
+  Rng rng(5);
+  const SyncRequest request{"island", random_genome(20, 7, rng), 0.5, 10};
+  client.sync(request);  // throws on the server: no reply, the client times out
+  client.sync(request);  // answered: the thread that threw is still serving
+  eventually([&] { return server.served() + server.rejected() >= 2; }, std::chrono::seconds(5));
+  CHECK(job.calls == 2);
+  CHECK(server.rejected() == 1);
+  CHECK(server.served() == 1);
+  CHECK(client.timeouts() == 1);
 }

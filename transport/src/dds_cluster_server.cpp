@@ -170,7 +170,7 @@ void DdsClusterServer::Impl::take_heartbeats() {
             const IslandHeartbeat h = from_message(m);
             island_of[info.instance_handle] = h.island;
             cluster.report(h);
-          } catch (const MessageError& e) {
+          } catch (const std::exception& e) {
             ++heartbeats_rejected;
             say("rejected a heartbeat from '" + claimed_id(m.island) + "': " + e.what());
           }

@@ -18,6 +18,19 @@
 
 namespace cgpip::transport {
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+// Images of a job whose notice never came (a server that died mid-publish, or a forger) go after this.
+constexpr auto kShardExpiry = std::chrono::seconds(60);
+// The images of the running jobs as they came (PNG), kept until each job ends so that a job can be decoded
+// again when an island here is assigned to it again.
+constexpr std::size_t kMaxHeldShardBytes = std::size_t{1} << 30;
+// Decoded images of the jobs this process's islands are assigned to, all together.
+constexpr std::uint64_t kMaxProcessPixels = 4 * kMaxJobPixels;
+
+}  // namespace
+
 struct DdsJobSource::Impl {
   Impl(dds_entity_t participant, std::chrono::milliseconds sync_timeout, std::function<void(const std::string&)> log);
   ~Impl();
@@ -28,6 +41,8 @@ struct DdsJobSource::Impl {
   void take_assignments();
   void complete(std::int64_t job);
   void end(std::int64_t job);
+  void expire();
+  bool assigned_here(std::int64_t job);
   void reject(const std::string& what, const char* sender, const MessageError& e) {
     ++rejected;
     say("rejected " + what + " from '" + claimed_id(sender) + "': " + e.what());
@@ -43,9 +58,18 @@ struct DdsJobSource::Impl {
   struct Arriving {
     std::optional<JobNotice> notice;
     std::map<std::uint32_t, EncodedShard> shards;
-    bool done = false;  // decoded, ended or broken: further shards are ignored
+    std::size_t bytes = 0;  // of `shards`
+    Clock::time_point first_seen = Clock::now();
+    bool done = false;  // ended or broken: further shards are ignored
   };
   std::map<std::int64_t, Arriving> arriving;
+  std::size_t held_bytes = 0;                     // of all arriving shards
+  std::map<std::int64_t, std::uint64_t> decoded;  // pixels of each job in `ready`; the reader thread's copy
+  void drop_shards(Arriving& a) {
+    held_bytes -= a.bytes;
+    a.bytes = 0;
+    a.shards.clear();
+  }
 
   // What the islands read, under `mutex`: kept small so that still_assigned, called by every island
   // every generation, costs a lookup.
@@ -57,7 +81,7 @@ struct DdsJobSource::Impl {
   std::mutex clients_mutex;
   std::map<std::pair<std::string, std::int64_t>, std::unique_ptr<DdsSyncClient>> clients;  // per island and job
 
-  std::atomic<std::uint64_t> rejected{0};
+  std::atomic<std::uint64_t> rejected{0}, jobs_decoded{0};
   std::atomic<bool> stop{false};
   std::thread thread;
 };
@@ -83,12 +107,41 @@ DdsJobSource::Impl::~Impl() {
 
 void DdsJobSource::Impl::run() {
   while (!stop) {
-    take_jobs();
-    take_shards();
-    take_assignments();
+    // The islands of this process depend on this thread: whatever a message makes it throw (a decoder's
+    // exception, memory for an image) is counted and logged, and the thread goes on with the next.
+    for (void (Impl::*step)() : {&Impl::take_jobs, &Impl::take_shards, &Impl::take_assignments, &Impl::expire}) {
+      try {
+        (this->*step)();
+      } catch (const std::exception& e) {
+        ++rejected;
+        say(std::string("dropped a message: ") + e.what());
+      }
+    }
     // Wakes on data, and every 100 ms to notice a stop.
     dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(100));
   }
+}
+
+void DdsJobSource::Impl::expire() {
+  const auto now = Clock::now();
+  for (auto it = arriving.begin(); it != arriving.end();) {
+    Arriving& a = it->second;
+    if (!a.notice && !a.done && now - a.first_seen > kShardExpiry) {
+      say("job " + std::to_string(it->first) + ": images without a job for " + std::to_string(kShardExpiry.count()) +
+          " s, dropped");
+      drop_shards(a);
+      it = arriving.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+bool DdsJobSource::Impl::assigned_here(std::int64_t job) {
+  std::lock_guard lock(mutex);
+  for (const auto& [island, assigned] : assignments)
+    if (assigned == job) return true;
+  return false;
 }
 
 void DdsJobSource::Impl::take_jobs() {
@@ -124,6 +177,15 @@ void DdsJobSource::Impl::take_shards() {
         throw MessageError("count: " + std::to_string(s.count) + ", the job has " +
                            std::to_string(a.notice->training_shards));
       const auto index = static_cast<std::uint32_t>(s.shard.index);
+      const std::size_t bytes = s.shard.image_png.size() + s.shard.target_png.size();
+      const auto old = a.shards.find(index);
+      const std::size_t replaced =
+          old == a.shards.end() ? 0 : old->second.image_png.size() + old->second.target_png.size();
+      if (held_bytes - replaced + bytes > kMaxHeldShardBytes)
+        throw MessageError("this process already holds " + std::to_string(held_bytes) +
+                           " bytes of images not yet decoded, the most it keeps");
+      held_bytes = held_bytes - replaced + bytes;
+      a.bytes = a.bytes - replaced + bytes;
       a.shards[index] = std::move(s.shard);
       complete(s.job);
     } catch (const MessageError& e) {
@@ -133,6 +195,7 @@ void DdsJobSource::Impl::take_shards() {
 }
 
 void DdsJobSource::Impl::take_assignments() {
+  std::set<std::int64_t> jobs;
   detail::take_each<cgpip_msg_Assignment, 16>(assignment_reader,
                                               [&](const cgpip_msg_Assignment& m, const dds_sample_info_t& info) {
                                                 try {
@@ -140,6 +203,7 @@ void DdsJobSource::Impl::take_assignments() {
                                                     const AssignmentNotice a = from_message(m);
                                                     std::lock_guard lock(mutex);
                                                     assignments[a.island] = a.job;
+                                                    if (a.job) jobs.insert(a.job);
                                                   } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
                                                     // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
                                                     const std::string island = detail::id_of(m.island, "island");
@@ -150,13 +214,57 @@ void DdsJobSource::Impl::take_assignments() {
                                                   reject("an assignment", m.island, e);
                                                 }
                                               });
+  // A job is decoded once an island here is assigned to it, not before, and its decoded images are let go
+  // when no island here is assigned to it any more (islands still on it keep them until they leave): an
+  // island process holds the decoded images of its own jobs only.
+  for (auto it = decoded.begin(); it != decoded.end();) {
+    if (assigned_here(it->first)) {
+      ++it;
+      continue;
+    }
+    std::lock_guard lock(mutex);
+    ready.erase(it->first);
+    it = decoded.erase(it);
+  }
+  for (const std::int64_t job : jobs) complete(job);
 }
 
-// Decodes a job's images once all of them are here, once for every island of this process.
+// Decodes a job's images once all of them are here and an island of this process is assigned to it, once
+// for every island of this process.
 void DdsJobSource::Impl::complete(std::int64_t id) {
-  Arriving& a = arriving[id];
-  if (a.done || !a.notice || a.shards.size() < a.notice->training_shards) return;
+  const auto found = arriving.find(id);
+  if (found == arriving.end()) return;
+  Arriving& a = found->second;
+  if (a.done || !a.notice || a.shards.size() < a.notice->training_shards || decoded.count(id) || !assigned_here(id))
+    return;
   const JobNotice& notice = *a.notice;
+  // A broken job is never assigned here; its islands stay idle rather than evolve on wrong images.
+  const auto broken = [&](const std::exception& e) {
+    ++rejected;
+    say("job " + std::to_string(id) + ": " + e.what());
+    a.done = true;
+    drop_shards(a);
+  };
+  std::uint64_t pixels = 0;
+  try {
+    // From the PNG headers, before a pixel is decoded.
+    for (const auto& [index, shard] : a.shards) pixels += shard_pixels(shard, "images[" + std::to_string(index) + "]");
+    if (pixels > kMaxJobPixels)
+      throw MessageError("images: " + std::to_string(pixels) + " pixels in all, more than a job may hold (" +
+                         std::to_string(kMaxJobPixels) + ")");
+  } catch (const std::exception& e) {
+    return broken(e);
+  }
+  std::uint64_t held = 0;
+  for (const auto& [job, n] : decoded) held += n;
+  if (held + pixels > kMaxProcessPixels) {
+    // Not broken: it is decoded once islands here leave another job and are assigned to it again.
+    ++rejected;
+    say("job " + std::to_string(id) + ": not decoded, its " + std::to_string(pixels) + " pixels and the " +
+        std::to_string(held) + " this process holds already are more than it keeps (" +
+        std::to_string(kMaxProcessPixels) + ")");
+    return;
+  }
   auto training = std::make_shared<std::vector<Sample>>();
   try {
     for (const auto& [index, shard] : a.shards) {
@@ -164,13 +272,8 @@ void DdsJobSource::Impl::complete(std::int64_t id) {
         throw MessageError("index " + std::to_string(index) + " is beyond the job's images");
       training->push_back(decode_shard(shard, notice.kind, "images[" + std::to_string(index) + "]"));
     }
-  } catch (const MessageError& e) {
-    // A broken job is never assigned here; its islands stay idle rather than evolve on wrong images.
-    ++rejected;
-    say("job " + std::to_string(id) + ": " + e.what());
-    a.done = true;
-    a.shards.clear();
-    return;
+  } catch (const std::exception& e) {
+    return broken(e);
   }
   JobBrief brief;
   brief.id = id;
@@ -182,10 +285,12 @@ void DdsJobSource::Impl::complete(std::int64_t id) {
   // The server makes the same set from the same images to check claims on (cluster.cpp).
   brief.training = std::make_shared<const std::vector<Sample>>(
       search_samples(*training, notice.settings.search, notice.settings.seed).evolution);
-  a.done = true;
-  a.shards.clear();
   std::lock_guard lock(mutex);
-  if (!ended.count(id)) ready[id] = std::move(brief);
+  if (!ended.count(id)) {
+    ready[id] = std::move(brief);
+    decoded[id] = pixels;
+    ++jobs_decoded;
+  }
 }
 
 // Islands still on the job keep its images through their JobBrief until they leave it.
@@ -193,10 +298,11 @@ void DdsJobSource::Impl::end(std::int64_t id) {
   Arriving& a = arriving[id];
   a.done = true;
   a.notice.reset();
-  a.shards.clear();
+  drop_shards(a);
   std::lock_guard lock(mutex);
   ended.insert(id);
   ready.erase(id);
+  decoded.erase(id);
 }
 
 DdsJobSource::DdsJobSource(dds_entity_t participant, std::chrono::milliseconds sync_timeout,
@@ -242,6 +348,7 @@ Coordinator& DdsJobSource::coordinator(const std::string& island, std::int64_t j
 JobSourceCounters DdsJobSource::counters() const {
   JobSourceCounters c;
   c.messages_rejected = impl_->rejected;
+  c.jobs_decoded = impl_->jobs_decoded;
   std::lock_guard lock(impl_->clients_mutex);
   for (const auto& [key, client] : impl_->clients) c.sync_timeouts += client->timeouts();
   return c;

@@ -124,7 +124,10 @@ void DdsSyncServer::serve() {
             to_message(reply, r.job, r.request.island, r.seq, text, out);
             dds_write(dds_.writer, &out);
             ++served_;
-          } catch (const MessageError& e) {
+          } catch (const std::exception& e) {
+            // Not only a malformed message: a well-formed one can still fail the job's checks, or the store
+            // can fail to record a best (a full disk). Either way this thread, the only one serving syncs,
+            // goes on; the island got no reply, so it goes on with its own best, and nothing was stored.
             ++rejected_;
             // The sender's id as it claims it, cut to the longest a valid id can be.
             const std::string sender = m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?";

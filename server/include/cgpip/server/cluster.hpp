@@ -92,6 +92,8 @@ class Cluster : public JobSource {
   struct Job;
   class Gate;
   std::shared_ptr<Job> running(std::int64_t id) const;
+  void resume_locked(const JobRecord& record);
+  void fail_unloadable_locked(std::int64_t id, const std::string& why);
   void start_job_locked(std::int64_t id, const std::string& name, const JobSettings& settings, Dataset dataset,
                         const std::optional<StoredBest>& resume_best, const JobProgress& progress);
   void finish_job_locked(Job& job, JobState state);

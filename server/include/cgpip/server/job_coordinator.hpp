@@ -18,6 +18,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/island/coordinator.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/server/claim_limit.hpp"
 #include "cgpip/server/stop_criteria.hpp"
 #include "cgpip/server/sync_record.hpp"
 
@@ -34,7 +35,10 @@ struct JobSnapshot {
   bool inverted = false;           // the detector marks the background; exported code inverts its threshold
   std::uint64_t evaluations = 0;
   std::uint64_t syncs = 0;
+  // False fitness claims, genomes that are malformed or read other planes than the job's images, and evaluation
+  // counts cut by the claim rule (claim_limit.hpp).
   std::uint64_t rejected_claims = 0;
+  std::uint64_t clipped_claims = 0;  // of those, the evaluation counts cut
   std::uint64_t evaluations_at_best = 0;
   double seconds = 0;
   double seconds_at_best = 0;
@@ -74,6 +78,8 @@ class JobCoordinator : public Coordinator {
  private:
   double elapsed() const;
   std::optional<std::string> stop_reason_locked() const;
+  // Why `genome` cannot run on this job's images, or empty.
+  std::string unfit(const Genome& genome) const;
   // Makes `best`, measured as `truth`, the job's best, with its polarity and validation scores.
   void adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth);
 
@@ -87,6 +93,7 @@ class JobCoordinator : public Coordinator {
   std::optional<Evaluator> selector_;
   JobSnapshot state_;     // the evolution's best
   JobSnapshot returned_;  // with selection images: the best so far on them (only its best and scores are used)
+  ClaimLimit claims_;
   std::optional<std::string> cancelled_;
   std::vector<SyncRecord> history_;
   std::function<void(const SyncRecord&)> on_sync_;

@@ -19,6 +19,7 @@ namespace cgpip::transport {
 struct JobSourceCounters {
   std::uint64_t messages_rejected = 0;  // malformed jobs, shards or assignments: logged and dropped
   std::uint64_t sync_timeouts = 0;
+  std::uint64_t jobs_decoded = 0;  // each time a job's images were decoded for islands assigned to it here
 };
 
 class DdsJobSource : public JobSource {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "cgpip/json_input/bounded_json.hpp"
+
 namespace cgpip::codegen {
 
 namespace fs = std::filesystem;

@@ -19,8 +19,8 @@ std::uint64_t evaluations_of(const StrategyCounters& c, std::uint64_t extra) { r
 bool Island::sync(IslandReport& report) {
   const std::uint64_t total = evaluations_of(strategy_.counters(), report.offers + 1);
   SyncRequest request{id_, strategy_.parent().genome, strategy_.parent().fitness(), total - synced_evaluations_};
-  synced_evaluations_ = total;
   SyncReply reply = coordinator_.sync(request);
+  if (reply.answered) synced_evaluations_ = total;
   if (reply.stop) return true;
   if (reply.better) {
     // Evaluated here again: the island keeps its own, consistent view of every individual's fitness.

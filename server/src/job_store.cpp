@@ -312,7 +312,24 @@ Dataset JobStore::load_dataset(std::int64_t id) const {
   return d;
 }
 
+namespace {
+
+// WAL with synchronous=NORMAL survives a killed process but may lose its last commits to a power cut, which
+// is cheap for counters and history, which the next tick writes again. A best is what a job exists for, and
+// the island that sent it has been told it is kept, so that one commit is synced to disk (FULL).
+class FullySynced {
+ public:
+  FullySynced(sqlite3* db, const std::filesystem::path& file) : db_(db) { exec(db, file, "PRAGMA synchronous=FULL"); }
+  ~FullySynced() { sqlite3_exec(db_, "PRAGMA synchronous=NORMAL", nullptr, nullptr, nullptr); }
+
+ private:
+  sqlite3* db_;
+};
+
+}  // namespace
+
 bool JobStore::record_best(std::int64_t id, const StoredBest& best) {
+  const FullySynced durable(db_, file_);
   Transaction tx(db_, file_);
   Statement last(db_, file_, "SELECT fitness, seq FROM bests WHERE job_id = ? ORDER BY seq DESC LIMIT 1");
   last.bind(1, id);

@@ -247,8 +247,10 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
 
   // Kill the server; the database holds what it accepted up to then.
   server->signal(SIGKILL);
+  const auto t_server_kill = Clock::now();
   REQUIRE(server->wait_for(10) == -SIGKILL);
   std::map<std::int64_t, std::vector<double>> bests_at_kill;
+  std::map<std::int64_t, double> rate_at_kill;  // the job's evaluations per second so far
   int running_at_kill = 0;
   {
     Db d(db);
@@ -256,6 +258,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
       bests_at_kill[id] = d.bests(id);
       const std::string state = d.state(id);
       running_at_kill += state == "running";
+      rate_at_kill[id] = static_cast<double>(d.evaluations(id).value_or(0)) / since(t_submitted);
       WARN("job " << id << " at the server kill: " << state << ", " << bests_at_kill[id].size() << " bests, "
                   << d.evaluations(id).value_or(-1) << " evaluations saved");
     }
@@ -266,6 +269,7 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   sleep_s(2);
   server = std::make_unique<Process>(server_args, log("server2.out"), log("server2.err"));
   const auto t_restart = Clock::now();
+  const double outage = std::chrono::duration<double>(t_restart - t_server_kill).count();
 
   for (const auto id : jobs) {
     const auto r = run_child(command({"wait", std::to_string(id)}), dir, kWaitSeconds);
@@ -293,7 +297,14 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
       REQUIRE(bests.size() >= before.size());
       CHECK(std::equal(before.begin(), before.end(), bests.begin()));
       if (!before.empty()) CHECK(bests.back() <= before.back());
-      CHECK(d.evaluations(id).value_or(0) >= static_cast<std::int64_t>(kBudget));
+      // The budget is spent, and not much more: what the job's islands could run while the server was away (they
+      // claim it when it is back), at twice the job's rate so far and with 5 s for the restart, plus one sync of
+      // 10 generations of 4 offspring per island thread at the end. A lost or forged count would exceed it.
+      const auto evaluations = d.evaluations(id).value_or(0);
+      const double bound = static_cast<double>(kBudget) + 2 * rate_at_kill[id] * (outage + 5) + 4 * 41;
+      WARN("job " << id << ": " << evaluations << " evaluations, budget " << kBudget << ", bound " << bound);
+      CHECK(evaluations >= static_cast<std::int64_t>(kBudget));
+      CHECK(static_cast<double>(evaluations) <= bound);
       CHECK((*j)["best_fitness"].get<double>() == bests.back());
     }
   }

@@ -63,3 +63,38 @@ TEST_CASE("an island counts the coordinator's offers, and adopts only those at l
   CHECK(taken.offers == 1);
   CHECK(taken.adoptions == 1);
 }
+
+namespace {
+
+// Answers no sync until the fourth (a server away), then counts what it is told, and stops the island at the
+// sixth.
+struct AwayThenBack : Coordinator {
+  SyncReply sync(const SyncRequest& request) override {
+    SyncReply reply;
+    if (++syncs < 4) {
+      reply.answered = false;
+      return reply;
+    }
+    evaluations += request.new_evaluations;
+    reply.stop = syncs == 6;
+    return reply;
+  }
+  int syncs = 0;
+  std::uint64_t evaluations = 0;
+};
+
+}  // namespace
+
+TEST_CASE("an island claims the evaluations of unanswered syncs again, so work done while the server is away counts") {
+  const auto samples = synthetic_samples(2, {24, 24}, 24);
+  Evaluator ev(samples, FitnessType::mcc);
+  AwayThenBack coordinator;
+  IslandSettings settings;
+  settings.graph_length = 20;
+  Island island("i", ev, coordinator, Rng(25), settings);
+  const IslandReport report = island.run(nullptr);
+  CHECK(coordinator.syncs == 6);
+  // Every evaluation counted once: before, the three unanswered syncs' evaluations were lost.
+  CHECK(coordinator.evaluations == report.evaluations);
+  CHECK(report.evaluations == 5 * 40 + 1);
+}

@@ -27,6 +27,12 @@ SyncEndpoint make_endpoint(dds_entity_t participant, bool server) {
   return e;
 }
 
+SyncReply unanswered() {
+  SyncReply r;
+  r.answered = false;
+  return r;
+}
+
 void delete_endpoint(const SyncEndpoint& e) {
   dds_delete(e.waitset);
   dds_delete(e.reader);
@@ -58,7 +64,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   if (!detail::matched_both_ways(dds_.writer, dds_.reader)) {
     away_ = true;
     ++timeouts_;
-    return {};
+    return unanswered();
   }
   const std::uint64_t seq = ++seq_;
   MessageText text;
@@ -66,7 +72,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   to_message(request, job_, seq, text, message);
   if (dds_write(dds_.writer, &message) != DDS_RETCODE_OK) {
     ++timeouts_;
-    return {};
+    return unanswered();
   }
   const auto end = std::chrono::steady_clock::now() + (away_ ? std::min(timeout_, kAwayTimeout) : timeout_);
   while (std::chrono::steady_clock::now() < end) {
@@ -95,7 +101,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   }
   ++timeouts_;
   away_ = true;
-  return {};
+  return unanswered();
 }
 
 DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of)

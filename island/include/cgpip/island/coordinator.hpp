@@ -22,6 +22,9 @@ struct SyncReply {
   std::optional<Genome> better;  // the coordinator's best, when it is better than the offer
   double better_fitness = 1.0;
   bool stop = false;  // the job is over: target, budget or time reached, or cancelled
+  // False when no coordinator answered (a server away, a reply lost): the island then claims these
+  // evaluations again at its next sync, so that work done while the server is away still counts.
+  bool answered = true;
 };
 
 class Coordinator {

@@ -1,5 +1,6 @@
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 #include <thread>
 
 #include "cgpip/server/cluster.hpp"
@@ -32,7 +33,9 @@ void run(const ServerArgs& args) {
   log("serving " + std::to_string(cluster.running_jobs().size()) + " running jobs from " +
       std::filesystem::absolute(args.db).string() + " on DDS domain " + std::to_string(args.dds.domain) +
       (args.dds.loopback ? " (loopback)" : ""));
-  while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  while (!stop && !server.stepped_down()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // Stepped down: the older server keeps the domain; this one ends with an error that says which it is.
+  if (const auto why = server.stepped_down()) throw std::runtime_error(*why);
   const transport::ServerCounters c = server.counters();
   log("stopping; served " + std::to_string(c.syncs_served) + " syncs and " + std::to_string(c.controls_served) +
       " requests, rejected " + std::to_string(c.syncs_rejected + c.controls_rejected + c.heartbeats_rejected) +

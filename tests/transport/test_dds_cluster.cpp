@@ -1,7 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <future>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/transport/dds_control_client.hpp"
@@ -152,4 +157,50 @@ TEST_CASE("a second server on the same domain refuses to start and names the fir
   // Deleting the first one's writer takes its announcement away at once.
   CHECK_NOTHROW(transport::DdsClusterServer(second_participant, cluster));
   dds_delete(second_participant);
+}
+
+TEST_CASE("two servers that started together find each other: the newer one steps down, the older serves on") {
+  constexpr dds_domainid_t kDomain = 52;
+  test::DdsDomain domain(kDomain);
+  TempDir dir("two_servers");
+  JobStore store_a(dir.path() / "a.db"), store_b(dir.path() / "b.db");
+  Cluster cluster_a(store_a), cluster_b(store_b);
+  std::mutex log_mutex;
+  std::vector<std::string> lines;
+  const auto log = [&](const std::string& line) {
+    std::lock_guard lock(log_mutex);
+    lines.push_back(line);
+  };
+  // Both look for another server at the same moment, before either announces itself: each starts, as
+  // two servers started together do, or two that a network partition hid from each other.
+  const auto start = [&](Cluster& cluster) {
+    return std::async(std::launch::async, [&, p = domain.participant(kDomain)] {
+      return std::make_unique<transport::DdsClusterServer>(p, cluster, log, std::chrono::milliseconds(0));
+    });
+  };
+  auto fa = start(cluster_a);
+  auto fb = start(cluster_b);
+  const auto a = fa.get();
+  const auto b = fb.get();
+  CHECK(eventually([&] { return a->stepped_down() || b->stepped_down(); }, std::chrono::seconds(10)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Exactly one steps down, and names the other's database.
+  REQUIRE(a->stepped_down().has_value() != b->stepped_down().has_value());
+  const bool a_stays = !a->stepped_down();
+  transport::DdsClusterServer& newer = a_stays ? *b : *a;
+  Cluster& older_cluster = a_stays ? cluster_a : cluster_b;
+  const std::string older_db = (a_stays ? store_a : store_b).file().string();
+  CHECK_THAT(*newer.stepped_down(), Catch::Contains("an older cgpip server serves this DDS domain") &&
+                                        Catch::Contains(older_db) && Catch::Contains("stepped down"));
+  {
+    std::lock_guard lock(log_mutex);
+    CHECK(std::count_if(lines.begin(), lines.end(),
+                        [](const std::string& l) { return l.find("stepped down") != std::string::npos; }) == 1);
+  }
+  // The older one serves on alone: a client's status request gets one answer, from its database.
+  older_cluster.submit("kept", test::small_job(), test::small_dataset());
+  transport::DdsControlClient client(domain.participant(kDomain), std::chrono::seconds(5));
+  const auto jobs = client.status();
+  REQUIRE(jobs.size() == 1);
+  CHECK(jobs[0].name == "kept");
 }

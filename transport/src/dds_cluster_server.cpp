@@ -4,6 +4,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 
@@ -24,8 +25,8 @@ constexpr auto kTickEvery = std::chrono::milliseconds(200);
 // volatile, so a reply written before that would be lost.
 // Reader and writer of a client are discovered together, so this is a bound rarely reached.
 constexpr auto kReplyMatchWait = std::chrono::seconds(1);
-// Discovery on a network takes well under a second; a server that starts meanwhile is not seen.
-constexpr auto kLookForOtherServers = std::chrono::milliseconds(1000);
+// How often a serving server looks for an older one on its domain.
+constexpr auto kWatchServersEvery = std::chrono::milliseconds(250);
 
 std::optional<dds_guid_t> participant_of_writer(dds_entity_t reader, dds_instance_handle_t writer) {
   dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
@@ -59,10 +60,12 @@ std::optional<std::string> reply_address(const char* client) {
 }  // namespace
 
 struct DdsClusterServer::Impl {
-  Impl(dds_entity_t participant, Cluster& cluster, std::function<void(const std::string&)> log);
+  Impl(dds_entity_t participant, Cluster& cluster, std::function<void(const std::string&)> log,
+       std::chrono::milliseconds look);
   ~Impl();
 
   void follow_islands();
+  void watch_servers();
   void serve_requests();
   void take_heartbeats();
   void take_controls();
@@ -96,13 +99,17 @@ struct DdsClusterServer::Impl {
 
   std::atomic<std::uint64_t> controls_served{0}, controls_rejected{0}, heartbeats_rejected{0}, islands_lost{0};
   std::atomic<bool> stop{false};
+  std::atomic<bool> down{false};  // stepped down: serves and publishes nothing more
+  mutable std::mutex down_mutex;
+  std::optional<std::string> down_reason;
   // Two threads, so that a slow request (a large submit or result) or a large job's images never
   // hold up the heartbeats: islands would be taken for dead meanwhile.
   std::thread islands_thread, requests_thread;
 };
 
-DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function<void(const std::string&)> l)
-    : cluster(c), log(std::move(l)), presence(participant, c.store().file().string(), kLookForOtherServers) {
+DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function<void(const std::string&)> l,
+                             std::chrono::milliseconds look)
+    : cluster(c), log(std::move(l)), presence(participant, c.store().file().string(), look) {
   const detail::Qos state = detail::state_qos();
   const detail::Qos heartbeat = detail::heartbeat_qos();
   const detail::Qos requests = detail::request_reply_qos(4);
@@ -115,8 +122,9 @@ DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function
   reply_writer = detail::writer(participant, &cgpip_msg_ControlReply_desc, kControlReplyTopic, replies.get());
   island_waitset = detail::data_waitset(participant, {island_reader});
   request_waitset = detail::data_waitset(participant, {request_reader});
-  sync =
-      std::make_unique<DdsSyncServer>(participant, [this](std::int64_t job) { return cluster.find_coordinator(job); });
+  // A server that stepped down knows no job: syncs sent to it are refused, and islands sync with the other.
+  sync = std::make_unique<DdsSyncServer>(
+      participant, [this](std::int64_t job) { return down ? nullptr : cluster.find_coordinator(job); });
   islands_thread = std::thread([this] { follow_islands(); });
   requests_thread = std::thread([this] { serve_requests(); });
 }
@@ -132,9 +140,33 @@ DdsClusterServer::Impl::~Impl() {
     dds_delete(e);
 }
 
+void DdsClusterServer::Impl::watch_servers() {
+  const std::optional<std::string> older = presence.older_rival();
+  if (!older || down) return;
+  {
+    std::lock_guard lock(down_mutex);
+    down_reason = "an older cgpip server serves this DDS domain (" + *older + "); this one stepped down";
+  }
+  down = true;
+  say(*down_reason);
+}
+
 void DdsClusterServer::Impl::follow_islands() {
   auto last_tick = Clock::now() - kTickEvery;
+  auto last_watch = Clock::now();
   while (!stop) {
+    if (Clock::now() - last_watch >= kWatchServersEvery) {
+      last_watch = Clock::now();
+      try {
+        watch_servers();
+      } catch (const std::exception& e) {
+        say(std::string("server: ") + e.what());
+      }
+    }
+    if (down) {
+      dds_waitset_wait(island_waitset, nullptr, 0, DDS_MSECS(200));
+      continue;
+    }
     try {
       take_heartbeats();
       if (Clock::now() - last_tick >= kTickEvery) {
@@ -152,6 +184,10 @@ void DdsClusterServer::Impl::follow_islands() {
 
 void DdsClusterServer::Impl::serve_requests() {
   while (!stop) {
+    if (down) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
     try {
       take_controls();
       publish_jobs();
@@ -362,8 +398,13 @@ void DdsClusterServer::Impl::end_job(std::int64_t id) {
 }
 
 DdsClusterServer::DdsClusterServer(dds_entity_t participant, Cluster& cluster,
-                                   std::function<void(const std::string&)> log)
-    : impl_(std::make_unique<Impl>(participant, cluster, std::move(log))) {}
+                                   std::function<void(const std::string&)> log, std::chrono::milliseconds look)
+    : impl_(std::make_unique<Impl>(participant, cluster, std::move(log), look)) {}
+
+std::optional<std::string> DdsClusterServer::stepped_down() const {
+  std::lock_guard lock(impl_->down_mutex);
+  return impl_->down_reason;
+}
 
 DdsClusterServer::~DdsClusterServer() = default;
 

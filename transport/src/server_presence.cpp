@@ -34,6 +34,13 @@ std::string printable(const char* text) {
   return s;
 }
 
+std::string describe(const cgpip_msg_ServerInfo& m) {
+  return "host " + printable(m.host) + ", pid " + std::to_string(m.pid) + ", database " + printable(m.database);
+}
+
+// Live servers remembered; more than a handful on one domain is already an attack.
+constexpr std::size_t kMaxRivals = 64;
+
 }  // namespace
 
 ServerPresence::ServerPresence(dds_entity_t participant, const std::string& database, std::chrono::milliseconds look) {
@@ -42,13 +49,13 @@ ServerPresence::ServerPresence(dds_entity_t participant, const std::string& data
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   std::random_device entropy;
-  std::string id = std::string(host).substr(0, 32) + "-" + std::to_string(getpid()) + "-" + std::to_string(entropy());
+  id_ = std::string(host).substr(0, 32) + "-" + std::to_string(getpid()) + "-" + std::to_string(entropy());
   const auto end = std::chrono::steady_clock::now() + look;
   do {
     std::string other;
     take_each<cgpip_msg_ServerInfo, 4>(reader_, [&](const cgpip_msg_ServerInfo& m, const dds_sample_info_t& info) {
       if (info.valid_data && info.instance_state == DDS_IST_ALIVE && m.version == kProtocolVersion && other.empty())
-        other = "host " + printable(m.host) + ", pid " + std::to_string(m.pid) + ", database " + printable(m.database);
+        other = describe(m);
     });
     if (!other.empty()) {
       dds_delete(reader_);
@@ -58,14 +65,34 @@ ServerPresence::ServerPresence(dds_entity_t participant, const std::string& data
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   } while (std::chrono::steady_clock::now() < end);
   writer_ = writer(participant, &cgpip_msg_ServerInfo_desc, kServerTopic, qos.get());
+  started_ = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
   cgpip_msg_ServerInfo me{};
   me.version = kProtocolVersion;
-  me.server = id.data();
+  me.server = id_.data();
   me.host = host;
   me.pid = getpid();
   std::string db = database;
   me.database = db.data();
+  me.started = started_;
   dds_write(writer_, &me);
+}
+
+std::optional<std::string> ServerPresence::older_rival() {
+  take_each<cgpip_msg_ServerInfo, 4>(reader_, [&](const cgpip_msg_ServerInfo& m, const dds_sample_info_t& info) {
+    if (!m.server) return;
+    const std::string id(m.server, strnlen(m.server, kMaxIdBytes + 1));
+    if (id == id_ || id.size() > kMaxIdBytes) return;
+    if (info.instance_state != DDS_IST_ALIVE) {
+      rivals_.erase(id);  // stopped, or its lease ran out
+    } else if (info.valid_data && m.version == kProtocolVersion && (rivals_.count(id) || rivals_.size() < kMaxRivals)) {
+      rivals_[id] = Rival{m.started, describe(m)};
+    }
+  });
+  for (const auto& [id, rival] : rivals_)
+    if (rival.started < started_ || (rival.started == started_ && id < id_)) return rival.description;
+  return std::nullopt;
 }
 
 ServerPresence::~ServerPresence() {

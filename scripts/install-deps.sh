@@ -6,7 +6,8 @@ PKGS=(build-essential cmake pkg-config
       cyclonedds-dev cyclonedds-tools
       libsqlite3-dev sqlite3
       catch2 nlohmann-json3-dev libcli11-dev
-      graphviz clang-format)
+      graphviz clang-format
+      clang libclang-rt-14-dev)  # libFuzzer, for scripts/fuzz.sh
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

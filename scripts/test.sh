@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds cgpip and runs the whole test suite: `bash scripts/test.sh`.
 # With --sanitize it builds and runs the tests under AddressSanitizer and UndefinedBehaviorSanitizer
-# instead, in build-asan/.
+# instead, in build-asan/. Then the fuzz harnesses run for a short, fixed time each (scripts/fuzz.sh), and
+# any crash, sanitizer report, leak or timeout fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -24,3 +25,4 @@ jobs=$(nproc)
 cmake -S . -B "$build" "${flags[@]}"
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" --output-on-failure -j "$jobs" "${skip[@]}"
+bash scripts/fuzz.sh --seconds "${CGPIP_FUZZ_SECONDS:-15}"

@@ -157,7 +157,7 @@ TEST_CASE("architecture: comments cite only documents the repository holds") {
   const std::regex bad(R"re((\b[Ii]ssue\s+#?[0-9]+)|(\bspec\s+(section\s+)?[0-9]+[a-z]?\b)|(\(spec\b))re");
   std::vector<std::string> dirs;
   for (const auto& [part, deps] : kParts) dirs.push_back(part);
-  for (const char* other : {"cli", "bench", "tests"}) dirs.push_back(other);
+  for (const char* other : {"cli", "bench", "fuzz", "tests"}) dirs.push_back(other);
   std::size_t files = 0;
   for (const auto& dir : dirs) {
     for (const fs::path& file : sources_under(kRoot / dir)) {
@@ -202,7 +202,7 @@ TEST_CASE("architecture: the code follows .clang-format") {
   }
   std::vector<std::string> dirs;
   for (const auto& [part, deps] : kParts) dirs.push_back(part);
-  for (const char* other : {"cli", "bench", "tests"}) dirs.push_back(other);
+  for (const char* other : {"cli", "bench", "fuzz", "tests"}) dirs.push_back(other);
   const fs::path list = fs::temp_directory_path() / ("cgpip_format_list_" + std::to_string(::getpid()));
   std::size_t files = 0;
   {

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/control_service.hpp"
 #include "cgpip/transport/dds_sync.hpp"
 #include "cgpip/transport/detail/take_each.hpp"
 #include "dds_entities.hpp"
@@ -71,7 +72,6 @@ struct DdsClusterServer::Impl {
   void take_controls();
   // Runs one step of answering a request; a failure is counted and becomes the reply's error.
   bool attempt(const std::function<void()>& step, const std::string& sender, ControlReply& reply);
-  void serve(const ControlRequest& request, ControlReply& reply);
   void send(const ControlReply& reply, const std::optional<dds_guid_t>& client);
   void publish_jobs();
   void publish_assignments();
@@ -263,33 +263,10 @@ void DdsClusterServer::Impl::take_controls() {
           return false;
         });
     if (!received) return;
-    if (request && attempt([&] { serve(*request, reply); }, sender, reply)) ++controls_served;
+    if (request && attempt([&] { serve_control(cluster, *request, reply, [this](const std::string& l) { say(l); }); },
+                           sender, reply))
+      ++controls_served;
     if (address) send(reply, client);
-  }
-}
-
-void DdsClusterServer::Impl::serve(const ControlRequest& request, ControlReply& reply) {
-  switch (request.command) {
-    case ControlCommand::submit: {
-      const SubmitRequest s = submit_of(request);
-      reply.body = {{"job", cluster.submit(s.name, s.settings, s.dataset, s.seed_from)}};
-      say("job " + reply.body["job"].dump() + " submitted by '" + request.client + "'");
-      break;
-    }
-    case ControlCommand::status:
-      reply.body = status_body(cluster.status(request.job ? std::optional<std::int64_t>(request.job) : std::nullopt));
-      break;
-    case ControlCommand::cancel:
-      cluster.cancel(request.job);
-      say("job " + std::to_string(request.job) + " cancelled by '" + request.client + "'");
-      break;
-    case ControlCommand::result: {
-      // The stored PNGs go out as they are: no decoding and encoding again on the server.
-      const JobResult result = cluster.result(request.job, false);
-      reply.body = result_body(result);
-      reply.shards = cluster.shards(request.job);
-      break;
-    }
   }
 }
 

@@ -1,0 +1,130 @@
+// Writes the seed corpora of the cluster and genome fuzzers from real messages and genomes: every message
+// type as cgpip itself writes it (a submit of real images, status, cancel, result, syncs, job notices,
+// shards, assignments, heartbeats, replies), and detectors of each endpoint. Usage: fuzz_seeds DIR.
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <opencv2/core.hpp>
+
+#include "cdr_sample.hpp"
+#include "cgpip/datasets/planes.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/transport/cluster_messages.hpp"
+#include "cgpip/transport/messages.hpp"
+#include "cluster_topics.hpp"
+
+using namespace cgpip;
+using namespace cgpip::transport;
+namespace fs = std::filesystem;
+using cgpip::fuzz::Topic;
+
+namespace {
+
+Dataset dataset() {
+  Dataset d;
+  d.name = "seed";
+  d.kind = TargetKind::mask;
+  cv::RNG rng(3);
+  for (int i = 0; i < 3; ++i) {
+    Sample s;
+    s.name = "img" + std::to_string(i);
+    s.frame = cv::Mat(12, 16, CV_8UC3);
+    rng.fill(s.frame, cv::RNG::UNIFORM, 0, 255);
+    s.planes = frame_to_planes(s.frame);
+    s.target = cv::Mat::zeros(12, 16, CV_8UC1);
+    s.target(cv::Rect(2, 2, 8, 6)).setTo(255);
+    (i < 2 ? d.train : d.validation).push_back(std::move(s));
+  }
+  return d;
+}
+
+void write(const fs::path& dir, const std::string& name, Topic topic, const std::string& cdr) {
+  std::ofstream out(dir / name, std::ios::binary);
+  out.put(static_cast<char>(topic));
+  out << cdr;
+}
+
+template <typename Message>
+std::string cdr(Topic topic, const Message& m) {
+  return fuzz::to_cdr(*fuzz::kTopics[static_cast<std::size_t>(topic)], &m);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: fuzz_seeds DIR\n";
+    return 2;
+  }
+  const fs::path cluster = fs::path(argv[1]) / "cluster_messages", genomes = fs::path(argv[1]) / "genome";
+  fs::create_directories(cluster);
+  fs::create_directories(genomes);
+  const Dataset d = dataset();
+  JobSettings settings;
+  settings.graph_length = 10;
+  Rng rng(11);
+  int n = 0;
+  auto next = [&](const char* what) { return std::to_string(n++) + "_" + what; };
+
+  {
+    WireText text;
+    cgpip_msg_ControlRequest m;
+    ControlRequest submit = submit_request("seed", settings, d, std::nullopt);
+    submit.client = "seed-client";
+    to_message(submit, text, m);
+    write(cluster, next("submit"), Topic::control_request, cdr(Topic::control_request, m));
+    for (const ControlCommand c : {ControlCommand::status, ControlCommand::cancel, ControlCommand::result}) {
+      ControlRequest r;
+      r.client = "seed-client";
+      r.command = c;
+      r.job = 1;
+      to_message(r, text, m);
+      write(cluster, next(std::string(to_string(c)).c_str()), Topic::control_request, cdr(Topic::control_request, m));
+    }
+    ControlReply reply;
+    reply.client = "seed-client";
+    reply.body = {{"job", 1}};
+    cgpip_msg_ControlReply rm;
+    to_message(reply, text, rm);
+    write(cluster, next("reply"), Topic::control_reply, cdr(Topic::control_reply, rm));
+  }
+  for (const int planes : {7, 3}) {
+    MessageText text;
+    cgpip_msg_SyncRequest m;
+    to_message(SyncRequest{"seed-island", random_genome(10, planes, rng), 0.5, 40}, 1, 1, text, m);
+    write(cluster, next("sync"), Topic::sync_request, cdr(Topic::sync_request, m));
+    SyncReply reply;
+    reply.better = random_genome(10, 7, rng);
+    reply.better_fitness = 0.25;
+    cgpip_msg_SyncReply rm;
+    to_message(reply, 1, "seed-island", 1, text, rm);
+    write(cluster, next("sync_reply"), Topic::sync_reply, cdr(Topic::sync_reply, rm));
+  }
+  {
+    WireText text;
+    cgpip_msg_JobInfo j;
+    to_message(JobNotice{1, "seed", true, settings, TargetKind::mask, 2}, text, j);
+    write(cluster, next("job"), Topic::job, cdr(Topic::job, j));
+    const std::vector<EncodedShard> shards = encode_dataset(d, false);
+    cgpip_msg_Shard s;
+    to_message(1, 2, shards[0], text, s);
+    write(cluster, next("shard"), Topic::shard, cdr(Topic::shard, s));
+    cgpip_msg_Assignment a;
+    to_message(AssignmentNotice{"seed-island", 1}, text, a);
+    write(cluster, next("assignment"), Topic::assignment, cdr(Topic::assignment, a));
+    cgpip_msg_IslandStatus h;
+    to_message(IslandHeartbeat{"seed-island", 1, 400, 0.5}, text, h);
+    write(cluster, next("heartbeat"), Topic::island, cdr(Topic::island, h));
+  }
+  // Detectors of each endpoint and both polarities, as best.json holds them.
+  for (int i = 0; i < 6; ++i) {
+    Detector det;
+    det.genome = random_genome(20, 7, rng, i % 2 == 1 ? EndpointKinds::all() : EndpointKinds::thesis());
+    det.inverted = i % 3 == 0;
+    save_detector(genomes / ("detector" + std::to_string(i) + ".json"), det);
+  }
+  std::cout << n << " cluster messages in " << cluster.string() << ", 6 detectors in " << genomes.string() << "\n";
+  return 0;
+}

@@ -66,6 +66,11 @@ constexpr const char* kMigrations[] = {
     improved INTEGER NOT NULL,
     PRIMARY KEY (job_id, seq));
 )sql",
+    // 2: the database's identity (JobStore::epoch), random and never 0.
+    R"sql(
+  CREATE TABLE identity (epoch INTEGER NOT NULL);
+  INSERT INTO identity VALUES ((random() & 0x7ffffffffffffffe) + 1);
+)sql",
 };
 static_assert(std::size(kMigrations) == JobStore::kSchemaVersion);
 
@@ -220,6 +225,9 @@ JobStore::JobStore(const std::filesystem::path& file) : file_(file) {
     exec(db_, file_, "PRAGMA foreign_keys=ON; PRAGMA synchronous=NORMAL;");
     migrate(db_, file_);
     exec(db_, file_, "PRAGMA journal_mode=WAL;");
+    Statement q(db_, file_, "SELECT epoch FROM identity");
+    if (!q.step() || q.integer(0) <= 0) throw StoreError(file.string() + ": the database has no identity (epoch)");
+    epoch_ = static_cast<std::uint64_t>(q.integer(0));
   } catch (...) {
     sqlite3_close(db_);
     throw;

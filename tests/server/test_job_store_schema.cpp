@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <set>
+
 #include "../island/synthetic.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/server/job_store.hpp"
@@ -134,10 +136,32 @@ TEST_CASE("a database from before schema versions opens with its jobs and is mig
   CHECK(JobStore::kSchemaVersion >= 1);
   CHECK(db.integer("PRAGMA user_version") == JobStore::kSchemaVersion);
   CHECK(db.integer("SELECT COUNT(*) FROM jobs") == 2);
-  // Opening a current database again changes nothing.
-  { JobStore again(file); }
+  // Migrated, it has an identity, and keeps it: opening a current database again changes nothing.
+  std::uint64_t epoch = 0;
+  {
+    JobStore again(file);
+    epoch = again.epoch();
+  }
+  CHECK(epoch != 0);
+  CHECK(db.integer("SELECT COUNT(*) FROM identity") == 1);
+  {
+    JobStore again(file);
+    CHECK(again.epoch() == epoch);
+  }
   CHECK(db.integer("PRAGMA user_version") == JobStore::kSchemaVersion);
   CHECK(db.integer("SELECT COUNT(*) FROM jobs") == 2);
+}
+
+TEST_CASE("each database has its own epoch, so that equal job ids of two databases are told apart") {
+  TempDir tmp("store_epoch");
+  std::set<std::uint64_t> epochs;
+  for (int i = 0; i < 8; ++i) {
+    JobStore store(tmp.path() / ("db" + std::to_string(i) + ".db"));
+    CHECK(store.epoch() != 0);
+    CHECK(store.epoch() < (std::uint64_t{1} << 63));  // stored as a positive SQLite integer
+    epochs.insert(store.epoch());
+  }
+  CHECK(epochs.size() == 8);
 }
 
 TEST_CASE("an empty file and a new file get the current schema") {

@@ -76,7 +76,7 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
   cgpip_msg_ControlRequest m;
   submit.client = "f-version";
   to_message(submit, text, m);
-  m.version = 2;
+  m.version = kProtocolVersion + 1;
   controls.send(m);
   submit.client = "f-png";
   submit.shards[1].image_png.resize(60);
@@ -106,7 +106,8 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
   to_message(IslandHeartbeat{std::string(kMaxIdBytes + 1, 'h'), job, 10, 0.5}, text, h);
   heartbeats.send(h);
 
-  // Syncs: the version, an oversized genome, genes out of range, and a claim better than the truth.
+  // Syncs: the version, an oversized genome, genes out of range, a job of another server's database (the same
+  // id, another epoch), and a claim better than the truth.
   Rng rng(5);
   SyncRequest honest{"f-s", random_genome(15, 7, rng), 0.0, 10};
   MessageText sync_text;
@@ -115,7 +116,7 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
     msg.island = island.data();
     syncs.send(msg);
   };
-  to_message(honest, job, 1, sync_text, s);
+  to_message(honest, job, 1, sync_text, s, server.store.epoch());
   cgpip_msg_SyncRequest bad = s;
   bad.version = 9;
   send_sync(bad, "f-s1");
@@ -129,11 +130,14 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
   bad = s;
   bad.genome = forged_genes.data();
   send_sync(bad, "f-s3");
+  bad = s;
+  bad.epoch = server.store.epoch() + 1;
+  send_sync(bad, "f-s5");
   send_sync(s, "f-s4");
 
   CHECK(eventually([&] {
     const ServerCounters c = server.server.counters();
-    return c.controls_rejected == 4 && c.heartbeats_rejected == 3 && c.syncs_rejected == 3 && c.syncs_served == 1;
+    return c.controls_rejected == 4 && c.heartbeats_rejected == 3 && c.syncs_rejected == 4 && c.syncs_served == 1;
   }));
   const ServerCounters c = server.server.counters();
   int refusals = 0;
@@ -155,7 +159,7 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
   CHECK(c.controls_rejected == 4);
   CHECK(c.controls_served == 0);
   CHECK(c.heartbeats_rejected == 3);
-  CHECK(c.syncs_rejected == 3);
+  CHECK(c.syncs_rejected == 4);
   CHECK(c.syncs_served == 1);
 
   // Nothing changed: no new job, no best, no island; the false claim was caught by re-evaluation.
@@ -300,6 +304,59 @@ TEST_CASE("an island process decodes only the jobs assigned to it, and no job la
   dds_write(assignments, &a);
   CHECK(eventually([&] { return source.assigned("i-1").has_value(); }));
   CHECK(source.counters().jobs_decoded == 2);
+}
+
+TEST_CASE("an island process that meets a server of another database drops what it knew and follows the new one") {
+  const dds_domainid_t id = 34;
+  DdsDomain dds(id);
+  const dds_entity_t server = dds.participant(id);
+  auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    const dds_entity_t w =
+        dds_create_writer(server, dds_create_topic(server, type, name, nullptr, nullptr), q, nullptr);
+    dds_delete_qos(q);
+    return w;
+  };
+  const dds_entity_t jobs = writer(&cgpip_msg_JobInfo_desc, kJobTopic);
+  const dds_entity_t shards = writer(&cgpip_msg_Shard_desc, kShardTopic);
+  const dds_entity_t assignments = writer(&cgpip_msg_Assignment_desc, kAssignmentTopic);
+  DdsJobSource source(dds.participant(id));
+  WireText text;
+  // Publishes job 1 of database `epoch` with `n` images, and assigns island i-0 to it.
+  auto publish = [&](std::uint64_t epoch, std::uint32_t n) {
+    cgpip_msg_JobInfo j;
+    to_message(JobNotice{1, "job-" + std::to_string(epoch), true, small_job(), TargetKind::mask, n, epoch}, text, j);
+    dds_write(jobs, &j);
+    const std::vector<EncodedShard> images = encode_dataset(small_dataset(), false);
+    cgpip_msg_Shard sm;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      to_message(1, n, images[i], text, sm, epoch);
+      dds_write(shards, &sm);
+    }
+    cgpip_msg_Assignment a;
+    to_message(AssignmentNotice{"i-0", 1, epoch}, text, a);
+    dds_write(assignments, &a);
+    return j;
+  };
+  const cgpip_msg_JobInfo old_job = publish(111, 3);
+  CHECK(eventually([&] { return source.assigned("i-0").has_value(); }));
+  CHECK(source.assigned("i-0")->training->size() == 3);
+  // A server on another database: its job 1 is another job, with 2 images. Before, the island kept the old
+  // job 1 and its images, and would have evolved on them for the new server.
+  publish(222, 2);
+  CHECK(eventually([&] {
+    const auto brief = source.assigned("i-0");
+    return brief && brief->training->size() == 2;
+  }));
+  CHECK(source.counters().epochs_followed == 2);
+  // The old database's disposal of its job 1 does not end the new job 1: the epoch is part of the key.
+  dds_dispose(jobs, &old_job);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CHECK(source.still_assigned("i-0", 1));
+  CHECK(source.assigned("i-0").has_value());
 }
 
 TEST_CASE("the control client refuses a status reply that is malformed, or not of the job it asked for") {

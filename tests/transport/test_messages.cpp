@@ -48,8 +48,8 @@ TEST_CASE("malformed and forged messages are refused with the cause named") {
   to_message(r, 1, 1, text, m);
 
   cgpip_msg_SyncRequest bad = m;
-  bad.version = 2;
-  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("protocol version 2"));
+  bad.version = kProtocolVersion + 1;
+  CHECK_THROWS_WITH(from_message(bad), Catch::Contains("protocol version " + std::to_string(kProtocolVersion + 1)));
 
   bad = m;
   std::string junk = "{\"format\": \"cgpip-genome\", \"nodes\": [";

@@ -232,6 +232,7 @@ std::string claimed_id(const char* text) { return text ? std::string(text, strnl
 void to_message(const JobNotice& job, WireText& text, cgpip_msg_JobInfo& out) {
   out = {};
   out.version = kProtocolVersion;
+  out.epoch = job.epoch;
   out.job = job.job;
   out.name = text.text(job.name);
   out.state = text.text(job.running ? "running" : "ended");
@@ -240,10 +241,11 @@ void to_message(const JobNotice& job, WireText& text, cgpip_msg_JobInfo& out) {
   out.training_shards = job.training_shards;
 }
 
-void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard, WireText& text,
-                cgpip_msg_Shard& out) {
+void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard, WireText& text, cgpip_msg_Shard& out,
+                std::uint64_t epoch) {
   out = {};
   out.version = kProtocolVersion;
+  out.epoch = epoch;
   out.job = job;
   out.index = static_cast<std::uint32_t>(shard.index);
   out.count = count;
@@ -253,13 +255,15 @@ void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard
 void to_message(const AssignmentNotice& assignment, WireText& text, cgpip_msg_Assignment& out) {
   out = {};
   out.version = kProtocolVersion;
+  out.epoch = assignment.epoch;
   out.island = text.text(assignment.island);
   out.job = assignment.job;
 }
 
-void to_message(const IslandHeartbeat& heartbeat, WireText& text, cgpip_msg_IslandStatus& out) {
+void to_message(const IslandHeartbeat& heartbeat, WireText& text, cgpip_msg_IslandStatus& out, std::uint64_t epoch) {
   out = {};
   out.version = kProtocolVersion;
+  out.epoch = epoch;
   out.island = text.text(heartbeat.island);
   out.job = heartbeat.job;
   out.evaluations = heartbeat.evaluations;
@@ -293,6 +297,7 @@ JobNotice from_message(const cgpip_msg_JobInfo& m) {
   JobNotice j;
   if (m.job <= 0) fail("job", std::to_string(m.job) + " is not a job id");
   j.job = m.job;
+  j.epoch = m.epoch;
   j.name = name_of(m.name, "name");
   const std::string state = bounded(m.state, 16, "state");
   if (state != "running" && state != "ended") fail("state", "'" + state + "' is neither running nor ended");
@@ -310,6 +315,7 @@ ShardNotice from_message(const cgpip_msg_Shard& m) {
   ShardNotice s;
   if (m.job <= 0) fail("job", std::to_string(m.job) + " is not a job id");
   s.job = m.job;
+  s.epoch = m.epoch;
   if (m.count == 0 || m.count > kMaxShards)
     fail("count", std::to_string(m.count) + " is outside 1.." + std::to_string(kMaxShards));
   if (m.index >= m.count) fail("index", std::to_string(m.index) + " is not below the count " + std::to_string(m.count));
@@ -325,6 +331,7 @@ AssignmentNotice from_message(const cgpip_msg_Assignment& m) {
   a.island = id_of(m.island, "island");
   if (m.job < 0) fail("job", std::to_string(m.job) + " is not a job id or 0");
   a.job = m.job;
+  a.epoch = m.epoch;
   return a;
 }
 

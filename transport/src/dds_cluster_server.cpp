@@ -80,6 +80,7 @@ struct DdsClusterServer::Impl {
   void say(const std::string& line) const { log ? log(line) : void(std::cerr << "cgpip: " << line << "\n"); }
 
   Cluster& cluster;
+  const std::uint64_t epoch;  // the store's, in every message that names a job
   std::function<void(const std::string&)> log;
   dds_entity_t job_writer = 0, shard_writer = 0, assignment_writer = 0, reply_writer = 0;
   dds_entity_t island_reader = 0, request_reader = 0, island_waitset = 0, request_waitset = 0;
@@ -109,7 +110,7 @@ struct DdsClusterServer::Impl {
 
 DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function<void(const std::string&)> l,
                              std::chrono::milliseconds look)
-    : cluster(c), log(std::move(l)), presence(participant, c.store().file().string(), look) {
+    : cluster(c), epoch(c.store().epoch()), log(std::move(l)), presence(participant, c.store().file().string(), look) {
   const detail::Qos state = detail::state_qos();
   const detail::Qos heartbeat = detail::heartbeat_qos();
   const detail::Qos requests = detail::request_reply_qos(4);
@@ -124,7 +125,7 @@ DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function
   request_waitset = detail::data_waitset(participant, {request_reader});
   // A server that stepped down knows no job: syncs sent to it are refused, and islands sync with the other.
   sync = std::make_unique<DdsSyncServer>(
-      participant, [this](std::int64_t job) { return down ? nullptr : cluster.find_coordinator(job); });
+      participant, [this](std::int64_t job) { return down ? nullptr : cluster.find_coordinator(job); }, epoch);
   islands_thread = std::thread([this] { follow_islands(); });
   requests_thread = std::thread([this] { serve_requests(); });
 }
@@ -203,7 +204,8 @@ void DdsClusterServer::Impl::take_heartbeats() {
       island_reader, [&](const cgpip_msg_IslandStatus& m, const dds_sample_info_t& info) {
         if (info.valid_data) {
           try {
-            const IslandHeartbeat h = from_message(m);
+            IslandHeartbeat h = from_message(m);
+            if (m.epoch != epoch) h.job = 0;  // a job of another database: what it reports means nothing here
             island_of[info.instance_handle] = h.island;
             cluster.report(h);
           } catch (const std::exception& e) {
@@ -308,7 +310,7 @@ void DdsClusterServer::Impl::publish_assignments() {
     if (it != assignments.end() && it->second == job) continue;
     WireText text;
     cgpip_msg_Assignment out;
-    to_message(AssignmentNotice{island, job}, text, out);
+    to_message(AssignmentNotice{island, job, epoch}, text, out);
     dds_write(assignment_writer, &out);
     assignments[island] = job;
   }
@@ -320,7 +322,7 @@ void DdsClusterServer::Impl::publish_assignments() {
     // Gone (lost, or silent for too long): told to idle, then forgotten so late joiners never hear of it.
     WireText text;
     cgpip_msg_Assignment out;
-    to_message(AssignmentNotice{it->first, 0}, text, out);
+    to_message(AssignmentNotice{it->first, 0, epoch}, text, out);
     dds_write(assignment_writer, &out);
     dds_dispose(assignment_writer, &out);
     dds_unregister_instance(assignment_writer, &out);
@@ -337,11 +339,12 @@ void DdsClusterServer::Impl::publish_job(const Cluster::RunningJob& job) {
   std::erase_if(shards, [](const EncodedShard& e) { return e.validation; });
   for (std::size_t i = 0; i < shards.size(); ++i) shards[i].index = static_cast<std::int64_t>(i);
   Published p;
-  p.notice = {job.id, job.name, true, job.settings, result.dataset.kind, static_cast<std::uint32_t>(shards.size())};
+  p.notice = {job.id, job.name, true, job.settings, result.dataset.kind, static_cast<std::uint32_t>(shards.size()),
+              epoch};
   for (const EncodedShard& s : shards) {
     WireText text;
     cgpip_msg_Shard out;
-    to_message(job.id, p.notice.training_shards, s, text, out);
+    to_message(job.id, p.notice.training_shards, s, text, out, epoch);
     dds_instance_handle_t ih = 0;
     dds_register_instance(shard_writer, &ih, &out);
     const dds_return_t rc = dds_write(shard_writer, &out);

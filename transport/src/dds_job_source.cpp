@@ -8,6 +8,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "cgpip/transport/cluster_messages.hpp"
 #include "cgpip/transport/dds_sync.hpp"
@@ -43,6 +44,10 @@ struct DdsJobSource::Impl {
   void end(std::int64_t job);
   void expire();
   bool assigned_here(std::int64_t job);
+  // Whether a message of `epoch` is of the server's database this process follows. The first epoch seen is
+  // followed; another one means a server on another database took over (job ids start again at 1 there),
+  // so everything known of the old one is dropped and the new one is followed.
+  void follow(std::uint64_t epoch);
   void reject(const std::string& what, const char* sender, const MessageError& e) {
     ++rejected;
     say("rejected " + what + " from '" + claimed_id(sender) + "': " + e.what());
@@ -64,6 +69,7 @@ struct DdsJobSource::Impl {
   };
   std::map<std::int64_t, Arriving> arriving;
   std::size_t held_bytes = 0;                     // of all arriving shards
+  std::optional<std::uint64_t> epoch;             // of the server's database followed
   std::map<std::int64_t, std::uint64_t> decoded;  // pixels of each job in `ready`; the reader thread's copy
   void drop_shards(Arriving& a) {
     held_bytes -= a.bytes;
@@ -79,9 +85,11 @@ struct DdsJobSource::Impl {
   std::set<std::int64_t> ended;
 
   std::mutex clients_mutex;
-  std::map<std::pair<std::string, std::int64_t>, std::unique_ptr<DdsSyncClient>> clients;  // per island and job
+  // Per island, job and epoch; never dropped while this process runs, since islands hold on to them.
+  std::map<std::tuple<std::string, std::int64_t, std::uint64_t>, std::unique_ptr<DdsSyncClient>> clients;
 
-  std::atomic<std::uint64_t> rejected{0}, jobs_decoded{0};
+  std::atomic<std::uint64_t> rejected{0}, jobs_decoded{0}, epochs_followed{0};
+  std::atomic<std::uint64_t> current_epoch{0};  // `epoch`, for the islands' threads
   std::atomic<bool> stop{false};
   std::thread thread;
 };
@@ -137,6 +145,24 @@ void DdsJobSource::Impl::expire() {
   }
 }
 
+void DdsJobSource::Impl::follow(std::uint64_t e) {
+  if (epoch == e) return;
+  if (epoch) {
+    say("a server of another database took over (epoch " + std::to_string(e) + ", was " + std::to_string(*epoch) +
+        "): dropping its " + std::to_string(arriving.size()) + " jobs");
+    for (auto& [id, a] : arriving) drop_shards(a);
+    arriving.clear();
+    decoded.clear();
+    std::lock_guard lock(mutex);
+    assignments.clear();
+    ready.clear();
+    ended.clear();
+  }
+  epoch = e;
+  current_epoch = e;
+  ++epochs_followed;
+}
+
 bool DdsJobSource::Impl::assigned_here(std::int64_t job) {
   std::lock_guard lock(mutex);
   for (const auto& [island, assigned] : assignments)
@@ -149,6 +175,7 @@ void DdsJobSource::Impl::take_jobs() {
     if (info.valid_data) {
       try {
         JobNotice notice = from_message(m);
+        follow(notice.epoch);
         const std::int64_t id = notice.job;
         if (!notice.running) {
           end(id);
@@ -159,8 +186,8 @@ void DdsJobSource::Impl::take_jobs() {
       } catch (const MessageError& e) {
         reject("a job", m.name, e);
       }
-    } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED && m.job > 0) {
-      end(m.job);  // the key is all a disposal carries
+    } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED && m.job > 0 && epoch == m.epoch) {
+      end(m.job);  // the key (epoch and job) is all a disposal carries
     }
     // NOT_ALIVE_NO_WRITERS: the server is away; its jobs go on until a server says otherwise.
   });
@@ -171,6 +198,7 @@ void DdsJobSource::Impl::take_shards() {
     if (!info.valid_data) return;  // a disposal: the job's end comes with its notice
     try {
       ShardNotice s = from_message(m);
+      follow(s.epoch);
       Arriving& a = arriving[s.job];
       if (a.done) return;
       if (a.notice && s.count != a.notice->training_shards)
@@ -196,24 +224,25 @@ void DdsJobSource::Impl::take_shards() {
 
 void DdsJobSource::Impl::take_assignments() {
   std::set<std::int64_t> jobs;
-  detail::take_each<cgpip_msg_Assignment, 16>(assignment_reader,
-                                              [&](const cgpip_msg_Assignment& m, const dds_sample_info_t& info) {
-                                                try {
-                                                  if (info.valid_data) {
-                                                    const AssignmentNotice a = from_message(m);
-                                                    std::lock_guard lock(mutex);
-                                                    assignments[a.island] = a.job;
-                                                    if (a.job) jobs.insert(a.job);
-                                                  } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
-                                                    // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
-                                                    const std::string island = detail::id_of(m.island, "island");
-                                                    std::lock_guard lock(mutex);
-                                                    assignments.erase(island);
-                                                  }
-                                                } catch (const MessageError& e) {
-                                                  reject("an assignment", m.island, e);
-                                                }
-                                              });
+  detail::take_each<cgpip_msg_Assignment, 16>(
+      assignment_reader, [&](const cgpip_msg_Assignment& m, const dds_sample_info_t& info) {
+        try {
+          if (info.valid_data) {
+            const AssignmentNotice a = from_message(m);
+            follow(a.epoch);
+            std::lock_guard lock(mutex);
+            assignments[a.island] = a.job;
+            if (a.job) jobs.insert(a.job);
+          } else if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED && epoch == m.epoch) {
+            // The server forgot the island: idle. Without a writer (server away) the island keeps its job.
+            const std::string island = detail::id_of(m.island, "island");
+            std::lock_guard lock(mutex);
+            assignments.erase(island);
+          }
+        } catch (const MessageError& e) {
+          reject("an assignment", m.island, e);
+        }
+      });
   // A job is decoded once an island here is assigned to it, not before, and its decoded images are let go
   // when no island here is assigned to it any more (islands still on it keep them until they leave): an
   // island process holds the decoded images of its own jobs only.
@@ -314,7 +343,7 @@ DdsJobSource::~DdsJobSource() = default;
 void DdsJobSource::report(const IslandHeartbeat& heartbeat) {
   WireText text;
   cgpip_msg_IslandStatus out;
-  to_message(heartbeat, text, out);
+  to_message(heartbeat, text, out, impl_->current_epoch);
   dds_write(impl_->heartbeat_writer, &out);
 }
 
@@ -335,9 +364,10 @@ bool DdsJobSource::still_assigned(const std::string& island, std::int64_t job) {
 
 Coordinator& DdsJobSource::coordinator(const std::string& island, std::int64_t job) {
   std::lock_guard lock(impl_->clients_mutex);
-  auto& client = impl_->clients[{island, job}];
+  const std::uint64_t epoch = impl_->current_epoch;
+  auto& client = impl_->clients[{island, job, epoch}];
   if (!client) {
-    client = std::make_unique<DdsSyncClient>(impl_->participant, job, impl_->sync_timeout);
+    client = std::make_unique<DdsSyncClient>(impl_->participant, job, impl_->sync_timeout, epoch);
     // A new client is not yet matched with the server, and its first sync (which gives a late island
     // the job's best) would be skipped; discovery on a live network takes milliseconds.
     client->wait_for_server(std::chrono::seconds(1));
@@ -349,6 +379,7 @@ JobSourceCounters DdsJobSource::counters() const {
   JobSourceCounters c;
   c.messages_rejected = impl_->rejected;
   c.jobs_decoded = impl_->jobs_decoded;
+  c.epochs_followed = impl_->epochs_followed;
   std::lock_guard lock(impl_->clients_mutex);
   for (const auto& [key, client] : impl_->clients) c.sync_timeouts += client->timeouts();
   return c;

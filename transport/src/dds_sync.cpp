@@ -41,8 +41,9 @@ void delete_endpoint(const SyncEndpoint& e) {
 
 }  // namespace
 
-DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout)
-    : job_(job), timeout_(timeout), dds_(make_endpoint(participant, false)) {}
+DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout,
+                             std::uint64_t epoch)
+    : job_(job), timeout_(timeout), epoch_(epoch), dds_(make_endpoint(participant, false)) {}
 
 DdsSyncClient::~DdsSyncClient() { delete_endpoint(dds_); }
 
@@ -69,7 +70,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   const std::uint64_t seq = ++seq_;
   MessageText text;
   cgpip_msg_SyncRequest message;
-  to_message(request, job_, seq, text, message);
+  to_message(request, job_, seq, text, message, epoch_);
   if (dds_write(dds_.writer, &message) != DDS_RETCODE_OK) {
     ++timeouts_;
     return unanswered();
@@ -82,7 +83,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
           if (!info.valid_data) return true;
           try {
             ReceivedReply r = from_message(m);
-            if (r.job == job_ && r.island == request.island && r.seq == seq) {
+            if (r.epoch == epoch_ && r.job == job_ && r.island == request.island && r.seq == seq) {
               answer = std::move(r.reply);
               return false;
             }
@@ -104,8 +105,9 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   return unanswered();
 }
 
-DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of)
-    : coordinator_of_(std::move(coordinator_of)), dds_(make_endpoint(participant, true)) {
+DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of,
+                             std::uint64_t epoch)
+    : coordinator_of_(std::move(coordinator_of)), epoch_(epoch), dds_(make_endpoint(participant, true)) {
   thread_ = std::thread([this] { serve(); });
 }
 
@@ -122,12 +124,15 @@ void DdsSyncServer::serve() {
           if (!info.valid_data) return;
           try {
             const ReceivedRequest r = from_message(m);
+            if (r.epoch != epoch_)
+              throw MessageError("job " + std::to_string(r.job) + " of another server's database (epoch " +
+                                 std::to_string(r.epoch) + ", this server's is " + std::to_string(epoch_) + ")");
             Coordinator* job = coordinator_of_(r.job);
             if (!job) throw MessageError("unknown job " + std::to_string(r.job));
             const SyncReply reply = job->sync(r.request);
             MessageText text;
             cgpip_msg_SyncReply out;
-            to_message(reply, r.job, r.request.island, r.seq, text, out);
+            to_message(reply, r.job, r.request.island, r.seq, text, out, epoch_);
             dds_write(dds_.writer, &out);
             ++served_;
           } catch (const std::exception& e) {

@@ -12,11 +12,12 @@ using detail::fitness_of;
 using detail::genome_of;
 
 void to_message(const SyncRequest& request, std::int64_t job, std::uint64_t seq, MessageText& text,
-                cgpip_msg_SyncRequest& out) {
+                cgpip_msg_SyncRequest& out, std::uint64_t epoch) {
   text.island = request.island;
   text.genome = genome_to_json(request.best).dump();
   out = {};
   out.version = kProtocolVersion;
+  out.epoch = epoch;
   out.job = job;
   out.island = c_text(text.island);
   out.seq = seq;
@@ -26,11 +27,12 @@ void to_message(const SyncRequest& request, std::int64_t job, std::uint64_t seq,
 }
 
 void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, std::uint64_t seq,
-                MessageText& text, cgpip_msg_SyncReply& out) {
+                MessageText& text, cgpip_msg_SyncReply& out, std::uint64_t epoch) {
   text.island = island;
   text.genome = reply.better ? genome_to_json(*reply.better).dump() : std::string();
   out = {};
   out.version = kProtocolVersion;
+  out.epoch = epoch;
   out.job = job;
   out.island = c_text(text.island);
   out.seq = seq;
@@ -43,6 +45,7 @@ void to_message(const SyncReply& reply, std::int64_t job, const std::string& isl
 ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
   check_version(m.version);
   ReceivedRequest r;
+  r.epoch = m.epoch;
   r.job = m.job;
   r.seq = m.seq;
   r.request.island = bounded(m.island, kMaxIdBytes, "island");
@@ -55,6 +58,7 @@ ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
 ReceivedReply from_message(const cgpip_msg_SyncReply& m) {
   check_version(m.version);
   ReceivedReply r;
+  r.epoch = m.epoch;
   r.job = m.job;
   r.island = bounded(m.island, kMaxIdBytes, "island");
   r.seq = m.seq;

@@ -62,7 +62,7 @@ struct StoredBest {
 class JobStore {
  public:
   // The schema this code writes, kept in the file's PRAGMA user_version.
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   // Opens or creates the database. An older schema is migrated to kSchemaVersion, in one
   // transaction; a newer one is a StoreError, and the file is left as it was.
@@ -95,10 +95,14 @@ class JobStore {
   std::vector<StoredBest> best_history(std::int64_t id) const;
 
   const std::filesystem::path& file() const { return file_; }
+  // This database's identity: a random number drawn when the database was made (or migrated to schema 2),
+  // never 0. Job ids count from 1 in every database, so messages carry it beside a job id.
+  std::uint64_t epoch() const { return epoch_; }
 
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
+  std::uint64_t epoch_ = 0;
 };
 
 }  // namespace cgpip

@@ -67,6 +67,7 @@ struct JobNotice {
   JobSettings settings;
   TargetKind kind = TargetKind::mask;
   std::uint32_t training_shards = 0;
+  std::uint64_t epoch = 0;  // of the server's database (JobStore::epoch): ids are unique within one only
 };
 
 // One training image of a job (topic cgpip_shard); `shard.index` is the index among the training shards.
@@ -74,12 +75,14 @@ struct ShardNotice {
   std::int64_t job = 0;
   std::uint32_t count = 0;
   EncodedShard shard;
+  std::uint64_t epoch = 0;
 };
 
 // Which job an island should work on (topic cgpip_assignment); 0: idle.
 struct AssignmentNotice {
   std::string island;
   std::int64_t job = 0;
+  std::uint64_t epoch = 0;
 };
 
 enum class ControlCommand { submit, status, cancel, result };
@@ -105,9 +108,11 @@ struct ControlReply {
 
 void to_message(const JobNotice& job, WireText& text, cgpip_msg_JobInfo& out);
 // The image bytes are not copied: `shard` must outlive the write.
-void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard, WireText& text, cgpip_msg_Shard& out);
+void to_message(std::int64_t job, std::uint32_t count, const EncodedShard& shard, WireText& text, cgpip_msg_Shard& out,
+                std::uint64_t epoch = 0);
 void to_message(const AssignmentNotice& assignment, WireText& text, cgpip_msg_Assignment& out);
-void to_message(const IslandHeartbeat& heartbeat, WireText& text, cgpip_msg_IslandStatus& out);
+// `epoch`: of the jobs the island knows (0: none yet); the message's epoch field is read by the server as is.
+void to_message(const IslandHeartbeat& heartbeat, WireText& text, cgpip_msg_IslandStatus& out, std::uint64_t epoch = 0);
 void to_message(const ControlRequest& request, WireText& text, cgpip_msg_ControlRequest& out);
 void to_message(const ControlReply& reply, WireText& text, cgpip_msg_ControlReply& out);
 

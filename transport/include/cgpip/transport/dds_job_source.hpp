@@ -19,7 +19,8 @@ namespace cgpip::transport {
 struct JobSourceCounters {
   std::uint64_t messages_rejected = 0;  // malformed jobs, shards or assignments: logged and dropped
   std::uint64_t sync_timeouts = 0;
-  std::uint64_t jobs_decoded = 0;  // each time a job's images were decoded for islands assigned to it here
+  std::uint64_t jobs_decoded = 0;     // each time a job's images were decoded for islands assigned to it here
+  std::uint64_t epochs_followed = 0;  // servers' databases followed: more than 1 after a server of another took over
 };
 
 class DdsJobSource : public JobSource {

@@ -31,8 +31,9 @@ class DdsSyncClient : public Coordinator {
   // Islands that use this client sync with job `job` through `participant`. A sync that gets no reply
   // within `timeout` (a dead or restarting server) returns "go on": the island keeps evolving and
   // offers its best again at its next sync, which then waits at most kAwayTimeout; with no server
-  // discovered at all, a sync returns at once.
-  DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout);
+  // discovered at all, a sync returns at once. `epoch`: of the server's database the job belongs to;
+  // replies of another epoch are not this job's.
+  DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout, std::uint64_t epoch = 0);
   ~DdsSyncClient() override;
 
   SyncReply sync(const SyncRequest& request) override;
@@ -45,6 +46,7 @@ class DdsSyncClient : public Coordinator {
  private:
   std::int64_t job_;
   std::chrono::milliseconds timeout_;
+  std::uint64_t epoch_;
   SyncEndpoint dds_;
   std::mutex mutex_;  // one round trip at a time: syncs are rare, and replies then need no demultiplexing
   std::uint64_t seq_ = 0;
@@ -55,8 +57,10 @@ class DdsSyncClient : public Coordinator {
 
 class DdsSyncServer {
  public:
-  // `coordinator_of(job)` gives the job's coordinator, or null for an unknown job.
-  DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t job)> coordinator_of);
+  // `coordinator_of(job)` gives the job's coordinator, or null for an unknown job. `epoch`: of the server's
+  // database; a request of another epoch names a job of another database, and is refused.
+  DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t job)> coordinator_of,
+                std::uint64_t epoch = 0);
   ~DdsSyncServer();
 
   std::uint64_t served() const { return served_; }
@@ -67,6 +71,7 @@ class DdsSyncServer {
   void serve();
 
   std::function<Coordinator*(std::int64_t)> coordinator_of_;
+  std::uint64_t epoch_;
   SyncEndpoint dds_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> served_{0}, rejected_{0};

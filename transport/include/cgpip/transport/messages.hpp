@@ -12,7 +12,8 @@
 
 namespace cgpip::transport {
 
-inline constexpr std::uint32_t kProtocolVersion = 1;
+// 2: messages that name a job carry the epoch of the server's database.
+inline constexpr std::uint32_t kProtocolVersion = 2;
 inline constexpr std::size_t kMaxGenomeBytes = std::size_t{256} << 10;
 inline constexpr std::size_t kMaxIdBytes = 64;
 
@@ -27,18 +28,21 @@ struct MessageText {
 };
 
 // Fills `out` for writing; its strings point into `text`.
+// `epoch`: of the server's database that the job belongs to (JobStore::epoch).
 void to_message(const SyncRequest& request, std::int64_t job, std::uint64_t seq, MessageText& text,
-                cgpip_msg_SyncRequest& out);
+                cgpip_msg_SyncRequest& out, std::uint64_t epoch = 0);
 void to_message(const SyncReply& reply, std::int64_t job, const std::string& island, std::uint64_t seq,
-                MessageText& text, cgpip_msg_SyncReply& out);
+                MessageText& text, cgpip_msg_SyncReply& out, std::uint64_t epoch = 0);
 
 // Validated contents of a received message.
 struct ReceivedRequest {
+  std::uint64_t epoch = 0;
   std::int64_t job = 0;
   std::uint64_t seq = 0;
   SyncRequest request;
 };
 struct ReceivedReply {
+  std::uint64_t epoch = 0;
   std::int64_t job = 0;
   std::string island;
   std::uint64_t seq = 0;

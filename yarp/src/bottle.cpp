@@ -355,11 +355,14 @@ std::string Bottle::encode(YarpVersion v) const {
   return out;
 }
 
-Bottle Bottle::read_from(ByteSource& in, YarpVersion v) { return Decoder(in, v).top(); }
+Bottle Bottle::read_from(ByteSource& in, YarpVersion v, std::size_t max_bytes) {
+  LimitedSource limited(in, max_bytes, "Bottle");
+  return Decoder(limited, v).top();
+}
 
 Bottle Bottle::decode(std::string_view bytes, YarpVersion v, std::size_t* consumed) {
   MemorySource in(bytes);
-  Bottle b = read_from(in, v);
+  Bottle b = Decoder(in, v).top();  // bounded by the bytes themselves
   if (consumed) *consumed = in.position();
   return b;
 }

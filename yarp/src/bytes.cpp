@@ -64,6 +64,14 @@ std::string ByteSource::read_string(std::size_t n, const char* what) {
   return s;
 }
 
+void LimitedSource::read(void* out, std::size_t n, const char* what) {
+  if (n > left_)
+    throw ProtocolError(std::string(what) + ": " + what_ + " longer than the bytes it may take (" +
+                        std::to_string(left_) + " left)");
+  in_.read(out, n, what);
+  left_ -= n;
+}
+
 void MemorySource::read(void* out, std::size_t n, const char* what) {
   if (n > remaining())
     throw ProtocolError(std::string("truncated input: ") + what + " needs " + std::to_string(n) + " bytes at offset " +

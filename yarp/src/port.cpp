@@ -5,19 +5,30 @@
 namespace cgpip::yarp {
 
 namespace {
+
+// A text-carrier message, all its lines together: a peer could otherwise keep a message open (a bracket that
+// never closes) for a thousand lines of a MiB each.
+constexpr std::size_t kMaxTextMessageBytes = std::size_t{1} << 20;
+
 // A text-carrier Bottle may continue over several lines while brackets or quotes are open.
-Bottle read_text_bottle(Socket& s) {
-  auto line = s.read_line();
-  if (!line) throw ConnectionClosed("connection from " + s.peer() + " closed before the message text");
-  std::string text = *line;
-  for (int extra = 0; !Bottle::text_is_complete(text); ++extra) {
-    if (extra > 1000) throw ProtocolError("text message from " + s.peer() + " never completes");
-    auto more = s.read_line();
-    if (!more) throw ConnectionClosed("connection from " + s.peer() + " closed inside a message");
+std::string complete_text(Socket& s, std::string text, const std::string& who) {
+  while (!Bottle::text_is_complete(text)) {
+    if (text.size() > kMaxTextMessageBytes) break;
+    auto more = s.read_line(kMaxTextMessageBytes);
+    if (!more) throw ConnectionClosed(who + " closed inside a message");
     text += "\n" + *more;
   }
-  return Bottle::from_text(text);
+  if (text.size() > kMaxTextMessageBytes)
+    throw ProtocolError("text message from " + who + " longer than " + std::to_string(kMaxTextMessageBytes) + " bytes");
+  return text;
 }
+
+Bottle read_text_bottle(Socket& s) {
+  auto line = s.read_line(kMaxTextMessageBytes);
+  if (!line) throw ConnectionClosed("connection from " + s.peer() + " closed before the message text");
+  return Bottle::from_text(complete_text(s, *line, "connection from " + s.peer()));
+}
+
 }  // namespace
 
 std::pair<std::optional<Carrier>, std::string> split_carrier_target(const std::string& target) {
@@ -88,15 +99,10 @@ void OutputConnection::send_text_command(const std::string& command_line, const 
 
 Bottle OutputConnection::read_text_reply() {
   // The reply line(s), then "<ACK>". A receiver with nothing to say may send the ack alone.
-  auto line = socket_.read_line();
+  auto line = socket_.read_line(kMaxTextMessageBytes);
   if (!line) throw ConnectionClosed(target_ + " at " + socket_.peer() + " closed before replying");
   if (*line == "<ACK>") return {};
-  std::string text = *line;
-  while (!Bottle::text_is_complete(text)) {
-    auto more = socket_.read_line();
-    if (!more) throw ConnectionClosed(target_ + " closed inside its reply");
-    text += "\n" + *more;
-  }
+  const std::string text = complete_text(socket_, *line, target_);
   auto ack = socket_.read_line(4096);
   if (!ack || *ack != "<ACK>")
     throw ProtocolError("reply from " + target_ + " not followed by <ACK>" + (ack ? " but \"" + *ack + "\"" : ""));
@@ -243,7 +249,30 @@ void Port::close() {
 }
 
 void Port::serve() {
-  connections_.serve(listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); });
+  connections_.serve(
+      listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); }, options_.max_connections,
+      [this] { return make_room(); });
+}
+
+void Port::touch(Socket* s) {
+  std::lock_guard lock(conn_mutex_);
+  active_[s] = std::chrono::steady_clock::now();
+}
+
+// Under conn_mutex_: closes the connection silent the longest, if it has been silent for idle_eviction.
+bool Port::make_room() {
+  Socket* idlest = nullptr;
+  auto since = std::chrono::steady_clock::now() - options_.idle_eviction;
+  for (const auto& [socket, at] : active_)
+    if (at <= since) {
+      since = at;
+      idlest = socket;
+    }
+  if (!idlest) return false;
+  idlest->shutdown();  // its thread sees EOF and ends
+  active_.erase(idlest);
+  ++evicted_;
+  return true;
 }
 
 void Port::handle(Socket s) {
@@ -251,6 +280,7 @@ void Port::handle(Socket s) {
     std::lock_guard lock(conn_mutex_);
     if (stopping_) return;
     open_.push_back(&s);
+    active_[&s] = std::chrono::steady_clock::now();
   }
   std::string sender;
   try {
@@ -272,6 +302,7 @@ void Port::handle(Socket s) {
   }
   std::lock_guard lock(conn_mutex_);
   open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
+  active_.erase(&s);
   if (auto it = std::find(inputs_.begin(), inputs_.end(), sender); it != inputs_.end()) inputs_.erase(it);
 }
 
@@ -287,6 +318,7 @@ void Port::handle_binary(Socket& s, const Handshake& h) {
     } catch (const ConnectionClosed&) {
       return;
     }
+    touch(&s);
     const char key = m.command.key;
     if (key == 'D' || key == 'd') {
       Received r{std::move(m), h.sender, h.carrier};
@@ -309,6 +341,7 @@ void Port::handle_binary(Socket& s, const Handshake& h) {
       {
         std::lock_guard lock(conn_mutex_);
         open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
+        active_.erase(&s);
       }
       add_output(h.sender, OutputConnection::adopt(std::move(s), h.carrier, h.sender, options_.version));
       return;
@@ -323,8 +356,9 @@ void Port::handle_text(Socket& s, const Handshake& h) {
   for (;;) {
     while (!s.wait_readable(Millis(100)))
       if (stopping_) return;
-    auto line = s.read_line();
+    auto line = s.read_line(kMaxTextMessageBytes);
     if (!line) return;
+    touch(&s);
     if (line->empty()) continue;
     const char key = (*line)[0];
     const bool data = (key == 'd' || key == 'D') && (line->size() == 1 || (*line)[1] == ' ');
@@ -375,8 +409,13 @@ void Port::set_replier(Replier r) {
 void Port::deliver(Received r) {
   {
     std::lock_guard lock(queue_mutex_);
+    queue_size_ += r.message.payload.size();
     queue_.push_back(std::move(r));
-    while (queue_.size() > options_.queue_limit) queue_.pop_front();
+    // Nobody reading: the oldest go, so that what is held stays within both limits.
+    while (queue_.size() > options_.queue_limit || (queue_size_ > options_.queue_bytes && queue_.size() > 1)) {
+      queue_size_ -= queue_.front().message.payload.size();
+      queue_.pop_front();
+    }
   }
   queue_cv_.notify_all();
 }
@@ -386,6 +425,7 @@ std::optional<Received> Port::read(Millis t) {
   if (!queue_cv_.wait_for(lock, t, [&] { return !queue_.empty(); })) return std::nullopt;
   Received r = std::move(queue_.front());
   queue_.pop_front();
+  queue_size_ -= r.message.payload.size();
   return r;
 }
 

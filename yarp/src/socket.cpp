@@ -281,7 +281,8 @@ void Listener::close() {
 }
 
 void ConnectionThreads::serve(Listener& listener, const std::atomic<bool>& stopping, std::mutex& mutex,
-                              const std::function<void(Socket)>& handle) {
+                              const std::function<void(Socket)>& handle, std::size_t max,
+                              const std::function<bool()>& make_room) {
   while (!stopping) {
     auto s = listener.accept(Millis(50));
     std::lock_guard lock(mutex);
@@ -294,6 +295,11 @@ void ConnectionThreads::serve(Listener& listener, const std::atomic<bool>& stopp
       }
     }
     if (!s) continue;
+    // A connection closed to make room ends its thread soon after; until then there is one more.
+    if (entries_.size() >= max && !(make_room && make_room())) {
+      ++refused_;
+      continue;  // `s` closes here
+    }
     auto done = std::make_shared<std::atomic<bool>>(false);
     entries_.push_back({std::thread([handle, done, sock = std::move(*s)]() mutable {
                           handle(std::move(sock));

@@ -67,8 +67,10 @@ class Bottle {
   std::string encode(YarpVersion v = YarpVersion::v3) const;
   // Decodes one top-level Bottle from the front of `bytes`; `consumed` (if given) gets its length.
   static Bottle decode(std::string_view bytes, YarpVersion v = YarpVersion::v3, std::size_t* consumed = nullptr);
-  // Decodes one top-level Bottle from a stream (an rpc reply has no index, so its length is its content).
-  static Bottle read_from(ByteSource& in, YarpVersion v = YarpVersion::v3);
+  // Decodes one top-level Bottle from a stream (an rpc reply has no index, so its length is its content), of
+  // at most `max_bytes`: a reply's counts and lengths are refused beyond what is left of them.
+  static constexpr std::size_t kMaxStreamBytes = std::size_t{1} << 20;
+  static Bottle read_from(ByteSource& in, YarpVersion v = YarpVersion::v3, std::size_t max_bytes = kMaxStreamBytes);
 
   // Text form, both ways. from_text throws ProtocolError on unbalanced brackets or quotes.
   std::string to_text() const;

@@ -51,6 +51,21 @@ class MemorySource final : public ByteSource {
   std::size_t pos_ = 0;
 };
 
+// At most `limit` bytes of another source: what a decoder reading a live stream, which knows no length of
+// its own, may take. Decoders refuse counts and lengths beyond remaining_hint(), so a peer's four-byte lie
+// about a length costs nothing.
+class LimitedSource final : public ByteSource {
+ public:
+  LimitedSource(ByteSource& in, std::size_t limit, const char* what) : in_(in), left_(limit), what_(what) {}
+  void read(void* out, std::size_t n, const char* what) override;
+  std::size_t remaining_hint() const override { return left_ < in_.remaining_hint() ? left_ : in_.remaining_hint(); }
+
+ private:
+  ByteSource& in_;
+  std::size_t left_;
+  const char* what_;
+};
+
 // Appenders for building wire bytes in a std::string (bytes, not text).
 void put_int32(std::string& out, std::int32_t v);
 void put_int64(std::string& out, std::int64_t v);

@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -120,8 +121,16 @@ class Port {
     int port = 0;                    // 0: any free port
     YarpVersion version = YarpVersion::v3;
     Millis timeout{5000};
-    std::size_t queue_limit = 64;  // oldest received messages are dropped beyond this
+    std::size_t queue_limit = 64;                     // oldest received messages are dropped beyond this
+    std::size_t queue_bytes = std::size_t{64} << 20;  // ... or beyond this many bytes of them in all
+    // Connections at once. A new one beyond them closes the one idle the longest, if it has been idle for
+    // idle_eviction; otherwise the new one is closed at once.
+    std::size_t max_connections = 64;
+    Millis idle_eviction{5000};
   };
+  // Connections refused or closed to make room, since the port opened.
+  std::uint64_t connections_refused() const { return connections_.refused(); }
+  std::uint64_t connections_evicted() const { return evicted_; }
   using Replier = std::function<Bottle(const Bottle& request, const Received& message)>;
 
   // Listens, then registers `name` with `names` (if given) as tcp host:port.
@@ -179,6 +188,7 @@ class Port {
   mutable std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   std::deque<Received> queue_;
+  std::size_t queue_size_ = 0;  // payload bytes in queue_
   std::mutex replier_mutex_;
   Replier replier_;
 
@@ -189,7 +199,11 @@ class Port {
   mutable std::mutex conn_mutex_;
   ConnectionThreads connections_;
   std::vector<Socket*> open_;
+  std::map<Socket*, std::chrono::steady_clock::time_point> active_;  // when each open connection last spoke
   std::vector<std::string> inputs_;
+  std::atomic<std::uint64_t> evicted_{0};
+  void touch(Socket* s);
+  bool make_room();
 };
 
 // Splits "tcp://cap/r" into (tcp, "/cap/r"); a plain "/cap/r" has no carrier.

@@ -108,9 +108,13 @@ class Listener {
 class ConnectionThreads {
  public:
   // Accepts until `stopping`; each connection is handed to `handle` on its own thread. `mutex` is the
-  // owner's lock over its connection state, held while a thread is started.
+  // owner's lock over its connection state, held while a thread is started. At `max` connections a new one
+  // is closed unaccepted, unless `make_room` (called under `mutex`) closes another for it: threads, sockets
+  // and memory stay bounded whatever peers do.
   void serve(Listener& listener, const std::atomic<bool>& stopping, std::mutex& mutex,
-             const std::function<void(Socket)>& handle);
+             const std::function<void(Socket)>& handle, std::size_t max = 64,
+             const std::function<bool()>& make_room = {});
+  std::uint64_t refused() const { return refused_; }
   // Joins every connection thread (after the owner shut their sockets down).
   void join_all();
 
@@ -120,6 +124,7 @@ class ConnectionThreads {
     std::shared_ptr<std::atomic<bool>> done;
   };
   std::vector<Entry> entries_;
+  std::atomic<std::uint64_t> refused_{0};
 };
 
 }  // namespace cgpip::yarp

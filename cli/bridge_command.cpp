@@ -67,6 +67,10 @@ void add_bridge_command(CLI::App& app) {
   cmd->add_option("--filter", args->filters, "NAME=FILTER_DIR (an export); deployed and verified first")
       ->required()
       ->expected(1, -1);
+  cmd->add_option("--allow-dir", o.allowed_dirs,
+                  "A folder the control port's `add NAME DIR` may deploy filters from (with its subfolders); "
+                  "repeatable. Without it, `add` is refused: it compiles and loads code")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--robot", o.robot, "Robot name in the port names (/<robot>/cam/left ...)")->capture_default_str();
   cmd->add_option("--yarp", args->yarp, "Name server HOST:PORT (default: from yarp.conf)");
   auto* loc = cmd->add_option("--localiser", args->localiser, "Learned localiser model (JSON, cgpip localise train)")

@@ -351,6 +351,23 @@ std::vector<std::string> Bridge::filter_names() const {
   return out;
 }
 
+// Why `add` may not deploy from `dir`, or empty: it must be, once links and ".." are resolved, one of the
+// allowed folders or inside one.
+std::string Bridge::not_allowed(const std::filesystem::path& dir) const {
+  if (options_.allowed_dirs.empty())
+    return "add is off: start the bridge with --allow-dir DIR to allow filters from DIR";
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(dir, ec);
+  if (ec) return "no folder " + dir.string() + " (" + ec.message() + ")";
+  for (const std::filesystem::path& root : options_.allowed_dirs) {
+    const std::filesystem::path allowed = std::filesystem::canonical(root, ec);
+    if (ec) continue;
+    const auto [a, r] = std::mismatch(allowed.begin(), allowed.end(), real.begin(), real.end());
+    if (a == allowed.end()) return {};
+  }
+  return dir.string() + " is not inside a folder the bridge allows (--allow-dir)";
+}
+
 cgpip::yarp::Bottle Bridge::control(const cgpip::yarp::Bottle& request) {
   if (request.empty()) return cgpip::yarp::Bottle{"error", "empty command; try list, add, del, def, quit"};
   const std::string cmd = reply_word(request[0]);
@@ -380,16 +397,26 @@ cgpip::yarp::Bottle Bridge::control(const cgpip::yarp::Bottle& request) {
   if (cmd == "add") {
     const std::string name = arg(1), dir = arg(2);
     if (name.empty() || dir.empty()) return cgpip::yarp::Bottle{"error", "usage: add NAME FILTER_DIR"};
+    if (const std::string why = not_allowed(dir); !why.empty()) {
+      log("refused filter " + name + ": " + why);
+      return cgpip::yarp::Bottle{"error", why};
+    }
     {
       std::lock_guard lock(mutex_);
       if (filters_.count(name)) return cgpip::yarp::Bottle{"error", "filter " + name + " exists; del it first"};
+      if (!adding_.insert(name).second) return cgpip::yarp::Bottle{"error", "filter " + name + " is being added"};
     }
     try {
       auto f = make_filter(name, dir);  // compiling takes seconds: outside the lock, so frames go on
       std::lock_guard lock(mutex_);
+      adding_.erase(name);
       filters_[name] = std::move(f);
       return cgpip::yarp::Bottle{"ok", "added " + name};
     } catch (const std::exception& e) {
+      {
+        std::lock_guard lock(mutex_);
+        adding_.erase(name);
+      }
       log("refused filter " + name + ": " + reason(e));
       return cgpip::yarp::Bottle{"error", std::string(e.what())};
     }

@@ -24,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -47,7 +48,10 @@ struct BridgeOptions {
   std::string robot = "icub";
   std::optional<cgpip::yarp::NameServerAddress> yarp;                  // nullopt: yarp.conf
   std::vector<std::pair<std::string, std::filesystem::path>> filters;  // NAME, FILTER_DIR
-  std::filesystem::path localiser;                                     // learned model (JSON), or
+  // Folders (with what is below them) from which the control port's `add NAME DIR` may deploy: `add`
+  // compiles and loads code, so a peer on the network must not name any folder it likes. Empty: `add` is off.
+  std::vector<std::filesystem::path> allowed_dirs;
+  std::filesystem::path localiser;                         // learned model (JSON), or
   std::filesystem::path calibration;                       // head-model calibration (JSON) for triangulation, or
   std::optional<localise::Calibration> calibration_value;  // the same in-process
   int min_area = 50;
@@ -114,6 +118,7 @@ class Bridge {
     if (options_.log) options_.log(line);
   }
   std::unique_ptr<Filter> make_filter(const std::string& name, const std::filesystem::path& dir);
+  std::string not_allowed(const std::filesystem::path& dir) const;
   void on_camera(bool left, const cgpip::yarp::Message& m, const std::string& port);
   void on_state(bool head, const cgpip::yarp::Message& m, const std::string& port);
   std::optional<localise::Pose> pose_for(const cgpip::yarp::Stamp& stamp) const;
@@ -129,6 +134,7 @@ class Bridge {
 
   mutable std::mutex mutex_;  // everything below: one processing cycle or one control request at a time
   std::map<std::string, std::unique_ptr<Filter>> filters_;
+  std::set<std::string> adding_;  // names an `add` is deploying, outside the lock, reserved meanwhile
   WorldModel world_;
   Grasp grasp_;
   BridgeStats stats_;

@@ -2,6 +2,7 @@
 // sockets on loopback where a socket is what the peer controls.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <thread>
@@ -21,8 +22,7 @@ class EndlessSource final : public ByteSource {
   explicit EndlessSource(std::string prefix) : prefix_(std::move(prefix)) {}
   void read(void* out, std::size_t n, const char*) override {
     auto* p = static_cast<char*>(out);
-    for (std::size_t i = 0; i < n; ++i, ++given)
-      p[i] = given < prefix_.size() ? prefix_[given] : '\0';
+    for (std::size_t i = 0; i < n; ++i, ++given) p[i] = given < prefix_.size() ? prefix_[given] : '\0';
   }
   std::size_t given = 0;
 
@@ -134,4 +134,34 @@ TEST_CASE("connections are bounded: at the limit the longest idle one makes room
   REQUIRE(r);
   CHECK(r->sender == "/test/fresh");
   CHECK(in.connections_evicted() == 1);
+}
+
+TEST_CASE("a reader that stops reading delays only its own messages: the others get theirs at once",
+          "[yarp][limits][outputs]") {
+  NameServer server;
+  NameClient names(server.address());
+  Port source("/test/limits/source", &names);
+  Port fast("/test/limits/fast", &names);
+  source.connect_to("/test/limits/fast");
+  // A reverse reader that asks for the stream and then reads nothing, as a `yarp read` stopped by SIGSTOP.
+  Socket stalled = Socket::connect("127.0.0.1", source.contact().port);
+  stalled.write_all(encode_handshake(Carrier::tcp, "/test/limits/stalled"));
+  Message r;
+  r.command = PortCommand::simple('r');
+  stalled.write_all(encode_message(r));
+  REQUIRE(source.wait_for_outputs(2, Millis(3000)));
+
+  const std::string frame(512 << 10, 'f');  // 40 of these fill any socket buffer many times over
+  int received = 0;
+  for (int i = 0; i < 40; ++i) {
+    CHECK(source.write(Bottle{i, frame}) == 2);
+    while (fast.read(Millis(0))) ++received;
+  }
+  while (received < 40 && fast.read(Millis(2000))) ++received;
+  // Every message reached the reader that reads; the stopped one's queue dropped its oldest instead of holding
+  // up the writer, and it is still connected (before, the writer waited on it for the socket timeout).
+  CHECK(received >= 36);
+  CHECK(source.messages_dropped() > 0);
+  const std::vector<std::string> outputs = source.outputs();
+  CHECK(std::find(outputs.begin(), outputs.end(), "/test/limits/stalled") != outputs.end());
 }

@@ -234,10 +234,12 @@ void Port::close() {
     for (Socket* s : open_) s->shutdown();
   }
   connections_.join_all();
+  std::vector<Output> outputs;
   {
     std::lock_guard lock(outputs_mutex_);
-    outputs_.clear();  // each says 'q'
+    outputs.swap(outputs_);
   }
+  outputs.clear();  // each says 'q', outside the lock
   listener_.close();
   if (registered_) {
     try {
@@ -429,33 +431,109 @@ std::optional<Received> Port::read(Millis t) {
   return r;
 }
 
+class Port::Sender {
+ public:
+  Sender(OutputConnection c, YarpVersion v, std::size_t depth, std::atomic<std::uint64_t>& dropped)
+      : connection_(std::move(c)), version_(v), depth_(std::max<std::size_t>(depth, 1)), dropped_(dropped) {
+    thread_ = std::thread([this] { run(); });
+  }
+  // Sends what is queued no more; the connection then says goodbye ('q') as it closes.
+  ~Sender() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  Sender(const Sender&) = delete;
+  Sender& operator=(const Sender&) = delete;
+
+  // False once sending has failed: the reader went away.
+  bool push(std::shared_ptr<const Message> m) {
+    {
+      std::lock_guard lock(mutex_);
+      if (failed_) return false;
+      queue_.push_back(std::move(m));
+      while (queue_.size() > depth_) {
+        queue_.pop_front();
+        ++dropped_;
+      }
+    }
+    cv_.notify_one();
+    return true;
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      std::shared_ptr<const Message> m;
+      {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+        if (stop_) return;
+        m = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      try {
+        if (carrier_is_text(connection_.carrier()))
+          connection_.write(Bottle::decode(m->payload, version_), m->envelope());
+        else
+          connection_.write_message(*m);
+      } catch (const std::exception&) {
+        std::lock_guard lock(mutex_);
+        failed_ = true;
+        queue_.clear();
+        return;
+      }
+    }
+  }
+
+  OutputConnection connection_;
+  YarpVersion version_;
+  std::size_t depth_;
+  std::atomic<std::uint64_t>& dropped_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::shared_ptr<const Message>> queue_;
+  bool stop_ = false, failed_ = false;
+  std::thread thread_;
+};
+
 void Port::add_output(std::string target, OutputConnection c) {
+  const Carrier carrier = c.carrier();
+  auto sender = std::make_shared<Sender>(std::move(c), options_.version, options_.output_queue, dropped_);
+  std::vector<Output> replaced;  // closed after the lock: closing waits on the network
   {
     std::lock_guard lock(outputs_mutex_);
     // One connection per target, as YARP replaces an existing route.
-    outputs_.erase(
-        std::remove_if(outputs_.begin(), outputs_.end(), [&](const Output& o) { return o.target == target; }),
-        outputs_.end());
-    outputs_.push_back(Output{std::move(target), std::move(c)});
+    for (auto it = outputs_.begin(); it != outputs_.end();) {
+      if (it->target == target) {
+        replaced.push_back(std::move(*it));
+        it = outputs_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    outputs_.push_back(Output{std::move(target), carrier, std::move(sender)});
   }
   outputs_cv_.notify_all();
 }
 
 std::size_t Port::write_message(const Message& m) {
-  std::lock_guard lock(outputs_mutex_);
+  const auto shared = std::make_shared<const Message>(m);
+  std::vector<Output> failed;  // closed after the lock
   std::size_t ok = 0;
-  std::string bytes;
-  for (auto it = outputs_.begin(); it != outputs_.end();) {
-    try {
-      if (carrier_is_text(it->connection.carrier())) {
-        it->connection.write(Bottle::decode(m.payload, options_.version), m.envelope());
+  {
+    std::lock_guard lock(outputs_mutex_);
+    for (auto it = outputs_.begin(); it != outputs_.end();) {
+      if (it->sender->push(shared)) {
+        ++ok;
+        ++it;
       } else {
-        it->connection.write_message(m);
+        failed.push_back(std::move(*it));  // the reader went away
+        it = outputs_.erase(it);
       }
-      ++ok;
-      ++it;
-    } catch (const std::exception&) {
-      it = outputs_.erase(it);  // the reader went away
     }
   }
   return ok;
@@ -472,11 +550,19 @@ void Port::connect_to(const std::string& target, Carrier carrier) {
 }
 
 bool Port::disconnect_from(const std::string& target) {
-  std::lock_guard lock(outputs_mutex_);
-  const auto before = outputs_.size();
-  outputs_.erase(std::remove_if(outputs_.begin(), outputs_.end(), [&](const Output& o) { return o.target == target; }),
-                 outputs_.end());
-  return outputs_.size() != before;
+  std::vector<Output> gone;  // closed after the lock
+  {
+    std::lock_guard lock(outputs_mutex_);
+    for (auto it = outputs_.begin(); it != outputs_.end();) {
+      if (it->target == target) {
+        gone.push_back(std::move(*it));
+        it = outputs_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  return !gone.empty();
 }
 
 std::vector<std::string> Port::outputs() const {
@@ -517,8 +603,7 @@ Bottle Port::admin(const Bottle& cmd) {
       std::lock_guard lock(outputs_mutex_);
       for (const auto& o : outputs_)
         if (o.target == which)
-          return Bottle{Bottle{"from", name_}, Bottle{"to", o.target},
-                        Bottle{"carrier", carrier_name(o.connection.carrier())}};
+          return Bottle{Bottle{"from", name_}, Bottle{"to", o.target}, Bottle{"carrier", carrier_name(o.carrier)}};
     }
     return reply;  // nothing matches: an empty reply
   }

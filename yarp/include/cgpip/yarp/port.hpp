@@ -127,10 +127,13 @@ class Port {
     // idle_eviction; otherwise the new one is closed at once.
     std::size_t max_connections = 64;
     Millis idle_eviction{5000};
+    std::size_t output_queue = 4;  // messages waiting per output connection; beyond, the oldest is dropped
   };
   // Connections refused or closed to make room, since the port opened.
   std::uint64_t connections_refused() const { return connections_.refused(); }
   std::uint64_t connections_evicted() const { return evicted_; }
+  // Messages an output's queue dropped because its reader was slower than the writer.
+  std::uint64_t messages_dropped() const { return dropped_; }
   using Replier = std::function<Bottle(const Bottle& request, const Received& message)>;
 
   // Listens, then registers `name` with `names` (if given) as tcp host:port.
@@ -148,8 +151,9 @@ class Port {
   // Answers 'd' requests (RPC); without one the reply is an empty Bottle.
   void set_replier(Replier r);
 
-  // To every output connection (made by connect_to, by an admin [add], or by a reverse reader).
-  // An output that fails is dropped. Returns how many outputs took the message.
+  // To every output connection (made by connect_to, by an admin [add], or by a reverse reader): queued for
+  // each output's sender, so it returns without waiting on any reader. An output whose sending failed is
+  // dropped. Returns how many outputs took the message.
   std::size_t write(const Bottle& b, const std::optional<std::string>& envelope = std::nullopt);
   std::size_t write_message(const Message& m);
 
@@ -165,9 +169,14 @@ class Port {
   void close();
 
  private:
+  // One output connection with its own sender thread and a short queue that drops its oldest message when a
+  // new one comes (a YARP port's setStrict(false)): a slow or stopped reader delays its own messages only,
+  // and no lock of the port is held while a message goes over the network.
+  class Sender;
   struct Output {
     std::string target;
-    OutputConnection connection;
+    Carrier carrier;
+    std::shared_ptr<Sender> sender;
   };
   void serve();
   void handle(Socket s);
@@ -202,6 +211,7 @@ class Port {
   std::map<Socket*, std::chrono::steady_clock::time_point> active_;  // when each open connection last spoke
   std::vector<std::string> inputs_;
   std::atomic<std::uint64_t> evicted_{0};
+  std::atomic<std::uint64_t> dropped_{0};
   void touch(Socket* s);
   bool make_room();
 };

@@ -1,11 +1,15 @@
 // The name server's side: a peer's whole connection to cgpip's name server (the one the fake robot and the
 // tests run) over real TCP, and the text a client parses: yarp.conf and registration reply lines. The first
-// byte picks which. A sanitizer report, a crash or a hang is a finding.
+// byte picks which. A sanitizer report, a crash or a hang is a finding. Each input waits until the server has
+// finished with its connection, so that the leak check between inputs never catches a connection thread of the
+// last one half-way through growing a string.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string_view>
+#include <thread>
 
 #include "cgpip/yarp/name_client.hpp"
 #include "cgpip/yarp/name_server.hpp"

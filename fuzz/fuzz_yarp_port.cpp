@@ -8,33 +8,23 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string_view>
+#include <thread>
 
 #include "cgpip/yarp/port.hpp"
 #include "cgpip/yarp/socket.hpp"
 
 using namespace cgpip::yarp;
 
-namespace {
-
-Port& port() {
-  static Port p = [] {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static Port& port = []() -> Port& {
     Port::Options o;
     o.timeout = Millis(200);
-    return Port("/cgpip/fuzz/port", nullptr, o);
+    static Port p("/cgpip/fuzz/port", nullptr, o);
+    p.set_replier([](const Bottle& request, const Received&) { return request; });
+    return p;
   }();
-  return p;
-}
-
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const bool ready = [] {
-    port().set_replier([](const Bottle& request, const Received&) { return request; });
-    return true;
-  }();
-  (void)ready;
   try {
-    Socket s = Socket::connect("127.0.0.1", port().contact().port, Millis(2000));
+    Socket s = Socket::connect("127.0.0.1", port.contact().port, Millis(2000));
     s.set_timeout(Millis(2000));
     s.write_all(std::string_view(reinterpret_cast<const char*>(data), size));
     s.shutdown_write();
@@ -43,6 +33,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::runtime_error&) {
     // The port closed the connection (EOF, a refused handshake, a reset): what it does with bad peers.
   }
-  while (port().read(Millis(0))) {}
+  while (port.read(Millis(0))) {}
   return 0;
 }

@@ -38,8 +38,8 @@ TEST_CASE("the control port's add deploys only from the folders the operator all
   SECTION("with it, only what is inside, once .. and links are resolved") {
     o.allowed_dirs = {allowed};
     robot_bridge::Bridge bridge(o);
-    for (const fs::path& escape : {outside / "evil", allowed / ".." / "elsewhere" / "evil", allowed / "link",
-                                   fs::path("/etc")}) {
+    for (const fs::path& escape :
+         {outside / "evil", allowed / ".." / "elsewhere" / "evil", allowed / "link", fs::path("/etc")}) {
       INFO(escape);
       CHECK_THAT(said(bridge, escape), Catch::Contains("not inside a folder the bridge allows"));
     }

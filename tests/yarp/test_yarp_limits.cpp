@@ -118,7 +118,7 @@ TEST_CASE("connections are bounded: at the limit the longest idle one makes room
           "[yarp][limits]") {
   Port::Options o;
   o.max_connections = 3;
-  o.idle_eviction = Millis(300);
+  o.idle_eviction = Millis(3000);  // far longer than opening three connections takes, even on a loaded machine
   Port in("/test/limits/conns", nullptr, o);
   std::vector<OutputConnection> idle;
   for (int i = 0; i < 3; ++i)
@@ -126,7 +126,7 @@ TEST_CASE("connections are bounded: at the limit the longest idle one makes room
   // Straight away, none has been idle long enough: the fourth is closed unanswered.
   CHECK_THROWS(OutputConnection::open(in.contact(), "/test/early", {Carrier::tcp, YarpVersion::v3, Millis(1000)}));
   CHECK(in.connections_refused() == 1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(3500));
   // Later, the idlest makes room, and the new one is served.
   OutputConnection fresh = OutputConnection::open(in.contact(), "/test/fresh", {Carrier::tcp});
   fresh.write(Bottle{"in"});
@@ -153,14 +153,15 @@ TEST_CASE("a reader that stops reading delays only its own messages: the others 
 
   const std::string frame(512 << 10, 'f');  // 40 of these fill any socket buffer many times over
   int received = 0;
+  // Each frame waits for the reading port to have it: with the stalled reader beside it, before, the writer
+  // waited on that one for the socket timeout.
   for (int i = 0; i < 40; ++i) {
     CHECK(source.write(Bottle{i, frame}) == 2);
-    while (fast.read(Millis(0))) ++received;
+    if (fast.read(Millis(3000))) ++received;
   }
-  while (received < 40 && fast.read(Millis(2000))) ++received;
   // Every message reached the reader that reads; the stopped one's queue dropped its oldest instead of holding
-  // up the writer, and it is still connected (before, the writer waited on it for the socket timeout).
-  CHECK(received >= 36);
+  // up the writer, and it is still connected.
+  CHECK(received == 40);
   CHECK(source.messages_dropped() > 0);
   const std::vector<std::string> outputs = source.outputs();
   CHECK(std::find(outputs.begin(), outputs.end(), "/test/limits/stalled") != outputs.end());

@@ -338,7 +338,11 @@ void Port::handle_binary(Socket& s, const Handshake& h) {
       }
       s.write_all(reply.encode(options_.version));
     } else if (key == 'r') {
-      // The peer wants to read from us: this connection becomes one of our outputs.
+      // The peer wants to read from us: this connection becomes one of our outputs, if there is room.
+      {
+        std::lock_guard lock(outputs_mutex_);
+        if (outputs_.size() >= options_.max_outputs) return;
+      }
       if (acks) s.write_all(encode_ack());
       {
         std::lock_guard lock(conn_mutex_);

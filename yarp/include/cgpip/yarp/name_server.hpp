@@ -35,6 +35,11 @@ class NameServer {
   NameServer& operator=(const NameServer&) = delete;
 
   int port() const { return listener_.port(); }
+  // Connections being served right now.
+  std::size_t open_connections() const {
+    std::lock_guard lock(conn_mutex_);
+    return open_.size();
+  }
   const std::string& host() const { return options_.host; }
   NameServerAddress address() const { return {options_.host, port(), "yarp"}; }
   void stop();
@@ -58,7 +63,7 @@ class NameServer {
   std::map<std::string, Contact> ports_;
   std::map<std::string, std::map<std::string, std::set<std::string>>> properties_;
   int next_port_ = 0;
-  std::mutex conn_mutex_;
+  mutable std::mutex conn_mutex_;
   ConnectionThreads connections_;
   std::vector<Socket*> open_;
 };

@@ -128,10 +128,16 @@ class Port {
     std::size_t max_connections = 64;
     Millis idle_eviction{5000};
     std::size_t output_queue = 4;  // messages waiting per output connection; beyond, the oldest is dropped
+    std::size_t max_outputs = 64;  // output connections; a reverse reader ('r') beyond them is closed
   };
   // Connections refused or closed to make room, since the port opened.
   std::uint64_t connections_refused() const { return connections_.refused(); }
   std::uint64_t connections_evicted() const { return evicted_; }
+  // Input connections being served right now (reverse readers, once they are outputs, are not among them).
+  std::size_t open_connections() const {
+    std::lock_guard lock(conn_mutex_);
+    return open_.size();
+  }
   // Messages an output's queue dropped because its reader was slower than the writer.
   std::uint64_t messages_dropped() const { return dropped_; }
   using Replier = std::function<Bottle(const Bottle& request, const Received& message)>;

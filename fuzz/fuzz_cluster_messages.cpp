@@ -7,39 +7,19 @@
 #include <cstddef>
 #include <cstdint>
 
-#include <opencv2/core.hpp>
-
 #include "cdr_sample.hpp"
-#include "cgpip/datasets/planes.hpp"
 #include "cgpip/server/cluster.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
 #include "cgpip/transport/control_service.hpp"
 #include "cgpip/transport/messages.hpp"
 #include "cluster_topics.hpp"
+#include "fuzz_images.hpp"
 
 using namespace cgpip;
 using namespace cgpip::transport;
 using cgpip::fuzz::Topic;
 
 namespace {
-
-Dataset tiny_dataset() {
-  Dataset d;
-  d.name = "fuzz";
-  d.kind = TargetKind::mask;
-  cv::RNG rng(7);
-  for (int i = 0; i < 3; ++i) {
-    Sample s;
-    s.name = "s" + std::to_string(i);
-    s.frame = cv::Mat(12, 16, CV_8UC3);
-    rng.fill(s.frame, cv::RNG::UNIFORM, 0, 255);
-    s.planes = frame_to_planes(s.frame);
-    s.target = cv::Mat::zeros(12, 16, CV_8UC1);
-    s.target(cv::Rect(4, 3, 6, 5)).setTo(255);
-    (i < 2 ? d.train : d.validation).push_back(std::move(s));
-  }
-  return d;
-}
 
 void quiet(const std::string&) {}
 
@@ -107,7 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto topic = static_cast<Topic>(data[0]);
   const fuzz::CdrSample sample(*fuzz::kTopics[data[0]], data + 1, size - 1);
   if (!sample.get<void>()) return 0;  // Cyclone's reader would have dropped it
-  static const Dataset dataset = tiny_dataset();
+  static const Dataset dataset = fuzz::random_dataset({16, 12}, 7);
   JobStore store(":memory:");
   Cluster cluster(store);
   JobSettings settings;

@@ -7,37 +7,15 @@
 #include <cstdint>
 #include <string_view>
 
-#include <opencv2/core.hpp>
-
-#include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "fuzz_images.hpp"
 
 using namespace cgpip;
 
-namespace {
-
-std::vector<Sample> images() {
-  std::vector<Sample> out;
-  cv::RNG rng(5);
-  for (int i = 0; i < 2; ++i) {
-    Sample s;
-    s.name = "s" + std::to_string(i);
-    s.frame = cv::Mat(24, 32, CV_8UC3);
-    rng.fill(s.frame, cv::RNG::UNIFORM, 0, 255);
-    s.planes = frame_to_planes(s.frame);
-    s.target = cv::Mat::zeros(24, 32, CV_8UC1);
-    s.target(cv::Rect(8, 6, 12, 10)).setTo(255);
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::vector<Sample> samples = images();
+  static const std::vector<Sample> samples = fuzz::random_samples(2, {32, 24}, 5);
   static Evaluator masks(samples, FitnessType::mcc, EvaluatorOptions{false, 0});
   DetectorFile file;
   try {

@@ -6,14 +6,12 @@
 #include <fstream>
 #include <iostream>
 
-#include <opencv2/core.hpp>
-
 #include "cdr_sample.hpp"
-#include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
 #include "cgpip/transport/messages.hpp"
 #include "cluster_topics.hpp"
+#include "fuzz_images.hpp"
 
 using namespace cgpip;
 using namespace cgpip::transport;
@@ -21,24 +19,6 @@ namespace fs = std::filesystem;
 using cgpip::fuzz::Topic;
 
 namespace {
-
-Dataset dataset() {
-  Dataset d;
-  d.name = "seed";
-  d.kind = TargetKind::mask;
-  cv::RNG rng(3);
-  for (int i = 0; i < 3; ++i) {
-    Sample s;
-    s.name = "img" + std::to_string(i);
-    s.frame = cv::Mat(12, 16, CV_8UC3);
-    rng.fill(s.frame, cv::RNG::UNIFORM, 0, 255);
-    s.planes = frame_to_planes(s.frame);
-    s.target = cv::Mat::zeros(12, 16, CV_8UC1);
-    s.target(cv::Rect(2, 2, 8, 6)).setTo(255);
-    (i < 2 ? d.train : d.validation).push_back(std::move(s));
-  }
-  return d;
-}
 
 void write(const fs::path& dir, const std::string& name, Topic topic, const std::string& cdr) {
   std::ofstream out(dir / name, std::ios::binary);
@@ -61,7 +41,7 @@ int main(int argc, char** argv) {
   const fs::path cluster = fs::path(argv[1]) / "cluster_messages", genomes = fs::path(argv[1]) / "genome";
   fs::create_directories(cluster);
   fs::create_directories(genomes);
-  const Dataset d = dataset();
+  const Dataset d = fuzz::random_dataset({16, 12}, 3);
   JobSettings settings;
   settings.graph_length = 10;
   Rng rng(11);

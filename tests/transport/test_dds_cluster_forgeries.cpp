@@ -51,6 +51,20 @@ class Forger {
   dds_entity_t writer_ = 0;
 };
 
+// A writer as a server's: transient-local, so a reader that joins later still gets what it wrote; KEEP_ALL
+// keeps every sample of an instance for it, KEEP_LAST 1 only the latest.
+dds_entity_t server_writer(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* topic,
+                           bool keep_all = true) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q, keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST, keep_all ? 0 : 1);
+  const dds_entity_t w =
+      dds_create_writer(participant, dds_create_topic(participant, type, topic, nullptr, nullptr), q, nullptr);
+  dds_delete_qos(q);
+  return w;
+}
+
 }  // namespace
 
 TEST_CASE("the cluster server counts forged messages, answers none wrongly and changes no job") {
@@ -179,14 +193,7 @@ TEST_CASE("an island process drops forged jobs and images and keeps its islands 
   const dds_entity_t forger = dds.participant(id);
   // The forger's writers stand in for a server: transient-local, as the source's readers ask.
   auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-    const dds_entity_t w =
-        dds_create_writer(forger, dds_create_topic(forger, type, name, nullptr, nullptr), q, nullptr);
-    dds_delete_qos(q);
-    return w;
+    return server_writer(forger, type, name, false);
   };
   const dds_entity_t jobs = writer(&cgpip_msg_JobInfo_desc, kJobTopic);
   const dds_entity_t shards = writer(&cgpip_msg_Shard_desc, kShardTopic);
@@ -236,14 +243,7 @@ TEST_CASE("an island process decodes only the jobs assigned to it, and no job la
   DdsDomain dds(id);
   const dds_entity_t forger = dds.participant(id);
   auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-    const dds_entity_t w =
-        dds_create_writer(forger, dds_create_topic(forger, type, name, nullptr, nullptr), q, nullptr);
-    dds_delete_qos(q);
-    return w;
+    return server_writer(forger, type, name, true);
   };
   const dds_entity_t jobs = writer(&cgpip_msg_JobInfo_desc, kJobTopic);
   const dds_entity_t shards = writer(&cgpip_msg_Shard_desc, kShardTopic);
@@ -311,14 +311,7 @@ TEST_CASE("an island process that meets a server of another database drops what 
   DdsDomain dds(id);
   const dds_entity_t server = dds.participant(id);
   auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-    const dds_entity_t w =
-        dds_create_writer(server, dds_create_topic(server, type, name, nullptr, nullptr), q, nullptr);
-    dds_delete_qos(q);
-    return w;
+    return server_writer(server, type, name, true);
   };
   const dds_entity_t jobs = writer(&cgpip_msg_JobInfo_desc, kJobTopic);
   const dds_entity_t shards = writer(&cgpip_msg_Shard_desc, kShardTopic);

@@ -7,13 +7,23 @@
 using namespace cgpip;
 using namespace std::chrono_literals;
 
-TEST_CASE("claim limit: an island may claim a burst, plus its rate for the time since its last sync") {
-  const auto t0 = ClaimLimit::Clock::time_point{} + 10000s;
+namespace {
+
+const auto t0 = ClaimLimit::Clock::time_point{} + 10000s;
+
+// Small numbers, so that the expected values can be worked out by hand.
+ClaimRule small_rule() {
   ClaimRule rule;
   rule.evaluations_per_second = 1000;
   rule.burst = 100;
   rule.unseen_window = 60s;
-  ClaimLimit limit(t0, rule);
+  return rule;
+}
+
+}  // namespace
+
+TEST_CASE("claim limit: an island may claim a burst, plus its rate for the time since its last sync") {
+  ClaimLimit limit(t0, small_rule());
   // First sync, at the job's start: the burst.
   CHECK(limit.admit("a", 40, t0) == 40);
   CHECK(limit.admit("b", 5000, t0) == 100);
@@ -27,11 +37,7 @@ TEST_CASE("claim limit: an island may claim a burst, plus its rate for the time 
 }
 
 TEST_CASE("claim limit: an id first seen is credited from the job's start, for at most the unseen window") {
-  const auto t0 = ClaimLimit::Clock::time_point{} + 10000s;
-  ClaimRule rule;
-  rule.evaluations_per_second = 1000;
-  rule.burst = 100;
-  rule.unseen_window = 60s;
+  ClaimRule rule = small_rule();
   rule.max_islands = 2;
   ClaimLimit limit(t0, rule);
   // Work done while a restarted server was away counts, up to the window.

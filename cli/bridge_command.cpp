@@ -71,6 +71,11 @@ void add_bridge_command(CLI::App& app) {
                   "A folder the control port's `add NAME DIR` may deploy filters from (with its subfolders); "
                   "repeatable. Without it, `add` is refused: it compiles and loads code")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--pair-tolerance", o.pairing.time_tolerance,
+                  "Seconds within which a left and a right frame with their own counters are of one instant; 0 = half "
+                  "the frame period measured on the streams")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--robot", o.robot, "Robot name in the port names (/<robot>/cam/left ...)")->capture_default_str();
   cmd->add_option("--yarp", args->yarp, "Name server HOST:PORT (default: from yarp.conf)");
   auto* loc = cmd->add_option("--localiser", args->localiser, "Learned localiser model (JSON, cgpip localise train)")

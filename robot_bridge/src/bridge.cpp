@@ -290,10 +290,32 @@ void Bridge::process(const StereoPair& pair) {
   grasp_.update(target, t);
 }
 
+// "pairing: 97.0% of frames paired (tolerance 16.7 ms, half the measured frame period of 33.3 ms)"
+std::string Bridge::pairing_report() {
+  std::lock_guard lock(input_mutex_);
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  const double rate = pairer_.frames() ? 200.0 * static_cast<double>(pairer_.pairs()) / pairer_.frames() : 0;
+  s << "pairing: " << rate << "% of frames paired (tolerance " << 1000 * pairer_.tolerance() << " ms";
+  if (options_.pairing.time_tolerance > 0)
+    s << ", fixed)";
+  else if (pairer_.frame_period() > 0)
+    s << ", half the measured frame period of " << 1000 * pairer_.frame_period() << " ms)";
+  else
+    s << ", until the frame period is measured)";
+  return s.str();
+}
+
 void Bridge::run(const std::atomic<bool>* stop) {
   const auto begin = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count(); };
+  double reported = 0;
   while (!quit_ && !(stop && *stop) && !(options_.seconds > 0 && elapsed() >= options_.seconds)) {
+    if (elapsed() - reported >= 10) {
+      if (reported > 0) log(pairing_report());
+      reported = elapsed();
+    }
     std::optional<StereoPair> pair;
     {
       std::unique_lock lock(input_mutex_);
@@ -326,6 +348,7 @@ void Bridge::run(const std::atomic<bool>* stop) {
       << " reconnects";
     log(s.str());
   }
+  log(pairing_report());
   // The readers would otherwise go on reconnecting (and saying so) to a robot nobody processes any more.
   stop_readers();
 }

@@ -66,3 +66,31 @@ TEST_CASE("bridge pairing: stale frames leave the queue", "[bridge][pairing]") {
   REQUIRE(pair);
   CHECK(tag(pair->right) == 29);
 }
+
+TEST_CASE("bridge pairing: two free-running grabbers pair within half the measured frame period", "[bridge][pairing]") {
+  // 30 fps each, own counters, the right one drifting from 0 to 16 ms behind the left over 300 frames: what two
+  // independent fakeFrameGrabbers do. A fixed 10 ms tolerance leaves the frames beyond 10 ms of drift unpaired.
+  auto run = [](PairingOptions o) {
+    StereoPairer p(o);
+    std::size_t paired = 0;
+    const double period = 1.0 / 30;
+    for (int i = 0; i < 300; ++i) {
+      const double t = 100.0 + i * period;
+      p.push_left(frame(i, t, i));
+      p.push_right(frame(5000 + i, t + 0.016 * i / 300.0, 1000 + i));
+      if (p.pop()) ++paired;
+    }
+    return std::make_pair(paired, p);
+  };
+  PairingOptions fixed;
+  fixed.time_tolerance = 0.010;
+  const auto [fixed_pairs, fixed_pairer] = run(fixed);
+  const auto [measured_pairs, measured] = run(PairingOptions{});
+  CHECK(fixed_pairs < 200);      // about 10/16 of them
+  CHECK(measured_pairs >= 295);  // all but the first few, while the period is being measured
+  CHECK(measured.frame_period() == Approx(1.0 / 30).epsilon(0.01));
+  CHECK(measured.tolerance() == Approx(1.0 / 60).epsilon(0.01));
+  CHECK(measured.frames() == 600);
+  CHECK(measured.pairs() == measured_pairs);
+  CHECK(fixed_pairer.tolerance() == 0.010);
+}

@@ -125,6 +125,7 @@ class Bridge {
   void process(const StereoPair& pair);
   double now() const;
   void stop_readers();
+  std::string pairing_report();
 
   BridgeOptions options_;
   cgpip::yarp::NameClient names_;

@@ -1,5 +1,6 @@
 #include <iostream>
 
+#include "cgpip/transport/cluster_messages.hpp"
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
@@ -20,6 +21,9 @@ struct SubmitArgs {
 
 void run(const SubmitArgs& args) {
   const Dataset dataset = load_dataset_args(args.dataset);
+  // Before looking for a server: images the cluster cannot carry as they are are refused at once.
+  for (const auto* part : {&dataset.train, &dataset.validation})
+    for (const Sample& s : *part) transport::check_planes_carried(s);
   JobSettings settings;
   settings.fitness = fitness_of(args.job, dataset);
   settings.stop = args.job.stop;

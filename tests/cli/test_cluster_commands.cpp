@@ -1,9 +1,17 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "support/run_cgpip.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip::test;
+namespace fs = std::filesystem;
 
 // The cluster commands end with a message that names the cause when there is nothing to talk to, or
 // when their input is wrong; the multi-process behaviour is in tests/cluster.
@@ -30,4 +38,23 @@ TEST_CASE("cluster commands without a server, or with bad input, fail with a mes
       run_cgpip("submit '" + (dir.path() / "nothing").string() + "' --domain 53 --loopback");
   CHECK(no_dataset.status != 0);
   CHECK_THAT(no_dataset.output, Catch::Contains("nothing"));
+
+  // Multi-page TIFF images: the cluster carries one frame per image, so the pages would be lost on the way
+  // and the job would train on other inputs than `cgpip train` does. Refused, naming the image, before any
+  // server is looked for (no server runs here).
+  const fs::path stacks = dir.path() / "stacks";
+  fs::create_directories(stacks / "images");
+  fs::create_directories(stacks / "masks");
+  for (const std::string name : {"a", "b"}) {
+    std::vector<cv::Mat> pages;
+    for (int p = 0; p < 3; ++p) pages.push_back(cv::Mat(12, 16, CV_8UC1, cv::Scalar(40 * p + 10)));
+    REQUIRE(cv::imwritemulti((stacks / "images" / (name + ".tif")).string(), pages));
+    cv::Mat mask = cv::Mat::zeros(12, 16, CV_8UC1);
+    mask(cv::Rect(4, 4, 6, 4)).setTo(255);
+    REQUIRE(cv::imwrite((stacks / "masks" / (name + ".png")).string(), mask));
+  }
+  const CommandResult pages = run_cgpip("submit '" + stacks.string() + "' --domain 53 --loopback --timeout 0.5");
+  CHECK(pages.status != 0);
+  CHECK_THAT(pages.output, Catch::Contains("3 input planes are not those of its frame") &&
+                               Catch::Contains("cgpip train") && !Catch::Contains("no cgpip server"));
 }

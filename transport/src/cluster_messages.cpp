@@ -372,11 +372,23 @@ ControlReply from_message(const cgpip_msg_ControlReply& m, std::size_t body_limi
   return r;
 }
 
+void check_planes_carried(const Sample& s) {
+  const std::vector<cv::Mat> carried = frame_to_planes(s.frame);
+  bool same = carried.size() == s.planes.size();
+  for (std::size_t i = 0; same && i < carried.size(); ++i)
+    same = carried[i].size() == s.planes[i].size() && cv::norm(carried[i], s.planes[i], cv::NORM_INF) == 0;
+  if (!same)
+    throw MessageError("image " + s.name + ": its " + std::to_string(s.planes.size()) +
+                       " input planes are not those of its frame (a multi-page TIFF?), and the cluster carries each "
+                       "image as one frame of 7 planes; train it with `cgpip train`");
+}
+
 std::vector<EncodedShard> encode_dataset(const Dataset& dataset, bool with_validation) {
   std::vector<EncodedShard> out;
   for (const auto* part : {&dataset.train, &dataset.validation}) {
     if (part == &dataset.validation && !with_validation) break;
     for (const Sample& s : *part) {
+      check_planes_carried(s);
       EncodedShard e;
       e.index = static_cast<std::int64_t>(out.size());
       e.validation = part == &dataset.validation;

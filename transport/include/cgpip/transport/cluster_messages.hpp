@@ -128,6 +128,10 @@ ControlReply from_message(const cgpip_msg_ControlReply& message, std::size_t bod
 std::string claimed_id(const char* text);
 
 // Images: PNG as the job store keeps them. Training samples first, then validation, numbered from 0.
+// A shard carries an image's frame, and the receiver makes the 7 planes from it, so a sample whose planes are
+// something else (the pages of a multi-page TIFF) would train on other inputs on the cluster than in `cgpip
+// train`: encode_dataset refuses it with check_planes_carried's MessageError, which names the image.
+void check_planes_carried(const Sample& sample);
 std::vector<EncodedShard> encode_dataset(const Dataset& dataset, bool with_validation = true);
 // Decodes and checks one shard (8-bit 1- or 3-channel image, CV_8UC1 target of the same size) and adds
 // the 7 planes; Type A targets become CV_32FC1 as JobStore::load_dataset makes them. `field` names the

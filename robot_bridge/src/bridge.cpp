@@ -326,10 +326,13 @@ void Bridge::run(const std::atomic<bool>* stop) {
       process(*pair);
       std::lock_guard lock(mutex_);
       stats_.busy_seconds += (steady_ns() - t) * 1e-9;
+      last_pair_ = now();
     } else {
-      // No frames: objects still go unseen and a target may go away, so the timers run on.
+      // No pair now. Between the pairs of a stream this is the normal wait, and objects go unseen as usual; with
+      // no pair for longer (a camera away, pairing failing) the bridge is not looking, and that time does not
+      // count towards forgetting an object. A target may still go away, so the grasp's timers run on.
       std::lock_guard lock(mutex_);
-      world_.update(now());
+      world_.update(now(), now() - last_pair_ < kBlindAfter);
       std::optional<std::pair<std::string, Eigen::Vector3d>> target;
       if (auto o = world_.target()) target = std::make_pair(o->filter, o->position);
       grasp_.update(target, now());

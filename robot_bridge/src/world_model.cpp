@@ -1,5 +1,6 @@
 #include "cgpip/robot_bridge/world_model.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace cgpip::robot_bridge {
@@ -73,8 +74,11 @@ void WorldModel::remove(WorldObjectState& o, const char* why) {
   o.name.clear();
 }
 
-void WorldModel::update(double now) {
+void WorldModel::update(double now, bool looked) {
+  const double blind = !looked && last_update_ >= 0 ? std::max(0.0, now - last_update_) : 0;
+  last_update_ = now;
   for (auto& [filter, o] : objects_) {
+    o.last_seen += blind;
     if (o.name.empty()) continue;
     if (now - o.last_seen >= options_.forget_after) {
       remove(o, "unseen");

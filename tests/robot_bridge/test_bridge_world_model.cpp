@@ -60,6 +60,24 @@ TEST_CASE("bridge world model: mk once, set rate-limited and only on motion, rm 
   CHECK(world.object("ball")->name == "sph2");
 }
 
+TEST_CASE("bridge world model: time without frames does not count as unseen", "[bridge][world]") {
+  test::RecordingRpc mobee;
+  WorldModel world(mobee.rpc());  // forget after 2 s
+  world.observe("ball", Vector3d(0.4, 0.1, 0.03), 0.0);
+  world.update(0.5);
+  // Five seconds without a stereo pair (pairing failing, a camera away): the bridge did not look.
+  for (double t = 0.6; t <= 5.5; t += 0.1) world.update(t, false);
+  CHECK(mobee.starting("rm").empty());
+  REQUIRE(world.object("ball"));
+  CHECK(world.object("ball")->name == "sph1");
+  // Looking again without seeing it: forgotten 2 s of looking after it was last seen (0.5 s before the blind spell).
+  world.update(6.0);
+  CHECK(mobee.starting("rm").empty());
+  world.update(7.1);
+  REQUIRE(mobee.starting("rm").size() == 1);
+  CHECK(mobee.starting("rm")[0] == "rm sph1");
+}
+
 TEST_CASE("bridge world model: def as configured and as commanded", "[bridge][world]") {
   test::RecordingRpc mobee;
   WorldModel world(mobee.rpc());

@@ -126,6 +126,9 @@ class Bridge {
   double now() const;
   void stop_readers();
   std::string pairing_report();
+  // Without a stereo pair for this long (s), the bridge is not looking: objects are not forgotten meanwhile.
+  static constexpr double kBlindAfter = 0.5;
+  double last_pair_ = -1e300;
 
   BridgeOptions options_;
   cgpip::yarp::NameClient names_;

@@ -43,7 +43,10 @@ class WorldModel {
   // The filter saw its object at p (root frame, metres) at time now (s, any monotonic clock).
   void observe(const std::string& filter, const Eigen::Vector3d& p, double now);
   // Sends any pending `set` whose interval has passed, and `rm` for objects unseen for forget_after.
-  void update(double now);
+  // `looked`: whether frames were processed since the last update. Time without them (no stereo pair: a
+  // camera away, or pairing failing) does not count as unseen: an object is forgotten only when the bridge
+  // looked and did not see it.
+  void update(double now, bool looked = true);
   // def tgt|obs: sent now if the object exists in MoBeE, else at its first sight.
   void define(const std::string& filter, bool target);
   // The filter was removed: `rm` its object (if any) and forget the filter.
@@ -68,6 +71,7 @@ class WorldModel {
   WorldModelOptions options_;
   Log log_;
   std::map<std::string, WorldObjectState> objects_;
+  double last_update_ = -1;
   std::map<std::string, double> failed_mk_;  // filter -> time of the last failed mk
 };
 

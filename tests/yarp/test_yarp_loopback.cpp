@@ -175,6 +175,14 @@ TEST_CASE("yarp connect /ours /theirs: admin add, list and del on our source por
   OutputConnection bin = OutputConnection::open(names, "/test/src", "admin", {Carrier::tcp});
   CHECK(bin.admin(Bottle{vocab("add"), "/test/dst"})[0].as_int32() == 0);
   CHECK(src.outputs() == std::vector<std::string>{"/test/dst"});
+  // What `yarp exists` and `yarp ping` ask: the admin protocol version, as YARP's PortCore answers it (a vocab
+  // and three integers), where before this was "Unknown admin command ver"; and the command list.
+  CHECK(bin.admin(Bottle{vocab("ver")}) == Bottle{vocab("ver"), 1, 2, 3});
+  CHECK(admin(Bottle{vocab("ver")}).to_text() == "[ver] 1 2 3");
+  const Bottle help = admin(Bottle{vocab("help")});
+  REQUIRE(help.size() > 3);
+  CHECK(help[0].as_vocab() == vocab("many"));
+  CHECK(help[1].as_string().rfind("[help]", 0) == 0);
 }
 
 TEST_CASE("RPC round trips over text_ack and tcp", "[yarp][loopback][rpc]") {

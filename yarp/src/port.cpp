@@ -594,6 +594,20 @@ Bottle Port::admin(const Bottle& cmd) {
     if (i >= cmd.size()) return {};
     return cmd[i].is_string() ? cmd[i].as_string() : cmd[i].to_text();
   };
+  // What `yarp exists`/`yarp ping` and `yarp admin rpc` ask first: the admin protocol's version, as PortCore
+  // words it ([ver] 1 2 3, distinct from the library's version), and the list of commands.
+  if (op == "ver") return Bottle{vocab("ver"), 1, 2, 3};
+  if (op == "help")
+    return Bottle{vocab("many"),
+                  "[help]                  # give this help",
+                  "[ver]                   # report protocol version information",
+                  "[add] $portname         # add an output connection",
+                  "[add] $portname $car    # add an output with a given protocol",
+                  "[del] $portname         # remove an input or output connection",
+                  "[list] [in]             # list input connections",
+                  "[list] [out]            # list output connections",
+                  "[list] [in]  $portname  # give details for input",
+                  "[list] [out] $portname  # give details for output"};
   if (op == "list") {
     const std::string dir = cmd.size() > 1 ? vocab_text(cmd[1].as_vocab_lenient()) : "out";
     const std::string which = text_arg(2);

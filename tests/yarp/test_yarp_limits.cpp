@@ -165,4 +165,18 @@ TEST_CASE("a reader that stops reading delays only its own messages: the others 
   CHECK(source.messages_dropped() > 0);
   const std::vector<std::string> outputs = source.outputs();
   CHECK(std::find(outputs.begin(), outputs.end(), "/test/limits/stalled") != outputs.end());
+  // The stopped reader resumes: it reads what its connection held, then the newest frames, on the same
+  // connection (before, the writer gave up on it after the socket timeout and dropped it for good).
+  std::this_thread::sleep_for(std::chrono::milliseconds(6000));  // longer than the port's 5 s socket timeout
+  for (int i = 40; i < 44; ++i) source.write(Bottle{i, frame});
+  stalled.set_timeout(Millis(5000));
+  read_yarp_int(stalled, "handshake reply");  // what it never read: the port's reply and the ack of its 'r'
+  read_ack(stalled);
+  int newest = -1;
+  for (int k = 0; k < 60 && newest < 43; ++k) {
+    const Message m = read_message(stalled);
+    newest = Bottle::decode(m.payload)[0].as_int32();
+    stalled.write_all(encode_ack());
+  }
+  CHECK(newest == 43);
 }

@@ -437,8 +437,11 @@ std::optional<Received> Port::read(Millis t) {
 
 class Port::Sender {
  public:
-  Sender(OutputConnection c, YarpVersion v, std::size_t depth, std::atomic<std::uint64_t>& dropped)
+  Sender(OutputConnection c, YarpVersion v, std::size_t depth, std::atomic<std::uint64_t>& dropped, Millis patience)
       : connection_(std::move(c)), version_(v), depth_(std::max<std::size_t>(depth, 1)), dropped_(dropped) {
+    // A reader that stops for a while (a `yarp read` under SIGSTOP, a busy viewer) keeps its connection: this
+    // thread waits on it for up to `patience` while the others go on, as YARP keeps such a connection.
+    connection_.socket().set_timeout(patience);
     thread_ = std::thread([this] { run(); });
   }
   // Sends what is queued no more; the connection then says goodbye ('q') as it closes.
@@ -448,6 +451,7 @@ class Port::Sender {
       stop_ = true;
     }
     cv_.notify_all();
+    connection_.socket().shutdown();  // a write waiting on a stopped reader ends now, not after `patience`
     thread_.join();
   }
   Sender(const Sender&) = delete;
@@ -506,7 +510,8 @@ class Port::Sender {
 
 void Port::add_output(std::string target, OutputConnection c) {
   const Carrier carrier = c.carrier();
-  auto sender = std::make_shared<Sender>(std::move(c), options_.version, options_.output_queue, dropped_);
+  auto sender = std::make_shared<Sender>(std::move(c), options_.version, options_.output_queue, dropped_,
+                                         options_.output_patience);
   std::vector<Output> replaced;  // closed after the lock: closing waits on the network
   {
     std::lock_guard lock(outputs_mutex_);

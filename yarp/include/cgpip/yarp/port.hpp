@@ -127,8 +127,9 @@ class Port {
     // idle_eviction; otherwise the new one is closed at once.
     std::size_t max_connections = 64;
     Millis idle_eviction{5000};
-    std::size_t output_queue = 4;  // messages waiting per output connection; beyond, the oldest is dropped
-    std::size_t max_outputs = 64;  // output connections; a reverse reader ('r') beyond them is closed
+    std::size_t output_queue = 4;   // messages waiting per output connection; beyond, the oldest is dropped
+    std::size_t max_outputs = 64;   // output connections; a reverse reader ('r') beyond them is closed
+    Millis output_patience{60000};  // how long an output's sender waits on a reader that stopped reading
   };
   // Connections refused or closed to make room, since the port opened.
   std::uint64_t connections_refused() const { return connections_.refused(); }

@@ -8,8 +8,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "cgpip/datasets/planes.hpp"
 #include "cgpip/datasets/dataset.hpp"
+#include "cgpip/datasets/planes.hpp"
 
 namespace cgpip::fuzz {
 

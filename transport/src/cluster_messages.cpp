@@ -424,17 +424,17 @@ std::uint64_t shard_pixels(const EncodedShard& shard, const std::string& field) 
   return png_header_pixels(shard.image_png, field + ".image");
 }
 
-void check_job_pixels(const std::vector<EncodedShard>& shards, const std::string& field) {
-  std::uint64_t total = 0;
-  for (std::size_t i = 0; i < shards.size(); ++i)
-    total += shard_pixels(shards[i], field + "[" + std::to_string(i) + "]");
+void check_job_pixels(std::uint64_t total, const std::string& field) {
   if (total > kMaxJobPixels)
     fail(field,
          std::to_string(total) + " pixels in all, more than a job may hold (" + std::to_string(kMaxJobPixels) + ")");
 }
 
 Dataset decode_dataset(const std::vector<EncodedShard>& shards, TargetKind kind, const std::string& name) {
-  check_job_pixels(shards, "shards");
+  std::uint64_t pixels = 0;
+  for (std::size_t i = 0; i < shards.size(); ++i)
+    pixels += shard_pixels(shards[i], "shards[" + std::to_string(i) + "]");
+  check_job_pixels(pixels, "shards");
   Dataset d;
   d.name = name;
   d.kind = kind;

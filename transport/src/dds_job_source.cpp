@@ -278,9 +278,7 @@ void DdsJobSource::Impl::complete(std::int64_t id) {
   try {
     // From the PNG headers, before a pixel is decoded.
     for (const auto& [index, shard] : a.shards) pixels += shard_pixels(shard, "images[" + std::to_string(index) + "]");
-    if (pixels > kMaxJobPixels)
-      throw MessageError("images: " + std::to_string(pixels) + " pixels in all, more than a job may hold (" +
-                         std::to_string(kMaxJobPixels) + ")");
+    check_job_pixels(pixels, "images");
   } catch (const std::exception& e) {
     return broken(e);
   }

@@ -231,7 +231,7 @@ void Port::close() {
   if (thread_.joinable()) thread_.join();
   {
     std::lock_guard lock(conn_mutex_);
-    for (Socket* s : open_) s->shutdown();
+    for (const auto& [s, at] : active_) s->shutdown();
   }
   connections_.join_all();
   std::vector<Output> outputs;
@@ -258,7 +258,7 @@ void Port::serve() {
 
 void Port::touch(Socket* s) {
   std::lock_guard lock(conn_mutex_);
-  active_[s] = std::chrono::steady_clock::now();
+  if (const auto it = active_.find(s); it != active_.end()) it->second = std::chrono::steady_clock::now();
 }
 
 // Under conn_mutex_: closes the connection silent the longest, if it has been silent for idle_eviction.
@@ -271,8 +271,8 @@ bool Port::make_room() {
       idlest = socket;
     }
   if (!idlest) return false;
-  idlest->shutdown();  // its thread sees EOF and ends
-  active_.erase(idlest);
+  idlest->shutdown();                                  // its thread sees EOF, ends, and takes it out of active_
+  active_[idlest] = std::chrono::steady_clock::now();  // not picked again meanwhile
   ++evicted_;
   return true;
 }
@@ -281,7 +281,6 @@ void Port::handle(Socket s) {
   {
     std::lock_guard lock(conn_mutex_);
     if (stopping_) return;
-    open_.push_back(&s);
     active_[&s] = std::chrono::steady_clock::now();
   }
   std::string sender;
@@ -303,7 +302,6 @@ void Port::handle(Socket s) {
     // A broken or hostile peer loses its own connection; the port stays up.
   }
   std::lock_guard lock(conn_mutex_);
-  open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
   active_.erase(&s);
   if (auto it = std::find(inputs_.begin(), inputs_.end(), sender); it != inputs_.end()) inputs_.erase(it);
 }
@@ -346,7 +344,6 @@ void Port::handle_binary(Socket& s, const Handshake& h) {
       if (acks) s.write_all(encode_ack());
       {
         std::lock_guard lock(conn_mutex_);
-        open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
         active_.erase(&s);
       }
       add_output(h.sender, OutputConnection::adopt(std::move(s), h.carrier, h.sender, options_.version));
@@ -508,22 +505,30 @@ class Port::Sender {
   std::thread thread_;
 };
 
+// Under outputs_mutex_: the outputs to `target`, taken out of outputs_ (one, as YARP keeps one route per target),
+// for the caller to close after the lock, since closing waits on the network.
+std::vector<Port::Output> Port::take_outputs_locked(const std::string& target) {
+  std::vector<Output> taken;
+  for (auto it = outputs_.begin(); it != outputs_.end();) {
+    if (it->target == target) {
+      taken.push_back(std::move(*it));
+      it = outputs_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return taken;
+}
+
 void Port::add_output(std::string target, OutputConnection c) {
   const Carrier carrier = c.carrier();
   auto sender = std::make_shared<Sender>(std::move(c), options_.version, options_.output_queue, dropped_,
                                          options_.output_patience);
-  std::vector<Output> replaced;  // closed after the lock: closing waits on the network
+  std::vector<Output> replaced;  // closed after the lock
   {
     std::lock_guard lock(outputs_mutex_);
     // One connection per target, as YARP replaces an existing route.
-    for (auto it = outputs_.begin(); it != outputs_.end();) {
-      if (it->target == target) {
-        replaced.push_back(std::move(*it));
-        it = outputs_.erase(it);
-      } else {
-        ++it;
-      }
-    }
+    replaced = take_outputs_locked(target);
     outputs_.push_back(Output{std::move(target), carrier, std::move(sender)});
   }
   outputs_cv_.notify_all();
@@ -562,14 +567,7 @@ bool Port::disconnect_from(const std::string& target) {
   std::vector<Output> gone;  // closed after the lock
   {
     std::lock_guard lock(outputs_mutex_);
-    for (auto it = outputs_.begin(); it != outputs_.end();) {
-      if (it->target == target) {
-        gone.push_back(std::move(*it));
-        it = outputs_.erase(it);
-      } else {
-        ++it;
-      }
-    }
+    gone = take_outputs_locked(target);
   }
   return !gone.empty();
 }

@@ -141,8 +141,8 @@ Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::strin
 // The pixels of a shard's image, from its PNG header; a MessageError naming `field` when it is not a PNG or
 // larger than kMaxImagePixels.
 std::uint64_t shard_pixels(const EncodedShard& shard, const std::string& field);
-// Throws when `shards` hold more than kMaxJobPixels, before any is decoded.
-void check_job_pixels(const std::vector<EncodedShard>& shards, const std::string& field);
+// Throws when a job's images, `total` pixels from their PNG headers, are more than kMaxJobPixels.
+void check_job_pixels(std::uint64_t total, const std::string& field);
 Dataset decode_dataset(const std::vector<EncodedShard>& shards, TargetKind kind, const std::string& name);
 
 // submit: the request without client and seq, and what the server reads from it.

@@ -137,7 +137,7 @@ class Port {
   // Input connections being served right now (reverse readers, once they are outputs, are not among them).
   std::size_t open_connections() const {
     std::lock_guard lock(conn_mutex_);
-    return open_.size();
+    return active_.size();
   }
   // Messages an output's queue dropped because its reader was slower than the writer.
   std::uint64_t messages_dropped() const { return dropped_; }
@@ -214,12 +214,13 @@ class Port {
 
   mutable std::mutex conn_mutex_;
   ConnectionThreads connections_;
-  std::vector<Socket*> open_;
-  std::map<Socket*, std::chrono::steady_clock::time_point> active_;  // when each open connection last spoke
+  // Every input connection being served, with when it last spoke.
+  std::map<Socket*, std::chrono::steady_clock::time_point> active_;
   std::vector<std::string> inputs_;
   std::atomic<std::uint64_t> evicted_{0};
   std::atomic<std::uint64_t> dropped_{0};
   void touch(Socket* s);
+  std::vector<Output> take_outputs_locked(const std::string& target);
   bool make_room();
 };
 

@@ -1,28 +1,36 @@
 // Evaluation throughput on the engine's reference workload: the first 10 images by name of
-// ../shared/datasets/weizmann_horse at 320x240, graph length 50, MCC fitness, a fixed seed and a fixed
-// number of evaluations. It measures, in one run:
-//   - one island with the node cache on, and the same island with it off. Cached and uncached
-//     evaluation give bit-identical fitness, so both runs follow the same lineage and the ratio is the
-//     cache's alone;
-//   - two islands run one after the other on one thread, against the same two islands on two threads
-//     at once: the parallel throughput ratio on this machine.
+// ../shared/datasets/weizmann_horse at 320x240, graph length 50, MCC fitness, a fixed seed and a fixed number of
+// evaluations. Every configuration runs one island on one thread from the same seed, in a forked child of its
+// own, so that each starts from a fresh heap, sets its own allocator and reports its own peak memory. The
+// configurations run in turn, `--repeats` rounds, and each keeps its fastest run: the machine is shared and noisy.
+//
+// "before" is the evaluator as it was: every operation cached (512 MiB), no early rejection, glibc's default
+// allocator. "after" is the default now: early rejection, only costly operations cached (128 MiB), freed image
+// memory kept (image_memory.hpp). The rows between take one change away at a time. Every configuration must
+// follow the same lineage (same best fitness): caching and rejection change no choice of the search.
+//
+// Then: the same island alone, against two copies of it on two threads at once (the parallel scaling of this
+// machine), and where the time of "after" goes by function.
 
 #include <sys/resource.h>
-
-#include <chrono>
-#include <cstdio>
-#include <iostream>
-#include <map>
-#include <mutex>
-#include <thread>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/functions/function_set.hpp"
+#include "cgpip/island/image_memory.hpp"
 #include "cgpip/island/island.hpp"
 
 using namespace cgpip;
@@ -47,54 +55,137 @@ class BudgetCoordinator : public Coordinator {
   std::map<std::string, std::uint64_t> used_;
 };
 
-struct Measure {
-  double seconds = 0;
-  std::uint64_t evaluations = 0, computed = 0;
-  EvaluatorStats stats;
-  std::size_t peak_cache = 0;
-  double fitness = 1;
+struct Config {
+  const char* name;
+  bool rejection = true;
+  bool cache = true;
+  double cache_min_us = EvaluatorOptions{}.cache_min_us;
+  std::size_t cache_mb = EvaluatorOptions{}.cache_bytes >> 20;
+  bool keep_memory = true;
+  int islands = 1;  // islands on as many threads, each the same lineage
 };
 
-Measure run_island(std::span<const Sample> train, int index, std::uint64_t seed, std::uint64_t budget, bool cache,
-                   std::size_t cache_mb, bool profile = false) {
-  BudgetCoordinator coordinator(budget);
-  Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{cache, cache_mb << 20, profile});
-  Island island("island-" + std::to_string(index), evaluator, coordinator,
-                Rng::derive(seed, static_cast<std::uint64_t>(index)), IslandSettings{});
+// Plain data, so that a child can hand it to its parent through a pipe.
+struct Measure {
+  double seconds = 0;      // wall time
+  double cpu_seconds = 0;  // user + system time of the process: what the evaluation cost, less what others took
+  std::uint64_t evaluations = 0, computed = 0, programs = 0, ops_computed = 0, ops_reused = 0, rejected = 0,
+                images_skipped = 0, active_ops = 0;
+  std::size_t peak_cache = 0;
+  double peak_rss_mib = 0;
+  double fitness = 1;
+  double function_seconds = 0;
+  double top_seconds[8] = {};
+  std::uint64_t top_calls[8] = {};
+  int top_function[8] = {};
+};
+
+Measure run_islands(std::span<const Sample> train, const Config& c, std::uint64_t seed, std::uint64_t budget,
+                    bool profile) {
+  std::vector<Measure> each(static_cast<std::size_t>(c.islands));
+  std::vector<EvaluatorStats> stats(each.size());
+  const auto run_one = [&](std::size_t k) {
+    BudgetCoordinator coordinator(budget);
+    Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{c.cache, c.cache_mb << 20, c.cache_min_us, profile});
+    IslandSettings settings;
+    settings.strategy.early_rejection = c.rejection;
+    Island island("island-" + std::to_string(k), evaluator, coordinator, Rng::derive(seed, 0), settings);
+    const IslandReport r = island.run();
+    Measure& m = each[k];
+    m.evaluations = r.evaluations;
+    m.computed = r.computed;
+    m.fitness = r.fitness;
+    m.peak_cache = evaluator.cache().peak_bytes();
+    stats[k] = evaluator.stats();
+  };
   const auto t0 = std::chrono::steady_clock::now();
-  const IslandReport r = island.run();
-  Measure m;
+  std::vector<std::thread> threads;
+  for (std::size_t k = 1; k < each.size(); ++k) threads.emplace_back(run_one, k);
+  run_one(0);
+  for (std::thread& t : threads) t.join();
+  Measure m = each[0];
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  m.evaluations = r.evaluations;
-  m.computed = r.computed;
-  m.stats = evaluator.stats();
-  m.peak_cache = evaluator.cache().peak_bytes();
-  m.fitness = r.fitness;
+  for (std::size_t k = 1; k < each.size(); ++k) {
+    if (each[k].fitness != m.fitness) m.fitness = -1;  // threads disagree: flagged as a lineage mismatch
+    m.evaluations += each[k].evaluations;
+  }
+  const EvaluatorStats& s = stats[0];
+  m.programs = s.evaluations;
+  m.ops_computed = s.operations_computed;
+  m.ops_reused = s.operations_reused;
+  m.rejected = s.rejected;
+  m.images_skipped = s.images_skipped;
+  m.active_ops = s.active_operations;
+  if (profile) {
+    std::vector<std::pair<double, int>> cost;
+    for (std::size_t f = 0; f < s.function_seconds.size(); ++f) {
+      cost.emplace_back(s.function_seconds[f], static_cast<int>(f));
+      m.function_seconds += s.function_seconds[f];
+    }
+    std::sort(cost.rbegin(), cost.rend());
+    for (int i = 0; i < 8 && i < static_cast<int>(cost.size()); ++i) {
+      m.top_seconds[i] = cost[static_cast<std::size_t>(i)].first;
+      m.top_function[i] = cost[static_cast<std::size_t>(i)].second;
+      m.top_calls[i] = s.function_calls[static_cast<std::size_t>(cost[static_cast<std::size_t>(i)].second)];
+    }
+  }
   return m;
 }
 
-void print(const char* label, const Measure& m) {
-  std::printf(
-      "%-34s %8llu evals %7.2f s %9.1f evals/s  (%llu programs run, %llu ops computed, %llu reused)  best %.4f\n",
-      label, static_cast<unsigned long long>(m.evaluations), m.seconds, m.evaluations / m.seconds,
-      static_cast<unsigned long long>(m.stats.evaluations),
-      static_cast<unsigned long long>(m.stats.operations_computed),
-      static_cast<unsigned long long>(m.stats.operations_reused), m.fitness);
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto secs = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return secs(usage.ru_utime) + secs(usage.ru_stime);
 }
+
+// Runs one configuration in a forked child: its own heap, allocator settings and peak memory.
+Measure measure(std::span<const Sample> train, const Config& c, std::uint64_t seed, std::uint64_t budget,
+                bool profile = false) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t child = fork();
+  if (child < 0) throw std::runtime_error("fork failed");
+  if (child == 0) {
+    close(fds[0]);
+    if (c.keep_memory) keep_freed_image_memory();
+    const double cpu0 = cpu_seconds();
+    Measure m = run_islands(train, c, seed, budget, profile);
+    m.cpu_seconds = cpu_seconds() - cpu0;
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    m.peak_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
+    const bool ok = write(fds[1], &m, sizeof m) == static_cast<ssize_t>(sizeof m);
+    _exit(ok ? 0 : 1);
+  }
+  close(fds[1]);
+  Measure m;
+  const ssize_t got = read(fds[0], &m, sizeof m);
+  close(fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  if (got != static_cast<ssize_t>(sizeof m) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(std::string("the run of configuration '") + c.name + "' failed");
+  return m;
+}
+
+double rate(const Measure& m) { return static_cast<double>(m.evaluations) / m.seconds; }
+// Evaluations per CPU second of one thread: for one island the figure per core, less sensitive than the wall
+// time to what else runs on a shared machine.
+double cpu_rate(const Measure& m) { return static_cast<double>(m.evaluations) / m.cpu_seconds; }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Evaluator throughput on the weizmann_horse workload: cache on/off and 1 against 2 islands"};
+  CLI::App app{
+      "Evaluator throughput on the weizmann_horse workload: before and after, each change alone, 1 and 2 islands"};
   std::string dataset = std::string(CGPIP_SHARED_DIR) + "/datasets/weizmann_horse";
   std::uint64_t evaluations = 5000, seed = 2;
-  std::size_t cache_mb = 512;
   int repeats = 3;
   app.add_option("--dataset", dataset, "Dataset folder")->capture_default_str();
   app.add_option("--evals", evaluations, "Evaluations per island and run")->capture_default_str();
   app.add_option("--seed", seed, "Seed")->capture_default_str();
-  app.add_option("--cache-mb", cache_mb, "Node cache per island")->capture_default_str();
-  app.add_option("--repeats", repeats, "Runs of each configuration, the fastest kept")
+  app.add_option("--repeats", repeats, "Rounds of every configuration, the fastest run of each kept")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
@@ -107,73 +198,79 @@ int main(int argc, char** argv) {
   std::printf("workload: %s, %zu images at 320x240, %zu planes, graph length 50, MCC, seed %llu, %llu evaluations\n",
               dataset.c_str(), d.train.size(), d.plane_count(), static_cast<unsigned long long>(seed),
               static_cast<unsigned long long>(evaluations));
-  std::printf("machine: %u hardware threads\n\n", std::thread::hardware_concurrency());
+  std::printf("machine: %u hardware threads; %d rounds, fastest run of each configuration kept\n\n",
+              std::thread::hardware_concurrency(), repeats);
 
-  // The machine is shared and noisy: the two configurations run in turn, and each keeps its fastest run.
-  Measure on, off;
-  for (int r = 0; r < repeats; ++r) {
-    const Measure a = run_island(d.train, 0, seed, evaluations, true, cache_mb);
-    const Measure b = run_island(d.train, 0, seed, evaluations, false, cache_mb);
-    if (r == 0 || a.seconds < on.seconds) on = a;
-    if (r == 0 || b.seconds < off.seconds) off = b;
-  }
-  print("1 island, cache on (fastest run)", on);
-  print("1 island, cache off (fastest run)", off);
-  std::printf("  same lineage: %s (best fitness %.6f vs %.6f)\n", on.fitness == off.fitness ? "yes" : "NO", on.fitness,
-              off.fitness);
-  std::printf("  cache on/off throughput ratio: %.2f\n",
-              (on.evaluations / on.seconds) / (off.evaluations / off.seconds));
-  std::printf("  mean operations per program run: %.2f\n",
-              static_cast<double>(on.stats.active_operations) / static_cast<double>(on.stats.evaluations));
-  std::printf("  offspring with the parent's program (not run): %.1f%%\n",
-              100.0 * static_cast<double>(on.evaluations - on.computed) / static_cast<double>(on.evaluations));
-  std::printf("  operations found in the cache: %.1f%%\n",
-              100.0 * static_cast<double>(on.stats.operations_reused) /
-                  static_cast<double>(on.stats.operations_reused + on.stats.operations_computed));
-  std::printf("  peak cache memory: %.1f MiB\n\n", static_cast<double>(on.peak_cache) / (1 << 20));
+  const Config before{.name = "before", .rejection = false, .cache_min_us = 0, .cache_mb = 512, .keep_memory = false};
+  const Config after{.name = "after (the default)"};
+  const std::vector<Config> configs = {
+      before,
+      {.name = "before + kept image memory", .rejection = false, .cache_min_us = 0, .cache_mb = 512},
+      {.name = "after, glibc's allocator", .keep_memory = false},
+      {.name = "after, no early rejection", .rejection = false},
+      {.name = "after, no cache", .cache = false},
+      {.name = "after, every operation cached", .cache_min_us = 0},
+      after,
+  };
+  std::vector<Measure> best(configs.size());
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+      const Measure m = measure(d.train, configs[i], seed, evaluations);
+      if (r == 0 || m.cpu_seconds < best[i].cpu_seconds) best[i] = m;
+    }
 
-  // Where the time goes: the same lineage again, timing each function.
-  const Measure prof = run_island(d.train, 0, seed, evaluations, true, cache_mb, true);
-  std::vector<std::pair<double, std::size_t>> cost;
-  double total = 0;
-  for (std::size_t f = 0; f < prof.stats.function_seconds.size(); ++f) {
-    cost.emplace_back(prof.stats.function_seconds[f], f);
-    total += prof.stats.function_seconds[f];
+  std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s", "wall s",
+              "programs", "rejected", "skipped", "ops run", "ops cached", "cache MiB", "peak MiB");
+  bool same = true;
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    const Measure& m = best[i];
+    same = same && m.fitness == best[0].fitness;
+    const double images = static_cast<double>(m.programs) * static_cast<double>(d.train.size());
+    std::printf("%-32s %9.1f %6.2fx %8.2f %8.2f %8llu %8.1f%% %8.1f%% %8llu %9llu %8.1f %8.1f\n", configs[i].name,
+                cpu_rate(m), cpu_rate(m) / cpu_rate(best[0]), m.cpu_seconds, m.seconds,
+                static_cast<unsigned long long>(m.programs),
+                100.0 * static_cast<double>(m.rejected) / std::max(1.0, static_cast<double>(m.programs)),
+                100.0 * static_cast<double>(m.images_skipped) / std::max(1.0, images),
+                static_cast<unsigned long long>(m.ops_computed), static_cast<unsigned long long>(m.ops_reused),
+                static_cast<double>(m.peak_cache) / (1 << 20), m.peak_rss_mib);
   }
-  std::sort(cost.rbegin(), cost.rend());
-  std::printf("time in functions: %.2f s of %.2f s; the most expensive:\n", total, prof.seconds);
-  for (std::size_t i = 0; i < 8 && i < cost.size(); ++i) {
-    const auto [sec, f] = cost[i];
-    std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n",
-                std::string(function_info(static_cast<int>(f)).name).c_str(), 100 * sec / prof.seconds,
-                static_cast<unsigned long long>(prof.stats.function_calls[f]),
-                1e6 * sec / std::max<double>(1, static_cast<double>(prof.stats.function_calls[f])));
-  }
+  std::printf(
+      "  programs: offspring whose program differed from the parent's; rejected: of those, stopped early;\n"
+      "  skipped: of their image evaluations, not run; ops: one per operation per image\n");
+  std::printf("  same lineage in every configuration: %s (best fitness %.6f)\n", same ? "yes" : "NO", best[0].fitness);
+  const Measure& a = best.back();
+  std::printf("  mean operations per program run: %.2f; offspring with the parent's program (not run): %.1f%%\n\n",
+              static_cast<double>(a.active_ops) / std::max(1.0, static_cast<double>(a.programs)),
+              100.0 * static_cast<double>(a.evaluations - a.computed) / static_cast<double>(a.evaluations));
+
+  // Where the time of "after" goes.
+  const Measure prof = measure(d.train, after, seed, evaluations, true);
+  std::printf("time in functions (after): %.2f s of %.2f s; the most expensive:\n", prof.function_seconds,
+              prof.seconds);
+  for (int i = 0; i < 8; ++i)
+    if (prof.top_calls[i] > 0)
+      std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n",
+                  std::string(function_info(prof.top_function[i]).name).c_str(),
+                  100 * prof.top_seconds[i] / prof.seconds, static_cast<unsigned long long>(prof.top_calls[i]),
+                  1e6 * prof.top_seconds[i] / static_cast<double>(prof.top_calls[i]));
   std::printf("\n");
 
-  // The same island alone, then twice at once on two threads: the same work, so the ratio is the
-  // parallel scaling of this machine alone, not a difference between two lineages.
-  Measure pa, pb;
-  double parallel_seconds = 0;
+  // The same island alone, then twice at once on two threads: the same work, so the ratio is the parallel
+  // scaling of this machine alone, not a difference between two lineages.
+  Config two = after;
+  two.name = "after, 2 islands on 2 threads";
+  two.islands = 2;
+  Measure one_best, two_best;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    std::thread ta([&] { pa = run_island(d.train, 0, seed, evaluations, true, cache_mb); });
-    std::thread tb([&] { pb = run_island(d.train, 0, seed, evaluations, true, cache_mb); });
-    ta.join();
-    tb.join();
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (r == 0 || t < parallel_seconds) parallel_seconds = t;
+    const Measure o = measure(d.train, after, seed, evaluations);
+    const Measure t = measure(d.train, two, seed, evaluations);
+    if (r == 0 || o.seconds < one_best.seconds) one_best = o;
+    if (r == 0 || t.seconds < two_best.seconds) two_best = t;
   }
-  const double single_rate = static_cast<double>(on.evaluations) / on.seconds;
-  const double parallel_rate = static_cast<double>(pa.evaluations + pb.evaluations) / parallel_seconds;
-  std::printf("1 island on one thread:               %8.1f evals/s (%.2f s)\n", single_rate, on.seconds);
-  std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s, fastest of %d)\n", parallel_rate,
-              parallel_seconds, repeats);
-  std::printf("  2-island/1-island throughput ratio: %.2f\n", parallel_rate / single_rate);
-  std::printf("  per core: %.1f evals/s\n", parallel_rate / 2.0);
-
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  std::printf("\npeak resident memory of the process: %.1f MiB\n", static_cast<double>(usage.ru_maxrss) / 1024.0);
-  return 0;
+  std::printf("1 island on one thread:               %8.1f evals/s (%.2f s)\n", rate(one_best), one_best.seconds);
+  std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s)%s\n", rate(two_best), two_best.seconds,
+              two_best.fitness == one_best.fitness ? "" : "  LINEAGE MISMATCH");
+  std::printf("  2-island/1-island throughput ratio: %.2f\n", rate(two_best) / rate(one_best));
+  std::printf("  per core: %.1f evals/s\n", rate(two_best) / 2.0);
+  return same ? 0 : 1;
 }

@@ -2,9 +2,11 @@
 
 #include <iostream>
 
+#include "cgpip/island/image_memory.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  cgpip::keep_freed_image_memory();
   CLI::App app{
       "cgpip: Cartesian Genetic Programming for Image Processing.\n"
       "Evolves a graph of OpenCV operations that segments one object from a few images with rough masks."};

@@ -51,6 +51,8 @@ void add_train_command(CLI::App& app) {
   add_job_options(*cmd, args->job);
   cmd->add_option("--cache-mb", s.cache_mb, "Memory for cached node results, all islands together (0: no cache)")
       ->capture_default_str();
+  cmd->add_flag("!--no-early-rejection", s.early_rejection,
+                "Evaluate every offspring on every image, even once it cannot beat its parent (the same run, slower)");
   cmd->add_flag("!--no-progress", s.progress, "Do not print the progress line");
   cmd->add_flag("!--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
   cmd->callback([args] { run(*args); });

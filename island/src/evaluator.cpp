@@ -4,10 +4,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "cgpip/functions/function_costs.hpp"
 #include "cgpip/functions/function_set.hpp"
 #include "cgpip/genome/interpreter.hpp"
 
 namespace cgpip {
+
+namespace {
+
+// Rejection compares a bound with the bar; the margin absorbs the rounding of two MCCs computed from different
+// counts, so that it can only make rejection rarer, never wrong.
+constexpr double kRejectionMargin = 1e-9;
+
+}  // namespace
 
 Evaluator::Evaluator(std::span<const Sample> samples, FitnessType type, EvaluatorOptions options)
     : samples_(samples), type_(type), options_(options), cache_(options.cache ? options.cache_bytes : 0) {
@@ -25,76 +34,99 @@ Evaluator::Evaluator(std::span<const Sample> samples, FitnessType type, Evaluato
       cv::Mat t8;
       t.convertTo(t8, CV_8U);
       targets8_.push_back(t8);
+    } else {
+      masks_.push_back(counting_mask(t));
+    }
+  }
+  if (type_ == FitnessType::mcc) {
+    foreground_after_.assign(samples_.size(), 0);
+    background_after_.assign(samples_.size(), 0);
+    for (std::size_t s = samples_.size() - 1; s > 0; --s) {
+      foreground_after_[s - 1] = foreground_after_[s] + masks_[s].foreground;
+      background_after_[s - 1] = background_after_[s] + (samples_[s].target.total() - masks_[s].foreground);
     }
   }
   stats_.function_calls.assign(function_set().size(), 0);
   stats_.function_seconds.assign(function_set().size(), 0.0);
-  for (int k = 0; k < plane_count_; ++k) {
-    auto set = std::make_shared<ImageSet>();
-    for (const Sample& s : samples_) set->push_back(s.planes[static_cast<std::size_t>(k)]);
-    planes_.push_back(std::move(set));
-  }
 }
 
-SharedImageSet Evaluator::image_set(const Phenotype& program, const Operand& operand,
-                                    std::vector<SharedImageSet>& memo) {
-  if (operand.kind == Operand::Kind::plane) return planes_[static_cast<std::size_t>(operand.index)];
-  return compute(program, operand.index, memo);
+cv::Mat Evaluator::image(const Phenotype& program, const Operand& operand, std::uint32_t sample,
+                         std::vector<cv::Mat>& memo) {
+  if (operand.kind == Operand::Kind::plane) return samples_[sample].planes[static_cast<std::size_t>(operand.index)];
+  return compute(program, operand.index, sample, memo);
 }
 
-// Top-down, so that an operation found in the cache needs none of its inputs.
-SharedImageSet Evaluator::compute(const Phenotype& program, int index, std::vector<SharedImageSet>& memo) {
-  SharedImageSet& slot = memo[static_cast<std::size_t>(index)];
-  if (slot) return slot;
+// Top-down, so that an operation found in the cache needs none of its inputs. The depth is at most the number
+// of operations, which a valid genome bounds.
+cv::Mat Evaluator::compute(const Phenotype& program, int index, std::uint32_t sample, std::vector<cv::Mat>& memo) {
+  cv::Mat& slot = memo[static_cast<std::size_t>(index)];
+  if (!slot.empty()) return slot;
   const Operation& op = program.ops[static_cast<std::size_t>(index)];
-  if (options_.cache) {
-    if (SharedImageSet hit = cache_.find(op.key)) {
+  const bool cacheable = cacheable_[static_cast<std::size_t>(index)];
+  if (cacheable) {
+    if (cv::Mat hit = cache_.find({op.key, sample}); !hit.empty()) {
       ++stats_.operations_reused;
-      return slot = std::move(hit);
+      return slot = hit;
     }
   }
   // Arity-0 functions only take the frame size from their first argument.
-  const SharedImageSet in0 = op.inputs.empty() ? planes_[0] : image_set(program, op.inputs[0], memo);
-  const SharedImageSet in1 = op.inputs.size() > 1 ? image_set(program, op.inputs[1], memo) : in0;
-  auto out = std::make_shared<ImageSet>();
-  out->reserve(samples_.size());
+  const cv::Mat in0 = op.inputs.empty() ? samples_[sample].planes[0] : image(program, op.inputs[0], sample, memo);
+  const cv::Mat in1 = op.inputs.size() > 1 ? image(program, op.inputs[1], sample, memo) : in0;
   const auto t0 = options_.profile ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-  for (std::size_t s = 0; s < samples_.size(); ++s) out->push_back(compute_operation(op, (*in0)[s], (*in1)[s]));
+  slot = compute_operation(op, in0, in1);
   if (options_.profile) {
     const auto f = static_cast<std::size_t>(op.function);
-    stats_.function_calls[f] += samples_.size();
+    ++stats_.function_calls[f];
     stats_.function_seconds[f] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   ++stats_.operations_computed;
-  if (options_.cache) cache_.insert(op.key, out);
-  return slot = std::move(out);
+  if (cacheable) cache_.insert({op.key, sample}, slot);
+  return slot;
 }
 
-SharedImageSet Evaluator::outputs(const Phenotype& program) {
+Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
   if (program.input_count != plane_count_)
     throw std::invalid_argument("evaluator: the program reads " + std::to_string(program.input_count) +
                                 " planes, the images have " + std::to_string(plane_count_));
-  std::vector<SharedImageSet> memo(program.ops.size());
-  return image_set(program, program.output, memo);
-}
-
-Evaluation Evaluator::evaluate(const Phenotype& program) {
-  const SharedImageSet out = outputs(program);
+  cacheable_.assign(program.ops.size(), false);
+  if (options_.cache)
+    for (std::size_t i = 0; i < program.ops.size(); ++i)
+      cacheable_[i] = estimated_call_us(program.ops[i].function, program.ops[i].params) >= options_.cache_min_us;
   ++stats_.evaluations;
   stats_.active_operations += program.ops.size();
+  std::vector<cv::Mat> memo(program.ops.size());
   Evaluation e;
+  double error_sum = 0;
+  const auto n = static_cast<std::uint32_t>(samples_.size());
+  for (std::uint32_t s = 0; s < n; ++s) {
+    for (cv::Mat& m : memo) m.release();
+    const cv::Mat out = image(program, program.output, s, memo);
+    double lowest = 0;
+    if (type_ == FitnessType::mcc) {
+      // The global threshold counts in one pass without making the mask; the other endpoints make it.
+      e.confusion +=
+          program.endpoint.kind == EndpointKind::global_threshold
+              ? (out.isContinuous() ? confusion(out, masks_[s], program.threshold)
+                                    : confusion(out, samples_[s].target, program.threshold))
+              : confusion_of_masks(endpoint_mask(out, program.endpoint, program.threshold, false), samples_[s].target);
+      if (bar != kNoBar) lowest = lowest_mcc_fitness(e.confusion, foreground_after_[s], background_after_[s]);
+    } else {
+      error_sum += absolute_error_sum(out, targets8_[s]);
+      lowest = error_sum / static_cast<double>(pixel_count_);
+    }
+    if (s + 1 < n && bar != kNoBar && lowest > bar + kRejectionMargin) {
+      e.rejected = true;
+      e.fitness = lowest;
+      e.mean_abs_error = error_sum / static_cast<double>(pixel_count_);
+      ++stats_.rejected;
+      stats_.images_skipped += n - s - 1;
+      return e;
+    }
+  }
   if (type_ == FitnessType::mcc) {
-    // The global threshold counts in one pass without making the mask; the other endpoints make it.
-    for (std::size_t s = 0; s < samples_.size(); ++s)
-      e.confusion += program.endpoint.kind == EndpointKind::global_threshold
-                         ? confusion((*out)[s], samples_[s].target, program.threshold)
-                         : confusion_of_masks(endpoint_mask((*out)[s], program.endpoint, program.threshold, false),
-                                              samples_[s].target);
     e.fitness = mcc_fitness(e.confusion);
   } else {
-    double sum = 0;
-    for (std::size_t s = 0; s < samples_.size(); ++s) sum += absolute_error_sum((*out)[s], targets8_[s]);
-    e.mean_abs_error = sum / static_cast<double>(pixel_count_);
+    e.mean_abs_error = error_sum / static_cast<double>(pixel_count_);
     e.fitness = e.mean_abs_error;
   }
   return e;
@@ -105,6 +137,8 @@ void add_counters(EvaluatorStats& into, const EvaluatorStats& s) {
   into.operations_computed += s.operations_computed;
   into.operations_reused += s.operations_reused;
   into.active_operations += s.active_operations;
+  into.rejected += s.rejected;
+  into.images_skipped += s.images_skipped;
 }
 
 Scores scores_of(const Evaluation& e, bool inverted) {

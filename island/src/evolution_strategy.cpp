@@ -30,7 +30,13 @@ bool EvolutionStrategy::step() {
       // Same program as the parent: same fitness, nothing to compute.
       child.evaluation = parent_.evaluation;
     } else {
-      child.evaluation = evaluator_.evaluate(child.program);
+      // An offspring matters only if it is at least as fit as the parent and every earlier offspring (ties can
+      // win by size), so a rejected one, whose recorded fitness is a bound above that bar, loses every comparison
+      // that its exact fitness would have lost: the generation ends as it would without rejection.
+      double bar = kNoBar;
+      if (settings_.early_rejection && !settings_.time_objective)
+        bar = best && best->fitness() < parent_.fitness() ? best->fitness() : parent_.fitness();
+      child.evaluation = evaluator_.evaluate(child.program, bar);
       ++counters_.computed;
       if (settings_.time_objective) front_.offer(child, estimated_program_ms(child.program));
     }

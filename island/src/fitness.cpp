@@ -1,6 +1,8 @@
 #include "cgpip/island/fitness.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -58,6 +60,53 @@ Confusion confusion(const cv::Mat& output, const cv::Mat& mask, double threshold
   c.fn = foreground - hits;
   c.tn = static_cast<std::uint64_t>(output.total()) - c.tp - c.fp - c.fn;
   return c;
+}
+
+CountingMask counting_mask(const cv::Mat& mask) {
+  if (mask.type() != CV_8UC1) throw std::invalid_argument("counting mask: the mask must be CV_8UC1");
+  CountingMask m;
+  m.ones.create(mask.size(), CV_32SC1);
+  for (int r = 0; r < mask.rows; ++r) {
+    const unsigned char* in = mask.ptr<unsigned char>(r);
+    std::int32_t* out = m.ones.ptr<std::int32_t>(r);
+    for (int c = 0; c < mask.cols; ++c) out[c] = in[c] != 0;
+  }
+  m.foreground = static_cast<std::uint64_t>(cv::countNonZero(mask));
+  return m;
+}
+
+Confusion confusion(const cv::Mat& output, const CountingMask& mask, double threshold) {
+  if (output.type() != CV_32FC1 || !output.isContinuous() || output.size() != mask.ones.size())
+    throw std::invalid_argument("confusion: output (continuous CV_32FC1) and mask must have the same size");
+  const float t = ops::threshold_float(threshold);
+  const float* o = output.ptr<float>();
+  const std::int32_t* m = mask.ones.ptr<std::int32_t>();
+  const auto n = static_cast<std::ptrdiff_t>(output.total());
+  std::uint64_t predicted = 0, hits = 0;
+  // Blocks of 2^20 pixels keep the int32 lanes from overflowing on any image.
+  for (std::ptrdiff_t b = 0; b < n; b += std::ptrdiff_t{1} << 20) {
+    const std::ptrdiff_t e = std::min(n, b + (std::ptrdiff_t{1} << 20));
+    std::int32_t p = 0, h = 0;
+    for (std::ptrdiff_t i = b; i < e; ++i) {
+      const std::int32_t pi = o[i] > t;
+      p += pi, h += pi & m[i];
+    }
+    predicted += static_cast<std::uint64_t>(p), hits += static_cast<std::uint64_t>(h);
+  }
+  Confusion c;
+  c.tp = hits;
+  c.fp = predicted - hits;
+  c.fn = mask.foreground - hits;
+  c.tn = static_cast<std::uint64_t>(n) - c.tp - c.fp - c.fn;
+  return c;
+}
+
+double lowest_mcc_fitness(const Confusion& c, std::uint64_t foreground, std::uint64_t background) {
+  const Confusion all_right{c.tp + foreground, c.fp, c.tn + background, c.fn};
+  const Confusion all_wrong{c.tp, c.fp + background, c.tn, c.fn + foreground};
+  const double most = all_right.mcc(), least = all_wrong.mcc();
+  const double magnitude = std::max(most < 0 ? -most : most, least < 0 ? -least : least);
+  return 1.0 - magnitude;
 }
 
 Confusion confusion_of_masks(const cv::Mat& predicted, const cv::Mat& mask) {

@@ -50,6 +50,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     is.max_generations = settings.max_generations;
     is.strategy.parsimony = brief->search.parsimony;
     is.strategy.time_objective = brief->search.time_objective;
+    is.strategy.early_rejection = settings.early_rejection;
     // A filter (Type A) makes no mask, so it has no endpoint to choose.
     if (brief->fitness == FitnessType::mcc) is.strategy.mutation.endpoints = brief->search.endpoints;
     Island island(id, evaluator, source.coordinator(id, brief->id),

@@ -2,21 +2,15 @@
 
 namespace cgpip {
 
-std::size_t NodeCache::bytes_of(const ImageSet& images) {
-  std::size_t bytes = 0;
-  for (const cv::Mat& m : images) bytes += m.total() * m.elemSize();
-  return bytes;
-}
-
-SharedImageSet NodeCache::find(const StructureKey& key) {
+cv::Mat NodeCache::find(const ImageKey& key) {
   const auto it = index_.find(key);
-  if (it == index_.end()) return nullptr;
+  if (it == index_.end()) return {};
   lru_.splice(lru_.begin(), lru_, it->second);
-  return it->second->images;
+  return it->second->image;
 }
 
-void NodeCache::insert(const StructureKey& key, SharedImageSet images) {
-  const std::size_t size = bytes_of(*images);
+void NodeCache::insert(const ImageKey& key, const cv::Mat& image) {
+  const std::size_t size = image.total() * image.elemSize();
   if (size > budget_) return;
   if (const auto it = index_.find(key); it != index_.end()) {
     bytes_ -= it->second->bytes;
@@ -28,7 +22,7 @@ void NodeCache::insert(const StructureKey& key, SharedImageSet images) {
     index_.erase(lru_.back().key);
     lru_.pop_back();
   }
-  lru_.push_front(Entry{key, std::move(images), size});
+  lru_.push_front(Entry{key, image, size});
   index_.emplace(key, lru_.begin());
   bytes_ += size;
   if (bytes_ > peak_bytes_) peak_bytes_ = bytes_;

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <array>
+
 #include "../genome/genome_builder.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/genome/mutation.hpp"
@@ -45,19 +47,36 @@ TEST_CASE("cached and uncached evaluation agree bit for bit along a lineage") {
 
 TEST_CASE("a changed output node recomputes that node alone; the rest comes from the cache") {
   const auto samples = synthetic_samples(2, {16, 16}, 5);
-  Evaluator ev(samples, FitnessType::mcc);
+  EvaluatorOptions every;
+  every.cache_min_us = 0;  // cache every operation, however cheap
+  Evaluator ev(samples, FitnessType::mcc, every);
   const Genome g = genome({node("INP"), node("gauss", 1), node("sqrt", 1), node("add", 1, 2)});
   ev.evaluate(decode(g));
-  REQUIRE(ev.stats().operations_computed == 3);
+  REQUIRE(ev.stats().operations_computed == 3 * 2);  // one per operation per image
   Genome h = g;
   h.nodes[3].function = fn("max");
   ev.evaluate(decode(h));
-  CHECK(ev.stats().operations_computed == 4);
+  CHECK(ev.stats().operations_computed == 4 * 2);
+  CHECK(ev.stats().operations_reused == 2 * 2);
   // Only the threshold changed: nothing to compute.
   Genome k = h;
   k.threshold = 3;
   ev.evaluate(decode(k));
-  CHECK(ev.stats().operations_computed == 4);
+  CHECK(ev.stats().operations_computed == 4 * 2);
+}
+
+TEST_CASE("by default only costly operations are cached") {
+  const auto samples = synthetic_samples(2, {16, 16}, 5);
+  Evaluator ev(samples, FitnessType::mcc);
+  // canny costs milliseconds a call, max and sqrt tens of microseconds (function_costs.cpp).
+  const Genome g = genome({node("INP"), node("canny", 1), node("sqrt", 1), node("max", 1, 2)});
+  ev.evaluate(decode(g));
+  Genome h = g;
+  h.nodes[3].function = fn("min");
+  ev.evaluate(decode(h));
+  CHECK(ev.stats().operations_reused == 2);              // canny on each image
+  CHECK(ev.stats().operations_computed == (3 + 2) * 2);  // sqrt again, and min
+  CHECK(ev.cache().size() == 2);
 }
 
 TEST_CASE("a node used twice is computed once per evaluation, even without the cache") {
@@ -65,7 +84,7 @@ TEST_CASE("a node used twice is computed once per evaluation, even without the c
   Evaluator ev(samples, FitnessType::mcc, {false, 0});
   const Genome g = genome({node("INP"), node("gauss", 1), node("mul", 1, 1), node("add", 1, 2)});
   ev.evaluate(decode(g));
-  CHECK(ev.stats().operations_computed == 3);
+  CHECK(ev.stats().operations_computed == 3 * 2);
 }
 
 TEST_CASE("Type A fitness is the mean absolute 8-bit error") {
@@ -107,4 +126,40 @@ TEST_CASE("with an Otsu or adaptive endpoint, the fitness is the interpreter's o
     REQUIRE(e.fitness == Approx(1.0 - std::abs(ref.mcc())));
   }
   CHECK(masked > 20);
+}
+
+TEST_CASE("early rejection: a program that can reach the bar is evaluated in full, one that cannot is stopped") {
+  const auto samples = synthetic_samples(8, {24, 18}, 9);
+  for (const FitnessType type : {FitnessType::mcc, FitnessType::mae}) {
+    auto set = samples;
+    if (type == FitnessType::mae)
+      for (Sample& s : set) s.target = s.planes[1] * 0.5f + 20.0f;
+    Evaluator exact(set, type, {false, 0});
+    Evaluator bounded(set, type);
+    Rng rng(type == FitnessType::mcc ? 10 : 11);
+    std::uint64_t rejections = 0;
+    for (int t = 0; t < 300; ++t) {
+      const Phenotype p = decode(random_genome(30, 7, rng));
+      const Evaluation full = exact.evaluate(p);
+      // Bars below the exact fitness, on it and above it.
+      const double bar = full.fitness * std::array{0.3, 0.6, 1.0, 1.2}[static_cast<std::size_t>(t % 4)];
+      const Evaluation e = bounded.evaluate(p, bar);
+      if (full.fitness <= bar) {
+        REQUIRE_FALSE(e.rejected);
+        REQUIRE(e.fitness == full.fitness);
+        REQUIRE(e.confusion.tp == full.confusion.tp);
+        REQUIRE(e.confusion.fn == full.confusion.fn);
+      } else if (e.rejected) {
+        ++rejections;
+        REQUIRE(e.fitness > bar);
+        REQUIRE(e.fitness <= full.fitness);
+      } else {
+        REQUIRE(e.fitness == full.fitness);
+      }
+      REQUIRE_FALSE(bounded.evaluate(p, full.fitness).rejected);
+    }
+    CHECK(rejections > 20);
+    CHECK(bounded.stats().rejected == rejections);
+    CHECK(bounded.stats().images_skipped >= rejections);
+  }
 }

@@ -70,3 +70,29 @@ TEST_CASE("with parsimony, neutral drift never grows the program, and programs e
   CHECK(growth_without > 0);  // without it, drift does grow programs at equal fitness
   CHECK(ops_with < ops_without);
 }
+
+TEST_CASE("early rejection changes no choice of the search: the same lineage, generation by generation") {
+  const auto samples = synthetic_samples(6, {32, 24}, 12);
+  for (const bool parsimony : {false, true}) {
+    Evaluator with(samples, FitnessType::mcc), without(samples, FitnessType::mcc);
+    StrategySettings on, off;
+    on.parsimony = off.parsimony = parsimony;
+    off.early_rejection = false;
+    EvolutionStrategy a(with, Rng(31), on), b(without, Rng(31), off);
+    Rng init(32);
+    const Genome first = random_genome(50, 7, init);
+    a.set_parent(make_individual(first, with));
+    b.set_parent(make_individual(first, without));
+    for (int g = 0; g < 500; ++g) {
+      REQUIRE(a.step() == b.step());
+      REQUIRE(a.parent().genome == b.parent().genome);
+      REQUIRE(a.parent().fitness() == b.parent().fitness());
+      REQUIRE_FALSE(a.parent().evaluation.rejected);
+    }
+    CHECK(a.counters().improvements == b.counters().improvements);
+    CHECK(a.counters().improvements > 0);
+    CHECK(with.stats().rejected > 0);
+    CHECK(without.stats().rejected == 0);
+    CHECK(with.stats().operations_computed < without.stats().operations_computed);
+  }
+}

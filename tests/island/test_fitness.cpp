@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include <opencv2/core.hpp>
 
@@ -73,5 +74,44 @@ TEST_CASE("the engine's foreground is exactly ops::binarize's, for thresholds be
     const cv::Mat predicted = ops::binarize(out, t, false);
     const Confusion c = confusion(out, mask, t);
     REQUIRE(c.tp == static_cast<std::uint64_t>(cv::countNonZero(predicted)));
+  }
+}
+
+TEST_CASE("the counting mask counts as the plain confusion does") {
+  cv::RNG rng(21);
+  for (int t = 0; t < 50; ++t) {
+    cv::Mat out(13 + t, 17, CV_32FC1), mask(13 + t, 17, CV_8UC1);
+    rng.fill(out, cv::RNG::UNIFORM, -5, 260);
+    rng.fill(mask, cv::RNG::UNIFORM, 0, 3);
+    mask = mask * 100;  // 0, 100 and 200: any non-zero is foreground
+    const double threshold = rng.uniform(-10.0, 270.0);
+    const Confusion a = confusion(out, mask, threshold), b = confusion(out, counting_mask(mask), threshold);
+    REQUIRE(a.tp == b.tp);
+    REQUIRE(a.fp == b.fp);
+    REQUIRE(a.tn == b.tn);
+    REQUIRE(a.fn == b.fn);
+  }
+}
+
+TEST_CASE("lowest_mcc_fitness never exceeds the fitness of any completion of the counts") {
+  std::mt19937_64 rng(22);
+  const auto draw = [&](std::uint64_t n) { return std::uniform_int_distribution<std::uint64_t>(0, n)(rng); };
+  for (int t = 0; t < 20000; ++t) {
+    const std::uint64_t scale = t % 2 ? 12 : 5000;
+    const Confusion seen{draw(scale), draw(scale), draw(scale), draw(scale)};
+    const std::uint64_t fg = draw(scale), bg = draw(scale);
+    const double bound = lowest_mcc_fitness(seen, fg, bg);
+    // A random completion: some of the remaining foreground found, some background taken for foreground.
+    const std::uint64_t found = draw(fg), false_alarms = draw(bg);
+    Confusion all = seen;
+    all += Confusion{found, false_alarms, bg - false_alarms, fg - found};
+    REQUIRE(bound <= mcc_fitness(all) + 1e-12);
+    // The extremes are completions too: the bound is reached.
+    if (t % 7 == 0) {
+      Confusion right = seen, wrong = seen;
+      right += Confusion{fg, 0, bg, 0};
+      wrong += Confusion{0, bg, 0, fg};
+      REQUIRE(bound == std::min(mcc_fitness(right), mcc_fitness(wrong)));
+    }
   }
 }

@@ -56,6 +56,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   IslandPoolSettings pool;
   pool.islands = settings.islands;
   pool.evaluator.cache = settings.cache_mb > 0;
+  pool.early_rejection = settings.early_rejection;
   pool.evaluator.cache_bytes = (settings.cache_mb << 20) / static_cast<std::size_t>(std::max(1, settings.islands));
   std::atomic<bool> stop_islands{false};
   std::exception_ptr failure;

@@ -1,10 +1,16 @@
 #pragma once
-// Fitness evaluation of a decoded program on a set of images. Only the program's operations are
-// computed (decoding already dropped inactive nodes and merged repeated ones); with the cache on, an
-// operation whose subgraph was computed before, by this or an earlier individual, is not computed again.
+// Fitness evaluation of a decoded program on a set of images, one image after the other. Only the program's
+// operations are computed (decoding already dropped inactive nodes and merged repeated ones); with the cache on,
+// a costly operation whose subgraph was computed before on that image, by this or an earlier individual, is not
+// computed again.
+//
+// Early rejection: given a bar (the fitness an offspring must reach to matter), the evaluator stops as soon as
+// the images counted so far prove that the program cannot reach it (lowest_mcc_fitness for Type B, the error so
+// far for Type A). It is exact: a program that can reach the bar is always evaluated to the end, so a search
+// that passes the right bar makes the same choices with rejection on and off.
 
 #include <cstdint>
-#include <memory>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -17,14 +23,22 @@ namespace cgpip {
 
 struct EvaluatorOptions {
   bool cache = true;
-  std::size_t cache_bytes = std::size_t{256} << 20;
+  std::size_t cache_bytes = std::size_t{128} << 20;
+  // Only operations whose estimated cost per call (function_costs.hpp) is at least this are cached: a map over
+  // the pixels costs about as much to recompute as to fetch from memory, and would only push costly results out.
+  double cache_min_us = 200;
   bool profile = false;  // time every function (EvaluatorStats::function_seconds)
 };
+
+// No bar: evaluate every image.
+inline constexpr double kNoBar = std::numeric_limits<double>::infinity();
 
 struct Evaluation {
   double fitness = 1.0;
   Confusion confusion;        // Type B
   double mean_abs_error = 0;  // Type A
+  // Stopped early: `fitness` is a lower bound above the bar, and the other fields count only the images seen.
+  bool rejected = false;
 };
 
 // A detector's scores on one image set, with the polarity chosen on the training images: what the server
@@ -45,9 +59,11 @@ Scores held_out_scores_of(const Evaluation& e, FitnessType type, bool inverted);
 
 struct EvaluatorStats {
   std::uint64_t evaluations = 0;
-  std::uint64_t operations_computed = 0;  // one per operation per image set
-  std::uint64_t operations_reused = 0;    // found in the cache
+  std::uint64_t operations_computed = 0;  // one per operation per image
+  std::uint64_t operations_reused = 0;    // found in the cache, one per operation per image
   std::uint64_t active_operations = 0;    // summed over evaluations, for the mean program size
+  std::uint64_t rejected = 0;             // evaluations stopped early
+  std::uint64_t images_skipped = 0;       // images those did not run on
   // With EvaluatorOptions::profile: calls and seconds per function index, over all images.
   std::vector<std::uint64_t> function_calls;
   std::vector<double> function_seconds;
@@ -61,9 +77,8 @@ class Evaluator {
   // The samples must outlive the evaluator. Type B needs masks, Type A target images.
   Evaluator(std::span<const Sample> samples, FitnessType type, EvaluatorOptions options = {});
 
-  Evaluation evaluate(const Phenotype& program);
-  // The program's output on every sample, before thresholding.
-  SharedImageSet outputs(const Phenotype& program);
+  // The program's fitness; with a finite bar, possibly a rejection (see above).
+  Evaluation evaluate(const Phenotype& program, double bar = kNoBar);
 
   FitnessType type() const { return type_; }
   std::size_t sample_count() const { return samples_.size(); }
@@ -72,16 +87,18 @@ class Evaluator {
   const NodeCache& cache() const { return cache_; }
 
  private:
-  SharedImageSet compute(const Phenotype& program, int op, std::vector<SharedImageSet>& memo);
-  SharedImageSet image_set(const Phenotype& program, const Operand& operand, std::vector<SharedImageSet>& memo);
+  cv::Mat compute(const Phenotype& program, int op, std::uint32_t sample, std::vector<cv::Mat>& memo);
+  cv::Mat image(const Phenotype& program, const Operand& operand, std::uint32_t sample, std::vector<cv::Mat>& memo);
 
   std::span<const Sample> samples_;
   FitnessType type_;
   EvaluatorOptions options_;
   int plane_count_ = 0;
-  std::vector<SharedImageSet> planes_;  // planes_[k] = plane k of every sample
-  std::vector<cv::Mat> targets8_;       // Type A targets as 8 bit
+  std::vector<CountingMask> masks_;                                 // Type B
+  std::vector<std::uint64_t> foreground_after_, background_after_;  // Type B: mask pixels after sample s
+  std::vector<cv::Mat> targets8_;                                   // Type A targets as 8 bit
   std::uint64_t pixel_count_ = 0;
+  std::vector<bool> cacheable_;  // per operation of the program being evaluated
   NodeCache cache_;
   EvaluatorStats stats_;
 };

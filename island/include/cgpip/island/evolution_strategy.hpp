@@ -21,6 +21,10 @@ struct StrategySettings {
   // --objectives quality,time: every offspring is offered to a Pareto front of fitness against estimated time
   // (pareto_front.hpp), and at equal fitness the faster program wins, as the smaller does under parsimony.
   bool time_objective = false;
+  // Each offspring is evaluated against the bar it must reach to matter (the better of the parent and the best
+  // offspring so far) and stopped as soon as it provably cannot (evaluator.hpp): the same choices, fewer images.
+  // Off with the time objective, whose front needs every offspring's exact fitness.
+  bool early_rejection = true;
 };
 
 struct StrategyCounters {

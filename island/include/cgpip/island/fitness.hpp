@@ -32,6 +32,16 @@ struct Confusion {
 
 // Pixels of `output` above `threshold` against `mask` (CV_8UC1, non-zero is foreground).
 Confusion confusion(const cv::Mat& output, const cv::Mat& mask, double threshold);
+// A mask made ready for counting many outputs against it: 1 per foreground pixel in int32 lanes, which the
+// counting loop reads alongside the output's floats so that it vectorises, and the mask's foreground count.
+struct CountingMask {
+  cv::Mat ones;  // CV_32SC1, continuous
+  std::uint64_t foreground = 0;
+};
+CountingMask counting_mask(const cv::Mat& mask);
+// The same counts as confusion(output, mask, threshold) with the mask it was made from.
+Confusion confusion(const cv::Mat& output, const CountingMask& mask, double threshold);
+
 // Confusion of a binary prediction (CV_8UC1, non-zero is foreground) against a mask.
 Confusion confusion_of_masks(const cv::Mat& predicted, const cv::Mat& mask);
 
@@ -42,5 +52,12 @@ inline double mcc_fitness(const Confusion& c) {
   const double m = c.mcc();
   return 1.0 - (m < 0 ? -m : m);
 }
+
+// The lowest Type B fitness that the images still to count can bring: `c` is counted so far, and the masks still
+// to count hold `foreground` and `background` more pixels. With the mask's totals fixed, MCC = (tp·N − fp·P) /
+// sqrt(P·N·Q·(P+N−Q)) (Q = tp + fp) rises with tp and falls with fp everywhere (the root's change never outweighs
+// the numerator's), so the most and the least MCC any completion can reach are all the rest right and all the
+// rest wrong; the better of their magnitudes bounds 1 − |MCC| from below.
+double lowest_mcc_fitness(const Confusion& c, std::uint64_t foreground, std::uint64_t background);
 
 }  // namespace cgpip

@@ -22,6 +22,7 @@ struct IslandPoolSettings {
   // and islands of different processes (different first_stream) search differently.
   std::uint64_t first_stream = 0;
   EvaluatorOptions evaluator;                   // cache_bytes is per island
+  bool early_rejection = true;                  // StrategySettings::early_rejection
   std::uint64_t max_generations = 0;            // per job, 0: until the job ends
   std::function<void(const std::string&)> log;  // an island starts or leaves a job
 };

@@ -1,14 +1,14 @@
 #pragma once
-// Results of image operations kept across individuals, keyed on the structure of the subgraph that made
-// them (not on node positions), least recently used first out, bounded by the bytes the images hold.
-// In a 1+4 strategy an offspring shares most of its program with its parent, so most of its
-// operations are found here.
+// Images computed by operations, kept across individuals, keyed on the structure of the subgraph that made
+// them (not on node positions) and on the training image, least recently used first out, bounded by the bytes
+// the images hold. In a 1+4 strategy an offspring shares most of its program with its parent, so the parent's
+// costly operations are found here. One entry per image, not per image set: an offspring rejected after a few
+// images (evaluator.hpp) leaves only those images behind, and a later one computes only what it lacks.
 
 #include <cstddef>
+#include <cstdint>
 #include <list>
-#include <memory>
 #include <unordered_map>
-#include <vector>
 
 #include <opencv2/core/mat.hpp>
 
@@ -16,19 +16,27 @@
 
 namespace cgpip {
 
-// One operation's output on every image of the set, in sample order.
-using ImageSet = std::vector<cv::Mat>;
-using SharedImageSet = std::shared_ptr<const ImageSet>;
+struct ImageKey {
+  StructureKey op;
+  std::uint32_t sample = 0;
+  bool operator==(const ImageKey&) const = default;
+};
+
+struct ImageKeyHash {
+  std::size_t operator()(const ImageKey& k) const noexcept {
+    return StructureKeyHash{}(k.op) ^ (static_cast<std::size_t>(k.sample) * 0x9e3779b97f4a7c15ULL);
+  }
+};
 
 class NodeCache {
  public:
   explicit NodeCache(std::size_t budget_bytes) : budget_(budget_bytes) {}
 
-  // The entry, marked as most recently used, or null.
-  SharedImageSet find(const StructureKey& key);
-  // Evicts least recently used entries until the new one fits. An entry larger than the whole budget
-  // is not kept. Users of an evicted entry keep their own reference.
-  void insert(const StructureKey& key, SharedImageSet images);
+  // The image (sharing its pixels), marked as most recently used, or an empty Mat.
+  cv::Mat find(const ImageKey& key);
+  // Evicts least recently used entries until the new one fits. An image larger than the whole budget is not
+  // kept. Users of an evicted image keep their own reference.
+  void insert(const ImageKey& key, const cv::Mat& image);
   void clear();
 
   std::size_t bytes() const { return bytes_; }
@@ -36,19 +44,17 @@ class NodeCache {
   std::size_t size() const { return index_.size(); }
   std::size_t peak_bytes() const { return peak_bytes_; }
 
-  static std::size_t bytes_of(const ImageSet& images);
-
  private:
   struct Entry {
-    StructureKey key;
-    SharedImageSet images;
+    ImageKey key;
+    cv::Mat image;
     std::size_t bytes;
   };
   std::size_t budget_;
   std::size_t bytes_ = 0;
   std::size_t peak_bytes_ = 0;
   std::list<Entry> lru_;  // front = most recently used
-  std::unordered_map<StructureKey, std::list<Entry>::iterator, StructureKeyHash> index_;
+  std::unordered_map<ImageKey, std::list<Entry>::iterator, ImageKeyHash> index_;
 };
 
 }  // namespace cgpip

@@ -21,6 +21,7 @@ struct TrainSettings {
   std::uint64_t seed = 1;
   SearchSettings search;        // the thesis' search unless set (`cgpip train` sets its --preset)
   std::size_t cache_mb = 1024;  // node cache for all islands together
+  bool early_rejection = true;  // StrategySettings::early_rejection: the same run, fewer images evaluated
   bool progress = true;         // a live progress line on stderr
 };
 

@@ -2,7 +2,7 @@
 get_filename_component(CGPIP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
 add_executable(bench_evaluator evaluator_bench.cpp)
-target_link_libraries(bench_evaluator PRIVATE cgpip_island CLI11::CLI11)
+target_link_libraries(bench_evaluator PRIVATE cgpip_training CLI11::CLI11)
 target_compile_definitions(bench_evaluator PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
 add_executable(bench_functions functions_bench.cpp)
@@ -32,3 +32,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS photo)
 add_executable(bench_noise noise_table.cpp)
 target_link_libraries(bench_noise PRIVATE cgpip_training opencv_photo CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_noise PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
+
+# How evaluation cost grows with images, image size and graph length.
+add_executable(bench_scaling scaling_bench.cpp)
+target_link_libraries(bench_scaling PRIVATE cgpip_island CLI11::CLI11)
+target_compile_definitions(bench_scaling PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

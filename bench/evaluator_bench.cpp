@@ -12,16 +12,10 @@
 // Then: the same island alone, against two copies of it on two threads at once (the parallel scaling of this
 // machine), and where the time of "after" goes by function.
 
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <map>
-#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -30,30 +24,13 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/functions/function_set.hpp"
-#include "cgpip/island/image_memory.hpp"
 #include "cgpip/island/island.hpp"
+#include "cgpip/training/run_training.hpp"
+#include "island_runs.hpp"
 
 using namespace cgpip;
 
 namespace {
-
-// Lets each island run exactly its own budget and never hands out individuals: a pure throughput
-// measurement, free of the interleaving of real syncs.
-class BudgetCoordinator : public Coordinator {
- public:
-  explicit BudgetCoordinator(std::uint64_t per_island) : budget_(per_island) {}
-  SyncReply sync(const SyncRequest& r) override {
-    std::lock_guard lock(mutex_);
-    SyncReply reply;
-    reply.stop = (used_[r.island] += r.new_evaluations) >= budget_;
-    return reply;
-  }
-
- private:
-  std::uint64_t budget_;
-  std::mutex mutex_;
-  std::map<std::string, std::uint64_t> used_;
-};
 
 struct Config {
   const char* name;
@@ -85,7 +62,7 @@ Measure run_islands(std::span<const Sample> train, const Config& c, std::uint64_
   std::vector<Measure> each(static_cast<std::size_t>(c.islands));
   std::vector<EvaluatorStats> stats(each.size());
   const auto run_one = [&](std::size_t k) {
-    BudgetCoordinator coordinator(budget);
+    bench::BudgetCoordinator coordinator(budget);
     Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{c.cache, c.cache_mb << 20, c.cache_min_us, profile});
     IslandSettings settings;
     settings.strategy.early_rejection = c.rejection;
@@ -132,41 +109,34 @@ Measure run_islands(std::span<const Sample> train, const Config& c, std::uint64_
   return m;
 }
 
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto secs = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return secs(usage.ru_utime) + secs(usage.ru_stime);
+// The same lineage through run_training, which `cgpip train --islands 1` runs: the job coordinator in the
+// process, which verifies every claimed improvement, validates bests at its rate and keeps the history.
+Measure run_trained(const Dataset& d, std::uint64_t seed, std::uint64_t budget) {
+  TrainSettings s;
+  s.islands = 1;
+  s.stop.max_evaluations = budget;
+  s.seed = seed;
+  s.search = SearchSettings::thesis();  // the bare island's search
+  s.cache_mb = EvaluatorOptions{}.cache_bytes >> 20;
+  s.progress = false;
+  const std::atomic<bool> never{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  const TrainResult r = run_training(d, s, never);
+  Measure m;
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.evaluations = r.islands.evaluations();
+  m.programs = r.islands.stats.evaluations;
+  m.rejected = r.islands.stats.rejected;
+  m.images_skipped = r.islands.stats.images_skipped;
+  m.ops_computed = r.islands.stats.operations_computed;
+  m.ops_reused = r.islands.stats.operations_reused;
+  m.fitness = r.islands.runs.empty() ? 1.0 : r.islands.runs.front().fitness;
+  return m;
 }
 
-// Runs one configuration in a forked child: its own heap, allocator settings and peak memory.
 Measure measure(std::span<const Sample> train, const Config& c, std::uint64_t seed, std::uint64_t budget,
                 bool profile = false) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  const pid_t child = fork();
-  if (child < 0) throw std::runtime_error("fork failed");
-  if (child == 0) {
-    close(fds[0]);
-    if (c.keep_memory) keep_freed_image_memory();
-    const double cpu0 = cpu_seconds();
-    Measure m = run_islands(train, c, seed, budget, profile);
-    m.cpu_seconds = cpu_seconds() - cpu0;
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    m.peak_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
-    const bool ok = write(fds[1], &m, sizeof m) == static_cast<ssize_t>(sizeof m);
-    _exit(ok ? 0 : 1);
-  }
-  close(fds[1]);
-  Measure m;
-  const ssize_t got = read(fds[0], &m, sizeof m);
-  close(fds[0]);
-  int status = 0;
-  waitpid(child, &status, 0);
-  if (got != static_cast<ssize_t>(sizeof m) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(std::string("the run of configuration '") + c.name + "' failed");
-  return m;
+  return bench::in_child<Measure>(c.keep_memory, c.name, [&] { return run_islands(train, c, seed, budget, profile); });
 }
 
 double rate(const Measure& m) { return static_cast<double>(m.evaluations) / m.seconds; }
@@ -210,6 +180,8 @@ int main(int argc, char** argv) {
       {.name = "after, no early rejection", .rejection = false},
       {.name = "after, no cache", .cache = false},
       {.name = "after, every operation cached", .cache_min_us = 0},
+      {.name = "after, 32 MiB cache", .cache_mb = 32},
+      {.name = "after, 512 MiB cache", .cache_mb = 512},
       after,
   };
   std::vector<Measure> best(configs.size());
@@ -219,8 +191,8 @@ int main(int argc, char** argv) {
       if (r == 0 || m.cpu_seconds < best[i].cpu_seconds) best[i] = m;
     }
 
-  std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s", "wall s",
-              "programs", "rejected", "skipped", "ops run", "ops cached", "cache MiB", "peak MiB");
+  std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s",
+              "wall s", "programs", "rejected", "skipped", "ops run", "ops cached", "cache MiB", "peak MiB");
   bool same = true;
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const Measure& m = best[i];
@@ -271,6 +243,27 @@ int main(int argc, char** argv) {
   std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s)%s\n", rate(two_best), two_best.seconds,
               two_best.fitness == one_best.fitness ? "" : "  LINEAGE MISMATCH");
   std::printf("  2-island/1-island throughput ratio: %.2f\n", rate(two_best) / rate(one_best));
-  std::printf("  per core: %.1f evals/s\n", rate(two_best) / 2.0);
+  std::printf("  per core: %.1f evals/s of CPU time\n", cpu_rate(two_best));
+
+  // The island through run_training against the bare island, on the same lineage. The job also holds out
+  // validation images, as `cgpip train` does by default (half of the folder's other images, up to 10 times the
+  // training images here), which the coordinator scores at its rate.
+  LoadOptions with_validation = load;
+  with_validation.validation_count = 10 * load.train_count;
+  const Dataset v = load_dataset(dataset, with_validation);
+  Measure bare_best, trained_best;
+  for (int r = 0; r < repeats; ++r) {
+    const Measure b = measure(v.train, after, seed, evaluations);
+    const Measure t = bench::in_child<Measure>(true, "run_training", [&] { return run_trained(v, seed, evaluations); });
+    if (r == 0 || b.seconds < bare_best.seconds) bare_best = b;
+    if (r == 0 || t.seconds < trained_best.seconds) trained_best = t;
+  }
+  std::printf("\nbare island, %zu training images:        %8.1f evals/s (%.2f s wall, %.2f s CPU)\n", v.train.size(),
+              rate(bare_best), bare_best.seconds, bare_best.cpu_seconds);
+  std::printf("through run_training (%zu validation):   %8.1f evals/s (%.2f s wall, %.2f s CPU)%s\n",
+              v.validation.size(), rate(trained_best), trained_best.seconds, trained_best.cpu_seconds,
+              trained_best.fitness == bare_best.fitness ? "" : "  LINEAGE MISMATCH");
+  std::printf("  run_training over the bare island: %.3f in wall time, %.3f in CPU time\n",
+              trained_best.seconds / bare_best.seconds, trained_best.cpu_seconds / bare_best.cpu_seconds);
   return same ? 0 : 1;
 }

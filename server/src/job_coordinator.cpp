@@ -15,6 +15,8 @@ namespace {
 // machine; the slack allows for OpenCV picking other SIMD paths on another CPU.
 constexpr double kClaimTolerance = 1e-6;
 constexpr std::size_t kVerifierCacheBytes = std::size_t{64} << 20;
+// At most this share of the islands' evaluation work goes to validating bests (job_coordinator.hpp).
+constexpr double kValidationShare = 0.02;
 
 }  // namespace
 
@@ -28,7 +30,12 @@ JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const
       start_(std::chrono::steady_clock::now()),
       verifier_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}),
       claims_(start_) {
-  if (!validation_.empty()) validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});
+  if (!validation_.empty()) {
+    validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});
+    validation_interval_ =
+        static_cast<std::uint64_t>(static_cast<double>(validation_.size()) /
+                                   static_cast<double>(std::max<std::size_t>(1, training_.size())) / kValidationShare);
+  }
   if (!selection_.empty()) selector_.emplace(selection_, type, EvaluatorOptions{true, kVerifierCacheBytes});
 }
 
@@ -60,18 +67,44 @@ Scores JobCoordinator::score_validation(const Genome& genome, bool inverted) {
 
 void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth) {
   const bool flip = type_ == FitnessType::mcc && truth.confusion.mcc() < 0;
+  const bool due =
+      !state_.has_best || state_.evaluations_at_best >= state_.evaluations_at_validation + validation_interval_;
   state_.has_best = true;
   state_.best = best;
   state_.inverted = flip;
   state_.training = scores_of(truth, flip);
-  if (validator_) {
-    state_.validation = held_out_scores_of(validator_->evaluate(program), type_, flip);
-  }
   state_.evolution_fitness = state_.training.fitness;
+  unvalidated_ = program;
+  if (due) validate_locked();
   if (!selector_) return;
   state_.selection = held_out_scores_of(selector_->evaluate(program), type_, flip);
   // Ties go to the newer best, which is the fitter on the evolution's images.
-  if (!returned_.has_best || state_.selection.fitness <= returned_.selection.fitness) returned_ = state_;
+  if (!returned_.has_best || state_.selection.fitness <= returned_.selection.fitness) {
+    returned_ = state_;
+    returned_validated_ = !unvalidated_;
+  }
+}
+
+void JobCoordinator::validate_locked() {
+  if (!unvalidated_) return;
+  if (validator_) state_.validation = held_out_scores_of(validator_->evaluate(*unvalidated_), type_, state_.inverted);
+  state_.evaluations_at_validation = state_.evaluations_at_best;
+  unvalidated_.reset();
+}
+
+void JobCoordinator::stop_locked(const std::string& reason) {
+  if (state_.stopped) return;
+  state_.stopped = true;
+  state_.stop_reason = reason;
+  // What the job returns is validated, whichever of its bests it is.
+  validate_locked();
+  if (returned_.has_best && !returned_validated_) {
+    if (validator_)
+      returned_.validation =
+          held_out_scores_of(validator_->evaluate(decode(returned_.best)), type_, returned_.inverted);
+    returned_.evaluations_at_validation = returned_.evaluations_at_best;
+    returned_validated_ = true;
+  }
 }
 
 std::optional<std::string> JobCoordinator::stop_reason_locked() const {
@@ -125,8 +158,7 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
     const auto reason = stop_reason_locked();
     if (reason) {
       reply.stop = true;
-      if (!state_.stopped) state_.stop_reason = *reason;
-      state_.stopped = true;
+      stop_locked(*reason);
     }
     state_.seconds = elapsed();
     record.seconds = state_.seconds;
@@ -160,10 +192,7 @@ void JobCoordinator::resume(const std::optional<Genome>& best, std::uint64_t eva
 bool JobCoordinator::check_stop() {
   std::lock_guard lock(mutex_);
   if (!state_.stopped) {
-    if (const auto reason = stop_reason_locked()) {
-      state_.stopped = true;
-      state_.stop_reason = *reason;
-    }
+    if (const auto reason = stop_reason_locked()) stop_locked(*reason);
   }
   return state_.stopped;
 }
@@ -189,6 +218,7 @@ JobSnapshot JobCoordinator::snapshot() const {
     s.validation = returned_.validation;
     s.selection = returned_.selection;
     s.evaluations_at_best = returned_.evaluations_at_best;
+    s.evaluations_at_validation = returned_.evaluations_at_validation;
     s.seconds_at_best = returned_.seconds_at_best;
   }
   s.seconds = elapsed();

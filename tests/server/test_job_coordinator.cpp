@@ -3,6 +3,7 @@
 #include "../island/single_job.hpp"
 #include "../island/synthetic.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/mutation.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 
 using namespace cgpip;
@@ -142,4 +143,47 @@ TEST_CASE("with selection images, the job returns the best that scored best on t
   const SyncReply r = job.sync({"j", found.front().second, found.front().first, 10});
   REQUIRE(r.better);
   CHECK(*r.better == found.back().second);
+}
+
+TEST_CASE("new bests are validated at a rate set by the validation images' cost, and the job ends validated") {
+  // 4 validation images for 2 training images: validating costs 2 evaluations, so at most every 100 (2%).
+  const auto train = synthetic_samples(2, {24, 24}, 41), val = synthetic_samples(4, {24, 24}, 42);
+  JobCoordinator job(train, val, FitnessType::mcc, StopCriteria{-1.0, 0, 0});
+  Evaluator ev(train, FitnessType::mcc);
+  Rng rng(43);
+  // Successively fitter genomes from a hill climb, each claimed with 30 new evaluations.
+  std::vector<std::pair<double, Genome>> found;
+  const Genome first = random_genome(30, 7, rng);
+  found.emplace_back(ev.evaluate(decode(first)).fitness, first);
+  for (int t = 0; t < 5000 && found.size() < 12; ++t) {
+    Genome child = mutate(found.back().second, rng);
+    const double f = ev.evaluate(decode(child)).fitness;
+    if (f < found.back().first) found.emplace_back(f, std::move(child));
+  }
+  REQUIRE(found.size() >= 6);
+  std::uint64_t validated_at = 0;
+  int validations = 0;
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    job.sync({"i1", found[k].second, found[k].first, 30});
+    const JobSnapshot s = job.snapshot();
+    REQUIRE(s.best == found[k].second);
+    REQUIRE(s.evaluations_at_best == 30 * (k + 1));
+    if (k == 0 || s.evaluations_at_best >= validated_at + 100) {
+      // Due: this best's own validation scores.
+      REQUIRE(s.evaluations_at_validation == s.evaluations_at_best);
+      REQUIRE(s.validation.mcc() == job.score_validation(s.best, s.inverted).mcc());
+      validated_at = s.evaluations_at_best;
+      ++validations;
+    } else {
+      REQUIRE(s.evaluations_at_validation == validated_at);
+    }
+  }
+  CHECK(validations < static_cast<int>(found.size()));
+  // Stopping validates what the job returns.
+  job.cancel();
+  REQUIRE(job.check_stop());
+  const JobSnapshot end = job.snapshot();
+  CHECK(end.evaluations_at_validation == end.evaluations_at_best);
+  CHECK(end.validation.mcc() == job.score_validation(end.best, end.inverted).mcc());
+  CHECK(end.validation.confusion.total() == 4u * 24 * 24);
 }

@@ -1,10 +1,18 @@
 #pragma once
 // The coordinator of one job: the thesis' server side of the sync. It holds the job's best individual,
 // checks every claimed improvement by evaluating it on its own copy of the training images (an island
-// is never trusted), scores each new best on the validation images, keeps a history of syncs and
-// decides when the job stops. With selection images (search_settings.hpp), every new best is also scored on
-// them, and what the job returns is the best that scored best there, not the last. Thread-safe; local islands call it directly, and the distributed server
-// puts the same object behind the network.
+// is never trusted), scores new bests on the validation images (at a rate, below), keeps a history of syncs
+// and decides when the job stops. With selection images (search_settings.hpp), every new best is also scored
+// on them, and what the job returns is the best that scored best there, not the last. Thread-safe; local
+// islands call it directly, and the distributed server puts the same object behind the network.
+//
+// Validation at a rate: scoring a best on the validation images costs as many image evaluations as there are
+// validation images (a `cgpip train` default holds out half of the folder, often ten times the training images),
+// and a job finds a new best at nearly every sync early on. A new best is validated when at least
+// (validation images / training images) / kValidationShare evaluations have passed since the last validated one
+// was found, and so are always the first best and what the job returns when it stops. That keeps validation
+// under 2% of the islands' evaluation work, and depends only on evaluation counts, so one seed on one island
+// still gives one history. The search never sees validation scores.
 
 #include <chrono>
 #include <cstdint>
@@ -29,7 +37,9 @@ struct JobSnapshot {
   // What the job returns. Without selection images, the evolution's best; with them, the one of the evolution's
   // successive bests that scored best on them.
   Genome best;
-  Scores training, validation;     // training: on the images the evolution ran on
+  // training: on the images the evolution ran on. validation: of the newest validated best, which is the returned
+  // best once the job has stopped (JobCoordinator, "validation at a rate").
+  Scores training, validation;
   Scores selection;                // on the held-out training images, when there are any
   double evolution_fitness = 1.0;  // the evolution's best fitness, which the stop criteria and islands see
   bool inverted = false;           // the detector marks the background; exported code inverts its threshold
@@ -40,6 +50,7 @@ struct JobSnapshot {
   std::uint64_t rejected_claims = 0;
   std::uint64_t clipped_claims = 0;  // of those, the evaluation counts cut
   std::uint64_t evaluations_at_best = 0;
+  std::uint64_t evaluations_at_validation = 0;  // when the best that `validation` scores was found
   double seconds = 0;
   double seconds_at_best = 0;
   bool stopped = false;
@@ -80,8 +91,12 @@ class JobCoordinator : public Coordinator {
   std::optional<std::string> stop_reason_locked() const;
   // Why `genome` cannot run on this job's images, or empty.
   std::string unfit(const Genome& genome) const;
-  // Makes `best`, measured as `truth`, the job's best, with its polarity and validation scores.
+  // Makes `best`, measured as `truth`, the job's best, with its polarity and selection scores, and its validation
+  // scores when they are due.
   void adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth);
+  void validate_locked();
+  // Marks the job stopped for `reason` (once) and validates the best it stops with.
+  void stop_locked(const std::string& reason);
 
   std::span<const Sample> training_, validation_, selection_;
   FitnessType type_;
@@ -91,6 +106,9 @@ class JobCoordinator : public Coordinator {
   Evaluator verifier_;
   std::optional<Evaluator> validator_;
   std::optional<Evaluator> selector_;
+  std::uint64_t validation_interval_ = 0;  // evaluations between validated bests
+  std::optional<Phenotype> unvalidated_;   // the evolution's best, when its validation is not yet due
+  bool returned_validated_ = false;
   JobSnapshot state_;     // the evolution's best
   JobSnapshot returned_;  // with selection images: the best so far on them (only its best and scores are used)
   ClaimLimit claims_;

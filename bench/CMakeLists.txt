@@ -37,3 +37,8 @@ target_compile_definitions(bench_noise PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_
 add_executable(bench_scaling scaling_bench.cpp)
 target_link_libraries(bench_scaling PRIVATE cgpip_island CLI11::CLI11)
 target_compile_definitions(bench_scaling PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
+
+# Islands per server: 1 to 256 simulated islands against one sync server over loopback DDS.
+add_executable(bench_server_capacity server_capacity_bench.cpp)
+target_link_libraries(bench_server_capacity PRIVATE cgpip_transport cgpip_server CLI11::CLI11)
+target_compile_definitions(bench_server_capacity PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

@@ -135,11 +135,16 @@ void Cluster::start_job_locked(std::int64_t id, const std::string& name, const J
                            progress.evaluations, progress.seconds, progress.rejected_claims);
   // Every accepted best is stored before the island hears of it, so a killed server loses none.
   JobCoordinator* coordinator = job->coordinator.get();
-  coordinator->on_sync([this, id, coordinator](const SyncRecord& record) {
+  // Syncs run concurrently, so their callbacks may come out of order: a snapshot older than the one stored last
+  // is not stored over it.
+  auto stored = std::make_shared<std::uint64_t>(0);
+  coordinator->on_sync([this, id, coordinator, stored](const SyncRecord& record) {
     if (!record.improved) return;
     const JobSnapshot s = coordinator->snapshot();
     std::lock_guard lock(mutex_);
+    if (s.adoptions <= *stored) return;
     store_.record_best(id, {s.best, s.training.fitness, s.evaluations_at_best, s.seconds_at_best});
+    *stored = s.adoptions;
   });
   if (!gates_.count(id)) gates_.emplace(id, std::make_unique<Gate>(*this, id));
   store_.set_state(id, JobState::running);

@@ -28,7 +28,7 @@ JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const
       type_(type),
       stop_(stop),
       start_(std::chrono::steady_clock::now()),
-      verifier_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}),
+      verifiers_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}),
       claims_(start_) {
   if (!validation_.empty()) {
     validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});
@@ -45,15 +45,14 @@ double JobCoordinator::elapsed() const {
 
 std::string JobCoordinator::unfit(const Genome& genome) const {
   std::string why = validate(genome);
-  if (why.empty() && genome.input_count != verifier_.plane_count())
+  if (why.empty() && genome.input_count != verifiers_.plane_count())
     why = "it reads " + std::to_string(genome.input_count) + " input planes, the job's images have " +
-          std::to_string(verifier_.plane_count());
+          std::to_string(verifiers_.plane_count());
   return why;
 }
 
 Scores JobCoordinator::score_training(const Genome& genome, bool* inverted) {
-  std::lock_guard lock(mutex_);
-  const Evaluation e = verifier_.evaluate(decode(genome));
+  const Evaluation e = verifiers_.lease()->evaluate(decode(genome));
   const bool flip = type_ == FitnessType::mcc && e.confusion.mcc() < 0;
   if (inverted) *inverted = flip;
   return scores_of(e, flip);
@@ -70,6 +69,7 @@ void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, 
   const bool due =
       !state_.has_best || state_.evaluations_at_best >= state_.evaluations_at_validation + validation_interval_;
   state_.has_best = true;
+  ++state_.adoptions;
   state_.best = best;
   state_.inverted = flip;
   state_.training = scores_of(truth, flip);
@@ -116,9 +116,13 @@ std::optional<std::string> JobCoordinator::stop_reason_locked() const {
   return std::nullopt;
 }
 
+// In three steps, so that no lock is held while a claim is verified: count and decide under the lock, verify
+// with an evaluator of the pool, then adopt under the lock if the claim is still better than the job's best,
+// which may have improved meanwhile. Accepted bests are therefore strictly better, one after the other.
 SyncReply JobCoordinator::sync(const SyncRequest& request) {
   SyncReply reply;
   SyncRecord record;
+  std::optional<Phenotype> to_verify;
   {
     std::lock_guard lock(mutex_);
     const std::uint64_t counted =
@@ -135,21 +139,32 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
     const bool better_claim = !state_.has_best || request.fitness < state_.training.fitness;
     const std::string why_unfit = better_claim ? unfit(request.best) : std::string();
     if (better_claim && why_unfit.empty()) {
-      const Phenotype program = decode(request.best);
-      const Evaluation truth = verifier_.evaluate(program);
-      if (truth.fitness > request.fitness + kClaimTolerance) {
-        ++state_.rejected_claims;
-        std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed " << request.fitness
-                  << ", measured " << truth.fitness << "\n";
-      } else if (!state_.has_best || truth.fitness < state_.training.fitness) {
-        state_.evaluations_at_best = state_.evaluations;
-        state_.seconds_at_best = elapsed();
-        adopt_locked(request.best, program, truth);
-        record.improved = true;
-      }
+      to_verify = decode(request.best);
     } else if (better_claim) {
       ++state_.rejected_claims;
       std::cerr << "cgpip: rejected a genome from " << request.island << ": " << why_unfit << "\n";
+    }
+  }
+  std::optional<Evaluation> truth;
+  double verify_seconds = 0;
+  if (to_verify) {
+    const VerifierPool::Lease verifier = verifiers_.lease();
+    const auto t0 = std::chrono::steady_clock::now();
+    truth = verifier->evaluate(*to_verify);
+    verify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  {
+    std::lock_guard lock(mutex_);
+    state_.verification_seconds += verify_seconds;
+    if (truth && truth->fitness > request.fitness + kClaimTolerance) {
+      ++state_.rejected_claims;
+      std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed " << request.fitness
+                << ", measured " << truth->fitness << "\n";
+    } else if (truth && (!state_.has_best || truth->fitness < state_.training.fitness)) {
+      state_.evaluations_at_best = state_.evaluations;
+      state_.seconds_at_best = elapsed();
+      adopt_locked(request.best, *to_verify, *truth);
+      record.improved = true;
     }
     if (state_.has_best && state_.training.fitness < request.fitness) {
       reply.better = state_.best;
@@ -183,7 +198,7 @@ void JobCoordinator::resume(const std::optional<Genome>& best, std::uint64_t eva
   if (!best) return;
   if (const std::string why = unfit(*best); !why.empty()) throw std::invalid_argument("the stored best: " + why);
   const Phenotype program = decode(*best);
-  const Evaluation truth = verifier_.evaluate(program);
+  const Evaluation truth = verifiers_.lease()->evaluate(program);
   state_.evaluations_at_best = evaluations;
   state_.seconds_at_best = seconds;
   adopt_locked(*best, program, truth);

@@ -1,10 +1,17 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <thread>
+
 #include "../island/single_job.hpp"
 #include "../island/synthetic.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/mutation.hpp"
 #include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/server/verifier_pool.hpp"
 
 using namespace cgpip;
 using namespace cgpip::test;
@@ -186,4 +193,65 @@ TEST_CASE("new bests are validated at a rate set by the validation images' cost,
   CHECK(end.evaluations_at_validation == end.evaluations_at_best);
   CHECK(end.validation.mcc() == job.score_validation(end.best, end.inverted).mcc());
   CHECK(end.validation.confusion.total() == 4u * 24 * 24);
+}
+
+TEST_CASE("claims from many threads at once: every accepted best is better than the one before, and the best wins") {
+  const auto train = synthetic_samples(3, {48, 36}, 51);
+  JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{-1.0, 0, 0});
+  Evaluator ev(train, FitnessType::mcc);
+  Rng rng(52);
+  std::vector<std::pair<double, Genome>> claims;
+  for (int t = 0; t < 64; ++t) {
+    Genome g = random_genome(30, 7, rng);
+    const double f = ev.evaluate(decode(g)).fitness;
+    claims.emplace_back(f, std::move(g));
+  }
+  double best = 1;
+  for (const auto& c : claims) best = std::min(best, c.first);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] {
+      for (std::size_t i = static_cast<std::size_t>(k); i < claims.size(); i += 4)
+        job.sync({"i" + std::to_string(k), claims[i].second, claims[i].first, 10});
+    });
+  for (std::thread& t : threads) t.join();
+  const JobSnapshot s = job.snapshot();
+  CHECK(s.training.fitness == best);
+  CHECK(s.evaluations == 640);
+  CHECK(s.syncs == 64);
+  CHECK(s.rejected_claims == 0);
+  double last = 2;
+  std::uint64_t improved = 0;
+  for (const SyncRecord& r : job.history()) {
+    if (!r.improved) continue;
+    ++improved;
+    REQUIRE(r.best_fitness < last);
+    last = r.best_fitness;
+  }
+  CHECK(improved == s.adoptions);
+}
+
+TEST_CASE("the verifier pool lends at most its limit at once, and makes evaluators only as they are needed") {
+  const auto train = synthetic_samples(2, {16, 16}, 53);
+  VerifierPool pool(train, FitnessType::mcc, EvaluatorOptions{}, 2);
+  CHECK(pool.made() == 1);
+  {
+    // Held by pointer, so that the first can be given back while the others are out.
+    std::unique_ptr<VerifierPool::Lease> a(new VerifierPool::Lease(pool.lease()));
+    CHECK(pool.made() == 1);
+    const VerifierPool::Lease b = pool.lease();
+    CHECK(pool.made() == 2);
+    CHECK(&**a != &*b);
+    std::atomic<bool> third{false};
+    std::thread waiter([&] {
+      const VerifierPool::Lease c = pool.lease();
+      third = true;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    CHECK_FALSE(third.load());  // both are out: the third waits
+    a.reset();
+    waiter.join();
+    CHECK(third.load());
+  }
+  CHECK(pool.made() == 2);
 }

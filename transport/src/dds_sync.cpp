@@ -1,5 +1,6 @@
 #include "cgpip/transport/dds_sync.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <optional>
@@ -106,15 +107,28 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
 }
 
 DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of,
-                             std::uint64_t epoch)
+                             std::uint64_t epoch, std::size_t workers)
     : coordinator_of_(std::move(coordinator_of)), epoch_(epoch), dds_(make_endpoint(participant, true)) {
+  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  for (std::size_t k = 0; k < workers; ++k) workers_.emplace_back([this] { work(); });
   thread_ = std::thread([this] { serve(); });
 }
 
 DdsSyncServer::~DdsSyncServer() {
-  stop_ = true;
+  {
+    std::lock_guard lock(queue_mutex_);
+    stop_ = true;
+  }
+  queued_.notify_all();
+  taken_.notify_all();
   thread_.join();
+  for (std::thread& t : workers_) t.join();
   delete_endpoint(dds_);
+}
+
+void DdsSyncServer::reject(const std::string& sender, const std::exception& e) {
+  ++rejected_;
+  std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
 }
 
 void DdsSyncServer::serve() {
@@ -123,30 +137,52 @@ void DdsSyncServer::serve() {
         dds_.reader, [&](const cgpip_msg_SyncRequest& m, const dds_sample_info_t& info) {
           if (!info.valid_data) return;
           try {
-            const ReceivedRequest r = from_message(m);
+            ReceivedRequest r = from_message(m);
             if (r.epoch != epoch_)
               throw MessageError("job " + std::to_string(r.job) + " of another server's database (epoch " +
                                  std::to_string(r.epoch) + ", this server's is " + std::to_string(epoch_) + ")");
-            Coordinator* job = coordinator_of_(r.job);
-            if (!job) throw MessageError("unknown job " + std::to_string(r.job));
-            const SyncReply reply = job->sync(r.request);
-            MessageText text;
-            cgpip_msg_SyncReply out;
-            to_message(reply, r.job, r.request.island, r.seq, text, out, epoch_);
-            dds_write(dds_.writer, &out);
-            ++served_;
+            std::unique_lock lock(queue_mutex_);
+            taken_.wait(lock, [&] { return stop_ || queue_.size() < kMaxQueued; });
+            if (stop_) return;
+            queue_.push_back(std::move(r));
+            lock.unlock();
+            queued_.notify_one();
           } catch (const std::exception& e) {
-            // Not only a malformed message: a well-formed one can still fail the job's checks, or the store
-            // can fail to record a best (a full disk). Either way this thread, the only one serving syncs,
-            // goes on; the island got no reply, so it goes on with its own best, and nothing was stored.
-            ++rejected_;
             // The sender's id as it claims it, cut to the longest a valid id can be.
-            const std::string sender = m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?";
-            std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
+            reject(m.island ? std::string(m.island, strnlen(m.island, kMaxIdBytes)) : "?", e);
           }
         });
     // Wakes on data, and every 50 ms to notice a stop.
     if (taken == 0) dds_waitset_wait(dds_.waitset, nullptr, 0, DDS_MSECS(50));
+  }
+}
+
+void DdsSyncServer::work() {
+  for (;;) {
+    ReceivedRequest r;
+    {
+      std::unique_lock lock(queue_mutex_);
+      queued_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      r = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    taken_.notify_one();
+    try {
+      Coordinator* job = coordinator_of_(r.job);
+      if (!job) throw MessageError("unknown job " + std::to_string(r.job));
+      const SyncReply reply = job->sync(r.request);
+      MessageText text;
+      cgpip_msg_SyncReply out;
+      to_message(reply, r.job, r.request.island, r.seq, text, out, epoch_);
+      dds_write(dds_.writer, &out);
+      ++served_;
+    } catch (const std::exception& e) {
+      // Not only a malformed message: a well-formed one can still fail the job's checks, or the store can fail to
+      // record a best (a full disk). Either way this worker goes on; the island got no reply, so it goes on with
+      // its own best, and nothing was stored.
+      reject(r.request.island, e);
+    }
   }
 }
 

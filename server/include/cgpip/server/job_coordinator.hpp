@@ -29,6 +29,7 @@
 #include "cgpip/server/claim_limit.hpp"
 #include "cgpip/server/stop_criteria.hpp"
 #include "cgpip/server/sync_record.hpp"
+#include "cgpip/server/verifier_pool.hpp"
 
 namespace cgpip {
 
@@ -50,9 +51,11 @@ struct JobSnapshot {
   std::uint64_t rejected_claims = 0;
   std::uint64_t clipped_claims = 0;  // of those, the evaluation counts cut
   std::uint64_t evaluations_at_best = 0;
+  std::uint64_t adoptions = 0;                  // bests accepted so far: orders snapshots of one job
   std::uint64_t evaluations_at_validation = 0;  // when the best that `validation` scores was found
   double seconds = 0;
   double seconds_at_best = 0;
+  double verification_seconds = 0;  // spent re-evaluating claimed improvements
   bool stopped = false;
   std::string stop_reason;
 };
@@ -103,7 +106,7 @@ class JobCoordinator : public Coordinator {
   StopCriteria stop_;
   std::chrono::steady_clock::time_point start_;
   mutable std::mutex mutex_;
-  Evaluator verifier_;
+  VerifierPool verifiers_;
   std::optional<Evaluator> validator_;
   std::optional<Evaluator> selector_;
   std::uint64_t validation_interval_ = 0;  // evaluations between validated bests

@@ -6,15 +6,19 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <dds/dds.h>
 
 #include "cgpip/island/coordinator.hpp"
+#include "cgpip/transport/messages.hpp"
 
 namespace cgpip::transport {
 
@@ -55,12 +59,18 @@ class DdsSyncClient : public Coordinator {
   std::atomic<std::uint64_t> timeouts_{0}, rejected_{0};
 };
 
+// One thread takes and checks requests; `workers` threads (0: one per hardware thread) hand them to their jobs'
+// coordinators and reply, so that claims of many islands are verified at once (job_coordinator.hpp). Each island
+// has at most one sync in flight, so an island's syncs are still served in its order. At most kMaxQueued checked
+// requests wait for a worker; beyond that the reader waits, and DDS keeps or drops what arrives meanwhile.
 class DdsSyncServer {
  public:
-  // `coordinator_of(job)` gives the job's coordinator, or null for an unknown job. `epoch`: of the server's
-  // database; a request of another epoch names a job of another database, and is refused.
+  // `coordinator_of(job)` gives the job's coordinator, or null for an unknown job; it is called from the
+  // workers. `epoch`: of the server's database; a request of another epoch names a job of another database, and
+  // is refused.
   DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t job)> coordinator_of,
-                std::uint64_t epoch = 0);
+                std::uint64_t epoch = 0, std::size_t workers = 0);
+  static constexpr std::size_t kMaxQueued = 1024;
   ~DdsSyncServer();
 
   std::uint64_t served() const { return served_; }
@@ -69,13 +79,19 @@ class DdsSyncServer {
 
  private:
   void serve();
+  void work();
+  void reject(const std::string& sender, const std::exception& e);
 
   std::function<Coordinator*(std::int64_t)> coordinator_of_;
   std::uint64_t epoch_;
   SyncEndpoint dds_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> served_{0}, rejected_{0};
+  std::mutex queue_mutex_;
+  std::condition_variable queued_, taken_;
+  std::deque<ReceivedRequest> queue_;
   std::thread thread_;
+  std::vector<std::thread> workers_;
 };
 
 }  // namespace cgpip::transport

@@ -42,3 +42,8 @@ target_compile_definitions(bench_scaling PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARE
 add_executable(bench_server_capacity server_capacity_bench.cpp)
 target_link_libraries(bench_server_capacity PRIVATE cgpip_transport cgpip_server CLI11::CLI11)
 target_compile_definitions(bench_server_capacity PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
+
+# Validation MCC against wall time on the shared tasks, 1 island and all cores.
+add_executable(bench_time_to_quality time_to_quality_bench.cpp)
+target_link_libraries(bench_time_to_quality PRIVATE cgpip_training CLI11::CLI11)
+target_compile_definitions(bench_time_to_quality PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")

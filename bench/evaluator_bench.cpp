@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
@@ -139,6 +140,13 @@ Measure measure(std::span<const Sample> train, const Config& c, std::uint64_t se
   return bench::in_child<Measure>(c.keep_memory, c.name, [&] { return run_islands(train, c, seed, budget, profile); });
 }
 
+std::size_t count_images(const std::string& folder) {
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(folder) / "images"))
+    n += e.is_regular_file();
+  return n;
+}
+
 double rate(const Measure& m) { return static_cast<double>(m.evaluations) / m.seconds; }
 // Evaluations per CPU second of one thread: for one island the figure per core, less sensitive than the wall
 // time to what else runs on a shared machine.
@@ -158,6 +166,8 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "Rounds of every configuration, the fastest run of each kept")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
+  bool train_only = false;
+  app.add_flag("--train-only", train_only, "Only compare run_training with the bare island");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -171,85 +181,88 @@ int main(int argc, char** argv) {
   std::printf("machine: %u hardware threads; %d rounds, fastest run of each configuration kept\n\n",
               std::thread::hardware_concurrency(), repeats);
 
-  const Config before{.name = "before", .rejection = false, .cache_min_us = 0, .cache_mb = 512, .keep_memory = false};
   const Config after{.name = "after (the default)"};
-  const std::vector<Config> configs = {
-      before,
-      {.name = "before + kept image memory", .rejection = false, .cache_min_us = 0, .cache_mb = 512},
-      {.name = "after, glibc's allocator", .keep_memory = false},
-      {.name = "after, no early rejection", .rejection = false},
-      {.name = "after, no cache", .cache = false},
-      {.name = "after, every operation cached", .cache_min_us = 0},
-      {.name = "after, 32 MiB cache", .cache_mb = 32},
-      {.name = "after, 512 MiB cache", .cache_mb = 512},
-      after,
-  };
-  std::vector<Measure> best(configs.size());
-  for (int r = 0; r < repeats; ++r)
-    for (std::size_t i = 0; i < configs.size(); ++i) {
-      const Measure m = measure(d.train, configs[i], seed, evaluations);
-      if (r == 0 || m.cpu_seconds < best[i].cpu_seconds) best[i] = m;
-    }
-
-  std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s",
-              "wall s", "programs", "rejected", "skipped", "ops run", "ops cached", "cache MiB", "peak MiB");
   bool same = true;
-  for (std::size_t i = 0; i < configs.size(); ++i) {
-    const Measure& m = best[i];
-    same = same && m.fitness == best[0].fitness;
-    const double images = static_cast<double>(m.programs) * static_cast<double>(d.train.size());
-    std::printf("%-32s %9.1f %6.2fx %8.2f %8.2f %8llu %8.1f%% %8.1f%% %8llu %9llu %8.1f %8.1f\n", configs[i].name,
-                cpu_rate(m), cpu_rate(m) / cpu_rate(best[0]), m.cpu_seconds, m.seconds,
-                static_cast<unsigned long long>(m.programs),
-                100.0 * static_cast<double>(m.rejected) / std::max(1.0, static_cast<double>(m.programs)),
-                100.0 * static_cast<double>(m.images_skipped) / std::max(1.0, images),
-                static_cast<unsigned long long>(m.ops_computed), static_cast<unsigned long long>(m.ops_reused),
-                static_cast<double>(m.peak_cache) / (1 << 20), m.peak_rss_mib);
-  }
-  std::printf(
-      "  programs: offspring whose program differed from the parent's; rejected: of those, stopped early;\n"
-      "  skipped: of their image evaluations, not run; ops: one per operation per image\n");
-  std::printf("  same lineage in every configuration: %s (best fitness %.6f)\n", same ? "yes" : "NO", best[0].fitness);
-  const Measure& a = best.back();
-  std::printf("  mean operations per program run: %.2f; offspring with the parent's program (not run): %.1f%%\n\n",
-              static_cast<double>(a.active_ops) / std::max(1.0, static_cast<double>(a.programs)),
-              100.0 * static_cast<double>(a.evaluations - a.computed) / static_cast<double>(a.evaluations));
+  if (!train_only) {
+    const Config before{.name = "before", .rejection = false, .cache_min_us = 0, .cache_mb = 512, .keep_memory = false};
+    const std::vector<Config> configs = {
+        before,
+        {.name = "before + kept image memory", .rejection = false, .cache_min_us = 0, .cache_mb = 512},
+        {.name = "after, glibc's allocator", .keep_memory = false},
+        {.name = "after, no early rejection", .rejection = false},
+        {.name = "after, no cache", .cache = false},
+        {.name = "after, every operation cached", .cache_min_us = 0},
+        {.name = "after, 32 MiB cache", .cache_mb = 32},
+        {.name = "after, 512 MiB cache", .cache_mb = 512},
+        after,
+    };
+    std::vector<Measure> best(configs.size());
+    for (int r = 0; r < repeats; ++r)
+      for (std::size_t i = 0; i < configs.size(); ++i) {
+        const Measure m = measure(d.train, configs[i], seed, evaluations);
+        if (r == 0 || m.cpu_seconds < best[i].cpu_seconds) best[i] = m;
+      }
 
-  // Where the time of "after" goes.
-  const Measure prof = measure(d.train, after, seed, evaluations, true);
-  std::printf("time in functions (after): %.2f s of %.2f s; the most expensive:\n", prof.function_seconds,
-              prof.seconds);
-  for (int i = 0; i < 8; ++i)
-    if (prof.top_calls[i] > 0)
-      std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n",
-                  std::string(function_info(prof.top_function[i]).name).c_str(),
-                  100 * prof.top_seconds[i] / prof.seconds, static_cast<unsigned long long>(prof.top_calls[i]),
-                  1e6 * prof.top_seconds[i] / static_cast<double>(prof.top_calls[i]));
-  std::printf("\n");
+    std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s",
+                "wall s", "programs", "rejected", "skipped", "ops run", "ops cached", "cache MiB", "peak MiB");
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+      const Measure& m = best[i];
+      same = same && m.fitness == best[0].fitness;
+      const double images = static_cast<double>(m.programs) * static_cast<double>(d.train.size());
+      std::printf("%-32s %9.1f %6.2fx %8.2f %8.2f %8llu %8.1f%% %8.1f%% %8llu %9llu %8.1f %8.1f\n", configs[i].name,
+                  cpu_rate(m), cpu_rate(m) / cpu_rate(best[0]), m.cpu_seconds, m.seconds,
+                  static_cast<unsigned long long>(m.programs),
+                  100.0 * static_cast<double>(m.rejected) / std::max(1.0, static_cast<double>(m.programs)),
+                  100.0 * static_cast<double>(m.images_skipped) / std::max(1.0, images),
+                  static_cast<unsigned long long>(m.ops_computed), static_cast<unsigned long long>(m.ops_reused),
+                  static_cast<double>(m.peak_cache) / (1 << 20), m.peak_rss_mib);
+    }
+    std::printf(
+        "  programs: offspring whose program differed from the parent's; rejected: of those, stopped early;\n"
+        "  skipped: of their image evaluations, not run; ops: one per operation per image\n");
+    std::printf("  same lineage in every configuration: %s (best fitness %.6f)\n", same ? "yes" : "NO",
+                best[0].fitness);
+    const Measure& a = best.back();
+    std::printf("  mean operations per program run: %.2f; offspring with the parent's program (not run): %.1f%%\n\n",
+                static_cast<double>(a.active_ops) / std::max(1.0, static_cast<double>(a.programs)),
+                100.0 * static_cast<double>(a.evaluations - a.computed) / static_cast<double>(a.evaluations));
 
-  // The same island alone, then twice at once on two threads: the same work, so the ratio is the parallel
-  // scaling of this machine alone, not a difference between two lineages.
-  Config two = after;
-  two.name = "after, 2 islands on 2 threads";
-  two.islands = 2;
-  Measure one_best, two_best;
-  for (int r = 0; r < repeats; ++r) {
-    const Measure o = measure(d.train, after, seed, evaluations);
-    const Measure t = measure(d.train, two, seed, evaluations);
-    if (r == 0 || o.seconds < one_best.seconds) one_best = o;
-    if (r == 0 || t.seconds < two_best.seconds) two_best = t;
+    // Where the time of "after" goes.
+    const Measure prof = measure(d.train, after, seed, evaluations, true);
+    std::printf("time in functions (after): %.2f s of %.2f s; the most expensive:\n", prof.function_seconds,
+                prof.seconds);
+    for (int i = 0; i < 8; ++i)
+      if (prof.top_calls[i] > 0)
+        std::printf("  %-16s %6.1f%%  %7llu image calls  %6.1f us each\n",
+                    std::string(function_info(prof.top_function[i]).name).c_str(),
+                    100 * prof.top_seconds[i] / prof.seconds, static_cast<unsigned long long>(prof.top_calls[i]),
+                    1e6 * prof.top_seconds[i] / static_cast<double>(prof.top_calls[i]));
+    std::printf("\n");
+
+    // The same island alone, then twice at once on two threads: the same work, so the ratio is the parallel
+    // scaling of this machine alone, not a difference between two lineages.
+    Config two = after;
+    two.name = "after, 2 islands on 2 threads";
+    two.islands = 2;
+    Measure one_best, two_best;
+    for (int r = 0; r < repeats; ++r) {
+      const Measure o = measure(d.train, after, seed, evaluations);
+      const Measure t = measure(d.train, two, seed, evaluations);
+      if (r == 0 || o.seconds < one_best.seconds) one_best = o;
+      if (r == 0 || t.seconds < two_best.seconds) two_best = t;
+    }
+    std::printf("1 island on one thread:               %8.1f evals/s (%.2f s)\n", rate(one_best), one_best.seconds);
+    std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s)%s\n", rate(two_best), two_best.seconds,
+                two_best.fitness == one_best.fitness ? "" : "  LINEAGE MISMATCH");
+    std::printf("  2-island/1-island throughput ratio: %.2f\n", rate(two_best) / rate(one_best));
+    std::printf("  per core: %.1f evals/s of CPU time\n", cpu_rate(two_best));
   }
-  std::printf("1 island on one thread:               %8.1f evals/s (%.2f s)\n", rate(one_best), one_best.seconds);
-  std::printf("2 islands on two threads:             %8.1f evals/s (%.2f s)%s\n", rate(two_best), two_best.seconds,
-              two_best.fitness == one_best.fitness ? "" : "  LINEAGE MISMATCH");
-  std::printf("  2-island/1-island throughput ratio: %.2f\n", rate(two_best) / rate(one_best));
-  std::printf("  per core: %.1f evals/s of CPU time\n", cpu_rate(two_best));
 
   // The island through run_training against the bare island, on the same lineage. The job also holds out
-  // validation images, as `cgpip train` does by default (half of the folder's other images, up to 10 times the
-  // training images here), which the coordinator scores at its rate.
+  // validation images as `cgpip train` does by default: half of the folder (20 of weizmann_horse's 40, twice the
+  // training images), which the coordinator scores at its rate.
   LoadOptions with_validation = load;
-  with_validation.validation_count = 10 * load.train_count;
+  with_validation.validation_count = count_images(dataset) / 2;
   const Dataset v = load_dataset(dataset, with_validation);
   Measure bare_best, trained_best;
   for (int r = 0; r < repeats; ++r) {

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 7 hours on 2 cores; --only runs one part).
-# Every figure in RESULTS.md comes from bench_noise and bench_segmentation, run here with the settings below;
+# Every figure in RESULTS.md comes from the benchmarks run here with the settings below (bench_noise,
+# bench_segmentation, and for speed bench_evaluator, bench_scaling and bench_server_capacity);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner[,...]
+#   --only noise|covering|segmentation|ablation|inner|speed[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
-#                               the same on halves of the training images, which chose the default); the other table is kept from its last run (each
-#                               section of RESULTS.md names its own command, date and commit)
+#                               the same on halves of the training images, which chose the default; speed:
+#                               the three speed benchmarks, about 40 minutes); the others are kept from their
+#                               last run (each section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
 #   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
 #   --render                    run nothing: write RESULTS.md again from bench/results/ (after editing
@@ -27,7 +29,7 @@ while [ $# -gt 0 ]; do
     --render) only=none ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -35,8 +37,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation or inner (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|speed|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner or speed (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -68,7 +70,8 @@ seg_args+=($seg_extra)
 
 if [ "$only" != none ]; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation
+  cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation bench_evaluator bench_scaling \
+    bench_server_capacity
 fi
 mkdir -p "$out"
 
@@ -86,11 +89,24 @@ run_bench() {  # name, then the command: its Markdown, JSON, genomes and how it 
   "$@" --json "$out/$name.json" --save-genomes "$out/genomes/$name" > "$out/$name.md"
   echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $made_at)" > "$out/$name.made"
 }
+run_plain() {  # name, then the command: its printed table and how it was made, in $out
+  local name=$1; shift
+  echo "results.sh: $*" >&2
+  local t0=$SECONDS made_at
+  made_at=$(commit)
+  { echo '```'; "$@"; echo '```'; } > "$out/$name.md"
+  echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $made_at)" > "$out/$name.made"
+}
 if wanted noise; then run_bench noise build/bench/bench_noise "${noise_args[@]}"; fi
 if wanted covering; then run_bench covering build/bench/bench_noise "${covering_args[@]}"; fi
 if wanted segmentation; then run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"; fi
 if wanted ablation; then run_bench ablation build/bench/bench_segmentation "${ablation_args[@]}"; fi
 if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_args[@]}"; fi
+if wanted speed && [ "$quick" = 0 ]; then
+  run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
+  run_plain scaling build/bench/bench_scaling
+  run_plain capacity build/bench/bench_server_capacity
+fi
 for name in noise segmentation; do
   if [ ! -f "$out/$name.made" ]; then
     echo "results.sh: no $out/$name.md yet; run without --only first" >&2
@@ -138,6 +154,23 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
     echo
     sed -n '/^Ablation:/,$p' "$out/$name.md"
   done
+  if [ -f "$out/evaluator.made" ]; then
+    echo
+    echo "## Speed and scale"
+    for name in evaluator scaling capacity; do
+      [ -f "$out/$name.made" ] || continue
+      echo
+      case $name in
+        evaluator) echo "### Evaluations per second on the reference workload, before and after" ;;
+        scaling) echo "### How the cost grows with images, image size and graph length" ;;
+        capacity) echo "### Islands per server" ;;
+      esac
+      echo
+      cat "$out/$name.made"
+      echo
+      cat "$out/$name.md"
+    done
+  fi
   if [ "$quick" = 0 ] && [ -f bench/results_discussion.md ]; then
     echo
     cat bench/results_discussion.md

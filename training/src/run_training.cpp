@@ -98,6 +98,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   if (failure) std::rethrow_exception(failure);
   result.best = *cluster.snapshot(id);
   result.history = store.sync_history(id);
+  result.bests = store.best_history(id);
   result.islands = std::move(islands);
   if (settings.progress) {
     const double rate =

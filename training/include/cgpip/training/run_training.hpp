@@ -10,6 +10,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/server/job_store.hpp"
 
 namespace cgpip {
 
@@ -28,6 +29,7 @@ struct TrainSettings {
 struct TrainResult {
   JobSnapshot best;
   std::vector<SyncRecord> history;
+  std::vector<StoredBest> bests;  // every accepted best in order, with its evaluations and seconds
   IslandPoolReport islands;
   FitnessType fitness = FitnessType::mcc;
 };

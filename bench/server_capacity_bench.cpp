@@ -104,7 +104,8 @@ double percentile(std::vector<double> v, double p) {
 struct Point {
   int islands = 0;
   double claim_share = 0;
-  double syncs_per_second = 0, verification_share = 0, p50_ms = 0, p99_ms = 0, server_cores = 0, rss_mib = 0;
+  double syncs_per_second = 0, verification_share = 0, p50_ms = 0, p99_ms = 0, server_cores = 0, rss_mib = 0,
+         island_cores = 0;
   std::uint64_t timeouts = 0, claims = 0;
 };
 
@@ -167,8 +168,8 @@ int main(int argc, char** argv) {
         throw std::runtime_error("the server process does not answer");
       return f;
     };
-    std::printf("%8s %8s | %10s %10s %9s %9s %10s %9s %9s\n", "islands", "claims", "syncs/s", "verify/s", "p50 ms",
-                "p99 ms", "srv cores", "srv MiB", "timeouts");
+    std::printf("%8s %8s | %10s %10s %9s %9s %10s %9s %9s | %9s\n", "islands", "claims", "syncs/s", "verify/s",
+                "p50 ms", "p99 ms", "srv cores", "srv MiB", "timeouts", "isl cores");
     for (const double share : {claim_share, 1.0}) {
       for (const int n : counts) {
         std::atomic<bool> measuring{false}, stop{false};
@@ -205,14 +206,14 @@ int main(int argc, char** argv) {
         // Let every island join and reach its rhythm, then measure.
         std::this_thread::sleep_for(std::chrono::duration<double>(std::max(2.0, interval_ms * 3 / 1000)));
         const ServerFigures s0 = ask();
-        const ProcessFigures p0 = process_figures(server);
+        const ProcessFigures p0 = process_figures(server), i0 = process_figures(getpid());
         const auto t0 = Clock::now();
         measuring = true;
         std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
         measuring = false;
         const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
         const ServerFigures s1 = ask();
-        const ProcessFigures p1 = process_figures(server);
+        const ProcessFigures p1 = process_figures(server), i1 = process_figures(getpid());
         stop = true;
         for (std::thread& t : islands) t.join();
 
@@ -232,11 +233,12 @@ int main(int argc, char** argv) {
         p.p50_ms = percentile(all, 0.5);
         p.p99_ms = percentile(all, 0.99);
         p.server_cores = (p1.cpu_seconds - p0.cpu_seconds) / wall;
+        p.island_cores = (i1.cpu_seconds - i0.cpu_seconds) / wall;
         p.rss_mib = p1.rss_mib;
         points.push_back(p);
-        std::printf("%8d %7.0f%% | %10.1f %10.2f %9.1f %9.1f %10.2f %9.1f %9llu\n", n, 100 * share, p.syncs_per_second,
-                    p.verification_share, p.p50_ms, p.p99_ms, p.server_cores, p.rss_mib,
-                    static_cast<unsigned long long>(p.timeouts));
+        std::printf("%8d %7.0f%% | %10.1f %10.2f %9.1f %9.1f %10.2f %9.1f %9llu | %9.2f\n", n, 100 * share,
+                    p.syncs_per_second, p.verification_share, p.p50_ms, p.p99_ms, p.server_cores, p.rss_mib,
+                    static_cast<unsigned long long>(p.timeouts), p.island_cores);
         std::fflush(stdout);
       }
     }
@@ -251,7 +253,8 @@ int main(int argc, char** argv) {
   std::printf(
       "\n  syncs/s: answered syncs per second; verify/s: server seconds spent verifying per second (1.0 = one core\n"
       "  verifying all the time); srv cores: the server process's CPU time per second; timeouts: syncs with no answer\n"
-      "  within 5 s. Offered load: %.1f syncs/s per island.\n",
+      "  within 5 s; isl cores: the same for the process of the simulated islands. Offered load: %.1f syncs/s per\n"
+      "  island.\n",
       1000.0 / interval_ms);
   return 0;
 }

@@ -38,7 +38,7 @@ void run(const IslandArgs& args) {
   // Islands of other processes draw other numbers for the same job.
   pool.first_stream = std::hash<std::string>{}(pool.id_prefix);
   pool.evaluator.cache = args.cache_mb > 0;
-  pool.evaluator.cache_bytes = (args.cache_mb << 20) / static_cast<std::size_t>(args.threads);
+  pool.evaluator.cache_bytes = cache_bytes_per_island(args.cache_mb, args.threads);
   pool.log = log;
   log(std::to_string(args.threads) + " islands " + pool.id_prefix + "0.." + std::to_string(args.threads - 1) +
       " waiting for jobs on DDS domain " + std::to_string(args.dds.domain) + (args.dds.loopback ? " (loopback)" : ""));
@@ -54,7 +54,8 @@ void add_island_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Islands, one thread each")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  cmd->add_option("--cache-mb", args->cache_mb, "Memory for cached node results, all islands together (0: no cache)")
+  cmd->add_option("--cache-mb", args->cache_mb,
+                  "Memory for cached node results, all islands together, at most 128 per island (0: no cache)")
       ->capture_default_str();
   cmd->add_option("--name", args->name, "Prefix of the island ids (default: HOST-PID-)");
   add_dds_options(*cmd, args->dds);

@@ -49,7 +49,8 @@ void add_train_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   add_job_options(*cmd, args->job);
-  cmd->add_option("--cache-mb", s.cache_mb, "Memory for cached node results, all islands together (0: no cache)")
+  cmd->add_option("--cache-mb", s.cache_mb,
+                  "Memory for cached node results, all islands together, at most 128 per island (0: no cache)")
       ->capture_default_str();
   cmd->add_flag("!--no-early-rejection", s.early_rejection,
                 "Evaluate every offspring on every image, even once it cannot beat its parent (the same run, slower)");

@@ -57,7 +57,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   pool.islands = settings.islands;
   pool.evaluator.cache = settings.cache_mb > 0;
   pool.early_rejection = settings.early_rejection;
-  pool.evaluator.cache_bytes = (settings.cache_mb << 20) / static_cast<std::size_t>(std::max(1, settings.islands));
+  pool.evaluator.cache_bytes = cache_bytes_per_island(settings.cache_mb, settings.islands);
   std::atomic<bool> stop_islands{false};
   std::exception_ptr failure;
   IslandPoolReport islands;

@@ -81,7 +81,7 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
     std::optional<SyncReply> answer;
     const std::size_t taken = detail::take_each<cgpip_msg_SyncReply, 4>(
         dds_.reader, [&](const cgpip_msg_SyncReply& m, const dds_sample_info_t& info) {
-          if (!info.valid_data) return true;
+          if (!info.valid_data || !answers(m, epoch_, job_, request.island, seq)) return true;
           try {
             ReceivedReply r = from_message(m);
             if (r.epoch == epoch_ && r.job == job_ && r.island == request.island && r.seq == seq) {

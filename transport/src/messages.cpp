@@ -1,5 +1,7 @@
 #include "cgpip/transport/messages.hpp"
 
+#include <cstring>
+
 #include "cgpip/genome/genome_json.hpp"
 #include "message_checks.hpp"
 
@@ -53,6 +55,12 @@ ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
   r.request.fitness = fitness_of(m.fitness);
   r.request.new_evaluations = m.new_evaluations;
   return r;
+}
+
+bool answers(const cgpip_msg_SyncReply& m, std::uint64_t epoch, std::int64_t job, const std::string& island,
+             std::uint64_t seq) {
+  return m.epoch == epoch && m.job == job && m.seq == seq && m.island &&
+         strncmp(m.island, island.c_str(), island.size() + 1) == 0;
 }
 
 ReceivedReply from_message(const cgpip_msg_SyncReply& m) {

@@ -30,6 +30,13 @@ struct EvaluatorOptions {
   bool profile = false;  // time every function (EvaluatorStats::function_seconds)
 };
 
+// Each island's share of a cache budget for `islands` islands: the budget split evenly, and at most the default
+// (bench_evaluator measured no gain from 512 MiB over 128 MiB on the reference workload, and a loss at 32 MiB).
+inline std::size_t cache_bytes_per_island(std::size_t total_mb, int islands) {
+  const std::size_t share = (total_mb << 20) / static_cast<std::size_t>(islands < 1 ? 1 : islands);
+  return share < EvaluatorOptions{}.cache_bytes ? share : EvaluatorOptions{}.cache_bytes;
+}
+
 // No bar: evaluate every image.
 inline constexpr double kNoBar = std::numeric_limits<double>::infinity();
 

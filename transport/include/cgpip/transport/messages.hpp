@@ -50,5 +50,9 @@ struct ReceivedReply {
 };
 ReceivedRequest from_message(const cgpip_msg_SyncRequest& message);
 ReceivedReply from_message(const cgpip_msg_SyncReply& message);
+// Whether a reply answers this island's sync `seq` of `job`, read from its plain fields without parsing its
+// genome: every sync client reads every island's replies, so the others' must cost no more than this.
+bool answers(const cgpip_msg_SyncReply& message, std::uint64_t epoch, std::int64_t job, const std::string& island,
+             std::uint64_t seq);
 
 }  // namespace cgpip::transport

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates RESULTS.md from the benchmarks: `bash scripts/results.sh` (about 7 hours on 2 cores; --only runs one part).
 # Every figure in RESULTS.md comes from the benchmarks run here with the settings below (bench_noise,
-# bench_segmentation, and for speed bench_evaluator, bench_scaling and bench_server_capacity);
+# bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
+# bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
 #   --only noise|covering|segmentation|ablation|inner|speed[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
 #                               the same on halves of the training images, which chose the default; speed:
-#                               the three speed benchmarks, about 40 minutes); the others are kept from their
+#                               the four speed benchmarks, about an hour); the others are kept from their
 #                               last run (each section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
 #   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
@@ -29,7 +30,7 @@ while [ $# -gt 0 ]; do
     --render) only=none ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -71,7 +72,7 @@ seg_args+=($seg_extra)
 if [ "$only" != none ]; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build -j "$(nproc)" --target bench_noise bench_segmentation bench_evaluator bench_scaling \
-    bench_server_capacity
+    bench_server_capacity bench_time_to_quality
 fi
 mkdir -p "$out"
 
@@ -106,6 +107,7 @@ if wanted speed && [ "$quick" = 0 ]; then
   run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
   run_plain scaling build/bench/bench_scaling
   run_plain capacity build/bench/bench_server_capacity
+  run_plain time_to_quality build/bench/bench_time_to_quality --seconds 30 --svg "$out/time_to_quality.svg"
 fi
 for name in noise segmentation; do
   if [ ! -f "$out/$name.made" ]; then
@@ -157,18 +159,23 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   if [ -f "$out/evaluator.made" ]; then
     echo
     echo "## Speed and scale"
-    for name in evaluator scaling capacity; do
+    for name in evaluator scaling capacity time_to_quality; do
       [ -f "$out/$name.made" ] || continue
       echo
       case $name in
         evaluator) echo "### Evaluations per second on the reference workload, before and after" ;;
         scaling) echo "### How the cost grows with images, image size and graph length" ;;
         capacity) echo "### Islands per server" ;;
+        time_to_quality) echo "### Validation MCC against wall time" ;;
       esac
       echo
       cat "$out/$name.made"
       echo
       cat "$out/$name.md"
+      if [ "$name" = time_to_quality ] && [ -f "$out/time_to_quality.svg" ]; then
+        echo
+        echo "![Validation MCC of the job's best against wall time]($out/time_to_quality.svg)"
+      fi
     done
   fi
   if [ "$quick" = 0 ] && [ -f bench/results_discussion.md ]; then

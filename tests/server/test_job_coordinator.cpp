@@ -211,8 +211,9 @@ TEST_CASE("claims from many threads at once: every accepted best is better than 
   std::vector<std::thread> threads;
   for (int k = 0; k < 4; ++k)
     threads.emplace_back([&, k] {
+      const std::string island = std::to_string(k);
       for (std::size_t i = static_cast<std::size_t>(k); i < claims.size(); i += 4)
-        job.sync({"i" + std::to_string(k), claims[i].second, claims[i].first, 10});
+        job.sync({island, claims[i].second, claims[i].first, 10});
     });
   for (std::thread& t : threads) t.join();
   const JobSnapshot s = job.snapshot();

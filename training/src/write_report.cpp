@@ -196,6 +196,8 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
        {{"programs_run", isl.stats.evaluations},
         {"operations_computed", isl.stats.operations_computed},
         {"operations_reused", isl.stats.operations_reused},
+        {"programs_rejected_early", isl.stats.rejected},
+        {"images_skipped", isl.stats.images_skipped},
         {"peak_cache_bytes", isl.peak_cache_bytes}}},
       {"warnings", dataset.warnings},
       {"export", exported}};

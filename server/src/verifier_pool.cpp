@@ -11,6 +11,9 @@ VerifierPool::VerifierPool(std::span<const Sample> images, FitnessType type, Eva
       type_(type),
       options_(options),
       limit_(limit ? limit : std::max(1u, std::thread::hardware_concurrency())) {
+  // The job's cache budget is shared by its verifiers, so that a server with many cores does not hold many
+  // times the memory per job; each keeps at least 8 MiB.
+  options_.cache_bytes = std::max(options.cache_bytes / limit_, std::size_t{8} << 20);
   // The first one now: it checks the images, and a job whose images cannot be evaluated fails here.
   all_.push_back(std::make_unique<Evaluator>(images_, type_, options_));
   free_.push_back(all_.back().get());

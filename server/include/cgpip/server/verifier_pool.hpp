@@ -17,7 +17,8 @@ namespace cgpip {
 
 class VerifierPool {
  public:
-  // `limit`: the most verifications at once (0: one per hardware thread).
+  // `limit`: the most verifications at once (0: one per hardware thread). `options.cache_bytes` is shared by
+  // all of them (at least 8 MiB each).
   VerifierPool(std::span<const Sample> images, FitnessType type, EvaluatorOptions options, std::size_t limit = 0);
 
   // An evaluator for the lease's lifetime; waits while `limit` are out.

@@ -104,9 +104,7 @@ Confusion confusion(const cv::Mat& output, const CountingMask& mask, double thre
 double lowest_mcc_fitness(const Confusion& c, std::uint64_t foreground, std::uint64_t background) {
   const Confusion all_right{c.tp + foreground, c.fp, c.tn + background, c.fn};
   const Confusion all_wrong{c.tp, c.fp + background, c.tn, c.fn + foreground};
-  const double most = all_right.mcc(), least = all_wrong.mcc();
-  const double magnitude = std::max(most < 0 ? -most : most, least < 0 ? -least : least);
-  return 1.0 - magnitude;
+  return std::min(mcc_fitness(all_right), mcc_fitness(all_wrong));
 }
 
 Confusion confusion_of_masks(const cv::Mat& predicted, const cv::Mat& mask) {

@@ -60,8 +60,11 @@ Scores JobCoordinator::score_training(const Genome& genome, bool* inverted) {
 
 Scores JobCoordinator::score_validation(const Genome& genome, bool inverted) {
   std::lock_guard lock(mutex_);
-  if (!validator_) return {};
-  return held_out_scores_of(validator_->evaluate(decode(genome)), type_, inverted);
+  return validation_of_locked(decode(genome), inverted);
+}
+
+Scores JobCoordinator::validation_of_locked(const Phenotype& program, bool inverted) {
+  return validator_ ? held_out_scores_of(validator_->evaluate(program), type_, inverted) : Scores{};
 }
 
 void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth) {
@@ -87,7 +90,7 @@ void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, 
 
 void JobCoordinator::validate_locked() {
   if (!unvalidated_) return;
-  if (validator_) state_.validation = held_out_scores_of(validator_->evaluate(*unvalidated_), type_, state_.inverted);
+  state_.validation = validation_of_locked(*unvalidated_, state_.inverted);
   state_.evaluations_at_validation = state_.evaluations_at_best;
   unvalidated_.reset();
 }
@@ -99,9 +102,7 @@ void JobCoordinator::stop_locked(const std::string& reason) {
   // What the job returns is validated, whichever of its bests it is.
   validate_locked();
   if (returned_.has_best && !returned_validated_) {
-    if (validator_)
-      returned_.validation =
-          held_out_scores_of(validator_->evaluate(decode(returned_.best)), type_, returned_.inverted);
+    if (validator_) returned_.validation = validation_of_locked(decode(returned_.best), returned_.inverted);
     returned_.evaluations_at_validation = returned_.evaluations_at_best;
     returned_validated_ = true;
   }

@@ -6,12 +6,11 @@
 
 #include <atomic>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "support/demo_samples.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -29,10 +28,7 @@ std::string best_json(const Dataset& d, TrainSettings s, bool rejection, Evaluat
                 {{"evaluations_at_best", r.best.evaluations_at_best},
                  {"training_fitness", r.best.training.fitness},
                  {"validation_fitness", r.best.validation.fitness}});
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  return test::read_file(file);
 }
 
 }  // namespace

@@ -5,26 +5,14 @@
 
 #include <atomic>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "support/demo_samples.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
-
-namespace {
-
-std::string bytes_of(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 TEST_CASE("the thesis preset reproduces a run of the build before the levers, byte for byte") {
   Dataset d;
@@ -44,9 +32,9 @@ TEST_CASE("the thesis preset reproduces a run of the build before the levers, by
   save_detector(written, Detector{r.best.best, FitnessType::mcc, r.best.inverted},
                 {{"evaluations_at_best", r.best.evaluations_at_best}, {"training_fitness", r.best.training.fitness}});
   const std::string reference =
-      bytes_of(std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/data/thesis_reference/demo_seed3.json");
+      test::read_file(std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/data/thesis_reference/demo_seed3.json");
   REQUIRE_FALSE(reference.empty());
-  CHECK(bytes_of(written) == reference);
+  CHECK(test::read_file(written) == reference);
 
   // Every lever on is another search: the same run ends elsewhere.
   s.search = *search_preset("all");

@@ -15,6 +15,7 @@
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -35,13 +36,6 @@ Dataset small_scenes(const fs::path& dir) {
 nlohmann::json read_json(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void on_test_signal(int) {}
@@ -122,8 +116,8 @@ TEST_CASE("a cluster job's report writes what the run's report writes, apart fro
     INFO(file);
     CHECK(fs::exists(cluster / file));
   }
-  CHECK(read_text(local / "history.csv") == read_text(cluster / "history.csv"));
-  CHECK(read_text(local / "masks" / "scene_03.png") == read_text(cluster / "masks" / "scene_03.png"));
+  CHECK(test::read_file(local / "history.csv") == test::read_file(cluster / "history.csv"));
+  CHECK(test::read_file(local / "masks" / "scene_03.png") == test::read_file(cluster / "masks" / "scene_03.png"));
 
   nlohmann::json a = read_json(local / "best.json"), b = read_json(cluster / "best.json");
   CHECK(b["meta"]["dataset_root"] == (cluster / "dataset").string());
@@ -178,8 +172,8 @@ TEST_CASE("a run with the time objective writes its front, scored and timed, and
   CHECK(fittest == Approx(summary["training"]["fitness"].get<double>()));
   CHECK(summary["front"]["points"] == front.size());
   CHECK(summary["settings"]["search"]["objectives"] == "quality,time");
-  CHECK_THAT(read_text(out / "export" / "report.html"), Catch::Contains("Quality against time"));
-  CHECK_THAT(read_text(out / "front.svg"), Catch::StartsWith("<svg"));
+  CHECK_THAT(test::read_file(out / "export" / "report.html"), Catch::Contains("Quality against time"));
+  CHECK_THAT(test::read_file(out / "front.svg"), Catch::StartsWith("<svg"));
 
   // Without the objective there is no front.
   settings.search.time_objective = false;

@@ -98,6 +98,8 @@ class JobCoordinator : public Coordinator {
   // scores when they are due.
   void adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth);
   void validate_locked();
+  // `program`'s scores on the validation images (none without them).
+  Scores validation_of_locked(const Phenotype& program, bool inverted);
   // Marks the job stopped for `reason` (once) and validates the best it stops with.
   void stop_locked(const std::string& reason);
 

@@ -1,13 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages cgpip builds and tests with. Safe to run again: it only installs what is missing.
+# Installs the Debian 12 packages cgpip builds and tests with: scripts/deps/build.txt and scripts/deps/test.txt.
+# Safe to run again: it only installs what is missing.
 set -euo pipefail
-PKGS=(build-essential cmake pkg-config
-      libopencv-dev libeigen3-dev
-      cyclonedds-dev cyclonedds-tools
-      libsqlite3-dev sqlite3
-      catch2 nlohmann-json3-dev libcli11-dev
-      graphviz clang-format
-      clang libclang-rt-14-dev)  # libFuzzer, for scripts/fuzz.sh
+deps="$(dirname "$0")/deps"
+mapfile -t PKGS < <(sed 's/#.*//' "$deps/build.txt" "$deps/test.txt" | tr -s ' \t' '\n' | grep -v '^$')
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -38,8 +38,10 @@ cgpip_test_suite(cli cgpip_datasets)
 
 # The command-line tests run the real binary.
 if(TARGET test_cli)
+  # The deployment-file tests parse deploy/k8s/ as YAML.
+  find_package(yaml-cpp REQUIRED)
   add_dependencies(test_cli cgpip)
-  target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 endif()
 cgpip_test_suite(codegen cgpip_codegen cgpip_datasets ${CMAKE_DL_LIBS})
 if(TARGET test_codegen)  # the export tests compile generated code, and run `cgpip export`
@@ -57,6 +59,12 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
            COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
   set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+# Islands under a real Slurm (munged, slurmctld, slurmd) that the script starts in a network namespace; it
+# skips (77), saying why, where Slurm cannot start.
+add_test(NAME "slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"
+         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/slurm-test.sh" "$<TARGET_FILE:cgpip>")
+set_tests_properties("slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 # The robot side, part by part; the YARP tests replay the captures kept in tests/data.
 cgpip_test_suite(yarp cgpip_yarp)
 cgpip_test_suite(localise cgpip_localise)

@@ -373,6 +373,11 @@ Coordinator& DdsJobSource::coordinator(const std::string& island, std::int64_t j
   return *client;
 }
 
+bool DdsJobSource::server_matched() const {
+  dds_subscription_matched_status_t status{};
+  return dds_get_subscription_matched_status(impl_->job_reader, &status) == DDS_RETCODE_OK && status.current_count > 0;
+}
+
 JobSourceCounters DdsJobSource::counters() const {
   JobSourceCounters c;
   c.messages_rejected = impl_->rejected;

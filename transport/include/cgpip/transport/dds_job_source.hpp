@@ -36,6 +36,8 @@ class DdsJobSource : public JobSource {
   Coordinator& coordinator(const std::string& island, std::int64_t job) override;
 
   JobSourceCounters counters() const;
+  // Whether a server's job announcements reach this process now (a matched writer of the jobs topic).
+  bool server_matched() const;
 
  private:
   struct Impl;

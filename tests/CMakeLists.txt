@@ -59,6 +59,11 @@ if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
            COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
   set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+# deploy/k8s/'s Cyclone DDS configuration on a pod-like network of namespaces, with a server pod that moves.
+add_test(NAME "k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
+         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/k8s-dds-test.sh" "$<TARGET_FILE:cgpip>")
+set_tests_properties("k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # Islands under a real Slurm (munged, slurmctld, slurmd) that the script starts in a network namespace; it
 # skips (77), saying why, where Slurm cannot start.
 add_test(NAME "slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"

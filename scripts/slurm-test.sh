@@ -7,7 +7,8 @@
 #   2. submits a job and waits until it is done, with syncs from the Slurm islands in the SQLite file;
 #   3. requeues the Slurm job (as a preemption does) and waits until the islands rejoin under new ids, and
 #      a second job is done by them;
-#   4. cancels the Slurm job with scancel and checks that the islands stopped on SIGTERM and left the server.
+#   4. cancels the Slurm job with scancel and checks that the islands stopped on SIGTERM and left the server;
+#   5. submits islands with the server inside the allocation (--server DB) and has them do a job.
 #
 # Usage: scripts/slurm-test.sh path/to/cgpip
 # Exits 0 on success, 1 on failure, 77 (skipped, with the reason) where Slurm cannot start here: not root,
@@ -217,4 +218,26 @@ done
 ((left == 0)) || fail "$left island processes still run after scancel"
 grep -q "stopping after" "$SOUT" || fail "the island process did not stop cleanly on SIGTERM"
 echo "slurm: the islands left the server after scancel; the island log says: $(grep -o 'stopping after.*' "$SOUT" | tail -n1)"
-echo "OK: islands on Slurm joined, did 2 jobs, rejoined after a requeue and left on scancel ($((SECONDS - t0)) s)"
+
+# The server inside the allocation (--server DB), on a domain of its own: islands and server in one Slurm job,
+# the client outside it using the configuration the job wrote.
+domain2=$((DOMAIN + 1))
+sjob2=$(in_ns bash "$HERE/slurm/submit-islands.sh" --nodes 1 --cpus-per-task 2 --cache-mb 64 --domain "$domain2" \
+  --server "$WORK/slurm/jobs.db" --cgpip "$CGPIP" --workdir "$WORK/slurm" 2>> "$WORK/submit-islands.log") ||
+  fail "submit-islands.sh --server: $(cat "$WORK/submit-islands.log")"
+SOUT2="$WORK/slurm/slurm-$sjob2.out"
+wait_for 60 "island slurm$sjob2\.0-$NODE-1 joined" "$SOUT2" || fail "the islands never joined the server of Slurm job $sjob2"
+config2="$WORK/slurm/cyclonedds-server-$sjob2.xml"
+[[ -f $config2 ]] || fail "Slurm job $sjob2 wrote no $config2"
+out=$(in_ns env CYCLONEDDS_URI="file://$config2" timeout 90 "$CGPIP" submit "$WORK/scenes" --name in-allocation \
+  --max-evals 6000 --graph-length 30 --resize 160x120 --domain "$domain2" --timeout 60 2>> "$WORK/client.log") ||
+  fail "cgpip submit to the server in Slurm job $sjob2"
+job3=$(grep -E '^[0-9]+$' <<< "$out" | tail -n1)
+in_ns env CYCLONEDDS_URI="file://$config2" timeout 240 "$CGPIP" wait "$job3" --domain "$domain2" >> "$WORK/client.log" 2>&1 ||
+  fail "cgpip wait $job3 on the server in Slurm job $sjob2"
+in_ns scancel "$sjob2" || fail "scancel $sjob2"
+wait_for 60 "cgpip server: stopping" "$SOUT2" || fail "the server in Slurm job $sjob2 did not stop cleanly on scancel"
+[[ $(sqlite3 "$WORK/slurm/jobs.db" "SELECT state FROM jobs WHERE id = $job3") == done ]] ||
+  fail "job $job3 is not done in $WORK/slurm/jobs.db"
+echo "slurm: Slurm job $sjob2 ran the server and the islands on its node: job $job3 done, in its database after scancel"
+echo "OK: islands on Slurm joined, did 3 jobs, rejoined after a requeue and left on scancel ($((SECONDS - t0)) s)"

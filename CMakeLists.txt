@@ -49,6 +49,8 @@ add_subdirectory(deploy)
 add_subdirectory(robot_bridge)
 add_subdirectory(fake_robot)
 add_subdirectory(cli)
+# What `cmake --install` and `cpack` ship.
+add_subdirectory(packaging)
 if(CGPIP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

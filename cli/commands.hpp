@@ -31,5 +31,7 @@ void add_bridge_command(CLI::App& app);
 void add_apply_command(CLI::App& app);
 void add_demo_scenes_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+// `help` and `completion`: they read the commands registered before them.
+void add_help_commands(CLI::App& app);
 
 }  // namespace cgpip

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   cgpip::add_sim_command(app);
   cgpip::add_bridge_command(app);
   cgpip::add_demo_scenes_command(app);
+  cgpip::add_help_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

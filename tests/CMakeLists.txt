@@ -64,6 +64,16 @@ add_test(NAME "k8s: the manifests' DDS configuration runs without multicast, and
          COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/k8s-dds-test.sh" "$<TARGET_FILE:cgpip>")
 set_tests_properties("k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# What `cmake --install` and `cpack` ship, used as a user would: a consumer project with find_package(cgpip),
+# the completion, and the .deb installed by apt on a fresh Debian 12 root (skipped without root or mirror).
+add_test(NAME "install: cmake --install gives a cgpip, a CMake package that builds an exported filter, and completion"
+         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/install-test.sh" "${PROJECT_BINARY_DIR}")
+set_tests_properties("install: cmake --install gives a cgpip, a CMake package that builds an exported filter, and completion"
+                     PROPERTIES TIMEOUT 600)
+add_test(NAME "install: apt installs the cpack .deb on a fresh Debian 12, and its cgpip trains there"
+         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/deb-install-test.sh" "${PROJECT_BINARY_DIR}")
+set_tests_properties("install: apt installs the cpack .deb on a fresh Debian 12, and its cgpip trains there"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 # Islands under a real Slurm (munged, slurmctld, slurmd) that the script starts in a network namespace; it
 # skips (77), saying why, where Slurm cannot start.
 add_test(NAME "slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"

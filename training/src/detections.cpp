@@ -51,9 +51,10 @@ void write_png(const std::filesystem::path& file, const cv::Mat& image) {
 }  // namespace
 
 void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,
-                     const cv::Mat& mask) {
+                     const cv::Mat& mask, const cv::Mat& truth) {
   write_png(dir / "masks" / (name + ".png"), mask);
-  write_png(dir / "overlays" / (name + ".png"), codegen::detection_overlay(frame, mask));
+  write_png(dir / "overlays" / (name + ".png"),
+            truth.empty() ? codegen::detection_overlay(frame, mask) : codegen::truth_overlay(frame, mask, truth));
 }
 
 void write_filtered(const std::filesystem::path& dir, const std::string& name, const cv::Mat& output) {

@@ -76,8 +76,9 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   for (const Sample& s : shown) {
     if (r.fitness == FitnessType::mcc) {
       const cv::Mat mask = detect(detector, program, s.planes);
-      write_detection(dir, s.name, s.frame, mask);
-      sheet.emplace_back(s.name, codegen::detection_overlay(s.frame, mask));
+      write_detection(dir, s.name, s.frame, mask, s.target);
+      sheet.emplace_back(s.name, s.target.empty() ? codegen::detection_overlay(s.frame, mask)
+                                                  : codegen::truth_overlay(s.frame, mask, s.target));
     } else {
       const cv::Mat out = run_program(program, s.planes);
       write_filtered(dir, s.name, out);

@@ -16,9 +16,10 @@ namespace cgpip {
 // program is decode(detector.genome), decoded once by the caller for many frames.
 cv::Mat detect(const Detector& detector, const Phenotype& program, const std::vector<cv::Mat>& planes);
 
-// Writes DIR/masks/NAME.png and DIR/overlays/NAME.png.
+// Writes DIR/masks/NAME.png and DIR/overlays/NAME.png; the overlay judges the mask against `truth` (found,
+// false alarm, missed) when it is given, and shows the mask alone otherwise.
 void write_detection(const std::filesystem::path& dir, const std::string& name, const cv::Mat& frame,
-                     const cv::Mat& mask);
+                     const cv::Mat& mask, const cv::Mat& truth = cv::Mat());
 
 // One picture of many: the images side by side in rows of `columns`, each scaled to `tile_width` and
 // labelled with its name.

@@ -48,6 +48,8 @@ add_subdirectory(localise)
 add_subdirectory(deploy)
 add_subdirectory(robot_bridge)
 add_subdirectory(fake_robot)
+# The web dashboard and metrics of a server.
+add_subdirectory(dashboard)
 add_subdirectory(cli)
 # What `cmake --install` and `cpack` ship.
 add_subdirectory(packaging)

@@ -1,8 +1,12 @@
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
+#include "cgpip/dashboard/dashboard.hpp"
 #include "cgpip/server/cluster.hpp"
 #include "cgpip/transport/dds_cluster_server.hpp"
 #include "commands.hpp"
@@ -17,8 +21,53 @@ namespace {
 struct ServerArgs {
   std::string db = "cgpip.db";
   double island_timeout = 5.0;
+  std::string http;  // HOST:PORT of the dashboard; empty: none
+  std::string http_token_file;
+  std::string http_cache;
   DdsArgs dds;
 };
+
+// The token's first line, without surrounding blanks; a file that holds none is an error, not an open door.
+std::string read_token(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw UsageError("--http-token-file " + file + ": cannot read it");
+  std::string line;
+  std::getline(in, line);
+  const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+  if (first == std::string::npos) throw UsageError("--http-token-file " + file + ": the first line is empty");
+  return line.substr(first, last - first + 1);
+}
+
+std::unique_ptr<dashboard::Dashboard> start_dashboard(const ServerArgs& args, Cluster& cluster,
+                                                      const transport::DdsClusterServer& server,
+                                                      const std::function<void(const std::string&)>& log) {
+  if (args.http.empty()) return nullptr;
+  dashboard::DashboardOptions o;
+  try {
+    dashboard::parse_listen_address(args.http, o.host, o.port);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--http: ") + e.what());
+  }
+  if (!args.http_token_file.empty()) o.token = read_token(args.http_token_file);
+  o.cache_dir = std::filesystem::path(args.http_cache.empty() ? args.db + ".dashboard" : args.http_cache);
+  o.log = log;
+  o.more_metrics = [&server] {
+    const transport::ServerCounters c = server.counters();
+    return std::vector<dashboard::Metric>{
+        {"cgpip_syncs_total", "Island syncs served", "counter", static_cast<double>(c.syncs_served)},
+        {"cgpip_syncs_rejected_total", "Malformed syncs and syncs for jobs not running", "counter",
+         static_cast<double>(c.syncs_rejected)},
+        {"cgpip_control_requests_total", "Client requests served (submit, status, cancel, results)", "counter",
+         static_cast<double>(c.controls_served)},
+        {"cgpip_messages_rejected_total", "Malformed control requests and heartbeats", "counter",
+         static_cast<double>(c.controls_rejected + c.heartbeats_rejected)},
+        {"cgpip_islands_lost_total", "Islands taken for dead (liveliness or silence)", "counter",
+         static_cast<double>(c.islands_lost)}};
+  };
+  auto d = std::make_unique<dashboard::Dashboard>(cluster, o);
+  log("dashboard on " + d->address() + (o.token.empty() ? " (read-only: no --http-token-file)" : ""));
+  return d;
+}
 
 void run(const ServerArgs& args) {
   const auto& stop = stop_requested();
@@ -30,6 +79,7 @@ void run(const ServerArgs& args) {
   Cluster cluster(store, options);
   DdsParticipant participant(args.dds);
   transport::DdsClusterServer server(participant.get(), cluster, log);
+  const auto web = start_dashboard(args, cluster, server, log);
   log("serving " + std::to_string(cluster.running_jobs().size()) + " running jobs from " +
       std::filesystem::absolute(args.db).string() + " on DDS domain " + std::to_string(args.dds.domain) +
       (args.dds.loopback ? " (loopback)" : ""));
@@ -54,6 +104,13 @@ void add_server_command(CLI::App& app) {
                   "Seconds of silence after which an island is taken for dead")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 3600.0));
+  cmd->add_option("--http", args->http,
+                  "Serve the dashboard and /metrics at HOST:PORT (e.g. 127.0.0.1:8080; port 0: any free one)");
+  cmd->add_option("--http-token-file", args->http_token_file,
+                  "File whose first line is the token that cancelling from the dashboard needs")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--http-cache", args->http_cache,
+                  "Folder for the pictures and exports the dashboard draws (default: DB.dashboard)");
   add_dds_options(*cmd, args->dds);
   cmd->callback([args] { run(*args); });
 }

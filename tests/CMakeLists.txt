@@ -34,6 +34,7 @@ cgpip_test_suite(server cgpip_server cgpip_datasets SQLite::SQLite3)
 cgpip_test_suite(transport cgpip_transport cgpip_server)
 cgpip_test_suite(training cgpip_training)
 cgpip_test_suite(process cgpip_process)
+cgpip_test_suite(dashboard cgpip_dashboard PkgConfig::HTTPLIB)
 cgpip_test_suite(cli cgpip_datasets)
 
 # The command-line tests run the real binary.
@@ -74,6 +75,12 @@ add_test(NAME "install: apt installs the cpack .deb on a fresh Debian 12, and it
          COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/deb-install-test.sh" "${PROJECT_BINARY_DIR}")
 set_tests_properties("install: apt installs the cpack .deb on a fresh Debian 12, and its cgpip trains there"
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The dashboard in Debian's headless chromium against a real server, island and jobs; screenshots in the build.
+add_test(NAME "dashboard: the pages in a real browser, the JSON API, /metrics and the cancel token"
+         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/dashboard-test.sh" "$<TARGET_FILE:cgpip>"
+                 "${PROJECT_BINARY_DIR}/dashboard-screenshots")
+set_tests_properties("dashboard: the pages in a real browser, the JSON API, /metrics and the cancel token"
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # Islands under a real Slurm (munged, slurmctld, slurmd) that the script starts in a network namespace; it
 # skips (77), saying why, where Slurm cannot start.
 add_test(NAME "slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"

@@ -287,13 +287,37 @@ void Cluster::report(const IslandHeartbeat& heartbeat) {
   if (heartbeat.island.empty()) return;
   std::lock_guard lock(mutex_);
   auto [it, fresh] = islands_.try_emplace(heartbeat.island);
-  it->second.last_seen = std::chrono::steady_clock::now();
-  it->second.reported_job = heartbeat.job;
+  IslandState& island = it->second;
+  const auto now = std::chrono::steady_clock::now();
+  island.last_seen = now;
+  // The rate between heartbeats at least a second apart, smoothed; a new job starts it again.
+  if (heartbeat.job != island.reported_job || heartbeat.evaluations < island.evaluations || fresh) {
+    island.rate = 0;
+    island.evaluations = heartbeat.evaluations;
+    island.rate_since = now;
+  } else if (const double dt = std::chrono::duration<double>(now - island.rate_since).count(); dt >= 1.0) {
+    const double rate = static_cast<double>(heartbeat.evaluations - island.evaluations) / dt;
+    island.rate = island.rate > 0 ? 0.5 * island.rate + 0.5 * rate : rate;
+    island.evaluations = heartbeat.evaluations;
+    island.rate_since = now;
+  }
+  island.reported_job = heartbeat.job;
   if (fresh) {
     log("island " + heartbeat.island + " joined");
     ++generation_;
     rebalance_locked();
   }
+}
+
+std::vector<Cluster::IslandView> Cluster::islands() const {
+  std::lock_guard lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  std::vector<IslandView> out;
+  out.reserve(islands_.size());
+  for (const auto& [id, state] : islands_)
+    out.push_back({id, state.reported_job, state.evaluations, state.rate,
+                   std::chrono::duration<double>(now - state.last_seen).count()});
+  return out;
 }
 
 void Cluster::island_lost(const std::string& island) {

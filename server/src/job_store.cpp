@@ -1,5 +1,6 @@
 #include "cgpip/server/job_store.hpp"
 
+#include <chrono>
 #include <iterator>
 
 #include <sqlite3.h>
@@ -134,14 +135,21 @@ void exec(sqlite3* db, const std::filesystem::path& file, const char* sql) {
 }
 
 // Commits at the end of the scope unless an exception is on its way, then rolls back.
+// With `timing`, the time from BEGIN to the end of COMMIT is added to it, for the store's write metrics.
 class Transaction {
  public:
-  Transaction(sqlite3* db, const std::filesystem::path& file) : db_(db), file_(file) {
+  Transaction(sqlite3* db, const std::filesystem::path& file, JobStore::WriteTiming* timing = nullptr)
+      : db_(db), file_(file), timing_(timing), start_(std::chrono::steady_clock::now()) {
     exec(db, file, "BEGIN IMMEDIATE");
   }
   void commit() {
     exec(db_, file_, "COMMIT");
     done_ = true;
+    if (timing_) {
+      timing_->nanoseconds += static_cast<std::uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start_).count());
+      ++timing_->commits;
+    }
   }
   ~Transaction() {
     if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -150,6 +158,8 @@ class Transaction {
  private:
   sqlite3* db_;
   const std::filesystem::path& file_;
+  JobStore::WriteTiming* timing_;
+  std::chrono::steady_clock::time_point start_;
   bool done_ = false;
 };
 
@@ -237,7 +247,7 @@ JobStore::JobStore(const std::filesystem::path& file) : file_(file) {
 JobStore::~JobStore() { sqlite3_close(db_); }
 
 std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset) {
-  Transaction tx(db_, file_);
+  Transaction tx(db_, file_, &timing_);
   Statement insert(db_, file_, "INSERT INTO jobs (name, settings, dataset_kind) VALUES (?, ?, ?)");
   insert.bind(1, name)
       .bind(2, settings.dump())
@@ -338,7 +348,7 @@ class FullySynced {
 
 bool JobStore::record_best(std::int64_t id, const StoredBest& best) {
   const FullySynced durable(db_, file_);
-  Transaction tx(db_, file_);
+  Transaction tx(db_, file_, &timing_);
   Statement last(db_, file_, "SELECT fitness, seq FROM bests WHERE job_id = ? ORDER BY seq DESC LIMIT 1");
   last.bind(1, id);
   std::int64_t seq = 0;
@@ -389,7 +399,7 @@ std::vector<StoredBest> JobStore::best_history(std::int64_t id) const {
 }
 
 void JobStore::save_progress(std::int64_t id, const JobProgress& p, const std::vector<SyncRecord>& new_syncs) {
-  Transaction tx(db_, file_);
+  Transaction tx(db_, file_, &timing_);
   Statement save(db_, file_, "INSERT OR REPLACE INTO progress VALUES (?, ?, ?, ?, ?, ?, ?)");
   save.bind(1, id).bind(2, static_cast<std::int64_t>(p.evaluations)).bind(3, p.seconds);
   save.bind(4, static_cast<std::int64_t>(p.rejected_claims)).bind(5, p.stop_reason);

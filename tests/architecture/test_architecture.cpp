@@ -38,6 +38,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"transport", {"server"}},
     {"codegen", {"island"}},
     {"training", {"server", "codegen"}},
+    {"dashboard", {"training", "transport"}},
     {"yarp", {}},
     {"localise", {"json_input"}},
     {"deploy", {"codegen"}},

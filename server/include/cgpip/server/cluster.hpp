@@ -83,6 +83,15 @@ class Cluster : public JobSource {
   };
   std::vector<RunningJob> running_jobs() const;
   std::map<std::string, std::int64_t> assignments() const;
+  // The live islands as their heartbeats tell, for a dashboard.
+  struct IslandView {
+    std::string id;
+    std::int64_t job = 0;               // the job it reports working on; 0: idle
+    std::uint64_t evaluations = 0;      // on that job
+    double evaluations_per_second = 0;  // over its recent heartbeats
+    double seconds_since_report = 0;
+  };
+  std::vector<IslandView> islands() const;
   // Grows whenever the running jobs, the islands or the assignments change, so a transport publishes
   // only then.
   std::uint64_t generation() const;
@@ -112,6 +121,9 @@ class Cluster : public JobSource {
     std::int64_t job = 0;  // assigned
     std::int64_t reported_job = 0;
     std::chrono::steady_clock::time_point last_seen;
+    std::uint64_t evaluations = 0;
+    double rate = 0;                                   // evaluations per second, smoothed
+    std::chrono::steady_clock::time_point rate_since;  // of `evaluations`
   };
   std::map<std::string, IslandState> islands_;
   std::uint64_t generation_ = 0;

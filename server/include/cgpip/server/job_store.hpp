@@ -4,6 +4,7 @@
 // each), and every improvement of each job's best individual. A best is only ever replaced by a better
 // one, inside a transaction, so a killed server loses no accepted best.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -95,6 +96,13 @@ class JobStore {
   std::vector<StoredBest> best_history(std::int64_t id) const;
 
   const std::filesystem::path& file() const { return file_; }
+
+  // Time spent in committed write transactions, for the server's metrics.
+  struct WriteTiming {
+    std::atomic<std::uint64_t> nanoseconds{0}, commits{0};
+  };
+  double write_seconds() const { return static_cast<double>(timing_.nanoseconds.load()) * 1e-9; }
+  std::uint64_t write_commits() const { return timing_.commits.load(); }
   // This database's identity: a random number drawn when the database was made (or migrated to schema 2),
   // never 0. Job ids count from 1 in every database, so messages carry it beside a job id.
   std::uint64_t epoch() const { return epoch_; }
@@ -102,6 +110,7 @@ class JobStore {
  private:
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
+  WriteTiming timing_;
   std::uint64_t epoch_ = 0;
 };
 

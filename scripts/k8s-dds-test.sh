@@ -68,22 +68,10 @@ config_of server.xml > "$WORK/server.xml"
 grep -q "<Peer address=\"$SERVER_NAME\"/>" "$WORK/island.xml" || fail "island.xml of $MANIFEST does not peer $SERVER_NAME"
 grep -q "<Peers>" "$WORK/server.xml" || fail "no server.xml in $MANIFEST"
 
-if ! err=$(ip netns add "$BR_NS" 2>&1); then skip "ip netns add: ${err//$'\n'/ }"; fi
-CREATED+=("$BR_NS")
-ip -n "$BR_NS" link add br0 type bridge 2> "$WORK/ip.err" || skip "cannot create a bridge: $(head -n1 "$WORK/ip.err")"
-ip -n "$BR_NS" link set br0 up
-for name in "${NAMES[@]}"; do
-  ns=${NS[$name]}
-  ip netns add "$ns" || fail "ip netns add $ns"
-  CREATED+=("$ns")
-  ip -n "$BR_NS" link add "v-$name" type veth peer name eth0 netns "$ns" 2> "$WORK/ip.err" ||
-    skip "cannot create veth pairs: $(head -n1 "$WORK/ip.err")"
-  ip -n "$BR_NS" link set "v-$name" master br0 up
-  ip -n "$ns" link set lo up
-  ip -n "$ns" addr add "${ADDR[$name]}/24" dev eth0
-  ip -n "$ns" link set eth0 up
-  mkdir -p "/etc/netns/$ns"
-done
+# shellcheck source=scripts/netns-hosts.sh
+source "$(dirname "$0")/netns-hosts.sh"
+make_hosts
+for ns in "${NS[@]}"; do mkdir -p "/etc/netns/$ns"; done
 # Cluster DNS: the server's stable name, wherever its pod runs now.
 point_name_at() {
   for name in "${NAMES[@]}"; do

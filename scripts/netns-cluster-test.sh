@@ -59,23 +59,9 @@ trap 'exit 130' INT TERM
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # The namespaces; the first `ip netns add` tells whether we may.
-if ! err=$(ip netns add "$BR_NS" 2>&1); then skip "ip netns add: ${err//$'\n'/ }"; fi
-CREATED+=("$BR_NS")
-ip -n "$BR_NS" link add br0 type bridge 2> "$WORK/ip.err" || skip "cannot create a bridge: $(head -n1 "$WORK/ip.err")"
-ip -n "$BR_NS" link set br0 up
-ip -n "$BR_NS" link set lo up
-for name in "${NAMES[@]}"; do
-  ns=${NS[$name]}
-  ip netns add "$ns" || fail "ip netns add $ns"
-  CREATED+=("$ns")
-  # One veth pair per machine: "eth0" inside it, "v-NAME" on the bridge.
-  ip -n "$BR_NS" link add "v-$name" type veth peer name eth0 netns "$ns" 2> "$WORK/ip.err" ||
-    skip "cannot create veth pairs: $(head -n1 "$WORK/ip.err")"
-  ip -n "$BR_NS" link set "v-$name" master br0 up
-  ip -n "$ns" link set lo up
-  ip -n "$ns" addr add "${ADDR[$name]}/24" dev eth0
-  ip -n "$ns" link set eth0 up
-done
+# shellcheck source=scripts/netns-hosts.sh
+source "$(dirname "$0")/netns-hosts.sh"
+make_hosts
 
 # Cyclone DDS: this machine's address only, no multicast, every machine listed as a unicast peer. Without a
 # port a peer is tried at the unicast discovery ports of participant indices 0..MaxAutoParticipantIndex.

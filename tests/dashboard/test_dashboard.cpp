@@ -17,32 +17,14 @@
 
 using namespace cgpip;
 
-namespace {
-
-Dataset small_dataset() {
-  Dataset d;
-  d.name = "demo";
-  d.kind = TargetKind::mask;
-  d.train = test::demo_samples(0, 3, {64, 48});
-  d.validation = test::demo_samples(3, 2, {64, 48});
-  return d;
-}
-
-JobSettings small_job() {
-  JobSettings s;
-  s.graph_length = 20;
-  s.stop.max_evaluations = 1000000;
-  return s;
-}
-
-}  // namespace
-
 TEST_CASE("dashboard: the API, /metrics and cancel over real HTTP") {
   test::TempDir dir("dashboard");
   JobStore store(dir.path() / "jobs.db");
   Cluster cluster(store);
   const std::string name = "cup \"A\"\nline two \\ <b>";
-  const std::int64_t job = cluster.submit(name, small_job(), small_dataset());
+  JobSettings settings;
+  settings.stop.max_evaluations = 1000000;  // runs through the test: no island evaluates here
+  const std::int64_t job = cluster.submit(name, settings, test::demo_dataset());
   cluster.report({"host1-42-0", job, 1000, 0.5});
 
   dashboard::DashboardOptions options;

@@ -17,14 +17,7 @@ using namespace cgpip;
 
 namespace {
 
-Dataset small_dataset(std::size_t first = 0) {
-  Dataset d;
-  d.name = "demo";
-  d.kind = TargetKind::mask;
-  d.train = test::demo_samples(first, 3, {64, 48});
-  d.validation = test::demo_samples(first + 3, 2, {64, 48});
-  return d;
-}
+Dataset small_dataset(std::size_t first = 0) { return test::demo_dataset(first); }
 
 JobSettings small_job(std::uint64_t budget) {
   JobSettings s;

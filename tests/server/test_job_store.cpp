@@ -14,14 +14,6 @@ using namespace cgpip::test;
 
 namespace {
 
-Dataset demo_dataset(std::size_t train, std::size_t validation) {
-  Dataset d;
-  d.name = "demo";
-  d.train = demo_samples(0, train, {64, 48});
-  d.validation = demo_samples(train, validation, {64, 48});
-  return d;
-}
-
 bool same(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
 }
@@ -31,7 +23,7 @@ bool same(const cv::Mat& a, const cv::Mat& b) {
 TEST_CASE("a job and its shards survive closing and reopening the database, pixel for pixel") {
   TempDir tmp("store");
   const auto file = tmp.path() / "jobs.db";
-  const Dataset d = demo_dataset(3, 2);
+  const Dataset d = demo_dataset(0, 3, 2);
   std::int64_t id = 0;
   {
     JobStore store(file);
@@ -66,7 +58,7 @@ TEST_CASE("a job and its shards survive closing and reopening the database, pixe
 TEST_CASE("the stored best only ever gets better, and every accepted best is kept") {
   TempDir tmp("store_best");
   JobStore store(tmp.path() / "jobs.db");
-  const std::int64_t id = store.create_job("j", nlohmann::json::object(), demo_dataset(1, 0));
+  const std::int64_t id = store.create_job("j", nlohmann::json::object(), demo_dataset(0, 1, 0));
   Rng rng(5);
   const Genome a = random_genome(20, 7, rng), b = random_genome(20, 7, rng), c = random_genome(20, 7, rng);
   CHECK_FALSE(store.best(id));
@@ -103,7 +95,7 @@ TEST_CASE("a job whose stored state is no job state is refused with the file, th
   std::int64_t id = 0;
   {
     JobStore store(file);
-    id = store.create_job("j", nlohmann::json::object(), demo_dataset(1, 0));
+    id = store.create_job("j", nlohmann::json::object(), demo_dataset(0, 1, 0));
   }
   sqlite3* db = nullptr;
   REQUIRE(sqlite3_open(file.string().c_str(), &db) == SQLITE_OK);

@@ -27,4 +27,14 @@ inline std::vector<Sample> demo_samples(std::size_t first, std::size_t count, cv
   return samples;
 }
 
+// A small Type B dataset of demo scenes at 64x48: `train` scenes from `first`, then `validation` scenes.
+inline Dataset demo_dataset(std::size_t first = 0, std::size_t train = 3, std::size_t validation = 2) {
+  Dataset d;
+  d.name = "demo";
+  d.kind = TargetKind::mask;
+  d.train = demo_samples(first, train, {64, 48});
+  d.validation = demo_samples(first + train, validation, {64, 48});
+  return d;
+}
+
 }  // namespace cgpip::test

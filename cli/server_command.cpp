@@ -1,6 +1,5 @@
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 #include "commands.hpp"
 #include "dds_options.hpp"
 #include "event_log.hpp"
+#include "http_options.hpp"
 #include "stop_signal.hpp"
 
 namespace cgpip {
@@ -21,36 +21,16 @@ namespace {
 struct ServerArgs {
   std::string db = "cgpip.db";
   double island_timeout = 5.0;
-  std::string http;  // HOST:PORT of the dashboard; empty: none
-  std::string http_token_file;
-  std::string http_cache;
+  HttpArgs http;
   DdsArgs dds;
 };
-
-// The token's first line, without surrounding blanks; a file that holds none is an error, not an open door.
-std::string read_token(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw UsageError("--http-token-file " + file + ": cannot read it");
-  std::string line;
-  std::getline(in, line);
-  const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
-  if (first == std::string::npos) throw UsageError("--http-token-file " + file + ": the first line is empty");
-  return line.substr(first, last - first + 1);
-}
 
 std::unique_ptr<dashboard::Dashboard> start_dashboard(const ServerArgs& args, Cluster& cluster,
                                                       const transport::DdsClusterServer& server,
                                                       const std::function<void(const std::string&)>& log) {
-  if (args.http.empty()) return nullptr;
-  dashboard::DashboardOptions o;
-  try {
-    dashboard::parse_listen_address(args.http, o.host, o.port);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--http: ") + e.what());
-  }
-  if (!args.http_token_file.empty()) o.token = read_token(args.http_token_file);
-  o.cache_dir = std::filesystem::path(args.http_cache.empty() ? args.db + ".dashboard" : args.http_cache);
-  o.log = log;
+  auto options = dashboard_options(args.http, args.db + ".dashboard", log);
+  if (!options) return nullptr;
+  dashboard::DashboardOptions& o = *options;
   o.more_metrics = [&server] {
     const transport::ServerCounters c = server.counters();
     return std::vector<dashboard::Metric>{
@@ -104,13 +84,7 @@ void add_server_command(CLI::App& app) {
                   "Seconds of silence after which an island is taken for dead")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 3600.0));
-  cmd->add_option("--http", args->http,
-                  "Serve the dashboard and /metrics at HOST:PORT (e.g. 127.0.0.1:8080; port 0: any free one)");
-  cmd->add_option("--http-token-file", args->http_token_file,
-                  "File whose first line is the token that cancelling from the dashboard needs")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--http-cache", args->http_cache,
-                  "Folder for the pictures and exports the dashboard draws (default: DB.dashboard)");
+  add_http_options(*cmd, args->http);
   add_dds_options(*cmd, args->dds);
   cmd->callback([args] { run(*args); });
 }

@@ -1,9 +1,11 @@
 #include <iostream>
+#include <memory>
 
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
 #include "commands.hpp"
+#include "http_options.hpp"
 #include "job_options.hpp"
 #include "stop_signal.hpp"
 
@@ -17,6 +19,7 @@ struct TrainArgs {
   std::string out = "runs/latest";
   TrainSettings settings;
   bool export_code = true;
+  HttpArgs http;
 };
 
 void run(const TrainArgs& args) {
@@ -29,6 +32,14 @@ void run(const TrainArgs& args) {
   settings.search = search_of(args.job);
   std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations
             << " evaluations\n";
+  const auto log = [](const std::string& line) { std::cerr << "cgpip: " << line << "\n"; };
+  if (auto web = dashboard_options(args.http, std::filesystem::path(args.out) / "dashboard-cache", log)) {
+    settings.observe = [web = *web, log](Cluster& cluster) -> std::shared_ptr<void> {
+      auto d = std::make_shared<dashboard::Dashboard>(cluster, web);
+      log("dashboard on " + d->address());
+      return d;
+    };
+  }
   TrainResult result = run_training(dataset, settings, stop_requested());
   write_report(args.out, training_report(dataset, settings, std::move(result)), {args.export_code, settings.progress});
   std::cout << "results: " << std::filesystem::absolute(args.out).string() << "\n";
@@ -56,6 +67,7 @@ void add_train_command(CLI::App& app) {
                 "Evaluate every offspring on every image, even once it cannot beat its parent (the same run, slower)");
   cmd->add_flag("!--no-progress", s.progress, "Do not print the progress line");
   cmd->add_flag("!--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
+  add_http_options(*cmd, args->http);
   cmd->callback([args] { run(*args); });
 }
 

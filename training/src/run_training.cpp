@@ -52,6 +52,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   job.search = settings.search;
   job.stop = settings.stop;
   const std::int64_t id = cluster.submit(dataset.name, job, dataset);
+  const std::shared_ptr<void> observer = settings.observe ? settings.observe(cluster) : nullptr;
 
   IslandPoolSettings pool;
   pool.islands = settings.islands;

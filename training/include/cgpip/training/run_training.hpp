@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -13,6 +15,8 @@
 #include "cgpip/server/job_store.hpp"
 
 namespace cgpip {
+
+class Cluster;
 
 struct TrainSettings {
   int islands = 8;
@@ -24,6 +28,9 @@ struct TrainSettings {
   std::size_t cache_mb = 1024;  // node cache for all islands together
   bool early_rejection = true;  // StrategySettings::early_rejection: the same run, fewer images evaluated
   bool progress = true;         // a live progress line on stderr
+  // Called with the run's cluster once its job is submitted, e.g. to serve a dashboard of it; what it returns
+  // is kept until the run ends, and let go before the cluster.
+  std::function<std::shared_ptr<void>(Cluster&)> observe;
 };
 
 struct TrainResult {

@@ -110,6 +110,10 @@ has 'cv::Mat [A-Za-z0-9]*Filter::apply\(' "the C++ listing has no apply()"
 has "href=\"/api/jobs/$job_a/files/best.json\"" "no best.json download"
 grep -q '<img src="x"' "$WORK/dom.html" && fail "the job's name became HTML on the job page"
 curl -sf "$URL/api/jobs/$job_a/files/best.json" | grep -q '"format": "cgpip-genome"' || fail "the best.json download is not a detector"
+has "href=\"/api/jobs/$job_a/files/export.tar.gz\"" "no download of the export as an archive"
+curl -sf -o "$WORK/export.tar.gz" "$URL/api/jobs/$job_a/files/export.tar.gz" || fail "GET export.tar.gz"
+tar -tzf "$WORK/export.tar.gz" | grep -q "^job-$job_a-export/[A-Za-z0-9]*Filter.cpp$" ||
+  fail "export.tar.gz holds no filter: $(tar -tzf "$WORK/export.tar.gz" 2>&1 | head -n 5)"
 curl -sf "$URL/api/jobs/$job_a/curve.svg" | grep -q '<polyline class="fitness"' || fail "the curve has no fitness line"
 browser --window-size=1280,1500 --screenshot="$OUT/job.png" "$URL/job/$job_a" > /dev/null || fail "screenshot of the job"
 

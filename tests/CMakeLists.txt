@@ -20,7 +20,9 @@ function(cgpip_test_suite part)
     CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}"
     CGPIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CGPIP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(test_${part} TEST_PREFIX "${part}: " PROPERTIES TIMEOUT 600)
+  # A test that cannot run here (no ../shared datasets, no clang-format, ...) says "skipped: WHAT" in a
+  # Catch2 WARN, and CTest then counts it as skipped rather than passed.
+  catch_discover_tests(test_${part} TEST_PREFIX "${part}: " PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "  skipped: ")
 endfunction()
 
 cgpip_test_suite(json_input cgpip_json_input)
@@ -58,13 +60,14 @@ endif()
 if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
   add_test(NAME "cluster: a job crosses four hosts in network namespaces"
            COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
-  set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                     RUN_SERIAL TRUE)
 endif()
 # deploy/k8s/'s Cyclone DDS configuration on a pod-like network of namespaces, with a server pod that moves.
 add_test(NAME "k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
          COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/k8s-dds-test.sh" "$<TARGET_FILE:cgpip>")
 set_tests_properties("k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 # What `cmake --install` and `cpack` ship, used as a user would: a consumer project with find_package(cgpip),
 # the completion, and the .deb installed by apt on a fresh Debian 12 root (skipped without root or mirror).
 add_test(NAME "install: cmake --install gives a cgpip, a CMake package that builds an exported filter, and completion"

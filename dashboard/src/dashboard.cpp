@@ -17,6 +17,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "archive.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
@@ -54,6 +55,7 @@ std::string content_type(const fs::path& file) {
   if (ext == ".png") return "image/png";
   if (ext == ".svg") return "image/svg+xml";
   if (ext == ".json") return "application/json";
+  if (ext == ".gz") return "application/gzip";
   if (ext == ".html") return "text/html; charset=utf-8";
   return "text/plain; charset=utf-8";
 }
@@ -155,6 +157,8 @@ struct Dashboard::Impl {
     const fs::path partial = dir.string() + ".partial";
     fs::remove_all(partial);
     write_report(partial, job_report(result, partial / "dataset"), {true, false});
+    if (fs::is_directory(partial / "export"))
+      write_tar_gz(partial / "export", "job-" + std::to_string(id) + "-export", partial / "export.tar.gz");
     fs::remove_all(dir);
     fs::rename(partial, dir);
     if (it != views.end()) fs::remove_all(it->second.dir);

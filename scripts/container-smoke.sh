@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The container image, run for real: a server container (its database on a volume) and an island container on
-# the host network, a job submitted from the host's cgpip, the health check, and both stopped with SIGTERM.
+# the host network, a job submitted from the host's cgpip, the health check, the dashboard's /metrics, and both
+# stopped with SIGTERM.
 #
 # Usage: scripts/container-smoke.sh IMAGE path/to/cgpip
 #   ENGINE="podman --runtime runc --cgroup-manager cgroupfs" where crun cannot run (cgroups in hybrid mode);
@@ -22,8 +23,9 @@ cleanup
 mkdir -p "$WORK"
 
 echo "image user: $("${E[@]}" run --rm --entrypoint id "$IMAGE")"
+PORT=${CGPIP_CONTAINER_HTTP_PORT:-18099}
 "${E[@]}" run -d --name cgpip-smoke-server --network host -v cgpip-smoke-data:/var/lib/cgpip -e CGPIP_DOMAIN="$D" \
-  "$IMAGE" server --db /var/lib/cgpip/jobs.db --domain "$D" > /dev/null || fail "server container"
+  "$IMAGE" server --db /var/lib/cgpip/jobs.db --domain "$D" --http "127.0.0.1:$PORT" > /dev/null || fail "server container"
 "${E[@]}" run -d --name cgpip-smoke-island --network host -e CGPIP_DOMAIN="$D" \
   "$IMAGE" island --threads 2 --cache-mb 64 --domain "$D" > /dev/null || fail "island container"
 sleep 3
@@ -34,6 +36,9 @@ job=$("$CGPIP" submit "$WORK/scenes" --name container --max-evals 6000 --graph-l
   --domain "$D" --timeout 30 2> /dev/null) || fail "cgpip submit"
 timeout 240 "$CGPIP" wait "$job" --domain "$D" > /dev/null 2>&1 || fail "cgpip wait $job"
 "$CGPIP" status "$job" --domain "$D" | tail -n 2
+curl -sf "http://127.0.0.1:$PORT/metrics" | grep -q '^cgpip_jobs{state="done"} 1' ||
+  fail "the server container's /metrics does not count the job as done"
+echo "server container: dashboard and /metrics answer on 127.0.0.1:$PORT"
 "${E[@]}" stop -t 20 cgpip-smoke-island > /dev/null
 "${E[@]}" stop -t 20 cgpip-smoke-server > /dev/null
 "${E[@]}" logs cgpip-smoke-island 2>&1 | grep -q "stopping after" || fail "the island container did not stop cleanly"

@@ -56,40 +56,33 @@ cgpip_test_suite(cluster cgpip_process cgpip_datasets SQLite::SQLite3 nlohmann_j
 if(TARGET test_cluster)
   add_dependencies(test_cluster cgpip)
 endif()
-# Across hosts: network namespaces made by the script itself; it skips (77) where they are not permitted.
-if(EXISTS "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh")
-  add_test(NAME "cluster: a job crosses four hosts in network namespaces"
-           COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/netns-cluster-test.sh" "$<TARGET_FILE:cgpip>")
-  set_tests_properties("cluster: a job crosses four hosts in network namespaces" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
-                     RUN_SERIAL TRUE)
-endif()
+# A test that is a script of scripts/, run with bash; the script exits 77 (a CTest skip, saying why) where
+# what it needs cannot run here. Arguments after the script go to it; PROPERTIES to set_tests_properties.
+function(cgpip_script_test name script)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "PROPERTIES")
+  add_test(NAME "${name}" COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/${script}" ${arg_UNPARSED_ARGUMENTS})
+  set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 ${arg_PROPERTIES})
+endfunction()
+# Across hosts: network namespaces made by the script itself; it skips where they are not permitted.
+cgpip_script_test("cluster: a job crosses four hosts in network namespaces" netns-cluster-test.sh
+                  "$<TARGET_FILE:cgpip>" PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # deploy/k8s/'s Cyclone DDS configuration on a pod-like network of namespaces, with a server pod that moves.
-add_test(NAME "k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
-         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/k8s-dds-test.sh" "$<TARGET_FILE:cgpip>")
-set_tests_properties("k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+cgpip_script_test("k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
+                  k8s-dds-test.sh "$<TARGET_FILE:cgpip>" PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # What `cmake --install` and `cpack` ship, used as a user would: a consumer project with find_package(cgpip),
 # the completion, and the .deb installed by apt on a fresh Debian 12 root (skipped without root or mirror).
-add_test(NAME "install: cmake --install gives a cgpip, a CMake package that builds an exported filter, and completion"
-         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/install-test.sh" "${PROJECT_BINARY_DIR}")
-set_tests_properties("install: cmake --install gives a cgpip, a CMake package that builds an exported filter, and completion"
-                     PROPERTIES TIMEOUT 600)
-add_test(NAME "install: apt installs the cpack .deb on a fresh Debian 12, and its cgpip trains there"
-         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/deb-install-test.sh" "${PROJECT_BINARY_DIR}")
-set_tests_properties("install: apt installs the cpack .deb on a fresh Debian 12, and its cgpip trains there"
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+cgpip_script_test("install: cmake --install gives a cgpip, a CMake package that builds an exported filter, and completion"
+                  install-test.sh "${PROJECT_BINARY_DIR}" PROPERTIES TIMEOUT 600)
+cgpip_script_test("install: apt installs the cpack .deb on a fresh Debian 12, and its cgpip trains there"
+                  deb-install-test.sh "${PROJECT_BINARY_DIR}" PROPERTIES TIMEOUT 900)
 # The dashboard in Debian's headless chromium against a real server, island and jobs; screenshots in the build.
-add_test(NAME "dashboard: the pages in a real browser, the JSON API, /metrics and the cancel token"
-         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/dashboard-test.sh" "$<TARGET_FILE:cgpip>"
-                 "${PROJECT_BINARY_DIR}/dashboard-screenshots")
-set_tests_properties("dashboard: the pages in a real browser, the JSON API, /metrics and the cancel token"
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+cgpip_script_test("dashboard: the pages in a real browser, the JSON API, /metrics and the cancel token"
+                  dashboard-test.sh "$<TARGET_FILE:cgpip>" "${PROJECT_BINARY_DIR}/dashboard-screenshots"
+                  PROPERTIES TIMEOUT 600)
 # Islands under a real Slurm (munged, slurmctld, slurmd) that the script starts in a network namespace; it
-# skips (77), saying why, where Slurm cannot start.
-add_test(NAME "slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"
-         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/slurm-test.sh" "$<TARGET_FILE:cgpip>")
-set_tests_properties("slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+# skips, saying why, where Slurm cannot start.
+cgpip_script_test("slurm: islands submitted through sbatch do a job, rejoin after a requeue and leave on scancel"
+                  slurm-test.sh "$<TARGET_FILE:cgpip>" PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # The robot side, part by part; the YARP tests replay the captures kept in tests/data.
 cgpip_test_suite(yarp cgpip_yarp)
 cgpip_test_suite(localise cgpip_localise)

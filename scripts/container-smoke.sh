@@ -36,13 +36,13 @@ job=$("$CGPIP" submit "$WORK/scenes" --name container --max-evals 6000 --graph-l
   --domain "$D" --timeout 30 2> /dev/null) || fail "cgpip submit"
 timeout 240 "$CGPIP" wait "$job" --domain "$D" > /dev/null 2>&1 || fail "cgpip wait $job"
 "$CGPIP" status "$job" --domain "$D" | tail -n 2
-curl -sf "http://127.0.0.1:$PORT/metrics" | grep -q '^cgpip_jobs{state="done"} 1' ||
+curl -sf "http://127.0.0.1:$PORT/metrics" | grep '^cgpip_jobs{state="done"} 1' > /dev/null ||
   fail "the server container's /metrics does not count the job as done"
 echo "server container: dashboard and /metrics answer on 127.0.0.1:$PORT"
 "${E[@]}" stop -t 20 cgpip-smoke-island > /dev/null
 "${E[@]}" stop -t 20 cgpip-smoke-server > /dev/null
-"${E[@]}" logs cgpip-smoke-island 2>&1 | grep -q "stopping after" || fail "the island container did not stop cleanly"
-"${E[@]}" logs cgpip-smoke-server 2>&1 | grep -q "stopping; served" || fail "the server container did not stop cleanly"
+"${E[@]}" logs cgpip-smoke-island 2>&1 | grep "stopping after" > /dev/null || fail "the island container did not stop cleanly"
+"${E[@]}" logs cgpip-smoke-server 2>&1 | grep "stopping; served" > /dev/null || fail "the server container did not stop cleanly"
 "${E[@]}" run --rm -v cgpip-smoke-data:/data --entrypoint ls "$IMAGE" /data/jobs.db > /dev/null ||
   fail "no database on the volume"
 echo "OK: job $job done by the island container on the server container; both stopped cleanly; jobs.db on the volume"

@@ -61,7 +61,7 @@ cg wait "$job_a" > /dev/null 2>&1 || fail "cgpip wait $job_a"
 job_b=$(cg submit "$WORK/scenes" --name long --max-evals 100000000 --graph-length 30 --resize 160x120 --timeout 30 \
   2>> "$WORK/submit.log") || fail "cgpip submit"
 for _ in $(seq 100); do
-  curl -sf "$URL/api/jobs/$job_b" | grep -q '"islands":\["' && break
+  curl -sf "$URL/api/jobs/$job_b" | grep '"islands":\["' > /dev/null && break
   sleep 0.2
 done
 echo "jobs: $job_a done, $job_b running"
@@ -109,12 +109,14 @@ has '<pre id="code">// [A-Za-z0-9]*Filter: an object detector' "no C++ listing"
 has 'cv::Mat [A-Za-z0-9]*Filter::apply\(' "the C++ listing has no apply()"
 has "href=\"/api/jobs/$job_a/files/best.json\"" "no best.json download"
 grep -q '<img src="x"' "$WORK/dom.html" && fail "the job's name became HTML on the job page"
-curl -sf "$URL/api/jobs/$job_a/files/best.json" | grep -q '"format": "cgpip-genome"' || fail "the best.json download is not a detector"
+curl -sf "$URL/api/jobs/$job_a/files/best.json" | grep '"format": "cgpip-genome"' > /dev/null || fail "the best.json download is not a detector"
 has "href=\"/api/jobs/$job_a/files/export.tar.gz\"" "no download of the export as an archive"
 curl -sf -o "$WORK/export.tar.gz" "$URL/api/jobs/$job_a/files/export.tar.gz" || fail "GET export.tar.gz"
-tar -tzf "$WORK/export.tar.gz" | grep -q "^job-$job_a-export/[A-Za-z0-9]*Filter.cpp$" ||
-  fail "export.tar.gz holds no filter: $(tar -tzf "$WORK/export.tar.gz" 2>&1 | head -n 5)"
-curl -sf "$URL/api/jobs/$job_a/curve.svg" | grep -q '<polyline class="fitness"' || fail "the curve has no fitness line"
+# The listing first: grep -q ends early, and under pipefail tar's SIGPIPE would fail the check.
+listing=$(tar -tzf "$WORK/export.tar.gz") || fail "export.tar.gz is not a .tar.gz"
+grep -q "^job-$job_a-export/[A-Za-z0-9]*Filter.cpp$" <<< "$listing" ||
+  fail "export.tar.gz holds no filter: $(head -n 5 <<< "$listing")"
+curl -sf "$URL/api/jobs/$job_a/curve.svg" | grep '<polyline class="fitness"' > /dev/null || fail "the curve has no fitness line"
 browser --window-size=1280,1500 --screenshot="$OUT/job.png" "$URL/job/$job_a" > /dev/null || fail "screenshot of the job"
 
 PAGE=islands

@@ -58,9 +58,9 @@ complete_line() {  # the words of a command line, the last one being completed
     _ "$PREFIX/share/bash-completion/completions/cgpip" "$@"
 }
 [[ $(complete_line cgpip isl) == island ]] || fail "cgpip isl<TAB> gives '$(complete_line cgpip isl)'"
-complete_line cgpip island --thr | grep -qx -- --threads || fail "cgpip island --thr<TAB> gives no --threads"
-complete_line cgpip localise tr | grep -qx train || fail "cgpip localise tr<TAB> gives no train"
-complete_line cgpip train "$WORK/scenes" --max | grep -qx -- --max-evals || fail "cgpip train DIR --max<TAB> gives no --max-evals"
-complete_line cgpip server --thr | grep -q . && fail "cgpip server --thr<TAB> offers $(complete_line cgpip server --thr)"
+complete_line cgpip island --thr | grep -x -- --threads > /dev/null || fail "cgpip island --thr<TAB> gives no --threads"
+complete_line cgpip localise tr | grep -x train > /dev/null || fail "cgpip localise tr<TAB> gives no train"
+complete_line cgpip train "$WORK/scenes" --max | grep -x -- --max-evals > /dev/null || fail "cgpip train DIR --max<TAB> gives no --max-evals"
+complete_line cgpip server --thr | grep . > /dev/null && fail "cgpip server --thr<TAB> offers $(complete_line cgpip server --thr)"
 echo "completion: island, --threads, localise train and --max-evals complete; server has no --threads"
 echo "OK: the installed cgpip, its CMake package and its completion work"

@@ -136,9 +136,9 @@ async function renderJob() {
     const row = el('tr'); row.append(el('th', k), el('td', v)); scores.append(row);
   }
   document.getElementById('cancel').disabled = j.state !== 'running' && j.state !== 'queued';
-  const stamp = '?v=' + j.evaluations;
-  document.getElementById('curve-evaluations').src = '/api/jobs/' + id + '/curve.svg?axis=evaluations&' + stamp.slice(1);
-  document.getElementById('curve-seconds').src = '/api/jobs/' + id + '/curve.svg?axis=seconds&' + stamp.slice(1);
+  // The evaluations in the address make the browser fetch the curves again as the job goes on.
+  document.getElementById('curve-evaluations').src = '/api/jobs/' + id + '/curve.svg?axis=evaluations&v=' + j.evaluations;
+  document.getElementById('curve-seconds').src = '/api/jobs/' + id + '/curve.svg?axis=seconds&v=' + j.evaluations;
   if (j.best_evaluations === shownBest || j.best_evaluations === null) return;
   // A new best: its pictures, listing and downloads.
   const views = await getJson('/api/jobs/' + id + '/views');

@@ -119,6 +119,11 @@ std::vector<Config> ablation_configs(const std::string& base_name) {
     s.selection_share = all.selection_share;
     c.push_back({prefix + "selection", s});
   }
+  s = base;
+  if (s.aggregate != all.aggregate) {
+    s.aggregate = all.aggregate;
+    c.push_back({prefix + "per-image fitness", s});
+  }
   const auto listed = [&](const SearchSettings& x) {
     return std::any_of(c.begin(), c.end(), [&](const Config& k) { return k.search == x; });
   };
@@ -396,10 +401,11 @@ int main(int argc, char** argv) {
   s.progress = false;
   std::vector<std::string> only;
   std::string preset = "default";
-  std::optional<std::string> endpoints, parsimony;
+  std::optional<std::string> endpoints, parsimony, per_image;
   std::optional<int> augment;
   std::optional<double> selection_share;
   bool ablation = false, inner = false;
+  std::vector<std::string> config_names;
   std::string ablation_over = "thesis";
   app.add_option("--datasets", shared, "Folder holding the shared datasets")->capture_default_str();
   app.add_option("--runs", runs, "Independent runs per task (seeds 1..N)")
@@ -420,6 +426,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, SearchSettings::kMaxAugment));
   app.add_option("--select-share", selection_share, "Share of training images held out for selection, over the preset")
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
+  app.add_option("--per-image", per_image, "on or off, over the preset: the fitness is the mean of each image's MCC")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--ablation", ablation,
                "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
   app.add_option("--ablation-over", ablation_over,
@@ -427,6 +435,8 @@ int main(int argc, char** argv) {
                  "to add to the default)")
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "thesis", "all"}));
+  app.add_option("--configs", config_names,
+                 "With --ablation: run only the searches of these names, e.g. \"default\" \"default + endpoints\"");
   app.add_flag("--inner", inner,
                "Never load the validation images' scores: split the training images in two halves, and let odd runs "
                "train on the first and score on the second, even runs the other way round");
@@ -447,6 +457,18 @@ int main(int argc, char** argv) {
   std::vector<Config> configs;
   if (ablation) {
     configs = ablation_configs(ablation_over);
+    if (!config_names.empty()) {
+      for (const std::string& n : config_names)
+        if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == n; })) {
+          std::fprintf(stderr, "--configs: no search \"%s\" in this ablation; it has:", n.c_str());
+          for (const Config& c : configs) std::fprintf(stderr, " \"%s\"", c.name.c_str());
+          std::fprintf(stderr, "\n");
+          return 2;
+        }
+      std::erase_if(configs, [&](const Config& c) {
+        return std::find(config_names.begin(), config_names.end(), c.name) == config_names.end();
+      });
+    }
   } else {
     SearchSettings search = *search_preset(preset);
     if (endpoints) {
@@ -461,6 +483,7 @@ int main(int argc, char** argv) {
     if (parsimony) search.parsimony = *parsimony == "on";
     if (augment) search.augment = *augment;
     if (selection_share) search.selection_share = *selection_share;
+    if (per_image) search.aggregate = *per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
     configs.push_back({preset, search});
   }
 

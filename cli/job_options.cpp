@@ -73,6 +73,10 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
   cmd.add_option("--select-share", a.selection_share,
                  "Share of the training images held out to choose the returned detector, over the preset (0..0.5)")
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
+  cmd.add_option("--per-image", a.per_image,
+                 "on or off, over the preset: a mask's fitness is the mean of each training image's MCC, so every "
+                 "image counts alike, instead of one MCC over all pixels")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--objectives", a.objectives,
                  "quality, or quality,time: also keep the front of programs that no other beats in both fitness and "
                  "estimated time per frame (front.json, front.svg, report.html; `cgpip export --max-ms` picks one)")
@@ -93,6 +97,7 @@ SearchSettings search_of(const JobArgs& a) {
   if (a.parsimony) s.parsimony = *a.parsimony == "on";
   if (a.augment) s.augment = *a.augment;
   if (a.selection_share) s.selection_share = *a.selection_share;
+  if (a.per_image) s.aggregate = *a.per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
   if (a.objectives != "quality" && a.objectives != "quality,time")
     throw UsageError("--objectives must be quality or quality,time, got '" + a.objectives + "'");
   s.time_objective = a.objectives == "quality,time";

@@ -29,7 +29,7 @@ struct JobArgs {
   std::uint64_t seed = 1;
   // The search: a preset, then any lever set on its own over it.
   std::string preset = "default";
-  std::optional<std::string> endpoints, parsimony;
+  std::optional<std::string> endpoints, parsimony, per_image;
   std::string objectives = "quality";
   std::optional<int> augment;
   std::optional<double> selection_share;

@@ -4,11 +4,12 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|speed[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|speed[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
-#                               the same on halves of the training images, which chose the default; speed:
+#                               the same on halves of the training images, which chose the default; greedy:
+#                               each other lever added to the default, on those halves (the next step); speed:
 #                               the four speed benchmarks, about an hour); the others are kept from their
 #                               last run (each section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
@@ -38,8 +39,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|speed|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner or speed (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|speed|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy or speed (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -51,6 +52,12 @@ covering_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 ablation_args=(--ablation --runs 3 --max-evals 30000 --islands 8 --size 320x240)
 inner_args=(--ablation --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240)
+# "all levers" is left out of the greedy step: it was measured in the inner ablation, and the step asks which one
+# lever to add next.
+greedy_configs=(--configs default "default + endpoints" "default + photometric copies" "default + selection"
+  "default + per-image fitness")
+greedy_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
+  "${greedy_configs[@]}")
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
@@ -59,6 +66,8 @@ if [ "$quick" = 1 ]; then
   seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
   ablation_args=(--ablation --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
   inner_args=(--ablation --inner --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
+  greedy_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
+    --only "dsb2018 stained" "${greedy_configs[@]}")
   out=bench/results/quick
   report=$out/RESULTS.md
 fi
@@ -80,15 +89,20 @@ commit() {
   echo "$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!RESULTS.md' ':!bench/results' || echo ' with uncommitted changes')"
 }
 
+shown() {  # the command as it can be typed again: arguments with spaces in quotes
+  local a words=()
+  for a in "$@"; do if [[ $a == *' '* ]]; then words+=("\"$a\""); else words+=("$a"); fi; done
+  echo "${words[*]}"
+}
 run_bench() {  # name, then the command: its Markdown, JSON, genomes and how it was made, in $out
   local name=$1; shift
-  echo "results.sh: $*" >&2
+  echo "results.sh: $(shown "$@")" >&2
   rm -rf "$out/genomes/$name"
   local t0=$SECONDS made_at
   # The commit is read before the run: the tree may change while a long run goes on.
   made_at=$(commit)
   "$@" --json "$out/$name.json" --save-genomes "$out/genomes/$name" > "$out/$name.md"
-  echo "\`$*\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $made_at)" > "$out/$name.made"
+  echo "\`$(shown "$@")\` ($((SECONDS - t0)) s, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $made_at)" > "$out/$name.made"
 }
 run_plain() {  # name, then the command: its printed table and how it was made, in $out
   local name=$1; shift
@@ -103,6 +117,7 @@ if wanted covering; then run_bench covering build/bench/bench_noise "${covering_
 if wanted segmentation; then run_bench segmentation build/bench/bench_segmentation "${seg_args[@]}"; fi
 if wanted ablation; then run_bench ablation build/bench/bench_segmentation "${ablation_args[@]}"; fi
 if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_args[@]}"; fi
+if wanted greedy; then run_bench greedy build/bench/bench_segmentation "${greedy_args[@]}"; fi
 if wanted speed && [ "$quick" = 0 ]; then
   run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
   run_plain scaling build/bench/bench_scaling
@@ -143,14 +158,14 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
-  for name in inner ablation; do
+  for name in inner greedy ablation; do
     [ -f "$out/$name.made" ] || continue
     echo
-    if [ "$name" = inner ]; then
-      echo "## Choosing the default search (training images only)"
-    else
-      echo "## Each lever of the search alone (validation images)"
-    fi
+    case $name in
+      inner) echo "## Choosing the default search (training images only)" ;;
+      greedy) echo "## The next lever for the default (training images only)" ;;
+      ablation) echo "## Each lever of the search alone (validation images)" ;;
+    esac
     echo
     cat "$out/$name.made"
     echo

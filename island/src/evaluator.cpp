@@ -97,6 +97,8 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
   std::vector<cv::Mat> memo(program.ops.size());
   Evaluation e;
   double error_sum = 0;
+  double mcc_sum = 0;  // per_image: the signed MCCs so far
+  const bool per_image = options_.aggregate == MccAggregate::per_image;
   const auto n = static_cast<std::uint32_t>(samples_.size());
   for (std::uint32_t s = 0; s < n; ++s) {
     for (cv::Mat& m : memo) m.release();
@@ -104,12 +106,16 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
     double lowest = 0;
     if (type_ == FitnessType::mcc) {
       // The global threshold counts in one pass without making the mask; the other endpoints make it.
-      e.confusion +=
+      const Confusion c =
           program.endpoint.kind == EndpointKind::global_threshold
               ? (out.isContinuous() ? confusion(out, masks_[s], program.threshold)
                                     : confusion(out, samples_[s].target, program.threshold))
               : confusion_of_masks(endpoint_mask(out, program.endpoint, program.threshold, false), samples_[s].target);
-      if (bar != kNoBar) lowest = lowest_mcc_fitness(e.confusion, foreground_after_[s], background_after_[s]);
+      e.confusion += c;
+      mcc_sum += c.mcc();
+      if (bar != kNoBar)
+        lowest = per_image ? lowest_per_image_fitness(mcc_sum, n - s - 1, n)
+                           : lowest_mcc_fitness(e.confusion, foreground_after_[s], background_after_[s]);
     } else {
       error_sum += absolute_error_sum(out, targets8_[s]);
       lowest = error_sum / static_cast<double>(pixel_count_);
@@ -124,7 +130,8 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
     }
   }
   if (type_ == FitnessType::mcc) {
-    e.fitness = mcc_fitness(e.confusion);
+    const double mean = mcc_sum / static_cast<double>(n);
+    e.fitness = per_image ? 1.0 - (mean < 0 ? -mean : mean) : mcc_fitness(e.confusion);
   } else {
     e.mean_abs_error = error_sum / static_cast<double>(pixel_count_);
     e.fitness = e.mean_abs_error;

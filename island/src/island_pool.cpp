@@ -43,7 +43,9 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
       std::this_thread::sleep_for(kIdlePoll);
       continue;
     }
-    Evaluator evaluator(*brief->training, brief->fitness, settings.evaluator);
+    EvaluatorOptions evaluator_options = settings.evaluator;
+    evaluator_options.aggregate = brief->search.aggregate;
+    Evaluator evaluator(*brief->training, brief->fitness, evaluator_options);
     IslandSettings is;
     is.graph_length = brief->graph_length;
     is.sync_interval = brief->sync_interval;

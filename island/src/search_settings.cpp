@@ -19,6 +19,7 @@ SearchSettings SearchSettings::all_levers() {
   s.parsimony = true;
   s.augment = 1;
   s.selection_share = 0.3;
+  s.aggregate = MccAggregate::per_image;
   return s;
 }
 
@@ -35,6 +36,7 @@ std::string describe(const SearchSettings& s) {
   if (s.augment > 0) d += "; " + std::to_string(s.augment) + " photometric cop" + (s.augment == 1 ? "y" : "ies");
   if (s.selection_share > 0)
     d += "; " + std::to_string(static_cast<int>(std::lround(100 * s.selection_share))) + "% held out for selection";
+  if (s.aggregate == MccAggregate::per_image) d += "; fitness per image";
   if (s.time_objective) d += "; objectives quality,time";
   if (s == SearchSettings::thesis()) d += " (the thesis' search)";
   return d;

@@ -130,7 +130,7 @@ void Cluster::start_job_locked(std::int64_t id, const std::string& name, const J
   job->search = search;
   job->dataset = data;
   job->coordinator = std::make_unique<JobCoordinator>(search->evolution, data->validation, settings.fitness,
-                                                      settings.stop, search->selection);
+                                                      settings.stop, search->selection, settings.search.aggregate);
   job->coordinator->resume(resume_best ? std::optional<Genome>(resume_best->genome) : std::nullopt,
                            progress.evaluations, progress.seconds, progress.rejected_claims);
   // Every accepted best is stored before the island hears of it, so a killed server loses none.

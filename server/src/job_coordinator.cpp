@@ -21,14 +21,14 @@ constexpr double kValidationShare = 0.02;
 }  // namespace
 
 JobCoordinator::JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation, FitnessType type,
-                               StopCriteria stop, std::span<const Sample> selection)
+                               StopCriteria stop, std::span<const Sample> selection, MccAggregate aggregate)
     : training_(training),
       validation_(validation),
       selection_(selection),
       type_(type),
       stop_(stop),
       start_(std::chrono::steady_clock::now()),
-      verifiers_(training, type, EvaluatorOptions{true, kVerifierCacheBytes}),
+      verifiers_(training, type, EvaluatorOptions{.cache_bytes = kVerifierCacheBytes, .aggregate = aggregate}),
       claims_(start_) {
   if (!validation_.empty()) {
     validator_.emplace(validation_, type, EvaluatorOptions{true, kVerifierCacheBytes});

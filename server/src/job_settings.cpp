@@ -18,6 +18,7 @@ nlohmann::json to_json(const JobSettings& s) {
           {"parsimony", s.search.parsimony},
           {"augment", s.search.augment},
           {"selection_share", s.search.selection_share},
+          {"fitness_aggregate", s.search.aggregate == MccAggregate::per_image ? "per-image" : "pooled"},
           {"objectives", s.search.time_objective ? "quality,time" : "quality"}};
 }
 
@@ -87,6 +88,11 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
   s.search.augment = integer_field<int>(j, "augment", s.search.augment, 0, SearchSettings::kMaxAugment);
   s.search.selection_share =
       real_field(j, "selection_share", s.search.selection_share, 0.0, SearchSettings::kMaxSelectionShare);
+  if (j.contains("fitness_aggregate")) {
+    const auto& a = j.at("fitness_aggregate");
+    if (!a.is_string() || (a != "pooled" && a != "per-image")) bad("fitness_aggregate", "expected pooled or per-image");
+    s.search.aggregate = a == "per-image" ? MccAggregate::per_image : MccAggregate::pooled;
+  }
   if (j.contains("objectives")) {
     const auto& o = j.at("objectives");
     if (!o.is_string() || (o != "quality" && o != "quality,time"))

@@ -128,15 +128,69 @@ TEST_CASE("with an Otsu or adaptive endpoint, the fitness is the interpreter's o
   CHECK(masked > 20);
 }
 
+TEST_CASE("per-image fitness is 1 - |mean of each image's MCC| of the interpreter's masks, with pooled counts kept") {
+  const auto samples = synthetic_samples(4, {40, 30}, 12);
+  Evaluator ev(samples, FitnessType::mcc, EvaluatorOptions{.cache = false, .aggregate = MccAggregate::per_image});
+  Evaluator pooled(samples, FitnessType::mcc, EvaluatorOptions{.cache = false});
+  Rng rng(13);
+  MutationSettings all;
+  all.endpoints = EndpointKinds::all();
+  int differ = 0;
+  for (int t = 0; t < 60; ++t) {
+    const Genome g = random_genome(20, 7, rng, all.endpoints);
+    const Phenotype p = decode(g);
+    const Evaluation e = ev.evaluate(p);
+    Confusion sum;
+    double mean = 0;
+    for (const Sample& s : samples) {
+      const Confusion c =
+          confusion_of_masks(endpoint_mask(run_program(p, s.planes), g.endpoint, g.threshold, false), s.target);
+      sum += c;
+      mean += c.mcc() / static_cast<double>(samples.size());
+    }
+    REQUIRE(e.fitness == Approx(1.0 - std::abs(mean)).margin(1e-12));
+    REQUIRE(e.confusion.tp == sum.tp);
+    REQUIRE(e.confusion.fp == sum.fp);
+    const Evaluation q = pooled.evaluate(p);
+    REQUIRE(q.fitness == Approx(1.0 - std::abs(sum.mcc())).margin(1e-12));
+    differ += std::abs(q.fitness - e.fitness) > 1e-3;
+  }
+  CHECK(differ > 10);  // 17 of 60 here: many random programs mark nothing, which both score 1
+}
+
+TEST_CASE("per-image fitness: an image where the object is missed costs its share, however small the object") {
+  // Two images: a large object and a small one. Marking the large one alone scores well pooled, and only half
+  // per image, since the second image's MCC is 0.
+  std::vector<Sample> set(2);
+  for (int i = 0; i < 2; ++i) {
+    Sample& s = set[static_cast<std::size_t>(i)];
+    s.name = "image" + std::to_string(i);
+    cv::Mat plane(40, 40, CV_32FC1, cv::Scalar(0));
+    s.target = cv::Mat::zeros(40, 40, CV_8UC1);
+    const cv::Rect object = i == 0 ? cv::Rect(0, 0, 30, 30) : cv::Rect(36, 36, 3, 3);
+    s.target(object).setTo(255);
+    if (i == 0) plane(object).setTo(200);  // the small object looks like background
+    s.planes.assign(7, plane);
+  }
+  const Phenotype p = decode(test::genome({test::node("INP")}, 100.0));  // plane 0 > 100
+  Evaluator pooled(set, FitnessType::mcc, EvaluatorOptions{.cache = false});
+  Evaluator per_image(set, FitnessType::mcc, EvaluatorOptions{.cache = false, .aggregate = MccAggregate::per_image});
+  const double pooled_fitness = pooled.evaluate(p).fitness, per_image_fitness = per_image.evaluate(p).fitness;
+  CHECK(pooled_fitness < 0.01);
+  CHECK(per_image_fitness == Approx(0.5).margin(1e-12));
+}
+
 TEST_CASE("early rejection: a program that can reach the bar is evaluated in full, one that cannot is stopped") {
   const auto samples = synthetic_samples(8, {24, 18}, 9);
-  for (const FitnessType type : {FitnessType::mcc, FitnessType::mae}) {
+  for (const auto& [type, aggregate] :
+       {std::pair{FitnessType::mcc, MccAggregate::pooled}, std::pair{FitnessType::mcc, MccAggregate::per_image},
+        std::pair{FitnessType::mae, MccAggregate::pooled}}) {
     auto set = samples;
     if (type == FitnessType::mae)
       for (Sample& s : set) s.target = s.planes[1] * 0.5f + 20.0f;
-    Evaluator exact(set, type, {false, 0});
-    Evaluator bounded(set, type);
-    Rng rng(type == FitnessType::mcc ? 10 : 11);
+    Evaluator exact(set, type, EvaluatorOptions{.cache = false, .cache_bytes = 0, .aggregate = aggregate});
+    Evaluator bounded(set, type, EvaluatorOptions{.aggregate = aggregate});
+    Rng rng(type == FitnessType::mae ? 11 : aggregate == MccAggregate::pooled ? 10 : 14);
     std::uint64_t rejections = 0;
     for (int t = 0; t < 300; ++t) {
       const Phenotype p = decode(random_genome(30, 7, rng));

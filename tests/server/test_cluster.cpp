@@ -8,6 +8,8 @@
 
 #include "cgpip/genome/genome.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/island/fitness.hpp"
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/cluster.hpp"
 #include "support/demo_samples.hpp"
@@ -282,6 +284,29 @@ TEST_CASE("a job's search settings survive JSON; a stored job without them resum
   CHECK_THROWS_WITH(job_settings_from_json({{"parsimony", 1}}), Catch::Contains("parsimony"));
   CHECK_THROWS_WITH(job_settings_from_json({{"augment", 5}}), Catch::Contains("augment"));
   CHECK_THROWS_WITH(job_settings_from_json({{"selection_share", 0.9}}), Catch::Contains("selection_share"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"fitness_aggregate", "mean"}}), Catch::Contains("fitness_aggregate"));
+  CHECK(SearchSettings::all_levers().aggregate == MccAggregate::per_image);
+}
+
+TEST_CASE("a per-image job's islands and server agree on its fitness: no claim rejected, the best is per image") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  JobSettings per_image = small_job(800);
+  per_image.search.aggregate = MccAggregate::per_image;
+  const Dataset data = small_dataset();
+  const std::int64_t id = cluster.submit("p", per_image, data);
+  run_islands(cluster, 2, [&] { return !cluster.is_running(id); });
+  REQUIRE(store.job(id)->state == JobState::done);
+  CHECK(store.progress(id).rejected_claims == 0);
+  const auto best = store.best(id);
+  REQUIRE(best);
+  // The stored fitness is the per-image one, computed here from each image's counts.
+  const Phenotype p = decode(best->genome);
+  double mean = 0;
+  for (const Sample& s : data.train)
+    mean += confusion(run_program(p, s.planes), s.target, p.threshold).mcc() / static_cast<double>(data.train.size());
+  CHECK(best->fitness == Approx(1.0 - std::abs(mean)).margin(1e-9));
 }
 
 TEST_CASE("the status of a job says its state, counters, best and islands as the store and cluster know them") {

@@ -51,7 +51,8 @@ TrainingReport job_report(const JobResult& job, const std::filesystem::path& ima
   r.fitness = job.settings.fitness;
   // Scored as the server scored it: on the images it evolved on, and chosen on the held-out ones.
   const SearchSamples search = search_samples(images.train, job.settings.search, job.settings.seed);
-  JobCoordinator scorer(search.evolution, images.validation, job.settings.fitness, job.settings.stop, search.selection);
+  JobCoordinator scorer(search.evolution, images.validation, job.settings.fitness, job.settings.stop, search.selection,
+                        job.settings.search.aggregate);
   scorer.resume(job.best->genome, job.progress.evaluations, job.progress.seconds, job.progress.rejected_claims);
   r.best = scorer.snapshot();
   r.best.seconds = job.progress.seconds;

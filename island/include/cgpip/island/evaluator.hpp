@@ -28,6 +28,9 @@ struct EvaluatorOptions {
   // the pixels costs about as much to recompute as to fetch from memory, and would only push costly results out.
   double cache_min_us = 200;
   bool profile = false;  // time every function (EvaluatorStats::function_seconds)
+  // Type B: how the images add up (fitness.hpp). Part of what a fitness means, so a job's islands and the server
+  // that checks their claims must agree on it: it travels in the job's search settings.
+  MccAggregate aggregate = MccAggregate::pooled;
 };
 
 // Each island's share of a cache budget for `islands` islands: the budget split evenly, and at most the default
@@ -42,7 +45,7 @@ inline constexpr double kNoBar = std::numeric_limits<double>::infinity();
 
 struct Evaluation {
   double fitness = 1.0;
-  Confusion confusion;        // Type B
+  Confusion confusion;        // Type B, summed over the images, whatever the aggregate
   double mean_abs_error = 0;  // Type A
   // Stopped early: `fitness` is a lower bound above the bar, and the other fields count only the images seen.
   bool rejected = false;

@@ -5,6 +5,7 @@
 //   Type B (mcc): 1 - |MCC| of the thresholded output (pixel > threshold is foreground) against the
 //                 mask, with TP, FP, TN, FN summed over all images.
 
+#include <cstddef>
 #include <cstdint>
 
 #include <opencv2/core/mat.hpp>
@@ -29,6 +30,20 @@ struct Confusion {
   // The same counts with foreground and background of the prediction swapped.
   Confusion inverted() const { return {fn, tn, fp, tp}; }
 };
+
+// How a Type B fitness adds up the images.
+//   pooled     the spec: one MCC of TP, FP, TN, FN summed over all images, so an image counts by its pixels and a
+//              program may miss the object wherever it is small;
+//   per_image  1 - |mean of each image's MCC|: every image counts alike, so a program must find the object in each
+//              (Kartezio's fitness is such a mean). The sign is kept per image, so one polarity serves them all.
+enum class MccAggregate { pooled, per_image };
+
+// The lowest per-image fitness that `remaining` more images can bring, with `mcc_sum` the sum of the signed MCCs
+// counted so far over `count` images in all: each image still to count adds at most 1 in magnitude.
+inline double lowest_per_image_fitness(double mcc_sum, std::size_t remaining, std::size_t count) {
+  const double reach = (mcc_sum < 0 ? -mcc_sum : mcc_sum) + static_cast<double>(remaining);
+  return 1.0 - reach / static_cast<double>(count);
+}
 
 // Pixels of `output` above `threshold` against `mask` (CV_8UC1, non-zero is foreground).
 Confusion confusion(const cv::Mat& output, const cv::Mat& mask, double threshold);

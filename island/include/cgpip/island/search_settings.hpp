@@ -6,7 +6,9 @@
 //                    fitness, then the number of operations, so neutral drift may not grow the program;
 //   augment          photometric copies (augment.hpp) of every evolution image, drawn from the job's seed;
 //   selection_share  the share of the training images held out of the evolution: the job returns, of the bests
-//                    the evolution found, the one that scores best on them (job_coordinator.hpp).
+//                    the evolution found, the one that scores best on them (job_coordinator.hpp);
+//   aggregate        per_image: a Type B fitness is the mean of each evolution image's MCC (fitness.hpp), so a
+//                    program that misses the object in one image cannot make up for it where the object is large.
 // The validation images are never among them: no lever looks at them.
 
 #include <optional>
@@ -14,6 +16,7 @@
 #include <string_view>
 
 #include "cgpip/genome/endpoint.hpp"
+#include "cgpip/island/fitness.hpp"
 
 namespace cgpip {
 
@@ -22,6 +25,7 @@ struct SearchSettings {
   bool parsimony = false;
   int augment = 0;               // copies per image, 0..kMaxAugment
   double selection_share = 0.0;  // 0..kMaxSelectionShare
+  MccAggregate aggregate = MccAggregate::pooled;
   // --objectives quality,time: a Pareto front of fitness against estimated time beside the search, which breaks
   // fitness ties by time (evolution_strategy.hpp). The preset leaves it off.
   bool time_objective = false;
@@ -31,7 +35,7 @@ struct SearchSettings {
   static SearchSettings thesis() { return {}; }
   // The default of `cgpip train` and `cgpip submit`: see docs/generalisation.md for how it was chosen.
   static SearchSettings generalising();
-  // Every lever on: the endpoints, parsimony, one photometric copy, 30% held out for selection.
+  // Every lever on: the endpoints, parsimony, one photometric copy, 30% held out for selection, per-image fitness.
   static SearchSettings all_levers();
   bool operator==(const SearchSettings&) const = default;
 };

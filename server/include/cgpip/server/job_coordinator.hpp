@@ -63,8 +63,11 @@ struct JobSnapshot {
 class JobCoordinator : public Coordinator {
  public:
   // `training`: the images the islands evolve on; `selection`: the held-out training images, or none.
+  // `aggregate`: how the islands' fitness adds up the training images, which claims are checked against; the
+  // validation and selection scores are always pooled, as the reports state them.
   JobCoordinator(std::span<const Sample> training, std::span<const Sample> validation, FitnessType type,
-                 StopCriteria stop, std::span<const Sample> selection = {});
+                 StopCriteria stop, std::span<const Sample> selection = {},
+                 MccAggregate aggregate = MccAggregate::pooled);
 
   SyncReply sync(const SyncRequest& request) override;
 

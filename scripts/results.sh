@@ -52,10 +52,11 @@ covering_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 ablation_args=(--ablation --runs 3 --max-evals 30000 --islands 8 --size 320x240)
 inner_args=(--ablation --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240)
-# "all levers" is left out of the greedy step: it was measured in the inner ablation, and the step asks which one
-# lever to add next.
-greedy_configs=(--configs default "default + endpoints" "default + photometric copies" "default + selection"
-  "default + per-image fitness")
+# The greedy step asks which one lever to add to the default next. "all levers" was measured in the inner
+# ablation; photometric copies and selection are left out of this step to keep it within about an hour on 2
+# cores (alone, over the thesis, they did no better than parsimony; selection holds out nothing of the 2
+# magnetic_tile images a half has).
+greedy_configs=(--configs default "default + endpoints" "default + per-image fitness")
 greedy_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
   "${greedy_configs[@]}")
 out=bench/results

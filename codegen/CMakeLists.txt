@@ -12,6 +12,16 @@ add_custom_command(
   DEPENDS "${CGPIP_OPS_HEADER}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake"
   COMMENT "Embedding ops.hpp as the runtime of generated filters"
   VERBATIM)
+# And the header-only labelling of instances/, for filters exported with --instances, for the same reason.
+set(CGPIP_INSTANCES_HEADER "${PROJECT_SOURCE_DIR}/instances/include/cgpip/instances/instances_runtime.hpp")
+set(CGPIP_INSTANCES_TEXT_CPP "${CMAKE_CURRENT_BINARY_DIR}/instances_runtime_text.cpp")
+add_custom_command(
+  OUTPUT "${CGPIP_INSTANCES_TEXT_CPP}"
+  COMMAND "${CMAKE_COMMAND}" -DINPUT=${CGPIP_INSTANCES_HEADER} -DOUTPUT=${CGPIP_INSTANCES_TEXT_CPP}
+          -DSYMBOL=kInstancesRuntimeText -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake"
+  DEPENDS "${CGPIP_INSTANCES_HEADER}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake"
+  COMMENT "Embedding instances_runtime.hpp as the instance labelling of generated filters"
+  VERBATIM)
 
 add_library(cgpip_codegen
   src/prune.cpp
@@ -32,6 +42,7 @@ add_library(cgpip_codegen
   src/export_manifest.cpp
   src/export_detector.cpp
   src/detector_front.cpp
-  "${CGPIP_OPS_TEXT_CPP}")
+  "${CGPIP_OPS_TEXT_CPP}"
+  "${CGPIP_INSTANCES_TEXT_CPP}")
 target_include_directories(cgpip_codegen PUBLIC include PRIVATE src)
-target_link_libraries(cgpip_codegen PUBLIC cgpip_island)
+target_link_libraries(cgpip_codegen PUBLIC cgpip_island cgpip_instances)

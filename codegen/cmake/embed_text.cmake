@@ -1,6 +1,9 @@
-# cmake -DINPUT=file -DOUTPUT=file.cpp -P embed_text.cmake
-# Writes a C++ file defining cgpip::codegen::detail::kOpsRuntimeText, the text of INPUT byte for byte, as a
-# raw string literal.
+# cmake -DINPUT=file -DOUTPUT=file.cpp -DSYMBOL=kName -P embed_text.cmake
+# Writes a C++ file defining cgpip::codegen::detail::SYMBOL (kOpsRuntimeText when not given), the text of INPUT
+# byte for byte, as a raw string literal.
+if(NOT DEFINED SYMBOL)
+  set(SYMBOL kOpsRuntimeText)
+endif()
 file(READ "${INPUT}" text)
 set(delimiter "cgpip_ops_text")
 string(FIND "${text}" ")${delimiter}\"" clash)
@@ -10,6 +13,6 @@ endif()
 file(WRITE "${OUTPUT}"
   "// Generated from ${INPUT} by embed_text.cmake; do not edit.\n"
   "namespace cgpip::codegen::detail {\n"
-  "extern const char kOpsRuntimeText[];\n"
-  "const char kOpsRuntimeText[] = R\"${delimiter}(${text})${delimiter}\";\n"
+  "extern const char ${SYMBOL}[];\n"
+  "const char ${SYMBOL}[] = R\"${delimiter}(${text})${delimiter}\";\n"
   "}  // namespace cgpip::codegen::detail\n")

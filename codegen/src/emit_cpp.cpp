@@ -18,11 +18,26 @@ std::string preamble(const std::string& class_name, const EmitOptions& options) 
                                     "and exported by `cgpip export`."};
   if (!options.description.empty()) lines.emplace_back("");
   for (const std::string& d : options.description) lines.push_back(d);
+  if (options.instances) {
+    lines.insert(lines.end(), {"",
+                               "It depends only on OpenCV (core, imgproc) and on " + std::string(kRuntimeHeaderName) +
+                                   " and " + std::string(kInstancesHeaderName) + ", written next",
+                               "to it: the very code cgpip trained it with and splits masks into instances with, so",
+                               "it computes the same pixels and the same labels. C++17."});
+    return comment_lines(lines);
+  }
   lines.insert(lines.end(), {"",
                              "It depends only on OpenCV (core, imgproc) and on " + std::string(kRuntimeHeaderName) +
                                  ", written next to it: the very functions",
                              "cgpip trained it with, so it computes the same pixels. C++17."});
   return comment_lines(lines);
+}
+
+// The #include lines of the runtime headers, for the source file.
+std::string runtime_includes(const FilterShape& shape) {
+  std::string out = "#include \"" + std::string(kRuntimeHeaderName) + "\"\n";
+  if (shape.instances) out += "#include \"" + std::string(kInstancesHeaderName) + "\"\n";
+  return out;
 }
 
 std::vector<GeneratedFile> plain_files(const FilterShape& shape, const std::string& top) {
@@ -32,8 +47,8 @@ std::vector<GeneratedFile> plain_files(const FilterShape& shape, const std::stri
             private_member_declarations(shape) + "};\n";
   std::string source = top + "\n#include \"" + c +
                        ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
-                       "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n#include \"" +
-                       std::string(kRuntimeHeaderName) + "\"\n\n" + member_definitions(shape);
+                       "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n" +
+                       runtime_includes(shape) + "\n" + member_definitions(shape);
   return {{c + ".hpp", std::move(header)}, {c + ".cpp", std::move(source)}};
 }
 
@@ -49,17 +64,23 @@ std::string filter_class_name(std::string_view name) {
 GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, ExportTarget target) {
   GeneratedCode code;
   code.class_name = filter_class_name(options.name);
-  FilterShape shape{code.class_name, &program, options.binary, options.inverted};
+  if (options.instances && !options.binary)
+    throw std::invalid_argument("instances need a detector that makes a mask (mcc), not a filter");
+  FilterShape shape{code.class_name, &program, options.binary, options.inverted, options.instances};
   const std::string top = preamble(code.class_name, options);
   if (target == ExportTarget::icvision) {
     if (!shape.frame_entry())
       throw std::invalid_argument("an icVision filter reads the 7 colour planes; this program reads " +
                                   std::to_string(program.input_count));
-    code.files = icvision_files(shape, top);
+    code.files = icvision_files(shape, top, runtime_includes(shape));
   } else {
     code.files = plain_files(shape, top);
   }
   code.files.push_back({std::string(kRuntimeHeaderName), std::string(runtime_header_text())});
+  // Only when asked for: a filter without instances includes no such header, and an export writes only files its
+  // code needs.
+  if (options.instances)
+    code.files.push_back({std::string(kInstancesHeaderName), std::string(instances_header_text())});
   return code;
 }
 

@@ -1,6 +1,5 @@
 #include "emit_icvision.hpp"
 
-#include "cgpip/codegen/runtime_header.hpp"
 #include "cpp_text.hpp"
 
 namespace cgpip::codegen {
@@ -38,7 +37,8 @@ icImage* @C@::runFilter() {
 
 }  // namespace
 
-std::vector<GeneratedFile> icvision_files(const FilterShape& shape, const std::string& preamble) {
+std::vector<GeneratedFile> icvision_files(const FilterShape& shape, const std::string& preamble,
+                                          const std::string& runtime_includes) {
   const std::string& c = shape.class_name;
   const std::string guard = "CGPIP_" + c + "_H";
   std::string header =
@@ -56,9 +56,8 @@ std::vector<GeneratedFile> icvision_files(const FilterShape& shape, const std::s
             "};\n\n#endif  // " + guard + "\n";
   std::string source =
       preamble + "\n#include \"" + c + ".h\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
-      "#include <opencv2/core/check.hpp>\n#include <opencv2/core/core_c.h>\n#include <opencv2/imgproc.hpp>\n\n"
-      "#include \"" +
-      std::string(kRuntimeHeaderName) + "\"\n\n" + replace_all(kRunFilter, "@C@", c) + member_definitions(shape);
+      "#include <opencv2/core/check.hpp>\n#include <opencv2/core/core_c.h>\n#include <opencv2/imgproc.hpp>\n\n" +
+      runtime_includes + "\n" + replace_all(kRunFilter, "@C@", c) + member_definitions(shape);
   return {{c + ".h", std::move(header)}, {c + ".cpp", std::move(source)}};
 }
 

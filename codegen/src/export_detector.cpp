@@ -15,6 +15,7 @@
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "markup.hpp"
+#include "program_listing.hpp"
 #include "thumbnails.hpp"
 
 namespace cgpip::codegen {
@@ -113,6 +114,9 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   // A manifest left by an earlier export into this folder would describe files this one may not write.
   std::error_code stale;
   fs::remove(out_dir / kExportManifestName, stale);
+  if (r.instances && !r.detector.binary())
+    throw std::invalid_argument(r.source + ": instances need a detector that makes masks (mcc), not a filter (" +
+                                std::string(to_string(r.detector.fitness_type)) + ")");
   ExportSummary s;
   s.detector = r.detector;
   const FitnessType type = r.detector.fitness_type;
@@ -159,6 +163,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   emit.name = default_name(r);
   emit.binary = exported.binary();
   emit.inverted = exported.inverted;
+  emit.instances = r.instances;
   emit.description.push_back(
       "From " + fs::path(r.source).filename().string() + (data ? ", trained on " + data->name : std::string()) + "; " +
       count(s.active_nodes, "active node") + " of " + std::to_string(r.detector.genome.graph_length()) + ", " +
@@ -213,6 +218,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
     d.threshold = program.threshold;
     d.endpoint = program.endpoint;
     d.inverted = exported.inverted;
+    d.instances = r.instances;
     d.pruning = s.pruning;
     d.before = s.before;
     d.after = s.after;
@@ -252,6 +258,8 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   // kBlockRadius, kOffset, kInverse), the shape of this version of the ABI.
   if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
   if (exported.binary()) m.endpoint = exported.genome.endpoint;
+  m.instances = r.instances;
+  if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
   m.before = export_scores(s.before, type);
   m.after = export_scores(s.after, type);
   save_manifest(out_dir, m);
@@ -277,6 +285,10 @@ std::string describe(const ExportSummary& s, const fs::path& out_dir) {
   if (s.after)
     o << "scores: " << scores_line(*s.after, s.detector.fitness_type) << (s.detector.inverted ? " (inverted)" : "")
       << "\n";
+  if (s.manifest.instances)
+    o << "instances: " << s.class_name << " also labels the objects of its mask ("
+      << instances_label(*s.manifest.instances) << "), as cgpip apply --instances "
+      << instances::to_string(*s.manifest.instances) << " does\n";
   for (const std::string& n : s.notes) o << "note: " << n << "\n";
   return o.str();
 }

@@ -148,6 +148,15 @@ std::optional<EndpointGenes> endpoint_from(const json& j) {
   return e;
 }
 
+std::optional<instances::InstanceMethod> instances_from(const json& j) {
+  const auto it = j.find("instances");
+  // Written before exports could label instances: they made masks only.
+  if (it == j.end() || it->is_null()) return std::nullopt;
+  const auto method = it->is_string() ? instances::parse_instance_method(it->get<std::string>()) : std::nullopt;
+  if (!method) fail("instances", "expected \"components\", \"watershed\" or null, got " + shown(*it));
+  return method;
+}
+
 bool is_identifier(const std::string& s) {
   if (s.empty() || s.size() > 128) return false;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -171,9 +180,11 @@ json manifest_to_json(const ExportManifest& m) {
             {"runtime", m.files.runtime},
             {"detector", m.files.detector},
             {"graph", optional_text(m.files.graph)},
-            {"report", optional_text(m.files.report)}}},
+            {"report", optional_text(m.files.report)},
+            {"instances", optional_text(m.files.instances)}}},
           {"plugin_abi_version", m.plugin_abi_version ? json(*m.plugin_abi_version) : json(nullptr)},
           {"endpoint", endpoint_json(m.endpoint)},
+          {"instances", m.instances ? json(std::string(instances::to_string(*m.instances))) : json(nullptr)},
           {"scores", {{"before", scores_json(m.before)}, {"after", scores_json(m.after)}}}};
 }
 
@@ -186,7 +197,9 @@ ExportManifest manifest_from_json(const json& j) {
   if (!version.is_number_integer() || version.get<long long>() != kExportManifestVersion)
     fail("version", "unsupported version " + shown(version) + " (this build reads " +
                         std::to_string(kExportManifestVersion) + "; re-export with this cgpip)");
-  only_keys(j, {"format", "version", "class", "target", "files", "plugin_abi_version", "endpoint", "scores"}, "");
+  only_keys(j,
+            {"format", "version", "class", "target", "files", "plugin_abi_version", "endpoint", "instances", "scores"},
+            "");
   ExportManifest m;
   m.class_name = text_member(j, "class", "");
   if (!is_identifier(m.class_name)) fail("class", shown(j["class"]) + " is not a C++ identifier");
@@ -198,13 +211,14 @@ ExportManifest manifest_from_json(const json& j) {
   else
     fail("target", "expected \"plain\" or \"icvision\", got " + shown(j["target"]));
   const json& files = object_member(j, "files", "");
-  only_keys(files, {"header", "source", "runtime", "detector", "graph", "report"}, "files");
+  only_keys(files, {"header", "source", "runtime", "detector", "graph", "report", "instances"}, "files");
   m.files.header = path_member(files, "header");
   m.files.source = path_member(files, "source");
   m.files.runtime = path_member(files, "runtime");
   m.files.detector = path_member(files, "detector");
   m.files.graph = optional_path_member(files, "graph");
   m.files.report = optional_path_member(files, "report");
+  m.files.instances = optional_path_member(files, "instances");
   const json& abi = member(j, "plugin_abi_version", "");
   if (m.target == ExportTarget::plain) {
     if (!abi.is_number_unsigned() || abi.get<unsigned long long>() == 0 || abi.get<unsigned long long>() > 1'000'000)
@@ -214,6 +228,11 @@ ExportManifest manifest_from_json(const json& j) {
     fail("plugin_abi_version", "expected null for an icVision export, got " + shown(abi));
   }
   m.endpoint = endpoint_from(j);
+  m.instances = instances_from(j);
+  // The method and its header come together: a class that labels instances includes the header.
+  if (m.instances && !m.files.instances) fail("files.instances", "missing, but \"instances\" names a method");
+  if (!m.instances && m.files.instances) fail("instances", "null, but files.instances names a header");
+  if (m.instances && !m.endpoint) fail("instances", "a filter (endpoint null) makes no mask to split");
   const json& scores = object_member(j, "scores", "");
   only_keys(scores, {"before", "after"}, "scores");
   m.before = scores_from(scores, "before");

@@ -103,6 +103,46 @@ std::string endpoint_call(EndpointKind kind) {
   return "cgpip::ops::binarize(output(planes), kThreshold, kInverse)";
 }
 
+// The instance members, with why a mask is not enough and what the method does with touching objects, for an
+// engineer choosing between the two.
+std::string instances_declarations(instances::InstanceMethod method, bool frame_entry) {
+  std::ostringstream o;
+  o << "\n"
+       "  // The objects of the mask, one label each (CV_32SC1: background 0, objects 1..n, the same mask always\n"
+       "  // numbered the same), for counting or measuring them: a mask says which pixels are object, not which\n"
+       "  // pixels are the same object.\n";
+  if (method == instances::InstanceMethod::watershed)
+    o << "  // Split by a marker-controlled watershed of the mask's distance transform (cgpip_instances.hpp), so\n"
+         "  // that touching objects, such as cells or nuclei, are split at the neck between them.\n";
+  else
+    o << "  // Each 8-connected blob of the mask is one object (cgpip_instances.hpp): touching objects count as\n"
+         "  // one, but a blob is never cut.\n";
+  o << "  // These are the labels `cgpip apply --instances " << instances::to_string(method)
+    << "` gives the same mask, pixel for pixel.\n";
+  if (frame_entry) o << "  static cv::Mat instances(const cv::Mat& frame);\n  // The same from planes built already.\n";
+  o << "  static cv::Mat instancesFromPlanes(const std::vector<cv::Mat>& planes);\n";
+  return o.str();
+}
+
+std::string instances_definitions(instances::InstanceMethod method, bool frame_entry) {
+  const std::string call = "cgpip::instances::runtime::label_instances(";
+  const std::string method_name = "cgpip::instances::InstanceMethod::" + std::string(instances::to_string(method));
+  const std::string why =
+      method == instances::InstanceMethod::watershed
+          ? "  // The mask alone, without output(planes) as the relief, as `cgpip apply --instances` labels it: the\n"
+            "  // watershed floods the mask's own distance transform, so the labels follow the objects' shapes.\n"
+          : "";
+  std::ostringstream o;
+  if (frame_entry)
+    o << "cv::Mat @C@::instances(const cv::Mat& frame) {\n"
+      << why << "  return " << call << "apply(frame), " << method_name << ");\n"
+      << "}\n\n";
+  o << "cv::Mat @C@::instancesFromPlanes(const std::vector<cv::Mat>& planes) {\n"
+    << why << "  return " << call << "applyPlanes(planes), " << method_name << ");\n"
+    << "}\n\n";
+  return o.str();
+}
+
 constexpr const char* kPlanesFromFrame =
     R"(std::vector<cv::Mat> @C@::planesFromFrame(const cv::Mat& frame, unsigned which) {
   // cgpip's frame_to_planes: an 8-bit BGR frame (grey as three equal channels, BGRA without alpha); grey by
@@ -205,6 +245,11 @@ std::string endpoint_label(const EndpointGenes& e, const std::string& threshold,
   return inverted ? text + " (inverted)" : text;
 }
 
+std::string instances_label(instances::InstanceMethod method) {
+  return method == instances::InstanceMethod::watershed ? "watershed, touching objects split at their necks"
+                                                        : "connected components, touching objects count as one";
+}
+
 std::string public_member_declarations(const FilterShape& s) {
   const Phenotype& p = *s.program;
   const std::vector<int> used = planes_read(p);
@@ -242,6 +287,7 @@ std::string public_member_declarations(const FilterShape& s) {
          "  // bit is set in `which` are filled; the others are left empty.\n"
          "  static std::vector<cv::Mat> planesFromFrame(const cv::Mat& frame, unsigned which = 0x7fu);\n";
   }
+  if (s.instances) o << instances_declarations(*s.instances, s.frame_entry());
   return o.str();
 }
 
@@ -264,6 +310,7 @@ std::string member_definitions(const FilterShape& s) {
   o << "}\n\n";
   o << "cv::Mat @C@::output(const std::vector<cv::Mat>& planes) {\n" << program_body(p) << "}\n\n";
   if (s.frame_entry()) o << kPlanesFromFrame << "\n";
+  if (s.instances) o << instances_definitions(*s.instances, s.frame_entry());
   o << "void @C@::checkPlanes(const std::vector<cv::Mat>& planes) {\n"
        "  if (planes.size() != static_cast<std::size_t>(kPlaneCount))\n"
        "    throw std::invalid_argument(\"@C@: expected \" + std::to_string(kPlaneCount) + \" planes, got \" +\n"

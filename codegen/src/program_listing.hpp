@@ -2,10 +2,12 @@
 // The parts of a generated filter that the plain and the icVision targets share: the program as one C++
 // statement per operation, the plane conversion of cgpip's frame_to_planes, and the entry points.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/instances/label_instances.hpp"
 
 namespace cgpip::codegen {
 
@@ -26,12 +28,17 @@ struct FilterShape {
   const Phenotype* program = nullptr;
   bool binary = true;  // Type B: a mask; Type A: the output saturated to 8 bit
   bool inverted = false;
+  std::optional<cgpip::instances::InstanceMethod> instances;  // binary only: instances() and instancesFromPlanes()
   bool frame_entry() const { return program->input_count == 7; }
 };
 
 // The endpoint in a few words, for pictures and reports: "output > 90", "Otsu per image", "adaptive 25x25,
 // offset -3", with " (inverted)" after an inverted one. `threshold` is the global threshold as it is to be shown.
 std::string endpoint_label(const EndpointGenes& endpoint, const std::string& threshold, bool inverted);
+
+// What the instance method does to touching objects, in a few words, for the report and the export's summary:
+// "watershed, touching objects split at their necks", "connected components, touching objects count as one".
+std::string instances_label(cgpip::instances::InstanceMethod method);
 
 // The public static members, as declared in the class body (indented by two spaces).
 std::string public_member_declarations(const FilterShape& shape);

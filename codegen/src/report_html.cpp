@@ -70,6 +70,16 @@ std::string endpoint_paragraph(const ReportData& d) {
   return o.str();
 }
 
+// An export with instances gives labels, not only a mask: the reader is told how touching objects come out.
+std::string instances_paragraph(const ReportData& d) {
+  if (!d.instances) return "";
+  return "<p>Instances (" + html_escape(instances_label(*d.instances)) +
+         "): the filter also labels the objects of its mask, one label each (<code>instancesFromPlanes</code>, and "
+         "<code>instances</code> of a frame when the class has <code>apply</code>), exactly as <code>cgpip apply "
+         "--instances " +
+         std::string(instances::to_string(*d.instances)) + "</code> labels the same mask.</p>\n";
+}
+
 }  // namespace
 
 std::string report_html(const ReportData& d) {
@@ -95,7 +105,7 @@ std::string report_html(const ReportData& d) {
   }
   o << "</table>\n<p>Active nodes are the genome's (Algorithm 1), pass-through NOPs included; operations are the "
        "statements of the exported code.</p>\n";
-  if (d.type == FitnessType::mcc) o << endpoint_paragraph(d);
+  if (d.type == FitnessType::mcc) o << endpoint_paragraph(d) << instances_paragraph(d);
   if (d.pruning && !d.pruning->steps.empty()) {
     o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";
     for (const PruneStep& s : d.pruning->steps)

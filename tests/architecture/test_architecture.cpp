@@ -36,7 +36,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"instances", {}},
     {"server", {"island"}},
     {"transport", {"server"}},
-    {"codegen", {"island"}},
+    {"codegen", {"island", "instances"}},
     {"training", {"server", "codegen"}},
     {"dashboard", {"training", "transport"}},
     {"yarp", {}},

@@ -215,3 +215,67 @@ TEST_CASE("an Otsu or adaptive detector's code declares only the constants its e
     CHECK_THAT(code.source().text, Catch::Contains("cgpip::ops::saturate8(output(planes))"));
   }
 }
+
+TEST_CASE("a detector exported with instances carries instances_runtime.hpp byte for byte and labels its mask") {
+  const std::string runtime =
+      file_text(std::filesystem::path(CGPIP_SOURCE_DIR) / "instances/include/cgpip/instances/instances_runtime.hpp");
+  REQUIRE(runtime.size() > 1000);
+  CHECK(std::string(instances_header_text()) == runtime);
+
+  SECTION("without instances, nothing of them") {
+    const GeneratedCode code = blue_cup_code(EndpointGenes{});
+    CHECK(code.files.size() == 3);
+    CHECK(code.instances_runtime() == nullptr);
+    CHECK_THAT(code.header().text, !Catch::Contains("instances"));
+    CHECK_THAT(code.source().text, !Catch::Contains("instances"));
+  }
+
+  for (const auto method :
+       {cgpip::instances::InstanceMethod::components, cgpip::instances::InstanceMethod::watershed}) {
+    const std::string name(cgpip::instances::to_string(method));
+    SECTION("--instances " + name) {
+      EmitOptions options;
+      options.name = "blue cup";
+      options.instances = method;
+      for (const ExportTarget target : {ExportTarget::plain, ExportTarget::icvision}) {
+        const GeneratedCode code = emit_filter(blue_cup_program(EndpointGenes{}), options, target);
+        INFO(code.header().text << "\n" << code.source().text);
+        REQUIRE(code.files.size() == 4);
+        REQUIRE(code.instances_runtime() != nullptr);
+        CHECK(code.instances_runtime()->name == kInstancesHeaderName);
+        CHECK(code.instances_runtime()->text == runtime);
+        CHECK_THAT(code.source().text,
+                   Catch::Contains("#include \"cgpip_ops.hpp\"\n#include \"cgpip_instances.hpp\"\n"));
+        CHECK_THAT(code.header().text, Catch::Contains("static cv::Mat instances(const cv::Mat& frame);"));
+        CHECK_THAT(code.header().text,
+                   Catch::Contains("static cv::Mat instancesFromPlanes(const std::vector<cv::Mat>& planes);"));
+        CHECK_THAT(code.header().text, Catch::Contains("`cgpip apply --instances " + name + "`"));
+        // The mask apply() returns, and nothing else, as `cgpip apply --instances` labels it.
+        CHECK_THAT(code.source().text, Catch::Contains("cgpip::instances::runtime::label_instances(apply(frame), "
+                                                       "cgpip::instances::InstanceMethod::" +
+                                                       name + ");"));
+        CHECK_THAT(code.source().text,
+                   Catch::Contains("cgpip::instances::runtime::label_instances(applyPlanes(planes), "
+                                   "cgpip::instances::InstanceMethod::" +
+                                   name + ");"));
+      }
+    }
+  }
+
+  SECTION("a program of 5 layers has no frame entry, so only instancesFromPlanes") {
+    EmitOptions options;
+    options.instances = cgpip::instances::InstanceMethod::watershed;
+    const GeneratedCode code = emit_filter(decode(genome({node("INP"), node("INP"), node("avg", 1, 2)}, 30.0, 5)),
+                                           options, ExportTarget::plain);
+    CHECK_THAT(code.header().text, !Catch::Contains("instances(const cv::Mat& frame)"));
+    CHECK_THAT(code.header().text, Catch::Contains("instancesFromPlanes("));
+  }
+
+  SECTION("a filter (Type A) makes no mask, so it has no instances") {
+    EmitOptions options;
+    options.binary = false;
+    options.instances = cgpip::instances::InstanceMethod::components;
+    CHECK_THROWS_WITH(emit_filter(blue_cup_program(EndpointGenes{}), options, ExportTarget::plain),
+                      Catch::Contains("mask"));
+  }
+}

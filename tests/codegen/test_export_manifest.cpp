@@ -22,7 +22,8 @@ ExportManifest example() {
   ExportManifest m;
   m.class_name = "BlueCupFilter";
   m.target = ExportTarget::plain;
-  m.files = {"BlueCupFilter.hpp", "BlueCupFilter.cpp", "cgpip_ops.hpp", "pruned.json", "graph.svg", std::nullopt};
+  m.files = {"BlueCupFilter.hpp", "BlueCupFilter.cpp", "cgpip_ops.hpp", "pruned.json",
+             "graph.svg",         std::nullopt,        std::nullopt};
   m.plugin_abi_version = 2;
   m.endpoint = EndpointGenes{EndpointKind::adaptive, 12, -3};
   m.before = ExportScores{{0.25, 0.75, std::nullopt}, ScoreSummary{0.5, 0.5, std::nullopt}};
@@ -86,6 +87,32 @@ TEST_CASE("the manifest records the endpoint, and one written before endpoints w
   CHECK(back.endpoint->kind == EndpointKind::global_threshold);
 }
 
+TEST_CASE("the manifest records the instance method, and one written before exports labelled instances reads as off") {
+  ExportManifest m = example();
+  CHECK(manifest_to_json(m)["instances"].is_null());
+  CHECK(manifest_to_json(m)["files"]["instances"].is_null());
+  CHECK_FALSE(manifest_from_json(manifest_to_json(m)).instances);
+  for (const auto method :
+       {cgpip::instances::InstanceMethod::components, cgpip::instances::InstanceMethod::watershed}) {
+    m.instances = method;
+    m.files.instances = "cgpip_instances.hpp";
+    const json j = manifest_to_json(m);
+    CHECK(j["instances"] == std::string(cgpip::instances::to_string(method)));
+    CHECK(j["files"]["instances"] == "cgpip_instances.hpp");
+    TempDir dir("manifest_instances");
+    save_manifest(dir.path(), m);
+    const ExportManifest back = load_manifest(dir.path());
+    CHECK(back.instances == method);
+    CHECK(back.files.instances == m.files.instances);
+  }
+  json old = manifest_to_json(example());
+  old.erase("instances");
+  old["files"].erase("instances");
+  const ExportManifest back = manifest_from_json(old);
+  CHECK_FALSE(back.instances);
+  CHECK_FALSE(back.files.instances);
+}
+
 TEST_CASE("every bad manifest field is refused with its name") {
   const json good = manifest_to_json(example());
   REQUIRE(error_of(good).empty());
@@ -135,6 +162,18 @@ TEST_CASE("every bad manifest field is refused with its name") {
   CHECK_THAT(with([](json& j) { j["endpoint"]["offset"] = 1e12; }), Contains("endpoint.offset"));
   CHECK_THAT(with([](json& j) { j["endpoint"]["offset"] = 65; }), Contains("offset"));
   CHECK_THAT(with([](json& j) { j["endpoint"]["mean"] = 1; }), Contains("endpoint.mean") && Contains("unknown"));
+  CHECK_THAT(with([](json& j) { j["instances"] = "blobs"; }), Contains("instances") && Contains("blobs"));
+  CHECK_THAT(with([](json& j) { j["instances"] = 1; }), Contains("instances"));
+  CHECK_THAT(with([](json& j) { j["instances"] = "watershed"; }), Contains("files.instances") && Contains("missing"));
+  CHECK_THAT(with([](json& j) { j["files"]["instances"] = "cgpip_instances.hpp"; }),
+             Contains("instances") && Contains("null"));
+  CHECK_THAT(with([](json& j) { j["instances"] = "watershed", j["files"]["instances"] = "../cgpip_instances.hpp"; }),
+             Contains("files.instances") && Contains("leaves the export folder"));
+  CHECK_THAT(with([](json& j) {
+               j["instances"] = "components", j["files"]["instances"] = "cgpip_instances.hpp", j["endpoint"] = nullptr;
+             }),
+             Contains("instances") && Contains("filter"));
+  CHECK(with([](json& j) { j["instances"] = "watershed", j["files"]["instances"] = "cgpip_instances.hpp"; }).empty());
   CHECK_THAT(with([](json& j) { j.erase("scores"); }), Contains("scores") && Contains("missing"));
   CHECK_THAT(with([](json& j) { j["scores"]["before"] = 0.3; }), Contains("scores.before"));
   CHECK_THAT(with([](json& j) { j["scores"]["after"]["training"]["fitness"] = "low"; }),

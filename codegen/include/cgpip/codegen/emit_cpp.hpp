@@ -14,13 +14,20 @@
 //             output(planes) -> the unthresholded output, planesFromFrame(frame) -> the 7 planes;
 //   icvision  <Name>Filter.h/.cpp: the same class deriving from icVision's EvolvedFilterModule, whose
 //             runFilter() reads InputImages (ROBOT-INTERFACES.md 2a) and returns the mask as a 32F image.
+//
+// With an instance method (detectors only, either target) the class also has instancesFromPlanes(planes) and, with
+// apply(frame), instances(frame) -> CV_32SC1 labels of the objects of its mask, computed by
+// instances/instances_runtime.hpp, written next to the code as cgpip_instances.hpp: the labels of
+// cgpip::instances::label_instances(mask, method), as `cgpip apply --instances` computes them.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/instances/label_instances.hpp"
 
 namespace cgpip::codegen {
 
@@ -31,6 +38,8 @@ struct EmitOptions {
   bool binary = true;                    // Type B (mask) or Type A (filtered image)
   bool inverted = false;                 // the detector's training MCC is negative: invert the threshold
   std::vector<std::string> description;  // comment lines at the top of each file (origin, scores)
+  // How instances(frame) splits the mask into objects; none: the class makes only the mask.
+  std::optional<cgpip::instances::InstanceMethod> instances;
 };
 
 struct GeneratedFile {
@@ -40,16 +49,19 @@ struct GeneratedFile {
 
 struct GeneratedCode {
   std::string class_name;
-  std::vector<GeneratedFile> files;  // the header, the source and the runtime header
+  std::vector<GeneratedFile> files;  // the header, the source, the runtime header, [the instances header]
   const GeneratedFile& source() const { return files.at(1); }
   const GeneratedFile& header() const { return files.at(0); }
   const GeneratedFile& runtime() const { return files.at(2); }
+  // cgpip_instances.hpp, only when the filter labels instances.
+  const GeneratedFile* instances_runtime() const { return files.size() > 3 ? &files[3] : nullptr; }
 };
 
 // "blue cup" -> "BlueCupFilter" (a valid C++ identifier ending in "Filter").
 std::string filter_class_name(std::string_view name);
 
-// Throws std::invalid_argument for an icVision filter of a program that does not read 7 colour planes.
+// Throws std::invalid_argument for an icVision filter of a program that does not read 7 colour planes, and for
+// instances of a filter (Type A), which has no mask to split.
 GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, ExportTarget target);
 
 // Writes every file into dir (created if needed).

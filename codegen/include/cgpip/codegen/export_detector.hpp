@@ -25,6 +25,9 @@ struct ExportRequest {
   std::string source = "best.json";                // named in the generated comments and the report
   std::string name;                                // class <name>Filter; empty: from the dataset's name
   ExportTarget target = ExportTarget::plain;
+  // The class also labels the objects of its mask (emit_cpp.hpp), with cgpip_instances.hpp beside it; detectors
+  // only. None: a mask only, as before.
+  std::optional<cgpip::instances::InstanceMethod> instances;
   bool prune = true;
   bool graph = true;
   bool report = true;
@@ -49,7 +52,8 @@ struct ExportSummary {
 
 ExportSummary export_detector(const ExportRequest& request, const std::filesystem::path& out_dir);
 
-// A few lines for the terminal: what was written, nodes before and after pruning, scores.
+// A few lines for the terminal: what was written, nodes before and after pruning, scores, and how instances are
+// labelled when they are.
 std::string describe(const ExportSummary& summary, const std::filesystem::path& out_dir);
 
 }  // namespace cgpip::codegen

@@ -5,9 +5,11 @@
 //   {"format": "cgpip-export", "version": 1,
 //    "class": "BlueCupFilter", "target": "plain",
 //    "files": {"header": "BlueCupFilter.hpp", "source": "BlueCupFilter.cpp", "runtime": "cgpip_ops.hpp",
-//              "detector": "pruned.json", "graph": "graph.svg", "report": "report.html"},
+//              "detector": "pruned.json", "graph": "graph.svg", "report": "report.html",
+//              "instances": "cgpip_instances.hpp"},
 //    "plugin_abi_version": 2,
 //    "endpoint": {"kind": "adaptive", "block_radius": 12, "offset": -3},
+//    "instances": "watershed",
 //    "scores": {"before": {"training": {"fitness": 0.21, "mcc": 0.79}, "validation": {"fitness": 0.3, "mcc": 0.7}},
 //               "after": {...}}}
 //
@@ -19,6 +21,10 @@
 // "genome-threshold", "otsu" or "adaptive"), so that a reader knows what the code runs without decoding the genome;
 // null for a filter (Type A). Manifests written before endpoints were genes have no such field: they ended in the
 // global threshold, and read back so.
+// "instances" is how the class's instances() splits its mask into objects, "components" or "watershed"
+// (label_instances.hpp), and "files.instances" the header that does it; both are null when the export was not asked
+// for instances (`cgpip export --instances`), and a manifest without them, written before exports could label
+// instances, reads as such. `cgpip deploy` ignores them: the plugin ABI carries masks only.
 // "scores" are null without images; a score set holds "mcc" (mcc detectors) or "mean_abs_error" (mae filters).
 //
 // Export folders are shared between people, so reading checks every field, bounds the file's size, and
@@ -36,6 +42,7 @@
 
 #include "cgpip/codegen/emit_cpp.hpp"
 #include "cgpip/genome/endpoint.hpp"
+#include "cgpip/instances/label_instances.hpp"
 
 namespace cgpip::codegen {
 
@@ -51,6 +58,7 @@ inline constexpr unsigned kPluginAbiVersion = 2;
 struct ExportFiles {
   std::string header, source, runtime, detector;
   std::optional<std::string> graph, report;
+  std::optional<std::string> instances;  // cgpip_instances.hpp, with an instance method
 };
 
 struct ScoreSummary {
@@ -70,8 +78,9 @@ struct ExportManifest {
   ExportTarget target = ExportTarget::plain;
   ExportFiles files;
   std::optional<unsigned> plugin_abi_version;
-  std::optional<EndpointGenes> endpoint;      // detectors only
-  std::optional<ExportScores> before, after;  // before and after pruning
+  std::optional<EndpointGenes> endpoint;                      // detectors only
+  std::optional<cgpip::instances::InstanceMethod> instances;  // null: the class makes only the mask
+  std::optional<ExportScores> before, after;                  // before and after pruning
 };
 
 // The message names the field (and, from load_manifest, the file), never the bad value unbounded.

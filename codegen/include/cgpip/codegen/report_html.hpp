@@ -1,7 +1,7 @@
 #pragma once
 // report.html of an export: one self-contained file (the SVG inline, pictures as data: URIs) with the
 // filter's graph, its code, its training and validation scores before and after pruning, overlays of its
-// detections and its time per frame.
+// detections, its time per frame, and how it labels instances when it was exported with them.
 
 #include <optional>
 #include <string>
@@ -14,6 +14,7 @@
 #include "cgpip/codegen/frame_timing.hpp"
 #include "cgpip/codegen/prune.hpp"
 #include "cgpip/genome/endpoint.hpp"
+#include "cgpip/instances/label_instances.hpp"
 
 namespace cgpip::codegen {
 
@@ -29,6 +30,7 @@ struct ReportData {
   double threshold = 0;    // the genome's; read by the global threshold only
   EndpointGenes endpoint;  // how the output becomes the mask (mcc detectors)
   bool inverted = false;
+  std::optional<cgpip::instances::InstanceMethod> instances;  // the class also labels the objects of its mask
   std::optional<PruneResult> pruning;
   std::optional<DetectorScores> before, after;  // scores of the unpruned and the pruned program
   int active_nodes = 0, operations = 0;         // of the exported program

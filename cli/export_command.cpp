@@ -6,6 +6,7 @@
 #include "cgpip/codegen/export_detector.hpp"
 #include "cgpip/codegen/training_images.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/instances/label_instances.hpp"
 #include "commands.hpp"
 
 namespace cgpip {
@@ -18,6 +19,7 @@ struct ExportArgs {
   std::string out = "export";
   std::string dataset;
   std::string target = "plain";
+  std::string instances;  // empty: the filter makes the mask only
   bool no_dataset = false;
   bool no_prune = false;
   bool no_graph = false;
@@ -34,6 +36,12 @@ std::string ms_text(double ms) {
 
 void run(const ExportArgs& args) {
   DetectorFile file = load_detector(args.genome);
+  std::optional<instances::InstanceMethod> method;
+  if (!args.instances.empty()) {
+    method = instances::parse_instance_method(args.instances);
+    if (!method) throw UsageError("--instances must be components or watershed, got '" + args.instances + "'");
+    if (!file.detector.binary()) throw UsageError("--instances needs a detector that makes masks (mcc), not a filter");
+  }
   nlohmann::json& meta = file.meta;
   std::string front_svg, front_note;
   if (args.max_ms) {
@@ -85,6 +93,7 @@ void run(const ExportArgs& args) {
   request.source = args.genome;
   request.name = args.name;
   request.target = args.target == "icvision" ? codegen::ExportTarget::icvision : codegen::ExportTarget::plain;
+  request.instances = method;
   request.prune = !args.no_prune;
   request.graph = !args.no_graph;
   request.report = !args.no_report;
@@ -115,6 +124,11 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--target", args->target, "plain: an OpenCV class; icvision: an icVision EvolvedFilterModule")
       ->capture_default_str()
       ->check(CLI::IsMember({"plain", "icvision"}));
+  cmd->add_option("--instances", args->instances,
+                  "Also give the class instances(frame) and instancesFromPlanes(planes), which label the objects of "
+                  "its mask as `cgpip apply --instances` does (writes cgpip_instances.hpp beside it): components, or "
+                  "watershed (splits touching objects, e.g. cells). Default: the mask only")
+      ->check(CLI::IsMember({"components", "watershed"}));
   cmd->add_flag("--no-prune", args->no_prune, "Export the program as evolved");
   cmd->add_flag("--no-graph", args->no_graph, "Do not draw graph.svg");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");

@@ -112,6 +112,10 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK(m.files.report == "report.html");
     CHECK(m.plugin_abi_version == plugin_abi_version_in_header());
     CHECK(m.endpoint == load_detector(r.run / "export" / "pruned.json").detector.genome.endpoint);
+    // Instances only when asked for.
+    CHECK_FALSE(m.instances);
+    CHECK_FALSE(m.files.instances);
+    CHECK_FALSE(fs::exists(r.run / "export" / "cgpip_instances.hpp"));
     // Its scores are the run's: before pruning best.json's training fitness, after it pruned.json's.
     REQUIRE(m.before);
     REQUIRE(m.after);
@@ -162,6 +166,31 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     const auto refs = external_references(html);
     INFO("external references: " << (refs.empty() ? "" : refs.front()));
     CHECK(refs.empty());
+  }
+
+  SECTION("--instances watershed: the class also labels instances, with cgpip_instances.hpp beside it, and says so") {
+    const fs::path out = r.dir.path() / "instances";
+    const CommandResult e =
+        run_cgpip("export " + q(r.run / "best.json") + " --name BlueCup --instances watershed --out " + q(out));
+    INFO(e.output);
+    REQUIRE(e.status == 0);
+    CHECK_THAT(e.output, Catch::Contains("instances: BlueCupFilter also labels the objects of its mask (watershed"));
+    CHECK_THAT(e.output, Catch::Contains("cgpip_instances.hpp"));
+    CHECK(read_file(out / "cgpip_instances.hpp") ==
+          read_file(fs::path(CGPIP_SOURCE_DIR) / "instances/include/cgpip/instances/instances_runtime.hpp"));
+    CHECK_THAT(read_file(out / "BlueCupFilter.hpp"),
+               Catch::Contains("static cv::Mat instances(const cv::Mat& frame);"));
+    CHECK_THAT(read_file(out / "report.html"), Catch::Contains("Instances (watershed"));
+    const codegen::ExportManifest m = codegen::load_manifest(out);
+    CHECK(m.instances == cgpip::instances::InstanceMethod::watershed);
+    CHECK(m.files.instances == "cgpip_instances.hpp");
+    CHECK(m.plugin_abi_version == plugin_abi_version_in_header());
+
+    const CommandResult bad =
+        run_cgpip("export " + q(r.run / "best.json") + " --instances blobs --out " + q(r.dir.path() / "blobs"));
+    CHECK(bad.status != 0);
+    CHECK_THAT(bad.output, Catch::Contains("--instances") && Catch::Contains("blobs"));
+    CHECK_FALSE(fs::exists(r.dir.path() / "blobs"));
   }
 
   SECTION("--target icvision writes an EvolvedFilterModule") {

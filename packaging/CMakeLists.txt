@@ -1,8 +1,9 @@
 # What `cmake --install` puts on a machine, and the .deb that CPack builds from it:
 #   bin/cgpip
-#   include/cgpip/cgpip_ops.hpp      the runtime of exported filters (the functions' implementations)
-#   include/cgpip/plugin_abi.h       the C ABI of `cgpip deploy` plugins
-#   lib/cmake/cgpip/                 find_package(cgpip): the target cgpip::runtime
+#   include/cgpip/cgpip_ops.hpp        the runtime of exported filters (the functions' implementations)
+#   include/cgpip/cgpip_instances.hpp  the instance labelling of filters exported with --instances
+#   include/cgpip/plugin_abi.h         the C ABI of `cgpip deploy` plugins
+#   lib/cmake/cgpip/                   find_package(cgpip): the target cgpip::runtime
 #   share/bash-completion/completions/cgpip
 # Robot code links an exported filter with `target_link_libraries(app cgpip::runtime)`.
 include(GNUInstallDirs)
@@ -10,7 +11,8 @@ include(CMakePackageConfigHelpers)
 
 install(TARGETS cgpip RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Header-only: exported filters include "cgpip_ops.hpp", so its folder is the include path.
+# Header-only: exported filters include "cgpip_ops.hpp" (and, with --instances, "cgpip_instances.hpp"), so their
+# folder is the include path.
 add_library(cgpip_runtime INTERFACE)
 set_target_properties(cgpip_runtime PROPERTIES EXPORT_NAME runtime)
 target_include_directories(cgpip_runtime INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cgpip>)
@@ -19,6 +21,8 @@ target_compile_features(cgpip_runtime INTERFACE cxx_std_17)
 install(TARGETS cgpip_runtime EXPORT cgpipTargets)
 install(FILES "${PROJECT_SOURCE_DIR}/functions/include/cgpip/functions/ops.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cgpip RENAME cgpip_ops.hpp)
+install(FILES "${PROJECT_SOURCE_DIR}/instances/include/cgpip/instances/instances_runtime.hpp"
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cgpip RENAME cgpip_instances.hpp)
 install(FILES "${PROJECT_SOURCE_DIR}/deploy/include/cgpip/deploy/plugin_abi.h"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cgpip)
 

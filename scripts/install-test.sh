@@ -17,8 +17,9 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 PREFIX="$WORK/prefix"
 
 cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log" 2>&1 || fail "cmake --install: $(tail -n 5 "$WORK/install.log")"
-for f in bin/cgpip include/cgpip/cgpip_ops.hpp include/cgpip/plugin_abi.h lib/cmake/cgpip/cgpipConfig.cmake \
-  lib/cmake/cgpip/cgpipConfigVersion.cmake lib/cmake/cgpip/cgpipTargets.cmake share/bash-completion/completions/cgpip; do
+for f in bin/cgpip include/cgpip/cgpip_ops.hpp include/cgpip/cgpip_instances.hpp include/cgpip/plugin_abi.h \
+  lib/cmake/cgpip/cgpipConfig.cmake lib/cmake/cgpip/cgpipConfigVersion.cmake lib/cmake/cgpip/cgpipTargets.cmake \
+  share/bash-completion/completions/cgpip; do
   [[ -f $PREFIX/$f ]] || fail "cmake --install put no $f in the prefix"
 done
 echo "install: $(cd "$PREFIX" && find . -type f | sort | tr '\n' ' ')"

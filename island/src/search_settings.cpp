@@ -4,12 +4,13 @@
 
 namespace cgpip {
 
-// Chosen on training images alone (docs/generalisation.md): of the searches measured by
-// `bench_segmentation --ablation --inner`, parsimony alone had the highest mean MCC on the held-out halves of the
-// training images, and the highest worst run. The other levers stay a flag away.
+// Chosen on training images alone (docs/generalisation.md), in two greedy steps of `bench_segmentation --ablation
+// --inner`, which scores on held-out halves of the training images: parsimony had the highest mean MCC of the levers
+// alone, and per-image fitness the highest mean added to it. The other levers stay a flag away.
 SearchSettings SearchSettings::generalising() {
   SearchSettings s;
   s.parsimony = true;
+  s.aggregate = MccAggregate::per_image;
   return s;
 }
 

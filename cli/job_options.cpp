@@ -61,7 +61,7 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
                  "The search: 'default' (the thesis' with parsimony and per-image fitness; see "
                  "docs/generalisation.md), 'thesis' (the "
                  "thesis' algorithm, draw for draw) or 'all' (every lever: endpoints, parsimony, photometric copies, "
-                 "selection on held-out training images)")
+                 "selection on held-out training images, per-image fitness)")
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "thesis", "all"}));
   cmd.add_option("--endpoints", a.endpoints,

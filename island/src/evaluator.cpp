@@ -112,7 +112,7 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
                                     : confusion(out, samples_[s].target, program.threshold))
               : confusion_of_masks(endpoint_mask(out, program.endpoint, program.threshold, false), samples_[s].target);
       e.confusion += c;
-      mcc_sum += c.mcc();
+      if (per_image) mcc_sum += c.mcc();
       if (bar != kNoBar)
         lowest = per_image ? lowest_per_image_fitness(mcc_sum, n - s - 1, n)
                            : lowest_mcc_fitness(e.confusion, foreground_after_[s], background_after_[s]);

@@ -18,7 +18,7 @@ nlohmann::json to_json(const JobSettings& s) {
           {"parsimony", s.search.parsimony},
           {"augment", s.search.augment},
           {"selection_share", s.search.selection_share},
-          {"fitness_aggregate", s.search.aggregate == MccAggregate::per_image ? "per-image" : "pooled"},
+          {"fitness_aggregate", std::string(to_string(s.search.aggregate))},
           {"objectives", s.search.time_objective ? "quality,time" : "quality"}};
 }
 
@@ -90,8 +90,9 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
       real_field(j, "selection_share", s.search.selection_share, 0.0, SearchSettings::kMaxSelectionShare);
   if (j.contains("fitness_aggregate")) {
     const auto& a = j.at("fitness_aggregate");
-    if (!a.is_string() || (a != "pooled" && a != "per-image")) bad("fitness_aggregate", "expected pooled or per-image");
-    s.search.aggregate = a == "per-image" ? MccAggregate::per_image : MccAggregate::pooled;
+    const auto aggregate = a.is_string() ? parse_mcc_aggregate(a.get_ref<const std::string&>()) : std::nullopt;
+    if (!aggregate) bad("fitness_aggregate", "expected pooled or per-image");
+    s.search.aggregate = *aggregate;
   }
   if (j.contains("objectives")) {
     const auto& o = j.at("objectives");

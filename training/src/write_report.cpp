@@ -187,7 +187,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
           {"parsimony", settings.search.parsimony},
           {"augment", settings.search.augment},
           {"selection_share", settings.search.selection_share},
-          {"fitness_aggregate", settings.search.aggregate == MccAggregate::per_image ? "per-image" : "pooled"},
+          {"fitness_aggregate", std::string(to_string(settings.search.aggregate))},
           {"objectives", settings.search.time_objective ? "quality,time" : "quality"},
           {"described", describe(settings.search)}}}}},
       {"front", settings.search.time_objective ? nlohmann::json{{"file", "front.json"},

@@ -7,6 +7,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include <opencv2/core/mat.hpp>
 
@@ -37,6 +39,15 @@ struct Confusion {
 //   per_image  1 - |mean of each image's MCC|: every image counts alike, so a program must find the object in each
 //              (Kartezio's fitness is such a mean). The sign is kept per image, so one polarity serves them all.
 enum class MccAggregate { pooled, per_image };
+
+// "pooled" or "per-image", as job settings and reports write it; parse_mcc_aggregate reads those two back, and
+// nothing else.
+inline std::string_view to_string(MccAggregate a) { return a == MccAggregate::per_image ? "per-image" : "pooled"; }
+inline std::optional<MccAggregate> parse_mcc_aggregate(std::string_view name) {
+  if (name == "pooled") return MccAggregate::pooled;
+  if (name == "per-image") return MccAggregate::per_image;
+  return std::nullopt;
+}
 
 // The lowest per-image fitness that `remaining` more images can bring, with `mcc_sum` the sum of the signed MCCs
 // counted so far over `count` images in all: each image still to count adds at most 1 in magnitude.

@@ -111,12 +111,12 @@ std::string relative_name(const fs::path& file) { return file.filename().string(
 ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   if (const std::string problem = validate(r.detector.genome); !problem.empty())
     throw std::invalid_argument(r.source + ": " + problem);
-  // A manifest left by an earlier export into this folder would describe files this one may not write.
-  std::error_code stale;
-  fs::remove(out_dir / kExportManifestName, stale);
   if (r.instances && !r.detector.binary())
     throw std::invalid_argument(r.source + ": instances need a detector that makes masks (mcc), not a filter (" +
                                 std::string(to_string(r.detector.fitness_type)) + ")");
+  // A manifest left by an earlier export into this folder would describe files this one may not write.
+  std::error_code stale;
+  fs::remove(out_dir / kExportManifestName, stale);
   ExportSummary s;
   s.detector = r.detector;
   const FitnessType type = r.detector.fitness_type;

@@ -54,9 +54,13 @@ struct Bench {
   int domain = 72;
   fs::path dir;
 
+  fs::path security;  // a scripts/pki.sh folder with principals srv, isl and alice; empty: none
+
   std::vector<std::string> cmd(std::vector<std::string> args) const {
+    const std::string principal = args[0] == "server" ? "srv" : args[0] == "island" ? "isl" : "alice";
     args.insert(args.begin(), cgpip);
     args.insert(args.end(), {"--domain", std::to_string(domain), "--loopback"});
+    if (!security.empty()) args.insert(args.end(), {"--security", (security / principal).string()});
     return args;
   }
   Process island(const std::string& name) const {
@@ -140,6 +144,9 @@ int run(int argc, char** argv) {
   app.add_option("--repeats", repeats, "Island kills to time")->capture_default_str();
   app.add_option("--island-timeout", island_timeout, "Passed to `cgpip server` (0: its default)")
       ->capture_default_str();
+  app.add_option("--security", b.security,
+                 "Run every process with DDS Security: a folder of `scripts/pki.sh DIR --server srv --island isl "
+                 "--user alice`");
   CLI11_PARSE(app, argc, argv);
 
   const WorkDir tmp;
@@ -155,8 +162,9 @@ int run(int argc, char** argv) {
   Process server(server_args, b.dir / "server.out", b.dir / "server.err");
   std::printf(
       "workload: demo scenes, 10 training images at 320x240, graph length 50, MCC; one job at a time;\n"
-      "processes on the loopback interface, DDS domain %d, %u cores\n\n",
-      b.domain, std::thread::hardware_concurrency());
+      "processes on the loopback interface, DDS domain %d, %u cores, %s\n\n",
+      b.domain, std::thread::hardware_concurrency(),
+      b.security.empty() ? "no DDS Security" : ("DDS Security (" + b.security.string() + ")").c_str());
 
   // (a) Throughput. An evaluation costs more as a job's programs grow, so both runs are measured over the same
   // stretch of evolution: a fresh job on one island process for `seconds`, then a fresh job with the same

@@ -2,12 +2,16 @@
 // same number of generations, run three ways in one process:
 //   - never syncing;
 //   - syncing with a local job coordinator (which re-evaluates each claimed improvement);
-//   - syncing with the same coordinator behind a DDS server, over Cyclone DDS on the loopback interface.
+//   - syncing with the same coordinator behind a DDS server, over Cyclone DDS on the loopback interface;
+//   - with --security, the same over DDS Security (authenticated, data encrypted), on the next domain id.
 // With one island the server never holds a better individual, so all three follow the same lineage and
 // the differences are the sync's alone.
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <span>
 #include <thread>
 
 #include <dds/dds.h>
@@ -19,6 +23,7 @@
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/transport/dds_sync.hpp"
 #include "cgpip/transport/loopback_domain.hpp"
+#include "cgpip/transport/security.hpp"
 
 using namespace cgpip;
 
@@ -49,6 +54,32 @@ Run run(std::span<const Sample> train, Coordinator& c, std::uint64_t seed, std::
   return r;
 }
 
+struct DdsRun {
+  Run run;
+  std::uint64_t served = 0, timeouts = 0;
+};
+
+// The island and the server in two participants of one process. Secured, both use `security`: Cyclone
+// checks a process's participants of one domain against the first one's permissions (a --bench principal).
+DdsRun run_over_dds(std::span<const Sample> train, std::uint64_t budget, std::uint64_t seed, std::uint64_t generations,
+                    dds_domainid_t domain, const std::optional<std::filesystem::path>& security) {
+  const dds_entity_t dom = transport::create_loopback_domain(domain);
+  const dds_entity_t server_side = transport::create_participant(domain, security);
+  const dds_entity_t island_side = transport::create_participant(domain, security);
+  JobCoordinator remote(train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});
+  DdsRun r;
+  {
+    transport::DdsSyncServer server(server_side, [&](std::int64_t) -> Coordinator* { return &remote; });
+    transport::DdsSyncClient client(island_side, 1, std::chrono::milliseconds(5000));
+    client.wait_for_server(std::chrono::seconds(security ? 20 : 5));
+    r.run = run(train, client, seed, generations, true);
+    r.served = server.served();
+    r.timeouts = client.timeouts();
+  }
+  dds_delete(dom);
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,7 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", dataset, "Dataset folder")->capture_default_str();
   app.add_option("--generations", generations, "Generations per run (a multiple of 10)")->capture_default_str();
   app.add_option("--seed", seed, "Seed")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id for the loopback run")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id for the loopback run (and the next one for --security)")
+      ->capture_default_str();
+  std::string security;
+  app.add_option("--security", security,
+                 "Also sync over DDS Security, as this principal (a folder of `scripts/pki.sh OUT --bench NAME`)");
   CLI11_PARSE(app, argc, argv);
   generations = std::max<std::uint64_t>(10, generations / 10 * 10);
   cv::setNumThreads(1);
@@ -76,21 +111,13 @@ int main(int argc, char** argv) {
   JobCoordinator local(d.train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});
   const Run b = run(d.train, local, seed, generations, true);
 
-  const dds_entity_t dom = transport::create_loopback_domain(static_cast<dds_domainid_t>(domain));
-  const dds_entity_t server_side = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
-  const dds_entity_t island_side = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
-  JobCoordinator remote(d.train, {}, FitnessType::mcc, StopCriteria{-1.0, budget, 0});
-  Run c;
-  std::uint64_t served = 0, timeouts = 0;
-  {
-    transport::DdsSyncServer server(server_side, [&](std::int64_t) -> Coordinator* { return &remote; });
-    transport::DdsSyncClient client(island_side, 1, std::chrono::milliseconds(5000));
-    client.wait_for_server(std::chrono::seconds(5));
-    c = run(d.train, client, seed, generations, true);
-    served = server.served();
-    timeouts = client.timeouts();
-  }
-  dds_delete(dom);
+  const DdsRun plain =
+      run_over_dds(d.train, budget, seed, generations, static_cast<dds_domainid_t>(domain), std::nullopt);
+  const Run& c = plain.run;
+  std::optional<DdsRun> secured;
+  if (!security.empty())
+    secured = run_over_dds(d.train, budget, seed, generations, static_cast<dds_domainid_t>(domain + 1),
+                           std::filesystem::path(security));
 
   auto line = [&](const char* label, const Run& r) {
     std::printf("%-34s %6llu evals %7.2f s %8.1f evals/s  best %.4f\n", label,
@@ -100,13 +127,24 @@ int main(int argc, char** argv) {
   line("never syncs", a);
   line("syncs every 10 generations, local", b);
   line("syncs every 10 generations, DDS", c);
-  std::printf("  same lineage: %s\n",
-              a.report.fitness == b.report.fitness && b.report.fitness == c.report.fitness ? "yes" : "NO");
+  if (secured) line("syncs every 10 generations, DDS Sec.", secured->run);
+  const bool same = a.report.fitness == b.report.fitness && b.report.fitness == c.report.fitness &&
+                    (!secured || secured->run.report.fitness == c.report.fitness);
+  std::printf("  same lineage: %s\n", same ? "yes" : "NO");
   std::printf("  local sync throughput / never: %.3f   (%llu syncs)\n",
               (b.report.evaluations / b.seconds) / (a.report.evaluations / a.seconds),
               static_cast<unsigned long long>(local.snapshot().syncs));
-  std::printf("  DDS sync throughput / never:   %.3f   (%llu syncs served, %llu timeouts)\n",
-              (c.report.evaluations / c.seconds) / (a.report.evaluations / a.seconds),
-              static_cast<unsigned long long>(served), static_cast<unsigned long long>(timeouts));
+  const auto over_dds = [&](const char* label, const DdsRun& r) {
+    std::printf("  %s throughput / never: %.3f   (%llu syncs served, %llu timeouts; %.2f ms a sync more than never)\n",
+                label, (r.run.report.evaluations / r.run.seconds) / (a.report.evaluations / a.seconds),
+                static_cast<unsigned long long>(r.served), static_cast<unsigned long long>(r.timeouts),
+                r.served ? 1000.0 * (r.run.seconds - a.seconds) / static_cast<double>(r.served) : 0.0);
+  };
+  over_dds("DDS sync         ", plain);
+  if (secured) {
+    over_dds("DDS Security sync", *secured);
+    std::printf("  DDS Security / DDS throughput: %.3f\n",
+                (secured->run.report.evaluations / secured->run.seconds) / (c.report.evaluations / c.seconds));
+  }
   return 0;
 }

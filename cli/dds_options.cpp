@@ -1,9 +1,12 @@
 #include "dds_options.hpp"
 
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "cgpip/transport/loopback_domain.hpp"
+#include "cgpip/transport/security.hpp"
 
 namespace cgpip {
 
@@ -12,6 +15,11 @@ void add_dds_options(CLI::App& cmd, DdsArgs& a) {
       ->capture_default_str()
       ->check(CLI::Range(0, 232));
   cmd.add_flag("--loopback", a.loopback, "Talk over 127.0.0.1 only, without multicast (one machine)");
+  cmd.add_option("--security", a.security,
+                 "DDS Security: this principal's folder from scripts/pki.sh (certificate, key, signed governance "
+                 "and permissions); every peer of the cluster must use one (docs/cluster.md)")
+      ->type_name("DIR")
+      ->envname("CGPIP_SECURITY");
 }
 
 DdsParticipant::DdsParticipant(const DdsArgs& a) {
@@ -21,7 +29,14 @@ DdsParticipant::DdsParticipant(const DdsArgs& a) {
       throw std::runtime_error("DDS: cannot create the loopback domain " + std::to_string(a.domain) + ": " +
                                dds_strretcode(domain_));
   }
-  participant_ = dds_create_participant(a.domain, nullptr, nullptr);
+  std::optional<std::filesystem::path> security;
+  if (!a.security.empty()) security = a.security;
+  try {
+    participant_ = transport::create_participant(a.domain, security);
+  } catch (...) {
+    if (domain_ > 0) dds_delete(domain_);
+    throw;
+  }
   if (participant_ < 0) {
     if (domain_ > 0) dds_delete(domain_);
     throw std::runtime_error("DDS: cannot join domain " + std::to_string(a.domain) + ": " +

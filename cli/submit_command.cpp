@@ -38,7 +38,7 @@ void run(const SubmitArgs& args) {
   transport::DdsControlClient client(participant.get(), timeout);
   if (!client.wait_for_server(timeout))
     throw std::runtime_error("no cgpip server found on DDS domain " + std::to_string(args.dds.domain) + " within " +
-                             std::to_string(static_cast<int>(args.timeout)) + " s (is `cgpip server` running?)");
+                             std::to_string(static_cast<int>(args.timeout)) + " s (" + transport::kNoServerHint + ")");
   const std::int64_t id =
       client.submit(args.name.empty() ? dataset.name : args.name, settings, dataset, args.seed_from);
   std::cerr << "cgpip: submitted job " << id << "\n";

@@ -10,6 +10,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 install(TARGETS cgpip RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The DDS Security authorities and principals of a cluster (docs/cluster.md), made with openssl.
+install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/pki.sh" DESTINATION ${CMAKE_INSTALL_DATADIR}/cgpip)
 
 # Header-only: exported filters include "cgpip_ops.hpp" (and, with --instances, "cgpip_instances.hpp"), so their
 # folder is the include path.
@@ -54,6 +56,6 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # Exported filters and find_package(cgpip) need OpenCV's headers; only a compiler is the user's choice.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev, g++")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev, g++, openssl")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

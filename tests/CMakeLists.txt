@@ -52,7 +52,7 @@ if(TARGET test_codegen)  # the export tests compile generated code, and run `cgp
 endif()
 
 # The cluster's tests run real processes: a server, islands and clients of the cgpip binary.
-cgpip_test_suite(cluster cgpip_process cgpip_datasets SQLite::SQLite3 nlohmann_json::nlohmann_json)
+cgpip_test_suite(cluster cgpip_process cgpip_datasets cgpip_transport SQLite::SQLite3 nlohmann_json::nlohmann_json)
 if(TARGET test_cluster)
   add_dependencies(test_cluster cgpip)
 endif()

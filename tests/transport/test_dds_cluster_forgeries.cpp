@@ -3,6 +3,7 @@
 #include <cstring>
 #include <future>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -185,6 +186,61 @@ TEST_CASE("the cluster server counts forged messages, answers none wrongly and c
   // And the server still serves an honest client.
   DdsControlClient control(dds.participant(id), std::chrono::seconds(5));
   CHECK(control.status(job).at(0).state == JobState::running);
+}
+
+// DDS Security's permissions may let a read-only user publish queries and nothing else; the server must then
+// not serve a submit or a cancel that arrives on the query topic.
+TEST_CASE("the cluster server serves only status and results on the query topic") {
+  const dds_domainid_t id = 60;
+  DdsDomain dds(id);
+  ClusterServer server(dds.participant(id));
+  const std::int64_t job = server.cluster.submit("real", small_job(0), small_dataset());
+  const dds_entity_t forger = dds.participant(id);
+  Forger queries(forger, &cgpip_msg_ControlRequest_desc, kQueryRequestTopic);
+  const dds_entity_t replies = dds_create_reader(
+      forger, dds_create_topic(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic, nullptr, nullptr), nullptr,
+      nullptr);
+  REQUIRE(queries.matched());
+  WireText text;
+  cgpip_msg_ControlRequest m;
+  ControlRequest submit = submit_request("smuggled", small_job(), small_dataset(), std::nullopt);
+  submit.client = "q-submit";
+  to_message(submit, text, m);
+  queries.send(m);
+  ControlRequest cancel;
+  cancel.client = "q-cancel";
+  cancel.command = ControlCommand::cancel;
+  cancel.job = job;
+  to_message(cancel, text, m);
+  queries.send(m);
+  ControlRequest status;
+  status.client = "q-status";
+  status.command = ControlCommand::status;
+  to_message(status, text, m);
+  queries.send(m);
+
+  std::map<std::string, std::pair<bool, std::string>> answers;  // client -> ok, error
+  eventually([&] {
+    void* samples[4] = {};
+    dds_sample_info_t infos[4];
+    const dds_return_t n = dds_take(replies, samples, infos, 4, 4);
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto& reply = *static_cast<const cgpip_msg_ControlReply*>(samples[i]);
+      if (infos[i].valid_data) answers[reply.client] = {reply.ok, reply.error};
+    }
+    if (n > 0) dds_return_loan(replies, samples, n);
+    return answers.size() == 3;
+  });
+  REQUIRE(answers.size() == 3);
+  CHECK(answers["q-status"].first);
+  for (const char* refused : {"q-submit", "q-cancel"}) {
+    INFO(refused);
+    CHECK_FALSE(answers[refused].first);
+    CHECK_THAT(answers[refused].second, Catch::Contains("is not a query"));
+  }
+  CHECK(server.server.counters().controls_rejected == 2);
+  CHECK(server.cluster.status().size() == 1);
+  CHECK(server.cluster.status().at(0).state == JobState::running);
 }
 
 TEST_CASE("an island process drops forged jobs and images and keeps its islands idle") {

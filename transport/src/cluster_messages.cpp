@@ -227,6 +227,8 @@ std::string_view to_string(ControlCommand command) {
   return "?";
 }
 
+bool is_query(ControlCommand command) { return command == ControlCommand::status || command == ControlCommand::result; }
+
 std::string claimed_id(const char* text) { return text ? std::string(text, strnlen(text, kMaxIdBytes)) : "?"; }
 
 void to_message(const JobNotice& job, WireText& text, cgpip_msg_JobInfo& out) {

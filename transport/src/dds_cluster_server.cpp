@@ -69,7 +69,7 @@ struct DdsClusterServer::Impl {
   void watch_servers();
   void serve_requests();
   void take_heartbeats();
-  void take_controls();
+  void take_controls(dds_entity_t reader, bool queries_only);
   // Runs one step of answering a request; a failure is counted and becomes the reply's error.
   bool attempt(const std::function<void()>& step, const std::string& sender, ControlReply& reply);
   void send(const ControlReply& reply, const std::optional<dds_guid_t>& client);
@@ -83,7 +83,7 @@ struct DdsClusterServer::Impl {
   const std::uint64_t epoch;  // the store's, in every message that names a job
   std::function<void(const std::string&)> log;
   dds_entity_t job_writer = 0, shard_writer = 0, assignment_writer = 0, reply_writer = 0;
-  dds_entity_t island_reader = 0, request_reader = 0, island_waitset = 0, request_waitset = 0;
+  dds_entity_t island_reader = 0, request_reader = 0, query_reader = 0, island_waitset = 0, request_waitset = 0;
   detail::ServerPresence presence;
   std::unique_ptr<DdsSyncServer> sync;
 
@@ -120,9 +120,10 @@ DdsClusterServer::Impl::Impl(dds_entity_t participant, Cluster& c, std::function
   assignment_writer = detail::writer(participant, &cgpip_msg_Assignment_desc, kAssignmentTopic, state.get());
   island_reader = detail::reader(participant, &cgpip_msg_IslandStatus_desc, kIslandTopic, heartbeat.get());
   request_reader = detail::reader(participant, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, requests.get());
+  query_reader = detail::reader(participant, &cgpip_msg_ControlRequest_desc, kQueryRequestTopic, requests.get());
   reply_writer = detail::writer(participant, &cgpip_msg_ControlReply_desc, kControlReplyTopic, replies.get());
   island_waitset = detail::data_waitset(participant, {island_reader});
-  request_waitset = detail::data_waitset(participant, {request_reader});
+  request_waitset = detail::data_waitset(participant, {request_reader, query_reader});
   // A server that stepped down knows no job: syncs sent to it are refused, and islands sync with the other.
   sync = std::make_unique<DdsSyncServer>(
       participant, [this](std::int64_t job) { return down ? nullptr : cluster.find_coordinator(job); }, epoch);
@@ -136,8 +137,8 @@ DdsClusterServer::Impl::~Impl() {
   requests_thread.join();
   sync.reset();
   // Deleting the writers disposes nothing (state_qos): islands keep their jobs while the server is away.
-  for (const dds_entity_t e : {island_waitset, request_waitset, island_reader, request_reader, reply_writer, job_writer,
-                               shard_writer, assignment_writer})
+  for (const dds_entity_t e : {island_waitset, request_waitset, island_reader, request_reader, query_reader,
+                               reply_writer, job_writer, shard_writer, assignment_writer})
     dds_delete(e);
 }
 
@@ -190,7 +191,8 @@ void DdsClusterServer::Impl::serve_requests() {
       continue;
     }
     try {
-      take_controls();
+      take_controls(request_reader, false);
+      take_controls(query_reader, true);
       publish_jobs();
     } catch (const std::exception& e) {
       say(std::string("server: ") + e.what());
@@ -243,7 +245,9 @@ bool DdsClusterServer::Impl::attempt(const std::function<void()>& step, const st
   return false;
 }
 
-void DdsClusterServer::Impl::take_controls() {
+// On the query topic only status and result are served: DDS Security's permissions may let a read-only
+// user publish there, and nowhere else.
+void DdsClusterServer::Impl::take_controls(dds_entity_t reader, bool queries_only) {
   for (;;) {
     bool received = false;
     std::optional<ControlRequest> request;
@@ -252,15 +256,24 @@ void DdsClusterServer::Impl::take_controls() {
     std::optional<dds_guid_t> client;
     ControlReply reply;
     detail::take_each<cgpip_msg_ControlRequest, 1>(
-        request_reader, [&](const cgpip_msg_ControlRequest& m, const dds_sample_info_t& info) {
+        reader, [&](const cgpip_msg_ControlRequest& m, const dds_sample_info_t& info) {
           if (!info.valid_data) return true;
           received = true;
           address = reply_address(m.client);
           sender = claimed_id(m.client);
-          client = participant_of_writer(request_reader, info.publication_handle);
+          client = participant_of_writer(reader, info.publication_handle);
           reply.client = address.value_or("");
           reply.seq = m.seq;
-          attempt([&] { request = from_message(m); }, sender, reply);
+          attempt(
+              [&] {
+                request = from_message(m);
+                if (queries_only && !is_query(request->command)) {
+                  const std::string command(to_string(request->command));
+                  request.reset();
+                  throw MessageError(command + " is not a query: it is served on " + kControlRequestTopic + " only");
+                }
+              },
+              sender, reply);
           // Served once the sample is returned, so that a submit's images are not held twice meanwhile.
           return false;
         });

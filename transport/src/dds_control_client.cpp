@@ -33,34 +33,57 @@ struct DdsControlClient::Impl {
   ~Impl();
   ControlReply request(ControlRequest request, std::size_t body_limit = kMaxJsonBytes);
   [[noreturn]] void no_server() const;
+  // The writer of the command's topic. Control requests get theirs on first use: a read-only user's
+  // permissions let it publish queries only, and it must still be able to ask for status.
+  dds_entity_t writer_for(ControlCommand command);
+  dds_entity_t create_writer(const char* topic, const char* may) const;
 
+  dds_entity_t participant;
   std::chrono::milliseconds timeout;
   dds_domainid_t domain = 0;
   std::string client = new_client_id();
   std::uint64_t seq = 0;
-  dds_entity_t writer = 0, reader = 0, waitset = 0;
+  dds_entity_t control_writer = 0, query_writer = 0, reader = 0, waitset = 0;
 };
 
-DdsControlClient::Impl::Impl(dds_entity_t participant, std::chrono::milliseconds t) : timeout(t) {
+DdsControlClient::Impl::Impl(dds_entity_t p, std::chrono::milliseconds t) : participant(p), timeout(t) {
   dds_get_domainid(participant, &domain);
-  const detail::Qos requests = detail::request_reply_qos(4, DDS_SECS(10));
   const detail::Qos replies = detail::request_reply_qos(4);
-  writer = detail::writer(participant, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, requests.get());
+  query_writer = create_writer(kQueryRequestTopic, "ask for status or results");
   reader = detail::reader(participant, &cgpip_msg_ControlReply_desc, kControlReplyTopic, replies.get());
   waitset = detail::data_waitset(participant, {reader});
 }
 
 DdsControlClient::Impl::~Impl() {
-  for (const dds_entity_t e : {waitset, reader, writer}) dds_delete(e);
+  for (const dds_entity_t e : {waitset, reader, query_writer, control_writer})
+    if (e > 0) dds_delete(e);
+}
+
+dds_entity_t DdsControlClient::Impl::create_writer(const char* topic, const char* may) const {
+  const detail::Qos requests = detail::request_reply_qos(4, DDS_SECS(10));
+  const dds_entity_t t = dds_create_topic(participant, &cgpip_msg_ControlRequest_desc, topic, nullptr, nullptr);
+  const dds_entity_t w = t < 0 ? t : dds_create_writer(participant, t, requests.get(), nullptr);
+  if (w == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+    throw ControlError(std::string("this identity may not ") + may +
+                       ": its DDS Security permissions do not let it publish " + topic);
+  return detail::checked(w, topic);
+}
+
+dds_entity_t DdsControlClient::Impl::writer_for(ControlCommand command) {
+  if (is_query(command)) return query_writer;
+  if (control_writer <= 0) control_writer = create_writer(kControlRequestTopic, "submit or cancel jobs");
+  return control_writer;
 }
 
 void DdsControlClient::Impl::no_server() const {
   std::ostringstream m;
-  m << "no cgpip server answered on DDS domain " << domain << " within " << timeout.count() / 1000.0 << " s";
+  m << "no cgpip server answered on DDS domain " << domain << " within " << timeout.count() / 1000.0 << " s ("
+    << kNoServerHint << ")";
   throw ControlError(m.str());
 }
 
 ControlReply DdsControlClient::Impl::request(ControlRequest request, std::size_t body_limit) {
+  const dds_entity_t writer = writer_for(request.command);
   const auto end = Clock::now() + timeout;
   while (!detail::matched_both_ways(writer, reader)) {
     if (Clock::now() >= end) no_server();
@@ -106,7 +129,7 @@ DdsControlClient::~DdsControlClient() = default;
 
 bool DdsControlClient::wait_for_server(std::chrono::milliseconds timeout) {
   const auto end = Clock::now() + timeout;
-  while (!detail::matched_both_ways(impl_->writer, impl_->reader)) {
+  while (!detail::matched_both_ways(impl_->query_writer, impl_->reader)) {
     if (Clock::now() >= end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -28,7 +28,10 @@ inline constexpr const char* kJobTopic = "cgpip_job";
 inline constexpr const char* kShardTopic = "cgpip_shard";
 inline constexpr const char* kAssignmentTopic = "cgpip_assignment";
 inline constexpr const char* kIslandTopic = "cgpip_island";
+// Requests that change the cluster (submit, cancel) and requests that only read it (status, result) have
+// topics of their own, so that DDS Security's permissions can let a read-only user publish only queries.
 inline constexpr const char* kControlRequestTopic = "cgpip_control_request";
+inline constexpr const char* kQueryRequestTopic = "cgpip_query_request";
 inline constexpr const char* kControlReplyTopic = "cgpip_control_reply";
 
 inline constexpr std::size_t kMaxNameBytes = 256;
@@ -87,6 +90,8 @@ struct AssignmentNotice {
 
 enum class ControlCommand { submit, status, cancel, result };
 std::string_view to_string(ControlCommand command);
+// Whether the command only reads the cluster, and so travels on kQueryRequestTopic.
+bool is_query(ControlCommand command);
 
 struct ControlRequest {
   std::string client;

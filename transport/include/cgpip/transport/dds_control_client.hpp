@@ -26,6 +26,11 @@ class ControlError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What to check when no server answers, for the messages that say so.
+inline constexpr const char* kNoServerHint =
+    "is `cgpip server` running on this domain? A server started with --security answers only peers whose "
+    "certificate its authority signed";
+
 class DdsControlClient {
  public:
   DdsControlClient(dds_entity_t participant, std::chrono::milliseconds timeout = std::chrono::seconds(10));

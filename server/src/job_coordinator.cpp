@@ -143,6 +143,7 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
       to_verify = decode(request.best);
     } else if (better_claim) {
       ++state_.rejected_claims;
+      reply.refused_claim = true;
       std::cerr << "cgpip: rejected a genome from " << request.island << ": " << why_unfit << "\n";
     }
   }
@@ -159,6 +160,7 @@ SyncReply JobCoordinator::sync(const SyncRequest& request) {
     state_.verification_seconds += verify_seconds;
     if (truth && truth->fitness > request.fitness + kClaimTolerance) {
       ++state_.rejected_claims;
+      reply.refused_claim = true;
       std::cerr << "cgpip: rejected a false fitness claim from " << request.island << ": claimed " << request.fitness
                 << ", measured " << truth->fitness << "\n";
     } else if (truth && (!state_.has_best || truth->fitness < state_.training.fitness)) {

@@ -411,12 +411,12 @@ TEST_CASE("an island process that meets a server of another database drops what 
 TEST_CASE("the control client refuses a status reply that is malformed, or not of the job it asked for") {
   const dds_domainid_t id = 48;
   DdsDomain dds(id);
-  // A forged server: it reads the requests and answers each with the body it is given.
+  // A forged server: it reads the queries and answers each with the body it is given.
   const dds_entity_t forger = dds.participant(id);
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   const dds_entity_t requests = dds_create_reader(
-      forger, dds_create_topic(forger, &cgpip_msg_ControlRequest_desc, kControlRequestTopic, nullptr, nullptr), q,
+      forger, dds_create_topic(forger, &cgpip_msg_ControlRequest_desc, kQueryRequestTopic, nullptr, nullptr), q,
       nullptr);
   dds_delete_qos(q);
   Forger replies(forger, &cgpip_msg_ControlReply_desc, kControlReplyTopic);

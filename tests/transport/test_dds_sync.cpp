@@ -155,3 +155,47 @@ TEST_CASE("the DDS sync server survives any exception a request causes, and goes
   CHECK(server.served() == 1);
   CHECK(client.timeouts() == 1);
 }
+
+// One sender that makes up island ids, or keeps claiming a fitness its genomes do not have, is held to its
+// DDS participant's limits (peer_limit.hpp), while an honest island of another participant is still served.
+TEST_CASE("the DDS server pauses a sender after false claims, bounds its island ids, and serves others") {
+  Domain dds(36);
+  const dds_entity_t forger_side = dds_create_participant(36, nullptr, nullptr);
+  const auto train = synthetic_samples(2, {24, 24}, 7);
+  JobCoordinator job(train, {}, FitnessType::mcc, StopCriteria{-1.0, 0, 0});
+  PeerRule rule;
+  rule.islands_per_peer = 4;
+  rule.strikes = 3;
+  rule.pause = std::chrono::seconds(60);
+  DdsSyncServer server(
+      dds.server, [&](std::int64_t id) -> Coordinator* { return id == 1 ? &job : nullptr; }, 0, 2, rule);
+  DdsSyncClient forger(forger_side, 1, std::chrono::milliseconds(600));
+  DdsSyncClient honest(dds.islands, 1, std::chrono::milliseconds(3000));
+  REQUIRE(forger.wait_for_server(std::chrono::seconds(5)));
+  REQUIRE(honest.wait_for_server(std::chrono::seconds(5)));
+
+  // Island ids: four are served, the fifth of the same sender is not.
+  Rng rng(11);
+  const Genome g = random_genome(15, 7, rng);
+  for (int k = 0; k < 4; ++k)
+    CHECK(forger.sync({std::string("made-up-").append(std::to_string(k)), g, 1.0, 1}).answered);
+  CHECK_FALSE(forger.sync({"made-up-4", g, 1.0, 1}).answered);
+  CHECK(server.refused_senders() == 1);
+
+  // False claims (fitness 0, which no random genome has): each costs a verification until the third, then the
+  // sender is paused and nothing more of it reaches the coordinator.
+  for (int k = 0; k < 3; ++k) {
+    const SyncReply r = forger.sync({"made-up-0", g, 0.0, 1});
+    CHECK(r.answered);
+  }
+  CHECK(job.snapshot().rejected_claims == 3);
+  for (int k = 0; k < 3; ++k) CHECK_FALSE(forger.sync({"made-up-0", g, 0.0, 1}).answered);
+  CHECK(job.snapshot().rejected_claims == 3);
+  CHECK(server.refused_senders() == 4);
+
+  // The honest island, on its own participant, is served throughout.
+  const SyncReply r = honest.sync({"honest-0", g, 1.0, 5});
+  CHECK(r.answered);
+  CHECK(job.snapshot().rejected_claims == 3);
+  dds_delete(forger_side);
+}

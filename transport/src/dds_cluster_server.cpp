@@ -29,14 +29,6 @@ constexpr auto kReplyMatchWait = std::chrono::seconds(1);
 // How often a serving server looks for an older one on its domain.
 constexpr auto kWatchServersEvery = std::chrono::milliseconds(250);
 
-std::optional<dds_guid_t> participant_of_writer(dds_entity_t reader, dds_instance_handle_t writer) {
-  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
-  if (!e) return std::nullopt;
-  const dds_guid_t guid = e->participant_key;
-  dds_builtintopic_free_endpoint(e);
-  return guid;
-}
-
 bool has_reader_of(dds_entity_t writer, const dds_guid_t& participant) {
   dds_instance_handle_t handles[64];
   const dds_return_t n = dds_get_matched_subscriptions(writer, handles, 64);
@@ -261,7 +253,7 @@ void DdsClusterServer::Impl::take_controls(dds_entity_t reader, bool queries_onl
           received = true;
           address = reply_address(m.client);
           sender = claimed_id(m.client);
-          client = participant_of_writer(reader, info.publication_handle);
+          client = detail::participant_of_writer(reader, info.publication_handle);
           reply.client = address.value_or("");
           reply.seq = m.seq;
           attempt(

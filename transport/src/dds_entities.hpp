@@ -2,6 +2,7 @@
 // Creating DDS entities with errors that say what failed, and waitsets that wake on data.
 
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +47,16 @@ inline bool matched_both_ways(dds_entity_t writer, dds_entity_t reader) {
   dds_get_publication_matched_status(writer, &pub);
   dds_get_subscription_matched_status(reader, &sub);
   return pub.current_count > 0 && sub.current_count > 0;
+}
+
+// The participant of a writer that `reader` matched: who sent a sample, whatever the sample says of itself.
+// Under DDS Security that participant authenticated with its certificate. Nothing when it is gone.
+inline std::optional<dds_guid_t> participant_of_writer(dds_entity_t reader, dds_instance_handle_t writer) {
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
+  if (!e) return std::nullopt;
+  const dds_guid_t guid = e->participant_key;
+  dds_builtintopic_free_endpoint(e);
+  return guid;
 }
 
 }  // namespace cgpip::transport::detail

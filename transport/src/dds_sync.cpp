@@ -107,8 +107,8 @@ SyncReply DdsSyncClient::sync(const SyncRequest& request) {
 }
 
 DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of,
-                             std::uint64_t epoch, std::size_t workers)
-    : coordinator_of_(std::move(coordinator_of)), epoch_(epoch), dds_(make_endpoint(participant, true)) {
+                             std::uint64_t epoch, std::size_t workers, PeerRule peers)
+    : coordinator_of_(std::move(coordinator_of)), epoch_(epoch), dds_(make_endpoint(participant, true)), peers_(peers) {
   if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
   for (std::size_t k = 0; k < workers; ++k) workers_.emplace_back([this] { work(); });
   thread_ = std::thread([this] { serve(); });
@@ -126,9 +126,40 @@ DdsSyncServer::~DdsSyncServer() {
   delete_endpoint(dds_);
 }
 
+// Logged at most kLogBurst times per kLogWindow: a flood of bad requests must not become a flood of lines.
 void DdsSyncServer::reject(const std::string& sender, const std::exception& e) {
   ++rejected_;
+  std::lock_guard lock(log_mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - log_window_start_ >= kLogWindow) {
+    if (log_suppressed_ > 0)
+      std::cerr << "cgpip: " << log_suppressed_ << " more sync requests were rejected and not shown\n";
+    log_window_start_ = now;
+    log_lines_ = log_suppressed_ = 0;
+  }
+  if (log_lines_ >= kLogBurst) {
+    ++log_suppressed_;
+    return;
+  }
+  ++log_lines_;
   std::cerr << "cgpip: rejected a sync request from '" << sender << "': " << e.what() << "\n";
+}
+
+// The sender's participant GUID in hex, looked up once per writer. The map is bounded: writers come and go
+// with island processes, and a flood of short-lived writers must not grow it.
+std::string DdsSyncServer::peer_of(dds_instance_handle_t writer) {
+  const auto it = peer_of_writer_.find(writer);
+  if (it != peer_of_writer_.end()) return it->second;
+  std::string key;
+  if (const std::optional<dds_guid_t> guid = detail::participant_of_writer(dds_.reader, writer)) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    for (const std::uint8_t b : guid->v) key += {kHex[b >> 4], kHex[b & 15]};
+  } else {
+    key = "writer-" + std::to_string(writer);  // already gone: its samples still count against it
+  }
+  if (peer_of_writer_.size() >= 4096) peer_of_writer_.clear();
+  peer_of_writer_.emplace(writer, key);
+  return key;
 }
 
 void DdsSyncServer::serve() {
@@ -141,10 +172,13 @@ void DdsSyncServer::serve() {
             if (r.epoch != epoch_)
               throw MessageError("job " + std::to_string(r.job) + " of another server's database (epoch " +
                                  std::to_string(r.epoch) + ", this server's is " + std::to_string(epoch_) + ")");
+            std::string peer = peer_of(info.publication_handle);
+            if (const auto why = peers_.refuse(peer, r.request.island, std::chrono::steady_clock::now()))
+              throw MessageError("its sender (participant " + peer + ") " + *why);
             std::unique_lock lock(queue_mutex_);
             taken_.wait(lock, [&] { return stop_ || queue_.size() < kMaxQueued; });
             if (stop_) return;
-            queue_.push_back(std::move(r));
+            queue_.push_back({std::move(r), std::move(peer)});
             lock.unlock();
             queued_.notify_one();
           } catch (const std::exception& e) {
@@ -159,19 +193,21 @@ void DdsSyncServer::serve() {
 
 void DdsSyncServer::work() {
   for (;;) {
-    ReceivedRequest r;
+    Queued q;
     {
       std::unique_lock lock(queue_mutex_);
       queued_.wait(lock, [&] { return stop_ || !queue_.empty(); });
       if (stop_) return;
-      r = std::move(queue_.front());
+      q = std::move(queue_.front());
       queue_.pop_front();
     }
     taken_.notify_one();
+    const ReceivedRequest& r = q.request;
     try {
       Coordinator* job = coordinator_of_(r.job);
       if (!job) throw MessageError("unknown job " + std::to_string(r.job));
       const SyncReply reply = job->sync(r.request);
+      if (reply.refused_claim) peers_.strike(q.peer, std::chrono::steady_clock::now());
       MessageText text;
       cgpip_msg_SyncReply out;
       to_message(reply, r.job, r.request.island, r.seq, text, out, epoch_);

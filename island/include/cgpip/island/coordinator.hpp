@@ -25,6 +25,10 @@ struct SyncReply {
   // False when no coordinator answered (a server away, a reply lost): the island then claims these
   // evaluations again at its next sync, so that work done while the server is away still counts.
   bool answered = true;
+  // The coordinator found the claim false: a fitness it did not measure, or a genome unfit for the job. An
+  // honest island never gets this (a count of evaluations cut by the claim rule is not one: an island back
+  // from a long outage may claim more than the rule counts); a transport may hold it against the sender.
+  bool refused_claim = false;
 };
 
 class Coordinator {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -18,6 +19,7 @@
 #include <dds/dds.h>
 
 #include "cgpip/island/coordinator.hpp"
+#include "cgpip/server/peer_limit.hpp"
 #include "cgpip/transport/messages.hpp"
 
 namespace cgpip::transport {
@@ -63,24 +65,33 @@ class DdsSyncClient : public Coordinator {
 // coordinators and reply, so that claims of many islands are verified at once (job_coordinator.hpp). Each island
 // has at most one sync in flight, so an island's syncs are still served in its order. At most kMaxQueued checked
 // requests wait for a worker; beyond that the reader waits, and DDS keeps or drops what arrives meanwhile.
+// Each sender (the DDS participant that wrote the request, not the island id it claims) is held to `peers`
+// (peer_limit.hpp): a bounded number of island ids and requests, and a pause after false claims.
 class DdsSyncServer {
  public:
   // `coordinator_of(job)` gives the job's coordinator, or null for an unknown job; it is called from the
   // workers. `epoch`: of the server's database; a request of another epoch names a job of another database, and
   // is refused.
   DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t job)> coordinator_of,
-                std::uint64_t epoch = 0, std::size_t workers = 0);
+                std::uint64_t epoch = 0, std::size_t workers = 0, PeerRule peers = {});
   static constexpr std::size_t kMaxQueued = 1024;
   ~DdsSyncServer();
 
   std::uint64_t served() const { return served_; }
   // Malformed or forged requests, and requests for unknown jobs: counted, logged, never applied.
   std::uint64_t rejected() const { return rejected_; }
+  // Of those, requests refused for their sender (peer_limit.hpp) without reaching a coordinator.
+  std::uint64_t refused_senders() const { return peers_.refused(); }
 
  private:
+  struct Queued {
+    ReceivedRequest request;
+    std::string peer;
+  };
   void serve();
   void work();
   void reject(const std::string& sender, const std::exception& e);
+  std::string peer_of(dds_instance_handle_t writer);
 
   std::function<Coordinator*(std::int64_t)> coordinator_of_;
   std::uint64_t epoch_;
@@ -89,7 +100,14 @@ class DdsSyncServer {
   std::atomic<std::uint64_t> served_{0}, rejected_{0};
   std::mutex queue_mutex_;
   std::condition_variable queued_, taken_;
-  std::deque<ReceivedRequest> queue_;
+  std::deque<Queued> queue_;
+  PeerLimit peers_;
+  std::map<dds_instance_handle_t, std::string> peer_of_writer_;  // the reader thread's only
+  static constexpr std::uint64_t kLogBurst = 20;
+  static constexpr std::chrono::seconds kLogWindow{10};
+  std::mutex log_mutex_;
+  std::chrono::steady_clock::time_point log_window_start_{};
+  std::uint64_t log_lines_ = 0, log_suppressed_ = 0;
   std::thread thread_;
   std::vector<std::thread> workers_;
 };

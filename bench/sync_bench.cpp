@@ -10,15 +10,18 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <thread>
+#include <utility>
 
 #include <dds/dds.h>
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
 #include "cgpip/datasets/dataset.hpp"
+#include "cgpip/genome/genome.hpp"
 #include "cgpip/island/island.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/transport/dds_sync.hpp"
@@ -78,6 +81,44 @@ DdsRun run_over_dds(std::span<const Sample> train, std::uint64_t budget, std::ui
   }
   dds_delete(dom);
   return r;
+}
+
+// Round trips of a sync that carries a genome but claims nothing better, so the coordinator does no
+// evaluation: what the transport costs. The plain and the secured domain are timed in alternating blocks, so
+// that the machine's drift falls on both alike. Returns the mean milliseconds of each.
+std::pair<double, double> round_trips(const Genome& genome, int blocks, int per_block, dds_domainid_t plain_domain,
+                                      const std::filesystem::path& security) {
+  struct Side {
+    dds_entity_t dom, server_side, island_side;
+    NeverSync coordinator;
+    std::unique_ptr<transport::DdsSyncServer> server;
+    std::unique_ptr<transport::DdsSyncClient> client;
+    double seconds = 0;
+    Side(dds_domainid_t d, const std::optional<std::filesystem::path>& sec)
+        : dom(transport::create_loopback_domain(d)),
+          server_side(transport::create_participant(d, sec)),
+          island_side(transport::create_participant(d, sec)) {
+      server = std::make_unique<transport::DdsSyncServer>(
+          server_side, [this](std::int64_t) -> Coordinator* { return &coordinator; });
+      client = std::make_unique<transport::DdsSyncClient>(island_side, 1, std::chrono::milliseconds(5000));
+      client->wait_for_server(std::chrono::seconds(20));
+    }
+    ~Side() {
+      client.reset();
+      server.reset();
+      dds_delete(dom);
+    }
+  };
+  Side plain(plain_domain, std::nullopt), secured(plain_domain + 1, security);
+  const SyncRequest request{"island-0", genome, 1.0, 1};
+  for (int b = 0; b < blocks; ++b)
+    for (Side* side : {&plain, &secured}) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < per_block; ++k) side->client->sync(request);
+      side->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  const double n = static_cast<double>(blocks) * per_block;
+  return {1000 * plain.seconds / n, 1000 * secured.seconds / n};
 }
 
 }  // namespace
@@ -145,6 +186,15 @@ int main(int argc, char** argv) {
     over_dds("DDS Security sync", *secured);
     std::printf("  DDS Security / DDS throughput: %.3f\n",
                 (secured->run.report.evaluations / secured->run.seconds) / (c.report.evaluations / c.seconds));
+    // The island's best genome, as every sync carries one; 10 blocks of 200 round trips each way.
+    Rng rng(seed);
+    const Genome g = random_genome(50, static_cast<int>(d.train.front().planes.size()), rng);
+    const auto [plain_ms, secure_ms] =
+        round_trips(g, 10, 200, static_cast<dds_domainid_t>(domain + 2), std::filesystem::path(security));
+    std::printf(
+        "  sync round trip, no claim (2000 each, alternating blocks): DDS %.3f ms, DDS Security %.3f ms, "
+        "ratio %.2f\n",
+        plain_ms, secure_ms, secure_ms / plain_ms);
   }
   return 0;
 }

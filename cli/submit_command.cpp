@@ -21,9 +21,6 @@ struct SubmitArgs {
 
 void run(const SubmitArgs& args) {
   const Dataset dataset = load_dataset_args(args.dataset);
-  // Before looking for a server: images the cluster cannot carry as they are are refused at once.
-  for (const auto* part : {&dataset.train, &dataset.validation})
-    for (const Sample& s : *part) transport::check_planes_carried(s);
   JobSettings settings;
   settings.fitness = fitness_of(args.job, dataset);
   settings.stop = args.job.stop;

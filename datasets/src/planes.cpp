@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <array>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -76,6 +77,50 @@ cv::Mat page_to_plane(const cv::Mat& page) {
   cv::Mat grey;
   cv::cvtColor(eight, grey, cv::COLOR_BGR2GRAY);
   return as_float(grey);
+}
+
+}  // namespace cgpip
+
+namespace cgpip {
+
+bool planes_are_frames(const cv::Mat& frame, const std::vector<cv::Mat>& planes) {
+  const std::vector<cv::Mat> own = frame_to_planes(frame);
+  if (own.size() != planes.size()) return false;
+  for (std::size_t i = 0; i < own.size(); ++i)
+    if (own[i].size() != planes[i].size() || own[i].type() != planes[i].type() ||
+        cv::norm(own[i], planes[i], cv::NORM_INF) != 0)
+      return false;
+  return true;
+}
+
+std::vector<unsigned char> pack_planes(const std::vector<cv::Mat>& planes) {
+  std::vector<unsigned char> out;
+  for (const cv::Mat& plane : planes) {
+    if (plane.type() != CV_32FC1) throw std::invalid_argument("pack_planes: a plane is not CV_32FC1");
+    const cv::Mat dense = plane.isContinuous() ? plane : plane.clone();
+    const auto* begin = dense.ptr<unsigned char>();
+    out.insert(out.end(), begin, begin + dense.total() * dense.elemSize());
+  }
+  return out;
+}
+
+std::vector<cv::Mat> unpack_planes(std::span<const unsigned char> bytes, cv::Size size, const std::string& what) {
+  const std::size_t plane_bytes = static_cast<std::size_t>(size.area()) * sizeof(float);
+  if (plane_bytes == 0 || bytes.size() % plane_bytes != 0 || bytes.empty() ||
+      bytes.size() / plane_bytes > kMaxCarriedPlanes)
+    throw std::invalid_argument(what + ": " + std::to_string(bytes.size()) + " bytes are not 1 to " +
+                                std::to_string(kMaxCarriedPlanes) + " planes of " + std::to_string(size.width) + "x" +
+                                std::to_string(size.height) + " floats");
+  std::vector<cv::Mat> planes;
+  for (std::size_t offset = 0; offset < bytes.size(); offset += plane_bytes) {
+    cv::Mat plane(size, CV_32FC1);
+    std::memcpy(plane.ptr(), bytes.data() + offset, plane_bytes);
+    if (!cv::checkRange(plane, true, nullptr, -1e30, 1e30))
+      throw std::invalid_argument(what + ": plane " + std::to_string(planes.size()) +
+                                  " holds a value that is not finite");
+    planes.push_back(std::move(plane));
+  }
+  return planes;
 }
 
 }  // namespace cgpip

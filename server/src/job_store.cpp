@@ -72,6 +72,10 @@ constexpr const char* kMigrations[] = {
   CREATE TABLE identity (epoch INTEGER NOT NULL);
   INSERT INTO identity VALUES ((random() & 0x7ffffffffffffffe) + 1);
 )sql",
+    // 3: input planes that are not the frame's own (a multi-page TIFF's pages); NULL: frame_to_planes.
+    R"sql(
+  ALTER TABLE shards ADD COLUMN planes BLOB;
+)sql",
 };
 static_assert(std::size(kMigrations) == JobStore::kSchemaVersion);
 
@@ -258,10 +262,11 @@ std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json&
   for (const auto* part : {&dataset.train, &dataset.validation}) {
     const std::string role = part == &dataset.train ? "train" : "validation";
     for (const Sample& s : *part) {
-      Statement row(db_, file_, "INSERT INTO shards VALUES (?, ?, ?, ?, ?, ?)");
+      Statement row(db_, file_, "INSERT INTO shards VALUES (?, ?, ?, ?, ?, ?, ?)");
       row.bind(1, id).bind(2, index++).bind(3, role).bind(4, s.name);
       row.bind_blob(5, png_of(s.frame, s.name + " (image)"))
           .bind_blob(6, png_of(target8(s, dataset.kind), s.name + " (target)"));
+      if (!planes_are_frames(s.frame, s.planes)) row.bind_blob(7, pack_planes(s.planes));  // else NULL
       row.step();
     }
   }
@@ -298,10 +303,11 @@ TargetKind JobStore::dataset_kind(std::int64_t id) const {
 }
 
 std::vector<EncodedShard> JobStore::shards(std::int64_t id) const {
-  Statement q(db_, file_, "SELECT idx, role, name, image_png, target_png FROM shards WHERE job_id = ? ORDER BY idx");
+  Statement q(db_, file_,
+              "SELECT idx, role, name, image_png, target_png, planes FROM shards WHERE job_id = ? ORDER BY idx");
   q.bind(1, id);
   std::vector<EncodedShard> out;
-  while (q.step()) out.push_back({q.integer(0), q.text(1) == "validation", q.text(2), q.blob(3), q.blob(4)});
+  while (q.step()) out.push_back({q.integer(0), q.text(1) == "validation", q.text(2), q.blob(3), q.blob(4), q.blob(5)});
   return out;
 }
 
@@ -311,16 +317,22 @@ Dataset JobStore::load_dataset(std::int64_t id) const {
   Dataset d;
   d.name = record->name;
   d.kind = dataset_kind(id);
-  Statement q(db_, file_, "SELECT role, name, image_png, target_png FROM shards WHERE job_id = ? ORDER BY idx");
+  Statement q(db_, file_, "SELECT role, name, image_png, target_png, planes FROM shards WHERE job_id = ? ORDER BY idx");
   q.bind(1, id);
   while (q.step()) {
     Sample s;
     s.name = q.text(1);
     s.frame = cv::imdecode(q.blob(2), cv::IMREAD_UNCHANGED);
     cv::Mat target = cv::imdecode(q.blob(3), cv::IMREAD_UNCHANGED);
+    const std::string shard = file_.string() + ": job " + std::to_string(id) + ": shard " + s.name;
     if (s.frame.empty() || target.empty() || target.type() != CV_8UC1 || target.size() != s.frame.size())
-      throw StoreError(file_.string() + ": job " + std::to_string(id) + ": shard " + s.name + " is corrupt");
-    s.planes = frame_to_planes(s.frame);
+      throw StoreError(shard + " is corrupt");
+    const std::vector<unsigned char> planes = q.blob(4);
+    try {
+      s.planes = planes.empty() ? frame_to_planes(s.frame) : unpack_planes(planes, s.frame.size(), shard + ": planes");
+    } catch (const std::invalid_argument& e) {
+      throw StoreError(e.what());
+    }
     if (d.kind == TargetKind::mask)
       s.target = target;
     else

@@ -39,9 +39,8 @@ TEST_CASE("cluster commands without a server, or with bad input, fail with a mes
   CHECK(no_dataset.status != 0);
   CHECK_THAT(no_dataset.output, Catch::Contains("nothing"));
 
-  // Multi-page TIFF images: the cluster carries one frame per image, so the pages would be lost on the way
-  // and the job would train on other inputs than `cgpip train` does. Refused, naming the image, before any
-  // server is looked for (no server runs here).
+  // Multi-page TIFF images: the cluster carries their pages as planes, so the dataset is taken as it is, and
+  // the command fails only for want of a server (none runs here). test_cluster_pages.cpp trains such a job.
   const fs::path stacks = dir.path() / "stacks";
   fs::create_directories(stacks / "images");
   fs::create_directories(stacks / "masks");
@@ -55,6 +54,5 @@ TEST_CASE("cluster commands without a server, or with bad input, fail with a mes
   }
   const CommandResult pages = run_cgpip("submit '" + stacks.string() + "' --domain 53 --loopback --timeout 0.5");
   CHECK(pages.status != 0);
-  CHECK_THAT(pages.output, Catch::Contains("3 input planes are not those of its frame") &&
-                               Catch::Contains("cgpip train") && !Catch::Contains("no cgpip server"));
+  CHECK_THAT(pages.output, Catch::Contains("3 planes") && Catch::Contains("no cgpip server"));
 }

@@ -55,6 +55,39 @@ TEST_CASE("a job and its shards survive closing and reopening the database, pixe
   CHECK_FALSE(store.job(id + 1));
 }
 
+TEST_CASE("the pages of a multi-page image are stored as its planes and come back bit for bit") {
+  TempDir tmp("store-pages");
+  const auto file = tmp.path() / "jobs.db";
+  Dataset d = demo_dataset(0, 2, 1);
+  cv::RNG rng(9);
+  for (Sample& s : d.train) {
+    s.planes.clear();
+    for (int p = 0; p < 4; ++p) {
+      cv::Mat plane(s.frame.size(), CV_32FC1);
+      rng.fill(plane, cv::RNG::UNIFORM, 0.0, 255.0);
+      s.planes.push_back(plane);
+    }
+  }
+  std::int64_t id = 0;
+  {
+    JobStore store(file);
+    id = store.create_job("stacks", {{"max_evaluations", 100}}, d);
+  }
+  JobStore store(file);
+  const Dataset back = store.load_dataset(id);
+  REQUIRE(back.train.size() == 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    REQUIRE(back.train[i].planes.size() == 4);
+    for (std::size_t p = 0; p < 4; ++p) CHECK(same(back.train[i].planes[p], d.train[i].planes[p]));
+  }
+  // The validation image's planes are its frame's: nothing extra is stored for it.
+  const std::vector<EncodedShard> shards = store.shards(id);
+  REQUIRE(shards.size() == 3);
+  CHECK(shards[0].planes.size() == 4 * d.train[0].frame.total() * sizeof(float));
+  CHECK(shards[2].planes.empty());
+  CHECK(back.validation.at(0).planes.size() == 7);
+}
+
 TEST_CASE("the stored best only ever gets better, and every accepted best is kept") {
   TempDir tmp("store_best");
   JobStore store(tmp.path() / "jobs.db");

@@ -234,6 +234,56 @@ TEST_CASE("a dataset survives the submit request, Type A and Type B") {
   }
 }
 
+// The pages of a multi-page TIFF are the planes; the frame (its first page) cannot make them again.
+Dataset paged_dataset() {
+  Dataset d = demo_dataset();
+  cv::RNG rng(3);
+  for (auto* part : {&d.train, &d.validation})
+    for (Sample& s : *part) {
+      s.planes.clear();
+      for (int p = 0; p < 3; ++p) {
+        cv::Mat plane(s.frame.size(), CV_32FC1);
+        rng.fill(plane, cv::RNG::UNIFORM, 0.0, 255.0);  // fractional values, as a resized 16-bit page has
+        s.planes.push_back(plane);
+      }
+    }
+  return d;
+}
+
+TEST_CASE("the planes of a multi-page image survive the submit request bit for bit, and bad ones are refused") {
+  const Dataset d = paged_dataset();
+  JobSettings settings;
+  settings.stop.max_evaluations = 400;
+  const SubmitRequest s = submit_of(received(submit_request("pages", settings, d, std::nullopt)));
+  REQUIRE(s.dataset.train.size() == d.train.size());
+  for (std::size_t i = 0; i < d.train.size(); ++i) {
+    REQUIRE(s.dataset.train[i].planes.size() == 3);
+    for (int p = 0; p < 3; ++p) CHECK(same(s.dataset.train[i].planes[p], d.train[i].planes[p]));
+  }
+  // A frame's own 7 planes are not carried twice.
+  for (const EncodedShard& e : encode_dataset(demo_dataset())) CHECK(e.planes.empty());
+
+  std::vector<EncodedShard> shards = encode_dataset(d);
+  const auto refusal = [&](const std::function<void(EncodedShard&)>& spoil) {
+    EncodedShard e = shards.front();
+    spoil(e);
+    try {
+      decode_shard(e, TargetKind::mask, "shards[0]");
+    } catch (const MessageError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK_THAT(refusal([](EncodedShard& e) { e.planes.pop_back(); }),
+             Catch::Contains("shards[0].planes") && Catch::Contains("are not 1 to 64 planes"));
+  CHECK_THAT(refusal([](EncodedShard& e) { e.planes.resize(e.planes.size() * 30); }), Catch::Contains("planes"));
+  CHECK_THAT(refusal([](EncodedShard& e) {
+               const float nan = std::nanf("");
+               std::memcpy(e.planes.data() + 8, &nan, sizeof nan);
+             }),
+             Catch::Contains("not finite"));
+}
+
 TEST_CASE("a job result survives the result reply") {
   const JobResult r = some_result();
   ControlReply reply{"ctl-1", 4, true, "", result_body(r), encode_dataset(r.dataset)};

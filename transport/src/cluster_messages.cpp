@@ -72,6 +72,13 @@ EncodedShard shard_of(const cgpip_msg_ShardData& m, std::int64_t index, const st
   s.name = name_of(m.name, field + ".name");
   s.image_png = bytes_of(m.image, field + ".image");
   s.target_png = bytes_of(m.target, field + ".target");
+  if (m.planes._length > 0) {
+    if (!m.planes._buffer) fail(field + ".planes", "missing");
+    if (m.planes._length > kMaxShardBytes)
+      fail(field + ".planes", "larger than " + std::to_string(kMaxShardBytes) + " bytes");
+    // unpack_planes checks that the length is whole planes of the image's size.
+    s.planes.assign(m.planes._buffer, m.planes._buffer + m.planes._length);
+  }
   return s;
 }
 
@@ -81,7 +88,8 @@ std::vector<EncodedShard> shards_of(const dds_sequence_cgpip_msg_ShardData& seq)
   if (seq._length > 0 && !seq._buffer) fail("shards", "missing");
   std::uint64_t total = 0;
   for (std::uint32_t i = 0; i < seq._length; ++i)
-    total += std::uint64_t{seq._buffer[i].image._length} + seq._buffer[i].target._length;
+    total +=
+        std::uint64_t{seq._buffer[i].image._length} + seq._buffer[i].target._length + seq._buffer[i].planes._length;
   if (total > kMaxShardBytes) fail("shards", "more than " + std::to_string(kMaxShardBytes) + " bytes in all");
   std::vector<EncodedShard> out;
   out.reserve(seq._length);
@@ -200,6 +208,8 @@ void WireText::fill(const EncodedShard& shard, cgpip_msg_ShardData& out) {
   out.image._length = out.image._maximum = static_cast<std::uint32_t>(shard.image_png.size());
   out.target._buffer = const_cast<std::uint8_t*>(shard.target_png.data());
   out.target._length = out.target._maximum = static_cast<std::uint32_t>(shard.target_png.size());
+  out.planes._buffer = const_cast<std::uint8_t*>(shard.planes.data());
+  out.planes._length = out.planes._maximum = static_cast<std::uint32_t>(shard.planes.size());
 }
 
 dds_sequence_cgpip_msg_ShardData WireText::shards(const std::vector<EncodedShard>& shards) {
@@ -374,23 +384,11 @@ ControlReply from_message(const cgpip_msg_ControlReply& m, std::size_t body_limi
   return r;
 }
 
-void check_planes_carried(const Sample& s) {
-  const std::vector<cv::Mat> carried = frame_to_planes(s.frame);
-  bool same = carried.size() == s.planes.size();
-  for (std::size_t i = 0; same && i < carried.size(); ++i)
-    same = carried[i].size() == s.planes[i].size() && cv::norm(carried[i], s.planes[i], cv::NORM_INF) == 0;
-  if (!same)
-    throw MessageError("image " + s.name + ": its " + std::to_string(s.planes.size()) +
-                       " input planes are not those of its frame (a multi-page TIFF?), and the cluster carries each "
-                       "image as one frame of 7 planes; train it with `cgpip train`");
-}
-
 std::vector<EncodedShard> encode_dataset(const Dataset& dataset, bool with_validation) {
   std::vector<EncodedShard> out;
   for (const auto* part : {&dataset.train, &dataset.validation}) {
     if (part == &dataset.validation && !with_validation) break;
     for (const Sample& s : *part) {
-      check_planes_carried(s);
       EncodedShard e;
       e.index = static_cast<std::int64_t>(out.size());
       e.validation = part == &dataset.validation;
@@ -399,6 +397,7 @@ std::vector<EncodedShard> encode_dataset(const Dataset& dataset, bool with_valid
       cv::Mat target = s.target;
       if (dataset.kind == TargetKind::image) s.target.convertTo(target, CV_8U);  // Type A targets come from 8-bit files
       e.target_png = png_of(target, s.name + " (target)");
+      if (!planes_are_frames(s.frame, s.planes)) e.planes = pack_planes(s.planes);
       out.push_back(std::move(e));
     }
   }
@@ -414,7 +413,15 @@ Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::strin
   const cv::Mat target = decoded(shard.target_png, field + ".target");
   if (target.type() != CV_8UC1) fail(field + ".target", "not an 8-bit grey image");
   if (target.size() != s.frame.size()) fail(field + ".target", "not the size of the image");
-  s.planes = frame_to_planes(s.frame);
+  if (shard.planes.empty()) {
+    s.planes = frame_to_planes(s.frame);
+  } else {
+    try {
+      s.planes = unpack_planes(shard.planes, s.frame.size(), field + ".planes");
+    } catch (const std::invalid_argument& e) {
+      throw MessageError(e.what());
+    }
+  }
   if (kind == TargetKind::mask)
     s.target = target;
   else
@@ -422,8 +429,9 @@ Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::strin
   return s;
 }
 
+// Carried planes count as the pixels they hold, so that the job's cap bounds them too.
 std::uint64_t shard_pixels(const EncodedShard& shard, const std::string& field) {
-  return png_header_pixels(shard.image_png, field + ".image");
+  return png_header_pixels(shard.image_png, field + ".image") + shard.planes.size() / sizeof(float);
 }
 
 void check_job_pixels(std::uint64_t total, const std::string& field) {

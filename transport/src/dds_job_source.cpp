@@ -205,10 +205,12 @@ void DdsJobSource::Impl::take_shards() {
         throw MessageError("count: " + std::to_string(s.count) + ", the job has " +
                            std::to_string(a.notice->training_shards));
       const auto index = static_cast<std::uint32_t>(s.shard.index);
-      const std::size_t bytes = s.shard.image_png.size() + s.shard.target_png.size();
+      const std::size_t bytes = s.shard.image_png.size() + s.shard.target_png.size() + s.shard.planes.size();
       const auto old = a.shards.find(index);
       const std::size_t replaced =
-          old == a.shards.end() ? 0 : old->second.image_png.size() + old->second.target_png.size();
+          old == a.shards.end()
+              ? 0
+              : old->second.image_png.size() + old->second.target_png.size() + old->second.planes.size();
       if (held_bytes - replaced + bytes > kMaxHeldShardBytes)
         throw MessageError("this process already holds " + std::to_string(held_bytes) +
                            " bytes of images not yet decoded, the most it keeps");

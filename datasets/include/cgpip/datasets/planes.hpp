@@ -3,7 +3,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -34,5 +36,18 @@ std::vector<cv::Mat> frame_to_planes(const cv::Mat& frame);
 
 // One grey CV_32FC1 plane (0..255) from one page of a multi-page image; same input types as to_8bit_frame.
 cv::Mat page_to_plane(const cv::Mat& page);
+
+// Whether `planes` are exactly frame_to_planes(frame): then a frame alone carries them (a PNG); otherwise (the
+// pages of a multi-page TIFF) the planes themselves must travel and be stored.
+bool planes_are_frames(const cv::Mat& frame, const std::vector<cv::Mat>& planes);
+
+// Planes beyond a frame's own, as the job store and the cluster's messages carry them: the CV_32FC1 planes one
+// after the other, each row by row, in the machine's float format (IEEE 754, little-endian on every target of
+// cgpip). No codec: the size is fixed by the frame's, so a few bytes can never unpack into many.
+inline constexpr std::size_t kMaxCarriedPlanes = 64;
+std::vector<unsigned char> pack_planes(const std::vector<cv::Mat>& planes);
+// The planes of `bytes` for an image of `size`; throws std::invalid_argument naming `what` when the length is
+// not a whole number (1 to kMaxCarriedPlanes) of planes of that size, or a value is not finite.
+std::vector<cv::Mat> unpack_planes(std::span<const unsigned char> bytes, cv::Size size, const std::string& what);
 
 }  // namespace cgpip

@@ -51,6 +51,9 @@ struct EncodedShard {
   bool validation = false;
   std::string name;
   std::vector<unsigned char> image_png, target_png;
+  // Empty when the image's input planes are its frame's 7 (frame_to_planes); else they are here (pack_planes):
+  // the pages of a multi-page TIFF.
+  std::vector<unsigned char> planes;
 };
 
 struct StoredBest {
@@ -63,7 +66,7 @@ struct StoredBest {
 class JobStore {
  public:
   // The schema this code writes, kept in the file's PRAGMA user_version.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // Opens or creates the database. An older schema is migrated to kSchemaVersion, in one
   // transaction; a newer one is a StoreError, and the file is left as it was.

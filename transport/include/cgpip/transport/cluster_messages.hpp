@@ -133,14 +133,13 @@ ControlReply from_message(const cgpip_msg_ControlReply& message, std::size_t bod
 std::string claimed_id(const char* text);
 
 // Images: PNG as the job store keeps them. Training samples first, then validation, numbered from 0.
-// A shard carries an image's frame, and the receiver makes the 7 planes from it, so a sample whose planes are
-// something else (the pages of a multi-page TIFF) would train on other inputs on the cluster than in `cgpip
-// train`: encode_dataset refuses it with check_planes_carried's MessageError, which names the image.
-void check_planes_carried(const Sample& sample);
+// A shard carries an image's frame, from which the receiver makes the 7 planes; a sample whose planes are
+// something else (the pages of a multi-page TIFF) carries them too (pack_planes), so the cluster trains on the
+// inputs `cgpip train` would.
 std::vector<EncodedShard> encode_dataset(const Dataset& dataset, bool with_validation = true);
 // Decodes and checks one shard (8-bit 1- or 3-channel image, CV_8UC1 target of the same size) and adds
-// the 7 planes; Type A targets become CV_32FC1 as JobStore::load_dataset makes them. `field` names the
-// shard in errors, e.g. "shards[3]".
+// its planes: the frame's 7, or the carried ones (whole planes of the frame's size, finite); Type A targets
+// become CV_32FC1 as JobStore::load_dataset makes them. `field` names the shard in errors, e.g. "shards[3]".
 Sample decode_shard(const EncodedShard& shard, TargetKind kind, const std::string& field);
 // At least one training shard.
 // The pixels of a shard's image, from its PNG header; a MessageError naming `field` when it is not a PNG or

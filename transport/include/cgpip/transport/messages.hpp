@@ -13,7 +13,7 @@
 namespace cgpip::transport {
 
 // 2: messages that name a job carry the epoch of the server's database.
-inline constexpr std::uint32_t kProtocolVersion = 2;
+inline constexpr std::uint32_t kProtocolVersion = 3;
 inline constexpr std::size_t kMaxGenomeBytes = std::size_t{256} << 10;
 inline constexpr std::size_t kMaxIdBytes = 64;
 

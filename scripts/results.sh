@@ -4,13 +4,14 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|greedy|speed[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|speed|security[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
 #                               the same on halves of the training images, which chose the default; greedy:
 #                               each other lever added to the default, on those halves (the next step); speed:
-#                               the four speed benchmarks, about an hour); the others are kept from their
+#                               the four speed benchmarks, about an hour; security: bench_sync and
+#                               bench_cluster with and without DDS Security, about 10 minutes); the others are kept from their
 #                               last run (each section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
 #   --seg-args "..."            extra arguments for bench_segmentation (e.g. "--max-evals 100000")
@@ -39,8 +40,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|greedy|speed|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy or speed (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|speed|security|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, speed or security (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -125,6 +126,18 @@ if wanted speed && [ "$quick" = 0 ]; then
   run_plain capacity build/bench/bench_server_capacity
   run_plain time_to_quality build/bench/bench_time_to_quality --seconds 30 --svg "$out/time_to_quality.svg"
 fi
+if wanted security && [ "$quick" = 0 ]; then
+  # One set of keys for the run (scripts/pki.sh); bench_sync's server and island share a process, so they use
+  # the --bench principal, which may publish every topic.
+  pki=$(mktemp -d)
+  trap 'rm -rf "$pki"' EXIT
+  bash scripts/pki.sh "$pki" --bench bench --server srv --island isl --user alice > /dev/null
+  run_plain security_sync build/bench/bench_sync --security "$pki/bench" --generations 1500
+  run_plain security_cluster_plain build/bench/bench_cluster --seconds 30 --repeats 2
+  run_plain security_cluster build/bench/bench_cluster --seconds 30 --repeats 2 --security "$pki"
+  # The temporary folder in the commands' record is of no use to a reader; name what it held instead.
+  sed -i "s|$pki|PKI|g" "$out"/security_*.made "$out"/security_*.md
+fi
 for name in noise segmentation; do
   if [ ! -f "$out/$name.made" ]; then
     echo "results.sh: no $out/$name.md yet; run without --only first" >&2
@@ -175,7 +188,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   if [ -f "$out/evaluator.made" ]; then
     echo
     echo "## Speed and scale"
-    for name in evaluator scaling capacity time_to_quality; do
+    for name in evaluator scaling capacity time_to_quality security_sync security_cluster_plain security_cluster; do
       [ -f "$out/$name.made" ] || continue
       echo
       case $name in
@@ -183,6 +196,13 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
         scaling) echo "### How the cost grows with images, image size and graph length" ;;
         capacity) echo "### Islands per server" ;;
         time_to_quality) echo "### Validation MCC against wall time" ;;
+        security_sync)
+          echo "### The cost of DDS Security"
+          echo
+          echo "PKI: a folder of \\`scripts/pki.sh PKI --bench bench --server srv --island isl --user alice\\`."
+          echo "The sync, with and without it, in one run:" ;;
+        security_cluster_plain) echo "The cluster as processes, without DDS Security:" ;;
+        security_cluster) echo "The same, every process with DDS Security (run just after the one above):" ;;
       esac
       echo
       cat "$out/$name.made"

@@ -66,6 +66,9 @@ endfunction()
 # Across hosts: network namespaces made by the script itself; it skips where they are not permitted.
 cgpip_script_test("cluster: a job crosses four hosts in network namespaces" netns-cluster-test.sh
                   "$<TARGET_FILE:cgpip>" PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# Two servers that could not see each other at start (a partition of namespaces) meet when it heals.
+cgpip_script_test("cluster: after a healed network partition, the newer of two servers steps down" netns-partition-test.sh
+                  "$<TARGET_FILE:cgpip>" PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # deploy/k8s/'s Cyclone DDS configuration on a pod-like network of namespaces, with a server pod that moves.
 cgpip_script_test("k8s: the manifests' DDS configuration runs without multicast, and islands recover from a moved server"
                   k8s-dds-test.sh "$<TARGET_FILE:cgpip>" PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# Two cgpip servers on one DDS domain that cannot see each other at start, as across a network partition:
+# "machines" a and b (network namespaces, 10.78.0.1-2/24 on a bridge in a third namespace), b's link down.
+# Server A starts on a, server B (the newer) on b; each serves alone. Then b's link comes up, the partition
+# heals, and the servers find each other: B must step down (exit with an error naming the older server) while
+# A serves on. The case of two servers started together is a unit test (tests/transport/test_dds_cluster.cpp).
+#
+# Usage: scripts/netns-partition-test.sh path/to/cgpip
+# Exits 0 when B stepped down and A served on, 1 on failure, 77 (skipped) where network namespaces are not
+# permitted (not root, or a container without CAP_SYS_ADMIN).
+set -u -o pipefail
+
+CGPIP=${1:?usage: $0 path/to/cgpip}
+CGPIP=$(readlink -f "$CGPIP")
+[[ -x $CGPIP ]] || { echo "FAIL: $CGPIP is not an executable" >&2; exit 1; }
+DOMAIN=${CGPIP_NETNS_DOMAIN:-59}
+SUFFIX="$$-$RANDOM"
+BR_NS="cgpip-pbr-$SUFFIX"
+NAMES=(a b)
+declare -A NS ADDR
+for k in 0 1; do
+  NS[${NAMES[k]}]="cgpip-p${NAMES[k]}-$SUFFIX"
+  ADDR[${NAMES[k]}]="10.78.0.$((k + 1))"
+done
+
+skip() { echo "SKIP: network namespaces are not permitted here ($1)"; exit 77; }
+command -v ip > /dev/null || skip "no ip command (iproute2)"
+[[ $(id -u) == 0 ]] || skip "not root"
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/cgpip-partition.XXXXXX")
+PIDS=()
+CREATED=()
+cleanup() {
+  local rc=$?
+  trap - INT TERM
+  for pid in "${PIDS[@]}"; do kill -TERM "$pid" 2> /dev/null; done
+  for pid in "${PIDS[@]}"; do
+    for _ in $(seq 100); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2> /dev/null
+    wait "$pid" 2> /dev/null
+  done
+  for ns in "${CREATED[@]}"; do
+    for pid in $(ip netns pids "$ns" 2> /dev/null); do kill -KILL "$pid" 2> /dev/null; done
+  done
+  for ns in "${CREATED[@]}"; do ip netns del "$ns" 2> /dev/null; done
+  if [[ $rc != 0 && $rc != 77 ]]; then
+    for f in "$WORK"/*.log; do [[ -f $f ]] && { echo "----- $(basename "$f") -----"; tail -n 40 "$f"; }; done >&2
+  fi
+  rm -rf "$WORK"
+  exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# shellcheck source=scripts/netns-hosts.sh
+source "$(dirname "$0")/netns-hosts.sh"
+make_hosts
+
+# Unicast discovery between the two, as docs/cluster.md sets it up without multicast. Cyclone repeats its
+# participant announcements every SPDPInterval (30 s by default); 1 s here, so that the healed partition is
+# found within the test's time.
+for name in "${NAMES[@]}"; do
+  cat > "$WORK/cyclonedds-$name.xml" << EOF
+<?xml version="1.0" encoding="UTF-8"?>
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces><NetworkInterface address="${ADDR[$name]}"/></Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>10</MaxAutoParticipantIndex>
+      <SPDPInterval>1s</SPDPInterval>
+      <Peers><Peer address="${ADDR[a]}"/><Peer address="${ADDR[b]}"/></Peers>
+    </Discovery>
+  </Domain>
+</CycloneDDS>
+EOF
+done
+
+start() {
+  local name=$1 log=$2
+  shift 2
+  ip netns exec "${NS[$name]}" env CYCLONEDDS_URI="file://$WORK/cyclonedds-$name.xml" "$@" > "$log" 2>&1 &
+  PIDS+=($!)
+}
+alive() { kill -0 "$1" 2> /dev/null; }
+
+# The partition: b's side of the bridge is down.
+ip -n "$BR_NS" link set v-b down || fail "cannot take b's link down"
+
+start a "$WORK/server-a.log" "$CGPIP" server --db "$WORK/a.db" --domain "$DOMAIN"
+pid_a=${PIDS[-1]}
+sleep 2
+start b "$WORK/server-b.log" "$CGPIP" server --db "$WORK/b.db" --domain "$DOMAIN"
+pid_b=${PIDS[-1]}
+# Both serve alone for a while: neither can see the other.
+sleep 6
+alive "$pid_a" || fail "server A ended while partitioned"
+alive "$pid_b" || fail "server B ended while partitioned"
+grep -q "stepped down" "$WORK/server-a.log" "$WORK/server-b.log" && fail "a server stepped down before the partition healed"
+echo "partitioned: both servers serve alone (A on ${ADDR[a]} since 8 s, B on ${ADDR[b]} since 6 s)"
+
+ip -n "$BR_NS" link set v-b up || fail "cannot bring b's link up"
+t_heal=$SECONDS
+while alive "$pid_b" && ((SECONDS - t_heal < 90)); do sleep 0.5; done
+alive "$pid_b" && fail "server B still serves $((SECONDS - t_heal)) s after the partition healed"
+wait "$pid_b"
+rc_b=$?
+[[ $rc_b != 0 ]] || fail "server B stepped down with exit status 0, not an error"
+grep -q "an older cgpip server serves this DDS domain" "$WORK/server-b.log" ||
+  fail "server B ended without saying that an older server serves the domain"
+grep -q "$WORK/a.db" "$WORK/server-b.log" || fail "server B's message does not name the older server's database"
+sleep 2
+alive "$pid_a" || fail "server A ended after the partition healed; the older server must serve on"
+grep -q "stepped down" "$WORK/server-a.log" && fail "server A stepped down, though it is the older"
+echo "OK: $((SECONDS - t_heal)) s after the partition healed, the newer server stepped down (exit $rc_b) and the older serves on"

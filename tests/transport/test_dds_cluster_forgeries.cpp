@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <future>
 #include <limits>
@@ -279,6 +280,42 @@ TEST_CASE("an island process drops forged jobs and images and keeps its islands 
   CHECK(eventually([&] { return source.counters().messages_rejected == 2; }));
   CHECK_FALSE(source.assigned("i-0"));
   CHECK_FALSE(source.assigned("i-1"));
+}
+
+TEST_CASE("an island process drops images whose job notice never comes, and keeps those of a job it knows") {
+  const dds_domainid_t id = 35;
+  DdsDomain dds(id);
+  const dds_entity_t forger = dds.participant(id);
+  const dds_entity_t jobs = server_writer(forger, &cgpip_msg_JobInfo_desc, kJobTopic, false);
+  const dds_entity_t shards = server_writer(forger, &cgpip_msg_Shard_desc, kShardTopic, false);
+  WireText text;
+  const EncodedShard image = encode_dataset(small_dataset(), false)[0];
+  cgpip_msg_Shard sm;
+  // Job 7's image comes without a notice; job 8's with one.
+  to_message(7, 3, image, text, sm);
+  dds_write(shards, &sm);
+  to_message(8, 3, image, text, sm);
+  dds_write(shards, &sm);
+  cgpip_msg_JobInfo j;
+  to_message(JobNotice{8, "known", true, small_job(), TargetKind::mask, 3}, text, j);
+  dds_write(jobs, &j);
+
+  std::vector<std::string> lines;
+  std::mutex lines_mutex;
+  DdsJobSource source(
+      dds.participant(id), std::chrono::seconds(2),
+      [&](const std::string& l) {
+        std::lock_guard lock(lines_mutex);
+        lines.push_back(l);
+      },
+      std::chrono::seconds(1));
+  CHECK(eventually([&] { return source.counters().images_expired == 1; }, std::chrono::seconds(10)));
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  CHECK(source.counters().images_expired == 1);  // job 8's image is kept: its notice came
+  std::lock_guard lock(lines_mutex);
+  CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) {
+          return l.find("job 7: images without a job for 1 s, dropped") != std::string::npos;
+        }) == 1);
 }
 
 namespace {

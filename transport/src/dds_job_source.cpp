@@ -22,8 +22,6 @@ namespace cgpip::transport {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Images of a job whose notice never came (a server that died mid-publish, or a forger) go after this.
-constexpr auto kShardExpiry = std::chrono::seconds(60);
 // The images of the running jobs as they came (PNG), kept until each job ends so that a job can be decoded
 // again when an island here is assigned to it again.
 constexpr std::size_t kMaxHeldShardBytes = std::size_t{1} << 30;
@@ -33,7 +31,8 @@ constexpr std::uint64_t kMaxProcessPixels = 4 * kMaxJobPixels;
 }  // namespace
 
 struct DdsJobSource::Impl {
-  Impl(dds_entity_t participant, std::chrono::milliseconds sync_timeout, std::function<void(const std::string&)> log);
+  Impl(dds_entity_t participant, std::chrono::milliseconds sync_timeout, std::function<void(const std::string&)> log,
+       std::chrono::seconds shard_expiry);
   ~Impl();
 
   void run();
@@ -88,14 +87,16 @@ struct DdsJobSource::Impl {
   // Per island, job and epoch; never dropped while this process runs, since islands hold on to them.
   std::map<std::tuple<std::string, std::int64_t, std::uint64_t>, std::unique_ptr<DdsSyncClient>> clients;
 
-  std::atomic<std::uint64_t> rejected{0}, jobs_decoded{0}, epochs_followed{0};
+  std::chrono::seconds shard_expiry;
+  std::atomic<std::uint64_t> rejected{0}, jobs_decoded{0}, epochs_followed{0}, images_expired{0};
   std::atomic<std::uint64_t> current_epoch{0};  // `epoch`, for the islands' threads
   std::atomic<bool> stop{false};
   std::thread thread;
 };
 
-DdsJobSource::Impl::Impl(dds_entity_t p, std::chrono::milliseconds timeout, std::function<void(const std::string&)> l)
-    : participant(p), sync_timeout(timeout), log(std::move(l)) {
+DdsJobSource::Impl::Impl(dds_entity_t p, std::chrono::milliseconds timeout, std::function<void(const std::string&)> l,
+                         std::chrono::seconds expiry)
+    : participant(p), sync_timeout(timeout), log(std::move(l)), shard_expiry(expiry) {
   const detail::Qos state = detail::state_qos();
   const detail::Qos heartbeat = detail::heartbeat_qos();
   job_reader = detail::reader(p, &cgpip_msg_JobInfo_desc, kJobTopic, state.get());
@@ -134,9 +135,10 @@ void DdsJobSource::Impl::expire() {
   const auto now = Clock::now();
   for (auto it = arriving.begin(); it != arriving.end();) {
     Arriving& a = it->second;
-    if (!a.notice && !a.done && now - a.first_seen > kShardExpiry) {
-      say("job " + std::to_string(it->first) + ": images without a job for " + std::to_string(kShardExpiry.count()) +
+    if (!a.notice && !a.done && now - a.first_seen > shard_expiry) {
+      say("job " + std::to_string(it->first) + ": images without a job for " + std::to_string(shard_expiry.count()) +
           " s, dropped");
+      ++images_expired;
       drop_shards(a);
       it = arriving.erase(it);
     } else {
@@ -335,8 +337,8 @@ void DdsJobSource::Impl::end(std::int64_t id) {
 }
 
 DdsJobSource::DdsJobSource(dds_entity_t participant, std::chrono::milliseconds sync_timeout,
-                           std::function<void(const std::string&)> log)
-    : impl_(std::make_unique<Impl>(participant, sync_timeout, std::move(log))) {}
+                           std::function<void(const std::string&)> log, std::chrono::seconds shard_expiry)
+    : impl_(std::make_unique<Impl>(participant, sync_timeout, std::move(log), shard_expiry)) {}
 
 DdsJobSource::~DdsJobSource() = default;
 
@@ -385,6 +387,7 @@ JobSourceCounters DdsJobSource::counters() const {
   c.messages_rejected = impl_->rejected;
   c.jobs_decoded = impl_->jobs_decoded;
   c.epochs_followed = impl_->epochs_followed;
+  c.images_expired = impl_->images_expired;
   std::lock_guard lock(impl_->clients_mutex);
   for (const auto& [key, client] : impl_->clients) c.sync_timeouts += client->timeouts();
   return c;

@@ -21,13 +21,16 @@ struct JobSourceCounters {
   std::uint64_t sync_timeouts = 0;
   std::uint64_t jobs_decoded = 0;     // each time a job's images were decoded for islands assigned to it here
   std::uint64_t epochs_followed = 0;  // servers' databases followed: more than 1 after a server of another took over
+  std::uint64_t images_expired = 0;   // jobs whose images came without a job notice, dropped after shard_expiry
 };
 
 class DdsJobSource : public JobSource {
  public:
-  // `sync_timeout`: how long a sync waits for the server before the island goes on without it.
+  // `sync_timeout`: how long a sync waits for the server before the island goes on without it. `shard_expiry`:
+  // how long images of a job whose notice never came (a server that died mid-publish, or a forger) are kept.
   DdsJobSource(dds_entity_t participant, std::chrono::milliseconds sync_timeout = std::chrono::seconds(2),
-               std::function<void(const std::string&)> log = {});
+               std::function<void(const std::string&)> log = {},
+               std::chrono::seconds shard_expiry = std::chrono::seconds(60));
   ~DdsJobSource() override;
 
   void report(const IslandHeartbeat& heartbeat) override;

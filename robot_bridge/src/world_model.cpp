@@ -1,6 +1,7 @@
 #include "cgpip/robot_bridge/world_model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace cgpip::robot_bridge {
@@ -19,9 +20,15 @@ WorldModel::WorldModel(Rpc world, WorldModelOptions options, Log log)
 
 std::optional<cgpip::yarp::Bottle> WorldModel::call(const cgpip::yarp::Bottle& request) {
   try {
-    return world_(request);
+    auto reply = world_(request);
+    if (world_down_) log("/MoBeE/world answers again");
+    world_down_ = false;
+    return reply;
   } catch (const std::exception& e) {
-    log("/MoBeE/world: " + request.to_text() + " failed: " + e.what());
+    if (!world_down_)
+      log("/MoBeE/world: " + request.to_text() + " failed: " + e.what() +
+          " (further failures are not logged until it answers again)");
+    world_down_ = true;
     return std::nullopt;
   }
 }
@@ -33,21 +40,33 @@ void WorldModel::observe(const std::string& filter, const Eigen::Vector3d& p, do
   o.position = p;
   o.last_seen = now;
   if (o.name.empty()) {
-    if (auto f = failed_mk_.find(filter); f != failed_mk_.end() && now - f->second < options_.min_interval) return;
-    log("first sight of " + filter + " at " + xyz(p));
+    const auto failed = failed_mk_.find(filter);
+    if (failed != failed_mk_.end()) {
+      const double wait = std::min(options_.max_retry_interval,
+                                   options_.min_interval * std::pow(2.0, std::min(failed->second.failures - 1, 30)));
+      if (now - failed->second.last < wait) return;
+    } else {
+      log("first sight of " + filter + " at " + xyz(p));
+    }
     const auto reply = call(cgpip::yarp::Bottle{"mk", "sph", options_.radius, p.x(), p.y(), p.z()});
     // MoBeE answers with the new object's name only; an error is a sentence ("MK ERROR: ...").
     if (!reply || reply->empty() || reply_word((*reply)[0]).empty() ||
         reply_word((*reply)[0]).find(' ') != std::string::npos) {
-      log("mk for " + filter + " failed" + (reply ? ": " + reply->to_text() : std::string()));
-      failed_mk_[filter] = now;
+      Retry& r = failed_mk_[filter];
+      if (++r.failures == 1)
+        log("mk for " + filter + " failed" + (reply ? ": " + reply->to_text() : std::string()) +
+            "; retrying at longer intervals, up to every " + std::to_string(options_.max_retry_interval).substr(0, 4) +
+            " s, without logging each failure");
+      r.last = now;
       return;
     }
+    const int failures = failed != failed_mk_.end() ? failed->second.failures : 0;
     failed_mk_.erase(filter);
     o.name = reply_word((*reply)[0]);
     o.sent = p;
     o.last_sent = now;
-    log("mk " + filter + " -> " + o.name);
+    log("mk " + filter + " -> " + o.name +
+        (failures ? " (after " + std::to_string(failures) + " failed attempts)" : std::string()));
     if (o.target) {
       const auto r = call(cgpip::yarp::Bottle{"def", o.name, "tgt"});
       log("def " + o.name + " tgt" + (r ? " -> " + r->to_text() : std::string()));

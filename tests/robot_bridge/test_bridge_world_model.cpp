@@ -119,6 +119,37 @@ TEST_CASE("bridge world model: a failing MoBeE is retried, not flooded", "[bridg
                     [](const std::string& l) { return l.find("failed") != std::string::npos; }));
 }
 
+TEST_CASE("bridge world model: while MoBeE is away mk backs off to every 5 s, and the log says so once",
+          "[bridge][world]") {
+  test::RecordingRpc mobee;
+  mobee.fail = true;
+  std::vector<std::string> lines;
+  WorldModel world(mobee.rpc(), {}, [&](const std::string& l) { lines.push_back(l); });
+  // 30 s of sightings at 10 Hz: 300 chances to send mk.
+  for (int i = 0; i < 300; ++i) {
+    world.observe("ball", Vector3d(0.4, 0, 0.03), 0.1 * i);
+    world.update(0.1 * i);
+  }
+  // Attempts at 0, 0.2, 0.6, 1.4, 3.0, 6.2, then every 5 s: 11 in 30 s, where a retry every 0.2 s made 150.
+  const std::size_t tries = mobee.starting("mk").size();
+  CHECK(tries >= 9);
+  CHECK(tries <= 12);
+  CHECK(lines.size() == 3);  // first sight, MoBeE failing, mk failing: once each
+  CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) {
+          return l.find("not logged until it answers again") != std::string::npos;
+        }) == 1);
+  // Back: the next attempt, at most 5 s later, makes the object, and the log says MoBeE answers again.
+  mobee.fail = false;
+  for (int i = 300; i < 360 && world.object("ball")->name.empty(); ++i)
+    world.observe("ball", Vector3d(0.4, 0, 0.03), 0.1 * i);
+  CHECK(world.object("ball")->name == "sph1");
+  CHECK(
+      std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return l == "/MoBeE/world answers again"; }));
+  CHECK(std::any_of(lines.begin(), lines.end(), [&](const std::string& l) {
+    return l.find(std::string("after ").append(std::to_string(tries)).append(" failed attempts")) != std::string::npos;
+  }));
+}
+
 TEST_CASE("bridge grasp: cls once when the hand nears the target, opn on release", "[bridge][grasp]") {
   test::RecordingRpc hand, grasper;
   robot_bridge::Grasp grasp(hand.rpc(), grasper.rpc());  // 5 cm, polled every 0.1 s

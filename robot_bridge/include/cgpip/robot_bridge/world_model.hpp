@@ -6,7 +6,9 @@
 //            from the last position sent (MoBeE re-plans on every set: flooding it helps nobody);
 //   tracked --define(tgt|obs)--> `def NAME tgt|obs` (remembered for the next mk while unseen);
 //   tracked --unseen for forget_after--> `rm NAME`, back to unseen.
-// A failed mk (no reply, or not a name) is retried at the next sighting after min_interval.
+// A failed mk (no reply, or not a name) is retried at a sighting after min_interval, then after twice as long
+// each time, up to max_retry_interval, so that a MoBeE that is away is not flooded. The log says once that
+// MoBeE fails, and once that it answers again, not every failure.
 
 #include <map>
 #include <optional>
@@ -20,10 +22,11 @@
 namespace cgpip::robot_bridge {
 
 struct WorldModelOptions {
-  double radius = 0.03;       // m, of the sphere made for each object
-  double min_interval = 0.2;  // s between two `set` of one object (5 Hz)
-  double min_move = 0.005;    // m since the last position sent
-  double forget_after = 2.0;  // s unseen before `rm`
+  double radius = 0.03;             // m, of the sphere made for each object
+  double min_interval = 0.2;        // s between two `set` of one object (5 Hz)
+  double min_move = 0.005;          // m since the last position sent
+  double forget_after = 2.0;        // s unseen before `rm`
+  double max_retry_interval = 5.0;  // s, the longest wait between two mk of an object while they fail
 };
 
 struct WorldObjectState {
@@ -72,7 +75,12 @@ class WorldModel {
   Log log_;
   std::map<std::string, WorldObjectState> objects_;
   double last_update_ = -1;
-  std::map<std::string, double> failed_mk_;  // filter -> time of the last failed mk
+  struct Retry {
+    double last = 0;   // time of the last failed mk
+    int failures = 0;  // in a row
+  };
+  std::map<std::string, Retry> failed_mk_;  // by filter
+  bool world_down_ = false;                 // the last call failed: further failures are not logged
 };
 
 }  // namespace cgpip::robot_bridge

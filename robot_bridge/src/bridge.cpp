@@ -137,6 +137,20 @@ Bridge::Bridge(BridgeOptions options)
   control_ = std::make_unique<cgpip::yarp::Port>("/cgpip/bridge/rpc", &names_, po);
   control_->set_replier(
       [this](const cgpip::yarp::Bottle& request, const cgpip::yarp::Received&) { return control(request); });
+  // A YARP RPC port runs a command that expects no reply too (`yarp write` sends 'D'); the port queues those
+  // (the answered 'd' requests as well, which are done already), and this thread runs them and logs the result.
+  control_reader_ = std::thread([this, version = po.version] {
+    while (!stopping_) {
+      std::optional<cgpip::yarp::Received> r = control_->read(cgpip::yarp::Millis(100));
+      if (!r || r->message.command.key != 'D') continue;
+      try {
+        const cgpip::yarp::Bottle reply = control(r->bottle(version));
+        log("control from " + r->sender + " (no reply expected): " + reply.to_text());
+      } catch (const std::exception& e) {
+        log("control from " + r->sender + " (no reply expected): not run: " + e.what());
+      }
+    }
+  });
 
   const std::string r = "/" + options_.robot;
   readers_.push_back(std::make_unique<Reader>(
@@ -158,6 +172,7 @@ Bridge::Bridge(BridgeOptions options)
 Bridge::~Bridge() {
   stopping_ = true;
   stop_readers();  // joins them before anything they use goes away
+  if (control_reader_.joinable()) control_reader_.join();
   if (control_) control_->close();
 }
 

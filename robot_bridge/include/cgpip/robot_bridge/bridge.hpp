@@ -153,6 +153,8 @@ class Bridge {
   std::atomic<bool> quit_{false}, stopping_{false};
   std::int64_t start_ns_ = 0;
   std::unique_ptr<cgpip::yarp::Port> control_;
+  // Runs what comes to the control port without asking for a reply (`yarp write`: 'D' messages).
+  std::thread control_reader_;
   std::vector<std::unique_ptr<Reader>> readers_;
 };
 

@@ -103,7 +103,8 @@ void add_help_commands(CLI::App& app) {
   auto shell = std::make_shared<std::string>();
   auto* completion = app.add_subcommand("completion", "Print a shell completion script: cgpip completion bash");
   completion->add_option("SHELL", *shell, "bash")->required()->check(CLI::IsMember({"bash"}));
-  completion->callback([&app] { std::cout << bash_completion(app); });
+  // The callback holds `shell`, which the option writes into, for as long as the command tree lives.
+  completion->callback([&app, shell] { std::cout << bash_completion(app); });
 }
 
 }  // namespace cgpip

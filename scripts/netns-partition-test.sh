@@ -23,36 +23,9 @@ for k in 0 1; do
   ADDR[${NAMES[k]}]="10.78.0.$((k + 1))"
 done
 
-skip() { echo "SKIP: network namespaces are not permitted here ($1)"; exit 77; }
-command -v ip > /dev/null || skip "no ip command (iproute2)"
-[[ $(id -u) == 0 ]] || skip "not root"
-
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/cgpip-partition.XXXXXX")
-PIDS=()
-CREATED=()
-cleanup() {
-  local rc=$?
-  trap - INT TERM
-  for pid in "${PIDS[@]}"; do kill -TERM "$pid" 2> /dev/null; done
-  for pid in "${PIDS[@]}"; do
-    for _ in $(seq 100); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2> /dev/null
-    wait "$pid" 2> /dev/null
-  done
-  for ns in "${CREATED[@]}"; do
-    for pid in $(ip netns pids "$ns" 2> /dev/null); do kill -KILL "$pid" 2> /dev/null; done
-  done
-  for ns in "${CREATED[@]}"; do ip netns del "$ns" 2> /dev/null; done
-  if [[ $rc != 0 && $rc != 77 ]]; then
-    for f in "$WORK"/*.log; do [[ -f $f ]] && { echo "----- $(basename "$f") -----"; tail -n 40 "$f"; }; done >&2
-  fi
-  rm -rf "$WORK"
-  exit "$rc"
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
-
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=scripts/netns-frame.sh
+source "$(dirname "$0")/netns-frame.sh"
+netns_frame cgpip-partition
 
 # shellcheck source=scripts/netns-hosts.sh
 source "$(dirname "$0")/netns-hosts.sh"
@@ -81,12 +54,6 @@ for name in "${NAMES[@]}"; do
 EOF
 done
 
-start() {
-  local name=$1 log=$2
-  shift 2
-  ip netns exec "${NS[$name]}" env CYCLONEDDS_URI="file://$WORK/cyclonedds-$name.xml" "$@" > "$log" 2>&1 &
-  PIDS+=($!)
-}
 alive() { kill -0 "$1" 2> /dev/null; }
 
 # The partition: b's side of the bridge is down.

@@ -326,6 +326,8 @@ TEST_CASE("deployment files: scripts/deps/runtime.txt holds the package of every
   const std::set<std::string> base = {"libc6", "libstdc++6", "libgcc-s1"};
   std::set<std::string> owners;
   for (const auto& lib : needed) {
+    // A sanitizer build (scripts/test.sh --sanitize) links the sanitizers' runtimes, which no release binary does.
+    if (lib.rfind("libasan.", 0) == 0 || lib.rfind("libubsan.", 0) == 0) continue;
     INFO(lib << " at " << path_of[lib]);
     REQUIRE(path_of.count(lib));
     const std::string real = fs::canonical(path_of[lib]).string();

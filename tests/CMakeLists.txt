@@ -7,6 +7,14 @@ target_link_libraries(cgpip_catch_main PUBLIC Catch2::Catch2)
 # Tests may read the real datasets and fixtures beside the repository; they never copy them.
 get_filename_component(CGPIP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
+# Under the sanitizers (scripts/test.sh --sanitize: -O0, every access checked) a test runs several times slower;
+# the learned localiser's end-to-end test trains for about 10 minutes there.
+if(CGPIP_SANITIZE)
+  set(CGPIP_TEST_TIMEOUT 1800)
+else()
+  set(CGPIP_TEST_TIMEOUT 600)
+endif()
+
 # One executable per part, from tests/<part>/*.cpp, so each part's tests build on their own.
 function(cgpip_test_suite part)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp")
@@ -22,7 +30,8 @@ function(cgpip_test_suite part)
     CGPIP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # A test that cannot run here (no ../shared datasets, no clang-format, ...) says "skipped: WHAT" in a
   # Catch2 WARN, and CTest then counts it as skipped rather than passed.
-  catch_discover_tests(test_${part} TEST_PREFIX "${part}: " PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "  skipped: ")
+  catch_discover_tests(test_${part} TEST_PREFIX "${part}: " PROPERTIES TIMEOUT ${CGPIP_TEST_TIMEOUT}
+                        SKIP_REGULAR_EXPRESSION "  skipped: ")
 endfunction()
 
 cgpip_test_suite(json_input cgpip_json_input)

@@ -199,7 +199,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
         security_sync)
           echo "### The cost of DDS Security"
           echo
-          echo "PKI: a folder of \\`scripts/pki.sh PKI --bench bench --server srv --island isl --user alice\\`."
+          echo 'PKI: a folder of `scripts/pki.sh PKI --bench bench --server srv --island isl --user alice`.'
           echo "The sync, with and without it, in one run:" ;;
         security_cluster_plain) echo "The cluster as processes, without DDS Security:" ;;
         security_cluster) echo "The same, every process with DDS Security (run just after the one above):" ;;

@@ -35,28 +35,8 @@ netns_frame cgpip-netns
 source "$(dirname "$0")/netns-hosts.sh"
 make_hosts
 
-# Cyclone DDS: this machine's address only, no multicast, every machine listed as a unicast peer. Without a
-# port a peer is tried at the unicast discovery ports of participant indices 0..MaxAutoParticipantIndex.
-peers=""
-for name in "${NAMES[@]}"; do peers+="<Peer address=\"${ADDR[$name]}\"/>"; done
-for name in "${NAMES[@]}"; do
-  cat > "$WORK/cyclonedds-$name.xml" << EOF
-<?xml version="1.0" encoding="UTF-8"?>
-<CycloneDDS xmlns="https://cdds.io/config">
-  <Domain Id="any">
-    <General>
-      <Interfaces><NetworkInterface address="${ADDR[$name]}"/></Interfaces>
-      <AllowMulticast>false</AllowMulticast>
-    </General>
-    <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
-      <Peers>$peers</Peers>
-    </Discovery>
-  </Domain>
-</CycloneDDS>
-EOF
-done
+# Cyclone DDS: this machine's address only, no multicast, every machine listed as a unicast peer.
+write_cyclone_configs 20
 
 "$CGPIP" demo-scenes --out "$WORK/scenes" --train 6 --validation 4 > "$WORK/demo.log" 2>&1 || fail "cgpip demo-scenes"
 

@@ -2,7 +2,8 @@
 # skip and fail, the work folder WORK, and a cleanup on exit that stops what `start` ran, kills whatever else
 # runs in the namespaces (CREATED), deletes them and shows the logs of a failed run. Call netns_frame NAME
 # first (NAME: the work folder's prefix); `start MACHINE LOG CMD...` runs CMD there in the background with
-# the machine's Cyclone DDS configuration, $WORK/cyclonedds-MACHINE.xml, and `run` does so in the foreground.
+# the machine's Cyclone DDS configuration, $WORK/cyclonedds-MACHINE.xml (write_cyclone_configs), and `run` does
+# so in the foreground.
 skip() { echo "SKIP: network namespaces are not permitted here ($1)"; exit 77; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
@@ -48,4 +49,30 @@ start() {
 run() {
   start "$@"
   wait "${PIDS[-1]}"
+}
+
+# $WORK/cyclonedds-NAME.xml for every machine of NAMES: its own address only, no multicast, every machine listed
+# as a unicast peer (without a port a peer is tried at the unicast discovery ports of participant indices
+# 0..MaxAutoParticipantIndex). Arguments: MaxAutoParticipantIndex, then extra XML for <Discovery>.
+write_cyclone_configs() {
+  local max_index=$1 extra=${2:-} peers="" name
+  for name in "${NAMES[@]}"; do peers+="<Peer address=\"${ADDR[$name]}\"/>"; done
+  for name in "${NAMES[@]}"; do
+    cat > "$WORK/cyclonedds-$name.xml" << EOF
+<?xml version="1.0" encoding="UTF-8"?>
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces><NetworkInterface address="${ADDR[$name]}"/></Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>$max_index</MaxAutoParticipantIndex>$extra
+      <Peers>$peers</Peers>
+    </Discovery>
+  </Domain>
+</CycloneDDS>
+EOF
+  done
 }

@@ -34,25 +34,7 @@ make_hosts
 # Unicast discovery between the two, as docs/cluster.md sets it up without multicast. Cyclone repeats its
 # participant announcements every SPDPInterval (30 s by default); 1 s here, so that the healed partition is
 # found within the test's time.
-for name in "${NAMES[@]}"; do
-  cat > "$WORK/cyclonedds-$name.xml" << EOF
-<?xml version="1.0" encoding="UTF-8"?>
-<CycloneDDS xmlns="https://cdds.io/config">
-  <Domain Id="any">
-    <General>
-      <Interfaces><NetworkInterface address="${ADDR[$name]}"/></Interfaces>
-      <AllowMulticast>false</AllowMulticast>
-    </General>
-    <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>10</MaxAutoParticipantIndex>
-      <SPDPInterval>1s</SPDPInterval>
-      <Peers><Peer address="${ADDR[a]}"/><Peer address="${ADDR[b]}"/></Peers>
-    </Discovery>
-  </Domain>
-</CycloneDDS>
-EOF
-done
+write_cyclone_configs 10 "<SPDPInterval>1s</SPDPInterval>"
 
 alive() { kill -0 "$1" 2> /dev/null; }
 

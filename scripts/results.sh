@@ -4,12 +4,13 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|greedy|speed|security[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|speed|security[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
 #                               the same on halves of the training images, which chose the default; greedy:
-#                               each other lever added to the default, on those halves (the next step); speed:
+#                               each other lever added to the default, on those halves (the next step);
+#                               greedy2: the step after it, over the default it chose; speed:
 #                               the four speed benchmarks, about an hour; security: bench_sync and
 #                               bench_cluster with and without DDS Security, about 10 minutes); the others are kept from their
 #                               last run (each section of RESULTS.md names its own command, date and commit)
@@ -32,7 +33,7 @@ while [ $# -gt 0 ]; do
     --render) only=none ;;
     --noise-args) noise_extra="$2"; shift ;;
     --seg-args) seg_extra="$2"; shift ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -40,8 +41,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|greedy|speed|security|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, speed or security (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|greedy2|speed|security|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, speed or security (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -60,6 +61,11 @@ inner_args=(--ablation --inner --runs 4 --max-evals 30000 --islands 8 --size 320
 greedy_configs=(--configs default "default + endpoints" "default + per-image fitness")
 greedy_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
   "${greedy_configs[@]}")
+# The second greedy step, over the default that the first chose (per-image fitness added): each lever it still
+# lacks, alone. It runs on the training images only, as the first did (about 75 minutes on 2 cores).
+greedy2_configs=(--configs default "default + endpoints" "default + photometric copies" "default + selection")
+greedy2_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
+  "${greedy2_configs[@]}")
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
@@ -70,6 +76,8 @@ if [ "$quick" = 1 ]; then
   inner_args=(--ablation --inner --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
   greedy_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
     --only "dsb2018 stained" "${greedy_configs[@]}")
+  greedy2_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
+    --only "dsb2018 stained" "${greedy2_configs[@]}")
   out=bench/results/quick
   report=$out/RESULTS.md
 fi
@@ -120,6 +128,7 @@ if wanted segmentation; then run_bench segmentation build/bench/bench_segmentati
 if wanted ablation; then run_bench ablation build/bench/bench_segmentation "${ablation_args[@]}"; fi
 if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_args[@]}"; fi
 if wanted greedy; then run_bench greedy build/bench/bench_segmentation "${greedy_args[@]}"; fi
+if wanted greedy2; then run_bench greedy2 build/bench/bench_segmentation "${greedy2_args[@]}"; fi
 if wanted speed && [ "$quick" = 0 ]; then
   run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
   run_plain scaling build/bench/bench_scaling
@@ -172,12 +181,13 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
-  for name in inner greedy ablation; do
+  for name in inner greedy greedy2 ablation; do
     [ -f "$out/$name.made" ] || continue
     echo
     case $name in
       inner) echo "## Choosing the default search (training images only)" ;;
       greedy) echo "## The next lever for the default (training images only)" ;;
+      greedy2) echo "## The second step for the default (training images only)" ;;
       ablation) echo "## Each lever of the search alone (validation images)" ;;
     esac
     echo

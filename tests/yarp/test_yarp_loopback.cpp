@@ -2,6 +2,8 @@
 // streaming port, a `yarp connect`-style admin add, and RPC over text_ack and tcp.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <future>
@@ -98,7 +100,9 @@ TEST_CASE("an output connection delivers bottles to our input port", "[yarp][loo
     CHECK(Stamp::parse(*b->envelope()) == Stamp{7, 12.5});
   }
   // YARP 4 float tags end to end.
-  Port in4("/test/in4", &names, Port::Options{.version = YarpVersion::v4});
+  Port::Options v4;
+  v4.version = YarpVersion::v4;
+  Port in4("/test/in4", &names, v4);
   OutputConnection out4 = OutputConnection::open(names, "/test/in4", "/test/out", {Carrier::tcp, YarpVersion::v4});
   out4.write(Bottle{2.5});
   auto r4 = in4.read(Millis(2000));
@@ -183,6 +187,85 @@ TEST_CASE("yarp connect /ours /theirs: admin add, list and del on our source por
   REQUIRE(help.size() > 3);
   CHECK(help[0].as_vocab() == vocab("many"));
   CHECK(help[1].as_string().rfind("[help]", 0) == 0);
+}
+
+namespace {
+// What `yarp ping` and a person at telnet do: a text_ack connection, one port command line, then the lines
+// of the answer up to "<ACK>".
+std::vector<std::string> port_command(const Port& port, const std::string& line) {
+  Socket s = Socket::connect("127.0.0.1", port.contact().port, Millis(3000));
+  s.set_timeout(Millis(3000));
+  s.write_all(encode_handshake(Carrier::text_ack, "/test/pinger") + line + "\r\n");
+  std::vector<std::string> got;
+  for (;;) {
+    auto l = s.read_line();
+    REQUIRE(l);
+    if (*l == "<ACK>") break;
+    if (l->rfind("Welcome", 0) != 0) got.push_back(*l);
+  }
+  s.write_all("q\r\n");
+  return got;
+}
+}  // namespace
+
+TEST_CASE("yarp ping: describe (*), help (?) and admin prop get, as YARP's PortCore words them",
+          "[yarp][loopback][admin]") {
+  NameServer server;
+  NameClient names(server.address());
+  Port src("/test/src", &names);
+  Port dst("/test/dst", &names);
+  const std::string at = "This is /test/src at tcp://127.0.0.1:" + std::to_string(src.contact().port) + "/";
+  // Alone, the describing connection is the one input (YARP lists every input unit, the asking one too).
+  CHECK(port_command(src, "*") == std::vector<std::string>{at, "There are no outgoing connections",
+                                                           "There is an input connection from /test/pinger to "
+                                                           "/test/src using text_ack"});
+  src.connect_to("/test/dst", Carrier::fast_tcp);
+  OutputConnection feed = OutputConnection::open(names, "/test/src", "/test/feed", {Carrier::tcp});
+  feed.write(Bottle{1});
+  REQUIRE(src.read(Millis(2000)));
+  const auto lines = port_command(src, "*");
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == at);
+  CHECK(lines[1] == "There is an output connection from /test/src to /test/dst using fast_tcp");
+  // The inputs in the order they came: the feed, then the asking connection.
+  CHECK(lines[2] == "There is an input connection from /test/feed to /test/src using tcp");
+  CHECK(lines[3] == "There is an input connection from /test/pinger to /test/src using text_ack");
+  const auto help = port_command(src, "?");
+  REQUIRE(help.size() > 5);
+  CHECK(help[0] == "This is a YARP port.  Here are the commands it responds to:");
+  CHECK(help[1].rfind("*       Gives a description of this port", 0) == 0);
+  CHECK(port_command(src, "x") == std::vector<std::string>{"Port command not understood.",
+                                                           "Type d to send data to the port's owner.",
+                                                           "Type ? for help."});
+
+  auto admin = [&](const Bottle& cmd) {
+    OutputConnection a = OutputConnection::open(names, "/test/src", "admin", {Carrier::text_ack});
+    Bottle reply = a.admin(cmd);
+    a.socket().close();
+    return reply;
+  };
+  CHECK(admin(Bottle{vocab("prop"), vocab("get")}).empty());
+  CHECK(admin(Bottle{vocab("prop"), vocab("set"), "colour", "red"}) == Bottle{vocab("ok")});
+  CHECK(admin(Bottle{vocab("prop"), vocab("get"), "colour"}) == Bottle{"red"});
+  CHECK(admin(Bottle{vocab("prop"), vocab("get")}).to_text() == "(colour red)");
+  // The port's own name: scheduling, process, platform and port, each a list of (key value) pairs.
+  const Bottle self = admin(Bottle{vocab("prop"), vocab("get"), "/test/src"});
+  REQUIRE(self.size() == 4);
+  CHECK(self[0].as_list()[0].as_string() == "sched");
+  CHECK(self[1].as_list()[0].as_string() == "process");
+  CHECK(self[1].to_text().find("(pid " + std::to_string(::getpid()) + ")") != std::string::npos);
+  CHECK(self[2].to_text() == "(platform ((hostname \"127.0.0.1\") (os Linux)))");
+  CHECK(self[3].to_text() == "(port ((is_input 1) (is_output 1) (is_rpc 0) (type \"\")))");
+  // A connection's name: its scheduling and QoS; a name that is neither: fail, as PortCore words it.
+  CHECK(admin(Bottle{vocab("prop"), vocab("get"), "/test/dst"}).to_text() ==
+        "(sched ((policy 0) (priority 0) (tid " +
+            std::to_string(self[0].as_list()[1].as_list()[2].as_list()[1].as_int32()) + "))) (qos ((tos 0)))");
+  CHECK(admin(Bottle{vocab("prop"), vocab("get"), "/test/nobody"}) ==
+        Bottle{vocab("fail"), "cannot find any connection to/from /test/nobody"});
+  // Properties are bounded: a peer cannot grow them without end.
+  for (std::size_t i = 0; i < Port::kMaxProperties + 8; ++i)
+    admin(Bottle{vocab("prop"), vocab("set"), std::string("k").append(std::to_string(i)), 1});
+  CHECK(admin(Bottle{vocab("prop"), vocab("get")}).size() == Port::kMaxProperties);
 }
 
 TEST_CASE("RPC round trips over text_ack and tcp", "[yarp][loopback][rpc]") {

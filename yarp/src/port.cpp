@@ -1,6 +1,10 @@
 #include "cgpip/yarp/port.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 
 namespace cgpip::yarp {
 
@@ -23,10 +27,40 @@ std::string complete_text(Socket& s, std::string text, const std::string& who) {
   return text;
 }
 
+// PortCoreInputUnit's answer to `?`, less the `i` command that only YARP's debug builds have.
+constexpr const char* kPortCommandHelp =
+    "This is a YARP port.  Here are the commands it responds to:\r\n"
+    "*       Gives a description of this port\r\n"
+    "d       Signals the beginning of input for the port's owner\r\n"
+    "do      The same as \"d\" except replies should be suppressed (\"data-only\")\r\n"
+    "q       Disconnects\r\n"
+    "r       Reverse connection type to be a reader\r\n"
+    "/port   Requests to send output to /port\r\n"
+    "!/port  Requests to stop sending output to /port\r\n"
+    "~/port  Requests to stop receiving input from /port\r\n"
+    "a       Signals the beginning of an administrative message\r\n"
+    "?       Gives this help\r\n";
+
 Bottle read_text_bottle(Socket& s) {
   auto line = s.read_line(kMaxTextMessageBytes);
   if (!line) throw ConnectionClosed("connection from " + s.peer() + " closed before the message text");
   return Bottle::from_text(complete_text(s, *line, "connection from " + s.peer()));
+}
+
+// The process as /proc names it, for [prop] [get] of the port's own name.
+std::string process_name() {
+  std::ifstream in("/proc/self/comm");
+  std::string name;
+  std::getline(in, name);
+  return name.empty() ? "unknown" : name;
+}
+std::string process_arguments() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::replace(all.begin(), all.end(), '\0', ' ');
+  while (!all.empty() && all.back() == ' ') all.pop_back();
+  if (const auto first = all.find(' '); first != std::string::npos) return all.substr(first + 1);
+  return "";
 }
 
 }  // namespace
@@ -180,7 +214,7 @@ StreamReader StreamReader::open(const Contact& source, const std::string& reader
   r.command = PortCommand::simple('r');  // payload 00 00 00 00 7E 72 00 01
   s.write_all(encode_message(r));
   if (o.carrier == Carrier::tcp) read_ack(s);  // the input unit acks the 'r' as it ends that read
-  return StreamReader(std::move(s), o.carrier);
+  return StreamReader(std::move(s), o.carrier, o.version);
 }
 
 StreamReader StreamReader::open(NameClient& names, const std::string& port_name, const std::string& reader_name,
@@ -206,8 +240,14 @@ std::optional<Message> StreamReader::read(Millis t) {
         // The source hung up after sending: this message still counts, the next read sees the EOF.
       }
     }
-    if (m.command.key == 'q') return std::nullopt;
-    if (m.command.key == 'D' || m.command.key == 'd') return m;
+    if (m.command.key == 'q') {
+      goodbye_ = true;
+      return std::nullopt;
+    }
+    if (m.command.key == 'D' || m.command.key == 'd') {
+      version_.observe(m.payload);
+      return m;
+    }
     // Other port commands on a data stream carry nothing for us.
   }
 }
@@ -251,6 +291,7 @@ void Port::close() {
 }
 
 void Port::serve() {
+  serve_tid_ = static_cast<int>(::gettid());
   connections_.serve(
       listener_, stopping_, conn_mutex_, [this](Socket s) { handle(std::move(s)); }, options_.max_connections,
       [this] { return make_room(); });
@@ -284,83 +325,105 @@ void Port::handle(Socket s) {
     active_[&s] = std::chrono::steady_clock::now();
   }
   std::string sender;
+  bool goodbye = false;
   try {
     s.set_timeout(options_.timeout);
     const Handshake h = read_handshake(s);
     sender = h.sender;
     {
       std::lock_guard lock(conn_mutex_);
-      inputs_.push_back(sender);
+      inputs_.push_back({sender, h.carrier});
     }
     s.write_all(handshake_reply(h.carrier, h.sender, listener_.port()));
     if (h.carrier == Carrier::tcp || h.carrier == Carrier::fast_tcp) {
-      handle_binary(s, h);
+      goodbye = handle_binary(s, h);
     } else if (carrier_is_text(h.carrier)) {
-      handle_text(s, h);
+      goodbye = handle_text(s, h);
     }
   } catch (const std::exception&) {
     // A broken or hostile peer loses its own connection; the port stays up.
   }
-  std::lock_guard lock(conn_mutex_);
-  active_.erase(&s);
-  if (auto it = std::find(inputs_.begin(), inputs_.end(), sender); it != inputs_.end()) inputs_.erase(it);
+  bool was_input = false;
+  {
+    std::lock_guard lock(conn_mutex_);
+    active_.erase(&s);
+    if (auto it = std::find_if(inputs_.begin(), inputs_.end(), [&](const Input& i) { return i.sender == sender; });
+        it != inputs_.end()) {
+      inputs_.erase(it);
+      was_input = true;
+    }
+  }
+  // A reverse reader became an output and is no input any more; every other input says how it ended.
+  if (was_input && options_.on_input_closed && !stopping_) {
+    try {
+      options_.on_input_closed(sender, goodbye);
+    } catch (const std::exception&) {
+      // The owner's bookkeeping must not end the connection thread.
+    }
+  }
 }
 
-void Port::handle_binary(Socket& s, const Handshake& h) {
+bool Port::handle_binary(Socket& s, const Handshake& h) {
   const bool acks = h.carrier == Carrier::tcp;
+  VersionGuess version(options_.version);
   for (;;) {
     // Wait in short steps so close() is prompt; a silent connection may stay open indefinitely.
     while (!s.wait_readable(Millis(100)))
-      if (stopping_) return;
+      if (stopping_) return false;
     Message m;
     try {
       m = read_message(s);
     } catch (const ConnectionClosed&) {
-      return;
+      return false;
     }
     touch(&s);
     const char key = m.command.key;
+    if (key == 'D' || key == 'd' || key == 'a') version.observe(m.payload);
     if (key == 'D' || key == 'd') {
-      Received r{std::move(m), h.sender, h.carrier};
+      Received r{std::move(m), h.sender, h.carrier, version.version()};
       if (key == 'd') {
         const Bottle reply = reply_for(r);
-        s.write_all(reply.encode(options_.version));
+        s.write_all(reply.encode(version.version()));
       }
       deliver(std::move(r));
     } else if (key == 'a') {
       Bottle reply;
       try {
-        reply = admin(Bottle::decode(m.payload, options_.version));
+        reply = admin(Bottle::decode(m.payload, version.version()));
       } catch (const ProtocolError& e) {
         reply = Bottle{-1, std::string("malformed admin message: ") + e.what() + "\r\n"};
       }
-      s.write_all(reply.encode(options_.version));
+      s.write_all(reply.encode(version.version()));
     } else if (key == 'r') {
       // The peer wants to read from us: this connection becomes one of our outputs, if there is room.
       {
         std::lock_guard lock(outputs_mutex_);
-        if (outputs_.size() >= options_.max_outputs) return;
+        if (outputs_.size() >= options_.max_outputs) return false;
       }
       if (acks) s.write_all(encode_ack());
       {
         std::lock_guard lock(conn_mutex_);
         active_.erase(&s);
+        if (auto it =
+                std::find_if(inputs_.begin(), inputs_.end(), [&](const Input& i) { return i.sender == h.sender; });
+            it != inputs_.end())
+          inputs_.erase(it);
       }
-      add_output(h.sender, OutputConnection::adopt(std::move(s), h.carrier, h.sender, options_.version));
-      return;
+      add_output(h.sender, OutputConnection::adopt(std::move(s), h.carrier, h.sender, version.version()));
+      return false;
     }
     if (acks) s.write_all(encode_ack());
-    if (key == 'q') return;
+    if (key == 'q') return true;
   }
 }
 
-void Port::handle_text(Socket& s, const Handshake& h) {
+bool Port::handle_text(Socket& s, const Handshake& h) {
   const bool acks = h.carrier == Carrier::text_ack;
   for (;;) {
     while (!s.wait_readable(Millis(100)))
-      if (stopping_) return;
+      if (stopping_) return false;
     auto line = s.read_line(kMaxTextMessageBytes);
-    if (!line) return;
+    if (!line) return false;
     touch(&s);
     if (line->empty()) continue;
     const char key = (*line)[0];
@@ -370,7 +433,7 @@ void Port::handle_text(Socket& s, const Handshake& h) {
       Message m =
           Message::data(b.encode(options_.version),
                         line->size() > 2 ? std::optional<std::string>(line->substr(2)) : std::nullopt, key == 'd');
-      Received r{std::move(m), h.sender, h.carrier};
+      Received r{std::move(m), h.sender, h.carrier, options_.version};
       if (key == 'd' && acks) s.write_all(reply_for(r).to_text() + "\r\n");
       deliver(std::move(r));
     } else if (*line == "a") {
@@ -382,9 +445,15 @@ void Port::handle_text(Socket& s, const Handshake& h) {
       }
       s.write_all(reply.to_text() + "\r\n");
     } else if (*line == "q") {
-      return;
+      return true;
+    } else if (key == '*') {
+      std::string text;
+      for (const auto& l : describe()) text += l + "\r\n";
+      s.write_all(text);
+    } else if (key == '?' || key == 'h') {
+      s.write_all(kPortCommandHelp);
     } else {
-      s.write_all("Port command not understood.\r\nType d to send data to the port's owner.\r\n");
+      s.write_all("Port command not understood.\r\nType d to send data to the port's owner.\r\nType ? for help.\r\n");
     }
     if (acks) s.write_all("<ACK>\r\n");
   }
@@ -398,7 +467,7 @@ Bottle Port::reply_for(const Received& r) {
   }
   if (!replier) return {};
   try {
-    return replier(r.bottle(options_.version), r);
+    return replier(r.bottle(), r);
   } catch (const std::exception& e) {
     return Bottle{-1, std::string("request failed: ") + e.what()};
   }
@@ -441,14 +510,20 @@ class Port::Sender {
     connection_.socket().set_timeout(patience);
     thread_ = std::thread([this] { run(); });
   }
-  // Sends what is queued no more; the connection then says goodbye ('q') as it closes.
+  // Sends what is queued no more; the connection then says goodbye ('q') as it closes, which tells the reader that
+  // the connection was removed rather than broken.
   ~Sender() {
     {
-      std::lock_guard lock(mutex_);
+      std::unique_lock lock(mutex_);
       stop_ = true;
+      cv_.notify_all();
+      // A write waiting on a stopped reader is cut short (it would otherwise wait out `patience`); that reader
+      // then sees no goodbye, as it could not have read one.
+      if (!cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return finished_; })) {
+        lock.unlock();
+        connection_.socket().shutdown();
+      }
     }
-    cv_.notify_all();
-    connection_.socket().shutdown();  // a write waiting on a stopped reader ends now, not after `patience`
     thread_.join();
   }
   Sender(const Sender&) = delete;
@@ -471,6 +546,14 @@ class Port::Sender {
 
  private:
   void run() {
+    send_queued();
+    {
+      std::lock_guard lock(mutex_);
+      finished_ = true;
+    }
+    cv_.notify_all();
+  }
+  void send_queued() {
     for (;;) {
       std::shared_ptr<const Message> m;
       {
@@ -501,7 +584,7 @@ class Port::Sender {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<const Message>> queue_;
-  bool stop_ = false, failed_ = false;
+  bool stop_ = false, failed_ = false, finished_ = false;
   std::thread thread_;
 };
 
@@ -581,7 +664,28 @@ std::vector<std::string> Port::outputs() const {
 
 std::vector<std::string> Port::inputs() const {
   std::lock_guard lock(conn_mutex_);
-  return inputs_;
+  std::vector<std::string> names;
+  for (const Input& i : inputs_) names.push_back(i.sender);
+  return names;
+}
+
+std::vector<std::string> Port::describe() const {
+  // The wording of PortCore::describe in YARP 3.7, line by line.
+  std::vector<std::string> lines{"This is " + name_ + " at tcp://" + options_.host + ":" +
+                                 std::to_string(listener_.port()) + "/"};
+  {
+    std::lock_guard lock(outputs_mutex_);
+    for (const auto& o : outputs_)
+      lines.push_back("There is an output connection from " + name_ + " to " + o.target + " using " +
+                      carrier_name(o.carrier));
+    if (outputs_.empty()) lines.emplace_back("There are no outgoing connections");
+  }
+  std::lock_guard lock(conn_mutex_);
+  for (const Input& i : inputs_)
+    lines.push_back("There is an input connection from " + i.sender + " to " + name_ + " using " +
+                    carrier_name(i.carrier));
+  if (inputs_.empty()) lines.emplace_back("There are no incoming connections");
+  return lines;
 }
 
 bool Port::wait_for_outputs(std::size_t n, Millis t) const {
@@ -610,7 +714,12 @@ Bottle Port::admin(const Bottle& cmd) {
                   "[list] [in]             # list input connections",
                   "[list] [out]            # list output connections",
                   "[list] [in]  $portname  # give details for input",
-                  "[list] [out] $portname  # give details for output"};
+                  "[list] [out] $portname  # give details for output",
+                  "[prop] get              # get all user-defined port properties",
+                  "[prop] get $prop        # get a user-defined port property (prop, val)",
+                  "[prop] set $prop $val   # set a user-defined port property (prop, val)",
+                  "[prop] get $portname    # get Qos properties of a connection to/from a port",
+                  "[prop] get $cur_port    # get information about current process (e.g., scheduling priority, pid)"};
   if (op == "list") {
     const std::string dir = cmd.size() > 1 ? vocab_text(cmd[1].as_vocab_lenient()) : "out";
     const std::string which = text_arg(2);
@@ -644,7 +753,53 @@ Bottle Port::admin(const Bottle& cmd) {
     if (disconnect_from(port)) return Bottle{0, "Removed connection from " + name_ + " to " + target + "\r\n"};
     return Bottle{-1, "Could not find an outgoing connection to " + target + "\r\n"};
   }
+  if (op == "prop") return admin_prop(cmd);
   return Bottle{-1, "Unknown admin command " + op + "\r\n"};
+}
+
+Bottle Port::admin_prop(const Bottle& cmd) {
+  // PortCore's [prop] [get] and [prop] [set], which yarpmanager and `yarp admin rpc` use: the properties a peer
+  // stored, and for the port's own name what the process, the platform and the port are.
+  const std::string sub = cmd.size() > 1 ? vocab_text(cmd[1].as_vocab_lenient()) : "";
+  const std::string key = cmd.size() > 2 ? (cmd[2].is_string() ? cmd[2].as_string() : cmd[2].to_text()) : "";
+  if (sub == "set") {
+    if (key.empty() || cmd.size() < 4) return Bottle{vocab("fail")};
+    std::lock_guard lock(properties_mutex_);
+    if (!properties_.count(key) && properties_.size() >= kMaxProperties) return Bottle{vocab("fail")};
+    properties_[key] = cmd[3];
+    return Bottle{vocab("ok")};
+  }
+  if (sub != "get") return Bottle{-1, "Unknown admin command prop " + sub + "\r\n"};
+  // A Property prints as a list of (key value) pairs, sorted by key.
+  const auto dict = [](std::map<std::string, Value> m) {
+    Bottle b;
+    for (auto& [k, v] : m) b.add(Bottle{k, std::move(v)});
+    return b;
+  };
+  if (key.empty()) {
+    std::lock_guard lock(properties_mutex_);
+    return dict(properties_);
+  }
+  if (key[0] != '/') {
+    std::lock_guard lock(properties_mutex_);
+    const auto it = properties_.find(key);
+    return it == properties_.end() ? Bottle{} : Bottle{it->second};
+  }
+  const Bottle sched{"sched", dict({{"policy", 0}, {"priority", 0}, {"tid", serve_tid_.load()}})};
+  if (key == name_) {
+    return Bottle{sched,
+                  Bottle{"process", dict({{"arguments", process_arguments()},
+                                          {"name", process_name()},
+                                          {"pid", static_cast<int>(::getpid())},
+                                          {"policy", 0},
+                                          {"priority", 0}})},
+                  Bottle{"platform", dict({{"hostname", options_.host}, {"os", "Linux"}})},
+                  Bottle{"port", dict({{"is_input", 1}, {"is_output", 1}, {"is_rpc", 0}, {"type", ""}})}};
+  }
+  const auto ins = inputs(), outs = outputs();
+  if (std::find(ins.begin(), ins.end(), key) != ins.end() || std::find(outs.begin(), outs.end(), key) != outs.end())
+    return Bottle{sched, Bottle{"qos", dict({{"tos", 0}})}};
+  return Bottle{vocab("fail"), "cannot find any connection to/from " + key};
 }
 
 }  // namespace cgpip::yarp

@@ -8,7 +8,8 @@
 //   - Port: a named port that listens, registers with the name server and accepts connections:
 //     incoming data (tcp, fast_tcp, text, text_ack), RPC requests, reverse ('r') readers, and the admin
 //     commands `yarp connect`/`yarp disconnect` send to a *source* port ([list] [out] "/dst",
-//     [add] "tcp://dst", [del] "/dst"), so that `yarp connect /ours /theirs` works.
+//     [add] "tcp://dst", [del] "/dst"), so that `yarp connect /ours /theirs` works. On the text carriers it
+//     also answers the port commands `yarp ping` and a person at `telnet` use: `*` (describe) and `?`.
 
 #include <atomic>
 #include <condition_variable>
@@ -86,7 +87,8 @@ class OutputConnection {
 // Reads a streaming port by connecting to it and reversing the connection (recipe ii).
 class StreamReader {
  public:
-  // `reader_name` without '/' (ROBOT-INTERFACES.md 1b): the connection belongs to no port of ours.
+  // `reader_name` without '/' (ROBOT-INTERFACES.md 1b) for a connection that belongs to no port of ours, or the
+  // name of our port that the source should list the connection under (so `yarp disconnect` can name it).
   static StreamReader open(const Contact& source, const std::string& reader_name = "cgpip_reader",
                            ConnectOptions options = {Carrier::fast_tcp, YarpVersion::v3, Millis(5000)});
   static StreamReader open(NameClient& names, const std::string& port_name,
@@ -97,11 +99,19 @@ class StreamReader {
   std::optional<Message> read(Millis t);
   void close() { socket_.close(); }
   Carrier carrier() const { return carrier_; }
+  // The source's YARP version, for decoding the Bottles it streams: the option it was opened with until its
+  // messages tell (VersionGuess).
+  YarpVersion version() const { return version_.version(); }
+  // After read() returned nullopt: whether the source said goodbye ('q': it removed the connection or closed its
+  // port) rather than breaking off.
+  bool said_goodbye() const { return goodbye_; }
 
  private:
-  StreamReader(Socket s, Carrier c) : socket_(std::move(s)), carrier_(c) {}
+  StreamReader(Socket s, Carrier c, YarpVersion v) : socket_(std::move(s)), carrier_(c), version_(v) {}
   Socket socket_;
   Carrier carrier_;
+  VersionGuess version_;
+  bool goodbye_ = false;
 };
 
 // What a Port received.
@@ -109,8 +119,11 @@ struct Received {
   Message message;  // command (with envelope) and payload; for text carriers the payload is the Bottle's binary form
   std::string sender;
   Carrier carrier = Carrier::tcp;
+  // The sender's YARP version as far as its connection has told it (VersionGuess), else the port's option.
+  YarpVersion version = YarpVersion::v3;
   std::optional<std::string> envelope() const { return message.envelope(); }
-  Bottle bottle(YarpVersion v = YarpVersion::v3) const { return Bottle::decode(message.payload, v); }
+  Bottle bottle() const { return Bottle::decode(message.payload, version); }
+  Bottle bottle(YarpVersion v) const { return Bottle::decode(message.payload, v); }
   cv::Mat image(ImageHeader* header = nullptr) const;
 };
 
@@ -119,6 +132,8 @@ class Port {
   struct Options {
     std::string host = "127.0.0.1";  // where we listen and what we register
     int port = 0;                    // 0: any free port
+    // The version of binary Bottles on a connection until the peer's bytes tell it (VersionGuess), and of what
+    // the port sends on its outputs.
     YarpVersion version = YarpVersion::v3;
     Millis timeout{5000};
     std::size_t queue_limit = 64;                     // oldest received messages are dropped beyond this
@@ -130,6 +145,10 @@ class Port {
     std::size_t output_queue = 4;   // messages waiting per output connection; beyond, the oldest is dropped
     std::size_t max_outputs = 64;   // output connections; a reverse reader ('r') beyond them is closed
     Millis output_patience{60000};  // how long an output's sender waits on a reader that stopped reading
+    // Called (on the connection's thread) when an input connection ends: with true when its sender said goodbye
+    // ('q', as a source does when `yarp disconnect` removes the connection or its port closes), false when it
+    // broke off (a crash, a cut network, a malformed stream).
+    std::function<void(const std::string& sender, bool said_goodbye)> on_input_closed;
   };
   // Connections refused or closed to make room, since the port opened.
   std::uint64_t connections_refused() const { return connections_.refused(); }
@@ -173,6 +192,11 @@ class Port {
 
   // The admin reply for one admin Bottle, as the connection handlers use it.
   Bottle admin(const Bottle& command);
+  // What the port command `*` answers on a text carrier (PortCore::describe): "This is NAME at tcp://HOST:PORT/",
+  // then one line per output and per input connection, or a line saying there are none.
+  std::vector<std::string> describe() const;
+  // Properties that admin [prop] [set] stored and [prop] [get] reads; at most this many keys.
+  static constexpr std::size_t kMaxProperties = 64;
   void close();
 
  private:
@@ -187,11 +211,13 @@ class Port {
   };
   void serve();
   void handle(Socket s);
-  void handle_binary(Socket& s, const Handshake& h);
-  void handle_text(Socket& s, const Handshake& h);
+  // Each serves one connection until it ends: true when the peer said goodbye ('q').
+  bool handle_binary(Socket& s, const Handshake& h);
+  bool handle_text(Socket& s, const Handshake& h);
   void deliver(Received r);
   Bottle reply_for(const Received& r);
   void add_output(std::string target, OutputConnection c);
+  Bottle admin_prop(const Bottle& cmd);
 
   std::string name_;
   NameClient* names_;
@@ -200,6 +226,7 @@ class Port {
   bool registered_ = false;
   std::atomic<bool> stopping_{false};
   std::thread thread_;
+  std::atomic<int> serve_tid_{0};  // the listening thread, which [prop] [get] reports as the port's
 
   mutable std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
@@ -216,7 +243,13 @@ class Port {
   ConnectionThreads connections_;
   // Every input connection being served, with when it last spoke.
   std::map<Socket*, std::chrono::steady_clock::time_point> active_;
-  std::vector<std::string> inputs_;
+  struct Input {
+    std::string sender;
+    Carrier carrier;
+  };
+  std::vector<Input> inputs_;
+  std::mutex properties_mutex_;
+  std::map<std::string, Value> properties_;
   std::atomic<std::uint64_t> evicted_{0};
   std::atomic<std::uint64_t> dropped_{0};
   void touch(Socket* s);

@@ -1,5 +1,5 @@
 #pragma once
-// The real YARP 3.7.2 traffic in tests/data/yarp-3.7.2 for the yarp and fake_robot tests, and a
+// The real YARP 3.7.2 and 4.0.0 traffic in tests/data/yarp-*/ for the yarp and fake_robot tests, and a
 // "replay peer" that accepts one connection, sends a fixture's s2c bytes and records what the client
 // sent, so a client's bytes can be compared with the real client's byte for byte.
 
@@ -15,8 +15,9 @@
 
 namespace cgpip::test {
 
-inline std::string fixture(const std::string& name) {
-  const std::filesystem::path path = std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/data/yarp-3.7.2" / name;
+// A capture of tests/data/<set>: "yarp-3.7.2" (the robot's release) or "yarp-4.0.0".
+inline std::string fixture(const std::string& name, const std::string& set = "yarp-3.7.2") {
+  const std::filesystem::path path = std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/data" / set / name;
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("missing fixture " + path.string());
   return read_file(path);
 }

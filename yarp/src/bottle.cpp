@@ -511,4 +511,27 @@ std::string Value::to_text() const {
   return {};
 }
 
+std::optional<YarpVersion> version_evidence(std::string_view bytes) {
+  const auto reads = [&](YarpVersion v) {
+    try {
+      std::size_t used = 0;
+      Bottle::decode(bytes, v, &used);
+      return used == bytes.size();
+    } catch (const ProtocolError&) {
+      return false;
+    }
+  };
+  const bool v3 = reads(YarpVersion::v3), v4 = reads(YarpVersion::v4);
+  if (v3 == v4) return std::nullopt;
+  return v3 ? YarpVersion::v3 : YarpVersion::v4;
+}
+
+void VersionGuess::observe(std::string_view bytes) {
+  if (settled_ || bytes.size() > kMaxObservedBytes) return;
+  if (const auto v = version_evidence(bytes)) {
+    version_ = *v;
+    settled_ = true;
+  }
+}
+
 }  // namespace cgpip::yarp

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -141,6 +142,29 @@ inline std::vector<Value>::const_iterator Bottle::begin() const { return items_.
 inline std::vector<Value>::const_iterator Bottle::end() const { return items_.end(); }
 
 const char* kind_name(Value::Kind k);
+
+// Which release family a binary Bottle's bytes can only come from: v4 when they decode under 4.0's tags only
+// (a FLOAT64 20 or VOCAB64 18), v3 when under 3.x's only (a FLOAT32 128, or a 10 that reads only as 3.x's
+// 8-byte float), nullopt when both read them (no floats, or ambiguous ones) or neither does. The handshake is
+// the same in both, so a peer's bytes are the only thing that tells them apart.
+std::optional<YarpVersion> version_evidence(std::string_view bottle_bytes);
+
+// A connection's YARP version: the configured default until the peer's bytes settle it (version_evidence),
+// then that for the rest of the connection.
+class VersionGuess {
+ public:
+  explicit VersionGuess(YarpVersion fallback) : version_(fallback) {}
+  YarpVersion version() const { return version_; }
+  bool settled() const { return settled_; }
+  // Looks at one message's Bottle bytes, until the version is settled; larger payloads (images, whose
+  // headers carry no floats) are not looked at.
+  void observe(std::string_view bottle_bytes);
+  static constexpr std::size_t kMaxObservedBytes = 64 * 1024;
+
+ private:
+  YarpVersion version_;
+  bool settled_ = false;
+};
 // Text of a float64 as YARP writes it: round-trip digits, with ".0" added when it would read back as an int.
 std::string float_text(double x);
 

@@ -28,6 +28,7 @@ struct NameServerAddress {
   std::string host;
   int port = 10000;
   std::string mode = "yarp";
+  friend bool operator==(const NameServerAddress&, const NameServerAddress&) = default;
 };
 
 inline constexpr int kDefaultNameServerPort = 10000;

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "event_log.hpp"
 #include "stop_signal.hpp"
+#include "yarp_options.hpp"
 
 namespace cgpip {
 
@@ -24,6 +25,8 @@ struct SimArgs {
   double seconds = 0;
   double noise = 2.0;
   std::string yarp_conf, log;
+  YarpArgs yarp;
+  double camera_skew_ms = 0;
   std::string write_samples, write_dataset, write_calibration;
   std::size_t samples = 1000, train = 12, validation = 8;
   std::string sample_poses = "operating";
@@ -65,6 +68,9 @@ void run(SimArgs& args) {
   }
   const auto& stop = stop_requested();
   args.options.yarp_conf_dir = args.yarp_conf;
+  args.options.external_name_server = name_server_of(args.yarp);
+  args.options.yarp_version = version_of(args.yarp);
+  args.options.camera_skew = args.camera_skew_ms / 1000;
   args.options.log = args.log;
   args.options.on_event = log;
   fake_robot::Simulator simulator(args.options);
@@ -94,9 +100,13 @@ void add_sim_command(CLI::App& app) {
       "state, MoBeE world and arm, LEOGrasper; or write its ground truth");
   auto& o = args->options;
   cmd->add_option("--robot", o.robot, "Robot name in the port names (/<robot>/cam/left ...)")->capture_default_str();
-  cmd->add_option("--yarp-port", o.yarp_port, "Port of the simulator's name server (0 = any free port)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 65535));
+  auto* own_port =
+      cmd->add_option("--yarp-port", o.yarp_port, "Port of the simulator's name server (0 = any free port)")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 65535));
+  add_yarp_options(*cmd, args->yarp,
+                   "an external name server, e.g. a real yarpserver, to register with instead of running one");
+  cmd->get_option("--yarp")->excludes(own_port);
   cmd->add_option("--host", o.host, "Address every port listens on and registers")->capture_default_str();
   cmd->add_option("--yarp-conf", args->yarp_conf,
                   "Write DIR/yarp.conf naming the name server (e.g. for YARP_CONFIG_HOME)");
@@ -104,6 +114,12 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--fps", o.fps, "Camera frames (and joint states) per second")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--camera-skew", args->camera_skew_ms,
+                  "Milliseconds (under a frame period): the right camera becomes a grabber of its own, with its own "
+                  "frame counter, taking each frame later than the left by an offset that drifts from 0 to this and "
+                  "back every 10 s, as two free-running cameras do; 0 = one grabber for both eyes")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seconds", args->seconds, "Stop after this long (0 = until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <optional>
 
@@ -15,6 +16,9 @@ namespace cgpip::fake_robot {
 using cgpip::yarp::Bottle;
 
 namespace {
+
+// A free-running right grabber's own frame counter starts elsewhere than the left's, as two devices' do.
+constexpr std::int32_t kRightCounterStart = 100000;
 
 using cgpip::yarp::epoch_seconds;
 using cgpip::yarp::steady_ns;
@@ -100,6 +104,7 @@ void Simulator::event(const std::string& line) const {
 double Simulator::now() const { return (steady_ns() - start_steady_ns_) * 1e-9; }
 
 cgpip::yarp::NameServerAddress Simulator::name_server() const {
+  if (options_.external_name_server) return *options_.external_name_server;
   if (!name_server_) return {options_.host, options_.yarp_port, "yarp"};
   return name_server_->address();
 }
@@ -113,23 +118,29 @@ std::vector<std::string> Simulator::port_names() const {
 void Simulator::start() {
   if (running_) return;
   if (!(options_.fps > 0 && options_.fps <= 100)) throw std::invalid_argument("fps must be in (0, 100]");
+  if (!(options_.camera_skew >= 0 && options_.camera_skew < 1.0 / options_.fps))
+    throw std::invalid_argument("camera skew must be at least 0 and under a frame period (" +
+                                std::to_string(1000.0 / options_.fps) + " ms)");
   if (!options_.log.empty()) {
     log_.open(options_.log, std::ios::app);
     if (!log_) throw std::runtime_error(options_.log.string() + ": cannot open the log for writing");
   }
-  try {
-    name_server_ = std::make_unique<cgpip::yarp::NameServer>(
-        cgpip::yarp::NameServer::Options{options_.host, options_.yarp_port, 0});
-  } catch (const std::exception& e) {
-    throw std::runtime_error("cannot start the name server on " + options_.host + ":" +
-                             std::to_string(options_.yarp_port) + ": " + e.what());
+  if (!options_.external_name_server) {
+    try {
+      name_server_ = std::make_unique<cgpip::yarp::NameServer>(
+          cgpip::yarp::NameServer::Options{options_.host, options_.yarp_port, 0});
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot start the name server on " + options_.host + ":" +
+                               std::to_string(options_.yarp_port) + ": " + e.what());
+    }
   }
-  names_ = std::make_unique<cgpip::yarp::NameClient>(name_server_->address());
+  const cgpip::yarp::NameServerAddress ns = name_server();
+  names_ = std::make_unique<cgpip::yarp::NameClient>(ns);
   if (!options_.yarp_conf_dir.empty()) {
     std::filesystem::create_directories(options_.yarp_conf_dir);
     const auto conf = options_.yarp_conf_dir / "yarp.conf";
     std::ofstream out(conf);
-    out << options_.host << " " << name_server_->port() << " yarp\n";  // NameConfig's one-line form
+    out << ns.host << " " << ns.port << " yarp\n";  // NameConfig's one-line form
     if (!out) throw std::runtime_error(conf.string() + ": cannot write");
     event("wrote " + conf.string());
   }
@@ -139,7 +150,14 @@ void Simulator::start() {
   cgpip::yarp::Port::Options po;
   po.host = options_.host;
   po.timeout = cgpip::yarp::Millis(3000);
+  po.version = options_.yarp_version;
   const auto names = port_names();
+  try {
+    names_->query(names.front());  // an external name server that is not there fails here, naming it
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot reach the name server at " + ns.host + ":" + std::to_string(ns.port) + ": " +
+                             e.what());
+  }
   for (const auto& n : names) ports_.push_back(std::make_unique<cgpip::yarp::Port>(n, names_.get(), po));
   for (int i = 0; i < 4; ++i) publishers_.push_back(std::make_unique<Publisher>(*ports_[i]));
   last_outputs_.assign(4, {});
@@ -155,9 +173,10 @@ void Simulator::start() {
   stopping_ = false;
   running_ = true;
   thread_ = std::thread([this] { run(); });
-  event("name server at " + options_.host + ":" + std::to_string(name_server_->port()) + "; serving " +
-        std::to_string(names.size()) + " ports at " + std::to_string(static_cast<int>(options_.fps)) +
-        (options_.fps == static_cast<int>(options_.fps) ? "" : "+") + " fps");
+  event(std::string(name_server_ ? "name server at " : "registered with the name server at ") + ns.host + ":" +
+        std::to_string(ns.port) + "; serving " + std::to_string(names.size()) + " ports at " +
+        std::to_string(static_cast<int>(options_.fps)) + (options_.fps == static_cast<int>(options_.fps) ? "" : "+") +
+        " fps");
 }
 
 void Simulator::stop() {
@@ -225,23 +244,33 @@ void Simulator::tick(double t, std::int32_t seq) {
   if (left || right) {
     std::optional<Scene::View> view_right;
     std::thread right_thread;
+    // The right grabber's instant: the left's, or later by the drifting skew (a triangle wave over kSkewCycle).
+    const double phase = std::fmod(t / SimOptions::kSkewCycle, 1.0);
+    const double t_right = t + options_.camera_skew * (1 - std::abs(2 * phase - 1));
+    const std::string envelope_right = options_.camera_skew > 0
+                                           ? cgpip::yarp::Stamp{kRightCounterStart + seq, start_epoch_ + t_right}.text()
+                                           : envelope;
     if (right)
       right_thread = std::thread([&] {
-        view_right = scene_.render(object, pose, localise::Eye::right, options_.seed * 1000003 + seq * 2 + 1);
+        view_right = options_.camera_skew > 0
+                         ? scene_.render(scene_.object_position(t_right), scene_.pose_at(t_right), localise::Eye::right,
+                                         options_.seed * 1000003 + seq * 2 + 1)
+                         : scene_.render(object, pose, localise::Eye::right, options_.seed * 1000003 + seq * 2 + 1);
+        while (!stopping_ && now() < t_right) std::this_thread::sleep_for(std::chrono::microseconds(500));
       });
     if (left) {
       const Scene::View view = scene_.render(object, pose, localise::Eye::left, options_.seed * 1000003 + seq * 2);
       publishers_[0]->publish(cgpip::yarp::image_message(view.image, envelope));
     }
     if (right_thread.joinable()) right_thread.join();
-    if (view_right) publishers_[1]->publish(cgpip::yarp::image_message(view_right->image, envelope));
+    if (view_right) publishers_[1]->publish(cgpip::yarp::image_message(view_right->image, envelope_right));
     ++frames_;
   }
   Bottle head, torso;
   for (double q : pose.head) head.add(q);
   for (double q : pose.torso) torso.add(q);
-  publishers_[2]->publish(cgpip::yarp::Message::data(head.encode(), envelope));
-  publishers_[3]->publish(cgpip::yarp::Message::data(torso.encode(), envelope));
+  publishers_[2]->publish(cgpip::yarp::Message::data(head.encode(options_.yarp_version), envelope));
+  publishers_[3]->publish(cgpip::yarp::Message::data(torso.encode(options_.yarp_version), envelope));
 }
 
 Bottle Simulator::serve(const std::string& port, const Bottle& request,

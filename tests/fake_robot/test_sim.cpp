@@ -17,6 +17,7 @@
 #include "cgpip/fake_robot/world.hpp"
 #include "cgpip/fake_robot/writers.hpp"
 #include "cgpip/yarp/name_client.hpp"
+#include "cgpip/yarp/name_server.hpp"
 #include "cgpip/yarp/port.hpp"
 #include "support/json_lines.hpp"
 #include "support/sanitizer_slowdown.hpp"
@@ -327,6 +328,48 @@ TEST_CASE("sim: name server, stereo frames, joint states and RPC over loopback",
     CHECK(lines[7]["port"] == "/icub/right_arm/grasp");
     CHECK(lines[7]["command"] == "cls");
     CHECK(lines[7]["reply"] == "OK");
+  }
+}
+
+TEST_CASE("sim --yarp: registers with a name server already running, and speaks YARP 4 when asked", "[sim][v4]") {
+  NameServer external;  // stands where a real yarpserver would
+  cgpip::test::TempDir tmp{"test_sim_external"};
+  fake_robot::SimOptions options;
+  options.external_name_server = external.address();
+  options.yarp_version = YarpVersion::v4;
+  options.fps = 20;
+  options.yarp_conf_dir = tmp.path() / "conf";
+  {
+    fake_robot::Simulator sim(options);
+    sim.start();
+    CHECK(sim.name_server() == external.address());
+    const auto conf = read_yarp_conf(options.yarp_conf_dir / "yarp.conf");
+    REQUIRE(conf);
+    CHECK(conf->port == external.port());  // yarp.conf names the server the ports are registered with
+    for (const auto& name : sim.port_names()) CHECK(external.lookup(name));
+    NameClient names(external.address());
+    // A reader that expects 3.x: the head state's floats come under 4.0's tags, and its connection learns so.
+    StreamReader head = StreamReader::open(names, "/icub/head/state:o", "reader_head",
+                                           {Carrier::tcp, YarpVersion::v3, slow(Millis(3000))});
+    auto m = head.read(slow(Millis(3000)));
+    REQUIRE(m);
+    CHECK(version_evidence(m->payload) == YarpVersion::v4);
+    CHECK(head.version() == YarpVersion::v4);
+    CHECK(Bottle::decode(m->payload, head.version()).size() == 6);
+    CHECK_THROWS_AS(Bottle::decode(m->payload, YarpVersion::v3), ProtocolError);
+    sim.stop();
+    for (const auto& name : sim.port_names()) CHECK_FALSE(external.lookup(name));  // unregistered as they close
+  }
+  // A name server that is not there is named in the error.
+  const int gone = external.port();
+  external.stop();
+  options.external_name_server = NameServerAddress{"127.0.0.1", gone, "yarp"};
+  fake_robot::Simulator sim(options);
+  try {
+    sim.start();
+    FAIL("started without its name server");
+  } catch (const std::runtime_error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("cannot reach the name server at 127.0.0.1:" + std::to_string(gone)));
   }
 }
 

@@ -94,3 +94,74 @@ TEST_CASE("bridge pairing: two free-running grabbers pair within half the measur
   CHECK(measured.pairs() == measured_pairs);
   CHECK(fixed_pairer.tolerance() == 0.010);
 }
+
+#include <algorithm>
+#include <thread>
+
+#include "cgpip/fake_robot/simulator.hpp"
+#include "cgpip/yarp/port.hpp"
+#include "support/sanitizer_slowdown.hpp"
+
+TEST_CASE("bridge pairing: the simulator's free-running cameras (cgpip sim --camera-skew) pair by their stamps",
+          "[bridge][pairing][sim]") {
+  // The right camera of `cgpip sim --camera-skew 16 --fps 30` counts its own frames and lags the left by 0 to 16 ms
+  // and back over 10 s. Its real stamps, as they come over loopback for 6 s, go through the pairer in the order
+  // of their instants: the measured tolerance pairs nearly all, a fixed 10 ms one misses those beyond 10 ms.
+  cgpip::fake_robot::SimOptions o;
+  o.yarp_port = 0;
+  o.fps = 30;
+  o.camera_skew = 0.016;
+  cgpip::fake_robot::Simulator sim(o);
+  sim.start();
+  cgpip::yarp::NameClient names(sim.name_server());
+  struct Arrival {
+    bool left;
+    Stamp stamp;
+  };
+  std::vector<Arrival> left, right;
+  auto read = [&](const char* port, std::vector<Arrival>& out, bool is_left) {
+    auto reader = cgpip::yarp::StreamReader::open(
+        names, port, is_left ? "pair_left" : "pair_right",
+        {cgpip::yarp::Carrier::fast_tcp, cgpip::yarp::YarpVersion::v3, cgpip::test::slow(cgpip::yarp::Millis(3000))});
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(6);
+    while (std::chrono::steady_clock::now() < until) {
+      auto m = reader.read(cgpip::test::slow(cgpip::yarp::Millis(3000)));
+      if (!m || !m->envelope()) break;
+      out.push_back({is_left, *Stamp::parse(*m->envelope())});
+    }
+  };
+  std::thread l([&] { read("/icub/cam/left", left, true); });
+  read("/icub/cam/right", right, false);
+  l.join();
+  sim.stop();
+  REQUIRE(left.size() > 60);
+  REQUIRE(right.size() > 60);
+  // Two counters: no right frame has a left frame's number.
+  CHECK(std::none_of(right.begin(), right.end(), [&](const Arrival& r) {
+    return std::any_of(left.begin(), left.end(), [&](const Arrival& a) { return a.stamp.seq == r.stamp.seq; });
+  }));
+  std::vector<Arrival> all = left;
+  all.insert(all.end(), right.begin(), right.end());
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Arrival& a, const Arrival& b) { return a.stamp.time < b.stamp.time; });
+  auto pairs = [&](PairingOptions po) {
+    StereoPairer p(po);
+    std::size_t n = 0;
+    for (const Arrival& a : all) {
+      if (a.left)
+        p.push_left(frame(a.stamp.seq, a.stamp.time, 0));
+      else
+        p.push_right(frame(a.stamp.seq, a.stamp.time, 1));
+      if (p.pop()) ++n;
+    }
+    return n;
+  };
+  PairingOptions fixed;
+  fixed.time_tolerance = 0.010;
+  const std::size_t measured = pairs(PairingOptions{}), fixed_pairs = pairs(fixed);
+  const std::size_t frames = std::min(left.size(), right.size());
+  WARN("pairing with the simulator's drifting cameras: measured tolerance " << measured << " of " << frames
+                                                                            << " frames, fixed 10 ms " << fixed_pairs);
+  CHECK(measured >= frames * 9 / 10);
+  CHECK(fixed_pairs < measured);
+}

@@ -24,6 +24,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -44,7 +45,17 @@ struct SimOptions {
   std::string robot = "icub";
   std::string host = "127.0.0.1";                       // where every port listens and what it registers
   int yarp_port = cgpip::yarp::kDefaultNameServerPort;  // the name server's port; 0 = any free port
+  // An external name server (a real yarpserver) to register with instead of running one: real YARP tools and
+  // modules then share the simulator's ports.
+  std::optional<cgpip::yarp::NameServerAddress> external_name_server;
+  cgpip::yarp::YarpVersion yarp_version = cgpip::yarp::YarpVersion::v3;  // of the Bottles the ports send
   double fps = 10;
+  // 0: one grabber for both eyes, whose frames share their counter and stamp. Above 0 (seconds, under a frame
+  // period): the right eye is a grabber of its own, as on a robot whose two cameras run free. It counts its own
+  // frames and takes each one later than the left by an offset that drifts from 0 to camera_skew and back
+  // over kSkewCycle, so a reader must pair the two by their stamps.
+  double camera_skew = 0;
+  static constexpr double kSkewCycle = 10.0;
   std::filesystem::path log;            // RPC log (JSON lines); empty = none
   std::filesystem::path yarp_conf_dir;  // write <dir>/yarp.conf naming the name server; empty = don't
   localise::Calibration calibration;

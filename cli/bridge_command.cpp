@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "event_log.hpp"
 #include "stop_signal.hpp"
+#include "yarp_options.hpp"
 
 namespace cgpip {
 
@@ -19,7 +20,7 @@ namespace {
 struct BridgeArgs {
   robot_bridge::BridgeOptions options;
   std::vector<std::string> filters;  // NAME=FILTER_DIR
-  std::string yarp;                  // HOST:PORT
+  YarpArgs yarp;
   std::string localiser, calibration, record;
 };
 
@@ -31,17 +32,8 @@ void run(BridgeArgs& args) {
       throw UsageError("--filter: '" + f + "' is not NAME=FILTER_DIR");
     o.filters.emplace_back(f.substr(0, eq), f.substr(eq + 1));
   }
-  if (!args.yarp.empty()) {
-    const auto colon = args.yarp.rfind(':');
-    if (colon == std::string::npos || colon == 0) throw UsageError("--yarp: '" + args.yarp + "' is not HOST:PORT");
-    int port = 0;
-    try {
-      port = std::stoi(args.yarp.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw UsageError("--yarp: '" + args.yarp + "' is not HOST:PORT");
-    }
-    o.yarp = cgpip::yarp::NameServerAddress{args.yarp.substr(0, colon), port, "yarp"};
-  }
+  o.yarp = name_server_of(args.yarp);
+  o.yarp_version = version_of(args.yarp);
   for (const auto& t : o.targets) {
     bool known = false;
     for (const auto& [n, d] : o.filters) known = known || n == t;
@@ -77,7 +69,7 @@ void add_bridge_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--robot", o.robot, "Robot name in the port names (/<robot>/cam/left ...)")->capture_default_str();
-  cmd->add_option("--yarp", args->yarp, "Name server HOST:PORT (default: from yarp.conf)");
+  add_yarp_options(*cmd, args->yarp, "default: from yarp.conf");
   auto* loc = cmd->add_option("--localiser", args->localiser, "Learned localiser model (JSON, cgpip localise train)")
                   ->check(CLI::ExistingFile);
   cmd->add_option("--calibration", args->calibration, "Head model calibration (JSON) for stereo triangulation")

@@ -1,5 +1,6 @@
 #include "cgpip/robot_bridge/bridge.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -17,6 +18,8 @@ cgpip::yarp::NameClient make_names(const BridgeOptions& o) {
 
 std::string reason(const std::exception& e) { return e.what(); }
 
+constexpr cgpip::yarp::Millis kRpcTimeout{3000};  // RpcLink's default
+
 // The message's envelope stamp, or (a sender without envelopes) seq -1 at the time of arrival.
 cgpip::yarp::Stamp stamp_of(const cgpip::yarp::Message& m) {
   const auto env = m.envelope();
@@ -26,82 +29,186 @@ cgpip::yarp::Stamp stamp_of(const cgpip::yarp::Message& m) {
 
 }  // namespace
 
-// One input stream: connects with a reverse fast_tcp connection and hands every message to `on_message`. A cut
-// connection, a malformed frame (the framing is then lost) or a silent source ends the connection; the reader
-// says so and connects again, until the bridge stops.
+// One input stream, connected as YARP modules connect theirs: a named input port of ours (e.g.
+// /cgpip/bridge/cam/left:i) that the source is asked to send to, with the [add] admin command that
+// `yarp connect SOURCE PORT fast_tcp` sends. YARP's tools then see the connection by name, and `yarp disconnect`
+// cuts it: the reader leaves a connection that its source closed on purpose (it said goodbye and is still
+// registered where it was) cut, and says so, until the source restarts or someone connects it again; frames
+// that anyone connects to the port are read too. A connection that breaks off (a crash, a cut network, a
+// malformed stream) or falls silent is made again. A source that takes no admin commands is read through a
+// reverse connection under the port's name instead (ROBOT-INTERFACES.md 1c, 'r').
 class Bridge::Reader {
  public:
-  using Handler = std::function<void(const cgpip::yarp::Message&)>;
-  Reader(Bridge& bridge, std::string port, std::string reader_name, Handler on_message)
-      : bridge_(bridge),
-        port_(std::move(port)),
-        reader_name_(std::move(reader_name)),
-        on_message_(std::move(on_message)) {
+  // The message, and the source's YARP version as its connection has told it so far.
+  using Handler = std::function<void(const cgpip::yarp::Message&, cgpip::yarp::YarpVersion)>;
+  Reader(Bridge& bridge, std::string source, std::string port_name, Handler on_message)
+      : bridge_(bridge), source_(std::move(source)), name_(std::move(port_name)), on_message_(std::move(on_message)) {
+    cgpip::yarp::Port::Options po;
+    po.host = bridge_.options_.host;
+    po.version = bridge_.options_.yarp_version;
+    po.queue_limit = 8;  // frames are wanted new: a backlog of old ones is dropped
+    po.on_input_closed = [this](const std::string& sender, bool goodbye) {
+      if (sender == source_) (goodbye ? goodbyes_ : breaks_)++;
+    };
+    port_ = std::make_unique<cgpip::yarp::Port>(name_, &bridge_.names_, po);
     thread_ = std::thread([this] { loop(); });
   }
   ~Reader() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
+    port_->close();
   }
   // Lets all readers wind down at once before they are joined one by one.
   void request_stop() { stop_ = true; }
 
  private:
-  void loop() {
-    bool connected_before = false, warned = false;
-    const cgpip::yarp::Millis slice(200);  // how often a silent connection checks for stop
-    while (!stop_) {
-      std::optional<cgpip::yarp::StreamReader> reader;
-      try {
-        reader = cgpip::yarp::StreamReader::open(
-            bridge_.names_, port_, reader_name_,
-            {cgpip::yarp::Carrier::fast_tcp, cgpip::yarp::YarpVersion::v3, cgpip::yarp::Millis(2000)});
-      } catch (const std::exception& e) {
-        if (!warned) bridge_.log("cannot connect to " + port_ + ": " + reason(e) + "; retrying");
-        warned = true;
-        for (int i = 0; i < 5 && !stop_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        continue;
-      }
-      if (connected_before) {
-        ++bridge_.reconnects_;
-        bridge_.log("reconnected to " + port_);
-      } else {
-        bridge_.log("reading " + port_);
-      }
-      connected_before = true;
-      warned = false;
-      auto last = std::chrono::steady_clock::now();
-      while (!stop_) {
-        try {
-          // A short timeout keeps stop() prompt; a timeout only ever fires between messages here, because a
-          // source sends each message in one go. A source that stalls inside a message is silent for
-          // `silence` and is reconnected, which resynchronises the framing.
-          auto m = reader->read(slice);
-          if (!m) {
-            bridge_.log(port_ + " closed the connection (a frame in flight is lost); reconnecting");
-            break;
-          }
-          last = std::chrono::steady_clock::now();
-          on_message_(*m);
-        } catch (const cgpip::yarp::TimeoutError&) {
-          if (std::chrono::steady_clock::now() - last > bridge_.options_.silence) {
-            bridge_.log("nothing from " + port_ + " for " + std::to_string(bridge_.options_.silence.count()) +
-                        " ms; reconnecting");
-            break;
-          }
-        } catch (const std::exception& e) {
-          ++bridge_.bad_frames_;
-          bridge_.log("bad frame from " + port_ + ": " + reason(e) + "; skipped, reconnecting");
-          break;
-        }
-      }
-      reader->close();
+  static constexpr cgpip::yarp::Millis kSlice{200};  // how often a wait checks for stop
+
+  std::optional<cgpip::yarp::Contact> registration() {
+    try {
+      return bridge_.names_.query(source_);
+    } catch (const std::exception&) {
+      return std::nullopt;  // the name server is away: as if the source were
+    }
+  }
+  // Frames someone else connected to our port; returns whether one came within t.
+  bool drain(cgpip::yarp::Millis t) {
+    auto r = port_->read(t);
+    if (!r) return false;
+    on_message_(r->message, r->version);
+    while ((r = port_->read(cgpip::yarp::Millis(0)))) on_message_(r->message, r->version);
+    return true;
+  }
+  void connected(bool how_pushed) {
+    if (connected_before_) {
+      ++bridge_.reconnects_;
+      bridge_.log("reconnected to " + source_ + (how_pushed ? "" : " (reverse)"));
+    } else {
+      bridge_.log("reading " + source_ + " on " + name_ + (how_pushed ? "" : " (reverse: it takes no admin commands)"));
+    }
+    connected_before_ = true;
+    warned_ = false;
+  }
+  // A connection that its source closed on purpose stays cut while the source stays where it was.
+  void closed_by_source(const cgpip::yarp::Contact& at) {
+    if (registration() == at) {
+      cut_at_ = at;
+      bridge_.log(source_ + " stopped sending to " + name_ +
+                  " (the connection was removed, e.g. by yarp disconnect); not connecting again until " + source_ +
+                  " restarts or `yarp connect " + source_ + " " + name_ + " fast_tcp` is run");
+    } else {
+      bridge_.log(source_ + " closed its port; connecting again when it is back");
     }
   }
 
+  void loop() {
+    while (!stop_) {
+      const auto at = registration();
+      if (!at || (cut_at_ && *at == *cut_at_)) {
+        if (!at && !warned_) bridge_.log("cannot find " + source_ + " (not registered); retrying");
+        warned_ = warned_ || !at;
+        drain(cgpip::yarp::Millis(500));
+        continue;
+      }
+      cut_at_.reset();
+      bool takes_admin = true;
+      try {
+        auto admin = cgpip::yarp::OutputConnection::open(
+            *at, "admin", {cgpip::yarp::Carrier::tcp, bridge_.options_.yarp_version, cgpip::yarp::Millis(2000)});
+        const auto reply = admin.admin(cgpip::yarp::Bottle{cgpip::yarp::vocab("add"), "fast_tcp:/" + name_});
+        admin.close();
+        if (reply.empty() || !reply[0].is_int32() || reply[0].as_int32() != 0) {
+          if (!warned_) bridge_.log(source_ + " refused to send to " + name_ + ": " + reply.to_text() + "; retrying");
+          warned_ = true;
+          drain(cgpip::yarp::Millis(500));
+          continue;
+        }
+      } catch (const cgpip::yarp::NetworkError&) {
+        takes_admin = false;  // it hung up on the admin command, or the connection failed: try reading in reverse
+      } catch (const cgpip::yarp::ProtocolError&) {
+        takes_admin = false;
+      }
+      if (stop_) break;
+      if (takes_admin)
+        serve_pushed(*at);
+      else
+        serve_reverse(*at);
+    }
+  }
+
+  void serve_pushed(const cgpip::yarp::Contact& at) {
+    connected(true);
+    auto last = std::chrono::steady_clock::now();
+    std::uint64_t goodbyes = goodbyes_, breaks = breaks_;
+    while (!stop_) {
+      if (drain(kSlice)) last = std::chrono::steady_clock::now();
+      const auto inputs = port_->inputs();
+      const bool still = std::find(inputs.begin(), inputs.end(), source_) != inputs.end();
+      if (goodbyes_ != goodbyes && !still) return closed_by_source(at);
+      if (breaks_ != breaks && !still) {
+        bridge_.log(source_ + " closed the connection (a frame in flight is lost); reconnecting");
+        return;
+      }
+      goodbyes = goodbyes_;
+      breaks = breaks_;
+      if (std::chrono::steady_clock::now() - last > bridge_.options_.silence) {
+        bridge_.log("nothing from " + source_ + " for " + std::to_string(bridge_.options_.silence.count()) +
+                    " ms; reconnecting");
+        return;
+      }
+    }
+  }
+
+  void serve_reverse(const cgpip::yarp::Contact& at) {
+    std::optional<cgpip::yarp::StreamReader> reader;
+    try {
+      reader = cgpip::yarp::StreamReader::open(
+          at, name_, {cgpip::yarp::Carrier::fast_tcp, bridge_.options_.yarp_version, cgpip::yarp::Millis(2000)});
+    } catch (const std::exception& e) {
+      if (!warned_) bridge_.log("cannot connect to " + source_ + ": " + reason(e) + "; retrying");
+      warned_ = true;
+      drain(cgpip::yarp::Millis(500));
+      return;
+    }
+    connected(false);
+    auto last = std::chrono::steady_clock::now();
+    while (!stop_) {
+      try {
+        // A short timeout keeps stop() prompt; a timeout only ever fires between messages here, because a
+        // source sends each message in one go. A source that stalls inside a message is silent for
+        // `silence` and is reconnected, which resynchronises the framing.
+        auto m = reader->read(kSlice);
+        if (!m) {
+          if (reader->said_goodbye())
+            closed_by_source(at);
+          else
+            bridge_.log(source_ + " closed the connection (a frame in flight is lost); reconnecting");
+          break;
+        }
+        last = std::chrono::steady_clock::now();
+        on_message_(*m, reader->version());
+      } catch (const cgpip::yarp::TimeoutError&) {
+        if (std::chrono::steady_clock::now() - last > bridge_.options_.silence) {
+          bridge_.log("nothing from " + source_ + " for " + std::to_string(bridge_.options_.silence.count()) +
+                      " ms; reconnecting");
+          break;
+        }
+      } catch (const std::exception& e) {
+        ++bridge_.bad_frames_;
+        bridge_.log("bad frame from " + source_ + ": " + reason(e) + "; skipped, reconnecting");
+        break;
+      }
+    }
+    reader->close();
+  }
+
   Bridge& bridge_;
-  std::string port_, reader_name_;
+  std::string source_, name_;
   Handler on_message_;
+  std::unique_ptr<cgpip::yarp::Port> port_;
+  std::atomic<std::uint64_t> goodbyes_{0}, breaks_{0};
+  std::optional<cgpip::yarp::Contact> cut_at_;  // where the source was when it cut us on purpose
+  bool connected_before_ = false, warned_ = false;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -109,9 +216,12 @@ class Bridge::Reader {
 Bridge::Bridge(BridgeOptions options)
     : options_(std::move(options)),
       names_(make_names(options_)),
-      world_link_(names_, "/MoBeE/world", "/cgpip/bridge/world"),
-      hand_link_(names_, "/MoBeE/" + options_.part + "/rpc", "/cgpip/bridge/hand"),
-      grasper_link_(names_, "/" + options_.robot + "/" + options_.part + "/grasp", "/cgpip/bridge/grasper"),
+      world_link_(names_, "/MoBeE/world", "/cgpip/bridge/world", kRpcTimeout, cgpip::yarp::Carrier::tcp,
+                  options_.yarp_version),
+      hand_link_(names_, "/MoBeE/" + options_.part + "/rpc", "/cgpip/bridge/hand", kRpcTimeout,
+                 cgpip::yarp::Carrier::tcp, options_.yarp_version),
+      grasper_link_(names_, "/" + options_.robot + "/" + options_.part + "/grasp", "/cgpip/bridge/grasper", kRpcTimeout,
+                    cgpip::yarp::Carrier::tcp, options_.yarp_version),
       world_(world_link_.as_rpc(), options_.world, options_.log),
       grasp_(hand_link_.as_rpc(), grasper_link_.as_rpc(), options_.grasp, options_.log),
       pairer_(options_.pairing) {
@@ -134,17 +244,18 @@ Bridge::Bridge(BridgeOptions options)
 
   cgpip::yarp::Port::Options po;
   po.host = options_.host;
+  po.version = options_.yarp_version;
   control_ = std::make_unique<cgpip::yarp::Port>("/cgpip/bridge/rpc", &names_, po);
   control_->set_replier(
       [this](const cgpip::yarp::Bottle& request, const cgpip::yarp::Received&) { return control(request); });
   // A YARP RPC port runs a command that expects no reply too (`yarp write` sends 'D'); the port queues those
   // (the answered 'd' requests as well, which are done already), and this thread runs them and logs the result.
-  control_reader_ = std::thread([this, version = po.version] {
+  control_reader_ = std::thread([this] {
     while (!stopping_) {
       std::optional<cgpip::yarp::Received> r = control_->read(cgpip::yarp::Millis(100));
       if (!r || r->message.command.key != 'D') continue;
       try {
-        const cgpip::yarp::Bottle reply = control(r->bottle(version));
+        const cgpip::yarp::Bottle reply = control(r->bottle());
         log("control from " + r->sender + " (no reply expected): " + reply.to_text());
       } catch (const std::exception& e) {
         log("control from " + r->sender + " (no reply expected): not run: " + e.what());
@@ -153,19 +264,26 @@ Bridge::Bridge(BridgeOptions options)
   });
 
   const std::string r = "/" + options_.robot;
-  readers_.push_back(std::make_unique<Reader>(
-      *this, options_.left_port, "cgpip_bridge_left",
-      [this, p = options_.left_port](const cgpip::yarp::Message& m) { on_camera(true, m, p); }));
-  readers_.push_back(std::make_unique<Reader>(
-      *this, options_.right_port, "cgpip_bridge_right",
-      [this, p = options_.right_port](const cgpip::yarp::Message& m) { on_camera(false, m, p); }));
+  readers_.push_back(
+      std::make_unique<Reader>(*this, options_.left_port, "/cgpip/bridge/cam/left:i",
+                               [this, p = options_.left_port](const cgpip::yarp::Message& m, cgpip::yarp::YarpVersion) {
+                                 on_camera(true, m, p);
+                               }));
+  readers_.push_back(
+      std::make_unique<Reader>(*this, options_.right_port, "/cgpip/bridge/cam/right:i",
+                               [this, p = options_.right_port](const cgpip::yarp::Message& m,
+                                                               cgpip::yarp::YarpVersion) { on_camera(false, m, p); }));
   if (estimator_) {
     readers_.push_back(std::make_unique<Reader>(
-        *this, r + "/head/state:o", "cgpip_bridge_head",
-        [this, p = r + "/head/state:o"](const cgpip::yarp::Message& m) { on_state(true, m, p); }));
+        *this, r + "/head/state:o", "/cgpip/bridge/head/state:i",
+        [this, p = r + "/head/state:o"](const cgpip::yarp::Message& m, cgpip::yarp::YarpVersion v) {
+          on_state(true, m, v, p);
+        }));
     readers_.push_back(std::make_unique<Reader>(
-        *this, r + "/torso/state:o", "cgpip_bridge_torso",
-        [this, p = r + "/torso/state:o"](const cgpip::yarp::Message& m) { on_state(false, m, p); }));
+        *this, r + "/torso/state:o", "/cgpip/bridge/torso/state:i",
+        [this, p = r + "/torso/state:o"](const cgpip::yarp::Message& m, cgpip::yarp::YarpVersion v) {
+          on_state(false, m, v, p);
+        }));
   }
 }
 
@@ -187,6 +305,7 @@ std::unique_ptr<Bridge::Filter> Bridge::make_filter(const std::string& name, con
   auto f = std::make_unique<Filter>(Filter{name, dir, d.plugin, nullptr, nullptr});
   cgpip::yarp::Port::Options po;
   po.host = options_.host;
+  po.version = options_.yarp_version;
   f->mask = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/mask:o", &names_, po);
   f->position = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/position:o", &names_, po);
   return f;
@@ -214,10 +333,11 @@ void Bridge::on_camera(bool left, const cgpip::yarp::Message& m, const std::stri
   input_cv_.notify_one();
 }
 
-void Bridge::on_state(bool head, const cgpip::yarp::Message& m, const std::string& port) {
+void Bridge::on_state(bool head, const cgpip::yarp::Message& m, cgpip::yarp::YarpVersion version,
+                      const std::string& port) {
   State s;
   try {
-    const cgpip::yarp::Bottle b = cgpip::yarp::Bottle::decode(m.payload);
+    const cgpip::yarp::Bottle b = cgpip::yarp::Bottle::decode(m.payload, version);
     for (const auto& v : b) s.values.push_back(v.as_double());
     if (s.values.size() != (head ? 6u : 3u))
       throw cgpip::yarp::ProtocolError(std::to_string(s.values.size()) + " joints, expected " + (head ? "6" : "3"));

@@ -66,6 +66,7 @@ struct Lines {
 };
 
 // /test/cam/left: relays the simulator's left camera to one reverse reader, speaking the wire protocol itself
+// (and no admin commands, so the bridge reads it in reverse)
 // (ROBOT-INTERFACES.md 1b, 1c) so that it can misbehave as a faulty grabber or a bad network would: one malformed frame (an
 // image header promising more pixels than follow), or a frame cut off in the middle with the connection.
 class Relay {
@@ -82,8 +83,8 @@ class Relay {
             try {
               const auto h = cgpip::yarp::read_handshake(*s);
               s->write_all(cgpip::yarp::handshake_reply(h.carrier, h.sender, listener_.port()));
-              cgpip::yarp::read_message(*s);  // the reader's 'r' (fast_tcp: no acks either way)
-              client = std::move(*s);
+              // The reader's 'r' (fast_tcp: no acks either way); anything else, such as an admin [add], is hung up on.
+              if (cgpip::yarp::read_message(*s).command.key == 'r') client = std::move(*s);
             } catch (const std::exception&) {}
           }
         }
@@ -222,16 +223,25 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
     CHECK(cv::countNonZero(image) > 30);
   }
 
-  // Cut the right camera's connection, as `yarp disconnect /icub/cam/right cgpip_bridge_right` would.
-  {
-    auto admin =
-        cgpip::yarp::OutputConnection::open(names, "/icub/cam/right", "/test/admin", {cgpip::yarp::Carrier::tcp});
-    const Bottle r = admin.admin(Bottle{"del", "cgpip_bridge_right"});
+  // The right camera sends to the bridge's named input port, connected as `yarp connect` connects (an [add] on the
+  // camera's admin); `yarp disconnect /icub/cam/right /cgpip/bridge/cam/right:i` cuts it by that name, and the
+  // bridge leaves it cut until it is connected again.
+  auto right_admin = [&](const Bottle& command) {
+    auto admin = cgpip::yarp::OutputConnection::open(names, "/icub/cam/right", "admin", {cgpip::yarp::Carrier::tcp});
+    const Bottle r = admin.admin(command);
     INFO(r.to_text());
     CHECK(r[0].as_int32() == 0);
-  }
-  CHECK(eventually([&] { return lines.count("/icub/cam/right closed the connection") >= 1; }, slow(4000ms)));
-  CHECK(eventually([&] { return lines.count("reconnected to /icub/cam/right") >= 1; }, slow(4000ms)));
+  };
+  CHECK(lines.count("reading /icub/cam/right on /cgpip/bridge/cam/right:i") == 1);
+  right_admin(Bottle{"del", "/cgpip/bridge/cam/right:i"});
+  CHECK(eventually([&] { return lines.count("/icub/cam/right stopped sending to /cgpip/bridge/cam/right:i") >= 1; },
+                   slow(4000ms)));
+  const auto cut_pairs = bridge.stats().pairs;
+  std::this_thread::sleep_for(slow(3000ms));  // beyond `silence`: no reconnecting behind the operator's back
+  CHECK(lines.count("reconnected to /icub/cam/right") == 0);
+  CHECK(bridge.stats().pairs <= cut_pairs + 2);                       // right frames already queued may still pair
+  right_admin(Bottle{"add", "fast_tcp://cgpip/bridge/cam/right:i"});  // yarp connect ... fast_tcp
+  CHECK(eventually([&] { return bridge.stats().pairs >= cut_pairs + 5; }, slow(5000ms)));
   // A malformed frame on the left.
   relay.corrupt_next();
   CHECK(eventually([&] { return lines.count("bad frame from /test/cam/left") >= 1; }, slow(4000ms)));
@@ -271,7 +281,7 @@ TEST_CASE("bridge end to end: sim + bridge, world positions, grasp, faults", "[b
   // The rate is reported above, not asserted: the machine is shared, and a sanitizer build is slower.
   CHECK(stats.pairs > 10);
   CHECK(stats.bad_frames >= 1);
-  CHECK(stats.reconnects >= 2);
+  CHECK(stats.reconnects >= 1);              // the left camera's cut-off frame
   CHECK(simulator.grasp_state() == "open");  // stopping releases the hand
   simulator.stop();
 

@@ -55,11 +55,14 @@ struct BridgeOptions {
   std::filesystem::path calibration;                       // head-model calibration (JSON) for triangulation, or
   std::optional<localise::Calibration> calibration_value;  // the same in-process
   int min_area = 50;
-  std::vector<std::string> targets;   // filters whose objects are `def tgt` at first sight
-  std::filesystem::path record;       // empty: no recording
-  double record_interval = 1.0;       // s between recorded frames per filter
-  double seconds = 0;                 // 0: until stopped
-  std::string host = "127.0.0.1";     // where our ports listen and what they register
+  std::vector<std::string> targets;  // filters whose objects are `def tgt` at first sight
+  std::filesystem::path record;      // empty: no recording
+  double record_interval = 1.0;      // s between recorded frames per filter
+  double seconds = 0;                // 0: until stopped
+  std::string host = "127.0.0.1";    // where our ports listen and what they register
+  // The YARP release family of the peers (3.x or 4.0, whose float tags differ): what the bridge sends to MoBeE,
+  // the grasper and its readers, and how it reads a peer until that peer's own bytes tell (yarp::VersionGuess).
+  cgpip::yarp::YarpVersion yarp_version = cgpip::yarp::YarpVersion::v3;
   std::string left_port, right_port;  // default /<robot>/cam/left, /<robot>/cam/right
   std::string part = "right_arm";     // the arm whose hand grasps
   cgpip::yarp::Millis silence{1500};  // a stream silent this long is reconnected
@@ -120,7 +123,7 @@ class Bridge {
   std::unique_ptr<Filter> make_filter(const std::string& name, const std::filesystem::path& dir);
   std::string not_allowed(const std::filesystem::path& dir) const;
   void on_camera(bool left, const cgpip::yarp::Message& m, const std::string& port);
-  void on_state(bool head, const cgpip::yarp::Message& m, const std::string& port);
+  void on_state(bool head, const cgpip::yarp::Message& m, cgpip::yarp::YarpVersion version, const std::string& port);
   std::optional<localise::Pose> pose_for(const cgpip::yarp::Stamp& stamp) const;
   void process(const StereoPair& pair);
   double now() const;

@@ -29,7 +29,8 @@ class RpcLink {
  public:
   RpcLink(cgpip::yarp::NameClient& names, std::string port_name, std::string sender,
           cgpip::yarp::Millis timeout = cgpip::yarp::Millis(3000),
-          cgpip::yarp::Carrier carrier = cgpip::yarp::Carrier::tcp);
+          cgpip::yarp::Carrier carrier = cgpip::yarp::Carrier::tcp,
+          cgpip::yarp::YarpVersion version = cgpip::yarp::YarpVersion::v3);
   // Thread-safe; a failed call closes the connection, so the next one reconnects.
   cgpip::yarp::Bottle call(const cgpip::yarp::Bottle& request);
   Rpc as_rpc() {
@@ -42,6 +43,7 @@ class RpcLink {
   std::string port_name_, sender_;
   cgpip::yarp::Millis timeout_;
   cgpip::yarp::Carrier carrier_;
+  cgpip::yarp::YarpVersion version_;
   std::mutex mutex_;
   std::optional<cgpip::yarp::OutputConnection> connection_;
 };

@@ -92,7 +92,9 @@ void run(const ExportArgs& args) {
   request.meta = meta;
   request.source = args.genome;
   request.name = args.name;
-  request.target = args.target == "icvision" ? codegen::ExportTarget::icvision : codegen::ExportTarget::plain;
+  request.target = args.target == "icvision"   ? codegen::ExportTarget::icvision
+                   : args.target == "rfmodule" ? codegen::ExportTarget::rfmodule
+                                               : codegen::ExportTarget::plain;
   request.instances = method;
   request.prune = !args.no_prune;
   request.graph = !args.no_graph;
@@ -121,9 +123,11 @@ void add_export_command(CLI::App& app) {
                   "Dataset folder to prune against (default: the one recorded in the genome's meta)")
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("--no-dataset", args->no_dataset, "Use no images: no pruning, scores, thumbnails or overlays");
-  cmd->add_option("--target", args->target, "plain: an OpenCV class; icvision: an icVision EvolvedFilterModule")
+  cmd->add_option("--target", args->target,
+                  "plain: an OpenCV class; icvision: an icVision EvolvedFilterModule; rfmodule: a YARP RFModule "
+                  "(ImageOf<PixelRgb> in, the mask out) with its CMakeLists.txt, built against an installed YARP")
       ->capture_default_str()
-      ->check(CLI::IsMember({"plain", "icvision"}));
+      ->check(CLI::IsMember({"plain", "icvision", "rfmodule"}));
   cmd->add_option("--instances", args->instances,
                   "Also give the class instances(frame) and instancesFromPlanes(planes), which label the objects of "
                   "its mask as `cgpip apply --instances` does (writes cgpip_instances.hpp beside it): components, or "

@@ -30,6 +30,7 @@ add_library(cgpip_codegen
   src/program_listing.cpp
   src/emit_cpp.cpp
   src/emit_icvision.cpp
+  src/emit_rfmodule.cpp
   src/runtime_header.cpp
   src/base64.cpp
   src/run_process.cpp

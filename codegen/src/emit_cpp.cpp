@@ -6,6 +6,7 @@
 #include "cgpip/codegen/runtime_header.hpp"
 #include "cpp_text.hpp"
 #include "emit_icvision.hpp"
+#include "emit_rfmodule.hpp"
 #include "program_listing.hpp"
 
 namespace cgpip::codegen {
@@ -68,10 +69,11 @@ GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, 
     throw std::invalid_argument("instances need a detector that makes a mask (mcc), not a filter");
   FilterShape shape{code.class_name, &program, options.binary, options.inverted, options.instances};
   const std::string top = preamble(code.class_name, options);
+  if (target != ExportTarget::plain && !shape.frame_entry())
+    throw std::invalid_argument(std::string(target == ExportTarget::icvision ? "an icVision" : "an RFModule") +
+                                " filter reads the 7 colour planes of camera frames; this program reads " +
+                                std::to_string(program.input_count));
   if (target == ExportTarget::icvision) {
-    if (!shape.frame_entry())
-      throw std::invalid_argument("an icVision filter reads the 7 colour planes; this program reads " +
-                                  std::to_string(program.input_count));
     code.files = icvision_files(shape, top, runtime_includes(shape));
   } else {
     code.files = plain_files(shape, top);
@@ -81,8 +83,18 @@ GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, 
   // code needs.
   if (options.instances)
     code.files.push_back({std::string(kInstancesHeaderName), std::string(instances_header_text())});
+  if (target == ExportTarget::rfmodule)
+    for (GeneratedFile& f : rfmodule_files(shape, top)) code.files.push_back(std::move(f));
   return code;
 }
+
+const GeneratedFile* GeneratedCode::file(std::string_view name) const {
+  for (const GeneratedFile& f : files)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+const GeneratedFile* GeneratedCode::instances_runtime() const { return file(kInstancesHeaderName); }
 
 void write_generated(const GeneratedCode& code, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);

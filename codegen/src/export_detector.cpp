@@ -260,6 +260,11 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   if (exported.binary()) m.endpoint = exported.genome.endpoint;
   m.instances = r.instances;
   if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
+  if (r.target == ExportTarget::rfmodule) {
+    m.files.module = code.class_name + "Module.hpp";
+    m.files.main = "main.cpp";
+    m.files.cmake = "CMakeLists.txt";
+  }
   m.before = export_scores(s.before, type);
   m.after = export_scores(s.after, type);
   save_manifest(out_dir, m);

@@ -12,7 +12,17 @@ using nlohmann::json;
 
 namespace {
 
-const char* target_name(ExportTarget t) { return t == ExportTarget::icvision ? "icvision" : "plain"; }
+const char* target_name(ExportTarget t) {
+  switch (t) {
+    case ExportTarget::icvision:
+      return "icvision";
+    case ExportTarget::rfmodule:
+      return "rfmodule";
+    case ExportTarget::plain:
+      break;
+  }
+  return "plain";
+}
 
 json score_json(const ScoreSummary& s) {
   json j = {{"fitness", s.fitness}};
@@ -181,7 +191,10 @@ json manifest_to_json(const ExportManifest& m) {
             {"detector", m.files.detector},
             {"graph", optional_text(m.files.graph)},
             {"report", optional_text(m.files.report)},
-            {"instances", optional_text(m.files.instances)}}},
+            {"instances", optional_text(m.files.instances)},
+            {"module", optional_text(m.files.module)},
+            {"main", optional_text(m.files.main)},
+            {"cmake", optional_text(m.files.cmake)}}},
           {"plugin_abi_version", m.plugin_abi_version ? json(*m.plugin_abi_version) : json(nullptr)},
           {"endpoint", endpoint_json(m.endpoint)},
           {"instances", m.instances ? json(std::string(instances::to_string(*m.instances))) : json(nullptr)},
@@ -208,10 +221,14 @@ ExportManifest manifest_from_json(const json& j) {
     m.target = ExportTarget::plain;
   else if (target == "icvision")
     m.target = ExportTarget::icvision;
+  else if (target == "rfmodule")
+    m.target = ExportTarget::rfmodule;
   else
-    fail("target", "expected \"plain\" or \"icvision\", got " + shown(j["target"]));
+    fail("target", "expected \"plain\", \"icvision\" or \"rfmodule\", got " + shown(j["target"]));
   const json& files = object_member(j, "files", "");
-  only_keys(files, {"header", "source", "runtime", "detector", "graph", "report", "instances"}, "files");
+  only_keys(files,
+            {"header", "source", "runtime", "detector", "graph", "report", "instances", "module", "main", "cmake"},
+            "files");
   m.files.header = path_member(files, "header");
   m.files.source = path_member(files, "source");
   m.files.runtime = path_member(files, "runtime");
@@ -219,13 +236,24 @@ ExportManifest manifest_from_json(const json& j) {
   m.files.graph = optional_path_member(files, "graph");
   m.files.report = optional_path_member(files, "report");
   m.files.instances = optional_path_member(files, "instances");
+  m.files.module = optional_path_member(files, "module");
+  m.files.main = optional_path_member(files, "main");
+  m.files.cmake = optional_path_member(files, "cmake");
+  const bool all_module_files = m.files.module && m.files.main && m.files.cmake;
+  const bool any_module_file = m.files.module || m.files.main || m.files.cmake;
+  if (m.target == ExportTarget::rfmodule ? !all_module_files : any_module_file)
+    fail("files.module", m.target == ExportTarget::rfmodule
+                             ? "an rfmodule export names its module, main and cmake files"
+                             : "only an rfmodule export has module, main and cmake files");
   const json& abi = member(j, "plugin_abi_version", "");
   if (m.target == ExportTarget::plain) {
     if (!abi.is_number_unsigned() || abi.get<unsigned long long>() == 0 || abi.get<unsigned long long>() > 1'000'000)
       fail("plugin_abi_version", "expected a positive integer for a plain export, got " + shown(abi));
     m.plugin_abi_version = static_cast<unsigned>(abi.get<unsigned long long>());
   } else if (!abi.is_null()) {
-    fail("plugin_abi_version", "expected null for an icVision export, got " + shown(abi));
+    fail("plugin_abi_version", std::string("expected null for an ") +
+                                   (m.target == ExportTarget::icvision ? "icVision" : "RFModule") + " export, got " +
+                                   shown(abi));
   }
   m.endpoint = endpoint_from(j);
   m.instances = instances_from(j);

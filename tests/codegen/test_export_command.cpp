@@ -206,6 +206,24 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK_FALSE(m.plugin_abi_version);
   }
 
+  SECTION("--target rfmodule writes a YARP RFModule with its build, named in the manifest") {
+    const fs::path out = r.dir.path() / "rfm";
+    const CommandResult e =
+        run_cgpip("export " + q(r.run / "best.json") + " --name BlueCup --target rfmodule --out " + q(out));
+    INFO(e.output);
+    REQUIRE(e.status == 0);
+    const codegen::ExportManifest m = codegen::load_manifest(out);
+    CHECK(m.target == ExportTarget::rfmodule);
+    CHECK(m.files.header == "BlueCupFilter.hpp");
+    REQUIRE(m.files.module);
+    CHECK_THAT(read_file(out / *m.files.module),
+               Catch::Contains("class BlueCupFilterModule : public yarp::os::RFModule"));
+    CHECK_THAT(read_file(out / *m.files.cmake),
+               Catch::Contains("add_executable(blue-cup-filter main.cpp BlueCupFilter.cpp)"));
+    CHECK(fs::is_regular_file(out / *m.files.main));
+    CHECK_FALSE(m.plugin_abi_version);
+  }
+
   SECTION("without a dataset it says it does not prune, and still writes the code and the graph") {
     const fs::path out = r.dir.path() / "nodata";
     const CommandResult e = run_cgpip("export " + q(r.run / "best.json") + " --no-dataset --out " + q(out));

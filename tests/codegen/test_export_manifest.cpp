@@ -22,8 +22,11 @@ ExportManifest example() {
   ExportManifest m;
   m.class_name = "BlueCupFilter";
   m.target = ExportTarget::plain;
-  m.files = {"BlueCupFilter.hpp", "BlueCupFilter.cpp", "cgpip_ops.hpp", "pruned.json",
-             "graph.svg",         std::nullopt,        std::nullopt};
+  m.files.header = "BlueCupFilter.hpp";
+  m.files.source = "BlueCupFilter.cpp";
+  m.files.runtime = "cgpip_ops.hpp";
+  m.files.detector = "pruned.json";
+  m.files.graph = "graph.svg";
   m.plugin_abi_version = 2;
   m.endpoint = EndpointGenes{EndpointKind::adaptive, 12, -3};
   m.before = ExportScores{{0.25, 0.75, std::nullopt}, ScoreSummary{0.5, 0.5, std::nullopt}};
@@ -154,6 +157,27 @@ TEST_CASE("every bad manifest field is refused with its name") {
              Contains("plugin_abi_version") && Contains("missing"));
   CHECK_THAT(with([](json& j) { j["target"] = "icvision"; }), Contains("plugin_abi_version") && Contains("icVision"));
   CHECK(with([](json& j) { j["target"] = "icvision", j["plugin_abi_version"] = nullptr; }).empty());
+  // An RFModule export names its module, main and build files; no other export has them.
+  const auto rfmodule = [](json& j) {
+    j["target"] = "rfmodule";
+    j["plugin_abi_version"] = nullptr;
+    j["files"]["module"] = "BlueCupFilterModule.hpp";
+    j["files"]["main"] = "main.cpp";
+    j["files"]["cmake"] = "CMakeLists.txt";
+  };
+  CHECK(with(rfmodule).empty());
+  CHECK(manifest_from_json([&] {
+          json j = good;
+          rfmodule(j);
+          return j;
+        }())
+            .files.cmake == "CMakeLists.txt");
+  CHECK_THAT(with([&](json& j) { rfmodule(j), j["files"].erase("main"); }), Contains("files.module"));
+  CHECK_THAT(with([&](json& j) { rfmodule(j), j["files"]["cmake"] = "../CMakeLists.txt"; }),
+             Contains("files.cmake") && Contains("leaves the export folder"));
+  CHECK_THAT(with([&](json& j) { rfmodule(j), j["plugin_abi_version"] = 2; }),
+             Contains("plugin_abi_version") && Contains("RFModule"));
+  CHECK_THAT(with([](json& j) { j["files"]["module"] = "X.hpp"; }), Contains("files.module") && Contains("only"));
   CHECK_THAT(with([](json& j) { j["endpoint"] = "otsu"; }), Contains("endpoint") && Contains("object"));
   CHECK_THAT(with([](json& j) { j["endpoint"]["kind"] = "median"; }), Contains("endpoint.kind"));
   CHECK_THAT(with([](json& j) { j["endpoint"].erase("kind"); }), Contains("endpoint.kind") && Contains("missing"));

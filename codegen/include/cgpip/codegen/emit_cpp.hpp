@@ -13,7 +13,10 @@
 //   plain     <Name>Filter.hpp/.cpp: static apply(frame) -> mask, applyPlanes(planes) -> mask,
 //             output(planes) -> the unthresholded output, planesFromFrame(frame) -> the 7 planes;
 //   icvision  <Name>Filter.h/.cpp: the same class deriving from icVision's EvolvedFilterModule, whose
-//             runFilter() reads InputImages (ROBOT-INTERFACES.md 2a) and returns the mask as a 32F image.
+//             runFilter() reads InputImages (ROBOT-INTERFACES.md 2a) and returns the mask as a 32F image;
+//   rfmodule  the plain class, and <Name>FilterModule.hpp, main.cpp and CMakeLists.txt: a YARP RFModule, as
+//             current iCub vision modules are, reading ImageOf<PixelRgb> on <name>/img:i and writing the mask
+//             (ImageOf<PixelMono>) with the image's envelope on <name>/mask:o; built against an installed YARP.
 //
 // With an instance method (detectors only, either target) the class also has instancesFromPlanes(planes) and, with
 // apply(frame), instances(frame) -> CV_32SC1 labels of the objects of its mask, computed by
@@ -31,7 +34,7 @@
 
 namespace cgpip::codegen {
 
-enum class ExportTarget { plain, icvision };
+enum class ExportTarget { plain, icvision, rfmodule };
 
 struct EmitOptions {
   std::string name = "Evolved";          // the class is <camel-cased name>Filter
@@ -49,18 +52,22 @@ struct GeneratedFile {
 
 struct GeneratedCode {
   std::string class_name;
-  std::vector<GeneratedFile> files;  // the header, the source, the runtime header, [the instances header]
+  // The header, the source, the runtime header, [the instances header], [the RFModule's files].
+  std::vector<GeneratedFile> files;
   const GeneratedFile& source() const { return files.at(1); }
   const GeneratedFile& header() const { return files.at(0); }
   const GeneratedFile& runtime() const { return files.at(2); }
+  // The file of this name, or nullptr.
+  const GeneratedFile* file(std::string_view name) const;
   // cgpip_instances.hpp, only when the filter labels instances.
-  const GeneratedFile* instances_runtime() const { return files.size() > 3 ? &files[3] : nullptr; }
+  const GeneratedFile* instances_runtime() const;
 };
 
 // "blue cup" -> "BlueCupFilter" (a valid C++ identifier ending in "Filter").
 std::string filter_class_name(std::string_view name);
 
-// Throws std::invalid_argument for an icVision filter of a program that does not read 7 colour planes, and for
+// Throws std::invalid_argument for an icVision or RFModule filter of a program that does not read 7 colour planes,
+// and for
 // instances of a filter (Type A), which has no mask to split.
 GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, ExportTarget target);
 

@@ -15,7 +15,9 @@
 //
 // "files" names every file the export wrote, by role, relative to the folder; graph and report are null when
 // they were not written. "detector" is the genome file (genome_json.hpp) the code was generated from.
-// "plugin_abi_version" (plain target only; null for icvision) is the version of deploy/plugin_abi.h that the
+// "files.module", "files.main" and "files.cmake" are the rfmodule target's RFModule header, main.cpp and
+// CMakeLists.txt, and null for the others (a manifest without them reads as null).
+// "plugin_abi_version" (plain target only; null for icvision and rfmodule) is the version of deploy/plugin_abi.h that the
 // generated class is shaped for: `cgpip deploy` refuses an export of another version rather than guess.
 // "endpoint" is how the detector's output becomes its mask, the genome's endpoint genes (endpoint.hpp; kind
 // "genome-threshold", "otsu" or "adaptive"), so that a reader knows what the code runs without decoding the genome;
@@ -59,6 +61,8 @@ struct ExportFiles {
   std::string header, source, runtime, detector;
   std::optional<std::string> graph, report;
   std::optional<std::string> instances;  // cgpip_instances.hpp, with an instance method
+  // The rfmodule target's module header, main.cpp and CMakeLists.txt; null for the other targets.
+  std::optional<std::string> module, main, cmake;
 };
 
 struct ScoreSummary {

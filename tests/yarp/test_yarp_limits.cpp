@@ -155,10 +155,15 @@ TEST_CASE("a reader that stops reading delays only its own messages: the others 
   int received = 0;
   // Each frame waits for the reading port to have it: with the stalled reader beside it, before, the writer
   // waited on that one for the socket timeout.
+  const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < 40; ++i) {
     CHECK(source.write(Bottle{i, frame}) == 2);
     if (fast.read(Millis(3000))) ++received;
   }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Reported, not asserted (the machine is shared): the reading port's rate beside the stopped one, which reads 0.
+  WARN("stopped-reader test: the reading port got " << received << " frames of 512 KiB in " << seconds << " s ("
+                                                    << received / seconds << " per second); the stopped one 0");
   // Every message reached the reader that reads; the stopped one's queue dropped its oldest instead of holding
   // up the writer, and it is still connected.
   CHECK(received == 40);
@@ -179,4 +184,6 @@ TEST_CASE("a reader that stops reading delays only its own messages: the others 
     stalled.write_all(encode_ack());
   }
   CHECK(newest == 43);
+  WARN("stopped-reader test: after 6 s stopped, the stopped reader resumed on its connection and read up to frame "
+       << newest);
 }

@@ -40,6 +40,34 @@ TEST_CASE("name server: register, query, unregister over TCP", "[yarp][loopback]
   CHECK(names.query("/b")->port == 23457);
 }
 
+TEST_CASE("name server: it is the port /root, and answers Bottles over tcp as yarp clean asks (bot list, gc)",
+          "[yarp][loopback][nameserver]") {
+  NameServer server;
+  NameClient names(server.address());
+  // yarpserver registers itself as /root: `yarp name list` shows it and NetworkBase::write("/root", ...) finds it.
+  CHECK(names.query("/root") == Contact{"/root", "127.0.0.1", server.port(), "tcp"});
+  names.register_port("/cap/live", "tcp", "127.0.0.1", 23456);
+  // What `yarp clean` sends: a Bottle to /root over tcp, with a reply expected.
+  OutputConnection root = OutputConnection::open(names, "/root", "/yarp/clean", {Carrier::tcp});
+  const Bottle list = root.rpc(Bottle{"bot", "list"});
+  INFO(list.to_text());
+  REQUIRE(list.size() == 3);
+  CHECK(list[0].as_string() == "ports");
+  CHECK(list[1].to_text() == "(port (name \"/cap/live\") (ip \"127.0.0.1\") (port_number 23456) (carrier tcp))");
+  CHECK(list[2].as_list()[1].to_text() == "(name \"/root\")");
+  CHECK(root.rpc(Bottle{"bot", "query", "/cap/live"}).to_text() ==
+        "port (name \"/cap/live\") (ip \"127.0.0.1\") (port_number 23456) (carrier tcp)");
+  CHECK(root.rpc(Bottle{"bot", "query", "/cap/gone"}).to_text() == "port (error -2 \"port not known\")");
+  CHECK(root.rpc(Bottle{"gc"}) == Bottle{"garbage collection done."});
+  // A legacy command as a Bottle: its text reply, a string per line.
+  CHECK(root.rpc(Bottle{"unregister", "/cap/live"}).empty());
+  CHECK_FALSE(names.query("/cap/live"));
+  CHECK(root.rpc(Bottle{"query", "/root"}) ==
+        Bottle{"registration name /root ip 127.0.0.1 port " + std::to_string(server.port()) + " type tcp"});
+  // The text protocol has gc too.
+  CHECK(names.send("gc").front() == "garbage collection done.");
+}
+
 TEST_CASE("yarp.conf: lookup order and both file forms", "[yarp][nameserver][config]") {
   CHECK(parse_yarp_conf("10.0.0.2 10000 yarp\n")->host == "10.0.0.2");
   CHECK(parse_yarp_conf("10.0.0.2 10001")->port == 10001);

@@ -38,6 +38,9 @@ bool port_is_free(const std::string& host, int port) {
 NameServer::NameServer(Options options) : options_(std::move(options)) {
   listener_ = Listener::bind(options_.host, options_.port);
   next_port_ = options_.first_port > 0 ? options_.first_port : listener_.port() + 2;
+  // yarpserver is itself the port /root (the default namespace): `yarp name list` shows it, and `yarp clean`
+  // finds the server by that name.
+  ports_["/root"] = Contact{"/root", options_.host, listener_.port(), "tcp"};
   thread_ = std::thread([this] { serve(); });
 }
 
@@ -74,6 +77,31 @@ void NameServer::handle(Socket s) {
         if (cmd.empty()) continue;
         s.write_all(apply(cmd, remote));
       }
+    } else if (h.carrier == Carrier::tcp || h.carrier == Carrier::fast_tcp) {
+      // A Bottle per command, as NetworkBase::write sends one to the port /root (what `yarp clean` does).
+      s.write_all(handshake_reply(h.carrier, h.sender, port()));
+      VersionGuess version(YarpVersion::v3);
+      for (;;) {
+        Message m;
+        try {
+          m = read_message(s);
+        } catch (const ConnectionClosed&) {
+          break;
+        }
+        const char key = m.command.key;
+        if (key == 'd' || key == 'D') {
+          version.observe(m.payload);
+          Bottle reply;
+          try {
+            reply = apply_bottle(Bottle::decode(m.payload, version.version()), remote);
+          } catch (const ProtocolError& e) {
+            reply = Bottle{"error", std::string("malformed command: ") + e.what()};
+          }
+          if (key == 'd') s.write_all(reply.encode(version.version()));
+        }
+        if (h.carrier == Carrier::tcp) s.write_all(encode_ack());
+        if (key == 'q') break;
+      }
     } else if (carrier_is_text(h.carrier)) {
       s.write_all(handshake_reply(h.carrier, h.sender, port()));
       while (auto line = s.read_line(65536)) {
@@ -93,6 +121,45 @@ void NameServer::handle(Socket s) {
   }
   std::lock_guard lock(conn_mutex_);
   open_.erase(std::remove(open_.begin(), open_.end(), &s), open_.end());
+}
+
+Bottle NameServer::apply_bottle(const Bottle& command, const std::string& remote_host) {
+  std::vector<std::string> words;
+  for (const Value& v : command) words.push_back(v.is_string() ? v.as_string() : v.to_text());
+  // NameServiceOnTriples: "bot" asks for the reply as a Bottle (a port as (name ..) (ip ..) (port_number ..)
+  // (carrier ..)); without it the reply is the legacy text, here one string per line.
+  if (!words.empty() && words[0] == "bot") {
+    words.erase(words.begin());
+    const auto entry = [](const Contact& c) {
+      return Bottle{"port", Bottle{"name", c.name}, Bottle{"ip", c.host}, Bottle{"port_number", c.port},
+                    Bottle{"carrier", c.carrier}};
+    };
+    if (!words.empty() && words[0] == "list") {
+      std::lock_guard lock(mutex_);
+      Bottle reply{"ports"};
+      for (const auto& [name, c] : ports_)
+        if (words.size() < 2 || name.rfind(words[1], 0) == 0) reply.add(entry(c));
+      return reply;
+    }
+    if (words.size() >= 2 && words[0] == "query") {
+      if (const auto c = lookup(words[1])) return entry(*c);
+      return Bottle{"port", Bottle{"error", -2, "port not known"}};
+    }
+  }
+  if (!words.empty() && words[0] == "gc") return Bottle{"garbage collection done."};
+  std::string line;
+  for (const auto& w : words) line += (line.empty() ? "" : " ") + w;
+  Bottle reply;
+  const std::string all = apply(line, remote_host);
+  std::string_view text = all;
+  while (!text.empty()) {
+    const auto eol = text.find("\r\n");
+    const std::string_view one = text.substr(0, eol);
+    if (one != "*** end of message") reply.add(std::string(one));
+    if (eol == std::string_view::npos) break;
+    text.remove_prefix(eol + 2);
+  }
+  return reply;
 }
 
 std::string NameServer::registration_line(const Contact& c) {
@@ -153,6 +220,7 @@ std::string NameServer::apply(std::string_view command, const std::string& remot
     return line + "\r\n" + kEnd;
   }
   if (op == "announce") return "[ok]\r\n";
+  if (op == "gc") return std::string("garbage collection done.\r\n") + kEnd;  // nothing to collect here
   if (op == "list") {
     std::string out;
     for (const auto& [name, c] : ports_) out += registration_line(c);

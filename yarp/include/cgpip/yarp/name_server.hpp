@@ -3,8 +3,10 @@
 // (NAME_SERVER prefix, CRLF replies ending in "*** end of message", `[ok]` for announce), on a TCP port.
 //   register NAME [CARRIER [IP [PORT [TYPE]]]]  ("..." or a port <= 0 lets the server choose:
 //                                                tcp, the client's address, the next free port)
-//   query NAME, unregister NAME, set/get NAME PROP [V...], announce NAME, list
-// It also answers over the text_ack carrier (CONNACK, "d", command line, reply, <ACK>).
+//   query NAME, unregister NAME, set/get NAME PROP [V...], announce NAME, list, gc
+// It also answers over the text_ack carrier (CONNACK, "d", command line, reply, <ACK>), and over tcp, where each
+// command is a Bottle, as YARP's NetworkBase::write sends one to the server's own port /root: `bot list` and
+// `bot query NAME` then answer as Bottles (what `yarp clean` reads), other commands as their text lines.
 
 #include <atomic>
 #include <map>
@@ -16,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "cgpip/yarp/bottle.hpp"
 #include "cgpip/yarp/name_client.hpp"
 #include "cgpip/yarp/socket.hpp"
 
@@ -48,6 +51,8 @@ class NameServer {
   // for "..." hosts. What the socket side uses, and testable without sockets.
   std::string apply(std::string_view command, const std::string& remote_host);
   std::optional<Contact> lookup(const std::string& name) const;
+  // One command sent as a Bottle over tcp, and its reply.
+  Bottle apply_bottle(const Bottle& command, const std::string& remote_host);
 
  private:
   void serve();

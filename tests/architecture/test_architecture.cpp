@@ -182,13 +182,19 @@ TEST_CASE("architecture: comments cite only documents the repository holds") {
 TEST_CASE("architecture: code outside yarp/ names cgpip's YARP as cgpip::yarp, never a bare yarp::") {
   // A bare yarp:: would mean YARP's own namespace to a reader, and collide with it for a user who links both.
   const std::regex bare(R"re((^|[^\w:])yarp::)re");
+  const std::regex quoted(R"re("([^"\\]|\\.)*")re");  // what a string says is not a name the code uses
   for (const fs::path& dir : {kRoot / "robot_bridge", kRoot / "fake_robot", kRoot / "cli", kRoot / "tests"}) {
     for (const fs::path& file : sources_under(dir)) {
       if (file.filename() == "test_architecture.cpp") continue;  // this file spells the pattern it forbids
+      // The stand-in for YARP's own headers, and the test that drives the RFModule export through them, name
+      // YARP's namespace on purpose: that is the real yarp::, which the export is written against.
+      if (file.filename() == "test_rfmodule.cpp" ||
+          fs::relative(file, kRoot).string().rfind("tests/codegen/rfmodule/", 0) == 0)
+        continue;
       std::istringstream lines(cgpip::test::read_file(file));
       std::string line;
       for (int n = 1; std::getline(lines, line); ++n) {
-        const std::string code = line.substr(0, line.find("//"));
+        const std::string code = std::regex_replace(line.substr(0, line.find("//")), quoted, "\"\"");
         INFO(shown(file) << ":" << n << ": " << line);
         CHECK_FALSE(std::regex_search(code, bare));
       }

@@ -116,16 +116,21 @@ std::string lower_kebab(const std::string& camel) {
 
 }  // namespace
 
+RfModuleFileNames rfmodule_file_names(const std::string& class_name) {
+  return {class_name + "Module.hpp", "main.cpp", "CMakeLists.txt"};
+}
+
 std::vector<GeneratedFile> rfmodule_files(const FilterShape& shape, const std::string& preamble) {
   const std::string& c = shape.class_name;
+  RfModuleFileNames names = rfmodule_file_names(c);
   const std::string exe = lower_kebab(c);
   const auto fill = [&](std::string text) {
     return replace_all(replace_all(replace_all(std::move(text), "@C@", c), "@EXE@", exe), "@DEFAULT@", "/" + exe);
   };
-  return {{c + "Module.hpp",
+  return {{std::move(names.module),
            preamble + "//\n// A YARP RFModule around the filter; see CMakeLists.txt to build it.\n\n" + fill(kModule)},
-          {"main.cpp", preamble + "\n" + fill(kMain)},
-          {"CMakeLists.txt", fill(kCMake)}};
+          {std::move(names.main), preamble + "\n" + fill(kMain)},
+          {std::move(names.cmake), fill(kCMake)}};
 }
 
 }  // namespace cgpip::codegen

@@ -261,9 +261,10 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   m.instances = r.instances;
   if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
   if (r.target == ExportTarget::rfmodule) {
-    m.files.module = code.class_name + "Module.hpp";
-    m.files.main = "main.cpp";
-    m.files.cmake = "CMakeLists.txt";
+    RfModuleFileNames names = rfmodule_file_names(code.class_name);
+    m.files.module = std::move(names.module);
+    m.files.main = std::move(names.main);
+    m.files.cmake = std::move(names.cmake);
   }
   m.before = export_scores(s.before, type);
   m.after = export_scores(s.after, type);

@@ -43,9 +43,7 @@ class Bridge::Reader {
   using Handler = std::function<void(const cgpip::yarp::Message&, cgpip::yarp::YarpVersion)>;
   Reader(Bridge& bridge, std::string source, std::string port_name, Handler on_message)
       : bridge_(bridge), source_(std::move(source)), name_(std::move(port_name)), on_message_(std::move(on_message)) {
-    cgpip::yarp::Port::Options po;
-    po.host = bridge_.options_.host;
-    po.version = bridge_.options_.yarp_version;
+    cgpip::yarp::Port::Options po = bridge_.port_options();
     po.queue_limit = 8;  // frames are wanted new: a backlog of old ones is dropped
     po.on_input_closed = [this](const std::string& sender, bool goodbye) {
       if (sender == source_) (goodbye ? goodbyes_ : breaks_)++;
@@ -88,6 +86,14 @@ class Bridge::Reader {
     }
     connected_before_ = true;
     warned_ = false;
+  }
+  void broke_off() { bridge_.log(source_ + " closed the connection (a frame in flight is lost); reconnecting"); }
+  // True (and said) once nothing came for `silence` since `last`.
+  bool silent_since(std::chrono::steady_clock::time_point last) {
+    if (std::chrono::steady_clock::now() - last <= bridge_.options_.silence) return false;
+    bridge_.log("nothing from " + source_ + " for " + std::to_string(bridge_.options_.silence.count()) +
+                " ms; reconnecting");
+    return true;
   }
   // A connection that its source closed on purpose stays cut while the source stays where it was.
   void closed_by_source(const cgpip::yarp::Contact& at) {
@@ -145,17 +151,10 @@ class Bridge::Reader {
       const auto inputs = port_->inputs();
       const bool still = std::find(inputs.begin(), inputs.end(), source_) != inputs.end();
       if (goodbyes_ != goodbyes && !still) return closed_by_source(at);
-      if (breaks_ != breaks && !still) {
-        bridge_.log(source_ + " closed the connection (a frame in flight is lost); reconnecting");
-        return;
-      }
+      if (breaks_ != breaks && !still) return broke_off();
       goodbyes = goodbyes_;
       breaks = breaks_;
-      if (std::chrono::steady_clock::now() - last > bridge_.options_.silence) {
-        bridge_.log("nothing from " + source_ + " for " + std::to_string(bridge_.options_.silence.count()) +
-                    " ms; reconnecting");
-        return;
-      }
+      if (silent_since(last)) return;
     }
   }
 
@@ -182,17 +181,13 @@ class Bridge::Reader {
           if (reader->said_goodbye())
             closed_by_source(at);
           else
-            bridge_.log(source_ + " closed the connection (a frame in flight is lost); reconnecting");
+            broke_off();
           break;
         }
         last = std::chrono::steady_clock::now();
         on_message_(*m, reader->version());
       } catch (const cgpip::yarp::TimeoutError&) {
-        if (std::chrono::steady_clock::now() - last > bridge_.options_.silence) {
-          bridge_.log("nothing from " + source_ + " for " + std::to_string(bridge_.options_.silence.count()) +
-                      " ms; reconnecting");
-          break;
-        }
+        if (silent_since(last)) break;
       } catch (const std::exception& e) {
         ++bridge_.bad_frames_;
         bridge_.log("bad frame from " + source_ + ": " + reason(e) + "; skipped, reconnecting");
@@ -242,10 +237,7 @@ Bridge::Bridge(BridgeOptions options)
   for (const auto& [name, dir] : options_.filters) filters_[name] = make_filter(name, dir);
   for (const auto& t : options_.targets) world_.define(t, true);
 
-  cgpip::yarp::Port::Options po;
-  po.host = options_.host;
-  po.version = options_.yarp_version;
-  control_ = std::make_unique<cgpip::yarp::Port>("/cgpip/bridge/rpc", &names_, po);
+  control_ = std::make_unique<cgpip::yarp::Port>("/cgpip/bridge/rpc", &names_, port_options());
   control_->set_replier(
       [this](const cgpip::yarp::Bottle& request, const cgpip::yarp::Received&) { return control(request); });
   // A YARP RPC port runs a command that expects no reply too (`yarp write` sends 'D'); the port queues those
@@ -294,6 +286,13 @@ Bridge::~Bridge() {
   if (control_) control_->close();
 }
 
+cgpip::yarp::Port::Options Bridge::port_options() const {
+  cgpip::yarp::Port::Options po;
+  po.host = options_.host;
+  po.version = options_.yarp_version;
+  return po;
+}
+
 double Bridge::now() const { return (steady_ns() - start_ns_) * 1e-9; }
 
 std::unique_ptr<Bridge::Filter> Bridge::make_filter(const std::string& name, const std::filesystem::path& dir) {
@@ -303,11 +302,8 @@ std::unique_ptr<Bridge::Filter> Bridge::make_filter(const std::string& name, con
   deploy::DeployedFilter d = deploy::deploy_filter(dir, options_.deploy);  // throws if it fails verification
   log("deployed " + name + ": " + d.plugin.name() + " (verified against the interpreter)");
   auto f = std::make_unique<Filter>(Filter{name, dir, d.plugin, nullptr, nullptr});
-  cgpip::yarp::Port::Options po;
-  po.host = options_.host;
-  po.version = options_.yarp_version;
-  f->mask = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/mask:o", &names_, po);
-  f->position = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/position:o", &names_, po);
+  f->mask = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/mask:o", &names_, port_options());
+  f->position = std::make_unique<cgpip::yarp::Port>("/cgpip/" + name + "/position:o", &names_, port_options());
   return f;
 }
 

@@ -297,6 +297,13 @@ void Port::serve() {
       [this] { return make_room(); });
 }
 
+bool Port::drop_input_locked(const std::string& sender) {
+  const auto it = std::find_if(inputs_.begin(), inputs_.end(), [&](const Input& i) { return i.sender == sender; });
+  if (it == inputs_.end()) return false;
+  inputs_.erase(it);
+  return true;
+}
+
 void Port::touch(Socket* s) {
   std::lock_guard lock(conn_mutex_);
   if (const auto it = active_.find(s); it != active_.end()) it->second = std::chrono::steady_clock::now();
@@ -347,11 +354,7 @@ void Port::handle(Socket s) {
   {
     std::lock_guard lock(conn_mutex_);
     active_.erase(&s);
-    if (auto it = std::find_if(inputs_.begin(), inputs_.end(), [&](const Input& i) { return i.sender == sender; });
-        it != inputs_.end()) {
-      inputs_.erase(it);
-      was_input = true;
-    }
+    was_input = drop_input_locked(sender);
   }
   // A reverse reader became an output and is no input any more; every other input says how it ended.
   if (was_input && options_.on_input_closed && !stopping_) {
@@ -404,10 +407,7 @@ bool Port::handle_binary(Socket& s, const Handshake& h) {
       {
         std::lock_guard lock(conn_mutex_);
         active_.erase(&s);
-        if (auto it =
-                std::find_if(inputs_.begin(), inputs_.end(), [&](const Input& i) { return i.sender == h.sender; });
-            it != inputs_.end())
-          inputs_.erase(it);
+        drop_input_locked(h.sender);
       }
       add_output(h.sender, OutputConnection::adopt(std::move(s), h.carrier, h.sender, version.version()));
       return false;

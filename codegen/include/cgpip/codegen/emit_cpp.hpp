@@ -63,6 +63,12 @@ struct GeneratedCode {
   const GeneratedFile* instances_runtime() const;
 };
 
+// The rfmodule target's files beside the class: its module header, main.cpp and CMakeLists.txt.
+struct RfModuleFileNames {
+  std::string module, main, cmake;
+};
+RfModuleFileNames rfmodule_file_names(const std::string& class_name);
+
 // "blue cup" -> "BlueCupFilter" (a valid C++ identifier ending in "Filter").
 std::string filter_class_name(std::string_view name);
 

@@ -128,6 +128,8 @@ class Bridge {
   void process(const StereoPair& pair);
   double now() const;
   void stop_readers();
+  // Where the bridge's ports listen and which YARP release their Bottles follow.
+  cgpip::yarp::Port::Options port_options() const;
   std::string pairing_report();
   // Without a stereo pair for this long (s), the bridge is not looking: objects are not forgotten meanwhile.
   static constexpr double kBlindAfter = 0.5;

@@ -253,6 +253,8 @@ class Port {
   std::atomic<std::uint64_t> evicted_{0};
   std::atomic<std::uint64_t> dropped_{0};
   void touch(Socket* s);
+  // Under conn_mutex_: forgets one input connection of `sender`; false when there was none.
+  bool drop_input_locked(const std::string& sender);
   std::vector<Output> take_outputs_locked(const std::string& target);
   bool make_room();
 };

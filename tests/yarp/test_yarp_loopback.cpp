@@ -290,7 +290,10 @@ TEST_CASE("yarp ping: describe (*), help (?) and admin prop get, as YARP's PortC
             std::to_string(self[0].as_list()[1].as_list()[2].as_list()[1].as_int32()) + "))) (qos ((tos 0)))");
   CHECK(admin(Bottle{vocab("prop"), vocab("get"), "/test/nobody"}) ==
         Bottle{vocab("fail"), "cannot find any connection to/from /test/nobody"});
-  // Properties are bounded: a peer cannot grow them without end.
+  // Properties are bounded: a peer cannot grow them without end, in number or in size.
+  CHECK(admin(Bottle{vocab("prop"), vocab("set"), "big", std::string(Port::kMaxPropertyBytes + 1, 'x')}) ==
+        Bottle{vocab("fail")});
+  CHECK(admin(Bottle{vocab("prop"), vocab("get"), "big"}).empty());
   for (std::size_t i = 0; i < Port::kMaxProperties + 8; ++i)
     admin(Bottle{vocab("prop"), vocab("set"), std::string("k").append(std::to_string(i)), 1});
   CHECK(admin(Bottle{vocab("prop"), vocab("get")}).size() == Port::kMaxProperties);

@@ -763,7 +763,9 @@ Bottle Port::admin_prop(const Bottle& cmd) {
   const std::string sub = cmd.size() > 1 ? vocab_text(cmd[1].as_vocab_lenient()) : "";
   const std::string key = cmd.size() > 2 ? (cmd[2].is_string() ? cmd[2].as_string() : cmd[2].to_text()) : "";
   if (sub == "set") {
-    if (key.empty() || cmd.size() < 4) return Bottle{vocab("fail")};
+    if (key.empty() || key.size() > kMaxPropertyBytes || cmd.size() < 4 ||
+        Bottle{cmd[3]}.encode().size() > kMaxPropertyBytes)
+      return Bottle{vocab("fail")};
     std::lock_guard lock(properties_mutex_);
     if (!properties_.count(key) && properties_.size() >= kMaxProperties) return Bottle{vocab("fail")};
     properties_[key] = cmd[3];

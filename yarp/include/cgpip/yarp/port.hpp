@@ -195,8 +195,10 @@ class Port {
   // What the port command `*` answers on a text carrier (PortCore::describe): "This is NAME at tcp://HOST:PORT/",
   // then one line per output and per input connection, or a line saying there are none.
   std::vector<std::string> describe() const;
-  // Properties that admin [prop] [set] stored and [prop] [get] reads; at most this many keys.
+  // Properties that admin [prop] [set] stored and [prop] [get] reads; at most this many keys, each value at most
+  // kMaxPropertyBytes encoded (an admin message may be far larger), so a peer can store 256 KiB in all.
   static constexpr std::size_t kMaxProperties = 64;
+  static constexpr std::size_t kMaxPropertyBytes = 4096;
   void close();
 
  private:

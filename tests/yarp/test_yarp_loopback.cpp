@@ -68,6 +68,27 @@ TEST_CASE("name server: it is the port /root, and answers Bottles over tcp as ya
   CHECK(names.send("gc").front() == "garbage collection done.");
 }
 
+TEST_CASE("name server: what peers may store is bounded", "[yarp][nameserver][limits]") {
+  NameServer server;
+  const std::size_t existing = 1;  // /root
+  for (std::size_t i = existing; i < NameServer::kMaxRegistrations; ++i)
+    server.apply(std::string("register /p").append(std::to_string(i)).append(" tcp 127.0.0.1 20000"), "127.0.0.1");
+  CHECK(server.apply("register /one/more tcp 127.0.0.1 20000", "127.0.0.1") == "*** end of message\r\n");
+  CHECK_FALSE(server.lookup("/one/more"));
+  CHECK(server.lookup("/p1"));  // a known name may register again
+  CHECK(server.apply("register /p1 tcp 127.0.0.1 20001", "127.0.0.1").find("port 20001") != std::string::npos);
+  // Properties: only of registered ports, a bounded number of them and of values.
+  CHECK(server.apply("set /nobody offers tcp", "127.0.0.1") == "*** end of message\r\n");
+  std::string many = "set /p1 offers";
+  for (std::size_t i = 0; i <= NameServer::kMaxPropertyValues; ++i) many += " v" + std::to_string(i);
+  CHECK(server.apply(many, "127.0.0.1") == "*** end of message\r\n");
+  for (std::size_t i = 0; i < NameServer::kMaxPropertiesPerPort; ++i)
+    CHECK(server.apply(std::string("set /p1 k").append(std::to_string(i)).append(" x"), "127.0.0.1").find("= x") !=
+          std::string::npos);
+  CHECK(server.apply("set /p1 one_more x", "127.0.0.1") == "*** end of message\r\n");
+  CHECK(server.apply("set /p1 k0 y", "127.0.0.1").find("= y") != std::string::npos);  // a known one may change
+}
+
 TEST_CASE("yarp.conf: lookup order and both file forms", "[yarp][nameserver][config]") {
   CHECK(parse_yarp_conf("10.0.0.2 10000 yarp\n")->host == "10.0.0.2");
   CHECK(parse_yarp_conf("10.0.0.2 10001")->port == 10001);

@@ -198,6 +198,8 @@ std::string NameServer::apply(std::string_view command, const std::string& remot
     c.host = w.size() > 3 && w[3] != "..." ? w[3] : remote_host;
     int port = 0;
     if (w.size() > 4 && w[4] != "...") std::from_chars(w[4].data(), w[4].data() + w[4].size(), port);
+    // A peer may not fill the table: a new name beyond the bound is refused, as an unknown one is queried.
+    if (!ports_.count(c.name) && ports_.size() >= kMaxRegistrations) return kEnd;
     c.port = port > 0 && port <= 65535 ? port : allocate_port_locked(c.host);
     ports_[c.name] = c;  // an existing registration is silently replaced
     properties_.erase(c.name);
@@ -213,6 +215,10 @@ std::string NameServer::apply(std::string_view command, const std::string& remot
     return kEnd;
   }
   if ((op == "set" || op == "get") && w.size() >= 3) {
+    if (!ports_.count(w[1])) return kEnd;  // properties only of registered ports, so they are bounded with them
+    if (op == "set" && (w.size() - 3 > kMaxPropertyValues ||
+                        (!properties_[w[1]].count(w[2]) && properties_[w[1]].size() >= kMaxPropertiesPerPort)))
+      return kEnd;
     auto& values = properties_[w[1]][w[2]];
     if (op == "set") values = std::set<std::string>(w.begin() + 3, w.end());
     std::string line = "port " + w[1] + " property " + w[2] + " =";

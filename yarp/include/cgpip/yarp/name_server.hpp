@@ -37,6 +37,9 @@ class NameServer {
   NameServer(const NameServer&) = delete;
   NameServer& operator=(const NameServer&) = delete;
 
+  // What peers may store: registrations, properties per port, values per property (each line is bounded too).
+  static constexpr std::size_t kMaxRegistrations = 4096, kMaxPropertiesPerPort = 64, kMaxPropertyValues = 64;
+
   int port() const { return listener_.port(); }
   // Connections being served right now.
   std::size_t open_connections() const {

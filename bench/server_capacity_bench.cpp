@@ -1,7 +1,8 @@
 // How many islands one server can serve: 1 to 256 simulated islands sync with a real cgpip sync server over
 // Cyclone DDS on the loopback interface. The server runs in a forked child (a process of its own, as `cgpip
 // server` is) with a real job coordinator on the reference images (weizmann_horse, 10 images at 320x240), which
-// re-evaluates every claimed improvement. Each simulated island is a thread with its own DdsSyncClient that syncs
+// re-evaluates every claimed improvement. Each simulated island is a thread with its own DdsSyncClient, all of
+// them in this one process through its one DdsSyncChannel (as the islands of a `cgpip island` process), that syncs
 // at the rate of a real island (10 generations of 4 evaluations at --island-rate evaluations per second, with
 // jitter) and claims an improvement on a share of its syncs:
 //   - realistic: --claim-share of the syncs (5% by default) claim;
@@ -161,6 +162,7 @@ int main(int argc, char** argv) {
     // Made after the fork and deleted before the next one: a child must not inherit a running DDS.
     const dds_entity_t dom = transport::create_loopback_domain(domain);
     const dds_entity_t participant = dds_create_participant(domain, nullptr, nullptr);
+    auto channel = std::make_shared<transport::DdsSyncChannel>(participant);
     const auto ask = [&] {
       ServerFigures f;
       const char c = 'r';
@@ -180,7 +182,7 @@ int main(int argc, char** argv) {
         std::vector<std::thread> islands;
         for (int k = 0; k < n; ++k) {
           islands.emplace_back([&, k] {
-            transport::DdsSyncClient client(participant, 1, std::chrono::milliseconds(5000));
+            transport::DdsSyncClient client(channel, 1, std::chrono::milliseconds(5000));
             client.wait_for_server(std::chrono::seconds(10));
             std::mt19937_64 rng(static_cast<std::uint64_t>(k) + 1);
             std::uniform_real_distribution<double> jitter(0.5, 1.5), coin(0.0, 1.0);
@@ -242,6 +244,7 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
     }
+    channel.reset();  // its reader and thread go before their participant
     dds_delete(participant);
     dds_delete(dom);
     close(commands[1]);

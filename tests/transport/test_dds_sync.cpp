@@ -4,7 +4,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "../island/single_job.hpp"
 #include "../island/synthetic.hpp"
@@ -198,4 +202,63 @@ TEST_CASE("the DDS server pauses a sender after false claims, bounds its island 
   CHECK(r.answered);
   CHECK(job.snapshot().rejected_claims == 3);
   dds_delete(forger_side);
+}
+
+namespace {
+
+// Answers each request with its own claim as the better fitness, so an island can tell its reply from others'.
+class EchoCoordinator : public Coordinator {
+ public:
+  SyncReply sync(const SyncRequest& request) override {
+    SyncReply reply;
+    reply.better = request.best;
+    reply.better_fitness = request.fitness;
+    ++served;
+    return reply;
+  }
+  std::atomic<int> served{0};
+};
+
+}  // namespace
+
+TEST_CASE("the islands of one process share one reply reader: it takes each reply once, and each reaches its island") {
+  Domain dds(61);
+  const dds_entity_t other_process = dds_create_participant(61, nullptr, nullptr);
+  REQUIRE(other_process > 0);
+  EchoCoordinator echo;
+  DdsSyncServer server(dds.server, [&](std::int64_t id) -> Coordinator* { return id == 7 ? &echo : nullptr; });
+  auto channel = std::make_shared<DdsSyncChannel>(dds.islands);
+  auto others = std::make_shared<DdsSyncChannel>(other_process);
+  REQUIRE(channel->wait_for_server(std::chrono::seconds(5)));
+  REQUIRE(others->wait_for_server(std::chrono::seconds(5)));
+
+  constexpr int kIslands = 8, kOthers = 4, kSyncs = 25;
+  std::atomic<int> wrong{0}, unanswered{0};
+  std::vector<std::thread> threads;
+  const auto island = [&](std::shared_ptr<DdsSyncChannel> via, const std::string& id, int k) {
+    DdsSyncClient client(via, 7, std::chrono::milliseconds(5000));
+    Rng rng(static_cast<std::uint64_t>(k) + 1);
+    for (int s = 0; s < kSyncs; ++s) {
+      // A claim no other island makes: island k's sync s.
+      const double claim = 0.001 * (k * kSyncs + s);
+      const SyncReply reply = client.sync({id, random_genome(10, 3, rng), claim, 10});
+      if (!reply.answered)
+        ++unanswered;
+      else if (reply.better_fitness != claim)
+        ++wrong;
+    }
+  };
+  for (int k = 0; k < kIslands; ++k) threads.emplace_back(island, channel, "a-" + std::to_string(k), k);
+  for (int k = 0; k < kOthers; ++k) threads.emplace_back(island, others, "b-" + std::to_string(k), kIslands + k);
+  for (std::thread& t : threads) t.join();
+
+  CHECK(unanswered == 0);
+  CHECK(wrong == 0);
+  CHECK(echo.served == (kIslands + kOthers) * kSyncs);
+  // Every reply on the domain reaches every process's reader once: this process's and the other's.
+  REQUIRE(eventually([&] { return channel->replies_taken() == std::uint64_t{(kIslands + kOthers) * kSyncs}; },
+                     std::chrono::seconds(5)));
+  REQUIRE(eventually([&] { return others->replies_taken() == std::uint64_t{(kIslands + kOthers) * kSyncs}; },
+                     std::chrono::seconds(5)));
+  CHECK(channel->rejected_replies() == 0);
 }

@@ -144,20 +144,24 @@ TEST_CASE("a sync request crosses real DDS participants and arrives intact") {
   dds_delete(dom);
 }
 
-TEST_CASE("a sync client knows a reply for another island, sync, job or database from its plain fields") {
+TEST_CASE("a reply's address (database, job, island, sync) is read from its plain fields") {
   SyncReply reply;
   Rng rng(5);
-  reply.better = random_genome(20, 7, rng);  // never parsed by answers(): another island's reply costs no parse
+  reply.better = random_genome(20, 7, rng);  // never parsed: another process's reply costs no parse
   MessageText text;
   cgpip_msg_SyncReply m;
   to_message(reply, 3, "host-1-0", 17, text, m, 99);
-  CHECK(answers(m, 99, 3, "host-1-0", 17));
-  CHECK_FALSE(answers(m, 99, 3, "host-1-1", 17));
-  CHECK_FALSE(answers(m, 99, 3, "host-1-", 17));    // a prefix is another island
-  CHECK_FALSE(answers(m, 99, 3, "host-1-00", 17));  // and so is a longer name
-  CHECK_FALSE(answers(m, 99, 3, "host-1-0", 16));
-  CHECK_FALSE(answers(m, 99, 4, "host-1-0", 17));
-  CHECK_FALSE(answers(m, 98, 3, "host-1-0", 17));
+  CHECK(reply_address(m) == ReplyAddress{99, 3, "host-1-0", 17});
+  CHECK(reply_address(m) != ReplyAddress{99, 3, "host-1-", 17});    // a prefix is another island
+  CHECK(reply_address(m) != ReplyAddress{99, 3, "host-1-00", 17});  // and so is a longer name
+  m.version = 12345;  // not read: a reply of a wrong version is refused when its island parses it
+  CHECK(reply_address(m).island == "host-1-0");
+  const std::string too_long(kMaxIdBytes + 1, 'x');
+  m.island = const_cast<char*>(too_long.c_str());
+  CHECK(reply_address(m).island.empty());
+  const std::string longest(kMaxIdBytes, 'x');
+  m.island = const_cast<char*>(longest.c_str());
+  CHECK(reply_address(m).island == longest);
   m.island = nullptr;
-  CHECK_FALSE(answers(m, 99, 3, "host-1-0", 17));
+  CHECK(reply_address(m).island.empty());
 }

@@ -84,7 +84,9 @@ struct DdsJobSource::Impl {
   std::set<std::int64_t> ended;
 
   std::mutex clients_mutex;
-  // Per island, job and epoch; never dropped while this process runs, since islands hold on to them.
+  std::shared_ptr<DdsSyncChannel> channel;  // the process's one reply reader, for all its islands
+  // Per island, job and epoch; never dropped while this process runs, since islands hold on to them. Each is
+  // a few counters: the DDS entities are the channel's.
   std::map<std::tuple<std::string, std::int64_t, std::uint64_t>, std::unique_ptr<DdsSyncClient>> clients;
 
   std::chrono::seconds shard_expiry;
@@ -111,6 +113,7 @@ DdsJobSource::Impl::~Impl() {
   stop = true;
   thread.join();
   clients.clear();
+  channel.reset();
   for (const dds_entity_t e : {waitset, job_reader, shard_reader, assignment_reader, heartbeat_writer}) dds_delete(e);
 }
 
@@ -369,7 +372,8 @@ Coordinator& DdsJobSource::coordinator(const std::string& island, std::int64_t j
   const std::uint64_t epoch = impl_->current_epoch;
   auto& client = impl_->clients[{island, job, epoch}];
   if (!client) {
-    client = std::make_unique<DdsSyncClient>(impl_->participant, job, impl_->sync_timeout, epoch);
+    if (!impl_->channel) impl_->channel = std::make_shared<DdsSyncChannel>(impl_->participant);
+    client = std::make_unique<DdsSyncClient>(impl_->channel, job, impl_->sync_timeout, epoch);
     // A new client is not yet matched with the server, and its first sync (which gives a late island
     // the job's best) would be skipped; discovery on a live network takes milliseconds.
     client->wait_for_server(std::chrono::seconds(1));

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "cgpip/transport/detail/take_each.hpp"
 #include "cgpip/transport/messages.hpp"
@@ -42,68 +43,120 @@ void delete_endpoint(const SyncEndpoint& e) {
 
 }  // namespace
 
-DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout,
-                             std::uint64_t epoch)
-    : job_(job), timeout_(timeout), epoch_(epoch), dds_(make_endpoint(participant, false)) {}
+DdsSyncChannel::DdsSyncChannel(dds_entity_t participant) : dds_(make_endpoint(participant, false)) {
+  wake_ = checked(dds_create_guardcondition(participant), "guard condition");
+  if (dds_waitset_attach(dds_.waitset, wake_, wake_) < 0) {
+    dds_delete(wake_);
+    delete_endpoint(dds_);
+    throw std::runtime_error("DDS: cannot attach the sync channel's guard condition");
+  }
+  thread_ = std::thread([this] { read(); });
+}
 
-DdsSyncClient::~DdsSyncClient() { delete_endpoint(dds_); }
+DdsSyncChannel::~DdsSyncChannel() {
+  stop_ = true;
+  dds_set_guardcondition(wake_, true);
+  thread_.join();
+  dds_delete(wake_);
+  delete_endpoint(dds_);
+}
+
+bool DdsSyncChannel::matched() const { return detail::matched_both_ways(dds_.writer, dds_.reader); }
 
 // Both directions, as far as this side can see: a reply sent before the server has found this reader
 // would be lost.
-bool DdsSyncClient::wait_for_server(std::chrono::milliseconds timeout) const {
+bool DdsSyncChannel::wait_for_server(std::chrono::milliseconds timeout) const {
   const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!detail::matched_both_ways(dds_.writer, dds_.reader)) {
+  while (!matched()) {
     if (std::chrono::steady_clock::now() >= end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
 }
 
+std::optional<SyncReply> DdsSyncChannel::round_trip(const SyncRequest& request, std::int64_t job, std::uint64_t epoch,
+                                                    std::chrono::steady_clock::time_point deadline) {
+  const std::uint64_t seq = ++seq_;
+  const Key key{epoch, job, request.island, seq};
+  std::optional<SyncReply> slot;
+  // Waiting before writing: the reply may come back before dds_write returns.
+  std::unique_lock lock(mutex_);
+  waiting_.emplace(key, &slot);
+  struct Forget {
+    std::unique_lock<std::mutex>& lock;
+    std::map<Key, std::optional<SyncReply>*>& waiting;
+    const Key& key;
+    ~Forget() {  // on every way out, under the lock, before `slot` goes
+      if (!lock.owns_lock()) lock.lock();
+      waiting.erase(key);
+    }
+  } forget{lock, waiting_, key};
+  lock.unlock();
+  MessageText text;
+  cgpip_msg_SyncRequest message;
+  to_message(request, job, seq, text, message, epoch);
+  const dds_return_t written = dds_write(dds_.writer, &message);
+  lock.lock();
+  if (written != DDS_RETCODE_OK) return std::nullopt;
+  answered_.wait_until(lock, deadline, [&] { return slot.has_value(); });
+  return slot;
+}
+
+void DdsSyncChannel::read() {
+  while (!stop_) {
+    try {
+      const std::size_t taken = detail::take_each<cgpip_msg_SyncReply, 8>(
+          dds_.reader, [&](const cgpip_msg_SyncReply& m, const dds_sample_info_t& info) {
+            if (!info.valid_data) return;
+            ++taken_;
+            std::lock_guard lock(mutex_);
+            // Most replies are for islands of other processes: a look-up on the plain fields, no parsing.
+            const auto it = waiting_.find(reply_address(m));
+            if (it == waiting_.end()) return;
+            try {
+              *it->second = from_message(m).reply;
+              answered_.notify_all();
+            } catch (const MessageError& e) {
+              ++rejected_;
+              std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
+            }
+          });
+      if (taken == 0) dds_waitset_wait(dds_.waitset, nullptr, 0, DDS_SECS(1));
+    } catch (const std::exception& e) {
+      // A reply that cannot be handled is lost, not the reader: its island times out and syncs again.
+      ++rejected_;
+      std::cerr << "cgpip: sync reply reader: " << e.what() << "\n";
+    }
+  }
+}
+
+DdsSyncClient::DdsSyncClient(std::shared_ptr<DdsSyncChannel> channel, std::int64_t job,
+                             std::chrono::milliseconds timeout, std::uint64_t epoch)
+    : channel_(std::move(channel)), job_(job), timeout_(timeout), epoch_(epoch) {
+  if (!channel_) throw std::invalid_argument("DdsSyncClient: no channel");
+}
+
+DdsSyncClient::DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout,
+                             std::uint64_t epoch)
+    : DdsSyncClient(std::make_shared<DdsSyncChannel>(participant), job, timeout, epoch) {}
+
 SyncReply DdsSyncClient::sync(const SyncRequest& request) {
   std::lock_guard lock(mutex_);
   // With no server in sight, or after a sync that got no answer, the island should evolve rather than
   // wait: no wait at all, or a short one until the server answers again.
-  if (!detail::matched_both_ways(dds_.writer, dds_.reader)) {
+  if (!channel_->matched()) {
     away_ = true;
     ++timeouts_;
     return unanswered();
   }
-  const std::uint64_t seq = ++seq_;
-  MessageText text;
-  cgpip_msg_SyncRequest message;
-  to_message(request, job_, seq, text, message, epoch_);
-  if (dds_write(dds_.writer, &message) != DDS_RETCODE_OK) {
+  const auto deadline = std::chrono::steady_clock::now() + (away_ ? std::min(timeout_, kAwayTimeout) : timeout_);
+  std::optional<SyncReply> answer = channel_->round_trip(request, job_, epoch_, deadline);
+  away_ = !answer;
+  if (!answer) {
     ++timeouts_;
     return unanswered();
   }
-  const auto end = std::chrono::steady_clock::now() + (away_ ? std::min(timeout_, kAwayTimeout) : timeout_);
-  while (std::chrono::steady_clock::now() < end) {
-    std::optional<SyncReply> answer;
-    const std::size_t taken = detail::take_each<cgpip_msg_SyncReply, 4>(
-        dds_.reader, [&](const cgpip_msg_SyncReply& m, const dds_sample_info_t& info) {
-          if (!info.valid_data || !answers(m, epoch_, job_, request.island, seq)) return true;
-          try {
-            ReceivedReply r = from_message(m);
-            if (r.epoch == epoch_ && r.job == job_ && r.island == request.island && r.seq == seq) {
-              answer = std::move(r.reply);
-              return false;
-            }
-          } catch (const MessageError& e) {
-            ++rejected_;
-            std::cerr << "cgpip: rejected a sync reply: " << e.what() << "\n";
-          }
-          return true;
-        });
-    if (answer) {
-      away_ = false;
-      return std::move(*answer);
-    }
-    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now());
-    if (taken == 0 && left.count() > 0) dds_waitset_wait(dds_.waitset, nullptr, 0, left.count());
-  }
-  ++timeouts_;
-  away_ = true;
-  return unanswered();
+  return std::move(*answer);
 }
 
 DdsSyncServer::DdsSyncServer(dds_entity_t participant, std::function<Coordinator*(std::int64_t)> coordinator_of,

@@ -57,10 +57,13 @@ ReceivedRequest from_message(const cgpip_msg_SyncRequest& m) {
   return r;
 }
 
-bool answers(const cgpip_msg_SyncReply& m, std::uint64_t epoch, std::int64_t job, const std::string& island,
-             std::uint64_t seq) {
-  return m.epoch == epoch && m.job == job && m.seq == seq && m.island &&
-         strncmp(m.island, island.c_str(), island.size() + 1) == 0;
+ReplyAddress reply_address(const cgpip_msg_SyncReply& m) {
+  ReplyAddress a{m.epoch, m.job, {}, m.seq};
+  if (m.island) {
+    const std::size_t n = strnlen(m.island, kMaxIdBytes + 1);
+    if (n <= kMaxIdBytes) a.island.assign(m.island, n);
+  }
+  return a;
 }
 
 ReceivedReply from_message(const cgpip_msg_SyncReply& m) {

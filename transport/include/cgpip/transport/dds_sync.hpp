@@ -1,8 +1,8 @@
 #pragma once
 // The thesis' sync over Cyclone DDS. DdsSyncClient is a Coordinator for islands in another process: it
-// publishes each SyncRequest and waits for the server's matching reply. DdsSyncServer takes requests,
-// validates them, hands them to the job's coordinator and publishes the replies. The island code is the
-// same as with a local coordinator: only this edge knows DDS.
+// publishes each SyncRequest and waits for the server's matching reply, through the one DdsSyncChannel of its
+// process. DdsSyncServer takes requests, validates them, hands them to the job's coordinator and publishes the
+// replies. The island code is the same as with a local coordinator: only this edge knows DDS.
 
 #include <atomic>
 #include <chrono>
@@ -11,7 +11,9 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,33 +34,71 @@ struct SyncEndpoint {
   dds_entity_t reader = 0, writer = 0, waitset = 0;
 };
 
+// The sync's DDS entities of one process: one writer of requests and one reader of replies, shared by all the
+// sync clients (islands and jobs) of the process. Every reply to any island of the cluster reaches every reply
+// reader, so with a reader per client a process of n islands read each reply n times, and its cost grew with
+// n times the cluster's sync rate. Here one thread takes each reply once, skips those for other processes on
+// their plain fields (`reply_address`), and hands the rest to the client waiting for it.
+class DdsSyncChannel {
+ public:
+  explicit DdsSyncChannel(dds_entity_t participant);
+  ~DdsSyncChannel();
+  DdsSyncChannel(const DdsSyncChannel&) = delete;
+  DdsSyncChannel& operator=(const DdsSyncChannel&) = delete;
+
+  // Whether a server's request reader and reply writer are both matched.
+  bool matched() const;
+  // Blocks until matched(), or the timeout passes; returns matched().
+  bool wait_for_server(std::chrono::milliseconds timeout) const;
+  // Writes `request` for `job` of database `epoch` and waits for its reply until `deadline`; nullopt: none came.
+  std::optional<SyncReply> round_trip(const SyncRequest& request, std::int64_t job, std::uint64_t epoch,
+                                      std::chrono::steady_clock::time_point deadline);
+
+  std::uint64_t replies_taken() const { return taken_; }  // every island's, each once
+  std::uint64_t rejected_replies() const { return rejected_; }
+
+ private:
+  using Key = ReplyAddress;
+  void read();
+
+  SyncEndpoint dds_;
+  dds_entity_t wake_ = 0;  // a guard condition in the waitset: the destructor's way to stop read()
+  std::mutex mutex_;
+  std::condition_variable answered_;
+  std::map<Key, std::optional<SyncReply>*> waiting_;  // the round trips in flight, each with its own slot
+  std::atomic<std::uint64_t> seq_{0}, taken_{0}, rejected_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 class DdsSyncClient : public Coordinator {
  public:
-  // Islands that use this client sync with job `job` through `participant`. A sync that gets no reply
-  // within `timeout` (a dead or restarting server) returns "go on": the island keeps evolving and
-  // offers its best again at its next sync, which then waits at most kAwayTimeout; with no server
-  // discovered at all, a sync returns at once. `epoch`: of the server's database the job belongs to;
-  // replies of another epoch are not this job's.
+  // Islands that use this client sync with job `job` through `channel`. A sync that gets no reply within
+  // `timeout` (a dead or restarting server) returns "go on": the island keeps evolving and offers its best
+  // again at its next sync, which then waits at most kAwayTimeout; with no server discovered at all, a sync
+  // returns at once. `epoch`: of the server's database the job belongs to; replies of another epoch are not
+  // this job's.
+  DdsSyncClient(std::shared_ptr<DdsSyncChannel> channel, std::int64_t job, std::chrono::milliseconds timeout,
+                std::uint64_t epoch = 0);
+  // A client with a channel of its own, for a process with a single island.
   DdsSyncClient(dds_entity_t participant, std::int64_t job, std::chrono::milliseconds timeout, std::uint64_t epoch = 0);
-  ~DdsSyncClient() override;
 
   SyncReply sync(const SyncRequest& request) override;
 
   std::uint64_t timeouts() const { return timeouts_; }
-  std::uint64_t rejected_replies() const { return rejected_; }
+  std::uint64_t rejected_replies() const { return channel_->rejected_replies(); }
   // Blocks until a server's reader is matched, or the timeout passes; returns whether one is.
-  bool wait_for_server(std::chrono::milliseconds timeout) const;
+  bool wait_for_server(std::chrono::milliseconds timeout) const { return channel_->wait_for_server(timeout); }
 
  private:
+  std::shared_ptr<DdsSyncChannel> channel_;
   std::int64_t job_;
   std::chrono::milliseconds timeout_;
   std::uint64_t epoch_;
-  SyncEndpoint dds_;
-  std::mutex mutex_;  // one round trip at a time: syncs are rare, and replies then need no demultiplexing
-  std::uint64_t seq_ = 0;
+  std::mutex mutex_;   // one round trip at a time per client: an island syncs in turn
   bool away_ = false;  // the last sync got no answer
   static constexpr std::chrono::milliseconds kAwayTimeout{500};
-  std::atomic<std::uint64_t> timeouts_{0}, rejected_{0};
+  std::atomic<std::uint64_t> timeouts_{0};
 };
 
 // One thread takes and checks requests; `workers` threads (0: one per hardware thread) hand them to their jobs'

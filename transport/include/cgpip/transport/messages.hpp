@@ -3,6 +3,7 @@
 // SyncRequest/SyncReply. A received message is never trusted: the version, every size and every gene are
 // checked, and a bad message is refused with a MessageError that names what is wrong.
 
+#include <compare>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -12,8 +13,9 @@
 
 namespace cgpip::transport {
 
-// 2: messages that name a job carry the epoch of the server's database.
-inline constexpr std::uint32_t kProtocolVersion = 3;
+// 2: messages that name a job carry the epoch of the server's database; 3: a shard carries the planes that are
+// not its frame's own; 4: a heartbeat carries the island's speed.
+inline constexpr std::uint32_t kProtocolVersion = 4;
 inline constexpr std::size_t kMaxGenomeBytes = std::size_t{256} << 10;
 inline constexpr std::size_t kMaxIdBytes = 64;
 
@@ -50,9 +52,16 @@ struct ReceivedReply {
 };
 ReceivedRequest from_message(const cgpip_msg_SyncRequest& message);
 ReceivedReply from_message(const cgpip_msg_SyncReply& message);
-// Whether a reply answers this island's sync `seq` of `job`, read from its plain fields without parsing its
-// genome: every sync client reads every island's replies, so the others' must cost no more than this.
-bool answers(const cgpip_msg_SyncReply& message, std::uint64_t epoch, std::int64_t job, const std::string& island,
-             std::uint64_t seq);
+// To whom a reply goes, read from its plain fields without parsing its genome: a process reads every island's
+// replies, so those for other processes must cost no more than this. `island` is empty when the message's is
+// missing or longer than any valid id, so it matches no island.
+struct ReplyAddress {
+  std::uint64_t epoch = 0;
+  std::int64_t job = 0;
+  std::string island;
+  std::uint64_t seq = 0;
+  auto operator<=>(const ReplyAddress&) const = default;
+};
+ReplyAddress reply_address(const cgpip_msg_SyncReply& message);
 
 }  // namespace cgpip::transport

@@ -124,6 +124,8 @@ dom /islands
 has '<body[^>]*data-errors="0"' "a script error on the islands page"
 [[ $(grep -o "<tr data-island=" "$WORK/dom.html" | wc -l) == 2 ]] || fail "the islands page does not list 2 islands"
 has "<a href=\"/job/$job_b\">$job_b</a>" "the islands are not shown on job $job_b"
+[[ $(grep -oE '<td class="speed">[0-9]+\.[0-9]{2}</td>' "$WORK/dom.html" | wc -l) == 2 ]] ||
+  fail "the islands page does not show both islands' measured speed"
 browser --window-size=1280,400 --screenshot="$OUT/islands.png" "$URL/islands" > /dev/null || fail "screenshot of /islands"
 
 # The error count is live: a page whose API call fails says so.

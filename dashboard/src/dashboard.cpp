@@ -355,6 +355,7 @@ void Dashboard::Impl::routes() {
                       {"job", i.job},
                       {"evaluations", i.evaluations},
                       {"evaluations_per_second", i.evaluations_per_second},
+                      {"speed", i.speed},
                       {"seconds_since_report", i.seconds_since_report}});
     }
     res.set_content(nlohmann::json{{"version", kApiVersion}, {"islands", list}}.dump(), "application/json");

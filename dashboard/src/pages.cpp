@@ -55,7 +55,7 @@ constexpr std::string_view kJob = CGPIP_PAGE_HEAD("job") R"(<main data-page="job
 constexpr std::string_view kIslands = CGPIP_PAGE_HEAD("islands") R"(<main data-page="islands">
 <h1>Islands</h1>
 <table id="islands"><thead><tr><th>island</th><th>host</th><th>process</th><th>job</th><th>evaluations</th>
-<th>per second</th><th>last report</th></tr></thead><tbody></tbody></table>
+<th>per second</th><th title="measured work per second, 1 = the machine of the cost table; jobs share islands by it">speed</th><th>last report</th></tr></thead><tbody></tbody></table>
 <p id="none" hidden>No island has reported.</p>
 </main></body></html>
 )";
@@ -181,7 +181,8 @@ async function renderIslands() {
     const job = el('td');
     if (i.job) job.append(el('a', i.job, {href: '/job/' + i.job})); else job.textContent = 'idle';
     row.append(el('td', i.id), el('td', i.host || '-'), el('td', i.process || '-'), job, el('td', i.evaluations),
-               el('td', fixed(i.evaluations_per_second, 0)), el('td', age(i.seconds_since_report) + ' ago'));
+               el('td', fixed(i.evaluations_per_second, 0)), el('td', i.speed > 0 ? fixed(i.speed, 2) : '-', {class: 'speed'}),
+               el('td', age(i.seconds_since_report) + ' ago'));
     body.append(row);
   }
   document.getElementById('none').hidden = data.islands.length > 0;

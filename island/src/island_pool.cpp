@@ -7,6 +7,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "cgpip/island/island_speed.hpp"
+
 namespace cgpip {
 
 namespace {
@@ -29,12 +31,15 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     return stop_flag.load(std::memory_order_relaxed) || abort.load(std::memory_order_relaxed);
   };
   const std::string id = settings.id_prefix + std::to_string(k);
+  // Measured before the first heartbeat, so the server shares this island by its speed from the start; again
+  // after each job, as the machine's load may have changed meanwhile.
+  double speed = measure_island_speed();
   auto last_report = Clock::now() - kReportEvery;
   auto report = [&](std::int64_t job, std::uint64_t evaluations, double fitness) {
     const auto now = Clock::now();
     if (now - last_report < kReportEvery) return;
     last_report = now;
-    source.report({id, job, evaluations, fitness});
+    source.report({id, job, evaluations, fitness, speed});
   };
   while (!stopping()) {
     report(0, 0, 1.0);
@@ -72,6 +77,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
                     : stopping() ? " (stopping)"
                                  : " (job ended)"));
     totals.runs.push_back(run);
+    speed = measure_island_speed();
     add_counters(totals.stats, evaluator.stats());
     totals.peak_cache_bytes = std::max(totals.peak_cache_bytes, evaluator.cache().peak_bytes());
     // The job told this island to stop, but the server may not have moved it yet: do not start the

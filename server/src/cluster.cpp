@@ -1,9 +1,12 @@
 #include "cgpip/server/cluster.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
+#include "cgpip/island/island_speed.hpp"
 #include "cgpip/island/search_samples.hpp"
+#include "cgpip/server/island_share.hpp"
 
 namespace cgpip {
 
@@ -246,39 +249,16 @@ void Cluster::tick() {
 }
 
 void Cluster::rebalance_locked() {
-  const std::size_t n_jobs = jobs_.size();
-  std::map<std::int64_t, std::size_t> quota, count;
-  std::size_t rank = 0;
-  for (const auto& [id, job] : jobs_) {
-    quota[id] = islands_.size() / n_jobs + (rank++ < islands_.size() % n_jobs ? 1 : 0);
-    count[id] = 0;
-  }
-  // An island stays where it is (as assigned, or as it says after a server restart) while the quota
-  // allows; the others fill the jobs that are short of islands, oldest job first.
-  std::vector<IslandState*> free;
+  std::vector<IslandToShare> islands;
+  islands.reserve(islands_.size());
+  for (const auto& [name, island] : islands_) islands.push_back({name, island.speed, island.job, island.reported_job});
+  std::vector<std::int64_t> jobs;
+  for (const auto& [id, job] : jobs_) jobs.push_back(id);  // ids grow: oldest first
   bool changed = false;
-  for (auto& [name, island] : islands_) {
-    std::int64_t keep = 0;
-    for (const std::int64_t candidate : {island.job, island.reported_job})
-      if (!keep && quota.count(candidate) && count[candidate] < quota[candidate]) keep = candidate;
-    if (keep) {
-      ++count[keep];
-      changed |= island.job != keep;
-      island.job = keep;
-    } else {
-      free.push_back(&island);
-    }
-  }
-  for (IslandState* island : free) {
-    std::int64_t to = 0;
-    for (const auto& [id, q] : quota)
-      if (count[id] < q) {
-        to = id;
-        break;
-      }
-    if (to) ++count[to];
-    changed |= island->job != to;
-    island->job = to;
+  for (const auto& [name, job] : share_islands(islands, jobs)) {
+    IslandState& island = islands_.at(name);
+    changed |= island.job != job;
+    island.job = job;
   }
   if (changed) ++generation_;
 }
@@ -302,6 +282,9 @@ void Cluster::report(const IslandHeartbeat& heartbeat) {
     island.rate_since = now;
   }
   island.reported_job = heartbeat.job;
+  // A new measurement moves nobody by itself: the next join, leave or job change shares by it.
+  if (std::isfinite(heartbeat.speed) && heartbeat.speed > 0 && heartbeat.speed <= kMaxIslandSpeed)
+    island.speed = heartbeat.speed;
   if (fresh) {
     log("island " + heartbeat.island + " joined");
     ++generation_;
@@ -316,7 +299,7 @@ std::vector<Cluster::IslandView> Cluster::islands() const {
   out.reserve(islands_.size());
   for (const auto& [id, state] : islands_)
     out.push_back({id, state.reported_job, state.evaluations, state.rate,
-                   std::chrono::duration<double>(now - state.last_seen).count()});
+                   std::chrono::duration<double>(now - state.last_seen).count(), state.speed});
   return out;
 }
 

@@ -25,7 +25,7 @@ TEST_CASE("dashboard: the API, /metrics and cancel over real HTTP") {
   JobSettings settings;
   settings.stop.max_evaluations = 1000000;  // runs through the test: no island evaluates here
   const std::int64_t job = cluster.submit(name, settings, test::demo_dataset());
-  cluster.report({"host1-42-0", job, 1000, 0.5});
+  cluster.report({"host1-42-0", job, 1000, 0.5, 0.75});
 
   dashboard::DashboardOptions options;
   options.port = 0;
@@ -55,6 +55,7 @@ TEST_CASE("dashboard: the API, /metrics and cancel over real HTTP") {
     CHECK(body["islands"][0].at("host") == "host1");
     CHECK(body["islands"][0].at("process") == "42");
     CHECK(body["islands"][0].at("job") == job);
+    CHECK(body["islands"][0].at("speed") == 0.75);
   }
   SECTION("/metrics is the Prometheus text format, with the job's name escaped in its label") {
     const auto r = http.Get("/metrics");

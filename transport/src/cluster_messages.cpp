@@ -8,6 +8,7 @@
 
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/island/island_speed.hpp"
 #include "message_checks.hpp"
 
 namespace cgpip::transport {
@@ -280,6 +281,7 @@ void to_message(const IslandHeartbeat& heartbeat, WireText& text, cgpip_msg_Isla
   out.job = heartbeat.job;
   out.evaluations = heartbeat.evaluations;
   out.fitness = heartbeat.fitness;
+  out.speed = heartbeat.speed;
 }
 
 void to_message(const ControlRequest& request, WireText& text, cgpip_msg_ControlRequest& out) {
@@ -355,6 +357,10 @@ IslandHeartbeat from_message(const cgpip_msg_IslandStatus& m) {
   h.job = m.job;
   h.evaluations = m.evaluations;
   h.fitness = fitness_of(m.fitness);
+  // The server weighs an island by this (cluster.hpp), and also bounds it against the other islands' speeds.
+  if (!std::isfinite(m.speed) || m.speed < 0 || m.speed > kMaxIslandSpeed)
+    fail("speed", std::to_string(m.speed) + " is not in [0, " + std::to_string(kMaxIslandSpeed) + "]");
+  h.speed = m.speed;
   return h;
 }
 

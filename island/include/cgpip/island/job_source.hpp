@@ -35,6 +35,9 @@ struct IslandHeartbeat {
   std::int64_t job = 0;           // 0: idle
   std::uint64_t evaluations = 0;  // on its current job
   double fitness = 1.0;
+  // measure_island_speed() of its thread (island_speed.hpp): what the island is worth when jobs share islands.
+  // 0: not measured, counted as a typical island.
+  double speed = 0;
 };
 
 class JobSource {

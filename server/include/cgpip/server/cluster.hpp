@@ -4,9 +4,9 @@
 // this process call it directly (`cgpip train`); transport/ puts the same object behind Cyclone DDS
 // (`cgpip server`). Thread-safe.
 //
-// Islands are shared fairly: the live islands are split over the running jobs so that the numbers
-// differ by at most one, and an island stays on its job while that split allows. A job ends at its
-// stop criteria or by cancel, and its islands move to other jobs at once.
+// Islands are shared fairly, by speed (island_share.hpp): each running job gets an equal share of what the
+// live islands are worth, and an island stays on its job while that share allows. A job ends at its stop
+// criteria or by cancel, and its islands move to other jobs at once.
 
 #include <chrono>
 #include <cstdint>
@@ -90,6 +90,7 @@ class Cluster : public JobSource {
     std::uint64_t evaluations = 0;      // on that job
     double evaluations_per_second = 0;  // over its recent heartbeats
     double seconds_since_report = 0;
+    double speed = 0;  // as it measured it (island_speed.hpp); 0: not measured
   };
   std::vector<IslandView> islands() const;
   // Grows whenever the running jobs, the islands or the assignments change, so a transport publishes
@@ -124,6 +125,7 @@ class Cluster : public JobSource {
     std::uint64_t evaluations = 0;
     double rate = 0;                                   // evaluations per second, smoothed
     std::chrono::steady_clock::time_point rate_since;  // of `evaluations`
+    double speed = 0;                                  // the last it reported
   };
   std::map<std::string, IslandState> islands_;
   std::uint64_t generation_ = 0;

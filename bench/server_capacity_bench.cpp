@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -36,6 +37,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/genome.hpp"
 #include "cgpip/server/job_coordinator.hpp"
+#include "cgpip/server/peer_limit.hpp"
 #include "cgpip/transport/dds_sync.hpp"
 #include "cgpip/transport/loopback_domain.hpp"
 
@@ -46,7 +48,7 @@ namespace {
 
 // What the server child reports when asked through its pipe.
 struct ServerFigures {
-  std::uint64_t served = 0, rejected_claims = 0;
+  std::uint64_t served = 0, rejected_claims = 0, refused_senders = 0;
   double verification_seconds = 0;
 };
 
@@ -60,12 +62,17 @@ struct ServerFigures {
   Rng rng(99);
   job.resume(random_genome(kDefaultGraphLength, static_cast<int>(d.plane_count()), rng), 0, 0);
   {
+    // The simulated islands' claims are random genomes, so all of them are false, and the default rule would
+    // pause their process after 3 of them. Verifying a false claim costs what verifying a true one does; the
+    // bench measures honest islands, so nobody is paused for false claims here. The other limits stay.
+    PeerRule honest;
+    honest.strikes = std::numeric_limits<std::uint32_t>::max();
     transport::DdsSyncServer server(
-        participant, [&](std::int64_t id) -> Coordinator* { return id == 1 ? &job : nullptr; }, 0, workers);
+        participant, [&](std::int64_t id) -> Coordinator* { return id == 1 ? &job : nullptr; }, 0, workers, honest);
     char c;
     while (read(commands, &c, 1) == 1) {
       const JobSnapshot s = job.snapshot();
-      const ServerFigures f{server.served(), s.rejected_claims, s.verification_seconds};
+      const ServerFigures f{server.served(), s.rejected_claims, server.refused_senders(), s.verification_seconds};
       if (write(answers, &f, sizeof f) != static_cast<ssize_t>(sizeof f)) break;
     }
   }
@@ -242,6 +249,14 @@ int main(int argc, char** argv) {
                     p.syncs_per_second, p.verification_share, p.p50_ms, p.p99_ms, p.server_cores, p.rss_mib,
                     static_cast<unsigned long long>(p.timeouts), p.island_cores);
         std::fflush(stdout);
+        if (s1.refused_senders > s0.refused_senders) {
+          // A refused request is answered by nobody: its timeout would pass for the server's limit.
+          std::fprintf(stderr,
+                       "bench_server_capacity: the server refused %llu requests of the simulated islands by "
+                       "its peer limits (peer_limit.hpp); these figures are not its capacity\n",
+                       static_cast<unsigned long long>(s1.refused_senders - s0.refused_senders));
+          return 1;
+        }
       }
     }
     channel.reset();  // its reader and thread go before their participant

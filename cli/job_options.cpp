@@ -58,7 +58,7 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
   cmd.add_option("--seed", a.seed, "Random seed; the same seed on one island gives the same run")
       ->capture_default_str();
   cmd.add_option("--preset", a.preset,
-                 "The search: 'default' (the thesis' with parsimony and per-image fitness; see "
+                 "The search: 'default' (the thesis' with the evolved endpoints, parsimony and per-image fitness; see "
                  "docs/generalisation.md), 'thesis' (the "
                  "thesis' algorithm, draw for draw) or 'all' (every lever: endpoints, parsimony, photometric copies, "
                  "selection on held-out training images, per-image fitness)")

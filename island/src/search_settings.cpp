@@ -9,6 +9,7 @@ namespace cgpip {
 // alone, and per-image fitness the highest mean added to it. The other levers stay a flag away.
 SearchSettings SearchSettings::generalising() {
   SearchSettings s;
+  s.endpoints = EndpointKinds::all();
   s.parsimony = true;
   s.aggregate = MccAggregate::per_image;
   return s;

@@ -1,8 +1,11 @@
 #include <catch2/catch.hpp>
 
 #include <mutex>
+#include <vector>
 
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/island/island_pool.hpp"
+#include "cgpip/island/island_speed.hpp"
 #include "island/single_job.hpp"
 #include "island/synthetic.hpp"
 
@@ -60,5 +63,39 @@ TEST_CASE("a pool of islands on one job ends when its coordinator has stopped th
       return std::make_pair(genome_to_json(*c.best).dump(), c.evaluations);
     };
     CHECK(once() == once());
+  }
+}
+
+namespace {
+
+class HeartbeatRecorder : public SingleJobSource {
+ public:
+  using SingleJobSource::SingleJobSource;
+  void report(const IslandHeartbeat& heartbeat) override {
+    std::lock_guard lock(mutex);
+    heartbeats.push_back(heartbeat);
+  }
+  std::mutex mutex;
+  std::vector<IslandHeartbeat> heartbeats;
+};
+
+}  // namespace
+
+TEST_CASE("every heartbeat of a pool's islands carries the island's measured speed, within what a server accepts") {
+  const auto samples = synthetic_samples(3, {32, 24}, 24);
+  SingleJob job;
+  job.islands = 2;
+  job.graph_length = 30;
+  BudgetCoordinator coordinator(400);
+  HeartbeatRecorder source(samples, FitnessType::mcc, coordinator, job);
+  IslandPoolSettings pool;
+  pool.islands = job.islands;
+  run_island_pool(source, pool, source.all_stopped());
+  REQUIRE(!source.heartbeats.empty());
+  for (const IslandHeartbeat& h : source.heartbeats) {
+    INFO(h.island << " reported speed " << h.speed);
+    // Measured before the first heartbeat: never the "not measured" 0, and never what the server refuses.
+    CHECK(h.speed > 0);
+    CHECK(h.speed <= kMaxIslandSpeed);
   }
 }

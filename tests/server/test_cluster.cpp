@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <set>
 #include <string>
 #include <thread>
@@ -98,6 +99,29 @@ TEST_CASE("islands are split fairly over the running jobs, and a cancelled job f
   CHECK(cluster.assignments().count("i0") == 0);
   cluster.cancel(b);
   CHECK(islands_per_job(cluster) == std::map<std::int64_t, int>{{0, 5}});
+}
+
+TEST_CASE("the cluster shares islands by their reported speed: one fast island balances three slow ones") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  // A fast machine's island, and three of a machine a third as fast.
+  cluster.report({"fast", 0, 0, 1.0, 3.0});
+  for (int k = 0; k < 3; ++k) cluster.report({std::string("slow").append(std::to_string(k)), 0, 0, 1.0, 1.0});
+  const std::int64_t a = cluster.submit("a", small_job(0), small_dataset());
+  const std::int64_t b = cluster.submit("b", small_job(0), small_dataset());
+  // By count it would be 2 and 2; by speed the fast island alone is worth the three slow ones.
+  const auto jobs = cluster.assignments();
+  const std::int64_t fast_job = jobs.at("fast");
+  CHECK((fast_job == a || fast_job == b));
+  CHECK(islands_per_job(cluster).at(fast_job) == 1);
+  CHECK(islands_per_job(cluster).at(fast_job == a ? b : a) == 3);
+  for (const Cluster::IslandView& v : cluster.islands()) CHECK(v.speed == (v.id == "fast" ? 3.0 : 1.0));
+
+  // A speed no island can have is not stored: the island keeps what it reported before.
+  cluster.report({"fast", fast_job, 0, 1.0, std::nan("")});
+  cluster.report({"slow0", jobs.at("slow0"), 0, 1.0, -2.0});
+  for (const Cluster::IslandView& v : cluster.islands()) CHECK(v.speed == (v.id == "fast" ? 3.0 : 1.0));
 }
 
 TEST_CASE("an island silent for longer than the timeout is taken for dead and its job goes on") {

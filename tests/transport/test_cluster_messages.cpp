@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/island/island_speed.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
 #include "support/demo_samples.hpp"
 
@@ -201,11 +202,12 @@ TEST_CASE("job, shard, assignment and heartbeat messages round-trip") {
   CHECK(from_message(am).job == 12);
 
   cgpip_msg_IslandStatus hm;
-  to_message(IslandHeartbeat{"host/island-1", 12, 4000, 0.25}, text, hm);
+  to_message(IslandHeartbeat{"host/island-1", 12, 4000, 0.25, 1.75}, text, hm);
   const IslandHeartbeat h = from_message(hm);
   CHECK(h.island == "host/island-1");
   CHECK(h.evaluations == 4000);
   CHECK(h.fitness == 0.25);
+  CHECK(h.speed == 1.75);
 }
 
 TEST_CASE("a dataset survives the submit request, Type A and Type B") {
@@ -410,6 +412,15 @@ TEST_CASE("malformed cluster messages are refused with the field named") {
     bad_h = h;
     bad_h.island = nullptr;
     CHECK_THROWS_WITH(from_message(bad_h), Catch::StartsWith("island: missing"));
+    // The server weighs islands by their speed: a peer must not claim to be worth the whole cluster.
+    for (const double speed : {-1.0, std::nan(""), HUGE_VAL, kMaxIslandSpeed * 2}) {
+      bad_h = h;
+      bad_h.speed = speed;
+      CHECK_THROWS_WITH(from_message(bad_h), Catch::StartsWith("speed:"));
+    }
+    bad_h = h;
+    bad_h.speed = kMaxIslandSpeed;
+    CHECK(from_message(bad_h).speed == kMaxIslandSpeed);
   }
 
   SECTION("control requests") {

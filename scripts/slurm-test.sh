@@ -189,11 +189,14 @@ echo "slurm: job $job1 done; it synced with: $(synced_islands "$job1")"
 in_ns scontrol requeue "$sjob" || fail "scontrol requeue $sjob"
 echo "slurm: scontrol requeue $sjob"
 wait_for 60 "island slurm$sjob\.0-$NODE-0 lost" "$WORK/server.log" || fail "the islands of start 0 did not leave on requeue"
-# The release only takes once the job is pending again, after its old step has ended.
+# The release only takes once the job is pending again and its node has finished killing the old start: a
+# job started while slurmd still cleans up after it is killed at once ("Job credential revoked") and not
+# requeued. The node is then idle, no longer completing.
 for _ in $(seq 60); do
   state=$(in_ns squeue -h -j "$sjob" -o %T:%r 2> /dev/null)
   [[ $state == RUNNING:* ]] && break
-  [[ $state == PENDING:BeginTime ]] && in_ns scontrol update JobId="$sjob" StartTime=now
+  node_state=$(in_ns sinfo -h -n "$NODE" -o %T 2> /dev/null)
+  [[ $state == PENDING:BeginTime && $node_state == idle ]] && in_ns scontrol update JobId="$sjob" StartTime=now
   sleep 1
 done
 islands_of_start 1

@@ -15,8 +15,8 @@ namespace {
 // machine; the slack allows for OpenCV picking other SIMD paths on another CPU.
 constexpr double kClaimTolerance = 1e-6;
 constexpr std::size_t kVerifierCacheBytes = std::size_t{64} << 20;
-// At most this share of the islands' evaluation work goes to validating bests (job_coordinator.hpp).
-constexpr double kValidationShare = 0.02;
+// At most this share of the islands' evaluations goes to validating bests (job_coordinator.hpp).
+constexpr double kValidationShare = 0.005;
 
 }  // namespace
 

@@ -153,12 +153,12 @@ TEST_CASE("with selection images, the job returns the best that scored best on t
 }
 
 TEST_CASE("new bests are validated at a rate set by the validation images' cost, and the job ends validated") {
-  // 4 validation images for 2 training images: validating costs 2 evaluations, so at most every 100 (2%).
+  // 4 validation images for 2 training images: validating costs 2 evaluations, so at most every 400 (0.5%).
   const auto train = synthetic_samples(2, {24, 24}, 41), val = synthetic_samples(4, {24, 24}, 42);
   JobCoordinator job(train, val, FitnessType::mcc, StopCriteria{-1.0, 0, 0});
   Evaluator ev(train, FitnessType::mcc);
   Rng rng(43);
-  // Successively fitter genomes from a hill climb, each claimed with 30 new evaluations.
+  // Successively fitter genomes from a hill climb, each claimed with 100 new evaluations.
   std::vector<std::pair<double, Genome>> found;
   const Genome first = random_genome(30, 7, rng);
   found.emplace_back(ev.evaluate(decode(first)).fitness, first);
@@ -171,11 +171,11 @@ TEST_CASE("new bests are validated at a rate set by the validation images' cost,
   std::uint64_t validated_at = 0;
   int validations = 0;
   for (std::size_t k = 0; k < found.size(); ++k) {
-    job.sync({"i1", found[k].second, found[k].first, 30});
+    job.sync({"i1", found[k].second, found[k].first, 100});
     const JobSnapshot s = job.snapshot();
     REQUIRE(s.best == found[k].second);
-    REQUIRE(s.evaluations_at_best == 30 * (k + 1));
-    if (k == 0 || s.evaluations_at_best >= validated_at + 100) {
+    REQUIRE(s.evaluations_at_best == 100 * (k + 1));
+    if (k == 0 || s.evaluations_at_best >= validated_at + 400) {
       // Due: this best's own validation scores.
       REQUIRE(s.evaluations_at_validation == s.evaluations_at_best);
       REQUIRE(s.validation.mcc() == job.score_validation(s.best, s.inverted).mcc());
@@ -186,6 +186,7 @@ TEST_CASE("new bests are validated at a rate set by the validation images' cost,
     }
   }
   CHECK(validations < static_cast<int>(found.size()));
+  CHECK(validations >= 2);  // the first, and one due 400 evaluations later
   // Stopping validates what the job returns.
   job.cancel();
   REQUIRE(job.check_stop());

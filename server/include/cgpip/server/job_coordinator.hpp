@@ -11,8 +11,11 @@
 // and a job finds a new best at nearly every sync early on. A new best is validated when at least
 // (validation images / training images) / kValidationShare evaluations have passed since the last validated one
 // was found, and so are always the first best and what the job returns when it stops. That keeps validation
-// under 2% of the islands' evaluation work, and depends only on evaluation counts, so one seed on one island
-// still gives one history. The search never sees validation scores.
+// under 0.5% of the islands' evaluations, and depends only on evaluation counts, so one seed on one island
+// still gives one history. The search never sees validation scores. The share is small because an island's
+// evaluation costs far less than a validation: its cache, early rejection and the offspring that repeat their
+// parent's program make it about a third of a full run, so at 2% validating took 8% of `cgpip train`'s time
+// over a bare island (bench_evaluator --train-only), and at 0.5% under 2%.
 
 #include <chrono>
 #include <cstdint>

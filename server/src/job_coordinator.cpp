@@ -69,8 +69,9 @@ Scores JobCoordinator::validation_of_locked(const Phenotype& program, bool inver
 
 void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth) {
   const bool flip = type_ == FitnessType::mcc && truth.confusion.mcc() < 0;
-  const bool due =
-      !state_.has_best || state_.evaluations_at_best >= state_.evaluations_at_validation + validation_interval_;
+  // A best adopted after the job stopped (another island's last claim) is what the job returns: validated now.
+  const bool due = !state_.has_best || state_.stopped ||
+                   state_.evaluations_at_best >= state_.evaluations_at_validation + validation_interval_;
   state_.has_best = true;
   ++state_.adoptions;
   state_.best = best;

@@ -170,7 +170,8 @@ TEST_CASE("new bests are validated at a rate set by the validation images' cost,
   REQUIRE(found.size() >= 6);
   std::uint64_t validated_at = 0;
   int validations = 0;
-  for (std::size_t k = 0; k < found.size(); ++k) {
+  // The last is held back, to be claimed after the job has stopped.
+  for (std::size_t k = 0; k + 1 < found.size(); ++k) {
     job.sync({"i1", found[k].second, found[k].first, 100});
     const JobSnapshot s = job.snapshot();
     REQUIRE(s.best == found[k].second);
@@ -194,6 +195,12 @@ TEST_CASE("new bests are validated at a rate set by the validation images' cost,
   CHECK(end.evaluations_at_validation == end.evaluations_at_best);
   CHECK(end.validation.mcc() == job.score_validation(end.best, end.inverted).mcc());
   CHECK(end.validation.confusion.total() == 4u * 24 * 24);
+  // Another island's claim that arrives after the stop is still adopted, and what the job returns is validated.
+  CHECK(job.sync({"i2", found.back().second, found.back().first, 100}).stop);
+  const JobSnapshot last = job.snapshot();
+  REQUIRE(last.best == found.back().second);
+  CHECK(last.evaluations_at_validation == last.evaluations_at_best);
+  CHECK(last.validation.mcc() == job.score_validation(last.best, last.inverted).mcc());
 }
 
 TEST_CASE("claims from many threads at once: every accepted best is better than the one before, and the best wins") {

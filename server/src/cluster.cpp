@@ -1,7 +1,6 @@
 #include "cgpip/server/cluster.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <sstream>
 
 #include "cgpip/island/island_speed.hpp"
@@ -283,8 +282,7 @@ void Cluster::report(const IslandHeartbeat& heartbeat) {
   }
   island.reported_job = heartbeat.job;
   // A new measurement moves nobody by itself: the next join, leave or job change shares by it.
-  if (std::isfinite(heartbeat.speed) && heartbeat.speed > 0 && heartbeat.speed <= kMaxIslandSpeed)
-    island.speed = heartbeat.speed;
+  if (possible_island_speed(heartbeat.speed) && heartbeat.speed > 0) island.speed = heartbeat.speed;
   if (fresh) {
     log("island " + heartbeat.island + " joined");
     ++generation_;

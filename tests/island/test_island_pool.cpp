@@ -38,13 +38,19 @@ struct BudgetCoordinator : Coordinator {
   double fitness = 1.0;
 };
 
+// Two islands on small synthetic images: the pool the tests below run.
+SingleJob two_islands() {
+  SingleJob job;
+  job.islands = 2;
+  job.graph_length = 30;
+  return job;
+}
+
 }  // namespace
 
 TEST_CASE("a pool of islands on one job ends when its coordinator has stopped them all, with its counts") {
   const auto samples = synthetic_samples(3, {32, 24}, 24);
-  SingleJob job;
-  job.islands = 2;
-  job.graph_length = 30;
+  const SingleJob job = two_islands();
   BudgetCoordinator coordinator(1000);
   const IslandPoolReport report = run_single_job(samples, FitnessType::mcc, coordinator, job);
   CHECK(coordinator.stops == 2);
@@ -83,9 +89,7 @@ class HeartbeatRecorder : public SingleJobSource {
 
 TEST_CASE("every heartbeat of a pool's islands carries the island's measured speed, within what a server accepts") {
   const auto samples = synthetic_samples(3, {32, 24}, 24);
-  SingleJob job;
-  job.islands = 2;
-  job.graph_length = 30;
+  const SingleJob job = two_islands();
   BudgetCoordinator coordinator(400);
   HeartbeatRecorder source(samples, FitnessType::mcc, coordinator, job);
   IslandPoolSettings pool;

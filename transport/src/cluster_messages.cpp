@@ -358,7 +358,7 @@ IslandHeartbeat from_message(const cgpip_msg_IslandStatus& m) {
   h.evaluations = m.evaluations;
   h.fitness = fitness_of(m.fitness);
   // The server weighs an island by this (cluster.hpp), and also bounds it against the other islands' speeds.
-  if (!std::isfinite(m.speed) || m.speed < 0 || m.speed > kMaxIslandSpeed)
+  if (!possible_island_speed(m.speed))
     fail("speed", std::to_string(m.speed) + " is not in [0, " + std::to_string(kMaxIslandSpeed) + "]");
   h.speed = m.speed;
   return h;

@@ -5,6 +5,8 @@
 // swing fivefold with the functions its lineage happens to use; this says how much work the island gets done
 // per second, so the server can share islands between jobs by speed rather than by count (cluster.hpp).
 
+#include <cmath>
+
 namespace cgpip {
 
 // Runs each function of a fixed set on a fixed 320x240 plane, kRounds times, and returns the median round's
@@ -15,5 +17,9 @@ double measure_island_speed();
 inline constexpr int kIslandSpeedRounds = 5;
 // The most a heartbeat may claim: a thousand times the table's machine.
 inline constexpr double kMaxIslandSpeed = 1000;
+// Whether a reported speed is one an island can have: finite and in [0, kMaxIslandSpeed] (0: not measured).
+inline bool possible_island_speed(double speed) {
+  return std::isfinite(speed) && speed >= 0 && speed <= kMaxIslandSpeed;
+}
 
 }  // namespace cgpip

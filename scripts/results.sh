@@ -52,7 +52,11 @@ wanted() { [ -z "$only" ] || [[ ",$only," == *",$1,"* ]]; }
 noise_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1 --protocol thesis)
 covering_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1 --protocol covering)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
-ablation_args=(--ablation --runs 3 --max-evals 30000 --islands 8 --size 320x240)
+# Each lever alone over the thesis' search, and the default, side by side on the validation images ("all levers" is
+# left out: nobody runs it, and it would add a quarter to the run's 80 minutes on 2 cores).
+ablation_configs=(--configs thesis "+ endpoints" "+ parsimony" "+ photometric copies" "+ selection" "+ per-image fitness"
+  default)
+ablation_args=(--ablation --runs 3 --max-evals 30000 --islands 8 --size 320x240 "${ablation_configs[@]}")
 inner_args=(--ablation --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240)
 # The greedy step asks which one lever to add to the default next. "all levers" was measured in the inner
 # ablation; photometric copies and selection are left out of this step to keep it within about an hour on 2
@@ -72,7 +76,8 @@ if [ "$quick" = 1 ]; then
   noise_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1 --protocol thesis)
   covering_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1 --protocol covering)
   seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
-  ablation_args=(--ablation --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
+  ablation_args=(--ablation --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained"
+    "${ablation_configs[@]}")
   inner_args=(--ablation --inner --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")
   greedy_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
     --only "dsb2018 stained" "${greedy_configs[@]}")

@@ -168,6 +168,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   bool train_only = false;
   app.add_flag("--train-only", train_only, "Only compare run_training with the bare island");
+  std::vector<std::string> only;
+  app.add_option("--only", only,
+                 "Run only these configurations beside \"before\" (the ratios' base), and only their table, e.g. "
+                 "\"after (the default)\" \"after, no cache\"");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -185,7 +189,7 @@ int main(int argc, char** argv) {
   bool same = true;
   if (!train_only) {
     const Config before{.name = "before", .rejection = false, .cache_min_us = 0, .cache_mb = 512, .keep_memory = false};
-    const std::vector<Config> configs = {
+    std::vector<Config> configs = {
         before,
         {.name = "before + kept image memory", .rejection = false, .cache_min_us = 0, .cache_mb = 512},
         {.name = "after, glibc's allocator", .keep_memory = false},
@@ -194,8 +198,23 @@ int main(int argc, char** argv) {
         {.name = "after, every operation cached", .cache_min_us = 0},
         {.name = "after, 32 MiB cache", .cache_mb = 32},
         {.name = "after, 512 MiB cache", .cache_mb = 512},
+        // Larger than all the costly operations' images of the run (its peak stays below the budget), so nothing
+        // is evicted: its gain over "no cache" is the most that reusing costly results can pay on this workload.
+        {.name = "after, 8 GiB cache", .cache_mb = 8192},
         after,
     };
+    if (!only.empty()) {
+      std::vector<Config> chosen = {configs.front()};
+      for (const Config& c : configs)
+        if (&c != &configs.front() && std::find(only.begin(), only.end(), c.name) != only.end()) chosen.push_back(c);
+      if (chosen.size() != only.size() + (std::find(only.begin(), only.end(), "before") == only.end())) {
+        std::fprintf(stderr, "--only: names a configuration this bench does not have; it has:");
+        for (const Config& c : configs) std::fprintf(stderr, " \"%s\"", c.name);
+        std::fprintf(stderr, "\n");
+        return 2;
+      }
+      configs = chosen;
+    }
     std::vector<Measure> best(configs.size());
     for (int r = 0; r < repeats; ++r)
       for (std::size_t i = 0; i < configs.size(); ++i) {
@@ -226,6 +245,8 @@ int main(int argc, char** argv) {
     std::printf("  mean operations per program run: %.2f; offspring with the parent's program (not run): %.1f%%\n\n",
                 static_cast<double>(a.active_ops) / std::max(1.0, static_cast<double>(a.programs)),
                 100.0 * static_cast<double>(a.evaluations - a.computed) / static_cast<double>(a.evaluations));
+
+    if (!only.empty()) return same ? 0 : 1;  // a chosen few: the table alone
 
     // Where the time of "after" goes.
     const Measure prof = measure(d.train, after, seed, evaluations, true);

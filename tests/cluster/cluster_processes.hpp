@@ -125,7 +125,7 @@ struct LogsOnFailure {
     for (const auto& f : files) {
       if (!fs::exists(f)) continue;
       std::string text = cgpip::read_text_file(f);
-      if (text.size() > 6000) text = "...\n" + text.substr(text.size() - 6000);
+      if (text.size() > 6000) text = std::string("...\n").append(text, text.size() - 6000, std::string::npos);
       std::cerr << "----- " << f.filename().string() << " -----\n" << text << "\n";
     }
   }

@@ -17,7 +17,7 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-inline std::string cgpip_binary() { return std::string(CGPIP_BINARY_DIR) + "/cli/cgpip"; }
+inline std::string cgpip_binary() { return std::string(CGPIP_BINARY_DIR).append("/cli/cgpip"); }
 
 // `args` go through the shell, so paths in them must be quoted by the caller.
 inline CommandResult run_cgpip(const std::string& args) {

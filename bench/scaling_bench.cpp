@@ -100,6 +100,10 @@ int main(int argc, char** argv) {
   app.add_option("--programs", programs, "Fixed programs per point")->capture_default_str();
   app.add_option("--evals", evaluations, "Evaluations of the island per point")->capture_default_str();
   app.add_option("--seed", seed, "Seed of the walk and of the island")->capture_default_str();
+  int repeats = 3;
+  app.add_option("--repeats", repeats, "Rounds over all points, the fastest time of each point kept")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
 
   struct Row {
@@ -117,16 +121,35 @@ int main(int argc, char** argv) {
   std::printf("workload: %s, MCC, seed %llu; %zu fixed programs and an island of %llu evaluations per point\n",
               dataset.c_str(), static_cast<unsigned long long>(seed), programs,
               static_cast<unsigned long long>(evaluations));
-  std::printf("machine: %u hardware threads; each point in a child of its own, one thread\n\n",
-              std::thread::hardware_concurrency());
+  std::printf(
+      "machine: %u hardware threads; each point in a child of its own, one thread; %d rounds, the fastest kept\n\n",
+      std::thread::hardware_concurrency(), repeats);
+  // Rounds over all the points rather than repeats of one point, so that a slow spell of this shared machine
+  // falls on every point alike instead of on one.
+  std::vector<Point> fastest(rows.size());
+  for (int round = 0; round < repeats; ++round)
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Row& r = rows[i];
+      const std::string name = r.axis + " " + std::to_string(r.images) + " " + std::to_string(r.size.width);
+      const Point p = bench::in_child<Point>(true, name, [&] {
+        return run_point(dataset, r.images, r.size, r.graph_length, seed, programs, evaluations);
+      });
+      Point& f = fastest[i];
+      if (round == 0) {
+        f = p;
+        continue;
+      }
+      f.fixed_seconds = std::min(f.fixed_seconds, p.fixed_seconds);
+      f.island_seconds = std::min(f.island_seconds, p.island_seconds);
+      f.peak_rss_mib = std::max(f.peak_rss_mib, p.peak_rss_mib);
+    }
   std::printf("%-13s %6s %9s %6s | %10s %9s %12s %9s | %11s | %9s %9s\n", "axis", "images", "size", "graph",
               "programs/s", "ops/prog", "us/op/Mpix", "vs first", "island ev/s", "peak MiB", "own MiB");
   std::string axis;
   double first_cost = 0;
-  for (const Row& r : rows) {
-    const std::string name = r.axis + " " + std::to_string(r.images) + " " + std::to_string(r.size.width);
-    const Point p = bench::in_child<Point>(
-        true, name, [&] { return run_point(dataset, r.images, r.size, r.graph_length, seed, programs, evaluations); });
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    const Point& p = fastest[i];
     const double pixels = static_cast<double>(r.images) * r.size.area() / 1e6;
     // Microseconds per operation and per million pixels: flat where the cost grows linearly with the work.
     const double cost = 1e6 * p.fixed_seconds / static_cast<double>(p.fixed_ops) / pixels;

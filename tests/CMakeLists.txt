@@ -24,13 +24,6 @@ function(cgpip_test_suite part)
   add_executable(test_${part} ${sources})
   target_link_libraries(test_${part} PRIVATE cgpip_catch_main ${ARGN})
   target_include_directories(test_${part} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  # Catch2's single header and OpenCV's core are most of what each test file costs to compile; parsed once per
-  # suite, they are a third of the suite's build.
-  # (A suite that does not use OpenCV still finds its headers, and links none of it.)
-  target_include_directories(test_${part} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  # (C++ only: the transport suite also compiles the C types generated from its IDL.)
-  target_precompile_headers(test_${part} PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2/catch.hpp$<ANGLE-R>>"
-    "$<$<COMPILE_LANGUAGE:CXX>:<opencv2/core.hpp$<ANGLE-R>>" "$<$<COMPILE_LANGUAGE:CXX>:<opencv2/imgproc.hpp$<ANGLE-R>>")
   target_compile_definitions(test_${part} PRIVATE
     CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}"
     CGPIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

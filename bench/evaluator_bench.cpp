@@ -204,15 +204,17 @@ int main(int argc, char** argv) {
         after,
     };
     if (!only.empty()) {
-      std::vector<Config> chosen = {configs.front()};
-      for (const Config& c : configs)
-        if (&c != &configs.front() && std::find(only.begin(), only.end(), c.name) != only.end()) chosen.push_back(c);
-      if (chosen.size() != only.size() + (std::find(only.begin(), only.end(), "before") == only.end())) {
-        std::fprintf(stderr, "--only: names a configuration this bench does not have; it has:");
-        for (const Config& c : configs) std::fprintf(stderr, " \"%s\"", c.name);
-        std::fprintf(stderr, "\n");
-        return 2;
-      }
+      for (const std::string& name : only)
+        if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return name == c.name; })) {
+          std::fprintf(stderr, "--only: no configuration \"%s\"; this bench has:", name.c_str());
+          for (const Config& c : configs) std::fprintf(stderr, " \"%s\"", c.name);
+          std::fprintf(stderr, "\n");
+          return 2;
+        }
+      // "before" stays first: it is what the ratios are against.
+      std::vector<Config> chosen = {before};
+      for (std::size_t i = 1; i < configs.size(); ++i)
+        if (std::find(only.begin(), only.end(), configs[i].name) != only.end()) chosen.push_back(configs[i]);
       configs = chosen;
     }
     std::vector<Measure> best(configs.size());

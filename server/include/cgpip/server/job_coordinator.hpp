@@ -15,7 +15,7 @@
 // still gives one history. The search never sees validation scores. The share is small because an island's
 // evaluation costs far less than a validation: its cache, early rejection and the offspring that repeat their
 // parent's program make it about a third of a full run, so at 2% validating took 8% of `cgpip train`'s time
-// over a bare island (bench_evaluator --train-only), and at 0.5% under 2%.
+// over a bare island (bench_evaluator --train-only), and at 0.5% 0-5% in four runs, within their noise.
 
 #include <chrono>
 #include <cstdint>

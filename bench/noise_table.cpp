@@ -153,6 +153,36 @@ std::vector<Baseline> baselines(Noise kind, const std::vector<Pair>& train, cons
   return out;
 }
 
+struct KindResult {
+  Noise kind;
+  std::vector<double> test_errors, train_errors, seconds;
+  std::vector<std::vector<double>> test_errors_per_image;  // [run][test image]
+  std::vector<unsigned long long> evaluations, restarts;
+  // [run][accepted best]: {evaluations, training MAE}, the run's climb, to see where it stalled
+  std::vector<std::vector<std::pair<unsigned long long, double>>> climbs;
+  std::vector<Baseline> base;
+};
+
+const char* kind_key(Noise n) { return n == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"; }
+
+nlohmann::json kind_json(const KindResult& k) {
+  const bench::RunStats st = run_stats(k.test_errors);
+  nlohmann::json bl = nlohmann::json::array();
+  for (const Baseline& b : k.base) bl.push_back({{"name", b.name}, {"params", b.params}, {"test_mae", b.test}});
+  return {{"cgpip",
+           {{"mean", st.mean},
+            {"std_dev", st.sd},
+            {"best", st.min},
+            {"test_mae", k.test_errors},
+            {"test_mae_per_image", k.test_errors_per_image},
+            {"train_mae", k.train_errors},
+            {"evaluations", k.evaluations},
+            {"restarts", k.restarts},
+            {"climbs", k.climbs},
+            {"seconds", k.seconds}}},
+          {"baselines", bl}};
+}
+
 Sample to_sample(const std::string& name, const Pair& p) {
   Sample s;
   s.name = name;
@@ -161,14 +191,6 @@ Sample to_sample(const std::string& name, const Pair& p) {
   p.clean.convertTo(s.target, CV_32F);  // Type A target: CV_32FC1 grey 0..255
   return s;
 }
-
-struct KindResult {
-  Noise kind;
-  std::vector<double> test_errors, train_errors, seconds;
-  std::vector<std::vector<double>> test_errors_per_image;  // [run][test image]
-  std::vector<unsigned long long> evaluations;
-  std::vector<Baseline> base;
-};
 
 }  // namespace
 
@@ -210,6 +232,10 @@ int main(int argc, char** argv) {
   app.add_option("--islands", s.islands, "Islands per run (more than 1 makes runs depend on thread timing)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  app.add_option("--restart-after", s.search.restart_after,
+                 "Restart an island after this many generations without improvement (0: never, the thesis' search)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{0}, SearchSettings::kMaxRestartAfter));
   app.add_option("--parallel", parallel, "Runs at once (default: one per core)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
@@ -270,9 +296,12 @@ int main(int argc, char** argv) {
       h.d.kind = TargetKind::image;
       for (std::size_t i = 0; i < kTrain; ++i) h.d.train.push_back(to_sample(kImages[i], images.train[i]));
       // No validation set: the test images stay unseen by the run and are scored here, with the interpreter.
-      h.result = {kind, {}, {}, {}, {}, {}, baselines(kind, images.train, h.test)};
+      h.result.kind = kind;
+      h.result.base = baselines(kind, images.train, h.test);
       for (auto* v : {&h.result.test_errors, &h.result.train_errors, &h.result.seconds}) v->resize(runs);
       h.result.evaluations.resize(static_cast<std::size_t>(runs));
+      h.result.restarts.resize(static_cast<std::size_t>(runs));
+      h.result.climbs.resize(static_cast<std::size_t>(runs));
       h.result.test_errors_per_image.resize(static_cast<std::size_t>(runs));
       halves.push_back(std::move(h));
     }
@@ -308,11 +337,16 @@ int main(int argc, char** argv) {
         h.result.train_errors[r] = tr.best.training.mean_abs_error;
         h.result.evaluations[r] = static_cast<unsigned long long>(tr.best.evaluations);
         h.result.seconds[r] = secs;
+        for (const IslandReport& ir : tr.islands.runs) h.result.restarts[r] += ir.restarts;
+        for (const StoredBest& b : tr.bests)
+          h.result.climbs[r].emplace_back(static_cast<unsigned long long>(b.evaluations), b.fitness);
         const std::lock_guard lock(print);
-        std::fprintf(stderr, "%s protocol, %s run %zu (seed %llu): train %.3f test %.3f, %llu evaluations, %.1f s\n",
+        std::fprintf(stderr,
+                     "%s protocol, %s run %zu (seed %llu): train %.3f test %.3f, %llu evaluations, %llu restarts, "
+                     "%.1f s\n",
                      bench::protocol_name(h.protocol), noise_name(h.kind), r + 1,
                      static_cast<unsigned long long>(rs.seed), tr.best.training.mean_abs_error, err,
-                     h.result.evaluations[r], secs);
+                     h.result.evaluations[r], h.result.restarts[r], secs);
       } catch (const std::exception& e) {
         const std::lock_guard lock(print);
         failure = std::string(bench::protocol_name(h.protocol)) + " protocol, " + noise_name(h.kind) + " run " +
@@ -336,6 +370,12 @@ int main(int argc, char** argv) {
                   bench::protocol_name(h.protocol), noise_name(h.kind), st.mean, st.sd, st.min,
                   h.result.test_errors.size());
     }
+    if (!json_path.empty()) {
+      nlohmann::json j;
+      for (const Half& h : halves) j[bench::protocol_name(h.protocol)][kind_key(h.kind)] = kind_json(h.result);
+      j["restart_after"] = s.search.restart_after;
+      std::ofstream(json_path) << nlohmann::json{{"protocols", j}}.dump(2) << "\n";
+    }
     return 0;
   }
   auto evals_text = [](const KindResult& k) {
@@ -343,6 +383,10 @@ int main(int argc, char** argv) {
     return k.evaluations.empty() ? std::string("-")
                                  : std::to_string(*lo) + (*lo == *hi ? "" : ".." + std::to_string(*hi));
   };
+  const std::string restart_text =
+      s.search.restart_after
+          ? ", an island restarted after " + std::to_string(s.search.restart_after) + " generations without improvement"
+          : std::string();
   nlohmann::json protocols_json;
   for (std::size_t pi = 0; pi < protocols.size(); ++pi) {
     const Protocol protocol = protocols[pi];
@@ -389,13 +433,13 @@ int main(int argc, char** argv) {
         "\nsettings: images %s (%s), train %s %s %s %s, test %s %s %s %s %s %s; clean pixels above %d: %.2f%% of "
         "the training pixels, %.2f%% of the test pixels; noise seed %llu (cgpip::Rng); %d island(s) a run, graph "
         "length 50, MAE fitness, run seeds 1..%d, budget %llu evaluations (salt and pepper) and %llu (Gaussian) a "
-        "run; baseline parameters chosen on the training images\n",
+        "run%s; baseline parameters chosen on the training images\n",
         dataset.c_str(), images, kImages[0].c_str(), kImages[1].c_str(), kImages[2].c_str(), kImages[3].c_str(),
         kImages[4].c_str(), kImages[5].c_str(), kImages[6].c_str(), kImages[7].c_str(), kImages[8].c_str(),
         kImages[9].c_str(), kBright, 100 * bright[pi].train, 100 * bright[pi].test,
         static_cast<unsigned long long>(noise_seed), s.islands, runs,
         static_cast<unsigned long long>(s.stop.max_evaluations),
-        static_cast<unsigned long long>(gaussian_max_evaluations));
+        static_cast<unsigned long long>(gaussian_max_evaluations), restart_text.c_str());
 
     nlohmann::json& j = protocols_json[bench::protocol_name(protocol)];
     j["settings"] = {
@@ -409,26 +453,11 @@ int main(int argc, char** argv) {
         {"test_images", std::vector<std::string>(kImages.begin() + kTrain, kImages.begin() + kTrain + kTest)},
         {"noise_seed", noise_seed},
         {"islands", s.islands},
+        {"restart_after", s.search.restart_after},
         {"graph_length", s.graph_length},
         {"max_evaluations", {{"salt_and_pepper", s.stop.max_evaluations}, {"gaussian", gaussian_max_evaluations}}},
         {"runs", runs}};
-    for (const KindResult* k : {&sp, &ga}) {
-      const bench::RunStats st = run_stats(k->test_errors);
-      nlohmann::json bl = nlohmann::json::array();
-      for (const Baseline& b2 : k->base)
-        bl.push_back({{"name", b2.name}, {"params", b2.params}, {"test_mae", b2.test}});
-      j[k->kind == Noise::salt_pepper ? "salt_and_pepper" : "gaussian"] = {
-          {"cgpip",
-           {{"mean", st.mean},
-            {"std_dev", st.sd},
-            {"best", st.min},
-            {"test_mae", k->test_errors},
-            {"test_mae_per_image", k->test_errors_per_image},
-            {"train_mae", k->train_errors},
-            {"evaluations", k->evaluations},
-            {"seconds", k->seconds}}},
-          {"baselines", bl}};
-    }
+    for (const KindResult* k : {&sp, &ga}) j[kind_key(k->kind)] = kind_json(*k);
     j["thesis_table_3_1"] = {{"salt_and_pepper",
                               {{"cgpip_mean", 0.57},
                                {"cgpip_std_dev", 0.16},

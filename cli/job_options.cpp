@@ -78,6 +78,10 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
                  "on or off, over the preset: a mask's fitness is the mean of each training image's MCC, so every "
                  "image counts alike, instead of one MCC over all pixels")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--restart-after", a.restart_after,
+                 "Generations without improvement after which an island starts again from a random genome, over "
+                 "the preset (0: never); the job keeps the best it gave up")
+      ->check(CLI::Range(std::uint64_t{0}, SearchSettings::kMaxRestartAfter));
   cmd.add_option("--objectives", a.objectives,
                  "quality, or quality,time: also keep the front of programs that no other beats in both fitness and "
                  "estimated time per frame (front.json, front.svg, report.html; `cgpip export --max-ms` picks one)")
@@ -98,6 +102,7 @@ SearchSettings search_of(const JobArgs& a) {
   if (a.parsimony) s.parsimony = *a.parsimony == "on";
   if (a.augment) s.augment = *a.augment;
   if (a.selection_share) s.selection_share = *a.selection_share;
+  if (a.restart_after) s.restart_after = *a.restart_after;
   if (a.per_image) s.aggregate = *a.per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
   if (a.objectives != "quality" && a.objectives != "quality,time")
     throw UsageError("--objectives must be quality or quality,time, got '" + a.objectives + "'");

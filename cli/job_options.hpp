@@ -33,6 +33,7 @@ struct JobArgs {
   std::string objectives = "quality";
   std::optional<int> augment;
   std::optional<double> selection_share;
+  std::optional<std::uint64_t> restart_after;
 };
 
 void add_dataset_options(CLI::App& cmd, DatasetArgs& args);

@@ -57,6 +57,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     is.max_generations = settings.max_generations;
     is.strategy.parsimony = brief->search.parsimony;
     is.strategy.time_objective = brief->search.time_objective;
+    is.restart_after = brief->search.restart_after;
     is.strategy.early_rejection = settings.early_rejection;
     // A filter (Type A) makes no mask, so it has no endpoint to choose.
     if (brief->fitness == FitnessType::mcc) is.strategy.mutation.endpoints = brief->search.endpoints;
@@ -73,6 +74,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
       settings.log(id + ": left job " + std::to_string(brief->id) + " after " + std::to_string(run.generations) +
                    " generations, " + std::to_string(run.evaluations) + " evaluations, fitness " +
                    std::to_string(run.fitness) +
+                   (run.restarts ? ", " + std::to_string(run.restarts) + " restarts" : std::string()) +
                    (moved        ? " (moved)"
                     : stopping() ? " (stopping)"
                                  : " (job ended)"));

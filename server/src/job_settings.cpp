@@ -19,7 +19,8 @@ nlohmann::json to_json(const JobSettings& s) {
           {"augment", s.search.augment},
           {"selection_share", s.search.selection_share},
           {"fitness_aggregate", std::string(to_string(s.search.aggregate))},
-          {"objectives", s.search.time_objective ? "quality,time" : "quality"}};
+          {"objectives", s.search.time_objective ? "quality,time" : "quality"},
+          {"restart_after", s.search.restart_after}};
 }
 
 namespace {
@@ -94,6 +95,8 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
     if (!aggregate) bad("fitness_aggregate", "expected pooled or per-image");
     s.search.aggregate = *aggregate;
   }
+  s.search.restart_after =
+      integer_field<std::uint64_t>(j, "restart_after", s.search.restart_after, 0, SearchSettings::kMaxRestartAfter);
   if (j.contains("objectives")) {
     const auto& o = j.at("objectives");
     if (!o.is_string() || (o != "quality" && o != "quality,time"))

@@ -301,6 +301,7 @@ TEST_CASE("a job's search settings survive JSON; a stored job without them resum
   JobSettings s;
   s.search = SearchSettings::all_levers();
   s.search.augment = 3;
+  s.search.restart_after = 12345;
   CHECK(job_settings_from_json(to_json(s)).search == s.search);
   CHECK(job_settings_from_json(nlohmann::json::object()).search == SearchSettings::thesis());
   CHECK_THROWS_WITH(job_settings_from_json({{"endpoints", "otsu,median"}}), Catch::Contains("endpoints"));
@@ -309,6 +310,8 @@ TEST_CASE("a job's search settings survive JSON; a stored job without them resum
   CHECK_THROWS_WITH(job_settings_from_json({{"augment", 5}}), Catch::Contains("augment"));
   CHECK_THROWS_WITH(job_settings_from_json({{"selection_share", 0.9}}), Catch::Contains("selection_share"));
   CHECK_THROWS_WITH(job_settings_from_json({{"fitness_aggregate", "mean"}}), Catch::Contains("fitness_aggregate"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"restart_after", -1}}), Catch::Contains("restart_after"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"restart_after", 2000000000}}), Catch::Contains("restart_after"));
   CHECK(SearchSettings::all_levers().aggregate == MccAggregate::per_image);
 }
 

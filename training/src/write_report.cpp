@@ -189,6 +189,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
           {"selection_share", settings.search.selection_share},
           {"fitness_aggregate", std::string(to_string(settings.search.aggregate))},
           {"objectives", settings.search.time_objective ? "quality,time" : "quality"},
+          {"restart_after", settings.search.restart_after},
           {"described", describe(settings.search)}}}}},
       {"front", settings.search.time_objective ? nlohmann::json{{"file", "front.json"},
                                                                 {"points", front.size()},

@@ -9,8 +9,11 @@
 //                    the evolution found, the one that scores best on them (job_coordinator.hpp);
 //   aggregate        per_image: a Type B fitness is the mean of each evolution image's MCC (fitness.hpp), so a
 //                    program that misses the object in one image cannot make up for it where the object is large.
+//   restart_after    an island whose parent has not improved for this many generations starts again from a
+//                    random genome (island.hpp); the job keeps the best it gave up.
 // The validation images are never among them: no lever looks at them.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,7 +32,9 @@ struct SearchSettings {
   // --objectives quality,time: a Pareto front of fitness against estimated time beside the search, which breaks
   // fitness ties by time (evolution_strategy.hpp). The preset leaves it off.
   bool time_objective = false;
+  std::uint64_t restart_after = 0;  // generations, 0 = never
   static constexpr int kMaxAugment = 4;
+  static constexpr std::uint64_t kMaxRestartAfter = 1000000000;
   static constexpr double kMaxSelectionShare = 0.5;
 
   static SearchSettings thesis() { return {}; }

@@ -28,8 +28,8 @@ void run(const SubmitArgs& args) {
   settings.seed = args.job.seed;
   settings.search = search_of(args.job);
   if (settings.search.time_objective)
-    std::cerr << "cgpip: warning: --objectives quality,time: a cluster job's islands break fitness ties by time, "
-                 "but only `cgpip train` gathers the front (front.json); the job returns its best detector\n";
+    std::cerr << "cgpip: --objectives quality,time: `cgpip results` writes the front of the job's accepted bests "
+                 "(front.json); the islands' own archives of offspring stay with them (docs/generalisation.md)\n";
   DdsParticipant participant(args.dds);
   const auto timeout = std::chrono::milliseconds(static_cast<long>(args.timeout * 1000));
   transport::DdsControlClient client(participant.get(), timeout);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -65,10 +66,12 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
 
   std::vector<std::int64_t> jobs;
   for (const std::string name : {"first", "second"}) {
-    const auto r = run_child(
-        command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget), "--graph-length",
-                 "30", "--resize", "160x120", "--seed", std::to_string(jobs.size() + 1), "--timeout", "30"}),
-        dir, 60);
+    // The first job also keeps the front of quality against time, which `cgpip results` writes.
+    const auto r =
+        run_child(command({"submit", scenes.string(), "--name", name, "--max-evals", std::to_string(kBudget),
+                           "--graph-length", "30", "--resize", "160x120", "--seed", std::to_string(jobs.size() + 1),
+                           "--timeout", "30", "--objectives", name == "first" ? "quality,time" : "quality"}),
+                  dir, 60);
     INFO("submit: " << r.out << r.err);
     REQUIRE(r.status == 0);
     jobs.push_back(std::stoll(r.out));
@@ -213,6 +216,13 @@ TEST_CASE("two jobs survive a killed island process and a killed and restarted s
   CHECK(r1.status == 0);
   CHECK(fs::exists(via_server / "best.json"));
   CHECK(fs::exists(via_server / "summary.json"));
+  // The front of the first job's accepted bests came through the server, with the job's best on it.
+  CHECK(fs::exists(via_server / "front.json"));
+  if (fs::exists(via_server / "summary.json")) {
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(via_server / "summary.json"));
+    CHECK(summary["front"]["points"].get<int>() >= 1);
+    CHECK(summary["front"]["best_on_front"] == true);
+  }
 
   CHECK(server->stop(SIGTERM, 15) == 0);
   CHECK(bravo.stop(SIGTERM, 15) == 0);

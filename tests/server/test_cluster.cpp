@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -10,9 +11,11 @@
 #include "cgpip/genome/genome.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/genome/program_cost.hpp"
 #include "cgpip/island/fitness.hpp"
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/cluster.hpp"
+#include "cgpip/server/job_result.hpp"
 #include "support/demo_samples.hpp"
 #include "support/temp_dir.hpp"
 
@@ -381,4 +384,48 @@ TEST_CASE("the status of a job says its state, counters, best and islands as the
   CHECK(over.islands.empty());
   CHECK(cluster.status(b).at(0).islands.size() == 2);
   CHECK_THROWS_WITH(cluster.status(99), Catch::Contains("no job 99"));
+}
+
+TEST_CASE("a cluster job with the time objective keeps a front of its accepted bests, each verified by the server") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  JobSettings timed = small_job(3000);
+  timed.search.time_objective = true;
+  timed.seed = 4;  // a seed whose front holds more than the best: other seeds' last best is also the fastest
+  // One island, one job at a time: the run is the same every time.
+  const std::int64_t id = cluster.submit("t", timed, small_dataset());
+  run_islands(cluster, 1, [&] { return !cluster.is_running(id); });
+  REQUIRE(store.job(id)->state == JobState::done);
+  const std::int64_t plain = cluster.submit("p", small_job(400), small_dataset(3));
+  run_islands(cluster, 1, [&] { return !cluster.is_running(plain); });
+  REQUIRE_FALSE(store.best_history(plain).empty());
+
+  const std::vector<StoredBest> bests = store.best_history(id);
+  const JobResult result = load_job_result(store, id, false);
+  // More than the best alone: an earlier, less fit best was faster.
+  REQUIRE(result.front.size() >= 2);
+  REQUIRE(result.front.size() < bests.size());
+  // Every point is an accepted best, and none beats another in both fitness and estimated time; every best left
+  // out is beaten (or equalled) by a point, unless the front was full and dropped it for crowding.
+  auto ms = [](const StoredBest& b) { return estimated_program_ms(decode(b.genome)); };
+  auto is_best = [&](const StoredBest& p) {
+    return std::any_of(bests.begin(), bests.end(),
+                       [&](const StoredBest& b) { return b.genome == p.genome && b.fitness == p.fitness; });
+  };
+  for (std::size_t i = 0; i < result.front.size(); ++i) {
+    CHECK(is_best(result.front[i]));
+    if (i > 0) {  // fastest first, so the fitness falls along it
+      CHECK(ms(result.front[i]) >= ms(result.front[i - 1]));
+      CHECK(result.front[i].fitness < result.front[i - 1].fitness);
+    }
+  }
+  for (const StoredBest& b : bests)
+    CHECK((result.front.size() == ParetoFront::kDefaultCapacity ||
+           std::any_of(result.front.begin(), result.front.end(),
+                       [&](const StoredBest& p) { return p.fitness <= b.fitness && ms(p) <= ms(b); })));
+  // The job's best is the fittest accepted best, so it ends the front.
+  CHECK(result.front.back().genome == store.best(id)->genome);
+  // A job without the objective has none.
+  CHECK(load_job_result(store, plain, false).front.empty());
 }

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -181,4 +182,34 @@ TEST_CASE("a run with the time objective writes its front, scored and timed, and
   write_report(plain, training_report(dataset, settings, run_training(dataset, settings, never)), {false, false});
   CHECK_FALSE(fs::exists(plain / "front.json"));
   CHECK(read_json(plain / "summary.json")["front"].is_null());
+}
+
+TEST_CASE("a cluster job with the time objective writes the front of its accepted bests, and report.html plots it") {
+  TempDir tmp("training_job_front");
+  const Dataset dataset = small_scenes(tmp.path() / "scenes");
+  TrainSettings settings;
+  settings.islands = 1;
+  settings.stop.max_evaluations = 1500;
+  settings.seed = 2;
+  settings.progress = false;
+  settings.search.time_objective = true;
+  const std::atomic<bool> never{false};
+  const TrainResult run = run_training(dataset, settings, never);
+  JobResult job = as_cluster_job(dataset, settings, run);
+  job.settings.search = settings.search;
+  job.front = bests_on_front(run.bests);
+  REQUIRE_FALSE(job.front.empty());
+  const fs::path out = tmp.path() / "out";
+  write_report(out, job_report(job, out / "dataset"), {true, false});
+
+  const std::vector<codegen::FrontEntry> front = codegen::load_front(out / "front.json");
+  REQUIRE(front.size() == job.front.size());
+  for (const codegen::FrontEntry& e : front)
+    CHECK(std::any_of(run.bests.begin(), run.bests.end(),
+                      [&](const StoredBest& b) { return b.genome == e.detector.genome; }));
+  const auto summary = read_json(out / "summary.json");
+  CHECK(summary["front"]["points"] == front.size());
+  CHECK(summary["front"]["best_on_front"] == true);  // the job's best is its fittest accepted best
+  const std::string report = test::read_file(out / "export" / "report.html");
+  CHECK_THAT(report, Catch::Contains("Quality against time") && Catch::Contains("of the job's accepted bests"));
 }

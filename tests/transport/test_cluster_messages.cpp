@@ -50,6 +50,7 @@ JobResult some_result() {
   r.progress = {400, 1.5, 2, "max evaluations", 0.8, 0.6};
   r.best = StoredBest{random_genome(20, 7, rng), 0.1875, 320, 1.25};
   r.history = {{0.5, 40, "a-0", 0.5, 0.5, 0.25, true}, {1.0, 80, "a-1", 0.3, 0.1875, 0.5, true}};
+  r.front = {StoredBest{random_genome(20, 7, rng), 0.5, 40, 0.5}, *r.best};
   r.dataset = demo_dataset();
   return r;
 }
@@ -309,6 +310,11 @@ TEST_CASE("a job result survives the result reply") {
   CHECK(back.history[1].island == "a-1");
   CHECK(back.history[1].best_fitness == 0.1875);
   CHECK(back.history[1].improved);
+  REQUIRE(back.front.size() == 2);
+  CHECK(back.front[0].genome == r.front[0].genome);
+  CHECK(back.front[0].evaluations == 40);
+  CHECK(back.front[1].genome == r.best->genome);
+  CHECK(back.front[1].fitness == 0.1875);
   CHECK(back.dataset.train.size() == 2);
   CHECK(back.dataset.validation.size() == 1);
   CHECK(same(back.dataset.validation[0].target, r.dataset.validation[0].target));
@@ -528,6 +534,18 @@ TEST_CASE("malformed cluster messages are refused with the field named") {
     r = good;
     r.body["best"]["fitness"] = -1.0;
     CHECK_THROWS_WITH(through(r), Catch::Contains("fitness"));
+    r = good;
+    r.body["front"][1]["genome"] = genome_to_json(out_of_range).dump();
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.front[1]:") && Catch::Contains("nodes[3].p1"));
+    r = good;
+    for (std::size_t k = 0; k < ParetoFront::kDefaultCapacity; ++k) r.body["front"].push_back(r.body["front"][0]);
+    CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.front: 34 points, more than a front holds (32)"));
+    r = good;
+    r.body["front"] = "none";
+    CHECK_THROWS_WITH(through(r), Catch::Equals("body.front: not an array"));
+    r = good;
+    r.body.erase("front");  // a server from before fronts
+    CHECK(through(r).front.empty());
     r = good;
     r.body["history"][1]["evaluations"] = -4;
     CHECK_THROWS_WITH(through(r), Catch::StartsWith("body.history[1].evaluations: not a count"));

@@ -62,6 +62,7 @@ TrainingReport job_report(const JobResult& job, const std::filesystem::path& ima
   r.best.stop_reason =
       job.progress.stop_reason.empty() ? std::string(to_string(job.record.state)) : job.progress.stop_reason;
   r.history = job.history;
+  if (job.settings.search.time_objective) r.job_front = front_of_bests(job.front);
   r.dataset = std::move(images);
   return r;
 }

@@ -89,14 +89,18 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   if (!sheet.empty() && !cv::imwrite((dir / "overview.png").string(), contact_sheet(sheet)))
     throw std::runtime_error("cannot write " + (dir / "overview.png").string());
 
-  // The front of a run with the time objective: only islands of this process report theirs.
+  // The front of a run with the time objective: the islands' archives of offspring when they ran in this
+  // process, a cluster job's accepted bests otherwise.
   std::vector<codegen::FrontEntry> front;
   std::optional<std::size_t> best_in_front;
   // A failure here must not lose the run's results either: it is reported, and the rest is written.
-  if (settings.search.time_objective && r.islands) {
+  if (settings.search.time_objective && (r.islands || r.job_front)) {
     try {
       ParetoFront merged;
-      for (const IslandReport& run : r.islands->runs) merged.merge(run.front);
+      if (r.islands)
+        for (const IslandReport& run : r.islands->runs) merged.merge(run.front);
+      else
+        merged = *r.job_front;
       front = codegen::front_entries(merged, dataset, r.fitness);
       for (std::size_t i = 0; i < front.size(); ++i)
         if (front[i].detector.genome == b.best) best_in_front = i;
@@ -122,8 +126,8 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       if (!front.empty()) {
         request.front_svg = codegen::front_svg(front, best_in_front);
         request.front_note =
-            std::to_string(front.size()) + " programs of the run that no other beats in both " +
-            "training quality and time per frame (front.json); " +
+            std::to_string(front.size()) + (r.islands ? " programs of the run" : " of the job's accepted bests") +
+            " that no other beats in both " + "training quality and time per frame (front.json); " +
             (best_in_front ? "the ringed one is this detector, the run's best. "
                            : "this detector, chosen on held-out training images, is not among them. ") +
             "`cgpip export best.json --max-ms N` exports the best of those measured within N ms.";

@@ -559,12 +559,15 @@ nlohmann::json result_body(const JobResult& r) {
                        {"best_fitness", h.best_fitness},
                        {"validation", h.validation},
                        {"improved", h.improved}});
-  nlohmann::json best = nullptr;
-  if (r.best)
-    best = {{"genome", genome_to_json(r.best->genome).dump()},
-            {"fitness", r.best->fitness},
-            {"evaluations", r.best->evaluations},
-            {"seconds", r.best->seconds}};
+  const auto best_json = [](const StoredBest& b) {
+    return nlohmann::json{{"genome", genome_to_json(b.genome).dump()},
+                          {"fitness", b.fitness},
+                          {"evaluations", b.evaluations},
+                          {"seconds", b.seconds}};
+  };
+  nlohmann::json best = r.best ? best_json(*r.best) : nlohmann::json(nullptr);
+  nlohmann::json front = nlohmann::json::array();
+  for (const StoredBest& b : r.front) front.push_back(best_json(b));
   return {{"record",
            {{"id", r.record.id},
             {"name", r.record.name},
@@ -581,6 +584,7 @@ nlohmann::json result_body(const JobResult& r) {
             {"training_score", r.progress.training_score},
             {"validation_score", r.progress.validation_score}}},
           {"best", best},
+          {"front", front},
           {"history", history}};
 }
 
@@ -601,19 +605,30 @@ JobResult result_of(const ControlReply& reply) {
   r.progress.stop_reason = text_at(progress, "stop_reason", "body.progress", kMaxNameBytes);
   r.progress.training_score = score_at(progress, "training_score", "body.progress");
   r.progress.validation_score = score_at(progress, "validation_score", "body.progress");
-  const nlohmann::json& best = member(body, "best", "body");
-  if (!best.is_null()) {
+  const auto best_at = [](const nlohmann::json& j, const std::string& where) {
     StoredBest b;
-    const std::string genome = text_at(best, "genome", "body.best", kMaxGenomeBytes);
+    const std::string genome = text_at(j, "genome", where, kMaxGenomeBytes);
     try {
       b.genome = detail::genome_of(genome.c_str());
     } catch (const MessageError& e) {
-      fail("body.best", e.what());
+      fail(where, e.what());
     }
-    b.fitness = fitness_of(number_at(best, "fitness", "body.best"));
-    b.evaluations = count_at(best, "evaluations", "body.best");
-    b.seconds = number_at(best, "seconds", "body.best");
-    r.best = std::move(b);
+    b.fitness = fitness_of(number_at(j, "fitness", where));
+    b.evaluations = count_at(j, "evaluations", where);
+    b.seconds = number_at(j, "seconds", where);
+    return b;
+  };
+  const nlohmann::json& best = member(body, "best", "body");
+  if (!best.is_null()) r.best = best_at(best, "body.best");
+  // Absent from a server before fronts: no front.
+  if (body.contains("front")) {
+    const nlohmann::json& front = body.at("front");
+    if (!front.is_array()) fail("body.front", "not an array");
+    if (front.size() > ParetoFront::kDefaultCapacity)
+      fail("body.front", std::to_string(front.size()) + " points, more than a front holds (" +
+                             std::to_string(ParetoFront::kDefaultCapacity) + ")");
+    for (std::size_t i = 0; i < front.size(); ++i)
+      r.front.push_back(best_at(front[i], "body.front[" + std::to_string(i) + "]"));
   }
   const nlohmann::json& history = member(body, "history", "body");
   if (!history.is_array()) fail("body.history", "not an array");

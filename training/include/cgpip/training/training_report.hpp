@@ -34,6 +34,9 @@ struct TrainingReport {
   JobSnapshot best;
   std::vector<SyncRecord> history;
   std::optional<IslandPoolReport> islands;  // only when the islands ran in this process
+  // A cluster job with the time objective: the front of its accepted bests (job_result.hpp). A run of this
+  // process has its islands' fronts in `islands` instead.
+  std::optional<ParetoFront> job_front;
 };
 
 // The report of a run of this process.

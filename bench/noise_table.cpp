@@ -204,9 +204,11 @@ int main(int argc, char** argv) {
   s.islands = 1;  // deterministic runs; the cores run several of them at once instead
   // Salt and pepper needs long runs: the switching structure (replace only the extreme pixels) takes many
   // evaluations to assemble (150k gave test errors of 1.3), and a run that has not found it for both extremes
-  // stays near 1.0. Beyond 600k the training error still falls but the test error does not (seed 1: 0.43 at
-  // 600k, 0.45 at 1M). Gaussian runs level off much earlier (150k and 600k gave the same test error to 0.01).
-  s.stop.max_evaluations = 600000;  // about 3 minutes a run at 128x128 on one core
+  // stays near 1.0. At 600k, 3 of the covering protocol's 10 runs were still in that state on their *training*
+  // images (training error 0.88-1.54 against 0.36-0.48, and still falling), so the budget was doubled; the
+  // climbs show the decisive steps coming after neutral walks of up to 100k generations. Gaussian runs level
+  // off much earlier (150k and 600k gave the same test error to 0.01).
+  s.stop.max_evaluations = 1200000;  // 2-4 minutes a run at 128x128 on one core
   std::uint64_t gaussian_max_evaluations = 300000;
   int parallel = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   s.fitness = FitnessType::mae;

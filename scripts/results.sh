@@ -49,8 +49,8 @@ done
 wanted() { [ -z "$only" ] || [[ ",$only," == *",$1,"* ]]; }
 
 # The settings of the published tables. Each bench's --help explains its options.
-noise_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1 --protocol thesis)
-covering_args=(--runs 10 --size 128x128 --max-evals 600000 --gaussian-max-evals 300000 --islands 1 --protocol covering)
+noise_args=(--runs 10 --size 128x128 --max-evals 1200000 --gaussian-max-evals 300000 --islands 1 --protocol thesis)
+covering_args=(--runs 10 --size 128x128 --max-evals 1200000 --gaussian-max-evals 300000 --islands 1 --protocol covering)
 seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
 # Each lever alone over the thesis' search, and the default, side by side on the validation images ("all levers" is
 # left out: nobody runs it, and it would add a quarter to the run's 80 minutes on 2 cores).

@@ -31,12 +31,13 @@ find_package(CycloneDDS 0.10 REQUIRED)
 add_subdirectory(json_input)
 add_subdirectory(functions)
 add_subdirectory(genome)
+# Instances, their matched score and their label files stand alone on OpenCV: datasets read labels16/ with them, and
+# the AP50 fitness, codegen and the benchmarks score with them.
+add_subdirectory(instances)
 add_subdirectory(datasets)
 add_subdirectory(process)
 add_subdirectory(island)
 add_subdirectory(baselines)
-# Instances and their matched score stand alone on OpenCV, for an endpoint, a fitness or a benchmark to use.
-add_subdirectory(instances)
 add_subdirectory(server)
 add_subdirectory(transport)
 add_subdirectory(codegen)

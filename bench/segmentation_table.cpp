@@ -428,6 +428,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
   app.add_option("--per-image", per_image, "on or off, over the preset: the fitness is the mean of each image's MCC")
       ->check(CLI::IsMember({"on", "off"}));
+  bool ap50_fitness = false;
+  app.add_flag("--ap50-fitness", ap50_fitness,
+               "Over the preset: the fitness is 1 - mean AP50 of the mask's connected components against the tasks' "
+               "instance labels (the dsb2018 tasks have them)")
+      ->excludes("--per-image");
   app.add_flag("--ablation", ablation,
                "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
   app.add_option("--ablation-over", ablation_over,
@@ -484,6 +489,7 @@ int main(int argc, char** argv) {
     if (augment) search.augment = *augment;
     if (selection_share) search.selection_share = *selection_share;
     if (per_image) search.aggregate = *per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
+    if (ap50_fitness) search.aggregate = MccAggregate::ap50;
     configs.push_back({preset, search});
   }
 

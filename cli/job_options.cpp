@@ -78,6 +78,10 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
                  "on or off, over the preset: a mask's fitness is the mean of each training image's MCC, so every "
                  "image counts alike, instead of one MCC over all pixels")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_flag("--ap50-fitness", a.ap50,
+               "The fitness is 1 - mean AP at IoU 0.5 of the mask's connected components against the images' "
+               "instance labels (labels16/ beside masks/), for counting objects; `cgpip train` only")
+      ->excludes("--per-image");
   cmd.add_option("--restart-after", a.restart_after,
                  "Generations without improvement after which an island starts again from a random genome, over "
                  "the preset (0: never); the job keeps the best it gave up")
@@ -104,6 +108,7 @@ SearchSettings search_of(const JobArgs& a) {
   if (a.selection_share) s.selection_share = *a.selection_share;
   if (a.restart_after) s.restart_after = *a.restart_after;
   if (a.per_image) s.aggregate = *a.per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
+  if (a.ap50) s.aggregate = MccAggregate::ap50;
   if (a.objectives != "quality" && a.objectives != "quality,time")
     throw UsageError("--objectives must be quality or quality,time, got '" + a.objectives + "'");
   s.time_objective = a.objectives == "quality,time";

@@ -34,6 +34,7 @@ struct JobArgs {
   std::optional<int> augment;
   std::optional<double> selection_share;
   std::optional<std::uint64_t> restart_after;
+  bool ap50 = false;
 };
 
 void add_dataset_options(CLI::App& cmd, DatasetArgs& args);

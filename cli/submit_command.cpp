@@ -27,6 +27,10 @@ void run(const SubmitArgs& args) {
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
   settings.search = search_of(args.job);
+  if (settings.search.aggregate == MccAggregate::ap50)
+    throw UsageError(
+        "--ap50-fitness: a job's images travel to the server and its islands without their instance "
+        "labels; train an AP50 fitness with `cgpip train`");
   if (settings.search.time_objective)
     std::cerr << "cgpip: --objectives quality,time: `cgpip results` writes the front of the job's accepted bests "
                  "(front.json); the islands' own archives of offspring stay with them (docs/generalisation.md)\n";

@@ -27,6 +27,7 @@ Sample photometric_copy(const Sample& s, const PhotometricChange& c, const std::
   out.name = s.name + "~" + suffix;
   out.image_path = s.image_path;
   out.target = s.target;
+  out.instances = s.instances;  // lighting moves no object
   cv::RNG rng(c.noise_seed);
   if (!s.frame.empty() && s.planes.size() == static_cast<std::size_t>(kColourPlanes)) {
     changed(s.frame, c, rng).convertTo(out.frame, s.frame.depth());  // rounds and saturates

@@ -3,6 +3,8 @@
 #include "cgpip/datasets/split.hpp"
 #include "image_io.hpp"
 
+#include "cgpip/instances/instance_labels_file.hpp"
+
 #include <map>
 #include <system_error>
 
@@ -13,12 +15,14 @@ namespace fs = std::filesystem;
 
 struct Layout {
   fs::path images, targets;
+  fs::path labels;  // empty without a labels16/ folder
   TargetKind kind = TargetKind::mask;
 };
 
 struct Pair {
   std::string stem;
   fs::path image, target;
+  fs::path labels;  // empty when the image has no instance labels
 };
 
 bool is_folder(const fs::path& path) {
@@ -37,6 +41,8 @@ Layout find_layout(const fs::path& dir, std::vector<std::string>& warnings) {
   }
   layout.kind = masks ? TargetKind::mask : TargetKind::image;
   layout.targets = dir / target_folder(layout.kind);
+  if (layout.kind == TargetKind::mask && is_folder(dir / kInstanceLabelsFolder))
+    layout.labels = dir / kInstanceLabelsFolder;
   return layout;
 }
 
@@ -75,7 +81,17 @@ std::vector<Pair> pair_files(const Layout& layout, const std::string& prefix, st
     if (target == targets.end()) {
       throw DatasetError(image.string() + ": no " + what + " with the same name in " + layout.targets.string());
     }
-    pairs.push_back({stem, image, target->second});
+    fs::path labels;
+    if (!layout.labels.empty()) {
+      std::error_code ec;
+      labels = layout.labels / (stem + ".png");
+      if (!fs::is_regular_file(labels, ec)) {
+        warnings.push_back(image.string() + ": no instance labels " + labels.string() +
+                           "; the AP50 fitness cannot use it");
+        labels.clear();
+      }
+    }
+    pairs.push_back({stem, image, target->second, labels});
   }
   for (const auto& [stem, target] : targets) {
     if (!images.contains(stem)) warnings.push_back(target.string() + ": " + what + " without an image; ignored");
@@ -89,6 +105,13 @@ std::vector<Sample> load_pairs(const std::vector<Pair>& pairs, const std::vector
   for (std::size_t index : indices) {
     const Pair& pair = pairs[index];
     samples.push_back(load_sample(pair.image, &pair.target, kind, options.resize, &warnings));
+    if (!pair.labels.empty()) {
+      try {
+        samples.back().instances = instances::read_instance_labels(pair.labels, samples.back().target.size());
+      } catch (const std::exception& e) {
+        throw DatasetError(e.what());
+      }
+    }
   }
   return samples;
 }

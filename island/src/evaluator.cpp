@@ -7,6 +7,8 @@
 #include "cgpip/functions/function_costs.hpp"
 #include "cgpip/functions/function_set.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/instances/label_instances.hpp"
+#include "cgpip/instances/match_instances.hpp"
 
 namespace cgpip {
 
@@ -29,6 +31,15 @@ Evaluator::Evaluator(std::span<const Sample> samples, FitnessType type, Evaluato
     if (!ok || t.size() != s.planes.front().size())
       throw std::invalid_argument("evaluator: the target of " + s.name + " does not fit the " +
                                   std::string(to_string(type_)) + " fitness or its image size");
+    if (options_.aggregate == MccAggregate::ap50) {
+      if (type_ != FitnessType::mcc)
+        throw std::invalid_argument("evaluator: the AP50 fitness scores masks, not images");
+      if (s.instances.empty() || s.instances.type() != CV_32SC1 || s.instances.size() != t.size())
+        throw std::invalid_argument(
+            "evaluator: the AP50 fitness needs instance labels (labels16/) for every image, "
+            "and " +
+            s.name + " has none of its size");
+    }
     pixel_count_ += t.total();
     if (type_ == FitnessType::mae) {
       cv::Mat t8;
@@ -97,23 +108,40 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
   std::vector<cv::Mat> memo(program.ops.size());
   Evaluation e;
   double error_sum = 0;
-  double mcc_sum = 0;  // per_image: the signed MCCs so far
+  double mcc_sum = 0;                      // per_image: the signed MCCs so far
+  double ap_sum = 0, inverted_ap_sum = 0;  // ap50: of the mask's objects, and of its complement's
   const bool per_image = options_.aggregate == MccAggregate::per_image;
+  const bool ap50 = options_.aggregate == MccAggregate::ap50;
   const auto n = static_cast<std::uint32_t>(samples_.size());
   for (std::uint32_t s = 0; s < n; ++s) {
     for (cv::Mat& m : memo) m.release();
     const cv::Mat out = image(program, program.output, s, memo);
     double lowest = 0;
     if (type_ == FitnessType::mcc) {
-      // The global threshold counts in one pass without making the mask; the other endpoints make it.
-      const Confusion c =
-          program.endpoint.kind == EndpointKind::global_threshold
-              ? (out.isContinuous() ? confusion(out, masks_[s], program.threshold)
-                                    : confusion(out, samples_[s].target, program.threshold))
-              : confusion_of_masks(endpoint_mask(out, program.endpoint, program.threshold, false), samples_[s].target);
+      // The global threshold counts in one pass without making the mask; the other endpoints make it, and so does
+      // the AP50 fitness, which needs the objects.
+      Confusion c;
+      if (ap50) {
+        const cv::Mat mask = endpoint_mask(out, program.endpoint, program.threshold, false);
+        c = confusion_of_masks(mask, samples_[s].target);
+        const cv::Mat& truth = samples_[s].instances;
+        ap_sum +=
+            instances::match_instances(instances::label_instances(mask, instances::InstanceMethod::components), truth)
+                .ap();
+        inverted_ap_sum +=
+            instances::match_instances(instances::label_instances(~mask, instances::InstanceMethod::components), truth)
+                .ap();
+      } else {
+        c = program.endpoint.kind == EndpointKind::global_threshold
+                ? (out.isContinuous() ? confusion(out, masks_[s], program.threshold)
+                                      : confusion(out, samples_[s].target, program.threshold))
+                : confusion_of_masks(endpoint_mask(out, program.endpoint, program.threshold, false),
+                                     samples_[s].target);
+      }
       e.confusion += c;
       if (per_image) mcc_sum += c.mcc();
-      if (bar != kNoBar)
+      // No bound for AP50: an image still to count can change the polarity, and with it every image's score.
+      if (bar != kNoBar && !ap50)
         lowest = per_image ? lowest_per_image_fitness(mcc_sum, n - s - 1, n)
                            : lowest_mcc_fitness(e.confusion, foreground_after_[s], background_after_[s]);
     } else {
@@ -131,7 +159,10 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
   }
   if (type_ == FitnessType::mcc) {
     const double mean = mcc_sum / static_cast<double>(n);
-    e.fitness = per_image ? 1.0 - (mean < 0 ? -mean : mean) : mcc_fitness(e.confusion);
+    if (ap50)
+      e.fitness = 1.0 - (e.confusion.mcc() < 0 ? inverted_ap_sum : ap_sum) / static_cast<double>(n);
+    else
+      e.fitness = per_image ? 1.0 - (mean < 0 ? -mean : mean) : mcc_fitness(e.confusion);
   } else {
     e.mean_abs_error = error_sum / static_cast<double>(pixel_count_);
     e.fitness = e.mean_abs_error;

@@ -39,6 +39,7 @@ std::string describe(const SearchSettings& s) {
   if (s.selection_share > 0)
     d += "; " + std::to_string(static_cast<int>(std::lround(100 * s.selection_share))) + "% held out for selection";
   if (s.aggregate == MccAggregate::per_image) d += "; fitness per image";
+  if (s.aggregate == MccAggregate::ap50) d += "; AP50 fitness";
   if (s.time_objective) d += "; objectives quality,time";
   if (s.restart_after) d += "; restart after " + std::to_string(s.restart_after) + " generations without improvement";
   if (s == SearchSettings::thesis()) d += " (the thesis' search)";

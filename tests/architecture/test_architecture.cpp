@@ -29,11 +29,11 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"json_input", {}},
     {"functions", {}},
     {"genome", {"functions", "json_input"}},
-    {"datasets", {}},
-    {"process", {}},
-    {"island", {"functions", "genome", "datasets"}},
-    {"baselines", {"island"}},
     {"instances", {}},
+    {"datasets", {"instances"}},  // a dataset's labels16/ are instance label files
+    {"process", {}},
+    {"island", {"functions", "genome", "datasets", "instances"}},  // the AP50 fitness
+    {"baselines", {"island"}},
     {"server", {"island"}},
     {"transport", {"server"}},
     {"codegen", {"island", "instances"}},

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include "support/files.hpp"
@@ -333,4 +335,41 @@ TEST_CASE("load_sample reads one image without a target") {
   const fs::path missing = tmp.path() / "missing.png";
   CHECK_THROWS_WITH(cgpip::load_sample(missing, nullptr, cgpip::TargetKind::mask, std::nullopt),
                     Catch::Contains("missing.png"));
+}
+
+TEST_CASE("load_dataset reads labels16/ as instance labels at the target's size, and warns of an image without") {
+  TempDir dir("dataset_labels");
+  const auto stems = write_pairs(dir.path(), 3);
+  // 16-bit labels of two objects, 1 and 700, for the first two images; the third has none.
+  for (int k = 0; k < 2; ++k) {
+    cv::Mat labels = cv::Mat::zeros(6, 8, CV_16UC1);
+    labels(cv::Rect(0, 0, 2, 2)).setTo(1);
+    labels(cv::Rect(4 + k, 2, 2, 2)).setTo(700);
+    write_image(dir.path() / "labels16" / (stems[static_cast<std::size_t>(k)] + ".png"), labels);
+  }
+  cgpip::LoadOptions options;
+  options.resize = cv::Size(16, 12);
+  const cgpip::Dataset d = cgpip::load_dataset(dir.path(), options);
+  REQUIRE(d.train.size() == 3);
+  for (int k = 0; k < 2; ++k) {
+    const cv::Mat& labels = d.train[static_cast<std::size_t>(k)].instances;
+    REQUIRE(labels.type() == CV_32SC1);
+    CHECK(labels.size() == cv::Size(16, 12));
+    CHECK(labels.at<int>(1, 1) == 1);
+    CHECK(labels.at<int>(5, 2 * (4 + k) + 1) == 700);  // nearest neighbour: no label invented between them
+    CHECK(cv::countNonZero(labels) == 2 * 16);
+  }
+  CHECK(d.train[2].instances.empty());
+  CHECK(std::any_of(d.warnings.begin(), d.warnings.end(), [&](const std::string& w) {
+    return w.find(stems[2]) != std::string::npos && w.find("no instance labels") != std::string::npos;
+  }));
+  // Without labels16/ nothing is read or said.
+  TempDir plain("dataset_nolabels");
+  write_pairs(plain.path(), 2);
+  const cgpip::Dataset p = cgpip::load_dataset(plain.path());
+  CHECK(p.train.front().instances.empty());
+  CHECK(p.warnings.empty());
+  // A label file that is not labels is refused, naming it.
+  write_image(dir.path() / "labels16" / (stems[2] + ".png"), cv::Mat(6, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
+  CHECK_THAT(error_of(dir.path()), Catch::Contains(stems[2] + ".png"));
 }

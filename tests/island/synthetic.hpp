@@ -32,4 +32,22 @@ inline std::vector<Sample> synthetic_samples(int count, cv::Size size, std::uint
   return out;
 }
 
+// Discs on random planes: each disc an instance, drawn bright into plane 2; two of them touch, so their union mask
+// is one blob where the truth has two objects.
+inline std::vector<Sample> disc_samples(int count, std::uint64_t seed) {
+  std::vector<Sample> out = synthetic_samples(count, {64, 48}, seed);
+  for (int i = 0; i < count; ++i) {
+    Sample& s = out[static_cast<std::size_t>(i)];
+    s.planes[2].setTo(0);
+    s.instances = cv::Mat::zeros(48, 64, CV_32SC1);
+    const std::vector<cv::Point> centres = {{10 + i, 10}, {40, 12 + i}, {20, 34}, {29, 34}};  // the last two touch
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      cv::circle(s.planes[2], centres[k], 5, cv::Scalar(220), cv::FILLED);
+      cv::circle(s.instances, centres[k], 5, cv::Scalar(static_cast<int>(k) + 1), cv::FILLED);
+    }
+    s.target = s.planes[2] > 150;
+  }
+  return out;
+}
+
 }  // namespace cgpip::test

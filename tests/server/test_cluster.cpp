@@ -429,3 +429,15 @@ TEST_CASE("a cluster job with the time objective keeps a front of its accepted b
   // A job without the objective has none.
   CHECK(load_job_result(store, plain, false).front.empty());
 }
+
+TEST_CASE("an AP50 job whose images have no instance labels is refused, naming the cause") {
+  test::TempDir dir("cluster");
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  JobSettings s = small_job(100);
+  s.search.aggregate = MccAggregate::ap50;
+  CHECK_THROWS_WITH(cluster.submit("a", s, small_dataset()),
+                    Catch::Contains("ap50 fitness needs instance labels") && Catch::Contains("cgpip train"));
+  CHECK(store.jobs().empty());  // nothing stored
+  CHECK(job_settings_from_json(to_json(s)).search.aggregate == MccAggregate::ap50);
+}

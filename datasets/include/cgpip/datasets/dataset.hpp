@@ -35,6 +35,9 @@ struct Sample {
   // mask: CV_8UC1 with 0/255 (any non-zero pixel of the file is foreground); image: CV_32FC1 grey 0..255.
   // Empty when the sample was loaded without a target.
   cv::Mat target;
+  // CV_32SC1 instance labels (0 background, each object its own positive label) from labels16/, at the target's
+  // size; empty when the dataset has none. The AP50 fitness (fitness.hpp) scores against them.
+  cv::Mat instances;
 };
 
 struct Dataset {

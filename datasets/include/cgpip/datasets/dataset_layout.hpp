@@ -3,6 +3,7 @@
 //
 //   <root>/images/<stem>.<ext>      <root>/masks/<stem>.<ext>  (or targets/ for image filtering)
 //   <root>/validation/images/...    <root>/validation/masks/...
+//   <root>/labels16/<stem>.png      optional: instance labels (16-bit, 0 background), as the DSB2018 sample has them
 
 #include <filesystem>
 
@@ -14,6 +15,7 @@ inline constexpr const char* kImagesFolder = "images";
 inline constexpr const char* kMasksFolder = "masks";
 inline constexpr const char* kTargetsFolder = "targets";
 inline constexpr const char* kValidationFolder = "validation";
+inline constexpr const char* kInstanceLabelsFolder = "labels16";
 
 enum class DatasetPart { train, validation };
 

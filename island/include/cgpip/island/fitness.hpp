@@ -37,15 +37,22 @@ struct Confusion {
 //   pooled     the spec: one MCC of TP, FP, TN, FN summed over all images, so an image counts by its pixels and a
 //              program may miss the object wherever it is small;
 //   per_image  1 - |mean of each image's MCC|: every image counts alike, so a program must find the object in each
-//              (Kartezio's fitness is such a mean). The sign is kept per image, so one polarity serves them all.
-enum class MccAggregate { pooled, per_image };
+//              (Kartezio's fitness is such a mean). The sign is kept per image, so one polarity serves them all;
+//   ap50       1 - the mean over the images of AP at IoU 0.5 (match_instances.hpp) of the mask's connected
+//              components against the images' instance labels: a fitness for counting objects, which a pixel
+//              score cannot tell from one blob over touching ones. The polarity is the pooled MCC's, as the rest of
+//              cgpip flips a detector (scores_of), so the objects scored are the ones the detector reports.
+enum class MccAggregate { pooled, per_image, ap50 };
 
-// "pooled" or "per-image", as job settings and reports write it; parse_mcc_aggregate reads those two back, and
+// "pooled", "per-image" or "ap50", as job settings and reports write it; parse_mcc_aggregate reads those back, and
 // nothing else.
-inline std::string_view to_string(MccAggregate a) { return a == MccAggregate::per_image ? "per-image" : "pooled"; }
+inline std::string_view to_string(MccAggregate a) {
+  return a == MccAggregate::per_image ? "per-image" : a == MccAggregate::ap50 ? "ap50" : "pooled";
+}
 inline std::optional<MccAggregate> parse_mcc_aggregate(std::string_view name) {
   if (name == "pooled") return MccAggregate::pooled;
   if (name == "per-image") return MccAggregate::per_image;
+  if (name == "ap50") return MccAggregate::ap50;
   return std::nullopt;
 }
 

@@ -62,6 +62,17 @@ JobResult as_cluster_job(const Dataset& dataset, const TrainSettings& settings, 
   return job;
 }
 
+// One island with the time objective, long enough for a front of several points.
+TrainSettings timed_settings() {
+  TrainSettings settings;
+  settings.islands = 1;
+  settings.stop.max_evaluations = 1500;
+  settings.seed = 2;
+  settings.progress = false;
+  settings.search.time_objective = true;
+  return settings;
+}
+
 }  // namespace
 
 TEST_CASE("run_training stops at its stop token as an interrupted job, and leaves the signal handlers alone") {
@@ -145,12 +156,7 @@ TEST_CASE("a cluster job's report writes what the run's report writes, apart fro
 TEST_CASE("a run with the time objective writes its front, scored and timed, and report.html plots it") {
   TempDir tmp("training_front");
   const Dataset dataset = small_scenes(tmp.path() / "scenes");
-  TrainSettings settings;
-  settings.islands = 1;
-  settings.stop.max_evaluations = 1500;
-  settings.seed = 2;
-  settings.progress = false;
-  settings.search.time_objective = true;
+  TrainSettings settings = timed_settings();
   const std::atomic<bool> never{false};
   const TrainResult run = run_training(dataset, settings, never);
   const fs::path out = tmp.path() / "out";
@@ -187,12 +193,7 @@ TEST_CASE("a run with the time objective writes its front, scored and timed, and
 TEST_CASE("a cluster job with the time objective writes the front of its accepted bests, and report.html plots it") {
   TempDir tmp("training_job_front");
   const Dataset dataset = small_scenes(tmp.path() / "scenes");
-  TrainSettings settings;
-  settings.islands = 1;
-  settings.stop.max_evaluations = 1500;
-  settings.seed = 2;
-  settings.progress = false;
-  settings.search.time_objective = true;
+  TrainSettings settings = timed_settings();
   const std::atomic<bool> never{false};
   const TrainResult run = run_training(dataset, settings, never);
   JobResult job = as_cluster_job(dataset, settings, run);

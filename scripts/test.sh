@@ -15,11 +15,13 @@ if [ "${1:-}" = "--sanitize" ]; then
   flags=(-DCMAKE_BUILD_TYPE=Debug -DCGPIP_SANITIZE=ON -DCGPIP_BUILD_BENCH=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  # The bridge's fault sequence (cut camera, bad frames, grasp) is timed against a 10 fps simulator; an -O0
-  # sanitizer build renders under 1 frame per second, so that one test runs in the normal build only. The
-  # learned-localiser end-to-end test still runs the bridge and the simulator under the sanitizers.
-  skip=(-E "bridge end to end: sim \\+ bridge")
-  echo "test.sh: --sanitize skips 'bridge end to end: sim + bridge, ...' (frame-rate bound; runs in the normal build)"
+  # The bridge's fault sequence (cut camera, bad frames, grasp) and the free-running cameras' pairing are timed
+  # against a 10 fps simulator; an -O0 sanitizer build renders under 1 frame per second (3 frames in 6 s measured
+  # for the pairing test), so those two tests run in the normal build only. The learned-localiser end-to-end test
+  # still runs the bridge and the simulator under the sanitizers.
+  skip=(-E "bridge end to end: sim \\+ bridge|bridge pairing: the simulator's free-running cameras")
+  echo "test.sh: --sanitize skips 'bridge end to end: sim + bridge, ...' and 'bridge pairing: the simulator's" \
+    "free-running cameras ...' (frame-rate bound; they run in the normal build)"
 fi
 jobs=$(nproc)
 cmake -S . -B "$build" "${flags[@]}"

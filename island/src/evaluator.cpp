@@ -121,22 +121,21 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
       // The global threshold counts in one pass without making the mask; the other endpoints make it, and so does
       // the AP50 fitness, which needs the objects.
       Confusion c;
-      if (ap50) {
+      if (ap50 || program.endpoint.kind != EndpointKind::global_threshold) {
         const cv::Mat mask = endpoint_mask(out, program.endpoint, program.threshold, false);
         c = confusion_of_masks(mask, samples_[s].target);
-        const cv::Mat& truth = samples_[s].instances;
-        ap_sum +=
-            instances::match_instances(instances::label_instances(mask, instances::InstanceMethod::components), truth)
+        if (ap50) {
+          const auto ap = [&](const cv::Mat& m) {
+            return instances::match_instances(instances::label_instances(m, instances::InstanceMethod::components),
+                                              samples_[s].instances)
                 .ap();
-        inverted_ap_sum +=
-            instances::match_instances(instances::label_instances(~mask, instances::InstanceMethod::components), truth)
-                .ap();
+          };
+          ap_sum += ap(mask);
+          inverted_ap_sum += ap(~mask);
+        }
       } else {
-        c = program.endpoint.kind == EndpointKind::global_threshold
-                ? (out.isContinuous() ? confusion(out, masks_[s], program.threshold)
-                                      : confusion(out, samples_[s].target, program.threshold))
-                : confusion_of_masks(endpoint_mask(out, program.endpoint, program.threshold, false),
-                                     samples_[s].target);
+        c = out.isContinuous() ? confusion(out, masks_[s], program.threshold)
+                               : confusion(out, samples_[s].target, program.threshold);
       }
       e.confusion += c;
       if (per_image) mcc_sum += c.mcc();

@@ -95,7 +95,8 @@ struct Config {
 
 // The base search, then each lever the base lacks added to it alone, then every lever, then the default where it
 // is none of those. Over the thesis this is the ablation; over the default it is the next greedy step.
-std::vector<Config> ablation_configs(const std::string& base_name) {
+// `prices`: one more search each, the base with parsimony at that price an operation.
+std::vector<Config> ablation_configs(const std::string& base_name, const std::vector<double>& prices) {
   const SearchSettings base = *search_preset(base_name), all = SearchSettings::all_levers();
   const std::string prefix = base_name == "thesis" ? "+ " : base_name + " + ";
   std::vector<Config> c = {{base_name, base}};
@@ -123,6 +124,14 @@ std::vector<Config> ablation_configs(const std::string& base_name) {
   if (s.aggregate != all.aggregate) {
     s.aggregate = all.aggregate;
     c.push_back({prefix + "per-image fitness", s});
+  }
+  for (const double price : prices) {
+    s = base;
+    s.parsimony = true;
+    s.parsimony_price = price;
+    char name[64];
+    std::snprintf(name, sizeof name, "%sparsimony at %g an operation", prefix.c_str(), price);
+    c.push_back({name, s});
   }
   const auto listed = [&](const SearchSettings& x) {
     return std::any_of(c.begin(), c.end(), [&](const Config& k) { return k.search == x; });
@@ -403,7 +412,8 @@ int main(int argc, char** argv) {
   std::string preset = "default";
   std::optional<std::string> endpoints, parsimony, per_image;
   std::optional<int> augment;
-  std::optional<double> selection_share;
+  std::optional<double> selection_share, parsimony_price;
+  std::vector<double> prices;
   bool ablation = false, inner = false;
   std::vector<std::string> config_names;
   std::string ablation_over = "thesis";
@@ -422,6 +432,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"default", "thesis", "all"}));
   app.add_option("--endpoints", endpoints, "Endpoints the evolution may choose, over the preset");
   app.add_option("--parsimony", parsimony, "on or off, over the preset")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--parsimony-price", parsimony_price,
+                 "With parsimony, the training fitness each added operation must buy, over the preset")
+      ->check(CLI::Range(0.0, SearchSettings::kMaxParsimonyPrice));
+  app.add_option("--prices", prices,
+                 "With --ablation: also run the base search with parsimony at each of these prices an operation")
+      ->check(CLI::Range(0.0, SearchSettings::kMaxParsimonyPrice));
   app.add_option("--augment", augment, "Photometric copies per training image, over the preset")
       ->check(CLI::Range(0, SearchSettings::kMaxAugment));
   app.add_option("--select-share", selection_share, "Share of training images held out for selection, over the preset")
@@ -461,7 +477,7 @@ int main(int argc, char** argv) {
     }
   std::vector<Config> configs;
   if (ablation) {
-    configs = ablation_configs(ablation_over);
+    configs = ablation_configs(ablation_over, prices);
     if (!config_names.empty()) {
       for (const std::string& n : config_names)
         if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == n; })) {
@@ -486,6 +502,7 @@ int main(int argc, char** argv) {
       search.endpoints = *kinds;
     }
     if (parsimony) search.parsimony = *parsimony == "on";
+    if (parsimony_price) search.parsimony_price = *parsimony_price;
     if (augment) search.augment = *augment;
     if (selection_share) search.selection_share = *selection_share;
     if (per_image) search.aggregate = *per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;

@@ -69,6 +69,10 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
                  "and adaptive");
   cmd.add_option("--parsimony", a.parsimony, "on or off, over the preset: the smaller of equally fit programs wins")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--parsimony-price", a.parsimony_price,
+                 "With parsimony, the training fitness (1 - MCC, or MAE) each added operation must buy, over the "
+                 "preset (0..0.1; 0: size only breaks ties)")
+      ->check(CLI::Range(0.0, SearchSettings::kMaxParsimonyPrice));
   cmd.add_option("--augment", a.augment, "Photometric copies of each training image, over the preset (0..4)")
       ->check(CLI::Range(0, SearchSettings::kMaxAugment));
   cmd.add_option("--select-share", a.selection_share,
@@ -104,6 +108,9 @@ SearchSettings search_of(const JobArgs& a) {
     s.endpoints = *kinds;
   }
   if (a.parsimony) s.parsimony = *a.parsimony == "on";
+  if (a.parsimony_price) s.parsimony_price = *a.parsimony_price;
+  if (s.parsimony_price > 0 && !s.parsimony)
+    throw UsageError("--parsimony-price prices operations under parsimony, which is off: add --parsimony on");
   if (a.augment) s.augment = *a.augment;
   if (a.selection_share) s.selection_share = *a.selection_share;
   if (a.restart_after) s.restart_after = *a.restart_after;

@@ -1,5 +1,6 @@
 #include "cgpip/island/evolution_strategy.hpp"
 
+#include <algorithm>
 #include <optional>
 
 #include "cgpip/genome/program_cost.hpp"
@@ -15,6 +16,7 @@ void EvolutionStrategy::set_parent(Individual parent) {
 }
 
 bool EvolutionStrategy::step() {
+  if (settings_.parsimony && settings_.parsimony_price > 0 && !settings_.time_objective) return step_priced();
   // What decides between equally fit programs: the estimated time with the time objective, else the size.
   const bool tie_break = settings_.parsimony || settings_.time_objective;
   const auto size_of = [&](const Individual& i) {
@@ -51,6 +53,49 @@ bool EvolutionStrategy::step() {
   const bool replaces =
       improved || (best->fitness() == parent_.fitness() && (!tie_break || size_of(*best) <= size_of(parent_)));
   if (replaces) parent_ = std::move(*best);
+  if (improved) ++counters_.improvements;
+  return improved;
+}
+
+double EvolutionStrategy::priced(const Individual& i) const {
+  return i.fitness() + settings_.parsimony_price * static_cast<double>(i.program.ops.size());
+}
+
+// An offspring may replace the parent when it is no less fit and no higher in priced fitness; of those, the lowest
+// priced wins, then the fitter, then the first. An offspring of the parent's fitness and size may replace it, so the
+// genotype still drifts where the program's worth does not change.
+bool EvolutionStrategy::step_priced() {
+  const double price = settings_.parsimony_price;
+  const double parent_priced = priced(parent_);
+  std::optional<Individual> best;
+  double best_priced = parent_priced;
+  for (int k = 0; k < settings_.lambda; ++k) {
+    Individual child;
+    child.genome = mutate(parent_.genome, rng_, settings_.mutation);
+    child.program = decode(child.genome);
+    ++counters_.offspring;
+    if (child.program == parent_.program) {
+      child.evaluation = parent_.evaluation;
+    } else {
+      // The child matters only if its fitness is at most the parent's and at most the lowest priced fitness so far
+      // less its own operations' price, which its size tells before it runs; past both, a bound decides as in step().
+      double bar = kNoBar;
+      if (settings_.early_rejection)
+        bar = std::min(parent_.fitness(), best_priced - price * static_cast<double>(child.program.ops.size()));
+      child.evaluation = evaluator_.evaluate(child.program, bar);
+      ++counters_.computed;
+    }
+    const double p = priced(child);
+    const bool acceptable = child.fitness() <= parent_.fitness() && p <= parent_priced;
+    if (acceptable && (!best || p < best_priced || (p == best_priced && child.fitness() < best->fitness()))) {
+      best_priced = p;
+      best = std::move(child);
+    }
+  }
+  ++counters_.generations;
+  if (!best) return false;
+  const bool improved = best->fitness() < parent_.fitness();
+  parent_ = std::move(*best);
   if (improved) ++counters_.improvements;
   return improved;
 }

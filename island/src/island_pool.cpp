@@ -56,6 +56,7 @@ void island_loop(JobSource& source, const IslandPoolSettings& settings, int k, c
     is.sync_interval = brief->sync_interval;
     is.max_generations = settings.max_generations;
     is.strategy.parsimony = brief->search.parsimony;
+    is.strategy.parsimony_price = brief->search.parsimony_price;
     is.strategy.time_objective = brief->search.time_objective;
     is.restart_after = brief->search.restart_after;
     is.strategy.early_rejection = settings.early_rejection;

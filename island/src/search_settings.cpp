@@ -1,6 +1,7 @@
 #include "cgpip/island/search_settings.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace cgpip {
 
@@ -35,6 +36,11 @@ std::optional<SearchSettings> search_preset(std::string_view name) {
 std::string describe(const SearchSettings& s) {
   std::string d = "endpoints " + s.endpoints.to_string();
   if (s.parsimony) d += "; parsimony";
+  if (s.parsimony && s.parsimony_price > 0) {
+    char price[32];
+    std::snprintf(price, sizeof price, " at %g an operation", s.parsimony_price);
+    d += price;
+  }
   if (s.augment > 0) d += "; " + std::to_string(s.augment) + " photometric cop" + (s.augment == 1 ? "y" : "ies");
   if (s.selection_share > 0)
     d += "; " + std::to_string(static_cast<int>(std::lround(100 * s.selection_share))) + "% held out for selection";

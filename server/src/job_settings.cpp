@@ -16,6 +16,7 @@ nlohmann::json to_json(const JobSettings& s) {
           {"time_limit_seconds", s.stop.time_limit_seconds},
           {"endpoints", s.search.endpoints.to_string()},
           {"parsimony", s.search.parsimony},
+          {"parsimony_price", s.search.parsimony_price},
           {"augment", s.search.augment},
           {"selection_share", s.search.selection_share},
           {"fitness_aggregate", std::string(to_string(s.search.aggregate))},
@@ -86,13 +87,15 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
     if (!j.at("parsimony").is_boolean()) bad("parsimony", "expected true or false");
     s.search.parsimony = j.at("parsimony").get<bool>();
   }
+  s.search.parsimony_price =
+      real_field(j, "parsimony_price", s.search.parsimony_price, 0.0, SearchSettings::kMaxParsimonyPrice);
   s.search.augment = integer_field<int>(j, "augment", s.search.augment, 0, SearchSettings::kMaxAugment);
   s.search.selection_share =
       real_field(j, "selection_share", s.search.selection_share, 0.0, SearchSettings::kMaxSelectionShare);
   if (j.contains("fitness_aggregate")) {
     const auto& a = j.at("fitness_aggregate");
     const auto aggregate = a.is_string() ? parse_mcc_aggregate(a.get_ref<const std::string&>()) : std::nullopt;
-    if (!aggregate) bad("fitness_aggregate", "expected pooled or per-image");
+    if (!aggregate) bad("fitness_aggregate", "expected pooled, per-image or ap50");
     s.search.aggregate = *aggregate;
   }
   s.search.restart_after =

@@ -142,6 +142,27 @@ TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip expor
   CHECK(run_cgpip("train x --objectives speed").status != 0);
 }
 
+TEST_CASE("cgpip train --parsimony-price reaches the islands' search, and needs parsimony") {
+  TempDir tmp("price");
+  DemoSceneOptions scenes;
+  scenes.train = 2;
+  scenes.validation = 1;
+  scenes.size = {96, 72};
+  write_demo_scenes(tmp.path() / "scenes", scenes);
+  const std::string common = "train " + q(tmp.path() / "scenes") + " --islands 1 --max-evals 200 --no-progress";
+  const CommandResult r = run_cgpip(common + " --parsimony-price 0.002 --out " + q(tmp.path() / "a"));
+  REQUIRE(r.status == 0);
+  const auto search = nlohmann::json::parse(read_file(tmp.path() / "a" / "summary.json"))["settings"]["search"];
+  CHECK(search["parsimony_price"].get<double>() == 0.002);
+  CHECK_THAT(search["described"].get<std::string>(), Catch::Contains("parsimony at 0.002 an operation"));
+
+  const CommandResult off = run_cgpip(common + " --parsimony off --parsimony-price 0.002 --out " + q(tmp.path() / "b"));
+  CHECK(off.status != 0);
+  CHECK_THAT(off.output, Catch::Contains("--parsimony on"));
+  CHECK_FALSE(fs::exists(tmp.path() / "b" / "best.json"));
+  CHECK(run_cgpip(common + " --parsimony-price 0.5 --out " + q(tmp.path() / "c")).status != 0);
+}
+
 TEST_CASE("cgpip refuses bad input with a message naming the cause") {
   TempDir tmp("bad");
   SECTION("a missing dataset folder") {

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <optional>
 #include "cgpip/island/evolution_strategy.hpp"
+
 #include "island/synthetic.hpp"
 
 using namespace cgpip;
@@ -71,12 +73,72 @@ TEST_CASE("with parsimony, neutral drift never grows the program, and programs e
   CHECK(ops_with < ops_without);
 }
 
+namespace {
+
+// A mask that programs approach step by step: smoothed, of two planes, so each added operation can gain a little.
+std::vector<Sample> graded_samples(int count, cv::Size size, std::uint64_t seed) {
+  std::vector<Sample> samples = synthetic_samples(count, size, seed);
+  for (Sample& s : samples) {
+    cv::Mat sum = s.planes[2] + s.planes[5], smooth;
+    cv::GaussianBlur(sum, smooth, {7, 7}, 0);
+    s.target = smooth > 170;
+  }
+  return samples;
+}
+
+}  // namespace
+
+TEST_CASE("with a parsimony price, each generation takes the offspring that an independent reading of the rule takes") {
+  // The rule, read from evolution_strategy.hpp: an offspring may replace the parent when it is no less fit and no
+  // higher in fitness + price * operations; of those the lowest priced wins, then the fitter, then the first.
+  const auto samples = graded_samples(3, {32, 24}, 11);
+  constexpr double kPrice = 0.01;
+  Evaluator ev(samples, FitnessType::mcc), exact(samples, FitnessType::mcc, EvaluatorOptions{.cache = false});
+  StrategySettings s;
+  s.parsimony = true;
+  s.parsimony_price = kPrice;
+  const auto priced = [](double fitness, std::size_t ops) { return fitness + kPrice * static_cast<double>(ops); };
+  std::size_t growths = 0, unpaid = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    EvolutionStrategy es(ev, Rng(seed), s);
+    Rng init(seed + 100);
+    es.set_parent(make_individual(random_genome(50, 7, init), ev));
+    for (int g = 0; g < 250; ++g) {
+      const Individual parent = es.parent();
+      const double parent_priced = priced(parent.fitness(), parent.program.ops.size());
+      Rng draws = es.rng();
+      std::optional<Individual> chosen;
+      double chosen_priced = 0;
+      for (int k = 0; k < s.lambda; ++k) {
+        Individual child;
+        child.genome = mutate(parent.genome, draws, s.mutation);
+        child.program = decode(child.genome);
+        child.evaluation = exact.evaluate(child.program);
+        const double p = priced(child.fitness(), child.program.ops.size());
+        if (child.fitness() < parent.fitness() && p > parent_priced) ++unpaid;
+        if (child.fitness() > parent.fitness() || p > parent_priced) continue;
+        if (!chosen || p < chosen_priced || (p == chosen_priced && child.fitness() < chosen->fitness()))
+          chosen = child, chosen_priced = p;
+      }
+      es.step();
+      const Genome expected = chosen ? chosen->genome : parent.genome;
+      REQUIRE(es.parent().genome == expected);
+      REQUIRE(es.parent().fitness() <= parent.fitness());
+      if (es.parent().program.ops.size() > parent.program.ops.size()) ++growths;
+    }
+  }
+  // Both sides of the price happen: growth that paid for itself, and fitter offspring turned down as too large.
+  CHECK(growths > 0);
+  CHECK(unpaid > 0);
+}
+
 TEST_CASE("early rejection changes no choice of the search: the same lineage, generation by generation") {
   const auto samples = synthetic_samples(6, {32, 24}, 12);
-  for (const bool parsimony : {false, true}) {
+  for (const double parsimony : {-1.0, 0.0, 0.003}) {  // off; on; on at a price an operation
     Evaluator with(samples, FitnessType::mcc), without(samples, FitnessType::mcc);
     StrategySettings on, off;
-    on.parsimony = off.parsimony = parsimony;
+    on.parsimony = off.parsimony = parsimony >= 0;
+    on.parsimony_price = off.parsimony_price = parsimony > 0 ? parsimony : 0;
     off.early_rejection = false;
     EvolutionStrategy a(with, Rng(31), on), b(without, Rng(31), off);
     Rng init(32);

@@ -192,6 +192,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
         {"search",
          {{"endpoints", settings.search.endpoints.to_string()},
           {"parsimony", settings.search.parsimony},
+          {"parsimony_price", settings.search.parsimony_price},
           {"augment", settings.search.augment},
           {"selection_share", settings.search.selection_share},
           {"fitness_aggregate", std::string(to_string(settings.search.aggregate))},

@@ -18,6 +18,12 @@ struct StrategySettings {
   // At equal fitness the program with fewer operations wins, and an equally fit offspring replaces the parent
   // only when it is no larger: drift stays neutral in fitness but cannot grow the program.
   bool parsimony = false;
+  // With parsimony, the fitness each added operation must buy (0 = none: size only breaks ties). An offspring
+  // replaces the parent only when it is no less fit and fitness + price * operations is no higher, so the parent
+  // never loses fitness and grows only where the growth pays. Parsimony pressure of this form (a size term in
+  // the selection) is the classic GP remedy for bloat; here it also bounds how far 5 to 20 images can pull the
+  // program toward detail that they alone show.
+  double parsimony_price = 0;
   // --objectives quality,time: every offspring is offered to a Pareto front of fitness against estimated time
   // (pareto_front.hpp), and at equal fitness the faster program wins, as the smaller does under parsimony.
   bool time_objective = false;
@@ -52,6 +58,8 @@ class EvolutionStrategy {
   Evaluator& evaluator_;
   Rng rng_;
   StrategySettings settings_;
+  bool step_priced();
+  double priced(const Individual& i) const;
   Individual parent_;
   StrategyCounters counters_;
   ParetoFront front_;

@@ -4,6 +4,8 @@
 //   endpoints        which endpoints (endpoint.hpp) the evolution may give a program;
 //   parsimony        of two equally fit programs, the smaller wins: selection and the parent's replacement compare
 //                    fitness, then the number of operations, so neutral drift may not grow the program;
+//   parsimony_price  with parsimony, the fitness each added operation must buy (evolution_strategy.hpp): a parent
+//                    grows only where its training fitness gains more than the price of the new operations;
 //   augment          photometric copies (augment.hpp) of every evolution image, drawn from the job's seed;
 //   selection_share  the share of the training images held out of the evolution: the job returns, of the bests
 //                    the evolution found, the one that scores best on them (job_coordinator.hpp);
@@ -26,6 +28,7 @@ namespace cgpip {
 struct SearchSettings {
   EndpointKinds endpoints = EndpointKinds::thesis();
   bool parsimony = false;
+  double parsimony_price = 0;    // 0..kMaxParsimonyPrice, in fitness (1 - MCC, or MAE) per operation
   int augment = 0;               // copies per image, 0..kMaxAugment
   double selection_share = 0.0;  // 0..kMaxSelectionShare
   MccAggregate aggregate = MccAggregate::pooled;
@@ -34,6 +37,7 @@ struct SearchSettings {
   bool time_objective = false;
   std::uint64_t restart_after = 0;  // generations, 0 = never
   static constexpr int kMaxAugment = 4;
+  static constexpr double kMaxParsimonyPrice = 0.1;
   static constexpr std::uint64_t kMaxRestartAfter = 1000000000;
   static constexpr double kMaxSelectionShare = 0.5;
 

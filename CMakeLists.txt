@@ -43,6 +43,7 @@ add_subdirectory(functions)
 add_subdirectory(genome)
 # Instances, their matched score and their label files stand alone on OpenCV: datasets read labels16/ with them, and
 # the AP50 fitness, codegen and the benchmarks score with them.
+add_subdirectory(image_input)
 add_subdirectory(instances)
 add_subdirectory(datasets)
 add_subdirectory(process)

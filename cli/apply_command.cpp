@@ -7,6 +7,7 @@
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/image_input/read_image.hpp"
 #include "cgpip/instances/label_instances.hpp"
 #include "cgpip/training/detections.hpp"
 #include "commands.hpp"
@@ -50,8 +51,12 @@ void run(const ApplyArgs& args) {
     if (!detector.binary()) throw UsageError("--instances needs a detector that makes masks (mcc), not a filter");
   }
   for (const std::string& file : args.images) {
-    const cv::Mat frame = cv::imread(file, cv::IMREAD_UNCHANGED);
-    if (frame.empty()) throw std::runtime_error(file + ": cannot read the image");
+    cv::Mat frame;
+    try {
+      frame = image_input::read_image_file(file, cv::IMREAD_UNCHANGED);
+    } catch (const image_input::ImageFileError& e) {
+      throw std::runtime_error(file + ": " + e.what());
+    }
     const cv::Mat frame8 = to_8bit_frame(frame);
     const std::vector<cv::Mat> planes = frame_to_planes(frame8);
     if (static_cast<int>(planes.size()) != genome.input_count)

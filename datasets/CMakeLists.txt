@@ -15,5 +15,5 @@ add_library(cgpip_datasets
   src/scene_layout.cpp
   src/demo_scenes.cpp)
 target_include_directories(cgpip_datasets PUBLIC include PRIVATE src)
-target_link_libraries(cgpip_datasets PUBLIC ${OpenCV_LIBS} PRIVATE cgpip_instances)
+target_link_libraries(cgpip_datasets PUBLIC ${OpenCV_LIBS} PRIVATE cgpip_instances cgpip_image_input)
 target_include_directories(cgpip_datasets SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

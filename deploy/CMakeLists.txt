@@ -13,4 +13,4 @@ add_custom_command(
 add_library(cgpip_deploy src/plugin.cpp src/command_line.cpp src/build_plugin.cpp
                          src/verify_plugin.cpp src/deploy_filter.cpp "${CGPIP_PLUGIN_ABI_TEXT_CPP}")
 target_include_directories(cgpip_deploy PUBLIC include)
-target_link_libraries(cgpip_deploy PUBLIC cgpip_codegen cgpip_genome cgpip_datasets ${CMAKE_DL_LIBS})
+target_link_libraries(cgpip_deploy PUBLIC cgpip_codegen cgpip_genome cgpip_datasets ${CMAKE_DL_LIBS} PRIVATE cgpip_image_input)

@@ -16,6 +16,7 @@ cgpip_fuzzer(fuzz_genome cgpip_island cgpip_datasets)
 cgpip_fuzzer(fuzz_yarp_decoders cgpip_yarp)
 cgpip_fuzzer(fuzz_yarp_port cgpip_yarp)
 cgpip_fuzzer(fuzz_yarp_names cgpip_yarp)
+cgpip_fuzzer(fuzz_image_header cgpip_image_input)
 
 add_executable(fuzz_seeds fuzz_seeds.cpp)
-target_link_libraries(fuzz_seeds PRIVATE cgpip_transport cgpip_datasets)
+target_link_libraries(fuzz_seeds PRIVATE cgpip_transport cgpip_datasets opencv_imgcodecs)

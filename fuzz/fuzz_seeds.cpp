@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iostream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "cdr_sample.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
@@ -105,6 +107,20 @@ int main(int argc, char** argv) {
     det.inverted = i % 3 == 0;
     save_detector(genomes / ("detector" + std::to_string(i) + ".json"), det);
   }
-  std::cout << n << " cluster messages in " << cluster.string() << ", 6 detectors in " << genomes.string() << "\n";
+  // Small images of every format and layout the header reader knows (fuzz_image_header).
+  const fs::path images = fs::path(argv[1]) / "image_header";
+  fs::create_directories(images);
+  const std::vector<Sample> pictures = fuzz::random_samples(1, {24, 16}, 3);
+  int pictures_written = 0;
+  for (const char* ext : {".png", ".jpg", ".bmp", ".tiff"}) {
+    for (const cv::Mat& m : {pictures[0].frame, pictures[0].target}) {
+      std::vector<unsigned char> bytes;
+      if (!cv::imencode(ext, m, bytes)) continue;
+      std::ofstream(images / ("image" + std::to_string(pictures_written++) + ext), std::ios::binary)
+          .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    }
+  }
+  std::cout << n << " cluster messages in " << cluster.string() << ", 6 detectors in " << genomes.string() << ", "
+            << pictures_written << " images in " << images.string() << "\n";
   return 0;
 }

@@ -40,5 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
     }
   } catch (const std::runtime_error&) {}
+  // Bounded: a connection that never ends would be the -timeout's finding anyway.
+  for (int i = 0; i < 5000 && server.open_connections() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   return 0;
 }

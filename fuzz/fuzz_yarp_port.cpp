@@ -1,7 +1,8 @@
 // A peer's whole connection to a cgpip YARP port, over a real TCP socket on loopback: whatever it sends
 // (handshake, carrier, framing, Bottles, images, admin commands, rpc), then a half-close, while this side
 // reads every reply until the port closes. The port is the one `cgpip bridge` opens, with a replier, so
-// rpc and admin paths run too. A sanitizer report, a crash or a hang (libFuzzer's -timeout) is a finding.
+// rpc and admin paths run too. A sanitizer report, a crash or a hang (libFuzzer's -timeout) is a finding. Each
+// input waits until the port has finished with its connection.
 
 #include <chrono>
 #include <cstddef>
@@ -34,5 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // The port closed the connection (EOF, a refused handshake, a reset): what it does with bad peers.
   }
   while (port.read(Millis(0))) {}
+  // Until the port has let go of the connection, so that libFuzzer's leak check between inputs never catches its
+  // thread half-way through a buffer (bounded: a hang would be the -timeout's finding anyway).
+  for (int i = 0; i < 5000 && port.open_connections() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   return 0;
 }

@@ -4,4 +4,4 @@
 # (instances_runtime.hpp, which exported filters carry), so imgproc is part of the public interface.
 add_library(cgpip_instances src/label_instances.cpp src/match_instances.cpp src/instance_labels_file.cpp)
 target_include_directories(cgpip_instances PUBLIC include)
-target_link_libraries(cgpip_instances PUBLIC opencv_core opencv_imgproc PRIVATE opencv_imgcodecs)
+target_link_libraries(cgpip_instances PUBLIC opencv_core opencv_imgproc PRIVATE opencv_imgcodecs cgpip_image_input)

@@ -25,7 +25,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clan
   -DCGPIP_FUZZ=ON -DCGPIP_BUILD_TESTS=OFF -DCGPIP_BUILD_BENCH=OFF \
   -DCMAKE_C_FLAGS="$sanitize -fsanitize=fuzzer-no-link" -DCMAKE_CXX_FLAGS="$sanitize -fsanitize=fuzzer-no-link" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
-harnesses=(fuzz_cluster_messages fuzz_genome fuzz_yarp_decoders fuzz_yarp_port fuzz_yarp_names)
+harnesses=(fuzz_cluster_messages fuzz_genome fuzz_yarp_decoders fuzz_yarp_port fuzz_yarp_names fuzz_image_header)
 cmake --build "$build" -j "$(nproc)" --target "${harnesses[@]}" fuzz_seeds
 
 seeds=$build/seeds

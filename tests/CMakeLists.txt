@@ -40,6 +40,7 @@ function(cgpip_test_suite part)
 endfunction()
 
 cgpip_test_suite(json_input cgpip_json_input)
+cgpip_test_suite(image_input cgpip_image_input opencv_imgcodecs)
 cgpip_test_suite(functions cgpip_functions)
 cgpip_test_suite(genome cgpip_genome)
 cgpip_test_suite(datasets cgpip_datasets)

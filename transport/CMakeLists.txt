@@ -6,7 +6,7 @@ add_library(cgpip_transport
   src/messages.cpp src/cluster_messages.cpp src/control_service.cpp src/dds_sync.cpp
   src/dds_cluster_server.cpp src/server_presence.cpp src/dds_job_source.cpp src/dds_control_client.cpp src/security.cpp)
 target_include_directories(cgpip_transport PUBLIC include)
-target_link_libraries(cgpip_transport PUBLIC cgpip_server cgpip_island cgpip_datasets cgpip_idl CycloneDDS::ddsc)
+target_link_libraries(cgpip_transport PUBLIC cgpip_server cgpip_island cgpip_datasets cgpip_idl CycloneDDS::ddsc cgpip_image_input)
 
 # DDS Security: Debian ships Cyclone's three plugins beside libddsc, outside the loader's path, so the
 # participant QoS names them by absolute path (security.cpp). Without them, --security is refused.

@@ -5,6 +5,7 @@
 
 #include "cgpip/instances/instance_labels_file.hpp"
 
+#include <algorithm>
 #include <map>
 #include <system_error>
 
@@ -58,6 +59,9 @@ std::map<std::string, fs::path> list_by_stem(const fs::path& folder, const std::
     if (stem.empty() || stem.front() == '.' || !detail::has_image_extension(path)) continue;
     if (stem.compare(0, prefix.size(), prefix) != 0) continue;
     if (!entry.is_regular_file(ec)) continue;
+    if (files.size() == kMaxFolderImages)
+      throw DatasetError(folder.string() + ": more than " + std::to_string(kMaxFolderImages) +
+                         " images; cgpip trains on 5 to 20 (--prefix keeps only some)");
     const auto [where, inserted] = files.emplace(stem, path);
     if (!inserted) {
       throw DatasetError(path.string() + ": same name as " + where->second.string() + "; which one is meant?");
@@ -99,12 +103,29 @@ std::vector<Pair> pair_files(const Layout& layout, const std::string& prefix, st
   return pairs;
 }
 
+// What the dataset has loaded so far, training and validation together, against the bounds of dataset.hpp.
+struct LoadedSoFar {
+  std::size_t images = 0;
+  std::uint64_t pixels = 0;
+};
+
 std::vector<Sample> load_pairs(const std::vector<Pair>& pairs, const std::vector<std::size_t>& indices, TargetKind kind,
-                               const LoadOptions& options, std::vector<std::string>& warnings) {
+                               const LoadOptions& options, std::vector<std::string>& warnings, LoadedSoFar& loaded) {
   std::vector<Sample> samples;
   for (std::size_t index : indices) {
     const Pair& pair = pairs[index];
+    const std::size_t max_images = std::min(options.max_images, kMaxDatasetImages);
+    if (loaded.images == max_images)
+      throw DatasetError(pair.image.string() + ": the dataset would hold more than " + std::to_string(max_images) +
+                         " images; cgpip trains on 5 to 20 (--train-count and --validation-count take fewer)");
     samples.push_back(load_sample(pair.image, &pair.target, kind, options.resize, &warnings));
+    ++loaded.images;
+    loaded.pixels += samples.back().target.total();
+    const std::uint64_t max_pixels = std::min(options.max_pixels, kMaxDatasetPixels);
+    if (loaded.pixels > max_pixels)
+      throw DatasetError(pair.image.string() + ": the dataset's " + std::to_string(loaded.images) +
+                         " images so far hold more than " + std::to_string(max_pixels) +
+                         " pixels in all; --resize makes them smaller, --train-count and --validation-count fewer");
     if (!pair.labels.empty()) {
       try {
         samples.back().instances = instances::read_instance_labels(pair.labels, samples.back().target.size());
@@ -154,6 +175,7 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
   const std::vector<Pair> pairs = pair_files(layout, options.name_prefix, dataset.warnings);
 
   const fs::path validation_dir = part_root(dir, DatasetPart::validation);
+  LoadedSoFar loaded;
   if (is_folder(validation_dir)) {
     const Layout validation = find_layout(validation_dir, dataset.warnings);
     if (validation.kind != layout.kind) {
@@ -164,12 +186,12 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
     const SplitIndices train = split_indices(pairs.size(), options.train_count, 0);
     std::vector<std::size_t> all(validation_pairs.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    dataset.train = load_pairs(pairs, train.train, layout.kind, options, dataset.warnings);
-    dataset.validation = load_pairs(validation_pairs, all, layout.kind, options, dataset.warnings);
+    dataset.train = load_pairs(pairs, train.train, layout.kind, options, dataset.warnings, loaded);
+    dataset.validation = load_pairs(validation_pairs, all, layout.kind, options, dataset.warnings, loaded);
   } else {
     const SplitIndices split = split_indices(pairs.size(), options.train_count, options.validation_count);
-    dataset.train = load_pairs(pairs, split.train, layout.kind, options, dataset.warnings);
-    dataset.validation = load_pairs(pairs, split.validation, layout.kind, options, dataset.warnings);
+    dataset.train = load_pairs(pairs, split.train, layout.kind, options, dataset.warnings, loaded);
+    dataset.validation = load_pairs(pairs, split.validation, layout.kind, options, dataset.warnings, loaded);
   }
   const std::size_t asked = options.train_count + (is_folder(validation_dir) ? 0 : options.validation_count);
   if (options.train_count > 0 && asked > pairs.size()) {

@@ -2,6 +2,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/datasets/planes.hpp"
+#include "cgpip/image_input/read_image.hpp"
 
 #include <opencv2/core/check.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -31,17 +32,14 @@ void require_regular_file(const fs::path& file) {
   if (!fs::is_regular_file(file, ec)) fail(file, "not a regular file");
 }
 
-// OpenCV reports some corrupt files by returning an empty Mat and others by throwing; both end up here.
+// The size in the header is checked before anything is decoded (read_image.hpp): a dataset that people share may
+// hold a file of a few kilobytes that declares gigapixels. OpenCV's failures, by empty Mat or by exception, end here.
 cv::Mat read_or_fail(const fs::path& file, int flags) {
-  require_regular_file(file);
-  cv::Mat image;
   try {
-    image = cv::imread(file.string(), flags);
-  } catch (const cv::Exception& e) {
-    fail(file, std::string("cannot decode image (corrupt or unsupported file): ") + e.what());
+    return image_input::read_image_file(file, flags);
+  } catch (const image_input::ImageFileError& e) {
+    fail(file, e.what());
   }
-  if (image.empty()) fail(file, "cannot read image (unreadable, corrupt or unsupported file)");
-  return image;
 }
 
 bool is_tiff(const fs::path& file) {
@@ -51,6 +49,12 @@ bool is_tiff(const fs::path& file) {
 
 std::vector<cv::Mat> read_tiff_pages(const fs::path& file) {
   std::vector<cv::Mat> pages;
+  try {
+    // OpenCV 4.6 decodes pages only from a file, so the pages are checked in the bytes first and read again.
+    if (image_input::checked_image_header(image_input::read_image_bytes(file)).pages <= 1) return {};
+  } catch (const image_input::ImageFileError& e) {
+    fail(file, e.what());
+  }
   try {
     if (cv::imcount(file.string(), cv::IMREAD_UNCHANGED) <= 1) return {};
     if (!cv::imreadmulti(file.string(), pages, cv::IMREAD_UNCHANGED)) pages.clear();

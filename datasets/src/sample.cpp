@@ -1,5 +1,6 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/datasets/planes.hpp"
+#include "cgpip/image_input/read_image.hpp"
 #include "image_io.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -46,8 +47,10 @@ cv::Mat read_target(const fs::path& file, TargetKind kind, std::vector<std::stri
 
 Sample load_sample(const fs::path& image, const fs::path* target, TargetKind kind,
                    const std::optional<cv::Size>& resize, std::vector<std::string>* warnings) {
-  if (resize && (resize->width <= 0 || resize->height <= 0)) {
-    throw DatasetError(image.string() + ": invalid resize " + size_text(*resize));
+  if (resize && (resize->width <= 0 || resize->height <= 0 ||
+                 std::uint64_t(resize->width) * std::uint64_t(resize->height) > image_input::kMaxImagePixels)) {
+    throw DatasetError(image.string() + ": invalid resize " + size_text(*resize) + " (at most " +
+                       std::to_string(image_input::kMaxImagePixels) + " pixels)");
   }
   Sample sample;
   sample.name = image.stem().string();

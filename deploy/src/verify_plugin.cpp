@@ -13,6 +13,7 @@
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/image_input/read_image.hpp"
 
 namespace cgpip::deploy {
 
@@ -151,10 +152,8 @@ std::vector<SampleFrame> demo_sample_frames(std::size_t count, cv::Size size) {
 }
 
 SampleFrame load_sample_frame(const fs::path& image) {
-  const cv::Mat raw = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw SampleFrameError(image.string() + ": cannot read the image");
   try {
-    return {image.filename().string(), to_8bit_frame(raw)};
+    return {image.filename().string(), to_8bit_frame(image_input::read_image_file(image, cv::IMREAD_UNCHANGED))};
   } catch (const std::exception& e) {
     throw SampleFrameError(image.string() + ": " + e.what());
   }

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cgpip/image_input/read_image.hpp"
 #include "cgpip/instances/label_instances.hpp"
 
 namespace cgpip::instances {
@@ -20,25 +21,6 @@ std::runtime_error file_error(const std::filesystem::path& path, const std::stri
   return std::runtime_error("instance labels " + path.string() + ": " + cause);
 }
 
-// A PNG states its size in its first chunk: checking it there refuses a small file that would decode to gigabytes
-// before anything is decoded. Other formats are checked after decoding, bounded by OpenCV's own pixel limit.
-void check_png_header(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::array<unsigned char, 24> head{};
-  if (!in.read(reinterpret_cast<char*>(head.data()), head.size())) return;
-  const std::array<unsigned char, 8> signature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!std::equal(signature.begin(), signature.end(), head.begin())) return;
-  auto be32 = [&](int at) {
-    return (std::uint32_t(head[at]) << 24) | (std::uint32_t(head[at + 1]) << 16) | (std::uint32_t(head[at + 2]) << 8) |
-           std::uint32_t(head[at + 3]);
-  };
-  const std::uint64_t width = be32(16), height = be32(20);
-  if (width * height > std::uint64_t(kMaxInstancePixels)) {
-    throw file_error(path, "its PNG header says " + std::to_string(width) + "x" + std::to_string(height) +
-                               ", more than the " + std::to_string(kMaxInstancePixels) + " pixels allowed");
-  }
-}
-
 }  // namespace
 
 cv::Mat read_instance_labels(const std::filesystem::path& path, std::optional<cv::Size> resize) {
@@ -47,13 +29,12 @@ cv::Mat read_instance_labels(const std::filesystem::path& path, std::optional<cv
     throw std::invalid_argument("read_instance_labels: cannot resize to " + std::to_string(resize->width) + "x" +
                                 std::to_string(resize->height));
   }
-  if (!std::filesystem::is_regular_file(path)) throw file_error(path, "no such file");
-  check_png_header(path);
-  const cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw file_error(path, "it does not decode as an image");
-  if (std::int64_t(raw.total()) > kMaxInstancePixels) {
-    throw file_error(path, std::to_string(raw.cols) + "x" + std::to_string(raw.rows) + " is more than the " +
-                               std::to_string(kMaxInstancePixels) + " pixels allowed");
+  cv::Mat raw;
+  try {
+    // Its size is checked in the header before anything is decoded: a small file cannot unpack into gigabytes.
+    raw = image_input::read_image_file(path, cv::IMREAD_UNCHANGED);
+  } catch (const image_input::ImageFileError& e) {
+    throw file_error(path, e.what());
   }
   if (raw.type() != CV_16UC1 && raw.type() != CV_8UC1) {
     throw file_error(path, "it is " + cv::typeToString(raw.type()) +

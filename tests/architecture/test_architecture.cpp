@@ -29,8 +29,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kParts = {
     {"json_input", {}},
     {"functions", {}},
     {"genome", {"functions", "json_input"}},
-    {"instances", {}},
-    {"datasets", {"instances"}},  // a dataset's labels16/ are instance label files
+    {"image_input", {}},
+    {"instances", {"image_input"}},  // labels16/ files are images that people share
+    {"datasets", {"instances"}},     // a dataset's labels16/ are instance label files
     {"process", {}},
     {"island", {"functions", "genome", "datasets", "instances"}},  // the AP50 fitness
     {"baselines", {"island"}},

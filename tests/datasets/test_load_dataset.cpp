@@ -218,12 +218,35 @@ TEST_CASE("loading errors name the offending file") {
     write_pairs(d, 1);
     cgpip::test::write_file(d / "images" / "broken.png", "\x89PNG garbage, not a real image");
     write_image(d / "masks" / "broken.png", mask_for(1));
-    CHECK_THAT(error_of(d), Catch::Contains("broken.png") && Catch::Contains("cannot read"));
+    CHECK_THAT(error_of(d), Catch::Contains("broken.png") && Catch::Contains("not a PNG, JPEG, BMP or TIFF image"));
   }
   SECTION("corrupt mask") {
     write_image(d / "images" / "a.png", frame_for(1));
     cgpip::test::write_file(d / "masks" / "a.jpg", "garbage");
     CHECK_THAT(error_of(d), Catch::Contains((d / "masks" / "a.jpg").string()));
+  }
+  SECTION("an image whose header declares more pixels than an image may have, before it is decoded") {
+    write_pairs(d, 1);
+    std::vector<unsigned char> png;
+    REQUIRE(cv::imencode(".png", frame_for(1), png));
+    png[18] = png[22] = 0x7f;  // 32520 x 32518 declared in a file of a hundred bytes
+    cgpip::test::write_file(d / "images" / "bomb.png", std::string(png.begin(), png.end()));
+    write_image(d / "masks" / "bomb.png", mask_for(1));
+    CHECK_THAT(error_of(d), Catch::Contains("bomb.png") && Catch::Contains("header declares"));
+  }
+  SECTION("more images or pixels than the dataset may hold") {
+    write_pairs(d, 5);
+    cgpip::LoadOptions few;
+    few.max_images = 4;
+    CHECK_THAT(error_of(d, few), Catch::Contains("s04.png") && Catch::Contains("more than 4 images"));
+    cgpip::LoadOptions small;
+    small.max_pixels = 3 * 8 * 6;  // three of the 8x6 images
+    CHECK_THAT(error_of(d, small), Catch::Contains("s03.png") && Catch::Contains("more than 144 pixels"));
+    small.resize = cv::Size(4, 3);  // a quarter of the pixels: all five fit
+    CHECK(cgpip::load_dataset(d, small).train.size() == 5);
+    cgpip::LoadOptions huge;
+    huge.resize = cv::Size(1 << 16, 1 << 16);
+    CHECK_THAT(error_of(d, huge), Catch::Contains("invalid resize 65536x65536"));
   }
   SECTION("two images with one stem") {
     write_pairs(d, 1);

@@ -455,5 +455,6 @@ TEST_CASE("every failure of deploy is one named case of DeployError") {
   TempDir dir("deploy_samples");
   CHECK_THROWS_AS(deploy::load_sample_frame(dir.path() / "none.png"), deploy::SampleFrameError);
   spit(dir.path() / "bad.png", "not a PNG");
-  CHECK_THROWS_WITH(deploy::load_sample_frame(dir.path() / "bad.png"), Catch::Contains("bad.png: cannot read"));
+  CHECK_THROWS_WITH(deploy::load_sample_frame(dir.path() / "bad.png"),
+                    Catch::Contains("bad.png: not a PNG, JPEG, BMP or TIFF image"));
 }

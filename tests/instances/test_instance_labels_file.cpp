@@ -70,12 +70,12 @@ TEST_CASE("files that are not instance labels are refused, naming the file and t
 
   const auto missing = dir.path() / "missing.png";
   CHECK_THAT(error_message<std::runtime_error>([&] { read_instance_labels(missing); }),
-             Catch::Contains("missing.png") && Catch::Contains("no such file"));
+             Catch::Contains("missing.png") && Catch::Contains("file does not exist"));
 
   const auto garbage = dir.path() / "garbage.png";
   std::ofstream(garbage) << "not an image at all";
   CHECK_THAT(error_message<std::runtime_error>([&] { read_instance_labels(garbage); }),
-             Catch::Contains("garbage.png") && Catch::Contains("does not decode"));
+             Catch::Contains("garbage.png") && Catch::Contains("not a PNG, JPEG, BMP or TIFF image"));
 
   // A PNG whose header claims 100000 x 100000 pixels: refused from the header, before any decoding.
   const auto bomb = dir.path() / "bomb.png";

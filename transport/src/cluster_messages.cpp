@@ -8,6 +8,7 @@
 
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/image_input/image_header.hpp"
 #include "cgpip/island/island_speed.hpp"
 #include "message_checks.hpp"
 
@@ -99,20 +100,14 @@ std::vector<EncodedShard> shards_of(const dds_sequence_cgpip_msg_ShardData& seq)
   return out;
 }
 
-std::uint32_t be32(const unsigned char* p) {
-  return std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | std::uint32_t{p[3]};
-}
-
 // The size from the PNG header, before anything is decoded.
 std::uint64_t png_header_pixels(const std::vector<unsigned char>& png, const std::string& field) {
-  static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (png.size() < 33 || std::memcmp(png.data(), signature, 8) != 0 || std::memcmp(png.data() + 12, "IHDR", 4) != 0)
-    fail(field, "not a PNG file");
-  const std::uint64_t width = be32(png.data() + 16), height = be32(png.data() + 20);
-  if (width == 0 || height == 0 || width * height > kMaxImagePixels)
-    fail(field, std::to_string(width) + "x" + std::to_string(height) + " pixels is empty or more than " +
+  const std::optional<image_input::ImageHeader> h = image_input::read_image_header(png);
+  if (!h || h->format != image_input::ImageFormat::png) fail(field, "not a PNG file");
+  if (h->pixels > kMaxImagePixels)
+    fail(field, std::to_string(h->width) + "x" + std::to_string(h->height) + " pixels is more than " +
                     std::to_string(kMaxImagePixels));
-  return width * height;
+  return h->pixels;
 }
 
 cv::Mat decoded(const std::vector<unsigned char>& png, const std::string& field) {

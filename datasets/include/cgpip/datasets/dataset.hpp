@@ -14,6 +14,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -49,11 +50,23 @@ struct Dataset {
   std::size_t plane_count() const;    // 0 for a dataset without samples
 };
 
+// What one dataset may hold, training and validation images together. A dataset people share is untrusted, and
+// cgpip trains on 5 to 20 images: the bounds stop a folder from filling the memory long before the search could
+// use it. 2^26 pixels (after --resize) is some 200 frames of 640x480, about 2 GiB once split into input planes; it
+// is also what the cluster accepts for one job (transport's kMaxJobPixels), so a dataset that loads can be
+// submitted. Each file is bounded on its own before it is decoded (image_input/read_image.hpp).
+inline constexpr std::size_t kMaxDatasetImages = 1000;
+inline constexpr std::size_t kMaxFolderImages = 100000;  // image files listed in one images/ or masks/ folder
+inline constexpr std::uint64_t kMaxDatasetPixels = std::uint64_t{1} << 26;
+
 struct LoadOptions {
   std::optional<cv::Size> resize;    // resize frames and Type A targets (INTER_AREA) and masks (INTER_NEAREST)
   std::string name_prefix;           // keep only files whose stem starts with this (e.g. "stain_")
   std::size_t train_count = 0;       // 0 = all
   std::size_t validation_count = 0;  // used only when the folder has no validation/ subfolder
+  // The bounds on what is loaded, training and validation together (above); lower ones only tighten them.
+  std::size_t max_images = kMaxDatasetImages;
+  std::uint64_t max_pixels = kMaxDatasetPixels;
 };
 
 // Every loading failure: the message starts with the offending file or folder and says what is wrong.
@@ -64,8 +77,8 @@ class DatasetError : public std::runtime_error {
 
 // Reads a dataset folder. Throws DatasetError for a missing folder, no images/ folder, no masks/ or targets/
 // folder, no images, an image without a mask, two files with the same stem, an unreadable or corrupt file, an
-// image/mask size mismatch (checked before resizing), samples with different plane counts, or an empty training
-// set. Masks without an image, non-binary masks and masks without foreground are warnings.
+// image/mask size mismatch (checked before resizing), samples with different plane counts, an empty training
+// set, or more than the bounds above. Masks without an image, non-binary masks and masks without foreground are warnings.
 // With a validation/ folder, train_count keeps the first images by name and validation/ is used whole.
 Dataset load_dataset(const std::filesystem::path& dir, const LoadOptions& options = {});
 

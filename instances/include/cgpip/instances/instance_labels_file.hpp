@@ -14,7 +14,8 @@ namespace cgpip::instances {
 // float image is refused rather than converted, because converting would invent labels. resize, when given and
 // different, uses nearest-neighbour interpolation: labels are names, and blending two of them names a third.
 // Throws std::runtime_error naming the file and the cause for a file that does not decode, a type that is not
-// labels, or more than kMaxInstancePixels pixels (checked from a PNG's header before it is decoded); and
+// labels, or a header that declares more than image_input's kMaxImagePixels (read_image.hpp, checked before it
+// is decoded); and
 // std::invalid_argument for a resize that is not positive or is too large.
 cv::Mat read_instance_labels(const std::filesystem::path& path, std::optional<cv::Size> resize = std::nullopt);
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cgpip/datasets/dataset.hpp"
+#include "cgpip/image_input/read_image.hpp"
 #include "cgpip/island/job_source.hpp"
 #include "cgpip/server/job_result.hpp"
 #include "cgpip/server/job_settings.hpp"
@@ -41,11 +42,11 @@ inline constexpr std::size_t kMaxPngBytes = std::size_t{32} << 20;         // ea
 inline constexpr std::size_t kMaxShards = 1000;                            // per message, and per job
 inline constexpr std::size_t kMaxShardBytes = std::size_t{512} << 20;      // all images of one message
 // Checked in the PNG header before decoding, so a small file cannot unpack into gigabytes.
-inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 25;
+inline constexpr std::uint64_t kMaxImagePixels = image_input::kMaxImagePixels;
 // All images of one job together, also checked in the headers before decoding: each image is capped, but a
 // thousand of them would still unpack into tens of GiB on the server and on every island. 2^26 pixels is
 // some 200 camera frames of 640x480, about 1 GiB once decoded into planes.
-inline constexpr std::uint64_t kMaxJobPixels = std::uint64_t{1} << 26;
+inline constexpr std::uint64_t kMaxJobPixels = kMaxDatasetPixels;
 
 // Text and sequences a message to be written points into; keep it until dds_write returns. Image bytes
 // are not copied: they point into the EncodedShards given to to_message, which must live as long.

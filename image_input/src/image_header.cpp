@@ -88,13 +88,16 @@ std::optional<ImageHeader> tiff(Bytes b) {
     const std::uint64_t end = ifd + 2 + std::uint64_t{entries} * 12;
     if (end + 4 > b.size()) return std::nullopt;
     std::uint32_t width = 0, height = 0;
+    int seen = 0;
     for (std::uint32_t e = 0; e < entries; ++e) {
       const auto at = static_cast<std::size_t>(ifd + 2 + std::uint64_t{e} * 12);
       const std::uint32_t tag = u16(at), type = u16(at + 2), count = u32(at + 4);
-      if ((tag != 256 && tag != 257) || count != 1) continue;
-      // ImageWidth and ImageLength: SHORT or LONG, held in the entry's value field.
-      const std::uint32_t value = type == 3 ? u16(at + 8) : type == 4 ? u32(at + 8) : 0;
-      (tag == 256 ? width : height) = value;
+      if (tag != 256 && tag != 257) continue;
+      // ImageWidth and ImageLength: one SHORT or LONG each, held in the entry's value field. A directory that
+      // names either twice, or in another form, is refused: which one a decoder takes is the decoder's choice.
+      if (count != 1 || (type != 3 && type != 4) || (seen & (tag == 256 ? 1 : 2))) return std::nullopt;
+      seen |= tag == 256 ? 1 : 2;
+      (tag == 256 ? width : height) = type == 3 ? u16(at + 8) : u32(at + 8);
     }
     if (width == 0 || height == 0) return std::nullopt;
     if (h.pages == 0) h.width = width, h.height = height;

@@ -9,6 +9,7 @@
 
 #include "cgpip/datasets/planes.hpp"
 #include "cgpip/genome/genome_json.hpp"
+#include "cgpip/image_input/read_image.hpp"
 
 namespace cgpip {
 
@@ -322,11 +323,16 @@ Dataset JobStore::load_dataset(std::int64_t id) const {
   while (q.step()) {
     Sample s;
     s.name = q.text(1);
-    s.frame = cv::imdecode(q.blob(2), cv::IMREAD_UNCHANGED);
-    cv::Mat target = cv::imdecode(q.blob(3), cv::IMREAD_UNCHANGED);
     const std::string shard = file_.string() + ": job " + std::to_string(id) + ": shard " + s.name;
-    if (s.frame.empty() || target.empty() || target.type() != CV_8UC1 || target.size() != s.frame.size())
-      throw StoreError(shard + " is corrupt");
+    cv::Mat target;
+    try {
+      // Stored after the transport's checks, but the file may have been changed since: bounded as a shared image.
+      s.frame = image_input::decode_image(q.blob(2), cv::IMREAD_UNCHANGED);
+      target = image_input::decode_image(q.blob(3), cv::IMREAD_UNCHANGED);
+    } catch (const image_input::ImageFileError& e) {
+      throw StoreError(shard + " is corrupt: " + e.what());
+    }
+    if (target.type() != CV_8UC1 || target.size() != s.frame.size()) throw StoreError(shard + " is corrupt");
     const std::vector<unsigned char> planes = q.blob(4);
     try {
       s.planes = planes.empty() ? frame_to_planes(s.frame) : unpack_planes(planes, s.frame.size(), shard + ": planes");

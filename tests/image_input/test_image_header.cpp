@@ -135,6 +135,18 @@ TEST_CASE("a file that declares more pixels than an image may have is refused be
   CHECK(looped->pages == kMaxPagesRead + 1);
   CHECK_THROWS_WITH(checked_image_header(tiff), Catch::Contains("more than 64 pages"));
 
+  // A directory that names the width twice: OpenCV decodes one of them (fuzz_image_header found a file where it was
+  // not the one read here), so it is refused.
+  std::vector<unsigned char> twice = encoded(".tiff", test_image({24, 16}, CV_8UC1));
+  const std::uint32_t dir = twice[4] | twice[5] << 8 | twice[6] << 16 | twice[7] << 24;
+  bool renamed = false;
+  for (std::uint32_t e = 0; e < static_cast<std::uint32_t>(twice[dir] | twice[dir + 1] << 8) && !renamed; ++e) {
+    unsigned char* entry = twice.data() + dir + 2 + 12 * e;
+    if ((entry[0] | entry[1] << 8) == 258) entry[0] = 0, entry[1] = 1, renamed = true;  // BitsPerSample -> ImageWidth
+  }
+  REQUIRE(renamed);
+  CHECK_FALSE(read_image_header(twice));
+
   CHECK_THROWS_WITH(read_image_file(tmp.path() / "none.png", cv::IMREAD_UNCHANGED), "file does not exist");
   CHECK_THROWS_WITH(read_image_file(tmp.path(), cv::IMREAD_UNCHANGED), "not a regular file");
   write_bytes(tmp.path() / "text.png", {'h', 'e', 'l', 'l', 'o'});

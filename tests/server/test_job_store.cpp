@@ -141,3 +141,25 @@ TEST_CASE("a job whose stored state is no job state is refused with the file, th
                      ": unknown job state 'paused' (expected queued, running, done, cancelled or failed)"));
   CHECK_THROWS_AS(store.jobs(), StoreError);
 }
+
+TEST_CASE("a stored shard changed into an image bomb is refused from its header, naming the job and the shard") {
+  TempDir tmp("store_bomb");
+  const auto file = tmp.path() / "jobs.db";
+  std::int64_t id = 0;
+  {
+    JobStore store(file);
+    id = store.create_job("j", nlohmann::json::object(), demo_dataset(0, 1, 0));
+  }
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(file.string().c_str(), &db) == SQLITE_OK);
+  // The stored PNG's IHDR made to declare over 8 million pixels a side (the second byte of its width and height 0x80).
+  REQUIRE(sqlite3_exec(db,
+                       "UPDATE shards SET image_png = substr(image_png, 1, 17) || x'80' || substr(image_png, 19, 3) || "
+                       "x'80' || substr(image_png, 23)",
+                       nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+  JobStore store(file);
+  CHECK_THROWS_WITH(store.load_dataset(id),
+                    Catch::Contains(file.string() + ": job " + std::to_string(id) + ": shard") &&
+                        Catch::Contains("is corrupt: its PNG header declares"));
+}

@@ -24,24 +24,13 @@ bool EvolutionStrategy::step() {
   };
   std::optional<Individual> best;
   for (int k = 0; k < settings_.lambda; ++k) {
-    Individual child;
-    child.genome = mutate(parent_.genome, rng_, settings_.mutation);
-    child.program = decode(child.genome);
-    ++counters_.offspring;
-    if (child.program == parent_.program) {
-      // Same program as the parent: same fitness, nothing to compute.
-      child.evaluation = parent_.evaluation;
-    } else {
-      // An offspring matters only if it is at least as fit as the parent and every earlier offspring (ties can
-      // win by size), so a rejected one, whose recorded fitness is a bound above that bar, loses every comparison
-      // that its exact fitness would have lost: the generation ends as it would without rejection.
-      double bar = kNoBar;
-      if (settings_.early_rejection && !settings_.time_objective)
-        bar = best && best->fitness() < parent_.fitness() ? best->fitness() : parent_.fitness();
-      child.evaluation = evaluator_.evaluate(child.program, bar);
-      ++counters_.computed;
-      if (settings_.time_objective) front_.offer(child, estimated_program_ms(child.program));
-    }
+    // An offspring matters only if it is at least as fit as the parent and every earlier offspring (ties can win
+    // by size), so a rejected one, whose recorded fitness is a bound above that bar, loses every comparison that
+    // its exact fitness would have lost: the generation ends as it would without rejection.
+    Individual child = offspring([&](const Phenotype&) {
+      if (settings_.time_objective) return kNoBar;
+      return best && best->fitness() < parent_.fitness() ? best->fitness() : parent_.fitness();
+    });
     // The first of equally fit (and, with parsimony, equally large) offspring wins, so the run depends on the
     // seed alone.
     if (!best || child.fitness() < best->fitness() ||
@@ -57,6 +46,22 @@ bool EvolutionStrategy::step() {
   return improved;
 }
 
+Individual EvolutionStrategy::offspring(const std::function<double(const Phenotype&)>& bar_of) {
+  Individual child;
+  child.genome = mutate(parent_.genome, rng_, settings_.mutation);
+  child.program = decode(child.genome);
+  ++counters_.offspring;
+  if (child.program == parent_.program) {
+    // Same program as the parent: same fitness, nothing to compute.
+    child.evaluation = parent_.evaluation;
+    return child;
+  }
+  child.evaluation = evaluator_.evaluate(child.program, settings_.early_rejection ? bar_of(child.program) : kNoBar);
+  ++counters_.computed;
+  if (settings_.time_objective) front_.offer(child, estimated_program_ms(child.program));
+  return child;
+}
+
 double EvolutionStrategy::priced(const Individual& i) const {
   return i.fitness() + settings_.parsimony_price * static_cast<double>(i.program.ops.size());
 }
@@ -70,21 +75,11 @@ bool EvolutionStrategy::step_priced() {
   std::optional<Individual> best;
   double best_priced = parent_priced;
   for (int k = 0; k < settings_.lambda; ++k) {
-    Individual child;
-    child.genome = mutate(parent_.genome, rng_, settings_.mutation);
-    child.program = decode(child.genome);
-    ++counters_.offspring;
-    if (child.program == parent_.program) {
-      child.evaluation = parent_.evaluation;
-    } else {
-      // The child matters only if its fitness is at most the parent's and at most the lowest priced fitness so far
-      // less its own operations' price, which its size tells before it runs; past both, a bound decides as in step().
-      double bar = kNoBar;
-      if (settings_.early_rejection)
-        bar = std::min(parent_.fitness(), best_priced - price * static_cast<double>(child.program.ops.size()));
-      child.evaluation = evaluator_.evaluate(child.program, bar);
-      ++counters_.computed;
-    }
+    // The child matters only if its fitness is at most the parent's and at most the lowest priced fitness so far
+    // less its own operations' price, which its size tells before it runs; past both, a bound decides as in step().
+    Individual child = offspring([&](const Phenotype& program) {
+      return std::min(parent_.fitness(), best_priced - price * static_cast<double>(program.ops.size()));
+    });
     const double p = priced(child);
     const bool acceptable = child.fitness() <= parent_.fitness() && p <= parent_priced;
     if (acceptable && (!best || p < best_priced || (p == best_priced && child.fitness() < best->fitness()))) {

@@ -21,15 +21,20 @@ std::size_t files_in(const fs::path& dir) {
   return n;
 }
 
+// Demo scenes in dir/scenes: `train` training and `validation` validation images of `size`.
+void write_scenes(const fs::path& dir, int train, int validation, cv::Size size) {
+  DemoSceneOptions scenes;
+  scenes.train = train;
+  scenes.validation = validation;
+  scenes.size = size;
+  write_demo_scenes(dir / "scenes", scenes);
+}
+
 }  // namespace
 
 TEST_CASE("cgpip train writes its results, and one island with one seed gives the same best.json") {
   TempDir tmp("train");
-  DemoSceneOptions scenes;
-  scenes.train = 3;
-  scenes.validation = 2;
-  scenes.size = {160, 120};
-  write_demo_scenes(tmp.path() / "scenes", scenes);
+  write_scenes(tmp.path(), 3, 2, {160, 120});
   const std::string common =
       "train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals 400 --seed 3 --no-progress";
   const CommandResult a = run_cgpip(common + " --out '" + (tmp.path() / "a").string() + "'");
@@ -95,11 +100,7 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
 
 TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip export --max-ms picks from it") {
   TempDir tmp("front");
-  DemoSceneOptions scenes;
-  scenes.train = 3;
-  scenes.validation = 2;
-  scenes.size = {96, 72};
-  write_demo_scenes(tmp.path() / "scenes", scenes);
+  write_scenes(tmp.path(), 3, 2, {96, 72});
   const fs::path run = tmp.path() / "run";
   const CommandResult t = run_cgpip("train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals 1500 " +
                                     "--seed 4 --no-progress --objectives quality,time --out '" + run.string() + "'");
@@ -144,11 +145,7 @@ TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip expor
 
 TEST_CASE("cgpip train --parsimony-price reaches the islands' search, and needs parsimony") {
   TempDir tmp("price");
-  DemoSceneOptions scenes;
-  scenes.train = 2;
-  scenes.validation = 1;
-  scenes.size = {96, 72};
-  write_demo_scenes(tmp.path() / "scenes", scenes);
+  write_scenes(tmp.path(), 2, 1, {96, 72});
   const std::string common = "train " + q(tmp.path() / "scenes") + " --islands 1 --max-evals 200 --no-progress";
   const CommandResult r = run_cgpip(common + " --parsimony-price 0.002 --out " + q(tmp.path() / "a"));
   REQUIRE(r.status == 0);

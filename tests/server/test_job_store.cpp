@@ -18,6 +18,20 @@ bool same(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
 }
 
+// A store of one job of one demo image, then changed behind the store's back by `sql`; returns the job's id.
+std::int64_t tampered_job(const std::filesystem::path& file, const char* sql) {
+  std::int64_t id = 0;
+  {
+    JobStore store(file);
+    id = store.create_job("j", nlohmann::json::object(), demo_dataset(0, 1, 0));
+  }
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(file.string().c_str(), &db) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(db, sql, nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+  return id;
+}
+
 }  // namespace
 
 TEST_CASE("a job and its shards survive closing and reopening the database, pixel for pixel") {
@@ -125,15 +139,7 @@ TEST_CASE("a file that is not a database is refused with its name") {
 TEST_CASE("a job whose stored state is no job state is refused with the file, the job and the text") {
   TempDir tmp("store_state");
   const auto file = tmp.path() / "jobs.db";
-  std::int64_t id = 0;
-  {
-    JobStore store(file);
-    id = store.create_job("j", nlohmann::json::object(), demo_dataset(0, 1, 0));
-  }
-  sqlite3* db = nullptr;
-  REQUIRE(sqlite3_open(file.string().c_str(), &db) == SQLITE_OK);
-  REQUIRE(sqlite3_exec(db, "UPDATE jobs SET state = 'paused'", nullptr, nullptr, nullptr) == SQLITE_OK);
-  sqlite3_close(db);
+  const std::int64_t id = tampered_job(file, "UPDATE jobs SET state = 'paused'");
   JobStore store(file);
   CHECK_THROWS_MATCHES(
       store.job(id), StoreError,
@@ -145,19 +151,10 @@ TEST_CASE("a job whose stored state is no job state is refused with the file, th
 TEST_CASE("a stored shard changed into an image bomb is refused from its header, naming the job and the shard") {
   TempDir tmp("store_bomb");
   const auto file = tmp.path() / "jobs.db";
-  std::int64_t id = 0;
-  {
-    JobStore store(file);
-    id = store.create_job("j", nlohmann::json::object(), demo_dataset(0, 1, 0));
-  }
-  sqlite3* db = nullptr;
-  REQUIRE(sqlite3_open(file.string().c_str(), &db) == SQLITE_OK);
   // The stored PNG's IHDR made to declare over 8 million pixels a side (the second byte of its width and height 0x80).
-  REQUIRE(sqlite3_exec(db,
-                       "UPDATE shards SET image_png = substr(image_png, 1, 17) || x'80' || substr(image_png, 19, 3) || "
-                       "x'80' || substr(image_png, 23)",
-                       nullptr, nullptr, nullptr) == SQLITE_OK);
-  sqlite3_close(db);
+  const std::int64_t id = tampered_job(file,
+                                       "UPDATE shards SET image_png = substr(image_png, 1, 17) || x'80' || "
+                                       "substr(image_png, 19, 3) || x'80' || substr(image_png, 23)");
   JobStore store(file);
   CHECK_THROWS_WITH(store.load_dataset(id),
                     Catch::Contains(file.string() + ": job " + std::to_string(id) + ": shard") &&

@@ -4,6 +4,7 @@
 // fitness lets the genotype drift through neutral changes.
 
 #include <cstdint>
+#include <functional>
 
 #include "cgpip/genome/mutation.hpp"
 #include "cgpip/genome/rng.hpp"
@@ -59,6 +60,9 @@ class EvolutionStrategy {
   Rng rng_;
   StrategySettings settings_;
   bool step_priced();
+  // One offspring of the parent: mutated, decoded and evaluated against the bar it must reach (given its program),
+  // or given the parent's evaluation when its program is the parent's.
+  Individual offspring(const std::function<double(const Phenotype&)>& bar_of);
   double priced(const Individual& i) const;
   Individual parent_;
   StrategyCounters counters_;

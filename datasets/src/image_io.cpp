@@ -26,12 +26,6 @@ std::string lower_extension(const fs::path& file) {
 
 [[noreturn]] void fail(const fs::path& file, const std::string& why) { throw DatasetError(file.string() + ": " + why); }
 
-void require_regular_file(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) fail(file, "file does not exist");
-  if (!fs::is_regular_file(file, ec)) fail(file, "not a regular file");
-}
-
 // The size in the header is checked before anything is decoded (read_image.hpp): a dataset that people share may
 // hold a file of a few kilobytes that declares gigapixels. OpenCV's failures, by empty Mat or by exception, end here.
 cv::Mat read_or_fail(const fs::path& file, int flags) {
@@ -47,14 +41,10 @@ bool is_tiff(const fs::path& file) {
   return ext == ".tif" || ext == ".tiff";
 }
 
+// A TIFF whose checked header lists more than one page; OpenCV 4.6 decodes pages only from a file, so it reads the
+// file again.
 std::vector<cv::Mat> read_tiff_pages(const fs::path& file) {
   std::vector<cv::Mat> pages;
-  try {
-    // OpenCV 4.6 decodes pages only from a file, so the pages are checked in the bytes first and read again.
-    if (image_input::checked_image_header(image_input::read_image_bytes(file)).pages <= 1) return {};
-  } catch (const image_input::ImageFileError& e) {
-    fail(file, e.what());
-  }
   try {
     if (cv::imcount(file.string(), cv::IMREAD_UNCHANGED) <= 1) return {};
     if (!cv::imreadmulti(file.string(), pages, cv::IMREAD_UNCHANGED)) pages.clear();
@@ -88,10 +78,16 @@ bool has_image_extension(const fs::path& file) {
 }
 
 InputImage read_input_image(const fs::path& file) {
-  require_regular_file(file);
   InputImage input;
-  if (is_tiff(file)) input.pages = read_tiff_pages(file);
-  const cv::Mat first = input.pages.empty() ? read_or_fail(file, cv::IMREAD_UNCHANGED) : input.pages.front();
+  cv::Mat first;
+  try {
+    // Read and checked once (read_image.hpp); decoded from these bytes unless the file is a TIFF of many pages.
+    const std::vector<unsigned char> bytes = image_input::read_image_bytes(file);
+    if (is_tiff(file) && image_input::checked_image_header(bytes).pages > 1) input.pages = read_tiff_pages(file);
+    first = input.pages.empty() ? image_input::decode_image(bytes, cv::IMREAD_UNCHANGED) : input.pages.front();
+  } catch (const image_input::ImageFileError& e) {
+    fail(file, e.what());
+  }
   input.frame = to_8bit_or_fail(file, first).clone();
   for (const cv::Mat& page : input.pages) to_8bit_or_fail(file, page);  // reject unsupported page types early
   return input;

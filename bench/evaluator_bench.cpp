@@ -5,9 +5,10 @@
 // configurations run in turn, `--repeats` rounds, and each keeps its fastest run: the machine is shared and noisy.
 //
 // "before" is the evaluator as it was: every operation cached (512 MiB), no early rejection, glibc's default
-// allocator. "after" is the default now: early rejection, only costly operations cached (128 MiB), freed image
-// memory kept (image_memory.hpp). The rows between take one change away at a time. Every configuration must
-// follow the same lineage (same best fitness): caching and rejection change no choice of the search.
+// allocator. "after" is the default now: early rejection, only costly operations cached (128 MiB), the programs
+// evaluated lately recalled (program_memo.hpp), freed image memory kept (image_memory.hpp). The rows between take
+// one change away at a time. Every configuration must follow the same lineage (same best fitness): caching,
+// recalling and rejection change no choice of the search.
 //
 // Then: the same island alone, against two copies of it on two threads at once (the parallel scaling of this
 // machine), and where the time of "after" goes by function.
@@ -40,6 +41,7 @@ struct Config {
   double cache_min_us = EvaluatorOptions{}.cache_min_us;
   std::size_t cache_mb = EvaluatorOptions{}.cache_bytes >> 20;
   bool keep_memory = true;
+  std::size_t memo_entries = EvaluatorOptions{}.memo_entries;
   int islands = 1;  // islands on as many threads, each the same lineage
 };
 
@@ -48,7 +50,7 @@ struct Measure {
   double seconds = 0;      // wall time
   double cpu_seconds = 0;  // user + system time of the process: what the evaluation cost, less what others took
   std::uint64_t evaluations = 0, computed = 0, programs = 0, ops_computed = 0, ops_reused = 0, rejected = 0,
-                images_skipped = 0, active_ops = 0;
+                images_skipped = 0, active_ops = 0, recalled = 0;
   std::size_t peak_cache = 0;
   double peak_rss_mib = 0;
   double fitness = 1;
@@ -64,7 +66,12 @@ Measure run_islands(std::span<const Sample> train, const Config& c, std::uint64_
   std::vector<EvaluatorStats> stats(each.size());
   const auto run_one = [&](std::size_t k) {
     bench::BudgetCoordinator coordinator(budget);
-    Evaluator evaluator(train, FitnessType::mcc, EvaluatorOptions{c.cache, c.cache_mb << 20, c.cache_min_us, profile});
+    Evaluator evaluator(train, FitnessType::mcc,
+                        EvaluatorOptions{.cache = c.cache,
+                                         .cache_bytes = c.cache_mb << 20,
+                                         .cache_min_us = c.cache_min_us,
+                                         .profile = profile,
+                                         .memo_entries = c.memo_entries});
     IslandSettings settings;
     settings.strategy.early_rejection = c.rejection;
     Island island("island-" + std::to_string(k), evaluator, coordinator, Rng::derive(seed, 0), settings);
@@ -93,6 +100,7 @@ Measure run_islands(std::span<const Sample> train, const Config& c, std::uint64_
   m.ops_reused = s.operations_reused;
   m.rejected = s.rejected;
   m.images_skipped = s.images_skipped;
+  m.recalled = s.recalled;
   m.active_ops = s.active_operations;
   if (profile) {
     std::vector<std::pair<double, int>> cost;
@@ -129,6 +137,7 @@ Measure run_trained(const Dataset& d, std::uint64_t seed, std::uint64_t budget) 
   m.programs = r.islands.stats.evaluations;
   m.rejected = r.islands.stats.rejected;
   m.images_skipped = r.islands.stats.images_skipped;
+  m.recalled = r.islands.stats.recalled;
   m.ops_computed = r.islands.stats.operations_computed;
   m.ops_reused = r.islands.stats.operations_reused;
   m.fitness = r.islands.runs.empty() ? 1.0 : r.islands.runs.front().fitness;
@@ -188,13 +197,24 @@ int main(int argc, char** argv) {
   const Config after{.name = "after (the default)"};
   bool same = true;
   if (!train_only) {
-    const Config before{.name = "before", .rejection = false, .cache_min_us = 0, .cache_mb = 512, .keep_memory = false};
+    const Config before{.name = "before",
+                        .rejection = false,
+                        .cache_min_us = 0,
+                        .cache_mb = 512,
+                        .keep_memory = false,
+                        .memo_entries = 0};
     std::vector<Config> configs = {
         before,
-        {.name = "before + kept image memory", .rejection = false, .cache_min_us = 0, .cache_mb = 512},
+        {.name = "before + kept image memory",
+         .rejection = false,
+         .cache_min_us = 0,
+         .cache_mb = 512,
+         .memo_entries = 0},
         {.name = "after, glibc's allocator", .keep_memory = false},
         {.name = "after, no early rejection", .rejection = false},
+        {.name = "after, no program memo", .memo_entries = 0},
         {.name = "after, no cache", .cache = false},
+        {.name = "after, no cache and no memo", .cache = false, .memo_entries = 0},
         {.name = "after, every operation cached", .cache_min_us = 0},
         {.name = "after, 32 MiB cache", .cache_mb = 32},
         {.name = "after, 512 MiB cache", .cache_mb = 512},
@@ -224,23 +244,26 @@ int main(int argc, char** argv) {
         if (r == 0 || m.cpu_seconds < best[i].cpu_seconds) best[i] = m;
       }
 
-    std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s",
-                "wall s", "programs", "rejected", "skipped", "ops run", "ops cached", "cache MiB", "peak MiB");
+    std::printf("%-32s %9s %7s %8s %8s %8s %9s %9s %9s %8s %9s %8s %8s\n", "configuration", "evals/s", "ratio", "cpu s",
+                "wall s", "programs", "recalled", "rejected", "skipped", "ops run", "ops cached", "cache MiB",
+                "peak MiB");
     for (std::size_t i = 0; i < configs.size(); ++i) {
       const Measure& m = best[i];
       same = same && m.fitness == best[0].fitness;
-      const double images = static_cast<double>(m.programs) * static_cast<double>(d.train.size());
-      std::printf("%-32s %9.1f %6.2fx %8.2f %8.2f %8llu %8.1f%% %8.1f%% %8llu %9llu %8.1f %8.1f\n", configs[i].name,
-                  cpu_rate(m), cpu_rate(m) / cpu_rate(best[0]), m.cpu_seconds, m.seconds,
+      const double images = static_cast<double>(m.programs - m.recalled) * static_cast<double>(d.train.size());
+      std::printf("%-32s %9.1f %6.2fx %8.2f %8.2f %8llu %8.1f%% %8.1f%% %8.1f%% %8llu %9llu %8.1f %8.1f\n",
+                  configs[i].name, cpu_rate(m), cpu_rate(m) / cpu_rate(best[0]), m.cpu_seconds, m.seconds,
                   static_cast<unsigned long long>(m.programs),
+                  100.0 * static_cast<double>(m.recalled) / std::max(1.0, static_cast<double>(m.programs)),
                   100.0 * static_cast<double>(m.rejected) / std::max(1.0, static_cast<double>(m.programs)),
                   100.0 * static_cast<double>(m.images_skipped) / std::max(1.0, images),
                   static_cast<unsigned long long>(m.ops_computed), static_cast<unsigned long long>(m.ops_reused),
                   static_cast<double>(m.peak_cache) / (1 << 20), m.peak_rss_mib);
     }
     std::printf(
-        "  programs: offspring whose program differed from the parent's; rejected: of those, stopped early;\n"
-        "  skipped: of their image evaluations, not run; ops: one per operation per image\n");
+        "  programs: offspring whose program differed from the parent's; recalled: of those, found in the program\n"
+        "  memo; rejected: stopped early; skipped: of the image evaluations of those not recalled, not run;\n"
+        "  ops: one per operation per image\n");
     std::printf("  same lineage in every configuration: %s (best fitness %.6f)\n", same ? "yes" : "NO",
                 best[0].fitness);
     const Measure& a = best.back();

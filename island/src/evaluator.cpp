@@ -21,7 +21,11 @@ constexpr double kRejectionMargin = 1e-9;
 }  // namespace
 
 Evaluator::Evaluator(std::span<const Sample> samples, FitnessType type, EvaluatorOptions options)
-    : samples_(samples), type_(type), options_(options), cache_(options.cache ? options.cache_bytes : 0) {
+    : samples_(samples),
+      type_(type),
+      options_(options),
+      cache_(options.cache ? options.cache_bytes : 0),
+      memo_(options.memo_entries) {
   if (samples_.empty()) throw std::invalid_argument("evaluator: no images to evaluate on");
   plane_count_ = static_cast<int>(samples_.front().planes.size());
   for (const Sample& s : samples_) {
@@ -99,6 +103,19 @@ Evaluation Evaluator::evaluate(const Phenotype& program, double bar) {
   if (program.input_count != plane_count_)
     throw std::invalid_argument("evaluator: the program reads " + std::to_string(program.input_count) +
                                 " planes, the images have " + std::to_string(plane_count_));
+  if (const Evaluation* kept = memo_.find(program.key);
+      kept && (!kept->rejected || (bar != kNoBar && kept->fitness > bar + kRejectionMargin))) {
+    ++stats_.evaluations;
+    ++stats_.recalled;
+    stats_.active_operations += program.ops.size();
+    return *kept;
+  }
+  const Evaluation e = evaluate_images(program, bar);
+  memo_.insert(program.key, e);
+  return e;
+}
+
+Evaluation Evaluator::evaluate_images(const Phenotype& program, double bar) {
   cacheable_.assign(program.ops.size(), false);
   if (options_.cache)
     for (std::size_t i = 0; i < program.ops.size(); ++i)
@@ -176,6 +193,7 @@ void add_counters(EvaluatorStats& into, const EvaluatorStats& s) {
   into.active_operations += s.active_operations;
   into.rejected += s.rejected;
   into.images_skipped += s.images_skipped;
+  into.recalled += s.recalled;
 }
 
 Scores scores_of(const Evaluation& e, bool inverted) {

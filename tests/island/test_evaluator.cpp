@@ -217,3 +217,64 @@ TEST_CASE("early rejection: a program that can reach the bar is evaluated in ful
     CHECK(bounded.stats().images_skipped >= rejections);
   }
 }
+
+TEST_CASE("the program memo recalls what evaluating again gives, and a rejection only under a bar its bound exceeds") {
+  const auto samples = synthetic_samples(8, {24, 18}, 9);
+  Evaluator memo(samples, FitnessType::mcc), fresh(samples, FitnessType::mcc, EvaluatorOptions{.memo_entries = 0});
+  Rng rng(23);
+  int recalled_rejections = 0, evaluated_again = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Phenotype p = decode(random_genome(30, 7, rng));
+    const Evaluation exact = fresh.evaluate(p);
+    if (exact.fitness == 0 || exact.fitness == 1) continue;
+    // A bar that rejects it, then a higher one that it may pass, then none.
+    const std::uint64_t before = memo.stats().recalled;
+    const Evaluation rejected = memo.evaluate(p, exact.fitness * 0.3);
+    if (!rejected.rejected) continue;
+    const Evaluation again = memo.evaluate(p, exact.fitness * 0.3);
+    CHECK(memo.stats().recalled == before + 1);  // its bound still exceeds that bar
+    CHECK(again.rejected);
+    CHECK(again.fitness == rejected.fitness);
+    ++recalled_rejections;
+    const Evaluation passing = memo.evaluate(p, exact.fitness);  // the bound does not exceed it: evaluated again
+    CHECK(memo.stats().recalled == before + 1);
+    CHECK_FALSE(passing.rejected);
+    CHECK(passing.fitness == exact.fitness);
+    ++evaluated_again;
+    // Now complete: recalled under any bar, and with none, with the fitness and counts of a fresh evaluation.
+    for (const double bar : {kNoBar, exact.fitness * 0.3, exact.fitness}) {
+      const Evaluation r = memo.evaluate(p, bar);
+      CHECK(r.fitness == exact.fitness);
+      CHECK(r.confusion.tp == exact.confusion.tp);
+      CHECK(r.confusion.fp == exact.confusion.fp);
+      CHECK_FALSE(r.rejected);
+    }
+    CHECK(memo.stats().recalled == before + 4);
+  }
+  CHECK(recalled_rejections > 10);
+  CHECK(evaluated_again == recalled_rejections);
+  CHECK(fresh.stats().recalled == 0);
+}
+
+TEST_CASE("the program memo keeps at most its capacity, the least recently used out first") {
+  ProgramMemo memo(3);
+  const auto key = [](std::uint64_t i) { return StructureKey{}.mix(i); };
+  const auto evaluation = [](double f) {
+    Evaluation e;
+    e.fitness = f;
+    return e;
+  };
+  for (std::uint64_t i = 0; i < 3; ++i) memo.insert(key(i), evaluation(0.1 * static_cast<double>(i)));
+  REQUIRE(memo.find(key(0)) != nullptr);  // 0 is now the most recently used, 1 the least
+  memo.insert(key(3), evaluation(0.3));
+  CHECK(memo.size() == 3);
+  CHECK(memo.find(key(1)) == nullptr);
+  CHECK(memo.find(key(0))->fitness == 0.0);
+  CHECK(memo.find(key(2))->fitness == Approx(0.2));
+  memo.insert(key(2), evaluation(0.9));  // replaces, keeps the size
+  CHECK(memo.size() == 3);
+  CHECK(memo.find(key(2))->fitness == 0.9);
+  ProgramMemo none(0);
+  none.insert(key(0), evaluation(0.5));
+  CHECK(none.find(key(0)) == nullptr);
+}

@@ -132,29 +132,45 @@ TEST_CASE("with a parsimony price, each generation takes the offspring that an i
   CHECK(unpaid > 0);
 }
 
-TEST_CASE("early rejection changes no choice of the search: the same lineage, generation by generation") {
+TEST_CASE(
+    "early rejection and the program memo change no choice of the search: the same lineage, generation by generation") {
   const auto samples = synthetic_samples(6, {32, 24}, 12);
   for (const double parsimony : {-1.0, 0.0, 0.003}) {  // off; on; on at a price an operation
-    Evaluator with(samples, FitnessType::mcc), without(samples, FitnessType::mcc);
+    INFO("parsimony " << parsimony);
+    // Each of the two alone and both together, against neither.
+    Evaluator both(samples, FitnessType::mcc), recalls(samples, FitnessType::mcc),
+        rejects(samples, FitnessType::mcc, EvaluatorOptions{.memo_entries = 0}),
+        neither(samples, FitnessType::mcc, EvaluatorOptions{.memo_entries = 0});
     StrategySettings on, off;
     on.parsimony = off.parsimony = parsimony >= 0;
     on.parsimony_price = off.parsimony_price = parsimony > 0 ? parsimony : 0;
     off.early_rejection = false;
-    EvolutionStrategy a(with, Rng(31), on), b(without, Rng(31), off);
+    EvolutionStrategy a(both, Rng(31), on), b(neither, Rng(31), off), c(recalls, Rng(31), off), d(rejects, Rng(31), on);
     Rng init(32);
     const Genome first = random_genome(50, 7, init);
-    a.set_parent(make_individual(first, with));
-    b.set_parent(make_individual(first, without));
+    a.set_parent(make_individual(first, both));
+    b.set_parent(make_individual(first, neither));
+    c.set_parent(make_individual(first, recalls));
+    d.set_parent(make_individual(first, rejects));
     for (int g = 0; g < 500; ++g) {
-      REQUIRE(a.step() == b.step());
-      REQUIRE(a.parent().genome == b.parent().genome);
-      REQUIRE(a.parent().fitness() == b.parent().fitness());
-      REQUIRE_FALSE(a.parent().evaluation.rejected);
+      const bool improved = b.step();
+      REQUIRE(a.step() == improved);
+      REQUIRE(c.step() == improved);
+      REQUIRE(d.step() == improved);
+      for (const EvolutionStrategy* s : {&a, &c, &d}) {
+        REQUIRE(s->parent().genome == b.parent().genome);
+        REQUIRE(s->parent().fitness() == b.parent().fitness());
+        REQUIRE_FALSE(s->parent().evaluation.rejected);
+      }
     }
-    CHECK(a.counters().improvements == b.counters().improvements);
     CHECK(a.counters().improvements > 0);
-    CHECK(with.stats().rejected > 0);
-    CHECK(without.stats().rejected == 0);
-    CHECK(with.stats().operations_computed < without.stats().operations_computed);
+    CHECK(both.stats().rejected > 0);
+    CHECK(both.stats().recalled > 0);
+    CHECK(recalls.stats().recalled > 0);
+    CHECK(rejects.stats().recalled == 0);
+    CHECK(neither.stats().rejected == 0);
+    CHECK(neither.stats().recalled == 0);
+    CHECK(both.stats().operations_computed < rejects.stats().operations_computed);
+    CHECK(recalls.stats().operations_computed < neither.stats().operations_computed);
   }
 }

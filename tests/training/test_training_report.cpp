@@ -143,6 +143,7 @@ TEST_CASE("a cluster job's report writes what the run's report writes, apart fro
   CHECK(s["evaluator"]["programs_run"].get<std::uint64_t>() > 0);
   CHECK(s["evaluator"]["images_skipped"].get<std::uint64_t>() == run.islands.stats.images_skipped);
   CHECK(s["evaluator"]["programs_rejected_early"].get<std::uint64_t>() == run.islands.stats.rejected);
+  CHECK(s["evaluator"]["programs_recalled"].get<std::uint64_t>() == run.islands.stats.recalled);
   CHECK(t["evaluator"]["programs_run"] == 0);
   CHECK(t["evaluator"]["peak_cache_bytes"] == 0);
   for (auto* j : {&s, &t}) {

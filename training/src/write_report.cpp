@@ -209,6 +209,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
         {"operations_reused", isl.stats.operations_reused},
         {"programs_rejected_early", isl.stats.rejected},
         {"images_skipped", isl.stats.images_skipped},
+        {"programs_recalled", isl.stats.recalled},
         {"peak_cache_bytes", isl.peak_cache_bytes}}},
       {"warnings", dataset.warnings},
       {"export", exported}};

@@ -8,6 +8,10 @@
 // the images counted so far prove that the program cannot reach it (lowest_mcc_fitness for Type B, the error so
 // far for Type A). It is exact: a program that can reach the bar is always evaluated to the end, so a search
 // that passes the right bar makes the same choices with rejection on and off.
+//
+// A program evaluated lately is recalled rather than run again (program_memo.hpp): a complete evaluation under any
+// bar, since an exact fitness above the bar loses every comparison that the bound it would have stopped at loses;
+// a rejection under a bar that its bound still exceeds.
 
 #include <cstdint>
 #include <limits>
@@ -16,8 +20,10 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/island/evaluation.hpp"
 #include "cgpip/island/fitness.hpp"
 #include "cgpip/island/node_cache.hpp"
+#include "cgpip/island/program_memo.hpp"
 
 namespace cgpip {
 
@@ -31,6 +37,7 @@ struct EvaluatorOptions {
   // Type B: how the images add up (fitness.hpp). Part of what a fitness means, so a job's islands and the server
   // that checks their claims must agree on it: it travels in the job's search settings.
   MccAggregate aggregate = MccAggregate::pooled;
+  std::size_t memo_entries = 4096;  // programs whose evaluation is kept (program_memo.hpp); 0: none
 };
 
 // Each island's share of a cache budget for `islands` islands: the budget split evenly, and at most the default
@@ -42,14 +49,6 @@ inline std::size_t cache_bytes_per_island(std::size_t total_mb, int islands) {
 
 // No bar: evaluate every image.
 inline constexpr double kNoBar = std::numeric_limits<double>::infinity();
-
-struct Evaluation {
-  double fitness = 1.0;
-  Confusion confusion;        // Type B, summed over the images, whatever the aggregate
-  double mean_abs_error = 0;  // Type A
-  // Stopped early: `fitness` is a lower bound above the bar, and the other fields count only the images seen.
-  bool rejected = false;
-};
 
 // A detector's scores on one image set, with the polarity chosen on the training images: what the server
 // reports and what an export states.
@@ -74,6 +73,7 @@ struct EvaluatorStats {
   std::uint64_t active_operations = 0;    // summed over evaluations, for the mean program size
   std::uint64_t rejected = 0;             // evaluations stopped early
   std::uint64_t images_skipped = 0;       // images those did not run on
+  std::uint64_t recalled = 0;             // evaluations found in the program memo, which ran on no image
   // With EvaluatorOptions::profile: calls and seconds per function index, over all images.
   std::vector<std::uint64_t> function_calls;
   std::vector<double> function_seconds;
@@ -95,8 +95,10 @@ class Evaluator {
   int plane_count() const { return plane_count_; }
   const EvaluatorStats& stats() const { return stats_; }
   const NodeCache& cache() const { return cache_; }
+  const ProgramMemo& memo() const { return memo_; }
 
  private:
+  Evaluation evaluate_images(const Phenotype& program, double bar);
   cv::Mat compute(const Phenotype& program, int op, std::uint32_t sample, std::vector<cv::Mat>& memo);
   cv::Mat image(const Phenotype& program, const Operand& operand, std::uint32_t sample, std::vector<cv::Mat>& memo);
 
@@ -110,6 +112,7 @@ class Evaluator {
   std::uint64_t pixel_count_ = 0;
   std::vector<bool> cacheable_;  // per operation of the program being evaluated
   NodeCache cache_;
+  ProgramMemo memo_;
   EvaluatorStats stats_;
 };
 

@@ -1,0 +1,44 @@
+#pragma once
+// The evaluations of the programs evaluated lately, keyed on the program's identity (Phenotype::key), least
+// recently used first out. Neutral drift in a 1+4 strategy keeps making programs it made before: mutations undo
+// one another, and a small parent has few variants. On the reference workload (bench_evaluator) a sixth of the
+// offspring whose program differs from the parent's repeat one of the thousand programs evaluated before them.
+// An entry is a few dozen bytes, where the node cache's are images (node_cache.hpp), so a few thousand cost
+// nothing, and a repeat costs no image operation and no count.
+//
+// A recalled evaluation is what evaluating again would give: the fitness is a function of the program and the
+// images alone. One that was rejected early holds only a bound, so the evaluator recalls it only under a bar
+// that the bound still exceeds (evaluator.cpp).
+
+#include <cstddef>
+#include <list>
+#include <unordered_map>
+
+#include "cgpip/genome/structure_key.hpp"
+#include "cgpip/island/evaluation.hpp"
+
+namespace cgpip {
+
+class ProgramMemo {
+ public:
+  explicit ProgramMemo(std::size_t capacity) : capacity_(capacity) {}
+
+  // The evaluation kept for the program, marked as most recently used, or null.
+  const Evaluation* find(const StructureKey& program);
+  // Keeps it, replacing what was kept for the program, and drops the least recently used beyond the capacity.
+  void insert(const StructureKey& program, const Evaluation& evaluation);
+
+  std::size_t size() const { return index_.size(); }
+  std::size_t capacity() const { return capacity_; }
+
+ private:
+  struct Entry {
+    StructureKey program;
+    Evaluation evaluation;
+  };
+  std::size_t capacity_;
+  std::list<Entry> lru_;  // front = most recently used
+  std::unordered_map<StructureKey, std::list<Entry>::iterator, StructureKeyHash> index_;
+};
+
+}  // namespace cgpip

@@ -4,7 +4,7 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|speed|security[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|speed|evaluator|security[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
@@ -12,7 +12,8 @@
 #                               each other lever added to the default, on those halves (the next step);
 #                               greedy2: the step after it, over the default it chose; greedy3: the
 #                               parsimony price at two prices, over the default after greedy2; speed:
-#                               the four speed benchmarks, about an hour; security: bench_sync and
+#                               the four speed benchmarks, about an hour; evaluator: the first of them
+#                               alone, about 7 minutes; security: bench_sync and
 #                               bench_cluster with and without DDS Security, about 10 minutes); the others are kept from their
 #                               last run (each section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
@@ -42,8 +43,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|speed|security|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, speed or security (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|speed|evaluator|security|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, speed, evaluator or security (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -144,8 +145,10 @@ if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_ar
 if wanted greedy; then run_bench greedy build/bench/bench_segmentation "${greedy_args[@]}"; fi
 if wanted greedy2; then run_bench greedy2 build/bench/bench_segmentation "${greedy2_args[@]}"; fi
 if wanted greedy3; then run_bench greedy3 build/bench/bench_segmentation "${greedy3_args[@]}"; fi
-if wanted speed && [ "$quick" = 0 ]; then
+if { wanted speed || wanted evaluator; } && [ "$quick" = 0 ]; then
   run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
+fi
+if wanted speed && [ "$quick" = 0 ]; then
   run_plain scaling build/bench/bench_scaling
   run_plain capacity build/bench/bench_server_capacity
   run_plain time_to_quality build/bench/bench_time_to_quality --seconds 30 --svg "$out/time_to_quality.svg"

@@ -4,9 +4,10 @@
 // the images hold. In a 1+4 strategy an offspring shares most of its program with its parent, so the parent's
 // costly operations are found here. One entry per image, not per image set: an offspring rejected after a few
 // images (evaluator.hpp) leaves only those images behind, and a later one computes only what it lacks.
-// It pays 1.2-1.7x on the reference workload (bench_evaluator), less than one might hope, because little work
+// It pays 1.1-1.7x on the reference workload (bench_evaluator), less than one might hope, because little work
 // repeats: even keeping every costly image saves only a quarter of the operations, and costs more in fresh
-// memory than it saves. So it is bounded small (128 MiB an island) rather than grown.
+// memory than it saves. So it is bounded small (128 MiB an island) rather than grown. Whole programs that repeat
+// are recalled before any of their images is looked for here (program_memo.hpp).
 
 #include <cstddef>
 #include <cstdint>

@@ -27,7 +27,7 @@ NodeParams genes_read(const NodeParams& p, std::uint8_t genes) {
 }
 
 StructureKey operation_key(int function, const NodeParams& p, const std::vector<StructureKey>& inputs) {
-  StructureKey k;
+  StructureKey k = process_key_seed();
   k.mix(std::uint64_t{0x6f70}).mix(static_cast<std::uint64_t>(function));
   k.mix(p.p0).mix(static_cast<std::uint64_t>(p.p1)).mix(static_cast<std::uint64_t>(p.p2));
   k.mix(static_cast<std::uint64_t>(p.frequency)).mix(static_cast<std::uint64_t>(p.orientation));
@@ -38,7 +38,7 @@ StructureKey operation_key(int function, const NodeParams& p, const std::vector<
 }  // namespace
 
 StructureKey plane_key(int plane) {
-  StructureKey k;
+  StructureKey k = process_key_seed();
   return k.mix(std::uint64_t{0x706c}).mix(static_cast<std::uint64_t>(plane));
 }
 

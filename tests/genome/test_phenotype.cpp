@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
 #include "cgpip/genome/mutation.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "genome/genome_builder.hpp"
@@ -120,4 +124,42 @@ TEST_CASE("genes that the sanitising rules merge give the same phenotype") {
   Genome g3 = g2;
   g3.nodes[1].params.p1 = 4;  // a 5-pixel neighbourhood
   CHECK_FALSE(decode(g1) == decode(g3));
+}
+
+// Run by the next test in a process of its own: prints this process's key of one program.
+TEST_CASE("print the key of one program", "[.key-of-one-program]") {
+  const Phenotype p = decode(genome({node("INP"), node("gauss", 1), node("add", 1, 2)}, 100.0));
+  std::printf("key %016llx%016llx\n", static_cast<unsigned long long>(p.key.hi),
+              static_cast<unsigned long long>(p.key.lo));
+}
+
+TEST_CASE("structure keys start from a secret of the process: the same within it, another in the next") {
+  // The same program has one key within a process, whichever way it was built, so phenotype identity, the node
+  // cache and the program memo hold; another process (this test binary run again) keys it differently, so no
+  // peer can aim a genome at a key it cannot see.
+  const Genome g = genome({node("INP"), node("gauss", 1), node("add", 1, 2)}, 100.0);
+  const Phenotype a = decode(g), b = decode(g);
+  CHECK(a.key == b.key);
+  CHECK(process_key_seed() == process_key_seed());
+  CHECK_FALSE(process_key_seed() == StructureKey{});
+  // This binary, named here: in popen's shell /proc/self/exe is the shell.
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  const auto key_in_new_process = [&] {
+    FILE* child = popen(("'" + self + "' \"[.key-of-one-program]\" 2>&1").c_str(), "r");
+    REQUIRE(child != nullptr);
+    std::string out;
+    char line[256];
+    while (std::fgets(line, sizeof line, child)) out += line;
+    REQUIRE(pclose(child) == 0);
+    const auto at = out.find("key ");
+    REQUIRE(at != std::string::npos);
+    return out.substr(at + 4, 32);
+  };
+  const std::string first = key_in_new_process(), second = key_in_new_process();
+  char here[33];
+  std::snprintf(here, sizeof here, "%016llx%016llx", static_cast<unsigned long long>(a.key.hi),
+                static_cast<unsigned long long>(a.key.lo));
+  CHECK(first.size() == 32);
+  CHECK(first != second);
+  CHECK(first != std::string(here));
 }

@@ -34,6 +34,14 @@ struct StructureKey {
   }
 };
 
+// Where every structure key of this process starts (plane_key, and the operations' keys through their inputs):
+// drawn at random once per process. The mix above is fast, not cryptographic, and genomes come from network peers
+// and shared files; the evaluator recalls results by these keys (node_cache.hpp, program_memo.hpp), so a peer
+// that could build two programs of one key could have the server score one program by another's images. A key
+// that starts from a secret cannot be aimed at. Keys never leave the process, so nothing needs them to agree
+// between processes, and only equality, never order, decides anything: a run is the same whatever the secret.
+const StructureKey& process_key_seed();
+
 struct StructureKeyHash {
   std::size_t operator()(const StructureKey& k) const noexcept { return static_cast<std::size_t>(k.lo ^ k.hi); }
 };

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace cgpip::image_input {
 
@@ -92,6 +93,15 @@ std::optional<ImageHeader> tiff(Bytes b) {
     for (std::uint32_t e = 0; e < entries; ++e) {
       const auto at = static_cast<std::size_t>(ifd + 2 + std::uint64_t{e} * 12);
       const std::uint32_t tag = u16(at), type = u16(at + 2), count = u32(at + 4);
+      if (tag == 274) {
+        // Orientation: OpenCV turns an image stored transposed (5 to 8) upright, so it decodes height x width.
+        // One SHORT, once, as for the size.
+        if (count != 1 || type != 3 || (seen & 4)) return std::nullopt;
+        seen |= 4;
+        const std::uint32_t orientation = u16(at + 8);
+        if (orientation >= 5 && orientation <= 8) seen |= 8;
+        continue;
+      }
       if (tag != 256 && tag != 257) continue;
       // ImageWidth and ImageLength: one SHORT or LONG each, held in the entry's value field. A directory that
       // names either twice, or in another form, is refused: which one a decoder takes is the decoder's choice.
@@ -100,6 +110,7 @@ std::optional<ImageHeader> tiff(Bytes b) {
       (tag == 256 ? width : height) = type == 3 ? u16(at + 8) : u32(at + 8);
     }
     if (width == 0 || height == 0) return std::nullopt;
+    if (seen & 8) std::swap(width, height);
     if (h.pages == 0) h.width = width, h.height = height;
     ++h.pages;
     const std::uint64_t page = std::uint64_t{width} * height;

@@ -41,7 +41,77 @@ std::vector<unsigned char> png_declaring(std::uint32_t width, std::uint32_t heig
   return png;
 }
 
+// An uncompressed little-endian TIFF of one strip, written here rather than by OpenCV, whose writer sets no
+// Orientation: the directory's entries as given (tag, type, count, value), with StripOffsets (273) pointed at the
+// pixels, which follow the directory.
+struct TiffEntry {
+  std::uint16_t tag, type;
+  std::uint32_t count, value;
+};
+std::vector<unsigned char> tiff_of(std::vector<TiffEntry> entries, std::size_t pixel_bytes) {
+  std::vector<unsigned char> out = {'I', 'I', 42, 0, 8, 0, 0, 0};
+  const auto put16 = [&](std::uint32_t v) { out.push_back(v & 0xff), out.push_back((v >> 8) & 0xff); };
+  const auto put32 = [&](std::uint32_t v) { put16(v & 0xffff), put16(v >> 16); };
+  put16(static_cast<std::uint32_t>(entries.size()));
+  const auto pixels_at = static_cast<std::uint32_t>(8 + 2 + 12 * entries.size() + 4);
+  for (const TiffEntry& e : entries) {
+    put16(e.tag), put16(e.type), put32(e.count);
+    const std::uint32_t v = e.tag == 273 ? pixels_at : e.value;
+    if (e.type == 3)
+      put16(v), put16(0);
+    else
+      put32(v);
+  }
+  put32(0);
+  for (std::size_t i = 0; i < pixel_bytes; ++i) out.push_back(static_cast<unsigned char>(i * 7 % 251));
+  return out;
+}
+std::vector<unsigned char> oriented_tiff(int width, int height, int bits, int samples, int orientation) {
+  const auto w = static_cast<std::uint32_t>(width), h = static_cast<std::uint32_t>(height);
+  const std::uint32_t bytes = w * h * static_cast<std::uint32_t>(bits * samples / 8);
+  return tiff_of({{256, 3, 1, w},
+                  {257, 3, 1, h},
+                  {258, 3, 1, static_cast<std::uint32_t>(bits)},
+                  {259, 3, 1, 1},
+                  {262, 3, 1, samples == 3 ? 2u : 1u},
+                  {273, 4, 1, 0},
+                  {274, 3, 1, static_cast<std::uint32_t>(orientation)},
+                  {277, 3, 1, static_cast<std::uint32_t>(samples)},
+                  {278, 3, 1, h},
+                  {279, 4, 1, bytes}},
+                 bytes);
+}
+
 }  // namespace
+
+TEST_CASE("a TIFF stored transposed (Orientation 5 to 8) reads as OpenCV turns it: height x width") {
+  // fuzz_image_header found it: OpenCV decodes such a TIFF upright, whatever the flags and depth.
+  for (const auto& [bits, samples] : {std::pair{8, 1}, std::pair{16, 1}, std::pair{8, 3}}) {
+    for (int orientation = 1; orientation <= 9; ++orientation) {
+      INFO(bits << " bits, " << samples << " samples, orientation " << orientation);
+      const std::vector<unsigned char> file = oriented_tiff(24, 16, bits, samples, orientation);
+      const std::optional<ImageHeader> h = read_image_header(file);
+      REQUIRE(h);
+      const bool transposed = orientation >= 5 && orientation <= 8;
+      CHECK(h->width == (transposed ? 16u : 24u));
+      CHECK(h->pixels == 24u * 16u);
+      for (const int flags :
+           {int{cv::IMREAD_UNCHANGED}, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH, int{cv::IMREAD_COLOR}}) {
+        const cv::Mat decoded = decode_image(file, flags);
+        CHECK(static_cast<std::uint32_t>(decoded.cols) == h->width);
+        CHECK(static_cast<std::uint32_t>(decoded.rows) == h->height);
+      }
+    }
+  }
+  // An Orientation named twice, or not as one SHORT, is refused, as the size is.
+  std::vector<unsigned char> twice = oriented_tiff(24, 16, 8, 1, 6);
+  REQUIRE(twice[8 + 2 + 12 * 7] == 0x15);  // the entry after Orientation: SamplesPerPixel (277 = 0x115)
+  twice[8 + 2 + 12 * 7] = 0x12;            // now a second Orientation (274 = 0x112)
+  CHECK_FALSE(read_image_header(twice));
+  std::vector<unsigned char> as_long = oriented_tiff(24, 16, 8, 1, 6);
+  as_long[8 + 2 + 12 * 6 + 2] = 4;  // Orientation's type: LONG
+  CHECK_FALSE(read_image_header(as_long));
+}
 
 TEST_CASE("the header's size is the decoded size, in every format and layout cgpip reads") {
   struct Case {

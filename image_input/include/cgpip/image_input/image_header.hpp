@@ -21,7 +21,7 @@ enum class ImageFormat { png, jpeg, bmp, tiff };
 
 struct ImageHeader {
   ImageFormat format = ImageFormat::png;
-  std::uint32_t width = 0, height = 0;  // of the first page
+  std::uint32_t width = 0, height = 0;  // of the first page, as OpenCV decodes it (a TIFF's Orientation applied)
   std::uint32_t pages = 1;              // TIFF only: the directories in the chain, up to kMaxPagesRead + 1
   std::uint64_t pixels = 0;             // width x height summed over the pages
 };

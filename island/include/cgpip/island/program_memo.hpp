@@ -3,8 +3,8 @@
 // recently used first out. Neutral drift in a 1+4 strategy keeps making programs it made before: mutations undo
 // one another, and a small parent has few variants. On the reference workload (bench_evaluator) a sixth of the
 // offspring whose program differs from the parent's repeat one of the thousand programs evaluated before them.
-// An entry is a few dozen bytes, where the node cache's are images (node_cache.hpp), so a few thousand cost
-// nothing, and a repeat costs no image operation and no count.
+// An entry is about 150 bytes with its list and index nodes, where the node cache's are images of 300 KiB at
+// 320x240 (node_cache.hpp), so a few thousand cost little, and a repeat costs no image operation and no count.
 //
 // A recalled evaluation is what evaluating again would give: the fitness is a function of the program and the
 // images alone. One that was rejected early holds only a bound, so the evaluator recalls it only under a bar

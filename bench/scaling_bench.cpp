@@ -4,7 +4,7 @@
 //
 // Two figures per point:
 //   - fixed programs: the same programs evaluated on every workload (a walk of the mutation operator from one
-//     random genome, every program once, no rejection), so that only the work changes. Per graph length the walk
+//     random genome, each program run in full, no rejection, no program memo), so that only the work changes. Per graph length the walk
 //     is over genomes of that length, which changes the programs: their mean size is shown;
 //   - island: a real 1+4 island from one seed, as bench_evaluator runs it. Its lineage depends on the images, so
 //     its rate also moves with the functions the run happens to use.
@@ -42,7 +42,8 @@ double rss_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-// Distinct non-empty programs along a walk of the mutation operator.
+// Non-empty programs along a walk of the mutation operator, each other than the one before it (the walk may come
+// back to a program it made earlier).
 std::vector<Phenotype> walk(int graph_length, int planes, std::uint64_t seed, std::size_t count) {
   Rng rng(seed);
   Genome g = random_genome(graph_length, planes, rng);
@@ -67,7 +68,9 @@ Point run_point(const std::string& folder, std::size_t images, cv::Size size, in
   p.loaded_rss_mib = rss_mib();
   const std::vector<Phenotype> fixed = walk(graph_length, static_cast<int>(d.plane_count()), seed, programs);
   {
-    Evaluator evaluator(d.train, FitnessType::mcc);
+    // The walk may come back to a program it made before; without the program memo each is run again, so these
+    // rows measure what running a program costs. The island below keeps the defaults.
+    Evaluator evaluator(d.train, FitnessType::mcc, EvaluatorOptions{.memo_entries = 0});
     const auto t0 = std::chrono::steady_clock::now();
     for (const Phenotype& program : fixed) evaluator.evaluate(program);
     p.fixed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -67,10 +67,18 @@ Point run_point(const std::string& folder, std::size_t images, cv::Size size, in
   Point p;
   p.loaded_rss_mib = rss_mib();
   const std::vector<Phenotype> fixed = walk(graph_length, static_cast<int>(d.plane_count()), seed, programs);
+  // The walk may come back to a program it made before; without the program memo each is run again, so these
+  // rows measure what running a program costs. The island below keeps the defaults.
+  const EvaluatorOptions fixed_options{.memo_entries = 0};
   {
-    // The walk may come back to a program it made before; without the program memo each is run again, so these
-    // rows measure what running a program costs. The island below keeps the defaults.
-    Evaluator evaluator(d.train, FitnessType::mcc, EvaluatorOptions{.memo_entries = 0});
+    // Once untimed first: the child's heap is fresh, and this VM's page faults on new memory (the node cache
+    // filling, the images of the first calls) cost a fixed time per point that would make larger points look
+    // cheaper per pixel. Freed image memory is kept (image_memory.hpp), so the timed pass below faults little.
+    Evaluator warm(d.train, FitnessType::mcc, fixed_options);
+    for (const Phenotype& program : fixed) warm.evaluate(program);
+  }
+  {
+    Evaluator evaluator(d.train, FitnessType::mcc, fixed_options);
     const auto t0 = std::chrono::steady_clock::now();
     for (const Phenotype& program : fixed) evaluator.evaluate(program);
     p.fixed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -4,8 +4,9 @@
 //
 // Two figures per point:
 //   - fixed programs: the same programs evaluated on every workload (a walk of the mutation operator from one
-//     random genome, each program run in full, no rejection, no program memo), so that only the work changes. Per graph length the walk
-//     is over genomes of that length, which changes the programs: their mean size is shown;
+//     random genome, each program run in full, no rejection, no program memo), so that only the work changes.
+//     Per graph length the walk is over genomes of that length, which changes the programs: their mean size is
+//     shown;
 //   - island: a real 1+4 island from one seed, as bench_evaluator runs it. Its lineage depends on the images, so
 //     its rate also moves with the functions the run happens to use.
 

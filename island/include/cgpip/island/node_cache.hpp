@@ -11,12 +11,11 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <list>
-#include <unordered_map>
 
 #include <opencv2/core/mat.hpp>
 
 #include "cgpip/genome/structure_key.hpp"
+#include "cgpip/island/lru_map.hpp"
 
 namespace cgpip {
 
@@ -34,31 +33,27 @@ struct ImageKeyHash {
 
 class NodeCache {
  public:
-  explicit NodeCache(std::size_t budget_bytes) : budget_(budget_bytes) {}
+  explicit NodeCache(std::size_t budget_bytes) : images_(budget_bytes) {}
 
   // The image (sharing its pixels), marked as most recently used, or an empty Mat.
-  cv::Mat find(const ImageKey& key);
+  cv::Mat find(const ImageKey& key) {
+    const cv::Mat* image = images_.find(key);
+    return image ? *image : cv::Mat();
+  }
   // Evicts least recently used entries until the new one fits. An image larger than the whole budget is not
   // kept. Users of an evicted image keep their own reference.
-  void insert(const ImageKey& key, const cv::Mat& image);
-  void clear();
+  void insert(const ImageKey& key, const cv::Mat& image) {
+    images_.insert(key, image, image.total() * image.elemSize());
+  }
+  void clear() { images_.clear(); }
 
-  std::size_t bytes() const { return bytes_; }
-  std::size_t budget() const { return budget_; }
-  std::size_t size() const { return index_.size(); }
-  std::size_t peak_bytes() const { return peak_bytes_; }
+  std::size_t bytes() const { return images_.used(); }
+  std::size_t budget() const { return images_.budget(); }
+  std::size_t size() const { return images_.size(); }
+  std::size_t peak_bytes() const { return images_.peak(); }
 
  private:
-  struct Entry {
-    ImageKey key;
-    cv::Mat image;
-    std::size_t bytes;
-  };
-  std::size_t budget_;
-  std::size_t bytes_ = 0;
-  std::size_t peak_bytes_ = 0;
-  std::list<Entry> lru_;  // front = most recently used
-  std::unordered_map<ImageKey, std::list<Entry>::iterator, ImageKeyHash> index_;
+  LruMap<ImageKey, cv::Mat, ImageKeyHash> images_;
 };
 
 }  // namespace cgpip

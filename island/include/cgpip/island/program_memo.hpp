@@ -11,34 +11,27 @@
 // that the bound still exceeds (evaluator.cpp).
 
 #include <cstddef>
-#include <list>
-#include <unordered_map>
 
 #include "cgpip/genome/structure_key.hpp"
 #include "cgpip/island/evaluation.hpp"
+#include "cgpip/island/lru_map.hpp"
 
 namespace cgpip {
 
 class ProgramMemo {
  public:
-  explicit ProgramMemo(std::size_t capacity) : capacity_(capacity) {}
+  explicit ProgramMemo(std::size_t capacity) : entries_(capacity) {}
 
   // The evaluation kept for the program, marked as most recently used, or null.
-  const Evaluation* find(const StructureKey& program);
+  const Evaluation* find(const StructureKey& program) { return entries_.find(program); }
   // Keeps it, replacing what was kept for the program, and drops the least recently used beyond the capacity.
-  void insert(const StructureKey& program, const Evaluation& evaluation);
+  void insert(const StructureKey& program, const Evaluation& evaluation) { entries_.insert(program, evaluation, 1); }
 
-  std::size_t size() const { return index_.size(); }
-  std::size_t capacity() const { return capacity_; }
+  std::size_t size() const { return entries_.size(); }
+  std::size_t capacity() const { return entries_.budget(); }
 
  private:
-  struct Entry {
-    StructureKey program;
-    Evaluation evaluation;
-  };
-  std::size_t capacity_;
-  std::list<Entry> lru_;  // front = most recently used
-  std::unordered_map<StructureKey, std::list<Entry>::iterator, StructureKeyHash> index_;
+  LruMap<StructureKey, Evaluation, StructureKeyHash> entries_;  // each costs 1
 };
 
 }  // namespace cgpip

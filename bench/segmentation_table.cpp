@@ -40,6 +40,7 @@
 #include "cgpip/instances/label_instances.hpp"
 #include "cgpip/instances/match_instances.hpp"
 #include "cgpip/training/run_training.hpp"
+#include "paired_bootstrap.hpp"
 #include "run_stats.hpp"
 
 using namespace cgpip;
@@ -66,7 +67,8 @@ const std::vector<Task> kTasks = {{"weizmann_horse", "weizmann_horse", ""},
 struct BaselineScore {
   std::string name, detail;
   Confusion validation;
-  double seconds = 0;  // fit and score
+  std::vector<Confusion> per_image;  // on each validation image, in order (under --inner: fold after fold)
+  double seconds = 0;                // fit and score
 };
 
 struct RunScore {
@@ -74,6 +76,7 @@ struct RunScore {
   // train_mcc: on every training image as loaded (not the photometric copies, and with the held-out ones)
   double val_mcc = 0, val_accuracy = 0, train_mcc = 0, pruned_val_mcc = 0;
   std::optional<double> ap50_components, ap50_watershed;  // dsb2018 tasks, on the validation images
+  std::vector<Confusion> val_per_image;                   // on each validation image, in order
   std::uint64_t evaluations = 0, evaluations_at_best = 0;
   int operations = 0, pruned_operations = 0;
   double seconds = 0, pruned_ms_per_frame = 0;
@@ -85,6 +88,9 @@ struct TaskResult {
   std::vector<BaselineScore> baselines;
   std::vector<RunScore> runs;
   std::optional<double> otsu_ap50_watershed;  // dsb2018: the Otsu baseline's masks split the same way
+  // cgpip's runs against the best baseline on the same validation images; not under --inner, where runs
+  // score different folds.
+  std::optional<bench::PairedInterval> against_best;
 };
 
 // A search to compare: a name for the tables and its settings.
@@ -170,24 +176,35 @@ BaselineScore timed_baseline(const std::string& name, Fit&& fit) {
   return b;
 }
 
+// Each validation image scored alone, so that the paired bootstrap can draw the images again.
+template <class Score>
+std::vector<Confusion> per_image(const Dataset& d, Score&& score) {
+  std::vector<Confusion> out;
+  for (const Sample& v : d.validation) out.push_back(score(std::span<const Sample>(&v, 1)));
+  return out;
+}
+
 std::vector<BaselineScore> baselines(const Dataset& d) {
   const auto plane_name = [](int k) { return std::string(colour_plane_names()[static_cast<std::size_t>(k)]); };
   std::vector<BaselineScore> out;
   out.push_back(timed_baseline("plane + threshold", [&] {
     const PlaneThreshold p = fit_plane_threshold(d.train);
     return BaselineScore{"", plane_name(p.plane) + (p.inverted ? " <= " : " > ") + std::to_string(p.threshold),
-                         score_plane_threshold(p, d.validation)};
+                         score_plane_threshold(p, d.validation),
+                         per_image(d, [&](std::span<const Sample> v) { return score_plane_threshold(p, v); })};
   }));
   out.push_back(timed_baseline("Otsu on best plane", [&] {  // also used for AP50 below: keep second
     const OtsuPlane p = fit_otsu_plane(d.train);
-    return BaselineScore{"", plane_name(p.plane) + (p.inverted ? ", inverted" : ""), score_otsu_plane(p, d.validation)};
+    return BaselineScore{"", plane_name(p.plane) + (p.inverted ? ", inverted" : ""), score_otsu_plane(p, d.validation),
+                         per_image(d, [&](std::span<const Sample> v) { return score_otsu_plane(p, v); })};
   }));
   out.push_back(timed_baseline("RTrees on 7 planes", [&] {
     const PixelForestOptions o;
     const PixelForest f = PixelForest::fit(d.train, o);
     char detail[96];
     std::snprintf(detail, sizeof detail, "%d trees, depth %d, p > %.2f", o.trees, o.max_depth, f.threshold());
-    return BaselineScore{"", detail, f.score(d.validation)};
+    return BaselineScore{"", detail, f.score(d.validation),
+                         per_image(d, [&](std::span<const Sample> v) { return f.score(v); })};
   }));
   return out;
 }
@@ -202,11 +219,22 @@ RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
     Evaluator all_train(d.train, FitnessType::mcc, EvaluatorOptions{.cache = false});
     s.train_mcc = held_out_scores_of(all_train.evaluate(decode(r.best.best)), FitnessType::mcc, r.best.inverted).mcc();
   }
-  if (labels_of(d.validation.front())) {
-    const Detector detector{r.best.best, FitnessType::mcc, r.best.inverted};
+  const Detector detector{r.best.best, FitnessType::mcc, r.best.inverted};
+  std::vector<cv::Mat> masks;
+  {
     const Phenotype program = decode(detector.genome);
-    std::vector<cv::Mat> masks;
-    for (const Sample& v : d.validation) masks.push_back(detector_result(detector, run_program(program, v.planes)));
+    Confusion sum;
+    for (const Sample& v : d.validation) {
+      masks.push_back(detector_result(detector, run_program(program, v.planes)));
+      s.val_per_image.push_back(confusion_of_masks(masks.back(), v.target));
+      sum += s.val_per_image.back();
+    }
+    // The masks the bootstrap resamples must be the ones the run was scored by.
+    if (sum.tp != r.best.validation.confusion.tp || sum.fp != r.best.validation.confusion.fp ||
+        sum.tn != r.best.validation.confusion.tn || sum.fn != r.best.validation.confusion.fn)
+      throw std::logic_error("the best's masks do not add up to its validation score");
+  }
+  if (labels_of(d.validation.front())) {
     s.ap50_components = ap50(masks, d.validation, instances::InstanceMethod::components);
     s.ap50_watershed = ap50(masks, d.validation, instances::InstanceMethod::watershed);
   }
@@ -233,13 +261,34 @@ std::string fixed(double v, int digits = 3) {
 }
 
 // Where cgpip stands on a task, from the figures: its mean validation MCC against the best baseline.
+const BaselineScore& best_baseline(const TaskResult& t) {
+  return *std::max_element(t.baselines.begin(), t.baselines.end(),
+                           [](const auto& a, const auto& b) { return a.validation.mcc() < b.validation.mcc(); });
+}
+
+// The runs against the best baseline, resampling the validation images (paired_bootstrap.hpp).
+constexpr int kResamples = 10000;
+bench::PairedInterval against_best(const TaskResult& t) {
+  std::vector<std::vector<Confusion>> runs;
+  for (const RunScore& r : t.runs) runs.push_back(r.val_per_image);
+  return bench::paired_bootstrap(runs, best_baseline(t).per_image, kResamples, 1);
+}
+
+// Whether the images could account for the difference: the interval of the paired bootstrap.
+std::string interval_text(const bench::PairedInterval& p) {
+  return std::string(p.low > 0    ? "above it"
+                     : p.high < 0 ? "below it"
+                                  : "not told apart from it") +
+         " over the " + std::to_string(p.images) +
+         " validation images drawn again (95% of the resampled differences in " + fixed(p.low) + ".." + fixed(p.high) +
+         ")";
+}
+
 std::string verdict(const TaskResult& t) {
   std::vector<double> mcc;
   for (const RunScore& r : t.runs) mcc.push_back(r.val_mcc);
   const bench::RunStats m = run_stats(mcc);
-  const auto best = std::max_element(t.baselines.begin(), t.baselines.end(), [](const auto& a, const auto& b) {
-    return a.validation.mcc() < b.validation.mcc();
-  });
+  const BaselineScore* best = &best_baseline(t);
   const double margin = m.mean - best->validation.mcc();
   std::string s = t.task.label + ": cgpip's mean validation MCC " + fixed(m.mean) + " is ";
   if (margin > 0) {
@@ -251,6 +300,7 @@ std::string verdict(const TaskResult& t) {
          (m.max > best->validation.mcc() ? "; its best run (" + fixed(m.max) + ") is above it."
                                          : "; no run reaches it.");
   }
+  if (t.against_best) s += " The mean is " + interval_text(*t.against_best) + ".";
   return s;
 }
 
@@ -295,6 +345,25 @@ void print_tables(const std::vector<TaskResult>& results) {
                 t.baselines[0].validation.accuracy(), t.baselines[1].validation.accuracy(),
                 t.baselines[2].validation.accuracy(), chosen.c_str());
   }
+  if (std::any_of(results.begin(), results.end(), [](const TaskResult& t) { return t.against_best.has_value(); })) {
+    std::printf(
+        "\nAgainst the best baseline on the same images: cgpip's mean validation MCC over runs minus the baseline's, "
+        "and the central 95%% of that difference when the validation images are drawn again with replacement "
+        "(paired bootstrap, %d draws; the images' share of the uncertainty, not the runs')\n\n",
+        kResamples);
+    std::printf("| task | best baseline | cgpip − baseline | 95%% of the redrawn differences | images | reading |\n");
+    std::printf("|---|---|---|---|---|---|\n");
+    for (const TaskResult& t : results) {
+      if (!t.against_best) continue;
+      const bench::PairedInterval& p = *t.against_best;
+      const BaselineScore& b = best_baseline(t);
+      std::printf("| %s | %s (%.3f) | %+.3f | %+.3f..%+.3f | %zu | %s |\n", t.task.label.c_str(), b.name.c_str(),
+                  b.validation.mcc(), p.difference, p.low, p.high, p.images,
+                  p.low > 0    ? "above"
+                  : p.high < 0 ? "below"
+                               : "not told apart");
+    }
+  }
   std::printf("\n");
   for (const TaskResult& t : results) std::printf("- %s\n", verdict(t).c_str());
 }
@@ -334,6 +403,13 @@ nlohmann::json to_json(const TaskResult& t) {
             {"validation_accuracy", bench::to_json(run_stats(acc))},
             {"runs", runs}}},
           {"baselines", base},
+          {"against_best_baseline", t.against_best ? nlohmann::json{{"baseline", best_baseline(t).name},
+                                                                    {"difference", t.against_best->difference},
+                                                                    {"low", t.against_best->low},
+                                                                    {"high", t.against_best->high},
+                                                                    {"resamples", t.against_best->resamples},
+                                                                    {"images", t.against_best->images}}
+                                                   : nlohmann::json()},
           {"verdict", verdict(t)}};
 }
 
@@ -552,6 +628,7 @@ int main(int argc, char** argv) {
         base[i].validation += fb[i].validation;
         base[i].detail += " | " + fb[i].detail;
         base[i].seconds += fb[i].seconds;
+        base[i].per_image.insert(base[i].per_image.end(), fb[i].per_image.begin(), fb[i].per_image.end());
       }
     }
     for (const BaselineScore& b : base)
@@ -568,7 +645,7 @@ int main(int argc, char** argv) {
       otsu_ap = ap50(masks, held, instances::InstanceMethod::watershed);
     }
     for (std::size_t c = 0; c < configs.size(); ++c) {
-      TaskResult tr{task, folds.front().train.size(), folds.front().validation.size(), base, {}, otsu_ap};
+      TaskResult tr{task, folds.front().train.size(), folds.front().validation.size(), base, {}, otsu_ap, std::nullopt};
       s.search = configs[c].search;
       for (int r = 1; r <= runs; ++r) {
         s.seed = static_cast<std::uint64_t>(r);
@@ -594,6 +671,7 @@ int main(int argc, char** argv) {
                      rs.pruned_ms_per_frame, rs.seconds);
         tr.runs.push_back(rs);
       }
+      if (!inner) tr.against_best = against_best(tr);
       results[c].push_back(std::move(tr));
     }
   }

@@ -105,6 +105,18 @@ TEST_CASE("bench_segmentation reports what its baselines and its saved detectors
     CHECK(r["pruned_ms_per_frame"].get<double>() > 0);
   }
   CHECK(t["cgpip"]["validation_mcc"]["mean"].get<double>() == Approx(mean_of(runs, "validation_mcc")));
+
+  // The paired bootstrap's difference, on the images as drawn, is the table's: the runs' mean minus the best
+  // baseline's MCC; its interval is over the validation images.
+  const auto& paired = t["against_best_baseline"];
+  double best = -1;
+  std::string best_name;
+  for (const auto& b : base)
+    if (b["validation_mcc"].get<double>() > best) best = b["validation_mcc"], best_name = b["name"];
+  CHECK(paired["baseline"] == best_name);
+  CHECK(paired["difference"].get<double>() == Approx(mean_of(runs, "validation_mcc") - best).margin(1e-9));
+  CHECK(paired["images"] == d.validation.size());
+  CHECK(paired["low"].get<double>() <= paired["high"].get<double>());
 }
 
 TEST_CASE("bench_segmentation --inner scores on the training images only, in two folds that alternate by run") {
@@ -127,6 +139,8 @@ TEST_CASE("bench_segmentation --inner scores on the training images only, in two
   Confusion pooled;
   for (const auto& [train, held] : folds) pooled += score_plane_threshold(fit_plane_threshold(*train), *held);
   CHECK(t["baselines"][0]["validation_mcc"].get<double>() == Approx(pooled.mcc()));
+
+  CHECK(t["against_best_baseline"].is_null());  // the runs score different folds: nothing to pair
 
   const auto& runs = t["cgpip"]["runs"];
   REQUIRE(runs.size() == 2);

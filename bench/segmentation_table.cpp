@@ -39,8 +39,8 @@
 #include "cgpip/instances/instance_labels_file.hpp"
 #include "cgpip/instances/label_instances.hpp"
 #include "cgpip/instances/match_instances.hpp"
+#include "cgpip/island/score_interval.hpp"
 #include "cgpip/training/run_training.hpp"
-#include "paired_bootstrap.hpp"
 #include "run_stats.hpp"
 
 using namespace cgpip;
@@ -90,7 +90,7 @@ struct TaskResult {
   std::optional<double> otsu_ap50_watershed;  // dsb2018: the Otsu baseline's masks split the same way
   // cgpip's runs against the best baseline on the same validation images; not under --inner, where runs
   // score different folds.
-  std::optional<bench::PairedInterval> against_best;
+  std::optional<ScoreInterval> against_best;
 };
 
 // A search to compare: a name for the tables and its settings.
@@ -266,22 +266,18 @@ const BaselineScore& best_baseline(const TaskResult& t) {
                            [](const auto& a, const auto& b) { return a.validation.mcc() < b.validation.mcc(); });
 }
 
-// The runs against the best baseline, resampling the validation images (paired_bootstrap.hpp).
-constexpr int kResamples = 10000;
-bench::PairedInterval against_best(const TaskResult& t) {
+// The runs against the best baseline, the validation images redrawn (island/score_interval.hpp).
+ScoreInterval against_best(const TaskResult& t) {
   std::vector<std::vector<Confusion>> runs;
   for (const RunScore& r : t.runs) runs.push_back(r.val_per_image);
-  return bench::paired_bootstrap(runs, best_baseline(t).per_image, kResamples, 1);
+  return paired_mcc_interval(runs, best_baseline(t).per_image);
 }
 
 // Whether the images could account for the difference: the interval of the paired bootstrap.
-std::string interval_text(const bench::PairedInterval& p) {
-  return std::string(p.low > 0    ? "above it"
-                     : p.high < 0 ? "below it"
-                                  : "not told apart from it") +
-         " over the " + std::to_string(p.images) +
-         " validation images drawn again (95% of the resampled differences in " + fixed(p.low) + ".." + fixed(p.high) +
-         ")";
+std::string interval_text(const ScoreInterval& p) {
+  return std::string(reading(p)) + (p.low > 0 || p.high < 0 ? " it" : " from it") + " over the " +
+         std::to_string(p.images) + " validation images drawn again (95% of the resampled differences in " +
+         fixed(p.low) + ".." + fixed(p.high) + ")";
 }
 
 std::string verdict(const TaskResult& t) {
@@ -350,18 +346,15 @@ void print_tables(const std::vector<TaskResult>& results) {
         "\nAgainst the best baseline on the same images: cgpip's mean validation MCC over runs minus the baseline's, "
         "and the central 95%% of that difference when the validation images are drawn again with replacement "
         "(paired bootstrap, %d draws; the images' share of the uncertainty, not the runs')\n\n",
-        kResamples);
+        kDefaultResamples);
     std::printf("| task | best baseline | cgpip − baseline | 95%% of the redrawn differences | images | reading |\n");
     std::printf("|---|---|---|---|---|---|\n");
     for (const TaskResult& t : results) {
       if (!t.against_best) continue;
-      const bench::PairedInterval& p = *t.against_best;
+      const ScoreInterval& p = *t.against_best;
       const BaselineScore& b = best_baseline(t);
       std::printf("| %s | %s (%.3f) | %+.3f | %+.3f..%+.3f | %zu | %s |\n", t.task.label.c_str(), b.name.c_str(),
-                  b.validation.mcc(), p.difference, p.low, p.high, p.images,
-                  p.low > 0    ? "above"
-                  : p.high < 0 ? "below"
-                               : "not told apart");
+                  b.validation.mcc(), p.value, p.low, p.high, p.images, reading(p));
     }
   }
   std::printf("\n");
@@ -404,7 +397,7 @@ nlohmann::json to_json(const TaskResult& t) {
             {"runs", runs}}},
           {"baselines", base},
           {"against_best_baseline", t.against_best ? nlohmann::json{{"baseline", best_baseline(t).name},
-                                                                    {"difference", t.against_best->difference},
+                                                                    {"difference", t.against_best->value},
                                                                     {"low", t.against_best->low},
                                                                     {"high", t.against_best->high},
                                                                     {"resamples", t.against_best->resamples},

@@ -19,7 +19,15 @@ DetectorScores score_detector(const Phenotype& program, FitnessType type, std::s
   const Evaluation t = evaluate_on(program, type, training);
   d.inverted = type == FitnessType::mcc && t.confusion.mcc() < 0;
   d.training = scores_of(t, d.inverted);
-  if (!validation.empty()) d.validation = held_out_scores_of(evaluate_on(program, type, validation), type, d.inverted);
+  if (validation.empty()) return d;
+  d.validation = held_out_scores_of(evaluate_on(program, type, validation), type, d.inverted);
+  if (type == FitnessType::mcc) {
+    std::vector<Confusion> per_image;
+    for (const Sample& v : validation)
+      per_image.push_back(
+          held_out_scores_of(evaluate_on(program, type, std::span<const Sample>(&v, 1)), type, d.inverted).confusion);
+    d.validation_interval = mcc_interval(per_image);
+  }
   return d;
 }
 

@@ -255,7 +255,12 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
         const cv::Mat out = run_program(program, shown[i].planes);
         const cv::Mat result = detector_result(exported, out);
         const cv::Mat picture = emit.binary ? detection_overlay(shown[i].frame, result) : result;
-        d.overlays.emplace_back(shown[i].name, scaled_to_width(picture, std::min(320, picture.cols)));
+        // Which of the new images the detector fails on is what its user wants to see first.
+        const std::string caption =
+            emit.binary && !shown[i].target.empty()
+                ? shown[i].name + " · MCC " + num(confusion_of_masks(result, shown[i].target).mcc())
+                : shown[i].name;
+        d.overlays.emplace_back(caption, scaled_to_width(picture, std::min(320, picture.cols)));
       }
     }
     d.code = {{code.header().name, code.header().text}, {code.source().name, code.source().text}};

@@ -24,10 +24,14 @@ std::string score_cells(const std::optional<DetectorScores>& s, FitnessType type
   if (type == FitnessType::mcc) {
     o << "<td>fitness " << num(s->training.fitness) << ", MCC " << num(s->training.mcc()) << ", accuracy "
       << num(100 * s->training.confusion.accuracy(), "%.2f") << "%</td>";
-    if (s->validation)
-      o << "<td>MCC " << num(s->validation->mcc()) << ", accuracy "
-        << num(100 * s->validation->confusion.accuracy(), "%.2f") << "%</td>";
-    else
+    if (s->validation) {
+      o << "<td>MCC " << num(s->validation->mcc());
+      if (const auto& i = s->validation_interval)
+        o << " <span title=\"the central 95% of the MCC over " << i->resamples << " sets of " << i->images
+          << " images drawn again with replacement\">(" << num(i->low) << ".." << num(i->high) << " over the "
+          << i->images << " images redrawn)</span>";
+      o << ", accuracy " << num(100 * s->validation->confusion.accuracy(), "%.2f") << "%</td>";
+    } else
       o << "<td>no validation images</td>";
   } else {
     o << "<td>mean abs. error " << num(s->training.mean_abs_error) << "</td>";
@@ -105,6 +109,10 @@ std::string report_html(const ReportData& d) {
   }
   o << "</table>\n<p>Active nodes are the genome's (Algorithm 1), pass-through NOPs included; operations are the "
        "statements of the exported code.</p>\n";
+  if (d.after && d.after->validation_interval)
+    o << "<p>The validation MCC rests on " << d.after->validation_interval->images
+      << " images; the range beside it is where 95% of the MCC falls when that many images are drawn again from "
+         "them with replacement. Other images like them may well score anywhere in it.</p>\n";
   if (d.type == FitnessType::mcc) o << endpoint_paragraph(d) << instances_paragraph(d);
   if (d.pruning && !d.pruning->steps.empty()) {
     o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";

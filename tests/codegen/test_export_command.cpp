@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/island/score_interval.hpp"
 #include "support/run_cgpip.hpp"
 #include "support/temp_dir.hpp"
 
@@ -174,6 +176,25 @@ TEST_CASE("cgpip train exports its detector, and cgpip export writes code, prune
     CHECK_THAT(html, Catch::Contains("Time per frame"));
     CHECK_THAT(html, Catch::Contains("BlueCupFilter::output"));
     CHECK_THAT(html, Catch::Contains("data:image/jpeg;base64,"));  // the overlays
+    // The pruned detector's validation MCC with its interval over the images redrawn, recomputed here from each
+    // validation image alone; and each overlay names its image's MCC.
+    {
+      const Dataset d = load_dataset(r.scenes);
+      const Phenotype program = decode(pruned);
+      const bool inverted = negative_mcc(pruned, r.scenes);
+      std::vector<Confusion> per_image;
+      for (const Sample& v : d.validation) {
+        Evaluator one(std::span<const Sample>(&v, 1), FitnessType::mcc, EvaluatorOptions{.cache = false});
+        per_image.push_back(held_out_scores_of(one.evaluate(program), FitnessType::mcc, inverted).confusion);
+        char caption[160];
+        std::snprintf(caption, sizeof caption, "%s · MCC %.4f", v.name.c_str(), per_image.back().mcc());
+        CHECK_THAT(html, Catch::Contains(caption));
+      }
+      const ScoreInterval i = mcc_interval(per_image);
+      char shown[160];
+      std::snprintf(shown, sizeof shown, "(%.4f..%.4f over the %zu images redrawn)", i.low, i.high, i.images);
+      CHECK_THAT(html, Catch::Contains(shown));
+    }
     const auto refs = external_references(html);
     INFO("external references: " << (refs.empty() ? "" : refs.front()));
     CHECK(refs.empty());

@@ -9,10 +9,12 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cgpip/codegen/detector_front.hpp"
 #include "cgpip/datasets/demo_scenes.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/island/score_interval.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
@@ -214,4 +216,52 @@ TEST_CASE("a cluster job with the time objective writes the front of its accepte
   CHECK(summary["front"]["best_on_front"] == true);  // the job's best is its fittest accepted best
   const std::string report = test::read_file(out / "export" / "report.html");
   CHECK_THAT(report, Catch::Contains("Quality against time") && Catch::Contains("of the job's accepted bests"));
+}
+
+TEST_CASE("summary.json scores each validation image, and how far the validation MCC could move with others") {
+  TempDir tmp("training_per_image");
+  DemoSceneOptions scenes;
+  scenes.train = 3;
+  scenes.validation = 5;
+  scenes.size = {96, 72};
+  write_demo_scenes(tmp.path() / "scenes", scenes);
+  const Dataset dataset = load_dataset(tmp.path() / "scenes");
+  TrainSettings settings;
+  settings.islands = 1;
+  settings.stop.max_evaluations = 400;
+  settings.seed = 3;
+  settings.progress = false;
+  const std::atomic<bool> never{false};
+  const TrainResult run = run_training(dataset, settings, never);
+  const fs::path out = tmp.path() / "out";
+  write_report(out, training_report(dataset, settings, run), {false, false});
+
+  const auto summary = read_json(out / "summary.json");
+  const auto& v = summary["validation_images"];
+  REQUIRE(v["per_image"].size() == dataset.validation.size());
+  // Each image's MCC is that of the mask written for it, and together they pool to the validation MCC.
+  Confusion pooled;
+  for (std::size_t i = 0; i < dataset.validation.size(); ++i) {
+    const Sample& s = dataset.validation[i];
+    CHECK(v["per_image"][i]["name"] == s.name);
+    const cv::Mat mask = cv::imread((out / "masks" / (s.name + ".png")).string(), cv::IMREAD_GRAYSCALE);
+    REQUIRE(!mask.empty());
+    const Confusion c = confusion_of_masks(mask, s.target);
+    CHECK(v["per_image"][i]["mcc"].get<double>() == Approx(c.mcc()).margin(1e-12));
+    pooled += c;
+  }
+  CHECK(summary["validation"]["mcc"].get<double>() == Approx(pooled.mcc()).margin(1e-12));
+  CHECK(v["mcc_low"].get<double>() <= v["mcc_high"].get<double>());
+  CHECK(v["mcc_low"].get<double>() >= -1);
+  CHECK(v["mcc_high"].get<double>() <= 1);
+  CHECK(v["resamples"] == kDefaultResamples);
+
+  // Without validation images there is nothing to redraw.
+  DemoSceneOptions none = scenes;
+  none.validation = 0;
+  write_demo_scenes(tmp.path() / "bare", none);
+  const Dataset bare = load_dataset(tmp.path() / "bare");
+  const TrainResult bare_run = run_training(bare, settings, never);
+  write_report(tmp.path() / "bare_out", training_report(bare, settings, bare_run), {false, false});
+  CHECK(read_json(tmp.path() / "bare_out" / "summary.json")["validation_images"].is_null());
 }

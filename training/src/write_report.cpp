@@ -1,5 +1,6 @@
 #include "cgpip/training/write_report.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -16,6 +17,7 @@
 #include "cgpip/genome/detector.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/island/score_interval.hpp"
 #include "cgpip/training/detections.hpp"
 
 namespace cgpip {
@@ -75,9 +77,17 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   const Phenotype program = decode(b.best);
   const auto& shown = dataset.validation.empty() ? dataset.train : dataset.validation;
   std::vector<std::pair<std::string, cv::Mat>> sheet;
+  // Each validation image's score: which new images fail, and how far the validation MCC could move with others.
+  nlohmann::json per_image = nlohmann::json::array();
+  std::vector<Confusion> confusions;
+  const bool score_images = r.fitness == FitnessType::mcc && !dataset.validation.empty();
   for (const Sample& s : shown) {
     if (r.fitness == FitnessType::mcc) {
       const cv::Mat mask = detect(detector, program, s.planes);
+      if (score_images && !s.target.empty()) {
+        confusions.push_back(confusion_of_masks(mask, s.target));
+        per_image.push_back({{"name", s.name}, {"mcc", confusions.back().mcc()}});
+      }
       write_detection(dir, s.name, s.frame, mask, s.target);
       sheet.emplace_back(s.name, s.target.empty() ? codegen::detection_overlay(s.frame, mask)
                                                   : codegen::truth_overlay(s.frame, mask, s.target));
@@ -151,6 +161,22 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
     }
   }
 
+  std::optional<ScoreInterval> interval;
+  if (score_images && confusions.size() == dataset.validation.size()) {
+    interval = mcc_interval(confusions);
+    if (options.progress) {
+      const auto worst = std::min_element(confusions.begin(), confusions.end(),
+                                          [](const Confusion& x, const Confusion& y) { return x.mcc() < y.mcc(); });
+      std::ostringstream line;
+      line << std::fixed << std::setprecision(3) << "cgpip: validation MCC " << b.validation.mcc() << " on "
+           << interval->images << " images; with other images like them, drawn again from these, 95% of it lies in "
+           << interval->low << ".." << interval->high << "; the worst image is "
+           << per_image[static_cast<std::size_t>(worst - confusions.begin())]["name"].get<std::string>() << " (MCC "
+           << worst->mcc() << ")\n";
+      std::cerr << line.str();
+    }
+  }
+
   // A cluster job's islands keep their counters to themselves, so its summary shows zeros here.
   const IslandPoolReport isl = r.islands.value_or(IslandPoolReport{});
   nlohmann::json summary = {
@@ -164,6 +190,11 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       {"training", scores_json(training, r.fitness)},
       {"evolution", scores_json(b.training, r.fitness)},
       {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(b.validation, r.fitness)},
+      {"validation_images", interval ? nlohmann::json{{"mcc_low", interval->low},
+                                                      {"mcc_high", interval->high},
+                                                      {"resamples", interval->resamples},
+                                                      {"per_image", per_image}}
+                                     : nlohmann::json(nullptr)},
       {"selection",
        settings.search.selection_share > 0 ? scores_json(b.selection, r.fitness) : nlohmann::json(nullptr)},
       {"endpoint",

@@ -9,6 +9,7 @@
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/island/score_interval.hpp"
 
 namespace cgpip::codegen {
 
@@ -16,6 +17,9 @@ struct DetectorScores {
   bool inverted = false;
   Scores training;                   // scores_of (island/evaluator.hpp)
   std::optional<Scores> validation;  // held_out_scores_of; none without validation images
+  // Type B with validation images: the validation MCC with its interval over the images redrawn
+  // (island/score_interval.hpp), since a handful of images is all it rests on.
+  std::optional<ScoreInterval> validation_interval;
 };
 
 DetectorScores score_detector(const Phenotype& program, FitnessType type, std::span<const Sample> training,

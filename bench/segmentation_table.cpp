@@ -122,6 +122,11 @@ std::vector<Config> ablation_configs(const std::string& base_name, const std::ve
     c.push_back({prefix + "photometric copies", s});
   }
   s = base;
+  if (s.mirror == 0) {  // no preset mirrors yet: the lever on its own, one left-right copy
+    s.mirror = 1;
+    c.push_back({prefix + "mirror copies", s});
+  }
+  s = base;
   if (s.selection_share != all.selection_share) {
     s.selection_share = all.selection_share;
     c.push_back({prefix + "selection", s});
@@ -480,7 +485,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   std::string preset = "default";
   std::optional<std::string> endpoints, parsimony, per_image;
-  std::optional<int> augment;
+  std::optional<int> augment, mirror;
   std::optional<double> selection_share, parsimony_price;
   std::vector<double> prices;
   bool ablation = false, inner = false;
@@ -509,6 +514,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, SearchSettings::kMaxParsimonyPrice));
   app.add_option("--augment", augment, "Photometric copies per training image, over the preset")
       ->check(CLI::Range(0, SearchSettings::kMaxAugment));
+  app.add_option("--mirror", mirror,
+                 "Mirror copies per training image (1 left-right, 2 also upside down, 3 also both), over the preset");
   app.add_option("--select-share", selection_share, "Share of training images held out for selection, over the preset")
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
   app.add_option("--per-image", per_image, "on or off, over the preset: the fitness is the mean of each image's MCC")
@@ -573,6 +580,7 @@ int main(int argc, char** argv) {
     if (parsimony) search.parsimony = *parsimony == "on";
     if (parsimony_price) search.parsimony_price = *parsimony_price;
     if (augment) search.augment = *augment;
+    if (mirror) search.mirror = *mirror;
     if (selection_share) search.selection_share = *selection_share;
     if (per_image) search.aggregate = *per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
     if (ap50_fitness) search.aggregate = MccAggregate::ap50;

@@ -75,6 +75,10 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
       ->check(CLI::Range(0.0, SearchSettings::kMaxParsimonyPrice));
   cmd.add_option("--augment", a.augment, "Photometric copies of each training image, over the preset (0..4)")
       ->check(CLI::Range(0, SearchSettings::kMaxAugment));
+  cmd.add_option("--mirror", a.mirror,
+                 "Mirror copies of each training image with its mask, over the preset (0..3): 1 left-right, 2 also "
+                 "upside down, 3 also both (a half turn)")
+      ->check(CLI::Range(0, SearchSettings::kMaxMirror));
   cmd.add_option("--select-share", a.selection_share,
                  "Share of the training images held out to choose the returned detector, over the preset (0..0.5)")
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
@@ -112,6 +116,7 @@ SearchSettings search_of(const JobArgs& a) {
   if (s.parsimony_price > 0 && !s.parsimony)
     throw UsageError("--parsimony-price prices operations under parsimony, which is off: add --parsimony on");
   if (a.augment) s.augment = *a.augment;
+  if (a.mirror) s.mirror = *a.mirror;
   if (a.selection_share) s.selection_share = *a.selection_share;
   if (a.restart_after) s.restart_after = *a.restart_after;
   if (a.per_image) s.aggregate = *a.per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;

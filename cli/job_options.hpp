@@ -32,6 +32,7 @@ struct JobArgs {
   std::optional<std::string> endpoints, parsimony, per_image;
   std::string objectives = "quality";
   std::optional<int> augment;
+  std::optional<int> mirror;
   std::optional<double> selection_share, parsimony_price;
   std::optional<std::uint64_t> restart_after;
   bool ap50 = false;

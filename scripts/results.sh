@@ -4,14 +4,15 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|speed|evaluator|security[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|speed|evaluator|security[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
 #                               the same on halves of the training images, which chose the default; greedy:
 #                               each other lever added to the default, on those halves (the next step);
 #                               greedy2: the step after it, over the default it chose; greedy3: the
-#                               parsimony price at two prices, over the default after greedy2; speed:
+#                               parsimony price at two prices, over the default after greedy2; greedy4:
+#                               mirror copies, over the same default; speed:
 #                               the four speed benchmarks, about an hour; evaluator: the first of them
 #                               alone, about 7 minutes; security: bench_sync and
 #                               bench_cluster with and without DDS Security, about 10 minutes); the others are kept from their
@@ -43,8 +44,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|speed|evaluator|security|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, speed, evaluator or security (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|speed|evaluator|security|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, greedy4, speed, evaluator or security (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -78,6 +79,11 @@ greedy3_configs=(--prices 0.001 0.003 --configs default "default + parsimony at 
   "default + parsimony at 0.003 an operation")
 greedy3_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
   "${greedy3_configs[@]}")
+# The fourth, over the same default: mirror copies of the training images (left-right), a lever none of the earlier
+# steps had.
+greedy4_configs=(--configs default "default + mirror copies")
+greedy4_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
+  "${greedy4_configs[@]}")
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
@@ -93,6 +99,8 @@ if [ "$quick" = 1 ]; then
     --only "dsb2018 stained" "${greedy2_configs[@]}")
   greedy3_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
     --only "dsb2018 stained" "${greedy3_configs[@]}")
+  greedy4_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
+    --only "dsb2018 stained" "${greedy4_configs[@]}")
   out=bench/results/quick
   report=$out/RESULTS.md
 fi
@@ -145,6 +153,7 @@ if wanted inner; then run_bench inner build/bench/bench_segmentation "${inner_ar
 if wanted greedy; then run_bench greedy build/bench/bench_segmentation "${greedy_args[@]}"; fi
 if wanted greedy2; then run_bench greedy2 build/bench/bench_segmentation "${greedy2_args[@]}"; fi
 if wanted greedy3; then run_bench greedy3 build/bench/bench_segmentation "${greedy3_args[@]}"; fi
+if wanted greedy4; then run_bench greedy4 build/bench/bench_segmentation "${greedy4_args[@]}"; fi
 if { wanted speed || wanted evaluator; } && [ "$quick" = 0 ]; then
   run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
 fi
@@ -199,7 +208,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
-  for name in inner greedy greedy2 greedy3 ablation; do
+  for name in inner greedy greedy2 greedy3 greedy4 ablation; do
     [ -f "$out/$name.made" ] || continue
     echo
     case $name in
@@ -207,6 +216,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
       greedy) echo "## The next lever for the default (training images only)" ;;
       greedy2) echo "## The second step for the default (training images only)" ;;
       greedy3) echo "## A price on size, added to the default (training images only)" ;;
+      greedy4) echo "## Mirror copies, added to the default (training images only)" ;;
       ablation) echo "## Each lever of the search alone (validation images)" ;;
     esac
     echo

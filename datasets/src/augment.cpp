@@ -42,4 +42,21 @@ Sample photometric_copy(const Sample& s, const PhotometricChange& c, const std::
   return out;
 }
 
+Sample mirrored_copy(const Sample& s, Mirror mirror, const std::string& suffix) {
+  const int code = mirror == Mirror::left_right ? 1 : mirror == Mirror::up_down ? 0 : -1;  // cv::flip's codes
+  const auto flipped = [code](const cv::Mat& m) {
+    cv::Mat out;
+    if (!m.empty()) cv::flip(m, out, code);
+    return out;
+  };
+  Sample out;
+  out.name = s.name + "~" + suffix;
+  out.image_path = s.image_path;
+  out.frame = flipped(s.frame);
+  for (const cv::Mat& p : s.planes) out.planes.push_back(flipped(p));
+  out.target = flipped(s.target);
+  out.instances = flipped(s.instances);
+  return out;
+}
+
 }  // namespace cgpip

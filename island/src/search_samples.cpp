@@ -45,6 +45,12 @@ SearchSamples search_samples(std::span<const Sample> training, const SearchSetti
       c.noise_seed = draw.next();
       out.evolution.push_back(photometric_copy(out.evolution[i], c, "light" + std::to_string(copy)));
     }
+  // Of the originals only: a mirrored photometric copy would add cost and no direction.
+  const Mirror mirrors[] = {Mirror::left_right, Mirror::up_down, Mirror::both};
+  const char* suffixes[] = {"mirror", "upside-down", "half-turn"};
+  for (int m = 0; m < std::clamp(s.mirror, 0, SearchSettings::kMaxMirror); ++m)
+    for (std::size_t i = 0; i < originals; ++i)
+      out.evolution.push_back(mirrored_copy(out.evolution[i], mirrors[m], suffixes[m]));
   return out;
 }
 

@@ -42,6 +42,7 @@ std::string describe(const SearchSettings& s) {
     d += price;
   }
   if (s.augment > 0) d += "; " + std::to_string(s.augment) + " photometric cop" + (s.augment == 1 ? "y" : "ies");
+  if (s.mirror > 0) d += "; " + std::to_string(s.mirror) + " mirror cop" + (s.mirror == 1 ? "y" : "ies");
   if (s.selection_share > 0)
     d += "; " + std::to_string(static_cast<int>(std::lround(100 * s.selection_share))) + "% held out for selection";
   if (s.aggregate == MccAggregate::per_image) d += "; fitness per image";

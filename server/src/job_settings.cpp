@@ -18,6 +18,7 @@ nlohmann::json to_json(const JobSettings& s) {
           {"parsimony", s.search.parsimony},
           {"parsimony_price", s.search.parsimony_price},
           {"augment", s.search.augment},
+          {"mirror", s.search.mirror},
           {"selection_share", s.search.selection_share},
           {"fitness_aggregate", std::string(to_string(s.search.aggregate))},
           {"objectives", s.search.time_objective ? "quality,time" : "quality"},
@@ -90,6 +91,7 @@ JobSettings job_settings_from_json(const nlohmann::json& j) {
   s.search.parsimony_price =
       real_field(j, "parsimony_price", s.search.parsimony_price, 0.0, SearchSettings::kMaxParsimonyPrice);
   s.search.augment = integer_field<int>(j, "augment", s.search.augment, 0, SearchSettings::kMaxAugment);
+  s.search.mirror = integer_field<int>(j, "mirror", s.search.mirror, 0, SearchSettings::kMaxMirror);
   s.search.selection_share =
       real_field(j, "selection_share", s.search.selection_share, 0.0, SearchSettings::kMaxSelectionShare);
   if (j.contains("fitness_aggregate")) {

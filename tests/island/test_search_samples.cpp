@@ -109,3 +109,43 @@ TEST_CASE("photometric copies: gain and shift as documented, planes without a fr
   CHECK(cv::norm(c.planes[1], cv::Mat(4, 4, CV_32FC1, cv::Scalar(255)), cv::NORM_INF) == 0);
   CHECK(c.name == "flat~x");
 }
+
+TEST_CASE("search samples: mirror copies mirror image, planes, mask and labels alike, after the photometric ones") {
+  auto train = colour_samples(3);
+  for (Sample& s : train) {
+    s.instances = cv::Mat(s.target.size(), CV_32SC1, cv::Scalar(0));
+    s.instances(cv::Rect(0, 0, 5, 4)).setTo(7);  // an object in the top left corner
+  }
+  SearchSettings settings;
+  settings.augment = 1;
+  settings.mirror = 3;
+  const SearchSamples s = search_samples(train, settings, 5);
+  REQUIRE(s.evolution.size() == 3 + 3 + 3 * 3);
+  const int codes[] = {1, 0, -1};  // cv::flip: left-right, upside down, both
+  const char* suffixes[] = {"mirror", "upside-down", "half-turn"};
+  for (int m = 0; m < 3; ++m)
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Sample& copy = s.evolution[6 + 3 * static_cast<std::size_t>(m) + i];
+      INFO(copy.name);
+      CHECK(copy.name == train[i].name + "~" + suffixes[m]);
+      cv::Mat frame, target, labels;
+      cv::flip(train[i].frame, frame, codes[m]);
+      cv::flip(train[i].target, target, codes[m]);
+      cv::flip(train[i].instances, labels, codes[m]);
+      CHECK(same_pixels(copy.frame, frame));
+      CHECK(same_pixels(copy.target, target));
+      CHECK(same_pixels(copy.instances, labels));
+      // The planes are those of the mirrored frame, as if it had been loaded.
+      const std::vector<cv::Mat> planes = frame_to_planes(frame);
+      REQUIRE(copy.planes.size() == planes.size());
+      for (std::size_t k = 0; k < planes.size(); ++k) CHECK(same_pixels(copy.planes[k], planes[k]));
+      CHECK_FALSE(same_pixels(copy.frame, train[i].frame));  // random pixels: any mirror moves some
+    }
+  // The labelled corner moves with the mirror: the half turn puts it bottom right.
+  const Sample& half = s.evolution[6 + 6];
+  CHECK(half.instances.at<int>(half.instances.rows - 1, half.instances.cols - 1) == 7);
+  CHECK(half.instances.at<int>(0, 0) == 0);
+  // None without the lever, and only the originals are mirrored.
+  settings.mirror = 0;
+  CHECK(search_samples(train, settings, 5).evolution.size() == 6);
+}

@@ -306,12 +306,15 @@ TEST_CASE("a job's search settings survive JSON; a stored job without them resum
   s.search.augment = 3;
   s.search.restart_after = 12345;
   s.search.parsimony_price = 0.0025;
+  s.search.mirror = 2;
   CHECK(job_settings_from_json(to_json(s)).search == s.search);
   CHECK(job_settings_from_json(nlohmann::json::object()).search == SearchSettings::thesis());
   CHECK_THROWS_WITH(job_settings_from_json({{"endpoints", "otsu,median"}}), Catch::Contains("endpoints"));
   CHECK_THROWS_WITH(job_settings_from_json({{"endpoints", std::string(100000, 'o')}}), Catch::Contains("endpoints"));
   CHECK_THROWS_WITH(job_settings_from_json({{"parsimony", 1}}), Catch::Contains("parsimony"));
   CHECK_THROWS_WITH(job_settings_from_json({{"augment", 5}}), Catch::Contains("augment"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"mirror", 4}}), Catch::Contains("mirror"));
+  CHECK_THROWS_WITH(job_settings_from_json({{"mirror", "yes"}}), Catch::Contains("mirror"));
   CHECK_THROWS_WITH(job_settings_from_json({{"parsimony_price", 0.5}}), Catch::Contains("parsimony_price"));
   CHECK_THROWS_WITH(job_settings_from_json({{"parsimony_price", -0.001}}), Catch::Contains("parsimony_price"));
   CHECK_THROWS_WITH(job_settings_from_json({{"selection_share", 0.9}}), Catch::Contains("selection_share"));

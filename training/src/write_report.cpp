@@ -225,6 +225,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
           {"parsimony", settings.search.parsimony},
           {"parsimony_price", settings.search.parsimony_price},
           {"augment", settings.search.augment},
+          {"mirror", settings.search.mirror},
           {"selection_share", settings.search.selection_share},
           {"fitness_aggregate", std::string(to_string(settings.search.aggregate))},
           {"objectives", settings.search.time_objective ? "quality,time" : "quality"},

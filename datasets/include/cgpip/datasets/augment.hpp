@@ -1,5 +1,6 @@
 #pragma once
-// Photometric copies of a training image: the same scene under other lighting. A robot's camera sees its object
+// Copies of a training image that change what does not decide the answer. Photometric copies: the same scene under
+// other lighting. A robot's camera sees its object
 // brighter, darker, with more or less contrast and sensor noise than in the 5 to 20 images it was trained on; a
 // program evolved on those images alone learns their exposure too. Training on copies that vary what changes on
 // the robot, while the mask stays, teaches the search that these changes do not matter.
@@ -23,5 +24,15 @@ struct PhotometricChange {
 // cv::RNG seeded with noise_seed, so a copy is the same on every machine. The copy's name is
 // "<name>~<suffix>".
 Sample photometric_copy(const Sample& sample, const PhotometricChange& change, const std::string& suffix);
+
+// Mirror copies: the same scene seen mirrored. A filter evolved on 4 to 10 images may learn the direction that
+// their objects happen to face or their shading happens to fall (a shift one pixel down, a Gabor filter at one
+// orientation), which new images do not keep. A copy mirrored with its mask says that direction does not decide.
+enum class Mirror : unsigned char { left_right, up_down, both };
+inline constexpr int kMirrorKinds = 3;
+
+// The sample mirrored: frame, planes, target and instance labels alike (cv::flip), so every per-pixel plane
+// stays that of the mirrored frame. The copy's name is "<name>~<suffix>".
+Sample mirrored_copy(const Sample& sample, Mirror mirror, const std::string& suffix);
 
 }  // namespace cgpip

@@ -7,6 +7,8 @@
 //   parsimony_price  with parsimony, the fitness each added operation must buy (evolution_strategy.hpp): a parent
 //                    grows only where its training fitness gains more than the price of the new operations;
 //   augment          photometric copies (augment.hpp) of every evolution image, drawn from the job's seed;
+//   mirror           mirror copies (augment.hpp) of every evolution image: 1 left-right, 2 also upside down,
+//                    3 also both at once (a half turn);
 //   selection_share  the share of the training images held out of the evolution: the job returns, of the bests
 //                    the evolution found, the one that scores best on them (job_coordinator.hpp);
 //   aggregate        per_image: a Type B fitness is the mean of each evolution image's MCC (fitness.hpp), so a
@@ -36,7 +38,9 @@ struct SearchSettings {
   // fitness ties by time (evolution_strategy.hpp). The preset leaves it off.
   bool time_objective = false;
   std::uint64_t restart_after = 0;  // generations, 0 = never
+  int mirror = 0;                   // mirror copies per image, 0..kMaxMirror
   static constexpr int kMaxAugment = 4;
+  static constexpr int kMaxMirror = 3;
   static constexpr double kMaxParsimonyPrice = 0.1;
   static constexpr std::uint64_t kMaxRestartAfter = 1000000000;
   static constexpr double kMaxSelectionShare = 0.5;

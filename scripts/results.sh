@@ -4,7 +4,7 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|speed|evaluator|security[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|speed|evaluator|capacity|security[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
@@ -14,7 +14,8 @@
 #                               parsimony price at two prices, over the default after greedy2; greedy4:
 #                               mirror copies, over the same default; speed:
 #                               the four speed benchmarks, about an hour; evaluator: the first of them
-#                               alone, about 7 minutes; security: bench_sync and
+#                               alone, about 7 minutes; capacity: bench_server_capacity alone, about 4
+#                               minutes; security: bench_sync and
 #                               bench_cluster with and without DDS Security, about 10 minutes); the others are kept from their
 #                               last run (each section of RESULTS.md names its own command, date and commit)
 #   --noise-args "..."          extra arguments for bench_noise (e.g. "--runs 10 --max-evals 3000000")
@@ -44,8 +45,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|speed|evaluator|security|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, greedy4, speed, evaluator or security (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|speed|evaluator|capacity|security|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, greedy4, speed, evaluator, capacity or security (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -159,7 +160,11 @@ if { wanted speed || wanted evaluator; } && [ "$quick" = 0 ]; then
 fi
 if wanted speed && [ "$quick" = 0 ]; then
   run_plain scaling build/bench/bench_scaling
+fi
+if { wanted speed || wanted capacity; } && [ "$quick" = 0 ]; then
   run_plain capacity build/bench/bench_server_capacity
+fi
+if wanted speed && [ "$quick" = 0 ]; then
   run_plain time_to_quality build/bench/bench_time_to_quality --seconds 30 --svg "$out/time_to_quality.svg"
 fi
 if wanted security && [ "$quick" = 0 ]; then

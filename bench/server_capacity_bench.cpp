@@ -7,10 +7,11 @@
 // jitter) and claims an improvement on a share of its syncs:
 //   - realistic: --claim-share of the syncs (5% by default) claim;
 //   - stress: every sync claims.
-// A claim carries a genome the server has not seen (a pool of random genomes, so its cache cannot answer) and a
-// fitness better than the job's best, so the server verifies it; it is then rejected as false, which costs what
-// an accepted claim costs, apart from the store write. Other syncs offer a worse genome and get the job's best
-// back, as a real island's would.
+// A claim carries a random genome made for it, which the server has not seen (so neither its program memo nor,
+// for most of the program, its node cache can answer), and a fitness better than the job's best, so the server
+// verifies it; it is then rejected as false, which costs what an accepted claim costs, apart from the store
+// write. A real island's claim is a program better than any the job has seen, so it is new to the server as well.
+// Other syncs offer a worse genome and get the job's best back, as a real island's would.
 //
 // Per point: syncs served per second, the server's seconds of verification per second of wall time, the islands'
 // sync round-trip times (p50 and p99), the server process's CPU (cores busy) and resident memory.
@@ -147,11 +148,14 @@ int main(int argc, char** argv) {
   std::printf("machine: %u hardware threads shared by the server and the simulated islands; %.0f s per point\n\n",
               std::thread::hardware_concurrency(), seconds);
 
-  // Claims carry genomes the server has not seen.
+  // What syncs that claim nothing offer: the server only compares their fitness.
   Rng pool_rng(7);
   std::vector<Genome> pool;
-  for (int i = 0; i < 4096; ++i)
+  for (int i = 0; i < 64; ++i)
     pool.push_back(random_genome(kDefaultGraphLength, static_cast<int>(d.plane_count()), pool_rng));
+  // Every claim's genome is new to the server, which lives through all the points of a worker count: each
+  // simulated island of each point draws its own from a stream of its own.
+  std::uint64_t point_index = 0;
 
   std::vector<Point> points;
   for (const std::size_t workers : worker_counts) {
@@ -181,6 +185,7 @@ int main(int argc, char** argv) {
                 "p50 ms", "p99 ms", "srv cores", "srv MiB", "timeouts", "isl cores");
     for (const double share : {claim_share, 1.0}) {
       for (const int n : counts) {
+        ++point_index;
         std::atomic<bool> measuring{false}, stop{false};
         std::atomic<std::size_t> next_genome{0};
         std::vector<std::vector<double>> rtts(static_cast<std::size_t>(n));
@@ -192,13 +197,17 @@ int main(int argc, char** argv) {
             transport::DdsSyncClient client(channel, 1, std::chrono::milliseconds(5000));
             client.wait_for_server(std::chrono::seconds(10));
             std::mt19937_64 rng(static_cast<std::uint64_t>(k) + 1);
+            Rng claims_rng = Rng::derive(point_index, static_cast<std::uint64_t>(k));
             std::uniform_real_distribution<double> jitter(0.5, 1.5), coin(0.0, 1.0);
             const std::string id = "sim-" + std::to_string(k);
             // Start spread over one interval, as islands that joined at different times are.
             std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(interval_ms * coin(rng)));
             while (!stop.load()) {
               const bool claim = coin(rng) < share;
-              SyncRequest r{id, pool[next_genome++ % pool.size()], claim ? 0.0 : 1.0, 40};
+              SyncRequest r{id,
+                            claim ? random_genome(kDefaultGraphLength, static_cast<int>(d.plane_count()), claims_rng)
+                                  : pool[next_genome++ % pool.size()],
+                            claim ? 0.0 : 1.0, 40};
               const auto t0 = Clock::now();
               const SyncReply reply = client.sync(r);
               const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

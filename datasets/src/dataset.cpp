@@ -47,32 +47,9 @@ Layout find_layout(const fs::path& dir, std::vector<std::string>& warnings) {
   return layout;
 }
 
-// Stem -> file, sorted by stem; two files with one stem would make the pairing ambiguous.
-std::map<std::string, fs::path> list_by_stem(const fs::path& folder, const std::string& prefix) {
-  std::map<std::string, fs::path> files;
-  std::error_code ec;
-  fs::directory_iterator it(folder, ec);
-  if (ec) throw DatasetError(folder.string() + ": cannot list folder: " + ec.message());
-  for (const fs::directory_entry& entry : it) {
-    const fs::path& path = entry.path();
-    const std::string stem = path.stem().string();
-    if (stem.empty() || stem.front() == '.' || !detail::has_image_extension(path)) continue;
-    if (stem.compare(0, prefix.size(), prefix) != 0) continue;
-    if (!entry.is_regular_file(ec)) continue;
-    if (files.size() == kMaxFolderImages)
-      throw DatasetError(folder.string() + ": more than " + std::to_string(kMaxFolderImages) +
-                         " images; cgpip trains on 5 to 20 (--prefix keeps only some)");
-    const auto [where, inserted] = files.emplace(stem, path);
-    if (!inserted) {
-      throw DatasetError(path.string() + ": same name as " + where->second.string() + "; which one is meant?");
-    }
-  }
-  return files;
-}
-
 std::vector<Pair> pair_files(const Layout& layout, const std::string& prefix, std::vector<std::string>& warnings) {
-  const auto images = list_by_stem(layout.images, prefix);
-  const auto targets = list_by_stem(layout.targets, prefix);
+  const auto images = image_files_by_stem(layout.images, prefix);
+  const auto targets = image_files_by_stem(layout.targets, prefix);
   const char* what = layout.kind == TargetKind::mask ? "mask" : "target image";
   if (images.empty()) {
     throw DatasetError(layout.images.string() + ": no images" +
@@ -157,6 +134,28 @@ std::string folder_name(const fs::path& dir) {
 }
 
 }  // namespace
+
+std::map<std::string, fs::path> image_files_by_stem(const fs::path& folder, const std::string& prefix) {
+  std::map<std::string, fs::path> files;
+  std::error_code ec;
+  fs::directory_iterator it(folder, ec);
+  if (ec) throw DatasetError(folder.string() + ": cannot list folder: " + ec.message());
+  for (const fs::directory_entry& entry : it) {
+    const fs::path& path = entry.path();
+    const std::string stem = path.stem().string();
+    if (stem.empty() || stem.front() == '.' || !detail::has_image_extension(path)) continue;
+    if (stem.compare(0, prefix.size(), prefix) != 0) continue;
+    if (!entry.is_regular_file(ec)) continue;
+    if (files.size() == kMaxFolderImages)
+      throw DatasetError(folder.string() + ": more than " + std::to_string(kMaxFolderImages) +
+                         " images; cgpip trains on 5 to 20 (--prefix keeps only some)");
+    const auto [where, inserted] = files.emplace(stem, path);
+    if (!inserted) {
+      throw DatasetError(path.string() + ": same name as " + where->second.string() + "; which one is meant?");
+    }
+  }
+  return files;
+}
 
 std::size_t Dataset::plane_count() const {
   if (!train.empty()) return train.front().planes.size();

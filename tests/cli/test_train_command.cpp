@@ -77,6 +77,57 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
     CHECK(cv::countNonZero(applied != mask) == 0);
   }
 
+  SECTION("cgpip apply --masks scores each image against its own mask, as the run scored its validation images") {
+    const fs::path val = tmp.path() / "scenes" / "validation";
+    const fs::path out = tmp.path() / "scored";
+    const CommandResult r =
+        run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" +
+                  (val / "images" / "scene_03.png").string() + "' '" + (val / "images" / "scene_04.png").string() +
+                  "' --masks '" + (val / "masks").string() + "' --out '" + out.string() + "'");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const auto scores = nlohmann::json::parse(read_file(out / "scores.json"));
+    REQUIRE(scores["images"].size() == 2);
+    long tp = 0, fp = 0, tn = 0, fn = 0;
+    for (const auto& image : scores["images"]) {
+      const std::string name = image["name"];
+      // Each image's counts are those of the mask written for it against the true mask.
+      const cv::Mat found = cv::imread((out / "masks" / (name + ".png")).string(), cv::IMREAD_GRAYSCALE) > 0;
+      const cv::Mat truth = cv::imread((val / "masks" / (name + ".png")).string(), cv::IMREAD_GRAYSCALE) > 0;
+      CHECK(image["tp"].get<long>() == cv::countNonZero(found & truth));
+      CHECK(image["fp"].get<long>() == cv::countNonZero(found & ~truth));
+      CHECK(image["fn"].get<long>() == cv::countNonZero(~found & truth));
+      tp += image["tp"].get<long>(), fp += image["fp"].get<long>(), tn += image["tn"].get<long>(),
+          fn += image["fn"].get<long>();
+      char line[64];
+      std::snprintf(line, sizeof line, "%s: MCC %.3f", name.c_str(), image["mcc"].get<double>());
+      CHECK_THAT(r.output, Catch::Contains(line));
+    }
+    // Pooled over the two validation images, the counts are the run's own validation score.
+    CHECK(tp == t["tp"].get<long>());
+    CHECK(fp == t["fp"].get<long>());
+    CHECK(tn == t["tn"].get<long>());
+    CHECK(fn == t["fn"].get<long>());
+    CHECK(scores["mcc"].get<double>() == Approx(mcc).margin(1e-12));
+    CHECK(scores["mcc_low"].get<double>() <= scores["mcc_high"].get<double>());
+    CHECK_THAT(r.output, Catch::Contains("over 2 images"));
+
+    // An image without a mask of its name, and a mask of another size, are refused by name.
+    const CommandResult missing =
+        run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" +
+                  (tmp.path() / "scenes" / "images" / "scene_00.png").string() + "' --masks '" +
+                  (val / "masks").string() + "' --out '" + (tmp.path() / "m").string() + "'");
+    CHECK(missing.status != 0);
+    CHECK_THAT(missing.output, Catch::Contains("no mask named scene_00"));
+    fs::create_directories(tmp.path() / "small");
+    cv::imwrite((tmp.path() / "small" / "scene_03.png").string(), cv::Mat(10, 10, CV_8UC1, cv::Scalar(255)));
+    const CommandResult small = run_cgpip(
+        "apply '" + (tmp.path() / "a" / "best.json").string() + "' '" + (val / "images" / "scene_03.png").string() +
+        "' --masks '" + (tmp.path() / "small").string() + "' --out '" + (tmp.path() / "s").string() + "'");
+    CHECK(small.status != 0);
+    CHECK_THAT(small.output, Catch::Contains("10x10, but its image"));
+  }
+
   SECTION("cgpip apply --instances labels the objects of the mask and counts them") {
     const fs::path image = tmp.path() / "scenes" / "validation" / "images" / "scene_03.png";
     const CommandResult r = run_cgpip("apply '" + (tmp.path() / "a" / "best.json").string() + "' '" + image.string() +

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -81,6 +82,12 @@ class DatasetError : public std::runtime_error {
 // set, or more than the bounds above. Masks without an image, non-binary masks and masks without foreground are warnings.
 // With a validation/ folder, train_count keeps the first images by name and validation/ is used whole.
 Dataset load_dataset(const std::filesystem::path& dir, const LoadOptions& options = {});
+
+// The image files of a folder (the extensions above, any case) whose stem starts with `prefix`, by stem, as
+// load_dataset pairs images with masks. Throws DatasetError when the folder cannot be listed, holds two files of
+// one stem (which one is meant?) or more than kMaxFolderImages.
+std::map<std::string, std::filesystem::path> image_files_by_stem(const std::filesystem::path& folder,
+                                                                 const std::string& prefix = "");
 
 // Reads one image and (when target is not null) its mask or target image. Throws DatasetError as above.
 // Mask warnings go to *warnings when it is given.

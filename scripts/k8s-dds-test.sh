@@ -98,9 +98,11 @@ start_islands() {  # the islands of islands.yaml's container, once per island po
     ISLAND[k]=$LAST
   done
 }
+# A job of a fixed time, not of a budget: both islands must join it, and one island alone spends 6,000
+# evaluations of these small images in about a second, sooner than the other may have found the server.
 run_job() {  # from pod $1, a job named $2: waits until it is done, and prints its id
   local out job
-  out=$(in_pod "$1" timeout 90 "$CGPIP" submit "$WORK/scenes" --name "$2" --max-evals 6000 --graph-length 30 \
+  out=$(in_pod "$1" timeout 90 "$CGPIP" submit "$WORK/scenes" --name "$2" --max-evals 0 --time-limit 10 --graph-length 30 \
     --resize 160x120 --domain "$DOMAIN" --timeout 60 2>> "$WORK/client.log") || fail "cgpip submit $2 (exit $?)"
   job=$(grep -E '^[0-9]+$' <<< "$out" | tail -n1)
   [[ -n $job ]] || fail "cgpip submit printed no job id"

@@ -45,7 +45,9 @@ start srv "$WORK/server.log" "$CGPIP" server --db "$WORK/jobs.db" --domain "$DOM
 start isl1 "$WORK/island1.log" "$CGPIP" island --threads 1 --cache-mb 64 --domain "$DOMAIN" --name isl1-
 start isl2 "$WORK/island2.log" "$CGPIP" island --threads 1 --cache-mb 64 --domain "$DOMAIN" --name isl2-
 
-run cli "$WORK/submit.log" timeout 90 "$CGPIP" submit "$WORK/scenes" --name netns --max-evals 20000 --graph-length 30 \
+# A job of a fixed time, not of a budget, since both islands must sync with it: one island alone spends 20,000
+# evaluations of these small images in a few seconds, sooner than the other may have found the server.
+run cli "$WORK/submit.log" timeout 90 "$CGPIP" submit "$WORK/scenes" --name netns --max-evals 0 --time-limit 10 --graph-length 30 \
   --resize 160x120 --domain "$DOMAIN" --timeout 60 || fail "cgpip submit (exit $?)"
 job=$(grep -E '^[0-9]+$' "$WORK/submit.log" | tail -n1)
 [[ -n $job ]] || fail "cgpip submit printed no job id"

@@ -27,10 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Dataset small_scenes(const fs::path& dir) {
+Dataset small_scenes(const fs::path& dir, std::size_t validation = 2) {
   DemoSceneOptions scenes;
   scenes.train = 3;
-  scenes.validation = 2;
+  scenes.validation = validation;
   scenes.size = {96, 72};
   write_demo_scenes(dir, scenes);
   return load_dataset(dir);
@@ -42,6 +42,16 @@ nlohmann::json read_json(const fs::path& file) {
 }
 
 void on_test_signal(int) {}
+
+// A short quiet run.
+TrainSettings quick_settings(int islands, std::uint64_t evaluations, std::uint64_t seed) {
+  TrainSettings settings;
+  settings.islands = islands;
+  settings.stop.max_evaluations = evaluations;
+  settings.seed = seed;
+  settings.progress = false;
+  return settings;
+}
 
 // The job a cluster server would hold after the same run.
 JobResult as_cluster_job(const Dataset& dataset, const TrainSettings& settings, const TrainResult& run) {
@@ -108,11 +118,7 @@ TEST_CASE("run_training stops at its stop token as an interrupted job, and leave
 TEST_CASE("a cluster job's report writes what the run's report writes, apart from what only a local run knows") {
   TempDir tmp("training_report");
   const Dataset dataset = small_scenes(tmp.path() / "scenes");
-  TrainSettings settings;
-  settings.islands = 2;
-  settings.stop.max_evaluations = 300;
-  settings.seed = 5;
-  settings.progress = false;
+  const TrainSettings settings = quick_settings(2, 300, 5);
   const std::atomic<bool> never{false};
   const TrainResult run = run_training(dataset, settings, never);
   const JobResult job = as_cluster_job(dataset, settings, run);
@@ -220,17 +226,8 @@ TEST_CASE("a cluster job with the time objective writes the front of its accepte
 
 TEST_CASE("summary.json scores each validation image, and how far the validation MCC could move with others") {
   TempDir tmp("training_per_image");
-  DemoSceneOptions scenes;
-  scenes.train = 3;
-  scenes.validation = 5;
-  scenes.size = {96, 72};
-  write_demo_scenes(tmp.path() / "scenes", scenes);
-  const Dataset dataset = load_dataset(tmp.path() / "scenes");
-  TrainSettings settings;
-  settings.islands = 1;
-  settings.stop.max_evaluations = 400;
-  settings.seed = 3;
-  settings.progress = false;
+  const Dataset dataset = small_scenes(tmp.path() / "scenes", 5);
+  const TrainSettings settings = quick_settings(1, 400, 3);
   const std::atomic<bool> never{false};
   const TrainResult run = run_training(dataset, settings, never);
   const fs::path out = tmp.path() / "out";
@@ -257,10 +254,7 @@ TEST_CASE("summary.json scores each validation image, and how far the validation
   CHECK(v["resamples"] == kDefaultResamples);
 
   // Without validation images there is nothing to redraw.
-  DemoSceneOptions none = scenes;
-  none.validation = 0;
-  write_demo_scenes(tmp.path() / "bare", none);
-  const Dataset bare = load_dataset(tmp.path() / "bare");
+  const Dataset bare = small_scenes(tmp.path() / "bare", 0);
   const TrainResult bare_run = run_training(bare, settings, never);
   write_report(tmp.path() / "bare_out", training_report(bare, settings, bare_run), {false, false});
   CHECK(read_json(tmp.path() / "bare_out" / "summary.json")["validation_images"].is_null());

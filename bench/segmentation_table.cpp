@@ -42,6 +42,7 @@
 #include "cgpip/island/score_interval.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "run_stats.hpp"
+#include "segmentation_tasks.hpp"
 
 using namespace cgpip;
 using bench::run_stats;
@@ -51,18 +52,7 @@ namespace {
 // A measured run goes to its budget; Ctrl-C ends the whole bench.
 const std::atomic<bool> kRunToBudget{false};
 
-struct Task {
-  std::string label, folder, prefix;
-};
-
-const std::vector<Task> kTasks = {{"weizmann_horse", "weizmann_horse", ""},
-                                  {"dsb2018 stained", "dsb2018_nuclei", "stain_"},
-                                  {"dsb2018 fluorescence", "dsb2018_nuclei", "fluo_"},
-                                  {"magnetic_tile blowhole", "magnetic_tile", "blowhole_"},
-                                  {"magnetic_tile break", "magnetic_tile", "break_"},
-                                  {"magnetic_tile crack", "magnetic_tile", "crack_"},
-                                  {"magnetic_tile fray", "magnetic_tile", "fray_"},
-                                  {"magnetic_tile uneven", "magnetic_tile", "uneven_"}};
+using bench::Task;
 
 struct BaselineScore {
   std::string name, detail;
@@ -545,9 +535,10 @@ int main(int argc, char** argv) {
   }
   const cv::Size size = *parsed;
   for (const std::string& o : only)
-    if (std::none_of(kTasks.begin(), kTasks.end(), [&](const Task& t) { return t.label == o; })) {
+    if (std::none_of(bench::kSegmentationTasks.begin(), bench::kSegmentationTasks.end(),
+                     [&](const Task& t) { return t.label == o; })) {
       std::fprintf(stderr, "--only: no task \"%s\"; the tasks are:", o.c_str());
-      for (const Task& t : kTasks) std::fprintf(stderr, " \"%s\"", t.label.c_str());
+      for (const Task& t : bench::kSegmentationTasks) std::fprintf(stderr, " \"%s\"", t.label.c_str());
       std::fprintf(stderr, "\n");
       return 2;
     }
@@ -588,7 +579,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<std::vector<TaskResult>> results(configs.size());
-  for (const Task& task : kTasks) {
+  for (const Task& task : bench::kSegmentationTasks) {
     if (!only.empty() && std::find(only.begin(), only.end(), task.label) == only.end()) continue;
     LoadOptions load;
     load.resize = size;
@@ -605,18 +596,7 @@ int main(int argc, char** argv) {
     // The datasets the runs score on: the task itself, or with --inner its training images in two folds, each
     // half trained on and scored on in turn (run r uses fold (r - 1) % 2), so that every training image is
     // held out by some runs and the choice does not rest on one split.
-    std::vector<Dataset> folds;
-    if (inner) {
-      const auto half = static_cast<std::ptrdiff_t>((d.train.size() + 1) / 2);
-      Dataset a = d, b = d;
-      a.validation.assign(d.train.begin() + half, d.train.end());
-      a.train.assign(d.train.begin(), d.train.begin() + half);
-      b.validation.assign(d.train.begin(), d.train.begin() + half);
-      b.train.assign(d.train.begin() + half, d.train.end());
-      folds = {std::move(a), std::move(b)};
-    } else {
-      folds = {d};
-    }
+    const std::vector<Dataset> folds = inner ? bench::inner_folds(d) : std::vector<Dataset>{d};
     // Each baseline is fitted on each fold's training images; its confusions on the folds' held-out images add up.
     std::vector<BaselineScore> base;
     for (const Dataset& f : folds) {
@@ -655,11 +635,9 @@ int main(int argc, char** argv) {
         RunScore rs = score_run(fold, run, size);
         rs.seed = s.seed;
         if (!genomes_dir.empty()) {
-          std::string stem = task.label + (configs.size() > 1 ? "_" + configs[c].name : "");
-          for (char& ch : stem)
-            if (ch == ' ' || ch == '+') ch = '_';
           std::filesystem::create_directories(genomes_dir);
-          save_detector(std::filesystem::path(genomes_dir) / (stem + "_seed" + std::to_string(r) + ".json"),
+          save_detector(std::filesystem::path(genomes_dir) /
+                            bench::genome_file(task.label, configs.size() > 1 ? configs[c].name : "", r),
                         Detector{run.best.best, FitnessType::mcc, run.best.inverted}, {{"validation_mcc", rs.val_mcc}});
         }
         std::fprintf(stderr,

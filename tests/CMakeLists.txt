@@ -117,8 +117,8 @@ add_dependencies(test_robot_bridge cgpip)  # the robot commands' tests run the b
 cgpip_test_suite(architecture)
 
 # The benchmarks behind RESULTS.md, run on tiny budgets and checked against recomputation (not timed).
-if(TARGET bench_segmentation AND TARGET bench_noise)
+if(TARGET bench_segmentation AND TARGET bench_noise AND TARGET bench_vote_of_runs)
   cgpip_test_suite(bench cgpip_baselines cgpip_datasets nlohmann_json::nlohmann_json)
-  add_dependencies(test_bench bench_segmentation bench_noise)
+  add_dependencies(test_bench bench_segmentation bench_noise bench_vote_of_runs)
   target_include_directories(test_bench PRIVATE "${PROJECT_SOURCE_DIR}")  # bench/noise_images.hpp
 endif()

@@ -20,6 +20,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/phenotype.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace cgpip;
@@ -154,6 +155,21 @@ TEST_CASE("bench_segmentation --inner scores on the training images only, in two
           Approx(held_out_scores_of(ev.evaluate(decode(saved.genome)), FitnessType::mcc, saved.inverted).mcc())
               .margin(1e-9));
   }
+
+  // bench_vote_of_runs re-scores the saved detectors on the same folds. With one run per fold, each fold's vote is
+  // that run's mask, so the runs alone and both votes all give the bench's mean.
+  const fs::path table = dir.path() / "vote.md";
+  REQUIRE(run(std::string(CGPIP_BINARY_DIR) + "/bench/bench_vote_of_runs --datasets '" + data.string() +
+                  "' --genomes '" + (dir.path() / "g").string() +
+                  "' --search '' --runs 2 --size 96x72 --only \"magnetic_tile crack\"",
+              table) == 0);
+  const std::string text = test::read_file(table);
+  char row[160];
+  const double mean = mean_of(runs, "validation_mcc");
+  std::snprintf(row, sizeof row, "| magnetic_tile crack | %.3f (", mean);
+  CHECK_THAT(text, Catch::Contains(row));
+  std::snprintf(row, sizeof row, ") | %.3f | %.3f |", mean, mean);
+  CHECK_THAT(text, Catch::Contains(row));
 }
 
 TEST_CASE(

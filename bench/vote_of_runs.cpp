@@ -1,0 +1,112 @@
+// Would a vote of several runs' detectors carry to new images better than one run? Re-scores detectors that
+// bench_segmentation saved (--save-genomes), without training again: for each task, each run's MCC on its held-out
+// images, and the MCC of the pixel vote of the runs that held out the same images: a pixel is the object where at
+// least half of them (or more than half) mark it. With --inner (the default) the held-out images are halves of the
+// training images, as bench_segmentation --inner made them, so a choice made on this table never looks at the
+// validation images; --validation scores on those instead, for reporting only.
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+
+#include "cgpip/datasets/image_size.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/island/fitness.hpp"
+#include "run_stats.hpp"
+#include "segmentation_tasks.hpp"
+
+using namespace cgpip;
+
+namespace {
+
+struct Scores {
+  std::vector<double> single;  // each run's MCC on its held-out images
+  // The votes': each fold's MCC on its held-out images, averaged over the folds as the runs' mean averages them.
+  double at_least_half = 0, more_than_half = 0;
+};
+
+// The runs that held out `fold`'s images, from every folder, and their masks' vote there.
+Scores score_task(const std::vector<Dataset>& folds, const std::vector<std::string>& dirs, const std::string& task,
+                  const std::string& search, int runs) {
+  Scores out;
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    Confusion half, majority;
+    std::vector<Detector> detectors;
+    for (const std::string& dir : dirs)
+      for (int r = 1; r <= runs; ++r)
+        if (static_cast<std::size_t>(r - 1) % folds.size() == f)
+          detectors.push_back(load_detector(std::filesystem::path(dir) / bench::genome_file(task, search, r)).detector);
+    std::vector<Confusion> each(detectors.size());
+    for (const Sample& s : folds[f].validation) {
+      cv::Mat votes = cv::Mat::zeros(s.target.size(), CV_32SC1);
+      for (std::size_t k = 0; k < detectors.size(); ++k) {
+        const cv::Mat mask = detector_result(detectors[k], run_program(decode(detectors[k].genome), s.planes));
+        each[k] += confusion_of_masks(mask, s.target);
+        cv::add(votes, mask / 255, votes, cv::noArray(), CV_32S);
+      }
+      const auto n = static_cast<double>(detectors.size());
+      half += confusion_of_masks(votes >= n / 2, s.target);
+      majority += confusion_of_masks(votes > n / 2, s.target);
+    }
+    for (const Confusion& c : each) out.single.push_back(c.mcc());
+    out.at_least_half += half.mcc() / static_cast<double>(folds.size());
+    out.more_than_half += majority.mcc() / static_cast<double>(folds.size());
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"The pixel vote of saved runs' detectors against the runs alone, on held-out images"};
+  std::vector<std::string> dirs, only;
+  std::string search = "default", datasets = std::string(CGPIP_SHARED_DIR) + "/datasets", size_text = "320x240";
+  int runs = 4;
+  bool validation = false;
+  app.add_option("--genomes", dirs, "Folders of bench_segmentation --save-genomes detectors")->required();
+  app.add_option("--search", search, "The search whose detectors to vote, as named in the files ('' for none)")
+      ->capture_default_str();
+  app.add_option("--runs", runs, "Runs per folder (seeds 1..N)")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--datasets", datasets, "Folder holding the shared datasets")->capture_default_str();
+  app.add_option("--size", size_text, "Images resized to WIDTHxHEIGHT, as the runs were")->capture_default_str();
+  app.add_option("--only", only, "Only these tasks");
+  app.add_flag("--validation", validation,
+               "Score on the validation images (all runs) instead of the inner held-out halves; for reporting only");
+  CLI11_PARSE(app, argc, argv);
+  const auto size = parse_image_size(size_text);
+  if (!size) {
+    std::fprintf(stderr, "--size must be WIDTHxHEIGHT, got '%s'\n", size_text.c_str());
+    return 2;
+  }
+
+  std::printf("| task | runs alone, mean (worst) | vote, at least half | vote, more than half |\n|---|---|---|---|\n");
+  std::vector<double> singles, worsts, halves, majorities;
+  for (const bench::Task& t : bench::kSegmentationTasks) {
+    if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
+    LoadOptions load;
+    load.resize = *size;
+    load.name_prefix = t.prefix;
+    load.train_count = 10;
+    load.validation_count = 10;
+    const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
+    const std::vector<Dataset> folds = validation ? std::vector<Dataset>{d} : bench::inner_folds(d);
+    const Scores s = score_task(folds, dirs, t.label, search, runs);
+    const bench::RunStats m = bench::run_stats(s.single);
+    std::printf("| %s | %.3f (%.3f) | %.3f | %.3f |\n", t.label.c_str(), m.mean, m.min, s.at_least_half,
+                s.more_than_half);
+    singles.push_back(m.mean), worsts.push_back(m.min), halves.push_back(s.at_least_half),
+        majorities.push_back(s.more_than_half);
+  }
+  std::printf("| **mean over tasks** | **%.3f** (%.3f) | **%.3f** | **%.3f** |\n", bench::run_stats(singles).mean,
+              bench::run_stats(worsts).mean, bench::run_stats(halves).mean, bench::run_stats(majorities).mean);
+  std::printf("\n%zu folder(s) of %d runs, search '%s', scored on the %s; %s\n", dirs.size(), runs, search.c_str(),
+              validation ? "validation images" : "inner held-out halves of the training images",
+              validation ? "every run votes" : "the runs that held out the same half vote together");
+  return 0;
+}

@@ -94,9 +94,14 @@ int main(int argc, char** argv) {
     load.name_prefix = t.prefix;
     load.train_count = 10;
     load.validation_count = 10;
-    const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
-    const std::vector<Dataset> folds = validation ? std::vector<Dataset>{d} : bench::inner_folds(d);
-    const Scores s = score_task(folds, dirs, t.label, search, runs);
+    Scores s;
+    try {
+      const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
+      s = score_task(validation ? std::vector<Dataset>{d} : bench::inner_folds(d), dirs, t.label, search, runs);
+    } catch (const std::exception& e) {  // a missing dataset or detector file, named by the error
+      std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
+      return 1;
+    }
     const bench::RunStats m = bench::run_stats(s.single);
     std::printf("| %s | %.3f (%.3f) | %.3f | %.3f |\n", t.label.c_str(), m.mean, m.min, s.at_least_half,
                 s.more_than_half);

@@ -225,8 +225,7 @@ RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
       sum += s.val_per_image.back();
     }
     // The masks the bootstrap resamples must be the ones the run was scored by.
-    if (sum.tp != r.best.validation.confusion.tp || sum.fp != r.best.validation.confusion.fp ||
-        sum.tn != r.best.validation.confusion.tn || sum.fn != r.best.validation.confusion.fn)
+    if (!(sum == r.best.validation.confusion))
       throw std::logic_error("the best's masks do not add up to its validation score");
   }
   if (labels_of(d.validation.front())) {
@@ -255,7 +254,6 @@ std::string fixed(double v, int digits = 3) {
   return b;
 }
 
-// Where cgpip stands on a task, from the figures: its mean validation MCC against the best baseline.
 const BaselineScore& best_baseline(const TaskResult& t) {
   return *std::max_element(t.baselines.begin(), t.baselines.end(),
                            [](const auto& a, const auto& b) { return a.validation.mcc() < b.validation.mcc(); });
@@ -275,6 +273,7 @@ std::string interval_text(const ScoreInterval& p) {
          fixed(p.low) + ".." + fixed(p.high) + ")";
 }
 
+// Where cgpip stands on a task, from the figures: its mean validation MCC against the best baseline.
 std::string verdict(const TaskResult& t) {
   std::vector<double> mcc;
   for (const RunScore& r : t.runs) mcc.push_back(r.val_mcc);
@@ -505,7 +504,8 @@ int main(int argc, char** argv) {
   app.add_option("--augment", augment, "Photometric copies per training image, over the preset")
       ->check(CLI::Range(0, SearchSettings::kMaxAugment));
   app.add_option("--mirror", mirror,
-                 "Mirror copies per training image (1 left-right, 2 also upside down, 3 also both), over the preset");
+                 "Mirror copies per training image (1 left-right, 2 also upside down, 3 also both), over the preset")
+      ->check(CLI::Range(0, SearchSettings::kMaxMirror));
   app.add_option("--select-share", selection_share, "Share of training images held out for selection, over the preset")
       ->check(CLI::Range(0.0, SearchSettings::kMaxSelectionShare));
   app.add_option("--per-image", per_image, "on or off, over the preset: the fitness is the mean of each image's MCC")

@@ -38,15 +38,18 @@ Scores score_task(const std::vector<Dataset>& folds, const std::vector<std::stri
   for (std::size_t f = 0; f < folds.size(); ++f) {
     Confusion half, majority;
     std::vector<Detector> detectors;
+    std::vector<Phenotype> programs;  // decoded once, for every held-out image
     for (const std::string& dir : dirs)
       for (int r = 1; r <= runs; ++r)
-        if (static_cast<std::size_t>(r - 1) % folds.size() == f)
+        if (static_cast<std::size_t>(r - 1) % folds.size() == f) {
           detectors.push_back(load_detector(std::filesystem::path(dir) / bench::genome_file(task, search, r)).detector);
+          programs.push_back(decode(detectors.back().genome));
+        }
     std::vector<Confusion> each(detectors.size());
     for (const Sample& s : folds[f].validation) {
       cv::Mat votes = cv::Mat::zeros(s.target.size(), CV_32SC1);
       for (std::size_t k = 0; k < detectors.size(); ++k) {
-        const cv::Mat mask = detector_result(detectors[k], run_program(decode(detectors[k].genome), s.planes));
+        const cv::Mat mask = detector_result(detectors[k], run_program(programs[k], s.planes));
         each[k] += confusion_of_masks(mask, s.target);
         cv::add(votes, mask / 255, votes, cv::noArray(), CV_32S);
       }

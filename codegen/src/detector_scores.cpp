@@ -20,14 +20,20 @@ DetectorScores score_detector(const Phenotype& program, FitnessType type, std::s
   d.inverted = type == FitnessType::mcc && t.confusion.mcc() < 0;
   d.training = scores_of(t, d.inverted);
   if (validation.empty()) return d;
-  d.validation = held_out_scores_of(evaluate_on(program, type, validation), type, d.inverted);
-  if (type == FitnessType::mcc) {
-    std::vector<Confusion> per_image;
-    for (const Sample& v : validation)
-      per_image.push_back(
-          held_out_scores_of(evaluate_on(program, type, std::span<const Sample>(&v, 1)), type, d.inverted).confusion);
-    d.validation_interval = mcc_interval(per_image);
+  if (type != FitnessType::mcc) {
+    d.validation = held_out_scores_of(evaluate_on(program, type, validation), type, d.inverted);
+    return d;
   }
+  // Each image alone, for the interval; their counts add up to the evaluation of all of them at once.
+  Evaluation all;
+  std::vector<Confusion> per_image;
+  for (const Sample& v : validation) {
+    const Evaluation one = evaluate_on(program, type, std::span<const Sample>(&v, 1));
+    all.confusion += one.confusion;
+    per_image.push_back(held_out_scores_of(one, type, d.inverted).confusion);
+  }
+  d.validation = held_out_scores_of(all, type, d.inverted);
+  d.validation_interval = mcc_interval(per_image);
   return d;
 }
 

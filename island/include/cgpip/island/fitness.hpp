@@ -31,6 +31,7 @@ struct Confusion {
   double recall() const;
   // The same counts with foreground and background of the prediction swapped.
   Confusion inverted() const { return {fn, tn, fp, tp}; }
+  bool operator==(const Confusion&) const = default;
 };
 
 // How a Type B fitness adds up the images.

@@ -104,9 +104,9 @@ int check_header(const json& j) {
   const json& format = member(j, "format", "");
   if (format != "cgpip-genome") fail("format", "expected \"cgpip-genome\", got " + shown(format));
   const int version = get_int(j, "version", "");
-  if (version != kGenomeFormatVersion && version != kDetectorFormatVersion)
+  if (version < kGenomeFormatVersion || version > kVoteFormatVersion)
     fail("version", "unsupported version " + std::to_string(version) + " (this build reads " +
-                        std::to_string(kGenomeFormatVersion) + " and " + std::to_string(kDetectorFormatVersion) + ")");
+                        std::to_string(kGenomeFormatVersion) + " to " + std::to_string(kVoteFormatVersion) + ")");
   return version;
 }
 
@@ -212,19 +212,77 @@ void read_v1_fields(const json& meta, Detector& d) {
 }  // namespace
 
 Genome genome_from_json(const json& j) {
-  check_header(j);
+  if (check_header(j) == kVoteFormatVersion) fail("version", "3, a vote of detectors, not one genome");
   return genome_of(j);
 }
 
 DetectorFile detector_from_json(const json& j) {
   DetectorFile f;
   f.version = check_header(j);
+  if (f.version == kVoteFormatVersion) {
+    const auto v = j.find("vote");
+    std::string count = "detectors";
+    if (v != j.end() && v->is_object())
+      if (const auto m = v->find("members"); m != v->end() && m->is_array())
+        count = std::to_string(m->size()) + " detectors";
+    fail("version", "3, a vote of " + count + " (`cgpip train --vote`); this reads one detector");
+  }
   f.detector.genome = genome_of(j);
   f.meta = meta_of(j);
   if (f.version == kDetectorFormatVersion)
     read_detector_fields(j, f.detector);
   else
     read_v1_fields(f.meta, f.detector);
+  return f;
+}
+
+json vote_to_json(const Vote& v, const json& meta) {
+  if (const std::string problem = validate(v); !problem.empty()) throw std::invalid_argument("vote: " + problem);
+  if (v.single()) return detector_to_json(v.members.front(), meta);
+  json members = json::array();
+  for (const Detector& d : v.members) members.push_back(detector_to_json(d));
+  json j = {{"format", "cgpip-genome"},
+            {"version", kVoteFormatVersion},
+            {"vote", {{"quorum", v.quorum}, {"members", std::move(members)}}}};
+  if (meta.is_object() && !meta.empty()) j["meta"] = meta;
+  return j;
+}
+
+VoteFile vote_from_json(const json& j) {
+  VoteFile f;
+  f.version = check_header(j);
+  if (f.version != kVoteFormatVersion) {
+    DetectorFile d = detector_from_json(j);
+    f.vote = Vote::of(std::move(d.detector));
+    f.meta = std::move(d.meta);
+    return f;
+  }
+  f.meta = meta_of(j);
+  const json& vote = member(j, "vote", "");
+  f.vote.quorum = get_int(vote, "quorum", "vote");
+  const json& members = member(vote, "members", "vote");
+  if (!members.is_array() || members.empty()) fail("vote.members", "expected a non-empty array, got " + shown(members));
+  if (members.size() > static_cast<std::size_t>(kMaxVoters))
+    fail("vote.members", std::to_string(members.size()) + " members, at most " + std::to_string(kMaxVoters));
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const std::string at = "vote.members[" + std::to_string(i) + "]";
+    try {
+      if (!members[i].is_object()) fail(at, "expected an object, got " + shown(members[i]));
+      if (const auto version = members[i].find("version");
+          version == members[i].end() || *version != kDetectorFormatVersion)
+        fail(at + ".version", "expected 2, a detector");
+      f.vote.members.push_back(detector_from_json(members[i]).detector);
+    } catch (const GenomeFormatError& e) {
+      // "genome: nodes[4]..." of the member becomes "genome: vote.members[2].nodes[4]...".
+      const std::string what = e.what(), prefix = "genome: ";
+      if (what.rfind(prefix, 0) != 0 || what.rfind(prefix + "vote.", 0) == 0) throw;
+      throw GenomeFormatError(prefix + at + "." + what.substr(prefix.size()));
+    }
+  }
+  for (const auto& [key, value] : vote.items())
+    if (key != "quorum" && key != "members")
+      fail("vote." + bounded(key), "unknown field (this build knows quorum and members)");
+  if (const std::string problem = validate(f.vote); !problem.empty()) fail("vote", problem);
   return f;
 }
 
@@ -254,6 +312,15 @@ void save_genome(const std::filesystem::path& file, const Genome& genome, const 
 
 void save_detector(const std::filesystem::path& file, const Detector& detector, const json& meta) {
   write_json(file, detector_to_json(detector, meta));
+}
+
+void save_vote(const std::filesystem::path& file, const Vote& vote, const json& meta) {
+  write_json(file, vote_to_json(vote, meta));
+}
+
+VoteFile load_vote(const std::filesystem::path& file) {
+  const json j = read_json_file(file, kMaxGenomeFileBytes, "a genome file");
+  return with_file_name(file, [&] { return vote_from_json(j); });
 }
 
 Genome load_genome(const std::filesystem::path& file) {

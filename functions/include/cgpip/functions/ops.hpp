@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -149,6 +150,23 @@ inline cv::Mat adaptive_mask(const cv::Mat& out, int block_radius, int offset, b
   const int r = std::clamp(block_radius, 1, 255);
   cv::adaptiveThreshold(saturate8(out), mask, 255.0, cv::ADAPTIVE_THRESH_MEAN_C,
                         inverse ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY, 2 * r + 1, static_cast<double>(offset));
+  return mask;
+}
+
+/// A pixel vote of masks (CV_8UC1, 0/255, one size): 255 where at least `quorum` of them are 255, else 0.
+/// Runs of one search differ most on new images, and a vote of several runs' masks averages that spread
+/// (docs/generalisation.md). quorum <= 0 marks every pixel; more than masks.size() marks none. Counted in 8-bit
+/// sums of mask/255, so it holds for up to 255 masks.
+inline cv::Mat vote(const std::vector<cv::Mat>& masks, int quorum) {
+  CV_Assert(!masks.empty() && masks.size() <= 255);
+  cv::Mat count = cv::Mat::zeros(masks.front().size(), CV_8UC1), one;
+  for (const cv::Mat& m : masks) {
+    CV_Assert(m.type() == CV_8UC1 && m.size() == count.size());
+    cv::threshold(m, one, 0.0, 1.0, cv::THRESH_BINARY);
+    count += one;
+  }
+  cv::Mat mask;
+  cv::compare(count, static_cast<double>(quorum), mask, cv::CMP_GE);
   return mask;
 }
 

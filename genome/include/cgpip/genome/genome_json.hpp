@@ -21,6 +21,14 @@
 // written as best.json by earlier builds still load as detectors: their polarity and fitness type come from
 // meta's "inverted" and "fitness_type", defaulting to not inverted and mcc when absent.
 //
+// Version 3, a vote of detectors (vote.hpp), which `cgpip train --vote N` writes as best.json:
+//
+//   {"format": "cgpip-genome", "version": 3,
+//    "vote": {"quorum": 2, "members": [<a version-2 document without meta>, ...]}, "meta": {...}}
+//
+// A vote of one member is written as version 2, its detector, so that votes cost nothing where they are not used
+// and earlier builds read those files. Earlier builds refuse version 3 by its number.
+//
 // "meta" is free-form (seed, dataset, images, pruning, ...) and not interpreted when reading, except for
 // those two members of a version-1 file.
 
@@ -33,12 +41,14 @@
 
 #include "cgpip/genome/detector.hpp"
 #include "cgpip/genome/genome.hpp"
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/json_input/bounded_json.hpp"
 
 namespace cgpip {
 
 inline constexpr int kGenomeFormatVersion = 1;    // a genome alone
 inline constexpr int kDetectorFormatVersion = 2;  // a genome with its detector fields
+inline constexpr int kVoteFormatVersion = 3;      // a vote of detectors
 // Larger files are refused unread: a genome of kMaxGraphLength nodes takes about 15 MB.
 inline constexpr std::uintmax_t kMaxGenomeFileBytes = 64u << 20;
 
@@ -63,12 +73,29 @@ struct DetectorFile {
   nlohmann::json meta = nlohmann::json::object();  // always an object
   int version = kDetectorFormatVersion;            // as read
 };
+// Versions 1 and 2; a version-3 file is refused with a message that says it is a vote of how many detectors.
 DetectorFile detector_from_json(const nlohmann::json& json);
 
 void save_detector(const std::filesystem::path& file, const Detector& detector,
                    const nlohmann::json& meta = nlohmann::json::object());
 // Messages of a GenomeFormatError thrown here start with the file name.
 DetectorFile load_detector(const std::filesystem::path& file);
+
+// Version 3, or version 2 for a vote of one; validate(vote) must hold.
+nlohmann::json vote_to_json(const Vote& vote, const nlohmann::json& meta = nlohmann::json::object());
+
+struct VoteFile {
+  Vote vote;
+  nlohmann::json meta = nlohmann::json::object();  // always an object
+  int version = kVoteFormatVersion;                // as read
+};
+// Versions 1 to 3: a file of one detector is the vote of that one. The messages of errors in a member name it,
+// e.g. "genome: vote.members[2].nodes[4].function: unknown function 'blur9'".
+VoteFile vote_from_json(const nlohmann::json& json);
+void save_vote(const std::filesystem::path& file, const Vote& vote,
+               const nlohmann::json& meta = nlohmann::json::object());
+// Messages of a GenomeFormatError thrown here start with the file name.
+VoteFile load_vote(const std::filesystem::path& file);
 
 // A version-1 file of a genome alone (bench keeps evolved genomes so).
 void save_genome(const std::filesystem::path& file, const Genome& genome,

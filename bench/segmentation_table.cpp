@@ -40,6 +40,7 @@
 #include "cgpip/instances/label_instances.hpp"
 #include "cgpip/instances/match_instances.hpp"
 #include "cgpip/island/score_interval.hpp"
+#include "cgpip/island/vote_scores.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "run_stats.hpp"
 #include "segmentation_tasks.hpp"
@@ -67,6 +68,8 @@ struct RunScore {
   double val_mcc = 0, val_accuracy = 0, train_mcc = 0, pruned_val_mcc = 0;
   std::optional<double> ap50_components, ap50_watershed;  // dsb2018 tasks, on the validation images
   std::vector<Confusion> val_per_image;                   // on each validation image, in order
+  std::vector<double> member_val_mcc;                     // a vote: each member alone
+  std::string endpoints;                                  // of the detector, or of each member
   std::uint64_t evaluations = 0, evaluations_at_best = 0;
   int operations = 0, pruned_operations = 0;
   double seconds = 0, pruned_ms_per_frame = 0;
@@ -87,6 +90,7 @@ struct TaskResult {
 struct Config {
   std::string name;
   SearchSettings search;
+  int vote = 1;  // TrainSettings::vote: a run is the vote of this many searches, sharing its budget
 };
 
 // The base search, then each lever the base lacks added to it alone, then every lever, then the default where it
@@ -126,6 +130,9 @@ std::vector<Config> ablation_configs(const std::string& base_name, const std::ve
     s.aggregate = all.aggregate;
     c.push_back({prefix + "per-image fitness", s});
   }
+  // The vote is of cgpip train, not of a search's settings; four members at the quorum of half is what was measured
+  // offline on the training halves (docs/generalisation.md).
+  if (base_name != "thesis") c.push_back({prefix + "vote of 4", base, 4});
   for (const double price : prices) {
     s = base;
     s.parsimony = true;
@@ -204,47 +211,68 @@ std::vector<BaselineScore> baselines(const Dataset& d) {
   return out;
 }
 
-// The run's best, pruned against the training images as `cgpip export` prunes it, then timed on one
-// validation frame: the filter a robot would run.
+// The detector a run trained: its best, or with --vote the vote of its members' bests.
+Vote vote_of(const TrainResult& r) {
+  if (r.vote.empty()) return Vote::of(Detector{r.best.best, FitnessType::mcc, r.best.inverted});
+  Vote v;
+  v.quorum = r.quorum;
+  for (const TrainResult& m : r.vote) v.members.push_back(Detector{m.best.best, FitnessType::mcc, m.best.inverted});
+  return v;
+}
+
+// The run's detector, pruned against the training images as `cgpip export` prunes it (a vote member by member),
+// then timed on one validation frame: the filter a robot would run.
 RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
   RunScore s;
-  s.val_mcc = r.best.validation.mcc();
-  s.val_accuracy = r.best.validation.confusion.accuracy();
-  {
-    Evaluator all_train(d.train, FitnessType::mcc, EvaluatorOptions{.cache = false});
-    s.train_mcc = held_out_scores_of(all_train.evaluate(decode(r.best.best)), FitnessType::mcc, r.best.inverted).mcc();
-  }
-  const Detector detector{r.best.best, FitnessType::mcc, r.best.inverted};
-  std::vector<cv::Mat> masks;
-  {
-    const Phenotype program = decode(detector.genome);
-    Confusion sum;
-    for (const Sample& v : d.validation) {
-      masks.push_back(detector_result(detector, run_program(program, v.planes)));
-      s.val_per_image.push_back(confusion_of_masks(masks.back(), v.target));
-      sum += s.val_per_image.back();
-    }
-    // The masks the bootstrap resamples must be the ones the run was scored by.
-    if (!(sum == r.best.validation.confusion))
-      throw std::logic_error("the best's masks do not add up to its validation score");
+  const Vote vote = vote_of(r);
+  const std::vector<Phenotype> programs = decode(vote);
+  const VoteOnImages val = vote_on_images(vote, programs, d.validation);
+  s.val_mcc = val.pooled.mcc();
+  s.val_accuracy = val.pooled.accuracy();
+  s.val_per_image = val.per_image;
+  // The masks the bootstrap resamples must be the ones the run was scored by.
+  if (r.vote.empty() && !(val.pooled == r.best.validation.confusion))
+    throw std::logic_error("the best's masks do not add up to its validation score");
+  s.train_mcc = vote_on_images(vote, programs, d.train).pooled.mcc();
+  for (std::size_t i = 0; i < vote.members.size(); ++i) {
+    const Vote alone = Vote::of(vote.members[i]);
+    if (!vote.single())
+      s.member_val_mcc.push_back(vote_on_images(alone, std::span(programs).subspan(i, 1), d.validation).pooled.mcc());
+    s.endpoints += (i ? "+" : "") + std::string(to_string(vote.members[i].genome.endpoint.kind));
   }
   if (labels_of(d.validation.front())) {
-    s.ap50_components = ap50(masks, d.validation, instances::InstanceMethod::components);
-    s.ap50_watershed = ap50(masks, d.validation, instances::InstanceMethod::watershed);
+    s.ap50_components = ap50(val.masks, d.validation, instances::InstanceMethod::components);
+    s.ap50_watershed = ap50(val.masks, d.validation, instances::InstanceMethod::watershed);
   }
-  s.evaluations = r.best.evaluations;
-  s.evaluations_at_best = r.best.evaluations_at_best;
-  s.seconds = r.best.seconds;
+  // A vote's last improvement is its last member's, counted over the evaluations of all the members before it.
+  for (const TrainResult& m : r.vote) {
+    s.evaluations_at_best = s.evaluations + m.best.evaluations_at_best;
+    s.evaluations += m.best.evaluations;
+    s.seconds += m.best.seconds;
+  }
+  if (r.vote.empty()) {
+    s.evaluations = r.best.evaluations;
+    s.evaluations_at_best = r.best.evaluations_at_best;
+    s.seconds = r.best.seconds;
+  }
   Evaluator train_eval(d.train, FitnessType::mcc);
-  const codegen::PruneResult pruned = codegen::prune(r.best.best, train_eval);
-  s.operations = pruned.operations_before;
-  s.pruned_operations = pruned.operations_after;
-  const Phenotype program = decode(pruned.genome);
-  // Pruning keeps |MCC| on the training images; the polarity is the pruned program's own.
-  const bool inverted = train_eval.evaluate(program).confusion.mcc() < 0;
-  Evaluator val_eval(d.validation, FitnessType::mcc, EvaluatorOptions{.cache = false});
-  s.pruned_val_mcc = held_out_scores_of(val_eval.evaluate(program), FitnessType::mcc, inverted).mcc();
-  s.pruned_ms_per_frame = codegen::time_per_frame({&program}, d.validation.front().frame, size, 0.3).front().total_ms();
+  Vote pruned = vote;
+  for (Detector& m : pruned.members) {
+    const codegen::PruneResult p = codegen::prune(m.genome, train_eval);
+    s.operations += p.operations_before;
+    s.pruned_operations += p.operations_after;
+    m.genome = p.genome;
+    // Pruning keeps |MCC| on the training images; the polarity is the pruned program's own.
+    m.inverted = train_eval.evaluate(decode(m.genome)).confusion.mcc() < 0;
+  }
+  const std::vector<Phenotype> pruned_programs = decode(pruned);
+  s.pruned_val_mcc = vote_on_images(pruned, pruned_programs, d.validation).pooled.mcc();
+  // The planes are made once a frame, whatever the number of members.
+  std::vector<const Phenotype*> timed;
+  for (const Phenotype& p : pruned_programs) timed.push_back(&p);
+  const std::vector<codegen::FrameTiming> t = codegen::time_per_frame(timed, d.validation.front().frame, size, 0.3);
+  s.pruned_ms_per_frame = t.front().planes_ms;
+  for (const codegen::FrameTiming& m : t) s.pruned_ms_per_frame += m.program_ms;
   return s;
 }
 
@@ -252,6 +280,13 @@ std::string fixed(double v, int digits = 3) {
   char b[32];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
+}
+
+// ", members 0.312 0.120 ..." for a vote, each member alone on the same images; empty for one detector.
+std::string members_text(const std::vector<double>& mcc) {
+  std::string t;
+  for (const double m : mcc) t += (t.empty() ? ", members " : " ") + fixed(m);
+  return t;
 }
 
 const BaselineScore& best_baseline(const TaskResult& t) {
@@ -372,7 +407,9 @@ nlohmann::json to_json(const TaskResult& t) {
                     {"seconds", r.seconds},
                     {"pruned_ms_per_frame", r.pruned_ms_per_frame},
                     {"ap50_components", r.ap50_components ? nlohmann::json(*r.ap50_components) : nlohmann::json()},
-                    {"ap50_watershed", r.ap50_watershed ? nlohmann::json(*r.ap50_watershed) : nlohmann::json()}});
+                    {"ap50_watershed", r.ap50_watershed ? nlohmann::json(*r.ap50_watershed) : nlohmann::json()},
+                    {"endpoints", r.endpoints},
+                    {"member_validation_mcc", r.member_val_mcc}});
   }
   for (const BaselineScore& b : t.baselines)
     base.push_back({{"name", b.name},
@@ -430,7 +467,12 @@ void print_ablation(const std::vector<Config>& configs, const std::vector<std::v
                 run_stats(gaps[c]).mean);
   std::printf("\n\nsearches: ");
   for (std::size_t c = 0; c < configs.size(); ++c)
-    std::printf("%s%s = %s", c ? "; " : "", configs[c].name.c_str(), describe(configs[c].search).c_str());
+    std::printf("%s%s = %s%s", c ? "; " : "", configs[c].name.c_str(), describe(configs[c].search).c_str(),
+                configs[c].vote > 1 ? (", a vote of " + std::to_string(configs[c].vote) +
+                                       " such searches at a quorum of " + std::to_string(half_quorum(configs[c].vote)) +
+                                       ", each with 1/" + std::to_string(configs[c].vote) + " of the budget")
+                                          .c_str()
+                                    : "");
   std::printf("\n");
 }
 
@@ -515,6 +557,11 @@ int main(int argc, char** argv) {
                "Over the preset: the fitness is 1 - mean AP50 of the mask's connected components against the tasks' "
                "instance labels (the dsb2018 tasks have them)")
       ->excludes("--per-image");
+  int vote = 1;
+  app.add_option("--vote", vote,
+                 "Each run is a vote of this many independent searches, each with its share of --max-evals")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxVoters));
   app.add_flag("--ablation", ablation,
                "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
   app.add_option("--ablation-over", ablation_over,
@@ -575,7 +622,7 @@ int main(int argc, char** argv) {
     if (selection_share) search.selection_share = *selection_share;
     if (per_image) search.aggregate = *per_image == "on" ? MccAggregate::per_image : MccAggregate::pooled;
     if (ap50_fitness) search.aggregate = MccAggregate::ap50;
-    configs.push_back({preset, search});
+    configs.push_back({vote > 1 ? preset + " + vote of " + std::to_string(vote) : preset, search, vote});
   }
 
   std::vector<std::vector<TaskResult>> results(configs.size());
@@ -628,6 +675,7 @@ int main(int argc, char** argv) {
     for (std::size_t c = 0; c < configs.size(); ++c) {
       TaskResult tr{task, folds.front().train.size(), folds.front().validation.size(), base, {}, otsu_ap, std::nullopt};
       s.search = configs[c].search;
+      s.vote = configs[c].vote;
       for (int r = 1; r <= runs; ++r) {
         s.seed = static_cast<std::uint64_t>(r);
         const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
@@ -636,15 +684,15 @@ int main(int argc, char** argv) {
         rs.seed = s.seed;
         if (!genomes_dir.empty()) {
           std::filesystem::create_directories(genomes_dir);
-          save_detector(std::filesystem::path(genomes_dir) /
-                            bench::genome_file(task.label, configs.size() > 1 ? configs[c].name : "", r),
-                        Detector{run.best.best, FitnessType::mcc, run.best.inverted}, {{"validation_mcc", rs.val_mcc}});
+          save_vote(std::filesystem::path(genomes_dir) /
+                        bench::genome_file(task.label, configs.size() > 1 ? configs[c].name : "", r),
+                    vote_of(run), {{"validation_mcc", rs.val_mcc}});
         }
         std::fprintf(stderr,
-                     "%s [%s] run %d: validation MCC %.3f (pruned %.3f), training MCC %.3f, endpoint %s, best at %llu "
-                     "of %llu evaluations, %d -> %d operations, %.2f ms/frame, %.0f s\n",
-                     task.label.c_str(), configs[c].name.c_str(), r, rs.val_mcc, rs.pruned_val_mcc, rs.train_mcc,
-                     std::string(to_string(run.best.best.endpoint.kind)).c_str(),
+                     "%s [%s] run %d: validation MCC %.3f (pruned %.3f)%s, training MCC %.3f, endpoint %s, best at "
+                     "%llu of %llu evaluations, %d -> %d operations, %.2f ms/frame, %.0f s\n",
+                     task.label.c_str(), configs[c].name.c_str(), r, rs.val_mcc, rs.pruned_val_mcc,
+                     members_text(rs.member_val_mcc).c_str(), rs.train_mcc, rs.endpoints.c_str(),
                      static_cast<unsigned long long>(rs.evaluations_at_best),
                      static_cast<unsigned long long>(rs.evaluations), rs.operations, rs.pruned_operations,
                      rs.pruned_ms_per_frame, rs.seconds);
@@ -658,7 +706,7 @@ int main(int argc, char** argv) {
   // The main tables are those of the default search when an ablation ran it, else of the last search.
   std::size_t main_index = configs.size() - 1;
   for (std::size_t c = 0; c < configs.size(); ++c)
-    if (ablation && configs[c].search == SearchSettings::generalising()) main_index = c;
+    if (ablation && configs[c].search == SearchSettings::generalising() && configs[c].vote == 1) main_index = c;
   const std::vector<TaskResult>& main_results = results[main_index];
   if (inner)
     std::printf(
@@ -684,6 +732,7 @@ int main(int argc, char** argv) {
                      {"size", {size.width, size.height}},
                      {"datasets", shared},
                      {"inner", inner},
+                     {"vote", configs[main_index].vote},
                      {"ablation_over", ablation ? nlohmann::json(ablation_over) : nlohmann::json()},
                      {"search", describe(configs[main_index].search)}};
     j["tasks"] = nlohmann::json::array();
@@ -693,7 +742,10 @@ int main(int argc, char** argv) {
       for (std::size_t c = 0; c < configs.size(); ++c) {
         nlohmann::json tasks = nlohmann::json::array();
         for (const TaskResult& t : results[c]) tasks.push_back(to_json(t));
-        j["ablation"].push_back({{"name", configs[c].name}, {"search", describe(configs[c].search)}, {"tasks", tasks}});
+        j["ablation"].push_back({{"name", configs[c].name},
+                                 {"search", describe(configs[c].search)},
+                                 {"vote", configs[c].vote},
+                                 {"tasks", tasks}});
       }
     }
     std::ofstream(json_path) << j.dump(2) << "\n";

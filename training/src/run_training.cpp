@@ -10,6 +10,9 @@
 
 #include <unistd.h>
 
+#include "cgpip/genome/rng.hpp"
+#include "cgpip/genome/vote.hpp"
+
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/cluster.hpp"
 
@@ -38,7 +41,62 @@ std::string progress_line(const JobSnapshot& s, FitnessType type, double rate) {
 
 }  // namespace
 
+std::uint64_t vote_member_seed(std::uint64_t seed, int member) {
+  // 31 bits: readable in the summary, and stored as a signed integer by the job store.
+  return member == 0 ? seed : Rng::derive(seed, static_cast<std::uint64_t>(member)).next() >> 33;
+}
+
+std::uint64_t vote_member_budget(std::uint64_t total, int members, int member) {
+  const auto n = static_cast<std::uint64_t>(members), k = static_cast<std::uint64_t>(member);
+  return total / n + (k < total % n ? 1 : 0);
+}
+
+namespace {
+
+TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop) {
+  TrainResult result;
+  result.quorum = settings.quorum > 0 ? settings.quorum : half_quorum(settings.vote);
+  if (result.quorum > settings.vote)
+    throw std::invalid_argument("quorum " + std::to_string(settings.quorum) + " of a vote of " +
+                                std::to_string(settings.vote));
+  for (int k = 0; k < settings.vote && !stop.load(); ++k) {
+    TrainSettings member = settings;
+    member.vote = 1;
+    member.seed = vote_member_seed(settings.seed, k);
+    member.stop.max_evaluations = vote_member_budget(settings.stop.max_evaluations, settings.vote, k);
+    member.stop.time_limit_seconds = settings.stop.time_limit_seconds / settings.vote;
+    if (settings.progress)
+      std::cerr << "cgpip: vote member " << k + 1 << " of " << settings.vote << ": seed " << member.seed << ", "
+                << member.stop.max_evaluations << " evaluations\n";
+    result.vote.push_back(run_training(dataset, member, stop));
+  }
+  // A stop before the second member leaves one detector; otherwise the vote of those trained, at its quorum.
+  if (result.vote.size() == 1) return std::move(result.vote.front());
+  const int trained = static_cast<int>(result.vote.size());
+  if (trained < settings.vote) result.quorum = half_quorum(trained);
+  TrainResult& first = result.vote.front();
+  result.best = first.best;
+  result.history = first.history;
+  result.bests = first.bests;
+  result.islands = first.islands;
+  result.fitness = first.fitness;
+  return result;
+}
+
+}  // namespace
+
 TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop) {
+  if (settings.vote < 1 || settings.vote > kMaxVoters)
+    throw std::invalid_argument("a vote of " + std::to_string(settings.vote) + " detectors (1.." +
+                                std::to_string(kMaxVoters) + ")");
+  if (settings.vote > 1) {
+    if (settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae) !=
+        FitnessType::mcc)
+      throw std::invalid_argument("a vote is of detectors (mcc): a filter (mae) makes no mask to vote with");
+    if (settings.search.time_objective)
+      throw std::invalid_argument("a vote has no quality-against-time front: use --vote 1 with --objectives");
+    return run_vote(dataset, settings, stop);
+  }
   TrainResult result;
   result.fitness = settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae);
   // The same server and island code as `cgpip server` and `cgpip island`, joined by function calls

@@ -31,7 +31,19 @@ struct TrainSettings {
   // Called with the run's cluster once its job is submitted, e.g. to serve a dashboard of it; what it returns
   // is kept until the run ends, and let go before the cluster.
   std::function<std::shared_ptr<void>(Cluster&)> observe;
+  // A vote (genome/vote.hpp) of this many detectors, each from a search of its own that exchanges no best with
+  // the others, run one after the other on all the islands, with its share of the evaluations and of the time
+  // limit. 1: one detector.
+  int vote = 1;
+  int quorum = 0;  // a pixel is the object where at least this many members mark it; 0: half_quorum(vote)
 };
+
+// Member k's seed: the run's own for the first, and a stream derived from it for each other, so that the members of
+// runs with neighbouring seeds are not each other's.
+std::uint64_t vote_member_seed(std::uint64_t seed, int member);
+// Member k's share of a budget of `total` (evaluations or seconds) split among `members`; the first ones take the
+// remainder of evaluations.
+std::uint64_t vote_member_budget(std::uint64_t total, int members, int member);
 
 struct TrainResult {
   JobSnapshot best;
@@ -39,9 +51,13 @@ struct TrainResult {
   std::vector<StoredBest> bests;  // every accepted best in order, with its evaluations and seconds
   IslandPoolReport islands;
   FitnessType fitness = FitnessType::mcc;
+  // A vote: each member's run, in order, and the quorum; the fields above are then the first member's. Empty for
+  // one detector. A run stopped early holds the members trained until then.
+  std::vector<TrainResult> vote;
+  int quorum = 1;
 };
 
-// Runs until a stop criterion is met, or `stop` becomes true: the job is then cancelled as "interrupted"
+// Runs until a stop criterion is met (each member of a vote until its share is spent), or `stop` becomes true: the job is then cancelled as "interrupted"
 // and the result holds its best so far. A library must leave signals to its program, so the caller
 // decides what sets `stop` (`cgpip train`: SIGINT and SIGTERM).
 TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop);

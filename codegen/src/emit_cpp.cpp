@@ -88,6 +88,57 @@ GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, 
   return code;
 }
 
+GeneratedCode emit_vote(const std::vector<VoteMemberCode>& members, int quorum, const EmitOptions& options,
+                        ExportTarget target) {
+  if (members.size() < 2) throw std::invalid_argument("a vote's class needs at least 2 members");
+  if (quorum < 1 || quorum > static_cast<int>(members.size()))
+    throw std::invalid_argument("quorum " + std::to_string(quorum) + " of a vote of " + std::to_string(members.size()));
+  if (!options.binary) throw std::invalid_argument("a vote is of detectors (masks), not of filters");
+  if (target == ExportTarget::icvision)
+    throw std::invalid_argument("an icVision filter is one evolved program; a vote exports as plain or rfmodule");
+  GeneratedCode code;
+  code.class_name = filter_class_name(options.name);
+  VoteShape vote{code.class_name, {}, {}, quorum, options.instances};
+  std::vector<FilterShape> shapes;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    vote.member_classes.push_back(filter_class_name(options.name + " member " + std::to_string(i + 1)));
+    vote.programs.push_back(members[i].program);
+    if (members[i].program->input_count != members.front().program->input_count)
+      throw std::invalid_argument("the members of a vote read different numbers of planes");
+    shapes.push_back({vote.member_classes.back(), members[i].program, true, members[i].inverted, std::nullopt});
+  }
+  if (target != ExportTarget::plain && !vote.frame_entry())
+    throw std::invalid_argument("an RFModule filter reads the 7 colour planes of camera frames; this vote reads " +
+                                std::to_string(members.front().program->input_count));
+  EmitOptions described = options;
+  described.description.insert(described.description.begin(), "A vote of " + std::to_string(members.size()) +
+                                                                  " detectors: a pixel is the object where at least " +
+                                                                  std::to_string(quorum) + " of them mark it.");
+  const std::string top = preamble(code.class_name, described);
+  const std::string& c = code.class_name;
+  std::string header = top + "\n#pragma once\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n";
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    header += "// Member " + std::to_string(i + 1) + " of the vote " + c + ".\nclass " + shapes[i].class_name +
+              " {\n public:\n" + public_member_declarations(shapes[i]) + "\n private:\n" +
+              private_member_declarations(shapes[i]) + "};\n\n";
+  header += "class " + c + " {\n public:\n" + vote_public_declarations(vote) + "};\n";
+  std::string source = top + "\n#include \"" + c +
+                       ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
+                       "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n" +
+                       runtime_includes(FilterShape{c, members.front().program, true, false, options.instances}) + "\n";
+  for (const FilterShape& shape : shapes) source += member_definitions(shape) + "\n";
+  source += vote_definitions(vote);
+  code.files = {{c + ".hpp", std::move(header)}, {c + ".cpp", std::move(source)}};
+  code.files.push_back({std::string(kRuntimeHeaderName), std::string(runtime_header_text())});
+  if (options.instances)
+    code.files.push_back({std::string(kInstancesHeaderName), std::string(instances_header_text())});
+  if (target == ExportTarget::rfmodule)
+    for (GeneratedFile& f :
+         rfmodule_files(FilterShape{c, members.front().program, true, false, options.instances}, top))
+      code.files.push_back(std::move(f));
+  return code;
+}
+
 const GeneratedFile* GeneratedCode::file(std::string_view name) const {
   for (const GeneratedFile& f : files)
     if (f.name == name) return &f;

@@ -329,4 +329,59 @@ std::string member_definitions(const FilterShape& s) {
   return replace_all(o.str(), "@C@", s.class_name);
 }
 
+std::string vote_public_declarations(const VoteShape& s) {
+  const Phenotype& first = *s.programs.front();
+  std::vector<int> used;
+  for (const Phenotype* p : s.programs)
+    for (const int k : planes_read(*p))
+      if (std::find(used.begin(), used.end(), k) == used.end()) used.push_back(k);
+  std::sort(used.begin(), used.end());
+  std::ostringstream o;
+  if (s.frame_entry())
+    o << "  // The input planes, in this order: grey, red, green, blue, hue, saturation, value (CV_32FC1, 0..255).\n";
+  else
+    o << "  // The input planes (CV_32FC1, nominally 0..255), one per layer of the input.\n";
+  o << "  static constexpr int kPlaneCount = " << first.input_count << ";\n";
+  if (s.frame_entry())
+    o << "  // Bit k is set when a member reads plane k (" << plane_list(used, first.input_count)
+      << "); the others may be left empty.\n"
+      << "  static constexpr unsigned kUsedPlanes = " << hex_mask(plane_mask(used)) << ";\n";
+  o << "  // A vote of kMembers detectors, each evolved by a search of its own: a pixel belongs to the object when at\n"
+       "  // least kQuorum of them mark it. Independent runs err on different pixels of new images, and the vote\n"
+       "  // keeps what most of them agree on.\n"
+    << "  static constexpr int kMembers = " << s.programs.size() << ";\n"
+    << "  static constexpr int kQuorum = " << s.quorum << ";\n\n";
+  if (s.frame_entry())
+    o << "  // The object mask (CV_8UC1: object 255, background 0) of a BGR frame (CV_8UC3;\n"
+         "  // CV_8UC1 grey and CV_8UC4 BGRA frames are accepted too).\n"
+         "  static cv::Mat apply(const cv::Mat& frame);\n";
+  o << "  // "
+    << (s.frame_entry() ? "The same from planes built already" : "The object mask (CV_8UC1: object 255, background 0)")
+    << " (kPlaneCount CV_32FC1 images of one size).\n"
+       "  static cv::Mat applyPlanes(const std::vector<cv::Mat>& planes);\n";
+  if (s.frame_entry())
+    o << "  // The planes of a frame, computed exactly as cgpip computed them in training. Only the planes whose\n"
+         "  // bit is set in `which` are filled; the others are left empty.\n"
+         "  static std::vector<cv::Mat> planesFromFrame(const cv::Mat& frame, unsigned which = 0x7fu);\n";
+  if (s.instances) o << instances_declarations(*s.instances, s.frame_entry());
+  return o.str();
+}
+
+std::string vote_definitions(const VoteShape& s) {
+  std::ostringstream o;
+  if (s.frame_entry())
+    o << "cv::Mat @C@::apply(const cv::Mat& frame) { return applyPlanes(planesFromFrame(frame, kUsedPlanes)); }\n\n";
+  o << "cv::Mat @C@::applyPlanes(const std::vector<cv::Mat>& planes) {\n"
+       "  // Each member's mask, then the pixels that at least kQuorum of them mark (cgpip::ops::vote).\n"
+       "  return cgpip::ops::vote(\n      {";
+  for (std::size_t i = 0; i < s.member_classes.size(); ++i)
+    o << (i ? ",\n       " : "") << s.member_classes[i] << "::applyPlanes(planes)";
+  o << "},\n      kQuorum);\n}\n\n";
+  if (s.frame_entry())
+    o << "std::vector<cv::Mat> @C@::planesFromFrame(const cv::Mat& frame, unsigned which) {\n"
+      << "  return " << s.member_classes.front() << "::planesFromFrame(frame, which);\n}\n\n";
+  if (s.instances) o << instances_definitions(*s.instances, s.frame_entry());
+  return replace_all(o.str(), "@C@", s.class_name);
+}
+
 }  // namespace cgpip::codegen

@@ -40,6 +40,19 @@ std::string endpoint_label(const EndpointGenes& endpoint, const std::string& thr
 // "watershed, touching objects split at their necks", "connected components, touching objects count as one".
 std::string instances_label(cgpip::instances::InstanceMethod method);
 
+// A vote's class (genome/vote.hpp): the members are classes of their own (FilterShape each, named member_classes),
+// and the vote's class runs them all on the same planes and keeps the pixels that at least `quorum` mark.
+struct VoteShape {
+  std::string class_name;
+  std::vector<std::string> member_classes;
+  std::vector<const Phenotype*> programs;  // of the members, in order
+  int quorum = 1;
+  std::optional<cgpip::instances::InstanceMethod> instances;
+  bool frame_entry() const { return programs.front()->input_count == 7; }
+};
+std::string vote_public_declarations(const VoteShape& shape);
+std::string vote_definitions(const VoteShape& shape);
+
 // The public static members, as declared in the class body (indented by two spaces).
 std::string public_member_declarations(const FilterShape& shape);
 // The private static members.

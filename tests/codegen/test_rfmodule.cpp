@@ -25,7 +25,7 @@ namespace {
 
 // configure() from a command line, one RGB image with a stamp into <name>/img:i, updateModule(), then the mask
 // and stamp that <name>/mask:o wrote. main.cpp is compiled too (under another name), so that it is checked.
-const char* kShim = R"(#include "RfTestFilterModule.hpp"
+const char* kRfModuleShim = R"(#include "RfTestFilterModule.hpp"
 #include "RfTestFilter.cpp"
 #define main rfmodule_main
 #include "main.cpp"
@@ -92,7 +92,7 @@ TEST_CASE("the RFModule export compiles against YARP's declarations and gives th
     CHECK(code.instances_runtime() == nullptr);
     const auto sub = dir.path() / ("filter" + std::to_string(g));
     write_generated(code, sub);
-    std::ofstream(sub / "shim.cpp") << kShim;
+    std::ofstream(sub / "shim.cpp") << kRfModuleShim;
     const auto yarp = std::filesystem::path(CGPIP_SOURCE_DIR) / "tests/codegen/rfmodule";
     const CompileResult c = compile_shared_library(sub / "shim.cpp", {yarp, sub}, sub / "librfmodule.so");
     INFO(c.command << "\n" << c.log);

@@ -77,6 +77,19 @@ std::string filter_class_name(std::string_view name);
 // instances of a filter (Type A), which has no mask to split.
 GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, ExportTarget target);
 
+// A vote of detectors (genome/vote.hpp) as one class, <Name>Filter, with the same entry points as a detector's
+// (apply, applyPlanes, planesFromFrame, kPlaneCount, kUsedPlanes; no output(), since a vote has no one output),
+// and kMembers and kQuorum. Each member is a detector's class of its own, <Name>Member<k>Filter, in the same two
+// files, and the vote's applyPlanes calls cgpip::ops::vote on their masks, as the interpreter does. options.inverted
+// is unused: each member has its own polarity. Targets plain and rfmodule; an icVision filter is one program, so
+// that target is refused (std::invalid_argument), as a vote of fewer than 2 members is.
+struct VoteMemberCode {
+  const Phenotype* program = nullptr;
+  bool inverted = false;
+};
+GeneratedCode emit_vote(const std::vector<VoteMemberCode>& members, int quorum, const EmitOptions& options,
+                        ExportTarget target);
+
 // Writes every file into dir (created if needed).
 void write_generated(const GeneratedCode& code, const std::filesystem::path& dir);
 

@@ -102,9 +102,10 @@ std::size_t write_instances(const std::filesystem::path& dir, const std::string&
 }
 
 void run(const ApplyArgs& args) {
-  const Detector detector = load_detector(args.genome).detector;
-  const Genome& genome = detector.genome;
-  const Phenotype program = decode(genome);
+  // A file of one detector is the vote of that one, and gives what it gives.
+  const Vote detector = load_vote(args.genome).vote;
+  const Genome& genome = detector.members.front().genome;
+  const std::vector<Phenotype> programs = decode(detector);
   std::optional<instances::InstanceMethod> method;
   if (!args.instances.empty()) {
     method = instances::parse_instance_method(args.instances);
@@ -136,7 +137,7 @@ void run(const ApplyArgs& args) {
                                std::to_string(genome.input_count));
     const std::string name = std::filesystem::path(file).stem().string();
     if (detector.binary()) {
-      const cv::Mat mask = detect(detector, program, planes);
+      const cv::Mat mask = vote_result(detector, programs, planes);
       if (masks) {
         const cv::Mat truth = true_mask(*masks, file, args.masks, frame8.size());
         write_detection(args.out, name, frame8, mask, truth);
@@ -153,7 +154,7 @@ void run(const ApplyArgs& args) {
         continue;
       }
     } else {
-      write_filtered(args.out, name, run_program(program, planes));
+      write_filtered(args.out, name, run_program(programs.front(), planes));
     }
     std::cout << name << "\n";
   }
@@ -166,7 +167,9 @@ void run(const ApplyArgs& args) {
 void add_apply_command(CLI::App& app) {
   auto args = std::make_shared<ApplyArgs>();
   auto* cmd = app.add_subcommand("apply", "Run an evolved detector on new images; writes masks/ and overlays/");
-  cmd->add_option("GENOME", args->genome, "best.json of a training run")->required()->check(CLI::ExistingFile);
+  cmd->add_option("GENOME", args->genome, "best.json of a training run (a detector, or a vote of detectors)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("IMAGES", args->images, "Images to process")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->add_option("--instances", args->instances,

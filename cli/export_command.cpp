@@ -35,13 +35,21 @@ std::string ms_text(double ms) {
 }
 
 void run(const ExportArgs& args) {
-  DetectorFile file = load_detector(args.genome);
+  VoteFile file = load_vote(args.genome);
+  Detector& detector = file.vote.members.front();
+  const bool voting = !file.vote.single();
   std::optional<instances::InstanceMethod> method;
   if (!args.instances.empty()) {
     method = instances::parse_instance_method(args.instances);
     if (!method) throw UsageError("--instances must be components or watershed, got '" + args.instances + "'");
-    if (!file.detector.binary()) throw UsageError("--instances needs a detector that makes masks (mcc), not a filter");
+    if (!file.vote.binary()) throw UsageError("--instances needs a detector that makes masks (mcc), not a filter");
   }
+  if (voting && args.max_ms)
+    throw UsageError("--max-ms picks from the front of one search; " + args.genome + " is a vote of " +
+                     std::to_string(file.vote.members.size()) + " detectors, which has none");
+  if (voting && args.target == "icvision")
+    throw UsageError("--target icvision: an icVision filter is one evolved program; " + args.genome + " is a vote of " +
+                     std::to_string(file.vote.members.size()) + " (export it as plain or rfmodule)");
   nlohmann::json& meta = file.meta;
   std::string front_svg, front_note;
   if (args.max_ms) {
@@ -61,7 +69,7 @@ void run(const ExportArgs& args) {
                        (front.empty() ? " (the front is empty)" : "; the fastest measured " + ms_text(fastest)));
     }
     const codegen::FrontEntry& e = front[*pick];
-    file.detector = e.detector;
+    detector = e.detector;
     meta["training_fitness"] = e.training_fitness;
     std::cerr << "cgpip: --max-ms " << ms_text(*args.max_ms) << ": point " << *pick + 1 << " of " << front.size()
               << " in " << path.string() << ", " << e.operations << " operations, measured " << ms_text(e.measured_ms)
@@ -87,25 +95,34 @@ void run(const ExportArgs& args) {
     if (dataset)
       for (const std::string& w : dataset->warnings) std::cerr << "cgpip: warning: " << w << "\n";
   }
-  codegen::ExportRequest request;
-  request.detector = file.detector;
-  request.meta = meta;
-  request.source = args.genome;
-  request.name = args.name;
-  request.target = args.target == "icvision"   ? codegen::ExportTarget::icvision
-                   : args.target == "rfmodule" ? codegen::ExportTarget::rfmodule
-                                               : codegen::ExportTarget::plain;
-  request.instances = method;
-  request.prune = !args.no_prune;
-  request.graph = !args.no_graph;
-  request.report = !args.no_report;
-  request.dataset = dataset ? &*dataset : nullptr;
-  request.front_svg = front_svg;
-  request.front_note = front_note;
+  const auto fill = [&](codegen::ExportOptions& request) {
+    request.meta = meta;
+    request.source = args.genome;
+    request.name = args.name;
+    request.target = args.target == "icvision"   ? codegen::ExportTarget::icvision
+                     : args.target == "rfmodule" ? codegen::ExportTarget::rfmodule
+                                                 : codegen::ExportTarget::plain;
+    request.instances = method;
+    request.prune = !args.no_prune;
+    request.graph = !args.no_graph;
+    request.report = !args.no_report;
+    request.dataset = dataset ? &*dataset : nullptr;
+    request.front_svg = front_svg;
+    request.front_note = front_note;
+  };
   if (dataset)
     std::cerr << "cgpip: pruning against " << dataset->train.size() << " training images of " << dataset->name << "\n";
-  const codegen::ExportSummary summary = codegen::export_detector(request, args.out);
-  std::cout << codegen::describe(summary, args.out);
+  if (voting) {
+    codegen::VoteExportRequest request;
+    fill(request);
+    request.vote = file.vote;
+    std::cout << codegen::describe(codegen::export_vote(request, args.out), args.out);
+  } else {
+    codegen::ExportRequest request;
+    fill(request);
+    request.detector = detector;
+    std::cout << codegen::describe(codegen::export_detector(request, args.out), args.out);
+  }
   std::cout << "results: " << std::filesystem::absolute(args.out).string() << "\n";
 }
 
@@ -116,7 +133,9 @@ void add_export_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "export",
       "Prune an evolved detector and write it as readable C++ (plus pruned.json, graph.svg, report.html, export.json)");
-  cmd->add_option("GENOME", args->genome, "best.json of a training run")->required()->check(CLI::ExistingFile);
+  cmd->add_option("GENOME", args->genome, "best.json of a training run (a detector, or a vote of detectors)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--name", args->name, "Class name prefix: NAME gives NAMEFilter (default: the dataset's name)");
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->add_option("--dataset", args->dataset,

@@ -1,6 +1,8 @@
 #include <iostream>
 #include <memory>
+#include <optional>
 
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
 #include "cgpip/training/write_report.hpp"
@@ -20,7 +22,18 @@ struct TrainArgs {
   TrainSettings settings;
   bool export_code = true;
   HttpArgs http;
+  std::optional<int> vote;
 };
+
+// A vote of four searches generalised best on the training halves of the shared tasks (docs/generalisation.md,
+// "A vote of independent runs"), so it is the default where it can run: detectors (masks) of the quality objective
+// alone. The thesis' preset is one search, as the thesis ran it.
+int vote_of(const TrainArgs& args, const TrainSettings& s, const Dataset& dataset) {
+  if (args.vote) return *args.vote;
+  const bool masks =
+      s.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae) == FitnessType::mcc;
+  return args.job.preset == "thesis" || !masks || s.search.time_objective ? 1 : kDefaultVote;
+}
 
 void run(const TrainArgs& args) {
   const Dataset dataset = load_dataset_args(args.dataset);
@@ -30,8 +43,12 @@ void run(const TrainArgs& args) {
   settings.graph_length = args.job.graph_length;
   settings.seed = args.job.seed;
   settings.search = search_of(args.job);
-  std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations
-            << " evaluations\n";
+  settings.vote = vote_of(args, settings, dataset);
+  std::cerr << "cgpip: " << settings.islands << " islands, budget " << settings.stop.max_evaluations << " evaluations";
+  if (settings.vote > 1)
+    std::cerr << ", shared by a vote of " << settings.vote << " searches (at least "
+              << (settings.quorum > 0 ? settings.quorum : half_quorum(settings.vote)) << " must mark a pixel)";
+  std::cerr << "\n";
   const auto log = [](const std::string& line) { std::cerr << "cgpip: " << line << "\n"; };
   if (auto web = dashboard_options(args.http, std::filesystem::path(args.out) / "dashboard-cache", log)) {
     settings.observe = [web = *web, log](Cluster& cluster) -> std::shared_ptr<void> {
@@ -60,6 +77,16 @@ void add_train_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   add_job_options(*cmd, args->job);
+  cmd->add_option("--vote", args->vote,
+                  "Train this many detectors, each by a search of its own with its share of the budget, and make a "
+                  "pixel the object where at least half of them mark it (default: " +
+                      std::to_string(kDefaultVote) +
+                      " for masks, 1 with --preset thesis, --objectives quality,time "
+                      "or a filter)")
+      ->check(CLI::Range(1, kMaxVoters));
+  cmd->add_option("--quorum", s.quorum, "With --vote: how many detectors must mark a pixel (0: at least half)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxVoters));
   cmd->add_option("--cache-mb", s.cache_mb,
                   "Memory for cached node results, all islands together, at most 128 per island (0: no cache)")
       ->capture_default_str();

@@ -14,6 +14,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/island/vote_scores.hpp"
 #include "cgpip/json_input/bounded_json.hpp"
 #include "markup.hpp"
 #include "program_listing.hpp"
@@ -44,9 +45,9 @@ std::string scores_line(const DetectorScores& s, FitnessType type) {
 
 // The aggregate that the detector's search optimised, as write_report records it in best.json's meta. The meta
 // is the shared file's free-form part, so anything but a known name is refused, naming what it holds.
-MccAggregate trained_aggregate(const ExportRequest& r) {
+MccAggregate trained_aggregate(const ExportOptions& r, FitnessType type) {
   const auto it = r.meta.find("fitness_aggregate");
-  if (r.detector.fitness_type != FitnessType::mcc || it == r.meta.end()) return MccAggregate::pooled;
+  if (type != FitnessType::mcc || it == r.meta.end()) return MccAggregate::pooled;
   const std::optional<MccAggregate> a = it->is_string() ? parse_mcc_aggregate(it->get<std::string>()) : std::nullopt;
   if (!a)
     throw std::invalid_argument(r.source + ": meta.fitness_aggregate is " + shown(*it) +
@@ -54,7 +55,7 @@ MccAggregate trained_aggregate(const ExportRequest& r) {
   return *a;
 }
 
-std::string default_name(const ExportRequest& r) {
+std::string default_name(const ExportOptions& r) {
   if (!r.name.empty()) return r.name;
   if (r.dataset && !r.dataset->name.empty()) return r.dataset->name;
   if (const auto it = r.meta.find("dataset"); it != r.meta.end() && it->is_string()) return it->get<std::string>();
@@ -132,7 +133,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   fs::remove(out_dir / kExportManifestName, stale);
   ExportSummary s;
   s.detector = r.detector;
-  s.trained_aggregate = trained_aggregate(r);
+  s.trained_aggregate = trained_aggregate(r, r.detector.fitness_type);
   const FitnessType type = r.detector.fitness_type;
   const Dataset* data = r.dataset;
   if (data) {
@@ -298,6 +299,234 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   save_manifest(out_dir, m);
   s.files.push_back(out_dir / kExportManifestName);
   return s;
+}
+
+namespace {
+
+// The whole vote's time per frame: the planes once, and every member's program and endpoint, as its class runs them.
+std::vector<ReportTiming> measure_vote_times(const std::vector<Phenotype>& pruned,
+                                             const std::vector<Phenotype>& unpruned, const Sample* sample,
+                                             double seconds, std::string& note) {
+  std::vector<ReportTiming> out;
+  const bool colour = pruned.front().input_count == 7;
+  if (!colour && !sample) {
+    note = "No timing: the programs read " + std::to_string(pruned.front().input_count) +
+           " planes and no sample images were given.";
+    return out;
+  }
+  std::vector<cv::Size> sizes;
+  if (sample) sizes.push_back(sample->frame.size());
+  for (const cv::Size s : {cv::Size(320, 240), cv::Size(640, 480)})
+    if (std::find(sizes.begin(), sizes.end(), s) == sizes.end()) sizes.push_back(s);
+  const cv::Mat frame =
+      colour ? (sample ? sample->frame : render_demo_scene(0, DemoSceneOptions{.size = {640, 480}}).frame) : cv::Mat();
+  const auto total = [&](const std::vector<Phenotype>& programs, cv::Size size) {
+    std::vector<const Phenotype*> list;
+    for (const Phenotype& p : programs) list.push_back(&p);
+    const std::vector<FrameTiming> t = colour ? time_per_frame(list, frame, size, seconds)
+                                              : time_per_frame_on_planes(list, sample->planes, size, seconds);
+    FrameTiming sum = t.front();
+    sum.program_ms = 0;
+    for (const FrameTiming& m : t) sum.program_ms += m.program_ms;
+    return sum;
+  };
+  for (const cv::Size size : sizes) out.push_back({total(pruned, size), total(unpruned, size)});
+  note =
+      "Median over repeated runs on one core, measured by `cgpip export`: 'planes' once, and the program time "
+      "of every member (its operations and its endpoint) added up, which is what the vote's class runs; the "
+      "vote itself adds one pass over the masks.";
+  return out;
+}
+
+// A vote's scores, from its masks: counts cannot tell a vote's polarity, which its members fixed.
+DetectorScores vote_scores(const Vote& v, std::span<const Sample> training, std::span<const Sample> validation) {
+  const std::vector<Phenotype> programs = decode(v);
+  DetectorScores d;
+  const VoteOnImages t = vote_on_images(v, programs, training);
+  d.training.confusion = t.pooled;
+  d.training.fitness = 1.0 - t.pooled.mcc();
+  if (validation.empty()) return d;
+  const VoteOnImages held = vote_on_images(v, programs, validation);
+  Scores s;
+  s.confusion = held.pooled;
+  s.fitness = 1.0 - held.pooled.mcc();
+  d.validation = s;
+  d.validation_interval = mcc_interval(held.per_image);
+  return d;
+}
+
+}  // namespace
+
+VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_dir) {
+  if (const std::string problem = validate(r.vote); !problem.empty())
+    throw std::invalid_argument(r.source + ": " + problem);
+  if (r.vote.single()) throw std::invalid_argument(r.source + ": a vote of one member is exported as its detector");
+  std::error_code stale;
+  fs::remove(out_dir / kExportManifestName, stale);
+  VoteExportSummary s;
+  s.vote = r.vote;
+  const MccAggregate aggregate = trained_aggregate(r, FitnessType::mcc);
+  const Dataset* data = r.dataset;
+  const int planes = r.vote.members.front().genome.input_count;
+  if (data) {
+    if (data->train.empty()) throw std::invalid_argument("the dataset has no training images");
+    if (data->kind != TargetKind::mask)
+      throw std::invalid_argument(r.source + ": a vote of detectors needs a dataset with masks/");
+    if (static_cast<int>(data->plane_count()) != planes)
+      throw std::invalid_argument(r.source + ": the members read " + std::to_string(planes) +
+                                  " planes, the dataset's images give " + std::to_string(data->plane_count()));
+  }
+  const std::vector<Phenotype> unpruned = decode(r.vote);
+  for (const Phenotype& p : unpruned) s.operations_before += static_cast<int>(p.ops.size());
+  if (data) {
+    s.before = vote_scores(r.vote, data->train, data->validation);
+    if (r.prune) {
+      Evaluator evaluator(data->train, FitnessType::mcc, EvaluatorOptions{.aggregate = aggregate});
+      std::optional<Evaluator> pooled;
+      if (aggregate != MccAggregate::pooled) pooled.emplace(data->train, FitnessType::mcc, EvaluatorOptions{});
+      for (Detector& m : s.vote.members) {
+        s.pruning.push_back(prune(m.genome, evaluator, pooled ? &*pooled : nullptr));
+        m.genome = s.pruning.back().genome;
+      }
+    } else {
+      s.notes.push_back("Not pruned (--no-prune).");
+    }
+    // Pruning keeps |MCC| but may flip its sign; each member's polarity is its pruned program's own.
+    for (Detector& m : s.vote.members) {
+      const DetectorScores alone = score_detector(decode(m.genome), FitnessType::mcc, data->train, data->validation);
+      m.inverted = alone.inverted;
+      s.member_scores.push_back(alone);
+    }
+    s.after = vote_scores(s.vote, data->train, data->validation);
+  } else {
+    s.member_scores.resize(s.vote.members.size());
+    s.notes.push_back("No dataset: not pruned, no scores, no thumbnails; the members' polarities are the ones " +
+                      fs::path(r.source).filename().string() + " records.");
+  }
+  const std::vector<Phenotype> programs = decode(s.vote);
+  for (const Phenotype& p : programs) s.operations += static_cast<int>(p.ops.size());
+
+  EmitOptions emit;
+  emit.name = default_name(r);
+  emit.instances = r.instances;
+  emit.description.push_back("From " + fs::path(r.source).filename().string() +
+                             (data ? ", trained on " + data->name : std::string()) + "; " +
+                             count(s.operations, "operation") + " in all.");
+  if (!s.pruning.empty()) emit.description.push_back("Pruned from " + count(s.operations_before, "operation") + ".");
+  if (s.after) emit.description.push_back("Scores: " + scores_line(*s.after, FitnessType::mcc) + ".");
+  std::vector<VoteMemberCode> members;
+  for (std::size_t i = 0; i < programs.size(); ++i) members.push_back({&programs[i], s.vote.members[i].inverted});
+  const GeneratedCode code = emit_vote(members, s.vote.quorum, emit, r.target);
+  s.class_name = code.class_name;
+  write_generated(code, out_dir);
+  for (const GeneratedFile& f : code.files) s.files.push_back(out_dir / f.name);
+
+  json meta = r.meta.is_object() ? r.meta : json::object();
+  meta["exported_from"] = r.source;
+  if (s.after) meta["training_fitness"] = s.after->training.fitness;
+  meta["pruning"] =
+      s.pruning.empty()
+          ? json(nullptr)
+          : json{{"fitness",
+                  aggregate == MccAggregate::ap50 ? std::string("AP50") : std::string(to_string(aggregate)) + " MCC"},
+                 {"operations_before", s.operations_before},
+                 {"operations_after", s.operations}};
+  const fs::path detector_file = out_dir / "pruned.json";
+  save_vote(detector_file, s.vote, meta);
+  s.files.push_back(detector_file);
+
+  const Sample* sample = sample_to_show(data);
+  ReportData d;
+  d.class_name = code.class_name;
+  d.source = r.source;
+  if (data) d.dataset = data->name + " (" + data->root.string() + ")";
+  d.type = FitnessType::mcc;
+  d.instances = r.instances;
+  d.before = s.before;
+  d.after = s.after;
+  d.operations = s.operations;
+  d.quorum = s.vote.quorum;
+  for (std::size_t i = 0; i < programs.size(); ++i) {
+    ReportData::Member m;
+    const Phenotype& p = programs[i];
+    m.endpoint = endpoint_label(p.endpoint, num(p.threshold, "%.17g"), s.vote.members[i].inverted);
+    m.scores = s.member_scores[i];
+    m.operations = static_cast<int>(p.ops.size());
+    if (r.graph) {
+      GraphOptions g;
+      g.inverted = s.vote.members[i].inverted;
+      const GraphSvg graph = draw_graph(p, sample ? sample->planes : std::vector<cv::Mat>{}, g);
+      m.svg = graph.svg;
+      m.svg_problem = graph.problem;
+    } else {
+      m.svg_problem = "not drawn (--no-graph)";
+    }
+    d.members.push_back(std::move(m));
+  }
+  if (r.report) {
+    if (r.timing_seconds > 0)
+      d.timings = measure_vote_times(programs, unpruned, sample, r.timing_seconds, d.timing_note);
+    if (data) {
+      const auto& shown = data->validation.empty() ? data->train : data->validation;
+      for (std::size_t i = 0; i < shown.size() && i < 12; ++i) {
+        const cv::Mat mask = vote_result(s.vote, programs, shown[i].planes);
+        const std::string caption =
+            shown[i].target.empty() ? shown[i].name
+                                    : shown[i].name + " · MCC " + num(confusion_of_masks(mask, shown[i].target).mcc());
+        const cv::Mat picture = detection_overlay(shown[i].frame, mask);
+        d.overlays.emplace_back(caption, scaled_to_width(picture, std::min(320, picture.cols)));
+      }
+    }
+    d.code = {{code.header().name, code.header().text}, {code.source().name, code.source().text}};
+    d.notes = s.notes;
+    write_text(out_dir / "report.html", report_html(d));
+    s.files.push_back(out_dir / "report.html");
+  }
+
+  ExportManifest& m = s.manifest;
+  m.class_name = code.class_name;
+  m.target = r.target;
+  m.files.header = code.header().name;
+  m.files.source = code.source().name;
+  m.files.runtime = code.runtime().name;
+  m.files.detector = relative_name(detector_file);
+  if (r.report) m.files.report = "report.html";
+  if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
+  m.vote = ManifestVote{static_cast<int>(s.vote.members.size()), s.vote.quorum};
+  m.instances = r.instances;
+  if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
+  if (r.target == ExportTarget::rfmodule) {
+    RfModuleFileNames names = rfmodule_file_names(code.class_name);
+    m.files.module = std::move(names.module);
+    m.files.main = std::move(names.main);
+    m.files.cmake = std::move(names.cmake);
+  }
+  m.before = export_scores(s.before, FitnessType::mcc);
+  m.after = export_scores(s.after, FitnessType::mcc);
+  save_manifest(out_dir, m);
+  s.files.push_back(out_dir / kExportManifestName);
+  return s;
+}
+
+std::string describe(const VoteExportSummary& s, const fs::path& out_dir) {
+  std::ostringstream o;
+  o << "exported " << s.class_name << ", a vote of " << s.vote.members.size() << " detectors (a pixel is the object "
+    << "where at least " << s.vote.quorum << " mark it), to " << out_dir.string() << ":";
+  for (const fs::path& f : s.files) o << " " << f.filename().string();
+  o << "\n";
+  if (!s.pruning.empty())
+    o << "pruning: " << s.operations_before << " -> " << s.operations << " operations in all\n";
+  else
+    o << "not pruned: " << s.operations << " operations in all\n";
+  if (s.after) o << "scores: " << scores_line(*s.after, FitnessType::mcc) << "\n";
+  for (std::size_t i = 0; i < s.member_scores.size(); ++i)
+    if (s.member_scores[i])
+      o << "member " << i + 1 << " alone: " << scores_line(*s.member_scores[i], FitnessType::mcc) << "\n";
+  if (s.manifest.instances)
+    o << "instances: " << s.class_name << " also labels the objects of its mask ("
+      << instances_label(*s.manifest.instances) << ")\n";
+  for (const std::string& n : s.notes) o << "note: " << n << "\n";
+  return o.str();
 }
 
 std::string pruning_fitness_name(const ExportSummary& s) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/json_input/bounded_json.hpp"
 
 namespace cgpip::codegen {
@@ -198,6 +199,7 @@ json manifest_to_json(const ExportManifest& m) {
           {"plugin_abi_version", m.plugin_abi_version ? json(*m.plugin_abi_version) : json(nullptr)},
           {"endpoint", endpoint_json(m.endpoint)},
           {"instances", m.instances ? json(std::string(instances::to_string(*m.instances))) : json(nullptr)},
+          {"vote", m.vote ? json{{"members", m.vote->members}, {"quorum", m.vote->quorum}} : json(nullptr)},
           {"scores", {{"before", scores_json(m.before)}, {"after", scores_json(m.after)}}}};
 }
 
@@ -211,7 +213,8 @@ ExportManifest manifest_from_json(const json& j) {
     fail("version", "unsupported version " + shown(version) + " (this build reads " +
                         std::to_string(kExportManifestVersion) + "; re-export with this cgpip)");
   only_keys(j,
-            {"format", "version", "class", "target", "files", "plugin_abi_version", "endpoint", "instances", "scores"},
+            {"format", "version", "class", "target", "files", "plugin_abi_version", "endpoint", "instances", "vote",
+             "scores"},
             "");
   ExportManifest m;
   m.class_name = text_member(j, "class", "");
@@ -260,7 +263,18 @@ ExportManifest manifest_from_json(const json& j) {
   // The method and its header come together: a class that labels instances includes the header.
   if (m.instances && !m.files.instances) fail("files.instances", "missing, but \"instances\" names a method");
   if (!m.instances && m.files.instances) fail("instances", "null, but files.instances names a header");
-  if (m.instances && !m.endpoint) fail("instances", "a filter (endpoint null) makes no mask to split");
+  if (const auto v = j.find("vote"); v != j.end() && !v->is_null()) {
+    if (!v->is_object()) fail("vote", "expected an object or null, got " + shown(*v));
+    only_keys(*v, {"members", "quorum"}, "vote");
+    ManifestVote vote{int_member(*v, "members", "vote"), int_member(*v, "quorum", "vote")};
+    if (vote.members < 2 || vote.members > kMaxVoters)
+      fail("vote.members", std::to_string(vote.members) + ", expected 2.." + std::to_string(kMaxVoters));
+    if (vote.quorum < 1 || vote.quorum > vote.members)
+      fail("vote.quorum", std::to_string(vote.quorum) + ", expected 1.." + std::to_string(vote.members));
+    if (m.endpoint) fail("endpoint", "not null, but a vote's members each have their own");
+    m.vote = vote;
+  }
+  if (m.instances && !m.endpoint && !m.vote) fail("instances", "a filter (endpoint null) makes no mask to split");
   const json& scores = object_member(j, "scores", "");
   only_keys(scores, {"before", "after"}, "scores");
   m.before = scores_from(scores, "before");

@@ -84,6 +84,19 @@ std::string instances_paragraph(const ReportData& d) {
          std::string(instances::to_string(*d.instances)) + "</code> labels the same mask.</p>\n";
 }
 
+// A vote: how its members make one mask, and each member alone, so that a reader sees what each adds.
+std::string vote_paragraph(const ReportData& d) {
+  std::ostringstream o;
+  o << "<p>A vote of " << d.members.size() << " detectors, each evolved by a search of its own: a pixel is the "
+    << "object where at least " << d.quorum << " of them mark it. Each member alone:</p>\n"
+    << "<table><tr><th>member</th><th>endpoint</th><th>training</th><th>validation</th><th>operations</th></tr>\n";
+  for (std::size_t i = 0; i < d.members.size(); ++i)
+    o << "<tr><th>" << i + 1 << "</th><td>" << html_escape(d.members[i].endpoint) << "</td>"
+      << score_cells(d.members[i].scores, FitnessType::mcc) << "<td>" << d.members[i].operations << "</td></tr>\n";
+  o << "</table>\n";
+  return o.str();
+}
+
 }  // namespace
 
 std::string report_html(const ReportData& d) {
@@ -113,7 +126,10 @@ std::string report_html(const ReportData& d) {
     o << "<p>The validation MCC rests on " << d.after->validation_interval->images
       << " images; the range beside it is where 95% of the MCC falls when that many images are drawn again from "
          "them with replacement. Other images like them may well score anywhere in it.</p>\n";
-  if (d.type == FitnessType::mcc) o << endpoint_paragraph(d) << instances_paragraph(d);
+  if (!d.members.empty())
+    o << vote_paragraph(d) << instances_paragraph(d);
+  else if (d.type == FitnessType::mcc)
+    o << endpoint_paragraph(d) << instances_paragraph(d);
   if (d.pruning && !d.pruning->steps.empty()) {
     o << "<p>Pruning (NOP, then const 0, then const 255, kept when the training fitness does not get worse):</p><ul>\n";
     for (const PruneStep& s : d.pruning->steps)
@@ -141,11 +157,20 @@ std::string report_html(const ReportData& d) {
     if (!d.front_note.empty()) o << "<p>" << html_escape(d.front_note) << "</p>\n";
   }
 
-  o << "<h2>Graph</h2>\n";
-  if (!d.svg.empty())
-    o << "<div class=\"graph\">" << inline_svg(d.svg) << "</div>\n";
-  else
-    o << "<p class=\"note\">No graph: " << html_escape(d.svg_problem) << "</p>\n";
+  for (std::size_t i = 0; i < d.members.size(); ++i) {
+    o << "<h2>Graph of member " << i + 1 << "</h2>\n";
+    if (!d.members[i].svg.empty())
+      o << "<div class=\"graph\">" << inline_svg(d.members[i].svg) << "</div>\n";
+    else
+      o << "<p class=\"note\">No graph: " << html_escape(d.members[i].svg_problem) << "</p>\n";
+  }
+  if (d.members.empty()) {
+    o << "<h2>Graph</h2>\n";
+    if (!d.svg.empty())
+      o << "<div class=\"graph\">" << inline_svg(d.svg) << "</div>\n";
+    else
+      o << "<p class=\"note\">No graph: " << html_escape(d.svg_problem) << "</p>\n";
+  }
 
   if (!d.overlays.empty()) {
     o << "<h2>Detections</h2>\n<div class=\"overlays\">\n";

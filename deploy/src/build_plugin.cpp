@@ -178,12 +178,17 @@ namespace {
 using Filter = @C@;
 
 // What the filter was compiled with, read from the class itself rather than from any record of the export, so that
-// the host sees what this library really runs. Detection idioms, because a Type A filter has no kInverse, each
+// the host sees what this library really runs. Detection idioms, because a Type A filter has no kInverse, a vote has
+// kQuorum and no constants of one endpoint, each
 // endpoint declares only the constants it reads (kThreshold; none for Otsu; kBlockRadius and kOffset), and a
 // filter of other than 7 planes has no apply(frame) and no kUsedPlanes.
 template <class F, class = void>
+struct Vote : std::false_type {};
+template <class F>
+struct Vote<F, std::void_t<decltype(F::kQuorum)>> : std::true_type {};
+template <class F, class = void>
 struct Mask {
-  static constexpr int binary = 0, inverted = 0;
+  static constexpr int binary = Vote<F>::value ? 1 : 0, inverted = 0;
 };
 template <class F>
 struct Mask<F, std::void_t<decltype(F::kInverse)>> {
@@ -209,9 +214,11 @@ struct Adaptive<F, std::void_t<decltype(F::kBlockRadius), decltype(F::kOffset)>>
   static constexpr bool present = true;
   static constexpr int block_radius = F::kBlockRadius, offset = F::kOffset;
 };
-// A mask of neither a threshold nor a local mean is Otsu's, the one endpoint without constants.
+// A mask of neither a threshold nor a local mean is Otsu's, the one endpoint without constants; a vote (kQuorum)
+// has its members' endpoints.
 template <class F>
 constexpr int endpoint() {
+  if (Vote<F>::value) return CGPIP_PLUGIN_ENDPOINT_VOTE;
   if (!Mask<F>::binary || Threshold<F>::present) return CGPIP_PLUGIN_ENDPOINT_THRESHOLD;
   return Adaptive<F>::present ? CGPIP_PLUGIN_ENDPOINT_ADAPTIVE : CGPIP_PLUGIN_ENDPOINT_OTSU;
 }

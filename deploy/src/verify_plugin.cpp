@@ -38,6 +38,7 @@ static_assert(CGPIP_PLUGIN_ENDPOINT_THRESHOLD == static_cast<int>(EndpointKind::
 
 // As genome files and export.json name it.
 std::string endpoint_name(int endpoint) {
+  if (endpoint == CGPIP_PLUGIN_ENDPOINT_VOTE) return "a vote";
   if (endpoint < 0 || endpoint >= kEndpointKindCount) return "unknown (" + std::to_string(endpoint) + ")";
   return std::string(to_string(static_cast<EndpointKind>(endpoint)));
 }
@@ -111,29 +112,28 @@ double median_ms(F&& run, double seconds, int& runs) {
 
 std::vector<cv::Mat> Reference::planes_of(const cv::Mat& frame) const {
   std::vector<cv::Mat> colour = frame_to_planes(frame);
-  if (program.input_count == kColourPlanes) return colour;
+  if (program().input_count == kColourPlanes) return colour;
   std::vector<cv::Mat> planes;
-  for (int k = 0; k < program.input_count; ++k) planes.push_back(colour[static_cast<std::size_t>(k % kColourPlanes)]);
+  for (int k = 0; k < program().input_count; ++k) planes.push_back(colour[static_cast<std::size_t>(k % kColourPlanes)]);
   return planes;
 }
 
 cv::Mat Reference::run_planes(const std::vector<cv::Mat>& planes) const {
-  return detector_result(detector, run_program(program, planes));
+  return vote_result(detector, programs, planes);
 }
 
-Reference make_reference(const Detector& detector, std::string source) {
-  if (const std::string problem = validate(detector.genome); !problem.empty())
-    throw ExportError(source + ": " + problem);
+Reference make_reference(const Vote& detector, std::string source) {
+  if (const std::string problem = validate(detector); !problem.empty()) throw ExportError(source + ": " + problem);
   Reference r;
   r.source = std::move(source);
   r.detector = detector;
-  r.program = decode(detector.genome);
+  r.programs = decode(detector);
   return r;
 }
 
 Reference load_reference(const fs::path& detector_file) {
   try {
-    return make_reference(load_detector(detector_file).detector, detector_file.string());
+    return make_reference(load_vote(detector_file).vote, detector_file.string());
   } catch (const DeployError&) {
     throw;
   } catch (const std::exception& e) {
@@ -205,7 +205,7 @@ Verification verify_plugin(const Plugin& plugin, const Reference& reference, con
   Verification v;
   v.plugin = plugin.path().string() + " (" + plugin.name() + ")";
   v.reference = reference.source;
-  const Phenotype& p = reference.program;
+  const Phenotype& p = reference.program();
   if (plugin.plane_count() != p.input_count)
     v.problems.push_back("the plugin reads " + std::to_string(plugin.plane_count()) + " planes, the genome " +
                          std::to_string(p.input_count));
@@ -213,7 +213,16 @@ Verification verify_plugin(const Plugin& plugin, const Reference& reference, con
     v.problems.push_back(std::string("the plugin is ") + (plugin.binary() ? "a detector (mask)" : "a filter (Type A)") +
                          ", the genome " +
                          (reference.binary() ? "a detector (fitness mcc)" : "a filter (fitness mae)"));
-  if (plugin.binary() && reference.binary()) compare_endpoints(plugin, reference.detector, p, v.problems);
+  if (plugin.binary() && reference.binary()) {
+    if (!reference.detector.single()) {
+      if (plugin.endpoint() != CGPIP_PLUGIN_ENDPOINT_VOTE)
+        v.problems.push_back("the plugin's endpoint is " + endpoint_name(plugin.endpoint()) + ", but " +
+                             reference.source + " is a vote of " + std::to_string(reference.detector.members.size()) +
+                             " detectors");
+    } else {
+      compare_endpoints(plugin, reference.detector.members.front(), p, v.problems);
+    }
+  }
   // Nothing more can be compared when the plugin cannot even take the genome's planes.
   if (plugin.plane_count() != p.input_count) return v;
   for (const SampleFrame& s : frames) {

@@ -184,13 +184,19 @@ TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip expor
   const CommandResult none = run_cgpip("export '" + (run / "best.json").string() + "' --max-ms 0.000001");
   CHECK(none.status != 0);
   CHECK_THAT(none.output, Catch::Contains("the fastest measured"));
-  // A run without the objective has no front to pick from, and says so.
+  // A run without the objective has no front to pick from, and says so; nor has a vote, whose members each had one.
   const CommandResult plain = run_cgpip("train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals " +
-                                        "100 --no-progress --out '" + (tmp.path() / "plain").string() + "'");
+                                        "100 --vote 1 --no-progress --out '" + (tmp.path() / "plain").string() + "'");
   REQUIRE(plain.status == 0);
   const CommandResult missing = run_cgpip("export '" + (tmp.path() / "plain" / "best.json").string() + "' --max-ms 5");
   CHECK(missing.status != 0);
   CHECK_THAT(missing.output, Catch::Contains("--objectives quality,time"));
+  const CommandResult voted = run_cgpip("train '" + (tmp.path() / "scenes").string() + "' --islands 1 --max-evals " +
+                                        "100 --no-progress --out '" + (tmp.path() / "voted").string() + "'");
+  REQUIRE(voted.status == 0);
+  const CommandResult of_vote = run_cgpip("export '" + (tmp.path() / "voted" / "best.json").string() + "' --max-ms 5");
+  CHECK(of_vote.status != 0);
+  CHECK_THAT(of_vote.output, Catch::Contains("is a vote of 4 detectors, which has none"));
   CHECK(run_cgpip("train x --objectives speed").status != 0);
 }
 
@@ -243,4 +249,56 @@ TEST_CASE("cgpip refuses bad input with a message naming the cause") {
     const CommandResult r = run_cgpip("train --islandz 3");
     CHECK(r.status != 0);
   }
+}
+
+TEST_CASE("cgpip train votes by default, and the vote goes through export, apply and deploy as one detector does") {
+  TempDir tmp("train_vote");
+  write_scenes(tmp.path(), 3, 2, {96, 72});
+  const std::string scenes = "'" + (tmp.path() / "scenes").string() + "'";
+  const auto version_of = [&](const std::string& run) {
+    return nlohmann::json::parse(read_file(tmp.path() / run / "best.json"))["version"].get<int>();
+  };
+  const CommandResult voted = run_cgpip("train " + scenes + " --islands 1 --max-evals 400 --no-progress --out '" +
+                                        (tmp.path() / "v").string() + "'");
+  REQUIRE(voted.status == 0);
+  CHECK_THAT(voted.output, Catch::Contains("shared by a vote of 4 searches (at least 2 must mark a pixel)"));
+  CHECK(version_of("v") == 3);
+  // The thesis' preset and --vote 1 train one detector, as before votes.
+  REQUIRE(run_cgpip("train " + scenes +
+                    " --islands 1 --max-evals 100 --preset thesis --no-progress --no-export --out '" +
+                    (tmp.path() / "t").string() + "'")
+              .status == 0);
+  CHECK(version_of("t") == 2);
+  REQUIRE(run_cgpip("train " + scenes + " --islands 1 --max-evals 100 --vote 1 --no-progress --no-export --out '" +
+                    (tmp.path() / "one").string() + "'")
+              .status == 0);
+  CHECK(version_of("one") == 2);
+  const CommandResult quorum =
+      run_cgpip("train " + scenes + " --vote 3 --quorum 4 --max-evals 10 --out '" + (tmp.path() / "q").string() + "'");
+  CHECK(quorum.status != 0);
+  CHECK_THAT(quorum.output, Catch::Contains("quorum 4 of a vote of 3"));
+
+  // apply scores the vote's masks; their counts are the training run's validation counts.
+  const fs::path v = tmp.path() / "v";
+  const CommandResult applied = run_cgpip(
+      "apply '" + (v / "best.json").string() + "' '" + (tmp.path() / "scenes" / "validation" / "images").string() +
+      "'/*.png --masks '" + (tmp.path() / "scenes" / "validation" / "masks").string() + "' --out '" +
+      (tmp.path() / "applied").string() + "'");
+  REQUIRE(applied.status == 0);
+  const nlohmann::json summary = nlohmann::json::parse(read_file(v / "summary.json"));
+  const nlohmann::json scores = nlohmann::json::parse(read_file(tmp.path() / "applied" / "scores.json"));
+  long long tp = 0, fp = 0;
+  for (const auto& image : scores["images"]) tp += image["tp"].get<long long>(), fp += image["fp"].get<long long>();
+  CHECK(tp == summary["validation"]["tp"].get<long long>());
+  CHECK(fp == summary["validation"]["fp"].get<long long>());
+
+  // The plugin of the vote's export matches the interpreter's vote on every pixel.
+  const CommandResult deployed = run_cgpip("deploy '" + v.string() + "' --timing 0");
+  INFO(deployed.output);
+  REQUIRE(deployed.status == 0);
+  CHECK_THAT(deployed.output, Catch::Contains("matches the interpreter running"));
+  const CommandResult icvision = run_cgpip("export '" + (v / "best.json").string() + "' --target icvision --out '" +
+                                           (tmp.path() / "ic").string() + "'");
+  CHECK(icvision.status != 0);
+  CHECK_THAT(icvision.output, Catch::Contains("an icVision filter is one evolved program"));
 }

@@ -67,7 +67,8 @@ struct Run {
     o.validation = 2;
     o.size = {160, 120};
     write_demo_scenes(scenes, o);
-    train = run_cgpip("train " + q(scenes) + " --islands 1 --max-evals 300 --seed 4 --no-progress --out " + q(run));
+    train = run_cgpip("train " + q(scenes) + " --islands 1 --max-evals 300 --seed 4 --vote 1 --no-progress --out " +
+                      q(run));
   }
 };
 

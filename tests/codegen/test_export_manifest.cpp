@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <functional>
+
 #include "support/error_message.hpp"
 
 #include <filesystem>
@@ -114,6 +116,41 @@ TEST_CASE("the manifest records the instance method, and one written before expo
   const ExportManifest back = manifest_from_json(old);
   CHECK_FALSE(back.instances);
   CHECK_FALSE(back.files.instances);
+}
+
+TEST_CASE("the manifest records a vote, which has no one endpoint, and one written before votes reads as none") {
+  ExportManifest m = example();
+  CHECK(manifest_to_json(m)["vote"].is_null());
+  CHECK_FALSE(manifest_from_json(manifest_to_json(m)).vote);
+  m.endpoint.reset();
+  m.vote = ManifestVote{4, 2};
+  m.instances = cgpip::instances::InstanceMethod::watershed;
+  m.files.instances = "cgpip_instances.hpp";
+  const json j = manifest_to_json(m);
+  CHECK(j["vote"] == json({{"members", 4}, {"quorum", 2}}));
+  CHECK(j["endpoint"].is_null());
+  const ExportManifest back = manifest_from_json(j);
+  CHECK(back.vote == m.vote);
+  CHECK(back.instances == m.instances);  // a vote makes masks, so they may be split
+  json old = manifest_to_json(example());
+  old.erase("vote");
+  CHECK_FALSE(manifest_from_json(old).vote);
+
+  const auto refused = [&](const std::function<void(json&)>& spoil) {
+    json bad = j;
+    spoil(bad);
+    return error_of(bad);
+  };
+  CHECK_THAT(refused([](json& b) { b["vote"]["members"] = 1; }), Catch::Contains("vote.members: 1, expected 2..16"));
+  CHECK_THAT(refused([](json& b) { b["vote"]["members"] = 17; }), Catch::Contains("vote.members: 17"));
+  CHECK_THAT(refused([](json& b) { b["vote"]["quorum"] = 5; }), Catch::Contains("vote.quorum: 5, expected 1..4"));
+  CHECK_THAT(refused([](json& b) { b["vote"]["quorum"] = 0; }), Catch::Contains("vote.quorum: 0"));
+  CHECK_THAT(refused([](json& b) { b["vote"]["weights"] = 1; }), Catch::Contains("vote"));
+  CHECK_THAT(refused([](json& b) { b["vote"] = "four"; }), Catch::Contains("vote: expected an object or null"));
+  CHECK_THAT(refused([](json& b) {
+               b["endpoint"] = {{"kind", "otsu"}, {"block_radius", 8}, {"offset", 0}};
+             }),
+             Catch::Contains("a vote's members each have their own"));
 }
 
 TEST_CASE("every bad manifest field is refused with its name") {

@@ -214,6 +214,19 @@ TEST_CASE("a plugin that does not compute the export's genome is refused, saying
     CHECK_THAT(v.message(), Catch::Contains("pixels differ"));
   }
 
+  SECTION("checked against a vote whose first member is the plugin's detector") {
+    DeployFixture& f = deployed();
+    Vote vote;
+    vote.members = {f.detector, f.detector};
+    vote.members[1].inverted = !f.detector.inverted;
+    vote.quorum = 2;  // a pixel marked by a detector and by its complement: none
+    const deploy::Verification v =
+        verify_plugin(*f.plugin, deploy::make_reference(vote, "vote.json"), deploy::demo_sample_frames(1));
+    CHECK_FALSE(v.passed());
+    CHECK_THAT(v.message(), Catch::Contains("the plugin's endpoint is"));
+    CHECK_THAT(v.message(), Catch::Contains("vote.json is a vote of 2 detectors"));
+  }
+
   SECTION("with the opposite polarity recorded") {
     DeployFixture& f = deployed();
     Detector flipped = f.detector;

@@ -1,5 +1,6 @@
 #include "cgpip/training/run_training.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -59,16 +60,29 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
   if (result.quorum > settings.vote)
     throw std::invalid_argument("quorum " + std::to_string(settings.quorum) + " of a vote of " +
                                 std::to_string(settings.vote));
+  // What a member that reached the target leaves unspent goes to the members after it. A budget of 0 is no limit.
+  std::uint64_t evaluations_left = settings.stop.max_evaluations;
+  const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < settings.vote && !stop.load(); ++k) {
     TrainSettings member = settings;
     member.vote = 1;
     member.seed = vote_member_seed(settings.seed, k);
-    member.stop.max_evaluations = vote_member_budget(settings.stop.max_evaluations, settings.vote, k);
-    member.stop.time_limit_seconds = settings.stop.time_limit_seconds / settings.vote;
+    const int members_left = settings.vote - k;
+    member.stop.max_evaluations = vote_member_budget(evaluations_left, members_left, 0);
+    if (settings.stop.time_limit_seconds > 0) {
+      const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      member.stop.time_limit_seconds = std::max(0.001, (settings.stop.time_limit_seconds - spent) / members_left);
+    }
     if (settings.progress)
       std::cerr << "cgpip: vote member " << k + 1 << " of " << settings.vote << ": seed " << member.seed << ", "
                 << member.stop.max_evaluations << " evaluations\n";
     result.vote.push_back(run_training(dataset, member, stop));
+    if (evaluations_left > 0) evaluations_left -= std::min(evaluations_left, result.vote.back().best.evaluations);
+    if (settings.stop.max_evaluations > 0 && evaluations_left == 0 && k + 1 < settings.vote) {
+      // Islands overshoot a budget by up to a sync's evaluations, and a budget of 0 would be no limit: the
+      // members still to come get one evaluation each, which ends them at their first sync.
+      evaluations_left = settings.vote - k - 1;
+    }
   }
   // A stop before the second member leaves one detector; otherwise the vote of those trained, at its quorum.
   if (result.vote.size() == 1) return std::move(result.vote.front());

@@ -34,6 +34,10 @@ TrainingReport training_report(const Dataset& dataset, const TrainSettings& sett
   r.best = std::move(result.best);
   r.history = std::move(result.history);
   r.islands = std::move(result.islands);
+  r.quorum = result.quorum;
+  for (std::size_t k = 0; k < result.vote.size(); ++k)
+    r.vote.push_back({vote_member_seed(settings.seed, static_cast<int>(k)), std::move(result.vote[k].best),
+                      std::move(result.vote[k].history)});
   return r;
 }
 

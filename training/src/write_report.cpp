@@ -18,6 +18,7 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/score_interval.hpp"
+#include "cgpip/island/vote_scores.hpp"
 #include "cgpip/training/detections.hpp"
 
 namespace cgpip {
@@ -37,6 +38,66 @@ nlohmann::json scores_json(const Scores& s, FitnessType type) {
           {"fn", s.confusion.fn}};
 }
 
+// A vote's scores on held-out or training images come from its masks' counts; its polarity is its members'.
+Scores counted(const Confusion& c) {
+  Scores s;
+  s.confusion = c;
+  s.fitness = 1.0 - c.mcc();
+  return s;
+}
+
+// The run's detector: its best, or the vote of its members' bests.
+Vote trained_vote(const TrainingReport& r) {
+  if (r.vote.empty()) return Vote::of(Detector{r.best.best, r.fitness, r.best.inverted});
+  Vote v;
+  v.quorum = r.quorum;
+  for (const TrainingReport::VoteMember& m : r.vote)
+    v.members.push_back(Detector{m.best.best, r.fitness, m.best.inverted});
+  return v;
+}
+
+// What a vote's run counted, over its members one after the other.
+JobSnapshot vote_totals(const TrainingReport& r) {
+  JobSnapshot t = r.best;
+  if (r.vote.empty()) return t;
+  t.evaluations = t.evaluations_at_best = t.syncs = t.rejected_claims = 0;
+  t.seconds = t.seconds_at_best = 0;
+  for (const TrainingReport::VoteMember& m : r.vote) {
+    // The last improvement is the last member's, counted after all the members before it.
+    t.evaluations_at_best = t.evaluations + m.best.evaluations_at_best;
+    t.seconds_at_best = t.seconds + m.best.seconds_at_best;
+    t.evaluations += m.best.evaluations;
+    t.seconds += m.best.seconds;
+    t.syncs += m.best.syncs;
+    t.rejected_claims += m.best.rejected_claims;
+    t.stop_reason = m.best.stop_reason;
+  }
+  return t;
+}
+
+nlohmann::json endpoint_json(const EndpointGenes& e) {
+  return {{"kind", std::string(to_string(e.kind))}, {"block_radius", e.block_radius}, {"offset", e.offset}};
+}
+
+// Each member of a vote: its seed, how its search went, and its scores alone beside the vote's.
+nlohmann::json vote_json(const TrainingReport& r, const std::vector<Phenotype>& programs) {
+  nlohmann::json members = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.vote.size(); ++k) {
+    const JobSnapshot& m = r.vote[k].best;
+    members.push_back(
+        {{"seed", r.vote[k].seed},
+         {"evolution", scores_json(m.training, r.fitness)},
+         {"validation", r.dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(m.validation, r.fitness)},
+         {"endpoint", endpoint_json(m.best.endpoint)},
+         {"inverted", m.inverted},
+         {"evaluations", m.evaluations},
+         {"seconds", m.seconds},
+         {"stop_reason", m.stop_reason},
+         {"operations", programs[k].ops.size()}});
+  }
+  return {{"quorum", r.quorum}, {"members", members}};
+}
+
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
@@ -51,30 +112,44 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   std::filesystem::create_directories(dir);
   const JobSnapshot& b = r.best;
   if (!b.has_best) throw std::runtime_error("the run ended before any individual was evaluated");
+  const bool voting = !r.vote.empty();
   // Only what the seed and settings determine goes into best.json, so one island and one seed give the
   // same file byte for byte; times go to summary.json.
-  const Detector detector{b.best, r.fitness, b.inverted};
+  const Vote trained = trained_vote(r);
+  const std::vector<Phenotype> programs = decode(trained);
+  const JobSnapshot totals = vote_totals(r);
   // The training scores that best.json and the summary state are on the training images as given: the search may
   // have evolved on fewer (some held out) or more (photometric copies), and `cgpip export` prunes against these.
   const Scores training = [&] {
+    if (voting) return counted(vote_on_images(trained, programs, dataset.train).pooled);
     Evaluator on_training(dataset.train, r.fitness, EvaluatorOptions{.cache = false});
-    return scores_of(on_training.evaluate(decode(b.best)), b.inverted);
+    return scores_of(on_training.evaluate(programs.front()), b.inverted);
   }();
   nlohmann::json meta = {{"training_fitness", training.fitness}, {"dataset", dataset.name}, {"seed", settings.seed}};
   // What the search optimised, so that `cgpip export` prunes by it (export_detector.hpp).
   if (r.fitness == FitnessType::mcc) meta["fitness_aggregate"] = std::string(to_string(settings.search.aggregate));
   meta.update(codegen::training_images_meta(dataset));
-  save_detector(dir / "best.json", detector, meta);
+  save_vote(dir / "best.json", trained, meta);
 
   std::ostringstream csv;
-  csv << "seconds,evaluations,island,claimed_fitness,best_fitness,validation_" << to_string(r.fitness) << ",improved\n";
+  // A vote's members each have their own history, in turn; the last column says whose a row is.
+  csv << "seconds,evaluations,island,claimed_fitness,best_fitness,validation_" << to_string(r.fitness) << ",improved"
+      << (voting ? ",member\n" : "\n");
   csv << std::setprecision(10);
-  for (const SyncRecord& h : r.history)
-    csv << h.seconds << ',' << h.evaluations << ',' << h.island << ',' << h.claimed_fitness << ',' << h.best_fitness
-        << ',' << h.validation << ',' << (h.improved ? 1 : 0) << '\n';
+  const auto rows = [&](const std::vector<SyncRecord>& history, int member) {
+    for (const SyncRecord& h : history) {
+      csv << h.seconds << ',' << h.evaluations << ',' << h.island << ',' << h.claimed_fitness << ',' << h.best_fitness
+          << ',' << h.validation << ',' << (h.improved ? 1 : 0);
+      if (member > 0) csv << ',' << member;
+      csv << '\n';
+    }
+  };
+  if (voting)
+    for (std::size_t k = 0; k < r.vote.size(); ++k) rows(r.vote[k].history, static_cast<int>(k) + 1);
+  else
+    rows(r.history, 0);
   write_text(dir / "history.csv", csv.str());
 
-  const Phenotype program = decode(b.best);
   const auto& shown = dataset.validation.empty() ? dataset.train : dataset.validation;
   std::vector<std::pair<std::string, cv::Mat>> sheet;
   // Each validation image's score: which new images fail, and how far the validation MCC could move with others.
@@ -83,7 +158,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   const bool score_images = r.fitness == FitnessType::mcc && !dataset.validation.empty();
   for (const Sample& s : shown) {
     if (r.fitness == FitnessType::mcc) {
-      const cv::Mat mask = detect(detector, program, s.planes);
+      const cv::Mat mask = vote_result(trained, programs, s.planes);
       if (score_images && !s.target.empty()) {
         confusions.push_back(confusion_of_masks(mask, s.target));
         per_image.push_back({{"name", s.name}, {"mcc", confusions.back().mcc()}});
@@ -92,7 +167,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       sheet.emplace_back(s.name, s.target.empty() ? codegen::detection_overlay(s.frame, mask)
                                                   : codegen::truth_overlay(s.frame, mask, s.target));
     } else {
-      const cv::Mat out = run_program(program, s.planes);
+      const cv::Mat out = run_program(programs.front(), s.planes);
       write_filtered(dir, s.name, out);
       sheet.emplace_back(s.name, ops::saturate8(out));
     }
@@ -106,7 +181,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   std::vector<codegen::FrontEntry> front;
   std::optional<std::size_t> best_in_front;
   // A failure here must not lose the run's results either: it is reported, and the rest is written.
-  if (settings.search.time_objective && (r.islands || r.job_front)) {
+  if (settings.search.time_objective && !voting && (r.islands || r.job_front)) {
     try {
       ParetoFront merged;
       if (r.islands)
@@ -128,10 +203,29 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   // Every trained detector leaves with its code, graph and report. A failure here must not lose the run's
   // results, which are written already, so it is reported and the run goes on.
   nlohmann::json exported = nullptr;
-  if (options.export_code) {
+  if (options.export_code && voting) {
+    try {
+      codegen::VoteExportRequest request;
+      request.vote = trained;
+      request.meta = meta;
+      request.source = (dir / "best.json").string();
+      request.dataset = &dataset;
+      const codegen::VoteExportSummary e = codegen::export_vote(request, dir / "export");
+      if (options.progress) std::cerr << "cgpip: " << codegen::describe(e, dir / "export");
+      exported = {{"folder", (dir / "export").string()},
+                  {"class", e.class_name},
+                  {"operations", e.operations},
+                  {"operations_before", e.operations_before},
+                  {"vote", {{"members", e.vote.members.size()}, {"quorum", e.vote.quorum}}},
+                  {"notes", e.notes}};
+    } catch (const std::exception& e) {
+      std::cerr << "cgpip: warning: the export of the vote failed: " << e.what() << "\n";
+      exported = {{"error", e.what()}};
+    }
+  } else if (options.export_code) {
     try {
       codegen::ExportRequest request;
-      request.detector = detector;
+      request.detector = trained.members.front();
       request.meta = meta;
       request.source = (dir / "best.json").string();
       request.dataset = &dataset;
@@ -161,6 +255,13 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
     }
   }
 
+  // A vote's validation score is its masks'; one detector's is the one its run was scored by, which they add up to.
+  Scores validation = b.validation;
+  if (voting && score_images) {
+    Confusion sum;
+    for (const Confusion& c : confusions) sum += c;
+    validation = counted(sum);
+  }
   std::optional<ScoreInterval> interval;
   if (score_images && confusions.size() == dataset.validation.size()) {
     interval = mcc_interval(confusions);
@@ -168,7 +269,8 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
       const auto worst = std::min_element(confusions.begin(), confusions.end(),
                                           [](const Confusion& x, const Confusion& y) { return x.mcc() < y.mcc(); });
       std::ostringstream line;
-      line << std::fixed << std::setprecision(3) << "cgpip: validation MCC " << b.validation.mcc() << " on "
+      line << std::fixed << std::setprecision(3) << "cgpip: validation MCC " << validation.mcc()
+           << (voting ? " (the vote of " + std::to_string(r.vote.size()) + ")" : std::string()) << " on "
            << interval->images << " images; with other images like them, drawn again from these, 95% of it lies in "
            << interval->low << ".." << interval->high << "; the worst image is "
            << per_image[static_cast<std::size_t>(worst - confusions.begin())]["name"].get<std::string>() << " (MCC "
@@ -177,6 +279,8 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
     }
   }
 
+  std::size_t active_nodes = 0, operations = 0;
+  for (const Phenotype& p : programs) active_nodes += p.active_nodes.size(), operations += p.ops.size();
   // A cluster job's islands keep their counters to themselves, so its summary shows zeros here.
   const IslandPoolReport isl = r.islands.value_or(IslandPoolReport{});
   nlohmann::json summary = {
@@ -188,30 +292,29 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
         {"planes", dataset.plane_count()}}},
       {"fitness_type", std::string(to_string(r.fitness))},
       {"training", scores_json(training, r.fitness)},
-      {"evolution", scores_json(b.training, r.fitness)},
-      {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(b.validation, r.fitness)},
+      // A vote's members each evolved on their own: their scores are under "vote".
+      {"evolution", voting ? nlohmann::json(nullptr) : scores_json(b.training, r.fitness)},
+      {"validation", dataset.validation.empty() ? nlohmann::json(nullptr) : scores_json(validation, r.fitness)},
       {"validation_images", interval ? nlohmann::json{{"mcc_low", interval->low},
                                                       {"mcc_high", interval->high},
                                                       {"resamples", interval->resamples},
                                                       {"per_image", per_image}}
                                      : nlohmann::json(nullptr)},
       {"selection",
-       settings.search.selection_share > 0 ? scores_json(b.selection, r.fitness) : nlohmann::json(nullptr)},
-      {"endpoint",
-       {{"kind", std::string(to_string(b.best.endpoint.kind))},
-        {"block_radius", b.best.endpoint.block_radius},
-        {"offset", b.best.endpoint.offset}}},
-      {"inverted", b.inverted},
-      {"evaluations", b.evaluations},
-      {"evaluations_at_best", b.evaluations_at_best},
-      {"seconds", b.seconds},
-      {"seconds_at_best", b.seconds_at_best},
-      {"evaluations_per_second", b.seconds > 0 ? static_cast<double>(b.evaluations) / b.seconds : 0.0},
-      {"stop_reason", b.stop_reason},
-      {"syncs", b.syncs},
-      {"rejected_claims", b.rejected_claims},
-      {"active_nodes", program.active_nodes.size()},
-      {"operations", program.ops.size()},
+       settings.search.selection_share > 0 && !voting ? scores_json(b.selection, r.fitness) : nlohmann::json(nullptr)},
+      {"endpoint", voting ? nlohmann::json(nullptr) : endpoint_json(b.best.endpoint)},
+      {"inverted", voting ? nlohmann::json(nullptr) : nlohmann::json(b.inverted)},
+      {"vote", voting ? vote_json(r, programs) : nlohmann::json(nullptr)},
+      {"evaluations", totals.evaluations},
+      {"evaluations_at_best", totals.evaluations_at_best},
+      {"seconds", totals.seconds},
+      {"seconds_at_best", totals.seconds_at_best},
+      {"evaluations_per_second", totals.seconds > 0 ? static_cast<double>(totals.evaluations) / totals.seconds : 0.0},
+      {"stop_reason", totals.stop_reason},
+      {"syncs", totals.syncs},
+      {"rejected_claims", totals.rejected_claims},
+      {"active_nodes", active_nodes},
+      {"operations", operations},
       {"settings",
        {{"islands", settings.islands},
         {"graph_length", settings.graph_length},

@@ -16,11 +16,12 @@
 #include "cgpip/codegen/prune.hpp"
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/detector.hpp"
+#include "cgpip/genome/vote.hpp"
 
 namespace cgpip::codegen {
 
-struct ExportRequest {
-  Detector detector;
+// What an export is asked for, whatever it exports.
+struct ExportOptions {
   nlohmann::json meta = nlohmann::json::object();  // best.json's free-form meta: training_fitness, dataset, images, ...
   std::string source = "best.json";                // named in the generated comments and the report
   std::string name;                                // class <name>Filter; empty: from the dataset's name
@@ -37,6 +38,10 @@ struct ExportRequest {
   const Dataset* dataset = nullptr;
   // The run's quality-against-time front for report.html (detector_front.hpp), and what it says of this detector.
   std::string front_svg, front_note;
+};
+
+struct ExportRequest : ExportOptions {
+  Detector detector;
 };
 
 struct ExportSummary {
@@ -61,5 +66,29 @@ std::string pruning_fitness_name(const ExportSummary& summary);
 // A few lines for the terminal: what was written, nodes before and after pruning, scores, and how instances are
 // labelled when they are.
 std::string describe(const ExportSummary& summary, const std::filesystem::path& out_dir);
+
+// A vote of detectors (genome/vote.hpp, `cgpip train --vote`), exported as one class (emit_vote) with the same
+// files: each member is pruned against the training images by the fitness its search optimised, and keeps the
+// polarity its pruned program has on them; the vote is scored from its masks. pruned.json is the pruned vote
+// (version 3), and report.html shows each member's graph and its scores alone. No front: a vote has none. A vote of
+// one member is exported by export_detector.
+struct VoteExportRequest : ExportOptions {
+  Vote vote;
+};
+
+struct VoteExportSummary {
+  std::string class_name;
+  Vote vote;  // as exported (pruned.json)
+  ExportManifest manifest;
+  std::vector<PruneResult> pruning;                          // each member's, when pruned
+  std::optional<DetectorScores> before, after;               // of the vote, before and after pruning
+  std::vector<std::optional<DetectorScores>> member_scores;  // each pruned member alone
+  int operations_before = 0, operations = 0;                 // of all the members together
+  std::vector<std::filesystem::path> files;
+  std::vector<std::string> notes;
+};
+
+VoteExportSummary export_vote(const VoteExportRequest& request, const std::filesystem::path& out_dir);
+std::string describe(const VoteExportSummary& summary, const std::filesystem::path& out_dir);
 
 }  // namespace cgpip::codegen

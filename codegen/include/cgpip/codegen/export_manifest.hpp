@@ -27,6 +27,8 @@
 // (label_instances.hpp), and "files.instances" the header that does it; both are null when the export was not asked
 // for instances (`cgpip export --instances`), and a manifest without them, written before exports could label
 // instances, reads as such. `cgpip deploy` ignores them: the plugin ABI carries masks only.
+// "vote" is {"members": 4, "quorum": 2} for a vote of detectors (genome/vote.hpp; export_vote), whose "endpoint" is
+// then null since each member has its own; null, or absent in manifests written before votes, for one detector.
 // "scores" are null without images; a score set holds "mcc" (mcc detectors) or "mean_abs_error" (mae filters).
 //
 // Export folders are shared between people, so reading checks every field, bounds the file's size, and
@@ -77,12 +79,18 @@ struct ExportScores {
   bool operator==(const ExportScores&) const = default;
 };
 
+struct ManifestVote {
+  int members = 2, quorum = 1;
+  bool operator==(const ManifestVote&) const = default;
+};
+
 struct ExportManifest {
   std::string class_name;
   ExportTarget target = ExportTarget::plain;
   ExportFiles files;
   std::optional<unsigned> plugin_abi_version;
   std::optional<EndpointGenes> endpoint;                      // detectors only
+  std::optional<ManifestVote> vote;                           // a vote of detectors; endpoint is then null
   std::optional<cgpip::instances::InstanceMethod> instances;  // null: the class makes only the mask
   std::optional<ExportScores> before, after;                  // before and after pruning
 };

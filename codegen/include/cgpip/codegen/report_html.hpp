@@ -41,6 +41,16 @@ struct ReportData {
   std::vector<std::pair<std::string, cv::Mat>> overlays;  // name, BGR picture
   std::vector<std::pair<std::string, std::string>> code;  // file name, text
   std::vector<std::string> notes;
+  // A vote of detectors: each member, and how many must mark a pixel; then the paragraph on the endpoint and the
+  // graph above give way to these. Empty for one detector.
+  struct Member {
+    std::string endpoint;  // endpoint_label
+    std::optional<DetectorScores> scores;
+    int operations = 0;
+    std::string svg, svg_problem;
+  };
+  std::vector<Member> members;
+  int quorum = 0;
   // --objectives quality,time: the run's front (detector_front.hpp's front_svg) and a line on which point this is.
   std::string front_svg, front_note;
 };

@@ -33,6 +33,9 @@ extern "C" {
 #define CGPIP_PLUGIN_ENDPOINT_THRESHOLD 0 /* output > threshold, one constant for every image */
 #define CGPIP_PLUGIN_ENDPOINT_OTSU 1      /* the output saturated to 8 bit > Otsu's threshold of that image */
 #define CGPIP_PLUGIN_ENDPOINT_ADAPTIVE 2  /* the output saturated to 8 bit > its local mean - offset */
+/* A vote of detectors (cgpip train --vote), each with its own endpoint: a pixel is the object where enough of them
+ * mark it. threshold, inverted, block_radius and offset are 0: no one constant describes it. */
+#define CGPIP_PLUGIN_ENDPOINT_VOTE 3
 
 /* Return values of the entry points. */
 #define CGPIP_PLUGIN_OK 0

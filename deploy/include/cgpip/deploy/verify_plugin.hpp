@@ -21,14 +21,16 @@
 #include "cgpip/deploy/plugin.hpp"
 #include "cgpip/genome/detector.hpp"
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/genome/vote.hpp"
 
 namespace cgpip::deploy {
 
 // What an exported genome computes, by the interpreter.
 struct Reference {
-  std::string source;  // where the detector came from, for messages
-  Detector detector;
-  Phenotype program;  // decode(detector.genome)
+  std::string source;               // where the detector came from, for messages
+  Vote detector;                    // one detector, or a vote of several (genome/vote.hpp)
+  std::vector<Phenotype> programs;  // decode(detector)
+  const Phenotype& program() const { return programs.front(); }
   bool binary() const { return detector.binary(); }
 
   // The planes of a frame as this program reads them (see above).
@@ -40,7 +42,10 @@ struct Reference {
 
 // Throws ExportError when the detector file is unreadable or invalid (the message names the file and field).
 Reference load_reference(const std::filesystem::path& detector_file);
-Reference make_reference(const Detector& detector, std::string source);
+Reference make_reference(const Vote& detector, std::string source);
+inline Reference make_reference(const Detector& detector, std::string source) {
+  return make_reference(Vote::of(detector), std::move(source));
+}
 
 struct SampleFrame {
   std::string name;

@@ -32,17 +32,19 @@ struct TrainSettings {
   // is kept until the run ends, and let go before the cluster.
   std::function<std::shared_ptr<void>(Cluster&)> observe;
   // A vote (genome/vote.hpp) of this many detectors, each from a search of its own that exchanges no best with
-  // the others, run one after the other on all the islands, with its share of the evaluations and of the time
-  // limit. 1: one detector.
+  // the others, run one after the other on all the islands, each with an equal share of the evaluations and of the
+  // time that the members before it left. 1: one detector.
   int vote = 1;
   int quorum = 0;  // a pixel is the object where at least this many members mark it; 0: half_quorum(vote)
 };
 
+// `cgpip train`'s vote where it can vote (train_command.cpp): chosen on the training halves of the shared tasks.
+inline constexpr int kDefaultVote = 4;
+
 // Member k's seed: the run's own for the first, and a stream derived from it for each other, so that the members of
 // runs with neighbouring seeds are not each other's.
 std::uint64_t vote_member_seed(std::uint64_t seed, int member);
-// Member k's share of a budget of `total` (evaluations or seconds) split among `members`; the first ones take the
-// remainder of evaluations.
+// Member k's share of `total` evaluations split among `members`; the first ones take the remainder.
 std::uint64_t vote_member_budget(std::uint64_t total, int members, int member);
 
 struct TrainResult {

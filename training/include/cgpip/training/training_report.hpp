@@ -37,6 +37,15 @@ struct TrainingReport {
   // A cluster job with the time objective: the front of its accepted bests (job_result.hpp). A run of this
   // process has its islands' fronts in `islands` instead.
   std::optional<ParetoFront> job_front;
+  // A vote (`cgpip train --vote N`): each member's run, in order, and the quorum; best and history above are then
+  // the first member's. Empty for one detector.
+  struct VoteMember {
+    std::uint64_t seed = 0;
+    JobSnapshot best;
+    std::vector<SyncRecord> history;
+  };
+  std::vector<VoteMember> vote;
+  int quorum = 1;
 };
 
 // The report of a run of this process.

@@ -1,0 +1,169 @@
+// `cgpip train --vote N` in its library: N searches that exchange nothing, each with its share of the budget, and a
+// report of their vote. Each member is checked against a run of its own, and the vote's scores against masks
+// counted here pixel by pixel.
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cgpip/datasets/demo_scenes.hpp"
+#include "cgpip/functions/ops.hpp"
+#include "cgpip/genome/genome_json.hpp"
+#include "cgpip/genome/interpreter.hpp"
+#include "cgpip/island/fitness.hpp"
+#include "cgpip/training/run_training.hpp"
+#include "cgpip/training/training_report.hpp"
+#include "cgpip/training/write_report.hpp"
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace cgpip;
+using namespace cgpip::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+Dataset vote_scenes(const fs::path& dir) {
+  DemoSceneOptions scenes;
+  scenes.train = 3;
+  scenes.validation = 2;
+  scenes.size = {96, 72};
+  write_demo_scenes(dir, scenes);
+  return load_dataset(dir);
+}
+
+TrainSettings one_island(std::uint64_t evaluations, std::uint64_t seed, int vote) {
+  TrainSettings s;
+  s.islands = 1;
+  s.stop.max_evaluations = evaluations;
+  s.seed = seed;
+  s.progress = false;
+  s.vote = vote;
+  return s;
+}
+
+nlohmann::json read_vote_json(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+const std::atomic<bool> kNoStop{false};
+
+}  // namespace
+
+TEST_CASE("each member of a vote is the run its own seed and share of the budget give alone") {
+  TempDir dir("vote_members");
+  const Dataset d = vote_scenes(dir.path() / "scenes");
+  const TrainResult vote = run_training(d, one_island(1500, 7, 3), kNoStop);
+  REQUIRE(vote.vote.size() == 3);
+  CHECK(vote.quorum == 2);
+  std::uint64_t left = 1500, seeds_differ = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::uint64_t share = vote_member_budget(left, 3 - k, 0);
+    const TrainResult alone = run_training(d, one_island(share, vote_member_seed(7, k), 1), kNoStop);
+    INFO("member " << k << ", budget " << share);
+    CHECK(alone.vote.empty());
+    CHECK(alone.best.best == vote.vote[static_cast<std::size_t>(k)].best.best);
+    CHECK(alone.best.evaluations == vote.vote[static_cast<std::size_t>(k)].best.evaluations);
+    left -= std::min(left, alone.best.evaluations);
+    seeds_differ += vote_member_seed(7, k) != vote_member_seed(8, k);
+  }
+  CHECK(vote_member_seed(7, 0) == 7);
+  CHECK(seeds_differ == 3);
+  // The members searched apart: no two found the same genome.
+  CHECK(vote.vote[0].best.best != vote.vote[1].best.best);
+  CHECK(vote.vote[1].best.best != vote.vote[2].best.best);
+}
+
+TEST_CASE("a vote's report scores its masks, which the members' own masks give by count, and exports the vote") {
+  TempDir dir("vote_report");
+  const Dataset d = vote_scenes(dir.path() / "scenes");
+  const TrainSettings settings = one_island(1200, 3, 3);
+  write_report(dir.path() / "run", training_report(d, settings, run_training(d, settings, kNoStop)),
+               {.export_code = true, .progress = false});
+  const fs::path run = dir.path() / "run";
+
+  const VoteFile best = load_vote(run / "best.json");
+  REQUIRE(best.version == kVoteFormatVersion);
+  REQUIRE(best.vote.members.size() == 3);
+  REQUIRE(best.vote.quorum == 2);
+  // The vote's validation counts, pixel by pixel: a pixel is the object where at least two members' masks mark it.
+  Confusion pooled;
+  for (const Sample& v : d.validation) {
+    std::vector<cv::Mat> masks;
+    for (const Detector& m : best.vote.members)
+      masks.push_back(detector_result(m, run_program(decode(m.genome), v.planes)));
+    cv::Mat voted(v.target.size(), CV_8UC1, cv::Scalar(0));
+    for (int y = 0; y < voted.rows; ++y)
+      for (int x = 0; x < voted.cols; ++x) {
+        int marks = 0;
+        for (const cv::Mat& m : masks) marks += m.at<unsigned char>(y, x) != 0;
+        voted.at<unsigned char>(y, x) = marks >= 2 ? 255 : 0;
+      }
+    pooled += confusion_of_masks(voted, v.target);
+    CHECK(cv::countNonZero(voted != cv::imread((run / "masks" / (v.name + ".png")).string(), cv::IMREAD_GRAYSCALE)) ==
+          0);
+  }
+  const nlohmann::json summary = read_vote_json(run / "summary.json");
+  CHECK(summary["validation"]["tp"] == pooled.tp);
+  CHECK(summary["validation"]["fp"] == pooled.fp);
+  CHECK(summary["validation"]["mcc"].get<double>() == Approx(pooled.mcc()));
+  CHECK(summary["vote"]["quorum"] == 2);
+  REQUIRE(summary["vote"]["members"].size() == 3);
+  std::uint64_t evaluations = 0;
+  for (const auto& m : summary["vote"]["members"]) evaluations += m["evaluations"].get<std::uint64_t>();
+  CHECK(summary["evaluations"] == evaluations);
+  CHECK(summary["endpoint"].is_null());
+
+  // history.csv: every member's syncs, each row saying whose.
+  std::istringstream csv(read_file(run / "history.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line.substr(line.rfind(',')) == ",member");
+  std::set<std::string> members;
+  while (std::getline(csv, line)) members.insert(line.substr(line.rfind(',') + 1));
+  CHECK(members == std::set<std::string>{"1", "2", "3"});
+
+  // The export is of the vote: its pruned.json a vote of the same size, its manifest saying so.
+  const VoteFile pruned = load_vote(run / "export" / "pruned.json");
+  CHECK(pruned.vote.members.size() == 3);
+  const nlohmann::json manifest = read_vote_json(run / "export" / "export.json");
+  CHECK(manifest["vote"]["members"] == 3);
+  CHECK(manifest["vote"]["quorum"] == 2);
+  CHECK(manifest["endpoint"].is_null());
+  const std::string report = read_file(run / "export" / "report.html");
+  CHECK(report.find("A vote of 3 detectors") != std::string::npos);
+  CHECK(report.find("Graph of member 3") != std::string::npos);
+  CHECK(summary["export"]["vote"]["members"] == 3);
+}
+
+TEST_CASE("the same seed gives the same vote, byte for byte, on one island") {
+  TempDir dir("vote_repeat");
+  const Dataset d = vote_scenes(dir.path() / "scenes");
+  const TrainSettings settings = one_island(900, 11, 2);
+  for (const char* name : {"a", "b"})
+    write_report(dir.path() / name, training_report(d, settings, run_training(d, settings, kNoStop)),
+                 {.export_code = false, .progress = false});
+  CHECK(read_file(dir.path() / "a" / "best.json") == read_file(dir.path() / "b" / "best.json"));
+  CHECK_FALSE(read_file(dir.path() / "a" / "best.json").empty());
+}
+
+TEST_CASE("a vote is refused where it cannot run, naming why") {
+  TempDir dir("vote_refused");
+  const Dataset d = vote_scenes(dir.path() / "scenes");
+  TrainSettings s = one_island(100, 1, 3);
+  s.fitness = FitnessType::mae;
+  CHECK_THROWS_WITH(run_training(d, s, kNoStop), Catch::Contains("a filter (mae) makes no mask to vote with"));
+  s = one_island(100, 1, 3);
+  s.search.time_objective = true;
+  CHECK_THROWS_WITH(run_training(d, s, kNoStop), Catch::Contains("no quality-against-time front"));
+  s = one_island(100, 1, 3);
+  s.quorum = 4;
+  CHECK_THROWS_WITH(run_training(d, s, kNoStop), Catch::Contains("quorum 4 of a vote of 3"));
+  s = one_island(100, 1, 17);
+  CHECK_THROWS_WITH(run_training(d, s, kNoStop), Catch::Contains("a vote of 17 detectors (1..16)"));
+}

@@ -56,7 +56,8 @@ wanted() { [ -z "$only" ] || [[ ",$only," == *",$1,"* ]]; }
 # The settings of the published tables. Each bench's --help explains its options.
 noise_args=(--runs 10 --size 128x128 --max-evals 1200000 --gaussian-max-evals 300000 --islands 1 --protocol thesis)
 covering_args=(--runs 10 --size 128x128 --max-evals 1200000 --gaussian-max-evals 300000 --islands 1 --protocol covering)
-seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240)
+# cgpip train's default: each run a vote of 4 searches sharing its budget (chosen by greedy5, on training halves).
+seg_args=(--runs 5 --max-evals 30000 --islands 8 --size 320x240 --vote 4)
 # Each lever alone over the thesis' search, and the default, side by side on the validation images ("all levers" is
 # left out: nobody runs it, and it would add a quarter to the run's 80 minutes on 2 cores).
 ablation_configs=(--configs thesis "+ endpoints" "+ parsimony" "+ photometric copies" "+ selection" "+ per-image fitness"
@@ -96,7 +97,7 @@ report=RESULTS.md
 if [ "$quick" = 1 ]; then
   noise_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1 --protocol thesis)
   covering_args=(--runs 2 --size 64x64 --max-evals 20000 --gaussian-max-evals 20000 --islands 1 --protocol covering)
-  seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120)
+  seg_args=(--runs 2 --max-evals 500 --islands 2 --size 160x120 --vote 4)
   ablation_args=(--ablation --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained"
     "${ablation_configs[@]}")
   inner_args=(--ablation --inner --runs 1 --max-evals 300 --islands 2 --size 160x120 --only "dsb2018 stained")

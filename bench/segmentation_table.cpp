@@ -211,20 +211,11 @@ std::vector<BaselineScore> baselines(const Dataset& d) {
   return out;
 }
 
-// The detector a run trained: its best, or with --vote the vote of its members' bests.
-Vote vote_of(const TrainResult& r) {
-  if (r.vote.empty()) return Vote::of(Detector{r.best.best, FitnessType::mcc, r.best.inverted});
-  Vote v;
-  v.quorum = r.quorum;
-  for (const TrainResult& m : r.vote) v.members.push_back(Detector{m.best.best, FitnessType::mcc, m.best.inverted});
-  return v;
-}
-
 // The run's detector, pruned against the training images as `cgpip export` prunes it (a vote member by member),
 // then timed on one validation frame: the filter a robot would run.
 RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
   RunScore s;
-  const Vote vote = vote_of(r);
+  const Vote vote = trained_vote(r);
   const std::vector<Phenotype> programs = decode(vote);
   const VoteOnImages val = vote_on_images(vote, programs, d.validation);
   s.val_mcc = val.pooled.mcc();
@@ -686,7 +677,7 @@ int main(int argc, char** argv) {
           std::filesystem::create_directories(genomes_dir);
           save_vote(std::filesystem::path(genomes_dir) /
                         bench::genome_file(task.label, configs.size() > 1 ? configs[c].name : "", r),
-                    vote_of(run), {{"validation_mcc", rs.val_mcc}});
+                    trained_vote(run), {{"validation_mcc", rs.val_mcc}});
         }
         std::fprintf(stderr,
                      "%s [%s] run %d: validation MCC %.3f (pruned %.3f)%s, training MCC %.3f, endpoint %s, best at "

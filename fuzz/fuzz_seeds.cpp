@@ -107,6 +107,16 @@ int main(int argc, char** argv) {
     det.inverted = i % 3 == 0;
     save_detector(genomes / ("detector" + std::to_string(i) + ".json"), det);
   }
+  // A vote of three, as `cgpip train` writes best.json by default.
+  Vote vote;
+  for (int i = 0; i < 3; ++i) {
+    Detector det;
+    det.genome = random_genome(12, 7, rng, EndpointKinds::all());
+    det.inverted = i == 1;
+    vote.members.push_back(det);
+  }
+  vote.quorum = 2;
+  save_vote(genomes / "vote.json", vote);
   // Small images of every format and layout the header reader knows (fuzz_image_header).
   const fs::path images = fs::path(argv[1]) / "image_header";
   fs::create_directories(images);

@@ -1,6 +1,7 @@
 #include "cgpip/codegen/detector_scores.hpp"
 
 #include "cgpip/island/evaluator.hpp"
+#include "cgpip/island/vote_scores.hpp"
 
 namespace cgpip::codegen {
 
@@ -34,6 +35,17 @@ DetectorScores score_detector(const Phenotype& program, FitnessType type, std::s
   }
   d.validation = held_out_scores_of(all, type, d.inverted);
   d.validation_interval = mcc_interval(per_image);
+  return d;
+}
+
+DetectorScores score_vote(const Vote& vote, std::span<const Sample> training, std::span<const Sample> validation) {
+  const std::vector<Phenotype> programs = decode(vote);
+  DetectorScores d;
+  d.training = scores_of_counts(vote_on_images(vote, programs, training).pooled);
+  if (validation.empty()) return d;
+  const VoteOnImages held = vote_on_images(vote, programs, validation);
+  d.validation = scores_of_counts(held.pooled);
+  d.validation_interval = mcc_interval(held.per_image);
   return d;
 }
 

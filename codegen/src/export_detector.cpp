@@ -14,7 +14,6 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/evaluator.hpp"
-#include "cgpip/island/vote_scores.hpp"
 #include "cgpip/json_input/bounded_json.hpp"
 #include "markup.hpp"
 #include "program_listing.hpp"
@@ -68,35 +67,51 @@ const Sample* sample_to_show(const Dataset* d) {
   return d->train.empty() ? nullptr : &d->train.front();
 }
 
-std::vector<ReportTiming> measure_times(const Phenotype& pruned, const Phenotype& unpruned, const Sample* sample,
-                                        double seconds, std::string& note) {
+// The time per frame of a detector's programs, pruned and not: one program, or a vote's members, whose planes its
+// class makes once and whose program times add up.
+std::vector<ReportTiming> measure_times(const std::vector<Phenotype>& pruned, const std::vector<Phenotype>& unpruned,
+                                        const Sample* sample, double seconds, std::string& note) {
   std::vector<cv::Size> sizes;
   if (sample) sizes.push_back(sample->frame.size());
   for (const cv::Size s : {cv::Size(320, 240), cv::Size(640, 480)})
     if (std::find(sizes.begin(), sizes.end(), s) == sizes.end()) sizes.push_back(s);
   std::vector<ReportTiming> out;
-  const bool colour = pruned.input_count == 7;
+  const int planes = pruned.front().input_count;
+  const bool colour = planes == 7;
   if (!colour && !sample) {
-    note = "No timing: the program reads " + std::to_string(pruned.input_count) +
-           " planes and no sample images were given.";
+    note = "No timing: the program reads " + std::to_string(planes) + " planes and no sample images were given.";
     return out;
   }
   cv::Mat frame;
   if (colour) frame = sample ? sample->frame : render_demo_scene(0, DemoSceneOptions{.size = {640, 480}}).frame;
   // When pruning removed nothing, both columns are one measurement.
-  const bool same = pruned.key == unpruned.key;
-  std::vector<const Phenotype*> programs = {&pruned};
-  if (!same) programs.push_back(&unpruned);
+  const bool same = std::equal(pruned.begin(), pruned.end(), unpruned.begin(), unpruned.end(),
+                               [](const Phenotype& a, const Phenotype& b) { return a.key == b.key; });
+  std::vector<const Phenotype*> programs;
+  for (const Phenotype& p : pruned) programs.push_back(&p);
+  if (!same)
+    for (const Phenotype& p : unpruned) programs.push_back(&p);
+  const auto added = [](std::span<const FrameTiming> t) {
+    FrameTiming sum = t.front();
+    sum.program_ms = 0;
+    for (const FrameTiming& m : t) sum.program_ms += m.program_ms;
+    return sum;
+  };
   for (const cv::Size s : sizes) {
     const std::vector<FrameTiming> t = colour ? time_per_frame(programs, frame, s, seconds)
                                               : time_per_frame_on_planes(programs, sample->planes, s, seconds);
-    out.push_back({t[0], t[same ? 0 : 1]});
+    const std::span<const FrameTiming> all(t);
+    out.push_back(
+        {added(all.first(pruned.size())), added(same ? all.first(pruned.size()) : all.last(unpruned.size()))});
   }
   note = std::string("Median over repeated runs on one core, measured by `cgpip export` on ") +
          (sample ? "the sample image " + sample->name + " (resized)" : "a demo scene") +
          ". The program time runs the same cgpip::ops calls as the generated code, in its order, plus the "
-         "endpoint that makes the mask; 'planes' converts the frame to all 7 planes (the generated apply() "
-         "converts only the planes it reads). bench_export measures the compiled generated code.";
+         "endpoint that makes the mask" +
+         (pruned.size() > 1 ? ", for every member of the vote, added up (the vote itself adds one pass over the masks)"
+                            : "") +
+         "; 'planes' converts the frame to all 7 planes (the generated apply() converts only the planes it reads). "
+         "bench_export measures the compiled generated code.";
   return out;
 }
 
@@ -247,7 +262,7 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
     d.after = s.after;
     d.active_nodes = s.active_nodes;
     d.operations = s.operations;
-    if (r.timing_seconds > 0) d.timings = measure_times(program, unpruned, sample, r.timing_seconds, d.timing_note);
+    if (r.timing_seconds > 0) d.timings = measure_times({program}, {unpruned}, sample, r.timing_seconds, d.timing_note);
     d.svg = graph.svg;
     d.svg_problem = r.graph ? graph.problem : "not drawn (--no-graph)";
     if (data) {
@@ -301,62 +316,6 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   return s;
 }
 
-namespace {
-
-// The whole vote's time per frame: the planes once, and every member's program and endpoint, as its class runs them.
-std::vector<ReportTiming> measure_vote_times(const std::vector<Phenotype>& pruned,
-                                             const std::vector<Phenotype>& unpruned, const Sample* sample,
-                                             double seconds, std::string& note) {
-  std::vector<ReportTiming> out;
-  const bool colour = pruned.front().input_count == 7;
-  if (!colour && !sample) {
-    note = "No timing: the programs read " + std::to_string(pruned.front().input_count) +
-           " planes and no sample images were given.";
-    return out;
-  }
-  std::vector<cv::Size> sizes;
-  if (sample) sizes.push_back(sample->frame.size());
-  for (const cv::Size s : {cv::Size(320, 240), cv::Size(640, 480)})
-    if (std::find(sizes.begin(), sizes.end(), s) == sizes.end()) sizes.push_back(s);
-  const cv::Mat frame =
-      colour ? (sample ? sample->frame : render_demo_scene(0, DemoSceneOptions{.size = {640, 480}}).frame) : cv::Mat();
-  const auto total = [&](const std::vector<Phenotype>& programs, cv::Size size) {
-    std::vector<const Phenotype*> list;
-    for (const Phenotype& p : programs) list.push_back(&p);
-    const std::vector<FrameTiming> t = colour ? time_per_frame(list, frame, size, seconds)
-                                              : time_per_frame_on_planes(list, sample->planes, size, seconds);
-    FrameTiming sum = t.front();
-    sum.program_ms = 0;
-    for (const FrameTiming& m : t) sum.program_ms += m.program_ms;
-    return sum;
-  };
-  for (const cv::Size size : sizes) out.push_back({total(pruned, size), total(unpruned, size)});
-  note =
-      "Median over repeated runs on one core, measured by `cgpip export`: 'planes' once, and the program time "
-      "of every member (its operations and its endpoint) added up, which is what the vote's class runs; the "
-      "vote itself adds one pass over the masks.";
-  return out;
-}
-
-// A vote's scores, from its masks: counts cannot tell a vote's polarity, which its members fixed.
-DetectorScores vote_scores(const Vote& v, std::span<const Sample> training, std::span<const Sample> validation) {
-  const std::vector<Phenotype> programs = decode(v);
-  DetectorScores d;
-  const VoteOnImages t = vote_on_images(v, programs, training);
-  d.training.confusion = t.pooled;
-  d.training.fitness = 1.0 - t.pooled.mcc();
-  if (validation.empty()) return d;
-  const VoteOnImages held = vote_on_images(v, programs, validation);
-  Scores s;
-  s.confusion = held.pooled;
-  s.fitness = 1.0 - held.pooled.mcc();
-  d.validation = s;
-  d.validation_interval = mcc_interval(held.per_image);
-  return d;
-}
-
-}  // namespace
-
 VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_dir) {
   if (const std::string problem = validate(r.vote); !problem.empty())
     throw std::invalid_argument(r.source + ": " + problem);
@@ -379,7 +338,7 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
   const std::vector<Phenotype> unpruned = decode(r.vote);
   for (const Phenotype& p : unpruned) s.operations_before += static_cast<int>(p.ops.size());
   if (data) {
-    s.before = vote_scores(r.vote, data->train, data->validation);
+    s.before = score_vote(r.vote, data->train, data->validation);
     if (r.prune) {
       Evaluator evaluator(data->train, FitnessType::mcc, EvaluatorOptions{.aggregate = aggregate});
       std::optional<Evaluator> pooled;
@@ -397,7 +356,7 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
       m.inverted = alone.inverted;
       s.member_scores.push_back(alone);
     }
-    s.after = vote_scores(s.vote, data->train, data->validation);
+    s.after = score_vote(s.vote, data->train, data->validation);
   } else {
     s.member_scores.resize(s.vote.members.size());
     s.notes.push_back("No dataset: not pruned, no scores, no thumbnails; the members' polarities are the ones " +
@@ -464,8 +423,7 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
     d.members.push_back(std::move(m));
   }
   if (r.report) {
-    if (r.timing_seconds > 0)
-      d.timings = measure_vote_times(programs, unpruned, sample, r.timing_seconds, d.timing_note);
+    if (r.timing_seconds > 0) d.timings = measure_times(programs, unpruned, sample, r.timing_seconds, d.timing_note);
     if (data) {
       const auto& shown = data->validation.empty() ? data->train : data->validation;
       for (std::size_t i = 0; i < shown.size() && i < 12; ++i) {

@@ -4,6 +4,13 @@
 
 namespace cgpip {
 
+Scores scores_of_counts(const Confusion& counts) {
+  Scores s;
+  s.confusion = counts;
+  s.fitness = 1.0 - counts.mcc();
+  return s;
+}
+
 VoteOnImages vote_on_images(const Vote& vote, std::span<const Phenotype> programs, std::span<const Sample> images) {
   if (!vote.binary()) throw std::invalid_argument("a filter (mae) makes no masks to score by counts");
   VoteOnImages r;

@@ -52,6 +52,14 @@ std::uint64_t vote_member_budget(std::uint64_t total, int members, int member) {
   return total / n + (k < total % n ? 1 : 0);
 }
 
+Vote trained_vote(const TrainResult& r) {
+  if (r.vote.empty()) return Vote::of(Detector{r.best.best, r.fitness, r.best.inverted});
+  Vote v;
+  v.quorum = r.quorum;
+  for (const TrainResult& m : r.vote) v.members.push_back(Detector{m.best.best, m.fitness, m.best.inverted});
+  return v;
+}
+
 namespace {
 
 TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop) {

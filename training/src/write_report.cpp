@@ -38,14 +38,6 @@ nlohmann::json scores_json(const Scores& s, FitnessType type) {
           {"fn", s.confusion.fn}};
 }
 
-// A vote's scores on held-out or training images come from its masks' counts; its polarity is its members'.
-Scores counted(const Confusion& c) {
-  Scores s;
-  s.confusion = c;
-  s.fitness = 1.0 - c.mcc();
-  return s;
-}
-
 // The run's detector: its best, or the vote of its members' bests.
 Vote trained_vote(const TrainingReport& r) {
   if (r.vote.empty()) return Vote::of(Detector{r.best.best, r.fitness, r.best.inverted});
@@ -121,7 +113,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   // The training scores that best.json and the summary state are on the training images as given: the search may
   // have evolved on fewer (some held out) or more (photometric copies), and `cgpip export` prunes against these.
   const Scores training = [&] {
-    if (voting) return counted(vote_on_images(trained, programs, dataset.train).pooled);
+    if (voting) return codegen::score_vote(trained, dataset.train, {}).training;
     Evaluator on_training(dataset.train, r.fitness, EvaluatorOptions{.cache = false});
     return scores_of(on_training.evaluate(programs.front()), b.inverted);
   }();
@@ -260,7 +252,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   if (voting && score_images) {
     Confusion sum;
     for (const Confusion& c : confusions) sum += c;
-    validation = counted(sum);
+    validation = scores_of_counts(sum);
   }
   std::optional<ScoreInterval> interval;
   if (score_images && confusions.size() == dataset.validation.size()) {

@@ -8,6 +8,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/phenotype.hpp"
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/island/evaluator.hpp"
 #include "cgpip/island/score_interval.hpp"
 
@@ -24,5 +25,9 @@ struct DetectorScores {
 
 DetectorScores score_detector(const Phenotype& program, FitnessType type, std::span<const Sample> training,
                               std::span<const Sample> validation);
+
+// The same for a vote of detectors (genome/vote.hpp), from its masks' counts: its polarity is its members', fixed
+// on training, so both fitnesses are 1 - MCC and `inverted` is false.
+DetectorScores score_vote(const Vote& vote, std::span<const Sample> training, std::span<const Sample> validation);
 
 }  // namespace cgpip::codegen

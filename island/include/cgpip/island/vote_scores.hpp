@@ -9,6 +9,7 @@
 
 #include "cgpip/datasets/dataset.hpp"
 #include "cgpip/genome/vote.hpp"
+#include "cgpip/island/evaluator.hpp"
 #include "cgpip/island/fitness.hpp"
 
 namespace cgpip {
@@ -18,6 +19,10 @@ struct VoteOnImages {
   std::vector<Confusion> per_image;  // each mask against its image's target
   Confusion pooled;                  // their sum
 };
+
+// The scores of a vote's counts: its polarity is its members', fixed on training, so the fitness is 1 - MCC on any
+// images, as held_out_scores_of gives one detector's on held-out images.
+Scores scores_of_counts(const Confusion& counts);
 
 // The vote's masks and counts on images with mask targets; programs is decode(vote). The vote must be of Type B.
 VoteOnImages vote_on_images(const Vote& vote, std::span<const Phenotype> programs, std::span<const Sample> images);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cgpip/datasets/dataset.hpp"
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/job_coordinator.hpp"
 #include "cgpip/server/job_store.hpp"
@@ -58,6 +59,9 @@ struct TrainResult {
   std::vector<TrainResult> vote;
   int quorum = 1;
 };
+
+// The detector a run trained: its best, or with a vote the vote of its members' bests.
+Vote trained_vote(const TrainResult& result);
 
 // Runs until a stop criterion is met (each member of a vote until its share is spent), or `stop` becomes true: the job is then cancelled as "interrupted"
 // and the result holds its best so far. A library must leave signals to its program, so the caller

@@ -62,7 +62,23 @@ Vote trained_vote(const TrainResult& r) {
 
 namespace {
 
+// One search as a job of `cluster`, with the local islands, until the job ends. The first job given an observer
+// slot that is still empty starts the observer (settings.observe), which the caller keeps until the run is over.
+TrainResult run_job(Cluster& cluster, JobStore& store, const std::string& name, const Dataset& dataset,
+                    const TrainSettings& settings, const std::atomic<bool>& stop, std::shared_ptr<void>& observer);
+
+// The same server and island code as `cgpip server` and `cgpip island`, joined by function calls instead of DDS,
+// and with the store in memory; a vote's members are its jobs one after the other, so that a dashboard of the
+// run shows them all.
+struct LocalCluster {
+  JobStore store{":memory:"};
+  Cluster cluster{store};
+  std::shared_ptr<void> observer;
+  ~LocalCluster() { observer.reset(); }  // let go of what observes the cluster before the cluster
+};
+
 TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop) {
+  LocalCluster local;
   TrainResult result;
   result.quorum = settings.quorum > 0 ? settings.quorum : half_quorum(settings.vote);
   if (result.quorum > settings.vote)
@@ -84,7 +100,9 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
     if (settings.progress)
       std::cerr << "cgpip: vote member " << k + 1 << " of " << settings.vote << ": seed " << member.seed << ", "
                 << member.stop.max_evaluations << " evaluations\n";
-    result.vote.push_back(run_training(dataset, member, stop));
+    const std::string name =
+        dataset.name + " (vote member " + std::to_string(k + 1) + " of " + std::to_string(settings.vote) + ")";
+    result.vote.push_back(run_job(local.cluster, local.store, name, dataset, member, stop, local.observer));
     if (evaluations_left > 0) evaluations_left -= std::min(evaluations_left, result.vote.back().best.evaluations);
     if (settings.stop.max_evaluations > 0 && evaluations_left == 0 && k + 1 < settings.vote) {
       // Islands overshoot a budget by up to a sync's evaluations, and a budget of 0 would be no limit: the
@@ -119,20 +137,24 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
       throw std::invalid_argument("a vote has no quality-against-time front: use --vote 1 with --objectives");
     return run_vote(dataset, settings, stop);
   }
+  LocalCluster local;
+  return run_job(local.cluster, local.store, dataset.name, dataset, settings, stop, local.observer);
+}
+
+namespace {
+
+TrainResult run_job(Cluster& cluster, JobStore& store, const std::string& name, const Dataset& dataset,
+                    const TrainSettings& settings, const std::atomic<bool>& stop, std::shared_ptr<void>& observer) {
   TrainResult result;
   result.fitness = settings.fitness.value_or(dataset.kind == TargetKind::mask ? FitnessType::mcc : FitnessType::mae);
-  // The same server and island code as `cgpip server` and `cgpip island`, joined by function calls
-  // instead of DDS, and with the store in memory.
-  JobStore store(":memory:");
-  Cluster cluster(store);
   JobSettings job;
   job.fitness = result.fitness;
   job.graph_length = settings.graph_length;
   job.seed = settings.seed;
   job.search = settings.search;
   job.stop = settings.stop;
-  const std::int64_t id = cluster.submit(dataset.name, job, dataset);
-  const std::shared_ptr<void> observer = settings.observe ? settings.observe(cluster) : nullptr;
+  const std::int64_t id = cluster.submit(name, job, dataset);
+  if (!observer && settings.observe) observer = settings.observe(cluster);
 
   IslandPoolSettings pool;
   pool.islands = settings.islands;
@@ -189,5 +211,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
   }
   return result;
 }
+
+}  // namespace
 
 }  // namespace cgpip

@@ -61,7 +61,7 @@ TEST_CASE("each member of a vote is the run its own seed and share of the budget
   const TrainResult vote = run_training(d, one_island(1500, 7, 3), kNoStop);
   REQUIRE(vote.vote.size() == 3);
   CHECK(vote.quorum == 2);
-  std::uint64_t left = 1500, seeds_differ = 0;
+  std::uint64_t left = 1500, seeds_differ = 0, programs_run = 0;
   for (int k = 0; k < 3; ++k) {
     const std::uint64_t share = vote_member_budget(left, 3 - k, 0);
     const TrainResult alone = run_training(d, one_island(share, vote_member_seed(7, k), 1), kNoStop);
@@ -70,8 +70,11 @@ TEST_CASE("each member of a vote is the run its own seed and share of the budget
     CHECK(alone.best.best == vote.vote[static_cast<std::size_t>(k)].best.best);
     CHECK(alone.best.evaluations == vote.vote[static_cast<std::size_t>(k)].best.evaluations);
     left -= std::min(left, alone.best.evaluations);
+    programs_run += alone.islands.stats.evaluations;
     seeds_differ += vote_member_seed(7, k) != vote_member_seed(8, k);
   }
+  // The run's island counters are all the members' work, not the first's.
+  CHECK(vote.islands.stats.evaluations == programs_run);
   CHECK(vote_member_seed(7, 0) == 7);
   CHECK(seeds_differ == 3);
   // The members searched apart: no two found the same genome.
@@ -118,6 +121,7 @@ TEST_CASE("a vote's report scores its masks, which the members' own masks give b
   for (const auto& m : summary["vote"]["members"]) evaluations += m["evaluations"].get<std::uint64_t>();
   CHECK(summary["evaluations"] == evaluations);
   CHECK(summary["endpoint"].is_null());
+  CHECK(summary["settings"]["vote"] == 3);
 
   // history.csv: every member's syncs, each row saying whose.
   std::istringstream csv(read_file(run / "history.csv"));

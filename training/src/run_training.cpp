@@ -118,8 +118,16 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
   result.best = first.best;
   result.history = first.history;
   result.bests = first.bests;
-  result.islands = first.islands;
   result.fitness = first.fitness;
+  // The islands' counters over the whole run: every member's work, and the largest cache any member held, since
+  // one member's islands end before the next one's start.
+  result.islands = first.islands;
+  for (std::size_t k = 1; k < result.vote.size(); ++k) {
+    const IslandPoolReport& m = result.vote[k].islands;
+    add_counters(result.islands.stats, m.stats);
+    result.islands.runs.insert(result.islands.runs.end(), m.runs.begin(), m.runs.end());
+    result.islands.peak_cache_bytes = std::max(result.islands.peak_cache_bytes, m.peak_cache_bytes);
+  }
   return result;
 }
 

@@ -315,6 +315,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
         {"target_fitness", settings.stop.target_fitness},
         {"time_limit_seconds", settings.stop.time_limit_seconds},
         {"cache_mb", settings.cache_mb},
+        {"vote", voting ? r.vote.size() : std::size_t{1}},
         {"search",
          {{"endpoints", settings.search.endpoints.to_string()},
           {"parsimony", settings.search.parsimony},

@@ -54,8 +54,9 @@ struct TrainResult {
   std::vector<StoredBest> bests;  // every accepted best in order, with its evaluations and seconds
   IslandPoolReport islands;
   FitnessType fitness = FitnessType::mcc;
-  // A vote: each member's run, in order, and the quorum; the fields above are then the first member's. Empty for
-  // one detector. A run stopped early holds the members trained until then.
+  // A vote: each member's run, in order, and the quorum; best, history and bests above are then the first
+  // member's, and islands the counters of them all. Empty for one detector. A run stopped early holds the members
+  // trained until then.
   std::vector<TrainResult> vote;
   int quorum = 1;
 };

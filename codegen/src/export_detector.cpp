@@ -405,7 +405,8 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
   d.after = s.after;
   d.operations = s.operations;
   d.quorum = s.vote.quorum;
-  for (std::size_t i = 0; i < programs.size(); ++i) {
+  // The members' graphs are drawn for the report only: a vote's export has no one graph.svg.
+  for (std::size_t i = 0; i < programs.size() && r.report; ++i) {
     ReportData::Member m;
     const Phenotype& p = programs[i];
     m.endpoint = endpoint_label(p.endpoint, num(p.threshold, "%.17g"), s.vote.members[i].inverted);

@@ -135,6 +135,31 @@ std::optional<ExportScores> export_scores(const std::optional<DetectorScores>& d
 
 std::string relative_name(const fs::path& file) { return file.filename().string(); }
 
+// What every export's manifest says of its files, its target and its instances; the endpoint, the graph, the vote
+// and the scores are the caller's.
+ExportManifest manifest_of(const GeneratedCode& code, const ExportOptions& r, const fs::path& detector_file) {
+  ExportManifest m;
+  m.class_name = code.class_name;
+  m.target = r.target;
+  m.files.header = code.header().name;
+  m.files.source = code.source().name;
+  m.files.runtime = code.runtime().name;
+  m.files.detector = relative_name(detector_file);
+  if (r.report) m.files.report = "report.html";
+  // Only the plain target is compiled into a plugin; its wrapper reads the endpoint's constants (kThreshold,
+  // kBlockRadius, kOffset, kInverse) or a vote's kQuorum, the shape of this version of the ABI.
+  if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
+  m.instances = r.instances;
+  if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
+  if (r.target == ExportTarget::rfmodule) {
+    RfModuleFileNames names = rfmodule_file_names(code.class_name);
+    m.files.module = std::move(names.module);
+    m.files.main = std::move(names.main);
+    m.files.cmake = std::move(names.cmake);
+  }
+  return m;
+}
+
 }  // namespace
 
 ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
@@ -289,26 +314,9 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
 
   // Last, so that a folder with a manifest holds every file it names.
   ExportManifest& m = s.manifest;
-  m.class_name = code.class_name;
-  m.target = r.target;
-  m.files.header = code.header().name;
-  m.files.source = code.source().name;
-  m.files.runtime = code.runtime().name;
-  m.files.detector = relative_name(detector_file);
+  m = manifest_of(code, r, detector_file);
   if (r.graph && !graph.svg.empty()) m.files.graph = "graph.svg";
-  if (r.report) m.files.report = "report.html";
-  // Only the plain target is compiled into a plugin; its wrapper reads the endpoint's constants (kThreshold,
-  // kBlockRadius, kOffset, kInverse), the shape of this version of the ABI.
-  if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
   if (exported.binary()) m.endpoint = exported.genome.endpoint;
-  m.instances = r.instances;
-  if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
-  if (r.target == ExportTarget::rfmodule) {
-    RfModuleFileNames names = rfmodule_file_names(code.class_name);
-    m.files.module = std::move(names.module);
-    m.files.main = std::move(names.main);
-    m.files.cmake = std::move(names.cmake);
-  }
   m.before = export_scores(s.before, type);
   m.after = export_scores(s.after, type);
   save_manifest(out_dir, m);
@@ -443,23 +451,8 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
   }
 
   ExportManifest& m = s.manifest;
-  m.class_name = code.class_name;
-  m.target = r.target;
-  m.files.header = code.header().name;
-  m.files.source = code.source().name;
-  m.files.runtime = code.runtime().name;
-  m.files.detector = relative_name(detector_file);
-  if (r.report) m.files.report = "report.html";
-  if (r.target == ExportTarget::plain) m.plugin_abi_version = kPluginAbiVersion;
+  m = manifest_of(code, r, detector_file);
   m.vote = ManifestVote{static_cast<int>(s.vote.members.size()), s.vote.quorum};
-  m.instances = r.instances;
-  if (const GeneratedFile* f = code.instances_runtime()) m.files.instances = f->name;
-  if (r.target == ExportTarget::rfmodule) {
-    RfModuleFileNames names = rfmodule_file_names(code.class_name);
-    m.files.module = std::move(names.module);
-    m.files.main = std::move(names.main);
-    m.files.cmake = std::move(names.cmake);
-  }
   m.before = export_scores(s.before, FitnessType::mcc);
   m.after = export_scores(s.after, FitnessType::mcc);
   save_manifest(out_dir, m);

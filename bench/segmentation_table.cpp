@@ -96,7 +96,8 @@ struct Config {
 // The base search, then each lever the base lacks added to it alone, then every lever, then the default where it
 // is none of those. Over the thesis this is the ablation; over the default it is the next greedy step.
 // `prices`: one more search each, the base with parsimony at that price an operation.
-std::vector<Config> ablation_configs(const std::string& base_name, const std::vector<double>& prices) {
+std::vector<Config> ablation_configs(const std::string& base_name, const std::vector<double>& prices,
+                                     const std::vector<int>& votes) {
   const SearchSettings base = *search_preset(base_name), all = SearchSettings::all_levers();
   const std::string prefix = base_name == "thesis" ? "+ " : base_name + " + ";
   std::vector<Config> c = {{base_name, base}};
@@ -130,9 +131,10 @@ std::vector<Config> ablation_configs(const std::string& base_name, const std::ve
     s.aggregate = all.aggregate;
     c.push_back({prefix + "per-image fitness", s});
   }
-  // The vote is of cgpip train, not of a search's settings; four members at the quorum of half is what was measured
-  // offline on the training halves (docs/generalisation.md).
-  if (base_name != "thesis") c.push_back({prefix + "vote of 4", base, 4});
+  // The vote is of cgpip train, not of a search's settings: the base search as the members of votes of these sizes,
+  // at the quorum of half (docs/generalisation.md).
+  if (base_name != "thesis")
+    for (const int n : votes) c.push_back({prefix + "vote of " + std::to_string(n), base, n});
   for (const double price : prices) {
     s = base;
     s.parsimony = true;
@@ -553,6 +555,11 @@ int main(int argc, char** argv) {
                  "Each run is a vote of this many independent searches, each with its share of --max-evals")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxVoters));
+  std::vector<int> votes = {kDefaultVote};
+  app.add_option("--votes", votes,
+                 "With --ablation over a search other than the thesis': the votes of these many searches to add")
+      ->capture_default_str()
+      ->check(CLI::Range(2, kMaxVoters));
   app.add_flag("--ablation", ablation,
                "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
   app.add_option("--ablation-over", ablation_over,
@@ -582,7 +589,7 @@ int main(int argc, char** argv) {
     }
   std::vector<Config> configs;
   if (ablation) {
-    configs = ablation_configs(ablation_over, prices);
+    configs = ablation_configs(ablation_over, prices, votes);
     if (!config_names.empty()) {
       for (const std::string& n : config_names)
         if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == n; })) {

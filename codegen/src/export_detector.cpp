@@ -365,6 +365,10 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
       s.member_scores.push_back(alone);
     }
     s.after = score_vote(s.vote, data->train, data->validation);
+    // Each member's pruning keeps that member's training fitness, not the vote's, which may move a little.
+    if (!s.pruning.empty() && s.after->training.fitness != s.before->training.fitness)
+      s.notes.push_back("Pruning kept each member's training fitness; the vote's moved from " +
+                        num(s.before->training.fitness) + " to " + num(s.after->training.fitness) + ".");
   } else {
     s.member_scores.resize(s.vote.members.size());
     s.notes.push_back("No dataset: not pruned, no scores, no thumbnails; the members' polarities are the ones " +

@@ -1,9 +1,9 @@
 #pragma once
 // A vote of detectors: several independently evolved detectors, and a pixel is the object where at least
 // `quorum` of them mark it. Runs of one search differ most on images they never saw (on magnetic_tile one run
-// scores about 0 and the next 0.5), and a pixel vote averages that spread where no lever of a single search did:
-// on the training halves, four runs of a quarter of the budget voting scored 0.393 against 0.344 for one run
-// (docs/generalisation.md, "A vote of independent runs").
+// scores about 0 and the next 0.5), and a pixel vote narrows that spread where no lever of a single search did: at
+// one search's budget its worst runs are higher and its runs agree more, on the training halves and on the
+// validation images alike (docs/generalisation.md, steps 6 and 7 and "A vote of independent runs").
 //
 // One detector is the vote of one member with quorum 1, and gives exactly what that detector gives (a Type A
 // filter's image included), so that every place that runs a trained detector can take a Vote. A vote of more

@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
           .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     }
   }
-  std::cout << n << " cluster messages in " << cluster.string() << ", 6 detectors and a vote in " << genomes.string() << ", "
-            << pictures_written << " images in " << images.string() << "\n";
+  std::cout << n << " cluster messages in " << cluster.string() << ", 6 detectors and a vote in " << genomes.string()
+            << ", " << pictures_written << " images in " << images.string() << "\n";
   return 0;
 }

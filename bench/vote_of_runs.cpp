@@ -15,8 +15,10 @@
 #include <opencv2/core.hpp>
 
 #include "cgpip/datasets/image_size.hpp"
+#include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/island/fitness.hpp"
 #include "run_stats.hpp"
 #include "segmentation_tasks.hpp"
@@ -46,16 +48,16 @@ Scores score_task(const std::vector<Dataset>& folds, const std::vector<std::stri
           programs.push_back(decode(detectors.back().genome));
         }
     std::vector<Confusion> each(detectors.size());
+    const int n = static_cast<int>(detectors.size());
     for (const Sample& s : folds[f].validation) {
-      cv::Mat votes = cv::Mat::zeros(s.target.size(), CV_32SC1);
+      std::vector<cv::Mat> masks;
       for (std::size_t k = 0; k < detectors.size(); ++k) {
-        const cv::Mat mask = detector_result(detectors[k], run_program(programs[k], s.planes));
-        each[k] += confusion_of_masks(mask, s.target);
-        cv::add(votes, mask / 255, votes, cv::noArray(), CV_32S);
+        masks.push_back(detector_result(detectors[k], run_program(programs[k], s.planes)));
+        each[k] += confusion_of_masks(masks.back(), s.target);
       }
-      const auto n = static_cast<double>(detectors.size());
-      half += confusion_of_masks(votes >= n / 2, s.target);
-      majority += confusion_of_masks(votes > n / 2, s.target);
+      // The rule of a trained vote (genome/vote.hpp): at least half is its quorum, more than half one more.
+      half += confusion_of_masks(ops::vote(masks, half_quorum(n)), s.target);
+      majority += confusion_of_masks(ops::vote(masks, n / 2 + 1), s.target);
     }
     for (const Confusion& c : each) out.single.push_back(c.mcc());
     out.at_least_half += half.mcc() / static_cast<double>(folds.size());

@@ -237,17 +237,12 @@ RunScore score_run(const Dataset& d, const TrainResult& r, cv::Size size) {
     s.ap50_components = ap50(val.masks, d.validation, instances::InstanceMethod::components);
     s.ap50_watershed = ap50(val.masks, d.validation, instances::InstanceMethod::watershed);
   }
-  // A vote's last improvement is its last member's, counted over the evaluations of all the members before it.
-  for (const TrainResult& m : r.vote) {
-    s.evaluations_at_best = s.evaluations + m.best.evaluations_at_best;
-    s.evaluations += m.best.evaluations;
-    s.seconds += m.best.seconds;
-  }
-  if (r.vote.empty()) {
-    s.evaluations = r.best.evaluations;
-    s.evaluations_at_best = r.best.evaluations_at_best;
-    s.seconds = r.best.seconds;
-  }
+  std::vector<const JobSnapshot*> members;
+  for (const TrainResult& m : r.vote) members.push_back(&m.best);
+  const JobSnapshot totals = members.empty() ? r.best : vote_totals(members);
+  s.evaluations = totals.evaluations;
+  s.evaluations_at_best = totals.evaluations_at_best;
+  s.seconds = totals.seconds;
   Evaluator train_eval(d.train, FitnessType::mcc);
   Vote pruned = vote;
   for (Detector& m : pruned.members) {

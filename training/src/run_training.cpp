@@ -52,12 +52,34 @@ std::uint64_t vote_member_budget(std::uint64_t total, int members, int member) {
   return total / n + (k < total % n ? 1 : 0);
 }
 
+Vote vote_of_bests(const std::vector<const JobSnapshot*>& members, int quorum, FitnessType type) {
+  Vote v;
+  v.quorum = quorum;
+  for (const JobSnapshot* m : members) v.members.push_back(Detector{m->best, type, m->inverted});
+  return v;
+}
+
+JobSnapshot vote_totals(const std::vector<const JobSnapshot*>& members) {
+  JobSnapshot t = *members.front();
+  t.evaluations = t.evaluations_at_best = t.syncs = t.rejected_claims = 0;
+  t.seconds = t.seconds_at_best = 0;
+  for (const JobSnapshot* m : members) {
+    t.evaluations_at_best = t.evaluations + m->evaluations_at_best;
+    t.seconds_at_best = t.seconds + m->seconds_at_best;
+    t.evaluations += m->evaluations;
+    t.seconds += m->seconds;
+    t.syncs += m->syncs;
+    t.rejected_claims += m->rejected_claims;
+    t.stop_reason = m->stop_reason;
+  }
+  return t;
+}
+
 Vote trained_vote(const TrainResult& r) {
   if (r.vote.empty()) return Vote::of(Detector{r.best.best, r.fitness, r.best.inverted});
-  Vote v;
-  v.quorum = r.quorum;
-  for (const TrainResult& m : r.vote) v.members.push_back(Detector{m.best.best, m.fitness, m.best.inverted});
-  return v;
+  std::vector<const JobSnapshot*> members;
+  for (const TrainResult& m : r.vote) members.push_back(&m.best);
+  return vote_of_bests(members, r.quorum, r.fitness);
 }
 
 namespace {

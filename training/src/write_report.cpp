@@ -38,33 +38,11 @@ nlohmann::json scores_json(const Scores& s, FitnessType type) {
           {"fn", s.confusion.fn}};
 }
 
-// The run's detector: its best, or the vote of its members' bests.
-Vote trained_vote(const TrainingReport& r) {
-  if (r.vote.empty()) return Vote::of(Detector{r.best.best, r.fitness, r.best.inverted});
-  Vote v;
-  v.quorum = r.quorum;
-  for (const TrainingReport::VoteMember& m : r.vote)
-    v.members.push_back(Detector{m.best.best, r.fitness, m.best.inverted});
-  return v;
-}
-
-// What a vote's run counted, over its members one after the other.
-JobSnapshot vote_totals(const TrainingReport& r) {
-  JobSnapshot t = r.best;
-  if (r.vote.empty()) return t;
-  t.evaluations = t.evaluations_at_best = t.syncs = t.rejected_claims = 0;
-  t.seconds = t.seconds_at_best = 0;
-  for (const TrainingReport::VoteMember& m : r.vote) {
-    // The last improvement is the last member's, counted after all the members before it.
-    t.evaluations_at_best = t.evaluations + m.best.evaluations_at_best;
-    t.seconds_at_best = t.seconds + m.best.seconds_at_best;
-    t.evaluations += m.best.evaluations;
-    t.seconds += m.best.seconds;
-    t.syncs += m.best.syncs;
-    t.rejected_claims += m.best.rejected_claims;
-    t.stop_reason = m.best.stop_reason;
-  }
-  return t;
+// The members' runs of a vote, in order; empty for one detector.
+std::vector<const JobSnapshot*> member_runs(const TrainingReport& r) {
+  std::vector<const JobSnapshot*> members;
+  for (const TrainingReport::VoteMember& m : r.vote) members.push_back(&m.best);
+  return members;
 }
 
 nlohmann::json endpoint_json(const EndpointGenes& e) {
@@ -107,9 +85,11 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   const bool voting = !r.vote.empty();
   // Only what the seed and settings determine goes into best.json, so one island and one seed give the
   // same file byte for byte; times go to summary.json.
-  const Vote trained = trained_vote(r);
+  const std::vector<const JobSnapshot*> members = member_runs(r);
+  const Vote trained =
+      voting ? vote_of_bests(members, r.quorum, r.fitness) : Vote::of(Detector{b.best, r.fitness, b.inverted});
   const std::vector<Phenotype> programs = decode(trained);
-  const JobSnapshot totals = vote_totals(r);
+  const JobSnapshot totals = voting ? vote_totals(members) : b;
   // The training scores that best.json and the summary state are on the training images as given: the search may
   // have evolved on fewer (some held out) or more (photometric copies), and `cgpip export` prunes against these.
   const Scores training = [&] {

@@ -63,6 +63,12 @@ struct TrainResult {
 
 // The detector a run trained: its best, or with a vote the vote of its members' bests.
 Vote trained_vote(const TrainResult& result);
+// The vote of these members' bests (their runs' snapshots, in order).
+Vote vote_of_bests(const std::vector<const JobSnapshot*>& members, int quorum, FitnessType type);
+// What a vote's members counted together, one after the other: evaluations, seconds, syncs and rejected claims
+// added up, the last improvement the last member's (counted after all the members before it), the stop reason
+// the last member's; the rest is the first member's.
+JobSnapshot vote_totals(const std::vector<const JobSnapshot*>& members);
 
 // Runs until a stop criterion is met (each member of a vote until its share is spent), or `stop` becomes true: the job is then cancelled as "interrupted"
 // and the result holds its best so far. A library must leave signals to its program, so the caller

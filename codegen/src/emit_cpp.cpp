@@ -41,16 +41,29 @@ std::string runtime_includes(const FilterShape& shape) {
   return out;
 }
 
-std::vector<GeneratedFile> plain_files(const FilterShape& shape, const std::string& top) {
-  const std::string& c = shape.class_name;
-  std::string header = top + "\n#pragma once\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n";
-  header += "class " + c + " {\n public:\n" + public_member_declarations(shape) + "\n private:\n" +
-            private_member_declarations(shape) + "};\n";
-  std::string source = top + "\n#include \"" + c +
-                       ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
-                       "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n" +
-                       runtime_includes(shape) + "\n" + member_definitions(shape);
+// The header and source of the plain target around `classes` (their declarations) and `definitions`.
+std::vector<GeneratedFile> plain_files(const std::string& c, const std::string& top, const std::string& classes,
+                                       const std::string& includes, const std::string& definitions) {
+  std::string header = top + "\n#pragma once\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n" + classes;
+  std::string source =
+      top + "\n#include \"" + c + ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
+      "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n" + includes + "\n" + definitions;
   return {{c + ".hpp", std::move(header)}, {c + ".cpp", std::move(source)}};
+}
+
+// After the class's own files: the runtime header, the instances header, the RFModule's files.
+void add_support_files(GeneratedCode& code, const FilterShape& shape, const std::string& top, ExportTarget target) {
+  code.files.push_back({std::string(kRuntimeHeaderName), std::string(runtime_header_text())});
+  // Only when asked for: a filter without instances includes no such header, and an export writes only files its
+  // code needs.
+  if (shape.instances) code.files.push_back({std::string(kInstancesHeaderName), std::string(instances_header_text())});
+  if (target == ExportTarget::rfmodule)
+    for (GeneratedFile& f : rfmodule_files(shape, top)) code.files.push_back(std::move(f));
+}
+
+std::string class_declaration(const FilterShape& shape) {
+  return "class " + shape.class_name + " {\n public:\n" + public_member_declarations(shape) + "\n private:\n" +
+         private_member_declarations(shape) + "};\n";
 }
 
 }  // namespace
@@ -76,15 +89,10 @@ GeneratedCode emit_filter(const Phenotype& program, const EmitOptions& options, 
   if (target == ExportTarget::icvision) {
     code.files = icvision_files(shape, top, runtime_includes(shape));
   } else {
-    code.files = plain_files(shape, top);
+    code.files = plain_files(shape.class_name, top, class_declaration(shape), runtime_includes(shape),
+                             member_definitions(shape));
   }
-  code.files.push_back({std::string(kRuntimeHeaderName), std::string(runtime_header_text())});
-  // Only when asked for: a filter without instances includes no such header, and an export writes only files its
-  // code needs.
-  if (options.instances)
-    code.files.push_back({std::string(kInstancesHeaderName), std::string(instances_header_text())});
-  if (target == ExportTarget::rfmodule)
-    for (GeneratedFile& f : rfmodule_files(shape, top)) code.files.push_back(std::move(f));
+  add_support_files(code, shape, top, target);
   return code;
 }
 
@@ -116,26 +124,16 @@ GeneratedCode emit_vote(const std::vector<VoteMemberCode>& members, int quorum, 
                                                                   std::to_string(quorum) + " of them mark it.");
   const std::string top = preamble(code.class_name, described);
   const std::string& c = code.class_name;
-  std::string header = top + "\n#pragma once\n\n#include <vector>\n\n#include <opencv2/core.hpp>\n\n";
-  for (std::size_t i = 0; i < shapes.size(); ++i)
-    header += "// Member " + std::to_string(i + 1) + " of the vote " + c + ".\nclass " + shapes[i].class_name +
-              " {\n public:\n" + public_member_declarations(shapes[i]) + "\n private:\n" +
-              private_member_declarations(shapes[i]) + "};\n\n";
-  header += "class " + c + " {\n public:\n" + vote_public_declarations(vote) + "};\n";
-  std::string source = top + "\n#include \"" + c +
-                       ".hpp\"\n\n#include <cstddef>\n#include <stdexcept>\n#include <string>\n\n" +
-                       "#include <opencv2/core/check.hpp>\n#include <opencv2/imgproc.hpp>\n\n" +
-                       runtime_includes(FilterShape{c, members.front().program, true, false, options.instances}) + "\n";
-  for (const FilterShape& shape : shapes) source += member_definitions(shape) + "\n";
-  source += vote_definitions(vote);
-  code.files = {{c + ".hpp", std::move(header)}, {c + ".cpp", std::move(source)}};
-  code.files.push_back({std::string(kRuntimeHeaderName), std::string(runtime_header_text())});
-  if (options.instances)
-    code.files.push_back({std::string(kInstancesHeaderName), std::string(instances_header_text())});
-  if (target == ExportTarget::rfmodule)
-    for (GeneratedFile& f :
-         rfmodule_files(FilterShape{c, members.front().program, true, false, options.instances}, top))
-      code.files.push_back(std::move(f));
+  std::string classes, definitions;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    classes += "// Member " + std::to_string(i + 1) + " of the vote " + c + ".\n" + class_declaration(shapes[i]) + "\n";
+    definitions += member_definitions(shapes[i]) + "\n";
+  }
+  classes += "class " + c + " {\n public:\n" + vote_public_declarations(vote) + "};\n";
+  definitions += vote_definitions(vote);
+  const FilterShape whole{c, members.front().program, true, false, options.instances};
+  code.files = plain_files(c, top, classes, runtime_includes(whole), definitions);
+  add_support_files(code, whole, top, target);
   return code;
 }
 

@@ -55,6 +55,8 @@ struct Measure {
   double peak_rss_mib = 0;
   double fitness = 1;
   double function_seconds = 0;
+  double verify_seconds = 0, validate_seconds = 0;  // through run_training: the coordinator's share
+  std::uint64_t syncs = 0, improvements = 0;
   double top_seconds[8] = {};
   std::uint64_t top_calls[8] = {};
   int top_function[8] = {};
@@ -141,6 +143,10 @@ Measure run_trained(const Dataset& d, std::uint64_t seed, std::uint64_t budget) 
   m.ops_computed = r.islands.stats.operations_computed;
   m.ops_reused = r.islands.stats.operations_reused;
   m.fitness = r.islands.runs.empty() ? 1.0 : r.islands.runs.front().fitness;
+  m.verify_seconds = r.best.verification_seconds;
+  m.validate_seconds = r.best.validation_seconds;
+  m.syncs = r.best.syncs;
+  m.improvements = r.bests.size();
   return m;
 }
 
@@ -324,5 +330,8 @@ int main(int argc, char** argv) {
               trained_best.fitness == bare_best.fitness ? "" : "  LINEAGE MISMATCH");
   std::printf("  run_training over the bare island: %.3f in wall time, %.3f in CPU time\n",
               trained_best.seconds / bare_best.seconds, trained_best.cpu_seconds / bare_best.cpu_seconds);
+  std::printf("  of run_training's time: %.2f s verifying %llu improvements, %.2f s validating, over %llu syncs\n",
+              trained_best.verify_seconds, static_cast<unsigned long long>(trained_best.improvements),
+              trained_best.validate_seconds, static_cast<unsigned long long>(trained_best.syncs));
   return same ? 0 : 1;
 }

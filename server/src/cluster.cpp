@@ -177,7 +177,7 @@ std::int64_t Cluster::submit(const std::string& name, const JobSettings& setting
                          std::to_string(seed->genome.input_count) + " planes, these images have " +
                          std::to_string(dataset.train.front().planes.size()));
   }
-  const std::int64_t id = store_.create_job(name, to_json(settings), dataset);
+  const std::int64_t id = store_.create_job(name, to_json(settings), dataset, options_.store_images);
   start_job_locked(id, name, settings, dataset, seed, JobProgress{});
   if (seed) {
     // The seed is scored on the new images, and that score is the new job's first stored best.
@@ -399,15 +399,22 @@ std::vector<JobStatus> Cluster::status(std::optional<std::int64_t> only) const {
   return out;
 }
 
+void Cluster::refuse_without_images(std::int64_t job) const {
+  if (!options_.store_images)
+    throw ClusterError("job " + std::to_string(job) + "'s images are not stored: this cluster runs without them");
+}
+
 JobResult Cluster::result(std::int64_t job, bool with_images) const {
   std::lock_guard lock(mutex_);
   if (!store_.job(job)) throw ClusterError("no job " + std::to_string(job));
+  if (with_images) refuse_without_images(job);
   return load_job_result(store_, job, with_images);
 }
 
 std::vector<EncodedShard> Cluster::shards(std::int64_t job) const {
   std::lock_guard lock(mutex_);
   if (!store_.job(job)) throw ClusterError("no job " + std::to_string(job));
+  refuse_without_images(job);
   return store_.shards(job);
 }
 

@@ -64,7 +64,11 @@ Scores JobCoordinator::score_validation(const Genome& genome, bool inverted) {
 }
 
 Scores JobCoordinator::validation_of_locked(const Phenotype& program, bool inverted) {
-  return validator_ ? held_out_scores_of(validator_->evaluate(program), type_, inverted) : Scores{};
+  if (!validator_) return {};
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scores s = held_out_scores_of(validator_->evaluate(program), type_, inverted);
+  state_.validation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
 }
 
 void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, const Evaluation& truth) {
@@ -81,7 +85,9 @@ void JobCoordinator::adopt_locked(const Genome& best, const Phenotype& program, 
   unvalidated_ = program;
   if (due) validate_locked();
   if (!selector_) return;
+  const auto t0 = std::chrono::steady_clock::now();
   state_.selection = held_out_scores_of(selector_->evaluate(program), type_, flip);
+  state_.validation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Ties go to the newer best, which is the fitter on the evolution's images.
   if (!returned_.has_best || state_.selection.fitness <= returned_.selection.fitness) {
     returned_ = state_;

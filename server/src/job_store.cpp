@@ -251,7 +251,8 @@ JobStore::JobStore(const std::filesystem::path& file) : file_(file) {
 
 JobStore::~JobStore() { sqlite3_close(db_); }
 
-std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset) {
+std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset,
+                                  bool with_images) {
   Transaction tx(db_, file_, &timing_);
   Statement insert(db_, file_, "INSERT INTO jobs (name, settings, dataset_kind) VALUES (?, ?, ?)");
   insert.bind(1, name)
@@ -261,6 +262,7 @@ std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json&
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
   std::int64_t index = 0;
   for (const auto* part : {&dataset.train, &dataset.validation}) {
+    if (!with_images) break;
     const std::string role = part == &dataset.train ? "train" : "validation";
     for (const Sample& s : *part) {
       Statement row(db_, file_, "INSERT INTO shards VALUES (?, ?, ?, ?, ?, ?, ?)");

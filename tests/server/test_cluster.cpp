@@ -447,3 +447,34 @@ TEST_CASE("an AP50 job whose images have no instance labels is refused, naming t
   CHECK(store.jobs().empty());  // nothing stored
   CHECK(job_settings_from_json(to_json(s)).search.aggregate == MccAggregate::ap50);
 }
+
+TEST_CASE("a cluster that does not store images runs a job as one that does, and refuses to give images back") {
+  const auto run = [](bool store_images, std::vector<EncodedShard>* shards) {
+    JobStore store(":memory:");
+    ClusterOptions options;
+    options.store_images = store_images;
+    Cluster cluster(store, options);
+    const std::int64_t id = cluster.submit("j", small_job(400), small_dataset(0));
+    run_islands(cluster, 1, [&] { return !cluster.is_running(id); });
+    if (store_images) {
+      *shards = cluster.shards(id);
+      CHECK(cluster.result(id, true).dataset.train.size() == small_dataset(0).train.size());
+    } else {
+      CHECK(store.shards(id).empty());
+      CHECK_THROWS_WITH(cluster.shards(id), Catch::Contains("images are not stored"));
+      CHECK_THROWS_WITH(cluster.result(id, true), Catch::Contains("images are not stored"));
+    }
+    // Without images the rest of the result is all there.
+    const JobResult r = cluster.result(id, false);
+    REQUIRE(r.best);
+    return std::make_pair(r.best->genome, r.history.size());
+  };
+  std::vector<EncodedShard> shards;
+  const auto with = run(true, &shards);
+  const auto without = run(false, nullptr);
+  const Dataset d = small_dataset(0);
+  CHECK(shards.size() == d.train.size() + d.validation.size());
+  // One island on one seed: the same lineage whether or not the images went to the store.
+  CHECK(with.first == without.first);
+  CHECK(with.second == without.second);
+}

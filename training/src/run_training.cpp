@@ -91,16 +91,24 @@ TrainResult run_job(Cluster& cluster, JobStore& store, const std::string& name, 
 
 // The same server and island code as `cgpip server` and `cgpip island`, joined by function calls instead of DDS,
 // and with the store in memory; a vote's members are its jobs one after the other, so that a dashboard of the
-// run shows them all.
+// run shows them all. The store holds the images only when something observes the run (the dashboard draws the
+// best's masks from them).
+ClusterOptions local_options(const TrainSettings& settings) {
+  ClusterOptions o;
+  o.store_images = static_cast<bool>(settings.observe);
+  return o;
+}
+
 struct LocalCluster {
+  explicit LocalCluster(const TrainSettings& settings) : cluster(store, local_options(settings)) {}
   JobStore store{":memory:"};
-  Cluster cluster{store};
+  Cluster cluster;
   std::shared_ptr<void> observer;
   ~LocalCluster() { observer.reset(); }  // let go of what observes the cluster before the cluster
 };
 
 TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, const std::atomic<bool>& stop) {
-  LocalCluster local;
+  LocalCluster local(settings);
   TrainResult result;
   result.quorum = settings.quorum > 0 ? settings.quorum : half_quorum(settings.vote);
   if (result.quorum > settings.vote)
@@ -167,7 +175,7 @@ TrainResult run_training(const Dataset& dataset, const TrainSettings& settings, 
       throw std::invalid_argument("a vote has no quality-against-time front: use --vote 1 with --objectives");
     return run_vote(dataset, settings, stop);
   }
-  LocalCluster local;
+  LocalCluster local(settings);
   return run_job(local.cluster, local.store, dataset.name, dataset, settings, stop, local.observer);
 }
 

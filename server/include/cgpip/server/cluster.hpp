@@ -39,6 +39,10 @@ struct ClusterOptions {
   // An island that has not reported for this long is taken for dead and its job goes on without it.
   double island_timeout_seconds = 5.0;
   std::function<void(const std::string&)> log;  // one line per event: job started, island lost, ...
+  // Off: the jobs' images are not written to the store, and result() with images and shards() refuse. For a
+  // cluster whose islands all run in this process and whose store dies with it (`cgpip train` without a
+  // dashboard), where nothing reads them back: encoding them as PNG cost about 2% of a short run, per job.
+  bool store_images = true;
 };
 
 class Cluster : public JobSource {
@@ -110,6 +114,7 @@ class Cluster : public JobSource {
   void save_locked(Job& job);
   void rebalance_locked();
   void log(const std::string& line) const;
+  void refuse_without_images(std::int64_t job) const;
 
   JobStore& store_;
   ClusterOptions options_;

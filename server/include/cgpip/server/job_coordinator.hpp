@@ -59,6 +59,7 @@ struct JobSnapshot {
   double seconds = 0;
   double seconds_at_best = 0;
   double verification_seconds = 0;  // spent re-evaluating claimed improvements
+  double validation_seconds = 0;    // spent scoring bests on the validation and selection images
   bool stopped = false;
   std::string stop_reason;
 };

@@ -76,8 +76,10 @@ class JobStore {
   JobStore& operator=(const JobStore&) = delete;
 
   // Stores the job and its dataset (training and validation images with their targets) in one
-  // transaction; returns the new job's id.
-  std::int64_t create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset);
+  // transaction; returns the new job's id. Without `with_images` only the job is stored, for a store that nothing
+  // reads the images back from (ClusterOptions::store_images).
+  std::int64_t create_job(const std::string& name, const nlohmann::json& settings, const Dataset& dataset,
+                          bool with_images = true);
   std::vector<JobRecord> jobs() const;
   std::optional<JobRecord> job(std::int64_t id) const;
   void set_state(std::int64_t id, JobState state);

@@ -1,6 +1,8 @@
 #include <iostream>
 
+#include "cgpip/genome/vote.hpp"
 #include "cgpip/training/training_report.hpp"
+#include "cgpip/training/vote_jobs.hpp"
 #include "cgpip/training/write_report.hpp"
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
@@ -11,7 +13,8 @@ namespace cgpip {
 namespace {
 
 struct ResultsArgs {
-  std::int64_t job = 0;
+  std::vector<std::int64_t> jobs;
+  int quorum = 0;
   std::string out;
   std::string db;
   bool export_code = true;
@@ -20,21 +23,32 @@ struct ResultsArgs {
 };
 
 void run(const ResultsArgs& a) {
-  JobResult result;
+  if (a.jobs.size() == 1 && a.quorum > 0) throw UsageError("--quorum: a vote takes two or more jobs");
+  if (a.jobs.size() > static_cast<std::size_t>(kMaxVoters))
+    throw UsageError(std::to_string(a.jobs.size()) + " jobs: a vote takes at most " + std::to_string(kMaxVoters));
+  std::vector<JobResult> results;
   if (!a.db.empty()) {
     if (!std::filesystem::exists(a.db)) throw UsageError("--db " + a.db + ": no such file");
     const JobStore store(a.db);
-    result = load_job_result(store, a.job);
+    for (const std::int64_t job : a.jobs) results.push_back(load_job_result(store, job));
   } else {
     DdsParticipant participant(a.dds);
     transport::DdsControlClient client(participant.get(),
                                        std::chrono::milliseconds(static_cast<long>(a.timeout * 1000)));
-    result = client.result(a.job);
+    for (const std::int64_t job : a.jobs) results.push_back(client.result(job));
   }
-  if (result.record.state == JobState::running)
-    std::cerr << "cgpip: job " << a.job << " is still running; these are the results so far\n";
+  for (const JobResult& r : results)
+    if (r.record.state == JobState::running)
+      std::cerr << "cgpip: job " << r.record.id << " is still running; these are the results so far\n";
   const std::filesystem::path out = a.out;
-  write_report(out, job_report(result, out / "dataset"), {a.export_code, true});
+  try {
+    write_report(out,
+                 results.size() == 1 ? job_report(results.front(), out / "dataset")
+                                     : vote_job_report(results, a.quorum, out / "dataset"),
+                 {a.export_code, true});
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   std::cout << "results: " << std::filesystem::absolute(a.out).string() << "\n";
 }
 
@@ -44,7 +58,14 @@ void add_results_command(CLI::App& app) {
   auto args = std::make_shared<ResultsArgs>();
   auto* cmd =
       app.add_subcommand("results", "Write a job's results as `cgpip train` does: best.json, masks, overlays, export");
-  cmd->add_option("JOB", args->job, "Job id")->required();
+  cmd->add_option("JOB", args->jobs,
+                  "Job id; several (those `cgpip submit --vote` printed): the vote of their bests, on the first's "
+                  "images")
+      ->required()
+      ->expected(-1);
+  cmd->add_option("--quorum", args->quorum, "With several jobs: how many must mark a pixel (0: at least half)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxVoters));
   cmd->add_option("--out", args->out, "Folder to write into")->required();
   cmd->add_option("--db", args->db, "Read the server's database file directly instead of asking the server");
   cmd->add_flag("!--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");

@@ -1,5 +1,7 @@
 #include <iostream>
 
+#include "cgpip/genome/vote.hpp"
+#include "cgpip/training/vote_jobs.hpp"
 #include "cgpip/transport/cluster_messages.hpp"
 #include "cgpip/transport/dds_control_client.hpp"
 #include "commands.hpp"
@@ -15,6 +17,7 @@ struct SubmitArgs {
   JobArgs job;
   std::string name;
   std::optional<std::int64_t> seed_from;
+  int vote = 1;
   double timeout = 30;
   DdsArgs dds;
 };
@@ -31,6 +34,10 @@ void run(const SubmitArgs& args) {
     throw UsageError(
         "--ap50-fitness: a job's images travel to the server and its islands without their instance "
         "labels; train an AP50 fitness with `cgpip train`");
+  if (args.vote > 1 && settings.fitness != FitnessType::mcc)
+    throw UsageError("--vote: a vote is of detectors (mcc); a filter (mae) makes no mask to vote with");
+  if (args.vote > 1 && settings.search.time_objective)
+    throw UsageError("--vote: a vote has no quality-against-time front; use --vote 1 with --objectives");
   if (settings.search.time_objective)
     std::cerr << "cgpip: --objectives quality,time: `cgpip results` writes the front of the job's accepted bests "
                  "(front.json); the islands' own archives of offspring stay with them (docs/generalisation.md)\n";
@@ -40,10 +47,22 @@ void run(const SubmitArgs& args) {
   if (!client.wait_for_server(timeout))
     throw std::runtime_error("no cgpip server found on DDS domain " + std::to_string(args.dds.domain) + " within " +
                              std::to_string(static_cast<int>(args.timeout)) + " s (" + transport::kNoServerHint + ")");
-  const std::int64_t id =
-      client.submit(args.name.empty() ? dataset.name : args.name, settings, dataset, args.seed_from);
-  std::cerr << "cgpip: submitted job " << id << "\n";
-  std::cout << id << "\n";
+  const std::string name = args.name.empty() ? dataset.name : args.name;
+  if (args.vote == 1) {
+    const std::int64_t id = client.submit(name, settings, dataset, args.seed_from);
+    std::cerr << "cgpip: submitted job " << id << "\n";
+    std::cout << id << "\n";
+    return;
+  }
+  std::string ids;
+  for (int k = 0; k < args.vote; ++k) {
+    const std::int64_t id = client.submit(vote_member_name(name, args.vote, k), vote_member_job(settings, args.vote, k),
+                                          dataset, args.seed_from);
+    ids += (k ? " " : "") + std::to_string(id);
+  }
+  std::cerr << "cgpip: submitted jobs " << ids << ", the members of a vote of " << args.vote << "; `cgpip results "
+            << ids << " --out DIR` writes the vote\n";
+  std::cout << ids << "\n";
 }
 
 }  // namespace
@@ -56,6 +75,12 @@ void add_submit_command(CLI::App& app) {
   cmd->add_option("--name", args->name, "Job name (default: the dataset's)");
   add_job_options(*cmd, args->job);
   cmd->add_option("--seed-from", args->seed_from, "Start from this job's best individual (retrain with new images)");
+  cmd->add_option("--vote", args->vote,
+                  "Submit this many jobs, the members of a vote: each with a seed of its own and its share of "
+                  "--max-evals (the time limit stays whole, as they run at once); prints their ids on one line, "
+                  "which `cgpip results` takes to write the vote")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxVoters));
   cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

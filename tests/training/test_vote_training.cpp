@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -15,8 +16,10 @@
 #include "cgpip/genome/genome_json.hpp"
 #include "cgpip/genome/interpreter.hpp"
 #include "cgpip/island/fitness.hpp"
+#include "cgpip/server/cluster.hpp"
 #include "cgpip/training/run_training.hpp"
 #include "cgpip/training/training_report.hpp"
+#include "cgpip/training/vote_jobs.hpp"
 #include "cgpip/training/write_report.hpp"
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
@@ -52,6 +55,20 @@ nlohmann::json read_vote_json(const fs::path& file) {
 }
 
 const std::atomic<bool> kNoStop{false};
+
+// The vote at `quorum` of the members' own masks, counted pixel by pixel.
+cv::Mat voted_mask(const Vote& vote, const Sample& s) {
+  std::vector<cv::Mat> masks;
+  for (const Detector& m : vote.members) masks.push_back(detector_result(m, run_program(decode(m.genome), s.planes)));
+  cv::Mat voted(s.target.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < voted.rows; ++y)
+    for (int x = 0; x < voted.cols; ++x) {
+      int marks = 0;
+      for (const cv::Mat& m : masks) marks += m.at<unsigned char>(y, x) != 0;
+      voted.at<unsigned char>(y, x) = marks >= vote.quorum ? 255 : 0;
+    }
+  return voted;
+}
 
 }  // namespace
 
@@ -97,16 +114,7 @@ TEST_CASE("a vote's report scores its masks, which the members' own masks give b
   // The vote's validation counts, pixel by pixel: a pixel is the object where at least two members' masks mark it.
   Confusion pooled;
   for (const Sample& v : d.validation) {
-    std::vector<cv::Mat> masks;
-    for (const Detector& m : best.vote.members)
-      masks.push_back(detector_result(m, run_program(decode(m.genome), v.planes)));
-    cv::Mat voted(v.target.size(), CV_8UC1, cv::Scalar(0));
-    for (int y = 0; y < voted.rows; ++y)
-      for (int x = 0; x < voted.cols; ++x) {
-        int marks = 0;
-        for (const cv::Mat& m : masks) marks += m.at<unsigned char>(y, x) != 0;
-        voted.at<unsigned char>(y, x) = marks >= 2 ? 255 : 0;
-      }
+    const cv::Mat voted = voted_mask(best.vote, v);
     pooled += confusion_of_masks(voted, v.target);
     CHECK(cv::countNonZero(voted != cv::imread((run / "masks" / (v.name + ".png")).string(), cv::IMREAD_GRAYSCALE)) ==
           0);
@@ -170,4 +178,79 @@ TEST_CASE("a vote is refused where it cannot run, naming why") {
   CHECK_THROWS_WITH(run_training(d, s, kNoStop), Catch::Contains("quorum 4 of a vote of 3"));
   s = one_island(100, 1, 17);
   CHECK_THROWS_WITH(run_training(d, s, kNoStop), Catch::Contains("a vote of 17 detectors (1..16)"));
+}
+
+// The vote on a cluster: `cgpip submit --vote N` makes N jobs with vote_member_job, and `cgpip results` writes the
+// vote of their bests with vote_job_report. The jobs run here one after the other on one island of a real cluster
+// with its database file, so each member is checked against a run of its own seed and share alone.
+TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report votes them as train does") {
+  TempDir dir("vote_jobs");
+  const Dataset d = vote_scenes(dir.path() / "scenes");
+  JobSettings base;
+  base.seed = 5;
+  base.stop.max_evaluations = 1000;
+  JobStore store(dir.path() / "jobs.db");
+  Cluster cluster(store);
+  std::vector<std::int64_t> ids;
+  std::uint64_t shares = 0;
+  for (int k = 0; k < 3; ++k) {
+    const JobSettings member = vote_member_job(base, 3, k);
+    CHECK(member.seed == vote_member_seed(5, k));
+    shares += member.stop.max_evaluations;
+    ids.push_back(cluster.submit(vote_member_name("scenes", 3, k), member, d));
+    IslandPoolSettings pool;
+    pool.islands = 1;
+    std::atomic<bool> stop{false};
+    std::thread islands([&] { run_island_pool(cluster, pool, stop); });
+    while (cluster.is_running(ids.back())) {
+      cluster.tick();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    stop = true;
+    islands.join();
+  }
+  CHECK(shares == 1000);
+  CHECK(store.job(ids[1])->name == "scenes (vote member 2 of 3)");
+
+  std::vector<JobResult> jobs;
+  for (const std::int64_t id : ids) jobs.push_back(load_job_result(store, id));
+  const fs::path run = dir.path() / "run";
+  write_report(run, vote_job_report(jobs, 0, run / "dataset"), {.export_code = false, .progress = false});
+  const VoteFile best = load_vote(run / "best.json");
+  REQUIRE(best.vote.members.size() == 3);
+  CHECK(best.vote.quorum == 2);
+  const nlohmann::json summary = read_vote_json(run / "summary.json");
+  for (int k = 0; k < 3; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    INFO("member " << k);
+    // The job's stored best, and the one a run of its seed and share alone finds.
+    CHECK(best.vote.members[u].genome == store.best(ids[u])->genome);
+    TrainSettings alone = one_island(vote_member_job(base, 3, k).stop.max_evaluations, vote_member_seed(5, k), 1);
+    CHECK(run_training(d, alone, kNoStop).best.best == best.vote.members[u].genome);
+    CHECK(summary["vote"]["members"][u]["seed"] == vote_member_seed(5, k));
+  }
+  CHECK(best.vote.members[0].genome != best.vote.members[1].genome);
+  // The report's masks are the members' vote, counted here.
+  for (const Sample& v : d.validation)
+    CHECK(cv::countNonZero(voted_mask(best.vote, v) !=
+                           cv::imread((run / "masks" / (v.name + ".png")).string(), cv::IMREAD_GRAYSCALE)) == 0);
+
+  // Refused, naming the cause.
+  CHECK_THROWS_WITH(vote_job_report({jobs[0]}, 0, dir.path() / "x"), Catch::Contains("a vote of 1 jobs"));
+  CHECK_THROWS_WITH(vote_job_report(jobs, 4, dir.path() / "x"), Catch::Contains("quorum 4 of a vote of 3 jobs"));
+  std::vector<JobResult> other = jobs;
+  other[2].dataset.validation.pop_back();
+  CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"),
+                    Catch::Contains("job " + std::to_string(ids[2]) + "'s images differ from job " +
+                                    std::to_string(ids[0]) + "'s: 1 validation images against 2"));
+  other = jobs;
+  other[1].dataset.train[1].frame.at<cv::Vec3b>(3, 4)[0] ^= 1;
+  CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"),
+                    Catch::Contains("training image 2 (" + d.train[1].name + ")"));
+  other = jobs;
+  other[1].best.reset();
+  CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"), Catch::Contains("has no best individual"));
+  other = jobs;
+  other[0].settings.fitness = FitnessType::mae;
+  CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"), Catch::Contains("a filter (mae)"));
 }

@@ -8,9 +8,7 @@
 
 namespace cgpip {
 
-namespace {
-
-// The job's images as a dataset folder inside the results, since they may exist nowhere else on this machine.
+// Inside the results, since the images may exist nowhere else on this machine.
 Dataset save_job_images(const std::filesystem::path& root, Dataset dataset) {
   DatasetWriter writer(root, {.kind = dataset.kind, .validation = !dataset.validation.empty(), .owned_prefix = ""});
   for (Sample& s : dataset.train) s.image_path = writer.write(DatasetPart::train, s.name, s.frame, s.target);
@@ -18,8 +16,6 @@ Dataset save_job_images(const std::filesystem::path& root, Dataset dataset) {
   dataset.root = root;
   return dataset;
 }
-
-}  // namespace
 
 TrainingReport training_report(const Dataset& dataset, const TrainSettings& settings, TrainResult result) {
   TrainingReport r;
@@ -45,6 +41,7 @@ TrainingReport job_report(const JobResult& job, const std::filesystem::path& ima
   if (!job.best) throw std::runtime_error("job " + std::to_string(job.record.id) + " has no best individual yet");
   Dataset images = save_job_images(images_root, job.dataset);
   TrainingReport r;
+  r.best = rescored_job(job, images);
   r.settings.islands = 0;
   r.settings.graph_length = job.settings.graph_length;
   r.settings.seed = job.settings.seed;
@@ -53,22 +50,27 @@ TrainingReport job_report(const JobResult& job, const std::filesystem::path& ima
   // The job's islands chose their own caches; summary.json has always shown train's default here.
   r.settings.cache_mb = TrainSettings{}.cache_mb;
   r.fitness = job.settings.fitness;
+  r.history = job.history;
+  if (job.settings.search.time_objective) r.job_front = front_of_bests(job.front);
+  r.dataset = std::move(images);
+  return r;
+}
+
+JobSnapshot rescored_job(const JobResult& job, const Dataset& images) {
+  if (!job.best) throw std::runtime_error("job " + std::to_string(job.record.id) + " has no best individual yet");
   // Scored as the server scored it: on the images it evolved on, and chosen on the held-out ones.
   const SearchSamples search = search_samples(images.train, job.settings.search, job.settings.seed);
   JobCoordinator scorer(search.evolution, images.validation, job.settings.fitness, job.settings.stop, search.selection,
                         job.settings.search.aggregate);
   scorer.resume(job.best->genome, job.progress.evaluations, job.progress.seconds, job.progress.rejected_claims);
-  r.best = scorer.snapshot();
-  r.best.seconds = job.progress.seconds;
-  r.best.evaluations_at_best = job.best->evaluations;
-  r.best.seconds_at_best = job.best->seconds;
-  r.best.syncs = job.history.size();
-  r.best.stop_reason =
+  JobSnapshot s = scorer.snapshot();
+  s.seconds = job.progress.seconds;
+  s.evaluations_at_best = job.best->evaluations;
+  s.seconds_at_best = job.best->seconds;
+  s.syncs = job.history.size();
+  s.stop_reason =
       job.progress.stop_reason.empty() ? std::string(to_string(job.record.state)) : job.progress.stop_reason;
-  r.history = job.history;
-  if (job.settings.search.time_objective) r.job_front = front_of_bests(job.front);
-  r.dataset = std::move(images);
-  return r;
+  return s;
 }
 
 }  // namespace cgpip

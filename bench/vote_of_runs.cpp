@@ -6,6 +6,7 @@
 // validation images; --validation scores on those instead, for reporting only.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -66,6 +67,53 @@ Scores score_task(const std::vector<Dataset>& folds, const std::vector<std::stri
   return out;
 }
 
+// A saved vote's quorum against the one its training images choose: the quorum whose vote has the highest mean
+// per-image MCC on the images the vote's members trained on (the default search's fitness; ties to the quorum
+// nearest half), each scored on the held-out images of its fold, pooled as the runs' table pools them.
+struct QuorumScores {
+  std::vector<double> saved, chosen;
+  std::vector<int> quorums;  // chosen, run by run
+};
+
+QuorumScores quorum_on_training(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
+                                const std::string& search, int runs) {
+  QuorumScores out;
+  for (int r = 1; r <= runs; ++r) {
+    const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
+    const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
+    std::vector<Phenotype> programs;
+    for (const Detector& m : vote.members) programs.push_back(decode(m.genome));
+    const int n = static_cast<int>(vote.members.size());
+    const auto masks_of = [&](const Sample& s) {
+      std::vector<cv::Mat> masks;
+      for (std::size_t k = 0; k < programs.size(); ++k)
+        masks.push_back(detector_result(vote.members[k], run_program(programs[k], s.planes)));
+      return masks;
+    };
+    std::vector<double> training(static_cast<std::size_t>(n) + 1, 0.0);
+    for (const Sample& s : fold.train) {
+      const std::vector<cv::Mat> masks = masks_of(s);
+      for (int q = 1; q <= n; ++q)
+        training[static_cast<std::size_t>(q)] += confusion_of_masks(ops::vote(masks, q), s.target).mcc();
+    }
+    int best = vote.quorum;
+    for (int q = 1; q <= n; ++q) {
+      const double t = training[static_cast<std::size_t>(q)], b = training[static_cast<std::size_t>(best)];
+      if (t > b || (t == b && std::abs(q - half_quorum(n)) < std::abs(best - half_quorum(n)))) best = q;
+    }
+    Confusion saved, chosen;
+    for (const Sample& s : fold.validation) {
+      const std::vector<cv::Mat> masks = masks_of(s);
+      saved += confusion_of_masks(ops::vote(masks, vote.quorum), s.target);
+      chosen += confusion_of_masks(ops::vote(masks, best), s.target);
+    }
+    out.saved.push_back(saved.mcc());
+    out.chosen.push_back(chosen.mcc());
+    out.quorums.push_back(best);
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,11 +131,53 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "Only these tasks");
   app.add_flag("--validation", validation,
                "Score on the validation images (all runs) instead of the inner held-out halves; for reporting only");
+  bool quorums = false;
+  app.add_flag("--quorum-on-training", quorums,
+               "The folder's saved votes (one folder): their own quorum against the one their training images "
+               "choose, each on its held-out images");
   CLI11_PARSE(app, argc, argv);
   const auto size = parse_image_size(size_text);
   if (!size) {
     std::fprintf(stderr, "--size must be WIDTHxHEIGHT, got '%s'\n", size_text.c_str());
     return 2;
+  }
+
+  if (quorums) {
+    if (dirs.size() != 1) {
+      std::fprintf(stderr, "--quorum-on-training takes one --genomes folder\n");
+      return 2;
+    }
+    std::printf("| task | saved quorum, mean (worst) | quorum chosen on training, mean (worst) | quorums chosen |\n"
+                "|---|---|---|---|\n");
+    std::vector<double> saved, chosen;
+    for (const bench::Task& t : bench::kSegmentationTasks) {
+      if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
+      LoadOptions load;
+      load.resize = *size;
+      load.name_prefix = t.prefix;
+      load.train_count = 10;
+      load.validation_count = 10;
+      QuorumScores q;
+      try {
+        const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
+        q = quorum_on_training(validation ? std::vector<Dataset>{d} : bench::inner_folds(d), dirs.front(), t.label,
+                               search, runs);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
+        return 1;
+      }
+      const bench::RunStats a = bench::run_stats(q.saved), b = bench::run_stats(q.chosen);
+      std::string list;
+      for (const int k : q.quorums) list += (list.empty() ? "" : " ") + std::to_string(k);
+      std::printf("| %s | %.3f (%.3f) | %.3f (%.3f) | %s |\n", t.label.c_str(), a.mean, a.min, b.mean, b.min,
+                  list.c_str());
+      saved.push_back(a.mean), chosen.push_back(b.mean);
+    }
+    std::printf("| **mean over tasks** | **%.3f** | **%.3f** | |\n", bench::run_stats(saved).mean,
+                bench::run_stats(chosen).mean);
+    std::printf("\nsaved votes of search '%s' in %s, %d runs, scored on the %s\n", search.c_str(), dirs.front().c_str(),
+                runs, validation ? "validation images" : "inner held-out halves of the training images");
+    return 0;
   }
 
   std::printf("| task | runs alone, mean (worst) | vote, at least half | vote, more than half |\n|---|---|---|---|\n");

@@ -147,8 +147,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "--quorum-on-training takes one --genomes folder\n");
       return 2;
     }
-    std::printf("| task | saved quorum, mean (worst) | quorum chosen on training, mean (worst) | quorums chosen |\n"
-                "|---|---|---|---|\n");
+    std::printf(
+        "| task | saved quorum, mean (worst) | quorum chosen on training, mean (worst) | quorums chosen |\n"
+        "|---|---|---|---|\n");
     std::vector<double> saved, chosen;
     for (const bench::Task& t : bench::kSegmentationTasks) {
       if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;

@@ -56,9 +56,16 @@ void run(const SubmitArgs& args) {
   }
   std::string ids;
   for (int k = 0; k < args.vote; ++k) {
-    const std::int64_t id = client.submit(vote_member_name(name, args.vote, k), vote_member_job(settings, args.vote, k),
-                                          dataset, args.seed_from);
-    ids += (k ? " " : "") + std::to_string(id);
+    try {
+      const std::int64_t id = client.submit(vote_member_name(name, args.vote, k),
+                                            vote_member_job(settings, args.vote, k), dataset, args.seed_from);
+      ids += (k ? " " : "") + std::to_string(id);
+    } catch (const std::exception& e) {
+      if (k > 0)
+        std::cerr << "cgpip: submitting member " << k + 1 << " of the vote failed; jobs " << ids
+                  << " were submitted before it and run (`cgpip cancel` stops them)\n";
+      throw;
+    }
   }
   std::cerr << "cgpip: submitted jobs " << ids << ", the members of a vote of " << args.vote << "; `cgpip results "
             << ids << " --out DIR` writes the vote\n";

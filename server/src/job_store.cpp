@@ -262,7 +262,7 @@ std::int64_t JobStore::create_job(const std::string& name, const nlohmann::json&
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
   std::int64_t index = 0;
   for (const auto* part : {&dataset.train, &dataset.validation}) {
-    if (!with_images) break;
+    if (!with_images) continue;
     const std::string role = part == &dataset.train ? "train" : "validation";
     for (const Sample& s : *part) {
       Statement row(db_, file_, "INSERT INTO shards VALUES (?, ?, ?, ?, ?, ?, ?)");

@@ -230,6 +230,8 @@ TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report
     CHECK(summary["vote"]["members"][u]["seed"] == vote_member_seed(5, k));
   }
   CHECK(best.vote.members[0].genome != best.vote.members[1].genome);
+  CHECK(summary["settings"]["max_evaluations"] == 1000);
+  CHECK(summary["settings"]["vote"] == 3);
   // The report's masks are the members' vote, counted here.
   for (const Sample& v : d.validation)
     CHECK(cv::countNonZero(voted_mask(best.vote, v) !=

@@ -71,6 +71,9 @@ TrainingReport vote_job_report(const std::vector<JobResult>& jobs, int quorum,
   }
   TrainingReport r = job_report(jobs.front(), images_root);
   r.quorum = quorum;
+  // The vote's budget is its members' together, as `cgpip train --vote` states its own.
+  r.settings.stop.max_evaluations = 0;
+  for (const JobResult& j : jobs) r.settings.stop.max_evaluations += j.settings.stop.max_evaluations;
   r.vote.push_back({jobs.front().settings.seed, r.best, r.history});
   for (std::size_t k = 1; k < jobs.size(); ++k)
     r.vote.push_back({jobs[k].settings.seed, rescored_job(jobs[k], r.dataset), jobs[k].history});

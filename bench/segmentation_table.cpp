@@ -134,7 +134,16 @@ std::vector<Config> ablation_configs(const std::string& base_name, const std::ve
   // The vote is of cgpip train, not of a search's settings: the base search as the members of votes of these sizes,
   // at the quorum of half (docs/generalisation.md).
   if (base_name != "thesis")
-    for (const int n : votes) c.push_back({prefix + "vote of " + std::to_string(n), base, n});
+    for (const int n : votes) {
+      c.push_back({prefix + "vote of " + std::to_string(n), base, n});
+      // Each member also holds out its own share of the images (its seed picks them) and returns, of its bests,
+      // the one best there: the members see different images, and each stops where its held-out images say.
+      if (base.selection_share != all.selection_share) {
+        SearchSettings held = base;
+        held.selection_share = all.selection_share;
+        c.push_back({prefix + "vote of " + std::to_string(n) + " + selection", held, n});
+      }
+    }
   for (const double price : prices) {
     s = base;
     s.parsimony = true;

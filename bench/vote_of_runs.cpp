@@ -67,6 +67,18 @@ Scores score_task(const std::vector<Dataset>& folds, const std::vector<std::stri
   return out;
 }
 
+// The task's images as the runs saw them: the inner halves of its training images, or with `validation` the task
+// itself, whose validation images then score every run.
+std::vector<Dataset> folds_of(const bench::Task& t, const std::string& datasets, cv::Size size, bool validation) {
+  LoadOptions load;
+  load.resize = size;
+  load.name_prefix = t.prefix;
+  load.train_count = 10;
+  load.validation_count = 10;
+  const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
+  return validation ? std::vector<Dataset>{d} : bench::inner_folds(d);
+}
+
 // A saved vote's quorum against the one its training images choose: the quorum whose vote has the highest mean
 // per-image MCC on the images the vote's members trained on (the default search's fitness; ties to the quorum
 // nearest half), each scored on the held-out images of its fold, pooled as the runs' table pools them.
@@ -153,16 +165,9 @@ int main(int argc, char** argv) {
     std::vector<double> saved, chosen;
     for (const bench::Task& t : bench::kSegmentationTasks) {
       if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
-      LoadOptions load;
-      load.resize = *size;
-      load.name_prefix = t.prefix;
-      load.train_count = 10;
-      load.validation_count = 10;
       QuorumScores q;
       try {
-        const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
-        q = quorum_on_training(validation ? std::vector<Dataset>{d} : bench::inner_folds(d), dirs.front(), t.label,
-                               search, runs);
+        q = quorum_on_training(folds_of(t, datasets, *size, validation), dirs.front(), t.label, search, runs);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
         return 1;
@@ -185,15 +190,9 @@ int main(int argc, char** argv) {
   std::vector<double> singles, worsts, halves, majorities;
   for (const bench::Task& t : bench::kSegmentationTasks) {
     if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
-    LoadOptions load;
-    load.resize = *size;
-    load.name_prefix = t.prefix;
-    load.train_count = 10;
-    load.validation_count = 10;
     Scores s;
     try {
-      const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
-      s = score_task(validation ? std::vector<Dataset>{d} : bench::inner_folds(d), dirs, t.label, search, runs);
+      s = score_task(folds_of(t, datasets, *size, validation), dirs, t.label, search, runs);
     } catch (const std::exception& e) {  // a missing dataset or detector file, named by the error
       std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
       return 1;

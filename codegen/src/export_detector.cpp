@@ -61,6 +61,19 @@ std::string default_name(const ExportOptions& r) {
   return "Evolved";
 }
 
+// Refuses, naming why, a dataset that cannot score what is exported: no training images, targets of the other kind
+// than `what` (e.g. "a vote of detectors") needs, or another plane count than `reader` (e.g. "the members read").
+void check_export_dataset(const Dataset& data, const std::string& source, FitnessType type, int planes,
+                          const std::string& what, const std::string& reader) {
+  if (data.train.empty()) throw std::invalid_argument("the dataset has no training images");
+  if ((type == FitnessType::mcc) != (data.kind == TargetKind::mask))
+    throw std::invalid_argument(source + ": " + what + " needs a dataset with " +
+                                (type == FitnessType::mcc ? "masks/" : "targets/"));
+  if (static_cast<int>(data.plane_count()) != planes)
+    throw std::invalid_argument(source + ": " + reader + " " + std::to_string(planes) +
+                                " planes, the dataset's images give " + std::to_string(data.plane_count()));
+}
+
 const Sample* sample_to_show(const Dataset* d) {
   if (!d) return nullptr;
   if (!d->validation.empty()) return &d->validation.front();
@@ -176,15 +189,9 @@ ExportSummary export_detector(const ExportRequest& r, const fs::path& out_dir) {
   s.trained_aggregate = trained_aggregate(r, r.detector.fitness_type);
   const FitnessType type = r.detector.fitness_type;
   const Dataset* data = r.dataset;
-  if (data) {
-    if (data->train.empty()) throw std::invalid_argument("the dataset has no training images");
-    if ((type == FitnessType::mcc) != (data->kind == TargetKind::mask))
-      throw std::invalid_argument(r.source + ": a " + std::string(to_string(type)) + " genome needs a dataset with " +
-                                  (type == FitnessType::mcc ? "masks/" : "targets/"));
-    if (static_cast<int>(data->plane_count()) != r.detector.genome.input_count)
-      throw std::invalid_argument(r.source + ": the genome reads " + std::to_string(r.detector.genome.input_count) +
-                                  " planes, the dataset's images give " + std::to_string(data->plane_count()));
-  }
+  if (data)
+    check_export_dataset(*data, r.source, type, r.detector.genome.input_count,
+                         "a " + std::string(to_string(type)) + " genome", "the genome reads");
 
   Detector& exported = s.detector;
   const Phenotype unpruned = decode(r.detector.genome);
@@ -335,14 +342,7 @@ VoteExportSummary export_vote(const VoteExportRequest& r, const fs::path& out_di
   const MccAggregate aggregate = trained_aggregate(r, FitnessType::mcc);
   const Dataset* data = r.dataset;
   const int planes = r.vote.members.front().genome.input_count;
-  if (data) {
-    if (data->train.empty()) throw std::invalid_argument("the dataset has no training images");
-    if (data->kind != TargetKind::mask)
-      throw std::invalid_argument(r.source + ": a vote of detectors needs a dataset with masks/");
-    if (static_cast<int>(data->plane_count()) != planes)
-      throw std::invalid_argument(r.source + ": the members read " + std::to_string(planes) +
-                                  " planes, the dataset's images give " + std::to_string(data->plane_count()));
-  }
+  if (data) check_export_dataset(*data, r.source, FitnessType::mcc, planes, "a vote of detectors", "the members read");
   const std::vector<Phenotype> unpruned = decode(r.vote);
   for (const Phenotype& p : unpruned) s.operations_before += static_cast<int>(p.ops.size());
   if (data) {

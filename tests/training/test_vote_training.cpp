@@ -240,6 +240,8 @@ TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report
   // Refused, naming the cause.
   CHECK_THROWS_WITH(vote_job_report({jobs[0]}, 0, dir.path() / "x"), Catch::Contains("a vote of 1 jobs"));
   CHECK_THROWS_WITH(vote_job_report(jobs, 4, dir.path() / "x"), Catch::Contains("quorum 4 of a vote of 3 jobs"));
+  CHECK_THROWS_WITH(vote_job_report({jobs[0], jobs[1], jobs[0]}, 0, dir.path() / "x"),
+                    Catch::Contains("job " + std::to_string(ids[0]) + " is given twice"));
   std::vector<JobResult> other = jobs;
   other[2].dataset.validation.pop_back();
   CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"),

@@ -62,6 +62,11 @@ TrainingReport vote_job_report(const std::vector<JobResult>& jobs, int quorum,
   if (quorum == 0) quorum = half_quorum(n);
   if (quorum < 1 || quorum > n)
     throw std::invalid_argument("quorum " + std::to_string(quorum) + " of a vote of " + std::to_string(n) + " jobs");
+  for (std::size_t k = 0; k < jobs.size(); ++k)
+    for (std::size_t i = 0; i < k; ++i)
+      if (jobs[i].record.id == jobs[k].record.id)
+        throw std::invalid_argument("job " + std::to_string(jobs[k].record.id) +
+                                    " is given twice: a vote's members are different jobs");
   for (const JobResult& j : jobs) {
     const std::string job = "job " + std::to_string(j.record.id);
     if (!j.best) throw std::invalid_argument(job + " has no best individual yet");

@@ -24,7 +24,7 @@ std::string vote_member_name(const std::string& name, int members, int member);
 // The report of the vote of these jobs' bests at `quorum` (0: half of them, rounded up), as job_report makes one
 // for a single job: the images (the first job's) are written once at `images_root`, each member's best is
 // scored again on them, and the members are in the order given. Refused, naming the job: fewer than 2 or more
-// than kMaxVoters jobs, a quorum out of 1..N, a job without a best, a filter (mae) job, and jobs whose images
+// than kMaxVoters jobs, one job given twice, a quorum out of 1..N, a job without a best, a filter (mae) job, and jobs whose images
 // differ from the first's.
 TrainingReport vote_job_report(const std::vector<JobResult>& jobs, int quorum,
                                const std::filesystem::path& images_root);

@@ -14,7 +14,7 @@ target_link_libraries(bench_segmentation PRIVATE cgpip_training cgpip_baselines 
 target_compile_definitions(bench_segmentation PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 # Issue 12: the pixel vote of saved runs' detectors against the runs alone, re-scored without training.
 add_executable(bench_vote_of_runs vote_of_runs.cpp)
-target_link_libraries(bench_vote_of_runs PRIVATE cgpip_island cgpip_datasets CLI11::CLI11)
+target_link_libraries(bench_vote_of_runs PRIVATE cgpip_island cgpip_datasets cgpip_baselines CLI11::CLI11)
 target_compile_definitions(bench_vote_of_runs PRIVATE CGPIP_SHARED_DIR="${CGPIP_SHARED_DIR}")
 
 add_executable(bench_export export_bench.cpp)

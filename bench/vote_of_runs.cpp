@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include "cgpip/baselines/otsu_plane.hpp"
 #include "cgpip/datasets/image_size.hpp"
 #include "cgpip/functions/ops.hpp"
 #include "cgpip/genome/genome_json.hpp"
@@ -77,6 +78,36 @@ std::vector<Dataset> folds_of(const bench::Task& t, const std::string& datasets,
   load.validation_count = 10;
   const Dataset d = load_dataset(std::filesystem::path(datasets) / t.folder, load);
   return validation ? std::vector<Dataset>{d} : bench::inner_folds(d);
+}
+
+// A saved vote against the same vote with one more member: Otsu on the best plane, fitted on the images the vote's
+// members trained on (its plane and polarity; its threshold is each image's own), at the quorum of half of them
+// all. Both on the held-out images of the vote's fold, pooled as the runs' table pools them.
+struct WithBaseline {
+  std::vector<double> saved, with_otsu;
+};
+
+WithBaseline otsu_member(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
+                         const std::string& search, int runs) {
+  WithBaseline out;
+  for (int r = 1; r <= runs; ++r) {
+    const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
+    const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
+    const OtsuPlane otsu = fit_otsu_plane(fold.train);
+    const int n = static_cast<int>(vote.members.size());
+    Confusion saved, with_otsu;
+    for (const Sample& s : fold.validation) {
+      std::vector<cv::Mat> masks;
+      for (const Detector& m : vote.members)
+        masks.push_back(detector_result(m, run_program(decode(m.genome), s.planes)));
+      saved += confusion_of_masks(ops::vote(masks, vote.quorum), s.target);
+      masks.push_back(otsu_plane_mask(otsu, s));
+      with_otsu += confusion_of_masks(ops::vote(masks, half_quorum(n + 1)), s.target);
+    }
+    out.saved.push_back(saved.mcc());
+    out.with_otsu.push_back(with_otsu.mcc());
+  }
+  return out;
 }
 
 // A saved vote's quorum against the one its training images choose: the quorum whose vote has the highest mean
@@ -147,6 +178,10 @@ int main(int argc, char** argv) {
   app.add_flag("--quorum-on-training", quorums,
                "The folder's saved votes (one folder): their own quorum against the one their training images "
                "choose, each on its held-out images");
+  bool with_otsu = false;
+  app.add_flag("--with-otsu", with_otsu,
+               "The folder's saved votes (one folder) against the same votes with Otsu on the best plane, fitted on "
+               "their training images, as one more member");
   CLI11_PARSE(app, argc, argv);
   const auto size = parse_image_size(size_text);
   if (!size) {
@@ -154,6 +189,32 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (with_otsu) {
+    if (dirs.size() != 1) {
+      std::fprintf(stderr, "--with-otsu takes one --genomes folder\n");
+      return 2;
+    }
+    std::printf(
+        "| task | saved vote, mean (worst) | with Otsu on the best plane as a member, mean (worst) |\n"
+        "|---|---|---|\n");
+    std::vector<double> saved, more;
+    for (const bench::Task& t : bench::kSegmentationTasks) {
+      if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
+      WithBaseline w;
+      try {
+        w = otsu_member(folds_of(t, datasets, *size, validation), dirs.front(), t.label, search, runs);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
+        return 1;
+      }
+      const bench::RunStats a = bench::run_stats(w.saved), b = bench::run_stats(w.with_otsu);
+      std::printf("| %s | %.3f (%.3f) | %.3f (%.3f) |\n", t.label.c_str(), a.mean, a.min, b.mean, b.min);
+      saved.push_back(a.mean), more.push_back(b.mean);
+    }
+    std::printf("| **mean over tasks** | **%.3f** | **%.3f** |\n", bench::run_stats(saved).mean,
+                bench::run_stats(more).mean);
+    return 0;
+  }
   if (quorums) {
     if (dirs.size() != 1) {
       std::fprintf(stderr, "--quorum-on-training takes one --genomes folder\n");

@@ -248,12 +248,18 @@ TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report
                     Catch::Contains("job " + std::to_string(ids[2]) + "'s images differ from job " +
                                     std::to_string(ids[0]) + "'s: 1 validation images against 2"));
   other = jobs;
+  // A copy of its own: the results' images share their pixels with `jobs`.
+  other[1].dataset.train[1].frame = other[1].dataset.train[1].frame.clone();
   other[1].dataset.train[1].frame.at<cv::Vec3b>(3, 4)[0] ^= 1;
   CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"),
                     Catch::Contains("training image 2 (" + d.train[1].name + ")"));
   other = jobs;
   other[1].best.reset();
   CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"), Catch::Contains("has no best individual"));
+  // A member without an evaluation budget leaves the vote without one.
+  other = jobs;
+  other[1].settings.stop.max_evaluations = 0;
+  CHECK(vote_job_report(other, 0, dir.path() / "y").settings.stop.max_evaluations == 0);
   other = jobs;
   other[0].settings.fitness = FitnessType::mae;
   CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"), Catch::Contains("a filter (mae)"));

@@ -76,9 +76,16 @@ TrainingReport vote_job_report(const std::vector<JobResult>& jobs, int quorum,
   }
   TrainingReport r = job_report(jobs.front(), images_root);
   r.quorum = quorum;
-  // The vote's budget is its members' together, as `cgpip train --vote` states its own.
-  r.settings.stop.max_evaluations = 0;
-  for (const JobResult& j : jobs) r.settings.stop.max_evaluations += j.settings.stop.max_evaluations;
+  // The vote's budget is its members' together, as `cgpip train --vote` states its own; none if one had none.
+  std::uint64_t budget = 0;
+  for (const JobResult& j : jobs) {
+    if (j.settings.stop.max_evaluations == 0) {
+      budget = 0;
+      break;
+    }
+    budget += j.settings.stop.max_evaluations;
+  }
+  r.settings.stop.max_evaluations = budget;
   r.vote.push_back({jobs.front().settings.seed, r.best, r.history});
   for (std::size_t k = 1; k < jobs.size(); ++k)
     r.vote.push_back({jobs[k].settings.seed, rescored_job(jobs[k], r.dataset), jobs[k].history});

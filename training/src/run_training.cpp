@@ -16,6 +16,7 @@
 
 #include "cgpip/island/island_pool.hpp"
 #include "cgpip/server/cluster.hpp"
+#include "cgpip/training/vote_jobs.hpp"
 
 namespace cgpip {
 
@@ -130,9 +131,8 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
     if (settings.progress)
       std::cerr << "cgpip: vote member " << k + 1 << " of " << settings.vote << ": seed " << member.seed << ", "
                 << member.stop.max_evaluations << " evaluations\n";
-    const std::string name =
-        dataset.name + " (vote member " + std::to_string(k + 1) + " of " + std::to_string(settings.vote) + ")";
-    result.vote.push_back(run_job(local.cluster, local.store, name, dataset, member, stop, local.observer));
+    result.vote.push_back(run_job(local.cluster, local.store, vote_member_name(dataset.name, settings.vote, k), dataset,
+                                  member, stop, local.observer));
     if (evaluations_left > 0) evaluations_left -= std::min(evaluations_left, result.vote.back().best.evaluations);
     if (settings.stop.max_evaluations > 0 && evaluations_left == 0 && k + 1 < settings.vote) {
       // Islands overshoot a budget by up to a sync's evaluations, and a budget of 0 would be no limit: the

@@ -8,7 +8,9 @@
 
 namespace cgpip {
 
-// Inside the results, since the images may exist nowhere else on this machine.
+namespace {
+
+// The job's images as a dataset folder inside the results, since they may exist nowhere else on this machine.
 Dataset save_job_images(const std::filesystem::path& root, Dataset dataset) {
   DatasetWriter writer(root, {.kind = dataset.kind, .validation = !dataset.validation.empty(), .owned_prefix = ""});
   for (Sample& s : dataset.train) s.image_path = writer.write(DatasetPart::train, s.name, s.frame, s.target);
@@ -16,6 +18,8 @@ Dataset save_job_images(const std::filesystem::path& root, Dataset dataset) {
   dataset.root = root;
   return dataset;
 }
+
+}  // namespace
 
 TrainingReport training_report(const Dataset& dataset, const TrainSettings& settings, TrainResult result) {
   TrainingReport r;

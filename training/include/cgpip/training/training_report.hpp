@@ -57,10 +57,8 @@ TrainingReport training_report(const Dataset& dataset, const TrainSettings& sett
 // scored it, and the counters are the job's.
 TrainingReport job_report(const JobResult& job, const std::filesystem::path& images_root);
 
-// The job's images as a dataset folder at `root`, and the dataset that names them there.
-Dataset save_job_images(const std::filesystem::path& root, Dataset dataset);
-// The job's best scored again on `images` (saved by save_job_images), exactly as the server scored it, with the
-// job's counters.
+// The job's best scored again on `images` (a report's images, as job_report saved them), exactly as the server
+// scored it, with the job's counters.
 JobSnapshot rescored_job(const JobResult& job, const Dataset& images);
 
 }  // namespace cgpip

@@ -83,13 +83,15 @@ std::vector<Dataset> folds_of(const bench::Task& t, const std::string& datasets,
 // A saved vote against the same vote with one more member: Otsu on the best plane, fitted on the images the vote's
 // members trained on (its plane and polarity; its threshold is each image's own), at the quorum of half of them
 // all. Both on the held-out images of the vote's fold, pooled as the runs' table pools them.
-struct WithBaseline {
-  std::vector<double> saved, with_otsu;
+// Two scores of each saved vote, run by run, and what to say of each run.
+struct Paired {
+  std::vector<double> saved, other;
+  std::vector<std::string> detail;
 };
 
-WithBaseline otsu_member(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
-                         const std::string& search, int runs) {
-  WithBaseline out;
+Paired otsu_member(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
+                   const std::string& search, int runs) {
+  Paired out;
   for (int r = 1; r <= runs; ++r) {
     const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
     const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
@@ -105,7 +107,10 @@ WithBaseline otsu_member(const std::vector<Dataset>& folds, const std::string& d
       with_otsu += confusion_of_masks(ops::vote(masks, half_quorum(n + 1)), s.target);
     }
     out.saved.push_back(saved.mcc());
-    out.with_otsu.push_back(with_otsu.mcc());
+    out.other.push_back(with_otsu.mcc());
+    char d[16];
+    std::snprintf(d, sizeof d, "%+.3f", out.other.back() - out.saved.back());
+    out.detail.emplace_back(d);
   }
   return out;
 }
@@ -113,14 +118,9 @@ WithBaseline otsu_member(const std::vector<Dataset>& folds, const std::string& d
 // A saved vote's quorum against the one its training images choose: the quorum whose vote has the highest mean
 // per-image MCC on the images the vote's members trained on (the default search's fitness; ties to the quorum
 // nearest half), each scored on the held-out images of its fold, pooled as the runs' table pools them.
-struct QuorumScores {
-  std::vector<double> saved, chosen;
-  std::vector<int> quorums;  // chosen, run by run
-};
-
-QuorumScores quorum_on_training(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
-                                const std::string& search, int runs) {
-  QuorumScores out;
+Paired quorum_on_training(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
+                          const std::string& search, int runs) {
+  Paired out;
   for (int r = 1; r <= runs; ++r) {
     const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
     const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
@@ -151,8 +151,8 @@ QuorumScores quorum_on_training(const std::vector<Dataset>& folds, const std::st
       chosen += confusion_of_masks(ops::vote(masks, best), s.target);
     }
     out.saved.push_back(saved.mcc());
-    out.chosen.push_back(chosen.mcc());
-    out.quorums.push_back(best);
+    out.other.push_back(chosen.mcc());
+    out.detail.push_back(std::to_string(best));
   }
   return out;
 }
@@ -189,59 +189,37 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  if (with_otsu) {
-    if (dirs.size() != 1) {
-      std::fprintf(stderr, "--with-otsu takes one --genomes folder\n");
+  if (with_otsu || quorums) {
+    if (dirs.size() != 1 || (with_otsu && quorums)) {
+      std::fprintf(stderr, "--with-otsu or --quorum-on-training takes one --genomes folder\n");
       return 2;
     }
-    std::printf(
-        "| task | saved vote, mean (worst) | with Otsu on the best plane as a member, mean (worst) |\n"
-        "|---|---|---|\n");
-    std::vector<double> saved, more;
+    std::printf(with_otsu
+                    ? "| task | saved vote, mean (worst) | with Otsu on the best plane as a member, mean (worst) | "
+                      "difference, run by run |\n|---|---|---|---|\n"
+                    : "| task | saved quorum, mean (worst) | quorum chosen on training, mean (worst) | quorums "
+                      "chosen |\n|---|---|---|---|\n");
+    std::vector<double> saved, other;
     for (const bench::Task& t : bench::kSegmentationTasks) {
       if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
-      WithBaseline w;
+      Paired p;
       try {
-        w = otsu_member(folds_of(t, datasets, *size, validation), dirs.front(), t.label, search, runs);
+        const std::vector<Dataset> folds = folds_of(t, datasets, *size, validation);
+        p = with_otsu ? otsu_member(folds, dirs.front(), t.label, search, runs)
+                      : quorum_on_training(folds, dirs.front(), t.label, search, runs);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
         return 1;
       }
-      const bench::RunStats a = bench::run_stats(w.saved), b = bench::run_stats(w.with_otsu);
-      std::printf("| %s | %.3f (%.3f) | %.3f (%.3f) |\n", t.label.c_str(), a.mean, a.min, b.mean, b.min);
-      saved.push_back(a.mean), more.push_back(b.mean);
-    }
-    std::printf("| **mean over tasks** | **%.3f** | **%.3f** |\n", bench::run_stats(saved).mean,
-                bench::run_stats(more).mean);
-    return 0;
-  }
-  if (quorums) {
-    if (dirs.size() != 1) {
-      std::fprintf(stderr, "--quorum-on-training takes one --genomes folder\n");
-      return 2;
-    }
-    std::printf(
-        "| task | saved quorum, mean (worst) | quorum chosen on training, mean (worst) | quorums chosen |\n"
-        "|---|---|---|---|\n");
-    std::vector<double> saved, chosen;
-    for (const bench::Task& t : bench::kSegmentationTasks) {
-      if (!only.empty() && std::find(only.begin(), only.end(), t.label) == only.end()) continue;
-      QuorumScores q;
-      try {
-        q = quorum_on_training(folds_of(t, datasets, *size, validation), dirs.front(), t.label, search, runs);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_vote_of_runs: %s: %s\n", t.label.c_str(), e.what());
-        return 1;
-      }
-      const bench::RunStats a = bench::run_stats(q.saved), b = bench::run_stats(q.chosen);
+      const bench::RunStats a = bench::run_stats(p.saved), b = bench::run_stats(p.other);
       std::string list;
-      for (const int k : q.quorums) list += (list.empty() ? "" : " ") + std::to_string(k);
+      for (const std::string& d : p.detail) list += (list.empty() ? "" : " ") + d;
       std::printf("| %s | %.3f (%.3f) | %.3f (%.3f) | %s |\n", t.label.c_str(), a.mean, a.min, b.mean, b.min,
                   list.c_str());
-      saved.push_back(a.mean), chosen.push_back(b.mean);
+      saved.push_back(a.mean), other.push_back(b.mean);
     }
     std::printf("| **mean over tasks** | **%.3f** | **%.3f** | |\n", bench::run_stats(saved).mean,
-                bench::run_stats(chosen).mean);
+                bench::run_stats(other).mean);
     std::printf("\nsaved votes of search '%s' in %s, %d runs, scored on the %s\n", search.c_str(), dirs.front().c_str(),
                 runs, validation ? "validation images" : "inner held-out halves of the training images");
     return 0;

@@ -264,3 +264,27 @@ TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report
   other[0].settings.fitness = FitnessType::mae;
   CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"), Catch::Contains("a filter (mae)"));
 }
+
+TEST_CASE("a vote's member jobs share the budget: all of it, at least one evaluation each, none for no budget") {
+  for (int members = 1; members <= kMaxVoters; ++members)
+    for (std::uint64_t total = 0; total <= 40; ++total) {
+      JobSettings base;
+      base.seed = 9;
+      base.stop.max_evaluations = total;
+      base.stop.time_limit_seconds = 30;
+      std::uint64_t sum = 0;
+      for (int k = 0; k < members; ++k) {
+        const JobSettings m = vote_member_job(base, members, k);
+        INFO(members << " members, budget " << total << ", member " << k);
+        CHECK(m.seed == vote_member_seed(9, k));
+        CHECK(m.stop.time_limit_seconds == 30);
+        // 0 is no budget, and stays none; a budget never leaves a member with none.
+        CHECK((m.stop.max_evaluations == 0) == (total == 0));
+        sum += m.stop.max_evaluations;
+      }
+      INFO(members << " members, budget " << total);
+      if (total >= static_cast<std::uint64_t>(members)) CHECK(sum == total);
+      if (total > 0 && total < static_cast<std::uint64_t>(members)) CHECK(sum == static_cast<std::uint64_t>(members));
+    }
+  CHECK(vote_member_name("cups", 4, 1) == "cups (vote member 2 of 4)");
+}

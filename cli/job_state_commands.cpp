@@ -18,6 +18,7 @@ namespace {
 
 struct JobStateArgs {
   std::optional<std::int64_t> job;
+  std::vector<std::int64_t> jobs;  // `wait`: one or more
   bool json = false;
   double timeout = 10;
   DdsArgs dds;
@@ -59,27 +60,34 @@ void status(const JobStateArgs& a) {
     print_table(jobs);
 }
 
-// Polls until the job ends; a server that is away (restarting) is waited for.
+// Polls until every job ends, in turn; a server that is away (restarting) is waited for. With one job it prints its
+// final state, with several "ID STATE" for each, as each ends.
 void wait(const JobStateArgs& a) {
   const auto& stop = stop_requested();
   DdsParticipant participant(a.dds);
   transport::DdsControlClient client(participant.get(), timeout_of(a));
   std::string last;
-  bool away = false;
+  bool away = false, all_done = true;
+  std::size_t next = 0;
   while (!stop) {
     try {
-      const JobStatus job = client.status(a.job).at(0);
+      const std::int64_t id = a.jobs[next];
+      const JobStatus job = client.status(id).at(0);
       away = false;
       std::ostringstream line;
-      line << "job " << *a.job << " " << to_string(job.state) << ": " << job.evaluations << " evaluations, best "
+      line << "job " << id << " " << to_string(job.state) << ": " << job.evaluations << " evaluations, best "
            << number(job.best_fitness, 4) << ", validation " << number(job.validation_score, 3) << ", "
            << job.islands.size() << " islands";
       if (line.str() != last) std::cerr << "cgpip: " << line.str() << "\n";
       last = line.str();
       if (has_ended(job.state)) {
-        std::cout << to_string(job.state) << "\n";
-        if (job.state != JobState::done) throw ExitStatus{3};
-        return;
+        std::cout << (a.jobs.size() > 1 ? std::to_string(id) + " " : std::string()) << to_string(job.state) << "\n";
+        all_done = all_done && job.state == JobState::done;
+        if (++next == a.jobs.size()) {
+          if (!all_done) throw ExitStatus{3};
+          return;
+        }
+        continue;  // the next job may have ended already
       }
     } catch (const transport::ControlError& e) {
       if (!away) std::cerr << "cgpip: " << e.what() << "; still waiting\n";
@@ -97,11 +105,17 @@ void cancel(const JobStateArgs& a) {
   std::cout << "job " << *a.job << " cancelled\n";
 }
 
+enum class JobArg { optional, one, several };
+
 CLI::App* add(CLI::App& app, const char* name, const char* help, const std::shared_ptr<JobStateArgs>& args,
-              bool job_required) {
+              JobArg job_arg) {
   auto* cmd = app.add_subcommand(name, help);
-  auto* job = cmd->add_option("JOB", args->job, "Job id");
-  if (job_required) job->required();
+  if (job_arg == JobArg::several) {
+    cmd->add_option("JOB", args->jobs, "Job id; several (a vote's members): each in turn")->required()->expected(-1);
+  } else {
+    auto* job = cmd->add_option("JOB", args->job, "Job id");
+    if (job_arg == JobArg::one) job->required();
+  }
   cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server's answer")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -113,18 +127,21 @@ CLI::App* add(CLI::App& app, const char* name, const char* help, const std::shar
 
 void add_job_state_commands(CLI::App& app) {
   auto status_args = std::make_shared<JobStateArgs>();
-  auto* s = add(app, "status", "Show every job, or one: state, evaluations, best, islands", status_args, false);
+  auto* s =
+      add(app, "status", "Show every job, or one: state, evaluations, best, islands", status_args, JobArg::optional);
   s->add_flag("--json", status_args->json, "Print JSON instead of a table");
   s->callback([status_args] { status(*status_args); });
 
   auto wait_args = std::make_shared<JobStateArgs>();
-  add(app, "wait", "Wait until a job ends; prints its final state (exit 0: done, 3: cancelled)", wait_args, true)
+  add(app, "wait",
+      "Wait until a job ends, or several; prints the final state, \"ID STATE\" each with several (exit 0: all done, "
+      "3: one cancelled or failed)",
+      wait_args, JobArg::several)
       ->callback([wait_args] { wait(*wait_args); });
 
   auto cancel_args = std::make_shared<JobStateArgs>();
-  add(app, "cancel", "Stop a job now; its islands move to other jobs", cancel_args, true)->callback([cancel_args] {
-    cancel(*cancel_args);
-  });
+  add(app, "cancel", "Stop a job now; its islands move to other jobs", cancel_args, JobArg::one)
+      ->callback([cancel_args] { cancel(*cancel_args); });
 }
 
 }  // namespace cgpip

@@ -38,11 +38,11 @@ TEST_CASE("cluster: submit --vote 3 trains three jobs, and results of their ids 
   for (std::string id; printed >> id;) ids.push_back(id);
   REQUIRE(ids.size() == 3);
   CHECK(submitted.err.find("the members of a vote of 3") != std::string::npos);
-  for (const std::string& id : ids) {
-    const auto waited = run_child(command({"wait", id, "--timeout", "120"}, domain), dir, 150);
-    INFO("wait " << id << ": " << waited.out << waited.err);
-    REQUIRE(waited.status == 0);
-  }
+  // One wait for all three, which says how each ended.
+  const auto waited = run_child(command({"wait", ids[0], ids[1], ids[2], "--timeout", "120"}, domain), dir, 150);
+  INFO("wait: " << waited.out << waited.err);
+  REQUIRE(waited.status == 0);
+  CHECK(waited.out == ids[0] + " done\n" + ids[1] + " done\n" + ids[2] + " done\n");
 
   const auto voted = run_child(
       command({"results", ids[0], ids[1], ids[2], "--out", (dir / "vote").string(), "--no-export"}, domain), dir, 60);
@@ -69,6 +69,16 @@ TEST_CASE("cluster: submit --vote 3 trains three jobs, and results of their ids 
   }
   CHECK(budgets == 1500);
   CHECK(vote["vote"]["members"][0]["nodes"] != vote["vote"]["members"][1]["nodes"]);
+
+  // A wait for several ends with 3 when one of them was cancelled, after saying how each ended.
+  const auto long_job =
+      run_child(command({"submit", scenes.string(), "--max-evals", "100000000", "--resize", "96x72"}, domain), dir, 60);
+  REQUIRE(long_job.status == 0);
+  const std::string cancelled = std::to_string(std::stoll(long_job.out));
+  REQUIRE(run_child(command({"cancel", cancelled}, domain), dir, 60).status == 0);
+  const auto mixed = run_child(command({"wait", ids[0], cancelled}, domain), dir, 60);
+  CHECK(mixed.status == 3);
+  CHECK(mixed.out == ids[0] + " done\n" + cancelled + " cancelled\n");
 
   const auto refused =
       run_child(command({"results", ids[0], "--quorum", "2", "--out", (dir / "x").string()}, domain), dir, 60);

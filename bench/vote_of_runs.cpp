@@ -80,14 +80,15 @@ std::vector<Dataset> folds_of(const bench::Task& t, const std::string& datasets,
   return validation ? std::vector<Dataset>{d} : bench::inner_folds(d);
 }
 
-// A saved vote against the same vote with one more member: Otsu on the best plane, fitted on the images the vote's
-// members trained on (its plane and polarity; its threshold is each image's own), at the quorum of half of them
-// all. Both on the held-out images of the vote's fold, pooled as the runs' table pools them.
 // Two scores of each saved vote, run by run, and what to say of each run.
 struct Paired {
   std::vector<double> saved, other;
   std::vector<std::string> detail;
 };
+
+// A saved vote against the same vote with one more member: Otsu on the best plane, fitted on the images the vote's
+// members trained on (its plane and polarity; its threshold is each image's own), at the quorum of half of them
+// all. Both on the held-out images of the vote's fold, pooled as the runs' table pools them.
 
 Paired otsu_member(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
                    const std::string& search, int runs) {
@@ -95,13 +96,12 @@ Paired otsu_member(const std::vector<Dataset>& folds, const std::string& dir, co
   for (int r = 1; r <= runs; ++r) {
     const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
     const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
+    const std::vector<Phenotype> programs = decode(vote);
     const OtsuPlane otsu = fit_otsu_plane(fold.train);
     const int n = static_cast<int>(vote.members.size());
     Confusion saved, with_otsu;
     for (const Sample& s : fold.validation) {
-      std::vector<cv::Mat> masks;
-      for (const Detector& m : vote.members)
-        masks.push_back(detector_result(m, run_program(decode(m.genome), s.planes)));
+      std::vector<cv::Mat> masks = member_masks(vote, programs, s.planes);
       saved += confusion_of_masks(ops::vote(masks, vote.quorum), s.target);
       masks.push_back(otsu_plane_mask(otsu, s));
       with_otsu += confusion_of_masks(ops::vote(masks, half_quorum(n + 1)), s.target);
@@ -124,15 +124,9 @@ Paired quorum_on_training(const std::vector<Dataset>& folds, const std::string& 
   for (int r = 1; r <= runs; ++r) {
     const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
     const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
-    std::vector<Phenotype> programs;
-    for (const Detector& m : vote.members) programs.push_back(decode(m.genome));
+    const std::vector<Phenotype> programs = decode(vote);
     const int n = static_cast<int>(vote.members.size());
-    const auto masks_of = [&](const Sample& s) {
-      std::vector<cv::Mat> masks;
-      for (std::size_t k = 0; k < programs.size(); ++k)
-        masks.push_back(detector_result(vote.members[k], run_program(programs[k], s.planes)));
-      return masks;
-    };
+    const auto masks_of = [&](const Sample& s) { return member_masks(vote, programs, s.planes); };
     std::vector<double> training(static_cast<std::size_t>(n) + 1, 0.0);
     for (const Sample& s : fold.train) {
       const std::vector<cv::Mat> masks = masks_of(s);

@@ -30,14 +30,20 @@ std::vector<Phenotype> decode(const Vote& v) {
   return programs;
 }
 
-cv::Mat vote_result(const Vote& v, std::span<const Phenotype> programs, const std::vector<cv::Mat>& planes) {
-  CV_Assert(programs.size() == v.members.size() && !programs.empty());
-  if (v.single()) return detector_result(v.members.front(), run_program(programs.front(), planes));
+std::vector<cv::Mat> member_masks(const Vote& v, std::span<const Phenotype> programs,
+                                  const std::vector<cv::Mat>& planes) {
+  CV_Assert(programs.size() == v.members.size());
   std::vector<cv::Mat> masks;
   masks.reserve(programs.size());
   for (std::size_t i = 0; i < programs.size(); ++i)
     masks.push_back(detector_result(v.members[i], run_program(programs[i], planes)));
-  return ops::vote(masks, v.quorum);
+  return masks;
+}
+
+cv::Mat vote_result(const Vote& v, std::span<const Phenotype> programs, const std::vector<cv::Mat>& planes) {
+  CV_Assert(programs.size() == v.members.size() && !programs.empty());
+  if (v.single()) return detector_result(v.members.front(), run_program(programs.front(), planes));
+  return ops::vote(member_masks(v, programs, planes), v.quorum);
 }
 
 }  // namespace cgpip

@@ -45,6 +45,10 @@ std::string validate(const Vote& vote);
 // The members' programs, decoded once for many frames.
 std::vector<Phenotype> decode(const Vote& vote);
 
+// Each member's mask (detector_result) for one frame's planes, in order. programs is decode(vote).
+std::vector<cv::Mat> member_masks(const Vote& vote, std::span<const Phenotype> programs,
+                                  const std::vector<cv::Mat>& planes);
+
 // What the vote gives for one frame's planes: detector_result of its one member, or ops::vote of its members'
 // masks. programs is decode(vote).
 cv::Mat vote_result(const Vote& vote, std::span<const Phenotype> programs, const std::vector<cv::Mat>& planes);

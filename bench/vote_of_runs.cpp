@@ -80,6 +80,20 @@ std::vector<Dataset> folds_of(const bench::Task& t, const std::string& datasets,
   return validation ? std::vector<Dataset>{d} : bench::inner_folds(d);
 }
 
+// Run r's saved vote, its programs decoded once, and the fold it trained on and held out.
+struct SavedVote {
+  const Dataset& fold;
+  Vote vote;
+  std::vector<Phenotype> programs;
+};
+
+SavedVote saved_vote(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
+                     const std::string& search, int r) {
+  Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
+  std::vector<Phenotype> programs = decode(vote);
+  return {folds[static_cast<std::size_t>(r - 1) % folds.size()], std::move(vote), std::move(programs)};
+}
+
 // Two scores of each saved vote, run by run, and what to say of each run.
 struct Paired {
   std::vector<double> saved, other;
@@ -89,14 +103,11 @@ struct Paired {
 // A saved vote against the same vote with one more member: Otsu on the best plane, fitted on the images the vote's
 // members trained on (its plane and polarity; its threshold is each image's own), at the quorum of half of them
 // all. Both on the held-out images of the vote's fold, pooled as the runs' table pools them.
-
 Paired otsu_member(const std::vector<Dataset>& folds, const std::string& dir, const std::string& task,
                    const std::string& search, int runs) {
   Paired out;
   for (int r = 1; r <= runs; ++r) {
-    const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
-    const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
-    const std::vector<Phenotype> programs = decode(vote);
+    const auto [fold, vote, programs] = saved_vote(folds, dir, task, search, r);
     const OtsuPlane otsu = fit_otsu_plane(fold.train);
     const int n = static_cast<int>(vote.members.size());
     Confusion saved, with_otsu;
@@ -122,9 +133,7 @@ Paired quorum_on_training(const std::vector<Dataset>& folds, const std::string& 
                           const std::string& search, int runs) {
   Paired out;
   for (int r = 1; r <= runs; ++r) {
-    const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
-    const Vote vote = load_vote(std::filesystem::path(dir) / bench::genome_file(task, search, r)).vote;
-    const std::vector<Phenotype> programs = decode(vote);
+    const auto [fold, vote, programs] = saved_vote(folds, dir, task, search, r);
     const int n = static_cast<int>(vote.members.size());
     const auto masks_of = [&](const Sample& s) { return member_masks(vote, programs, s.planes); };
     std::vector<double> training(static_cast<std::size_t>(n) + 1, 0.0);

@@ -98,7 +98,9 @@ void add_job_options(CLI::App& cmd, JobArgs& a) {
                  "quality, or quality,time: also keep the front of programs that no other beats in both fitness and "
                  "estimated time per frame (front.json, front.svg, report.html; `cgpip export --max-ms` picks one)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"quality", "quality,time"}));
+      // Not CLI::IsMember, whose help and error would list the two choices as "{quality,quality,time}";
+      // search_of() refuses any other value by name.
+      ->type_name("quality|quality,time");
 }
 
 SearchSettings search_of(const JobArgs& a) {

@@ -197,7 +197,13 @@ TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip expor
   const CommandResult of_vote = run_cgpip("export '" + (tmp.path() / "voted" / "best.json").string() + "' --max-ms 5");
   CHECK(of_vote.status != 0);
   CHECK_THAT(of_vote.output, Catch::Contains("is a vote of 4 detectors, which has none"));
-  CHECK(run_cgpip("train x --objectives speed").status != 0);
+  // Any other objective is refused by name, before any training.
+  const CommandResult speed =
+      run_cgpip("train '" + (tmp.path() / "scenes").string() + "' --objectives speed --no-progress --out '" +
+                (tmp.path() / "speed").string() + "'");
+  CHECK(speed.status != 0);
+  CHECK_THAT(speed.output, Catch::Contains("--objectives must be quality or quality,time, got 'speed'"));
+  CHECK_FALSE(fs::exists(tmp.path() / "speed" / "best.json"));
 }
 
 TEST_CASE("cgpip train --parsimony-price reaches the islands' search, and needs parsimony") {

@@ -3,6 +3,7 @@
 // cgpip::UsageError or another exception with a message for the user on failure.
 
 #include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -12,6 +13,13 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A flag that turns `on` off. CLI11's own form of it, "!--no-x", shows in the help as "--no-x{false}". `on` must
+// outlive the parse.
+inline CLI::Option* add_off_flag(CLI::App& cmd, const std::string& name, bool& on, const std::string& description) {
+  return cmd.add_flag_callback(
+      name, [&on] { on = false; }, description);
+}
 
 // Ends the command with this exit code, quietly (e.g. `cgpip wait` for a cancelled job).
 struct ExitStatus {

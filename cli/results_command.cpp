@@ -68,7 +68,7 @@ void add_results_command(CLI::App& app) {
       ->check(CLI::Range(0, kMaxVoters));
   cmd->add_option("--out", args->out, "Folder to write into")->required();
   cmd->add_option("--db", args->db, "Read the server's database file directly instead of asking the server");
-  cmd->add_flag("!--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
+  add_off_flag(*cmd, "--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
   cmd->add_option("--timeout", args->timeout, "Seconds to wait for the server's answer")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -90,10 +90,10 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--cache-mb", s.cache_mb,
                   "Memory for cached node results, all islands together, at most 128 per island (0: no cache)")
       ->capture_default_str();
-  cmd->add_flag("!--no-early-rejection", s.early_rejection,
-                "Evaluate every offspring on every image, even once it cannot beat its parent (the same run, slower)");
-  cmd->add_flag("!--no-progress", s.progress, "Do not print the progress line");
-  cmd->add_flag("!--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
+  add_off_flag(*cmd, "--no-early-rejection", s.early_rejection,
+               "Evaluate every offspring on every image, even once it cannot beat its parent (the same run, slower)");
+  add_off_flag(*cmd, "--no-progress", s.progress, "Do not print the progress line");
+  add_off_flag(*cmd, "--no-export", args->export_code, "Do not prune and export the detector as C++ into OUT/export");
   add_http_options(*cmd, args->http);
   cmd->callback([args] { run(*args); });
 }

@@ -45,6 +45,16 @@ TEST_CASE("cgpip train writes its results, and one island with one seed gives th
   const std::string best = read_file(tmp.path() / "a" / "best.json");
   REQUIRE_FALSE(best.empty());
   CHECK(best == read_file(tmp.path() / "b" / "best.json"));
+  // --no-early-rejection reaches the islands, and changes the work done, not the run.
+  const CommandResult c = run_cgpip(common + " --no-early-rejection --out '" + (tmp.path() / "c").string() + "'");
+  REQUIRE(c.status == 0);
+  CHECK(best == read_file(tmp.path() / "c" / "best.json"));
+  const auto evaluator_of = [&](const char* run) {
+    return nlohmann::json::parse(read_file(tmp.path() / run / "summary.json"))["evaluator"];
+  };
+  CHECK(evaluator_of("a")["programs_rejected_early"].get<long>() > 0);
+  CHECK(evaluator_of("c")["programs_rejected_early"].get<long>() == 0);
+  CHECK(evaluator_of("c")["images_skipped"].get<long>() == 0);
 
   const auto summary = nlohmann::json::parse(read_file(tmp.path() / "a" / "summary.json"));
   CHECK(summary["evaluations"].get<int>() >= 400);

@@ -90,14 +90,16 @@ struct TaskResult {
 struct Config {
   std::string name;
   SearchSettings search;
-  int vote = 1;  // TrainSettings::vote: a run is the vote of this many searches, sharing its budget
+  int vote = 1;     // TrainSettings::vote: a run is the vote of this many searches, sharing its budget
+  int islands = 0;  // the islands of each search, when not the run's (--islands)
 };
 
 // The base search, then each lever the base lacks added to it alone, then every lever, then the default where it
 // is none of those. Over the thesis this is the ablation; over the default it is the next greedy step.
 // `prices`: one more search each, the base with parsimony at that price an operation.
+// `member_islands`: each vote once more, its searches on that many islands each instead of the run's.
 std::vector<Config> ablation_configs(const std::string& base_name, const std::vector<double>& prices,
-                                     const std::vector<int>& votes) {
+                                     const std::vector<int>& votes, int member_islands) {
   const SearchSettings base = *search_preset(base_name), all = SearchSettings::all_levers();
   const std::string prefix = base_name == "thesis" ? "+ " : base_name + " + ";
   std::vector<Config> c = {{base_name, base}};
@@ -136,6 +138,10 @@ std::vector<Config> ablation_configs(const std::string& base_name, const std::ve
   if (base_name != "thesis")
     for (const int n : votes) {
       c.push_back({prefix + "vote of " + std::to_string(n), base, n});
+      if (member_islands > 0)
+        c.push_back({prefix + "vote of " + std::to_string(n) + " on " + std::to_string(member_islands) +
+                         (member_islands == 1 ? " island each" : " islands each"),
+                     base, n, member_islands});
       // Each member also holds out its own share of the images (its seed picks them) and returns, of its bests,
       // the one best there: the members see different images, and each stops where its held-out images say.
       if (base.selection_share != all.selection_share) {
@@ -467,7 +473,10 @@ void print_ablation(const std::vector<Config>& configs, const std::vector<std::v
     std::printf("%s%s = %s%s", c ? "; " : "", configs[c].name.c_str(), describe(configs[c].search).c_str(),
                 configs[c].vote > 1 ? (", a vote of " + std::to_string(configs[c].vote) +
                                        " such searches at a quorum of " + std::to_string(half_quorum(configs[c].vote)) +
-                                       ", each with 1/" + std::to_string(configs[c].vote) + " of the budget")
+                                       ", each with 1/" + std::to_string(configs[c].vote) + " of the budget" +
+                                       (configs[c].islands > 0 ? " on " + std::to_string(configs[c].islands) +
+                                                                     (configs[c].islands == 1 ? " island" : " islands")
+                                                               : std::string()))
                                           .c_str()
                                     : "");
   std::printf("\n");
@@ -564,6 +573,11 @@ int main(int argc, char** argv) {
                  "With --ablation over a search other than the thesis': the votes of these many searches to add")
       ->capture_default_str()
       ->check(CLI::Range(2, kMaxVoters));
+  int member_islands = 0;
+  app.add_option("--member-islands", member_islands,
+                 "With --ablation over the default: each vote once more, its searches on this many islands each "
+                 "(fewer, longer island runs at the same budget) instead of --islands")
+      ->check(CLI::Range(1, 256));
   app.add_flag("--ablation", ablation,
                "Run the thesis' search, each lever alone and the default, side by side (ignores the search options)");
   app.add_option("--ablation-over", ablation_over,
@@ -577,6 +591,7 @@ int main(int argc, char** argv) {
                "Never load the validation images' scores: split the training images in two halves, and let odd runs "
                "train on the first and score on the second, even runs the other way round");
   CLI11_PARSE(app, argc, argv);
+  const int run_islands = s.islands;
   const std::optional<cv::Size> parsed = parse_image_size(size_text);
   if (!parsed || parsed->width < 8 || parsed->height < 8) {
     std::fprintf(stderr, "--size: expected WxH of at least 8x8, e.g. 320x240, got '%s'\n", size_text.c_str());
@@ -593,7 +608,7 @@ int main(int argc, char** argv) {
     }
   std::vector<Config> configs;
   if (ablation) {
-    configs = ablation_configs(ablation_over, prices, votes);
+    configs = ablation_configs(ablation_over, prices, votes, member_islands);
     if (!config_names.empty()) {
       for (const std::string& n : config_names)
         if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == n; })) {
@@ -678,6 +693,7 @@ int main(int argc, char** argv) {
       TaskResult tr{task, folds.front().train.size(), folds.front().validation.size(), base, {}, otsu_ap, std::nullopt};
       s.search = configs[c].search;
       s.vote = configs[c].vote;
+      s.islands = configs[c].islands > 0 ? configs[c].islands : run_islands;
       for (int r = 1; r <= runs; ++r) {
         s.seed = static_cast<std::uint64_t>(r);
         const Dataset& fold = folds[static_cast<std::size_t>(r - 1) % folds.size()];
@@ -722,12 +738,12 @@ int main(int argc, char** argv) {
       "\nsettings: %d islands, graph length 50, MCC fitness, runs with seeds 1..%d, budget %llu evaluations per "
       "run, images resized to %dx%d, datasets from %s; search: %s; baselines fitted on the training images only; "
       "time per frame of the pruned filter on one core, frame to mask at %dx%d\n",
-      s.islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height, shared.c_str(),
-      describe(configs[main_index].search).c_str(), size.width, size.height);
+      run_islands, runs, static_cast<unsigned long long>(s.stop.max_evaluations), size.width, size.height,
+      shared.c_str(), describe(configs[main_index].search).c_str(), size.width, size.height);
 
   if (!json_path.empty()) {
     nlohmann::json j;
-    j["settings"] = {{"islands", s.islands},
+    j["settings"] = {{"islands", run_islands},
                      {"graph_length", s.graph_length},
                      {"runs", runs},
                      {"max_evaluations", s.stop.max_evaluations},
@@ -747,6 +763,7 @@ int main(int argc, char** argv) {
         j["ablation"].push_back({{"name", configs[c].name},
                                  {"search", describe(configs[c].search)},
                                  {"vote", configs[c].vote},
+                                 {"islands", configs[c].islands > 0 ? configs[c].islands : run_islands},
                                  {"tasks", tasks}});
       }
     }

@@ -4,7 +4,7 @@
 # bench_segmentation, and for speed bench_evaluator, bench_scaling, bench_server_capacity and
 # bench_time_to_quality);
 # their JSON (every run's figures) and every run's best genome go to bench/results/. Options:
-#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|greedy5|greedy6|greedy7|speed|evaluator|capacity|security[,...]
+#   --only noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|greedy5|greedy6|greedy7|greedy8|speed|evaluator|capacity|security[,...]
 #                               run these benchmarks again (noise: table 3.1 as the thesis ran it; covering:
 #                               the same with training images that cover the test images' grey range;
 #                               ablation: each lever of the search alone, on the validation images; inner:
@@ -15,7 +15,8 @@
 #                               mirror copies, over the same default; greedy5: a vote of 4
 #                               searches sharing the budget (cgpip train --vote 4), over it; greedy6:
 #                               a vote of 8 against the vote of 4 at the same budget; greedy7:
-#                               the vote of 4 whose members each hold out images for selection; speed:
+#                               the vote of 4 whose members each hold out images for selection; greedy8:
+#                               the vote of 4 whose searches run on 2 of the 8 islands each; speed:
 #                               the four speed benchmarks, about an hour; evaluator: the first of them
 #                               alone, about 7 minutes; capacity: bench_server_capacity alone, about 4
 #                               minutes; security: bench_sync and
@@ -48,8 +49,8 @@ done
 IFS=, read -r -a parts <<< "$only"
 for part in "${parts[@]}"; do
   case "$part" in
-    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|greedy5|greedy6|greedy7|speed|evaluator|capacity|security|none) ;;
-    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, greedy4, greedy5, greedy6, greedy7, speed, evaluator, capacity or security (or a list), not '$part'" >&2
+    noise|covering|segmentation|ablation|inner|greedy|greedy2|greedy3|greedy4|greedy5|greedy6|greedy7|greedy8|speed|evaluator|capacity|security|none) ;;
+    *) echo "results.sh: --only takes noise, covering, segmentation, ablation, inner, greedy, greedy2, greedy3, greedy4, greedy5, greedy6, greedy7, greedy8, speed, evaluator, capacity or security (or a list), not '$part'" >&2
        exit 2 ;;
   esac
 done
@@ -103,6 +104,11 @@ greedy6_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30
 greedy7_configs=(--votes 4 --configs "default + vote of 4" "default + vote of 4 + selection")
 greedy7_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
   "${greedy7_configs[@]}")
+# The eighth: the vote of 4 against the same vote whose searches each run on 2 of the 8 islands, as they would all at
+# once: the same budget in fewer, longer island runs (940 generations an island, not 235).
+greedy8_configs=(--votes 4 --member-islands 2 --configs "default + vote of 4" "default + vote of 4 on 2 islands each")
+greedy8_args=(--ablation --ablation-over default --inner --runs 4 --max-evals 30000 --islands 8 --size 320x240
+  "${greedy8_configs[@]}")
 out=bench/results
 report=RESULTS.md
 if [ "$quick" = 1 ]; then
@@ -126,6 +132,9 @@ if [ "$quick" = 1 ]; then
     --only "dsb2018 stained" "${greedy6_configs[@]}")
   greedy7_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
     --only "dsb2018 stained" "${greedy7_configs[@]}")
+  greedy8_args=(--ablation --ablation-over default --inner --runs 1 --max-evals 300 --islands 2 --size 160x120
+    --only "dsb2018 stained" --votes 4 --member-islands 1 --configs "default + vote of 4"
+    "default + vote of 4 on 1 island each")
   out=bench/results/quick
   report=$out/RESULTS.md
 fi
@@ -182,6 +191,7 @@ if wanted greedy4; then run_bench greedy4 build/bench/bench_segmentation "${gree
 if wanted greedy5; then run_bench greedy5 build/bench/bench_segmentation "${greedy5_args[@]}"; fi
 if wanted greedy6; then run_bench greedy6 build/bench/bench_segmentation "${greedy6_args[@]}"; fi
 if wanted greedy7; then run_bench greedy7 build/bench/bench_segmentation "${greedy7_args[@]}"; fi
+if wanted greedy8; then run_bench greedy8 build/bench/bench_segmentation "${greedy8_args[@]}"; fi
 if { wanted speed || wanted evaluator; } && [ "$quick" = 0 ]; then
   run_plain evaluator build/bench/bench_evaluator --repeats 3 --evals 5000
 fi
@@ -240,7 +250,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
-  for name in inner greedy greedy2 greedy3 greedy4 greedy5 greedy6 greedy7 ablation; do
+  for name in inner greedy greedy2 greedy3 greedy4 greedy5 greedy6 greedy7 greedy8 ablation; do
     [ -f "$out/$name.made" ] || continue
     echo
     case $name in
@@ -252,6 +262,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
       greedy5) echo "## A vote of four searches, added to the default (training images only)" ;;
       greedy6) echo "## A vote of eight against a vote of four (training images only)" ;;
       greedy7) echo "## A vote whose members hold out images for selection (training images only)" ;;
+      greedy8) echo "## A vote whose searches run on fewer islands each (training images only)" ;;
       ablation) echo "## Each lever of the search alone (validation images)" ;;
     esac
     echo

@@ -250,7 +250,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   cat "$out/segmentation.made"
   echo
   cat "$out/segmentation.md"
-  for name in inner greedy greedy2 greedy3 greedy4 greedy5 greedy6 greedy7 greedy8 ablation; do
+  for name in inner greedy greedy2 greedy3 greedy4 greedy5 greedy6 greedy7 greedy8 greedy8_repeat ablation; do
     [ -f "$out/$name.made" ] || continue
     echo
     case $name in
@@ -263,6 +263,7 @@ cpu=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
       greedy6) echo "## A vote of eight against a vote of four (training images only)" ;;
       greedy7) echo "## A vote whose members hold out images for selection (training images only)" ;;
       greedy8) echo "## A vote whose searches run on fewer islands each (training images only)" ;;
+      greedy8_repeat) echo "The same command run once more, by hand:" ;;
       ablation) echo "## Each lever of the search alone (validation images)" ;;
     esac
     echo

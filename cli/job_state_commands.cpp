@@ -1,5 +1,6 @@
 // `cgpip status`, `cgpip wait` and `cgpip cancel`: a job's state, as the server reports it.
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -36,13 +37,26 @@ std::string number(std::optional<double> v, int precision) {
   return o.str();
 }
 
+// A vote's member jobs differ only at the end of their names ("scenes (vote member 2 of 4)"), so the column is as
+// wide as the longest name, up to kNameColumn; a longer name keeps its start and its end.
+constexpr std::size_t kNameColumn = 40;
+
+std::string shown_name(const std::string& name) {
+  if (name.size() <= kNameColumn) return name;
+  const std::size_t tail = kNameColumn / 2 - 2;
+  return name.substr(0, kNameColumn - tail - 3) + "..." + name.substr(name.size() - tail);
+}
+
 void print_table(const std::vector<JobStatus>& jobs) {
-  std::cout << std::left << std::setw(5) << "ID" << std::setw(22) << "NAME" << std::setw(11) << "STATE" << std::right
-            << std::setw(11) << "EVALS" << std::setw(9) << "BEST" << std::setw(8) << "TRAIN" << std::setw(8) << "VAL"
-            << std::setw(9) << "ISLANDS" << std::setw(9) << "SECONDS"
+  std::size_t width = 4;
+  for (const JobStatus& j : jobs) width = std::max(width, shown_name(j.name).size());
+  const int name_width = static_cast<int>(width) + 2;
+  std::cout << std::left << std::setw(5) << "ID" << std::setw(name_width) << "NAME" << std::setw(11) << "STATE"
+            << std::right << std::setw(11) << "EVALS" << std::setw(9) << "BEST" << std::setw(8) << "TRAIN"
+            << std::setw(8) << "VAL" << std::setw(9) << "ISLANDS" << std::setw(9) << "SECONDS"
             << "  REASON\n";
   for (const JobStatus& j : jobs) {
-    std::cout << std::left << std::setw(5) << j.id << std::setw(22) << j.name.substr(0, 21) << std::setw(11)
+    std::cout << std::left << std::setw(5) << j.id << std::setw(name_width) << shown_name(j.name) << std::setw(11)
               << to_string(j.state) << std::right << std::setw(11) << j.evaluations << std::setw(9)
               << number(j.best_fitness, 4) << std::setw(8) << number(j.training_score, 3) << std::setw(8)
               << number(j.validation_score, 3) << std::setw(9) << j.islands.size() << std::setw(9)

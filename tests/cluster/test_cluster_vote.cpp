@@ -43,6 +43,11 @@ TEST_CASE("cluster: submit --vote 3 trains three jobs, and results of their ids 
   INFO("wait: " << waited.out << waited.err);
   REQUIRE(waited.status == 0);
   CHECK(waited.out == ids[0] + " done\n" + ids[1] + " done\n" + ids[2] + " done\n");
+  // The status table names each member whole: the names differ only at their ends.
+  const auto table = run_child(command({"status"}, domain), dir, 60);
+  REQUIRE(table.status == 0);
+  for (int k = 1; k <= 3; ++k)
+    CHECK(table.out.find("scenes (vote member " + std::to_string(k) + " of 3)") != std::string::npos);
 
   const auto voted = run_child(
       command({"results", ids[0], ids[1], ids[2], "--out", (dir / "vote").string(), "--no-export"}, domain), dir, 60);

@@ -232,6 +232,13 @@ TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report
   CHECK(best.vote.members[0].genome != best.vote.members[1].genome);
   CHECK(summary["settings"]["max_evaluations"] == 1000);
   CHECK(summary["settings"]["vote"] == 3);
+  // A cluster's member jobs run at once: the vote took its longest member's time, and did all their work.
+  double longest = 0;
+  std::uint64_t work = 0;
+  for (const auto& m : summary["vote"]["members"])
+    longest = std::max(longest, m["seconds"].get<double>()), work += m["evaluations"].get<std::uint64_t>();
+  CHECK(summary["seconds"].get<double>() == Approx(longest));
+  CHECK(summary["evaluations"].get<std::uint64_t>() == work);
   // The report's masks are the members' vote, counted here.
   for (const Sample& v : d.validation)
     CHECK(cv::countNonZero(voted_mask(best.vote, v) !=
@@ -263,6 +270,38 @@ TEST_CASE("a vote of cluster jobs: each member is its job's best, and the report
   other = jobs;
   other[0].settings.fitness = FitnessType::mae;
   CHECK_THROWS_WITH(vote_job_report(other, 0, dir.path() / "x"), Catch::Contains("a filter (mae)"));
+}
+
+TEST_CASE("a vote's totals add up its groups of members: work always, time each group's longest") {
+  const auto member = [](std::uint64_t evaluations, std::uint64_t at_best, double seconds, double seconds_at_best) {
+    JobSnapshot s;
+    s.evaluations = evaluations, s.evaluations_at_best = at_best;
+    s.seconds = seconds, s.seconds_at_best = seconds_at_best;
+    s.syncs = 1;
+    return s;
+  };
+  const JobSnapshot a = member(100, 80, 10, 8), b = member(200, 50, 30, 5), c = member(300, 290, 20, 19),
+                    e = member(400, 10, 5, 1);
+  const std::vector<const JobSnapshot*> all = {&a, &b, &c, &e};
+  // One after the other: everything adds up, and the last improvement is the last member's, after the others.
+  const JobSnapshot in_turn = vote_totals(all, 1);
+  CHECK(in_turn.evaluations == 1000);
+  CHECK(in_turn.syncs == 4);
+  CHECK(in_turn.seconds == Approx(65));
+  CHECK(in_turn.evaluations_at_best == 600 + 10);
+  CHECK(in_turn.seconds_at_best == Approx(60 + 1));
+  CHECK(vote_totals(all).seconds == in_turn.seconds);
+  // All at once: the work adds up, the time is the longest member's, the last improvement the latest.
+  const JobSnapshot together = vote_totals(all, 4);
+  CHECK(together.evaluations == 1000);
+  CHECK(together.seconds == Approx(30));
+  CHECK(together.seconds_at_best == Approx(19));
+  CHECK(together.evaluations_at_best == 80 + 50 + 290 + 10);
+  // Two at a time: (a, b) for 30 s, then (c, e) for 20 s.
+  const JobSnapshot pairs = vote_totals(all, 2);
+  CHECK(pairs.seconds == Approx(50));
+  CHECK(pairs.seconds_at_best == Approx(30 + 19));
+  CHECK(pairs.evaluations_at_best == 300 + 290 + 10);
 }
 
 TEST_CASE("a vote's member jobs share the budget: all of it, at least one evaluation each, none for no budget") {

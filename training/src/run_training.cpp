@@ -60,19 +60,33 @@ Vote vote_of_bests(const std::vector<const JobSnapshot*>& members, int quorum, F
   return v;
 }
 
-JobSnapshot vote_totals(const std::vector<const JobSnapshot*>& members) {
+JobSnapshot vote_totals(const std::vector<const JobSnapshot*>& members, int at_once) {
+  const std::size_t group = static_cast<std::size_t>(std::max(1, at_once));
   JobSnapshot t = *members.front();
   t.evaluations = t.evaluations_at_best = t.syncs = t.rejected_claims = 0;
   t.seconds = t.seconds_at_best = 0;
-  for (const JobSnapshot* m : members) {
-    t.evaluations_at_best = t.evaluations + m->evaluations_at_best;
-    t.seconds_at_best = t.seconds + m->seconds_at_best;
+  // The groups' times add up, each group's its longest member's; the last group's last improvement is its latest.
+  double group_start = 0, group_seconds = 0, group_at_best = 0;
+  std::uint64_t evaluations_before_group = 0, group_evaluations_at_best = 0;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const JobSnapshot* m = members[k];
+    if (k % group == 0) {
+      group_start += group_seconds;
+      group_seconds = group_at_best = 0;
+      evaluations_before_group = t.evaluations;
+      group_evaluations_at_best = 0;
+    }
+    group_seconds = std::max(group_seconds, m->seconds);
+    group_at_best = std::max(group_at_best, m->seconds_at_best);
+    group_evaluations_at_best += m->evaluations_at_best;
     t.evaluations += m->evaluations;
-    t.seconds += m->seconds;
     t.syncs += m->syncs;
     t.rejected_claims += m->rejected_claims;
     t.stop_reason = m->stop_reason;
   }
+  t.seconds = group_start + group_seconds;
+  t.seconds_at_best = group_start + group_at_best;
+  t.evaluations_at_best = evaluations_before_group + group_evaluations_at_best;
   return t;
 }
 

@@ -76,6 +76,9 @@ TrainingReport vote_job_report(const std::vector<JobResult>& jobs, int quorum,
   }
   TrainingReport r = job_report(jobs.front(), images_root);
   r.quorum = quorum;
+  // Submitted together (`cgpip submit --vote`), the jobs share the cluster's islands and run at once: the vote took
+  // as long as its longest member, not as long as all of them.
+  r.members_at_once = n;
   // The vote's budget is its members' together, as `cgpip train --vote` states its own; none if one had none.
   std::uint64_t budget = 0;
   for (const JobResult& j : jobs) {

@@ -89,7 +89,7 @@ void write_report(const std::filesystem::path& dir, const TrainingReport& r, con
   const Vote trained =
       voting ? vote_of_bests(members, r.quorum, r.fitness) : Vote::of(Detector{b.best, r.fitness, b.inverted});
   const std::vector<Phenotype> programs = decode(trained);
-  const JobSnapshot totals = voting ? vote_totals(members) : b;
+  const JobSnapshot totals = voting ? vote_totals(members, r.members_at_once) : b;
   // The training scores that best.json and the summary state are on the training images as given: the search may
   // have evolved on fewer (some held out) or more (photometric copies), and `cgpip export` prunes against these.
   const Scores training = [&] {

@@ -65,10 +65,12 @@ struct TrainResult {
 Vote trained_vote(const TrainResult& result);
 // The vote of these members' bests (their runs' snapshots, in order).
 Vote vote_of_bests(const std::vector<const JobSnapshot*>& members, int quorum, FitnessType type);
-// What a vote's members counted together, one after the other: evaluations, seconds, syncs and rejected claims
-// added up, the last improvement the last member's (counted after all the members before it), the stop reason
-// the last member's; the rest is the first member's.
-JobSnapshot vote_totals(const std::vector<const JobSnapshot*>& members);
+// What a vote's members counted together, where they ran in groups of `at_once` at a time, one group after the
+// other (`cgpip train`: 1, a member at a time; a cluster's member jobs: all at once). Evaluations, syncs and rejected
+// claims add up; seconds are the groups' added up, each group's its longest member's. The last improvement is the
+// last group's latest, after the groups before it (its evaluations: theirs, and the group's members' at their
+// bests). The stop reason is the last member's; the rest is the first member's.
+JobSnapshot vote_totals(const std::vector<const JobSnapshot*>& members, int at_once = 1);
 
 // Runs until a stop criterion is met (each member of a vote until its share is spent), or `stop` becomes true: the job is then cancelled as "interrupted"
 // and the result holds its best so far. A library must leave signals to its program, so the caller

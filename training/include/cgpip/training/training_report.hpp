@@ -46,6 +46,8 @@ struct TrainingReport {
   };
   std::vector<VoteMember> vote;
   int quorum = 1;
+  // The members ran this many at a time, in order (vote_totals): 1 for `cgpip train`, all for a cluster's jobs.
+  int members_at_once = 1;
 };
 
 // The report of a run of this process.

@@ -92,7 +92,8 @@ void run(const IslandArgs& args) {
 void add_island_command(CLI::App& app) {
   auto args = std::make_shared<IslandArgs>();
   auto* cmd = app.add_subcommand("island", "Run islands (1+4 evolution strategies) for any server on the DDS domain");
-  cmd->add_option("--threads", args->threads, "Islands, one thread each")
+  // --islands as in `cgpip train`, where the same number has that name.
+  cmd->add_option("--threads,--islands", args->threads, "Islands, one thread each")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   cmd->add_option("--cache-mb", args->cache_mb,

@@ -73,8 +73,9 @@ const std::string& help_of(const std::string& sub) {
 }
 
 bool has_flag(const std::string& sub, const std::string& flag) {
-  // CLI11 lists an option as "  --flag TYPE ..." or "  --flag" alone.
-  const std::regex listed("(^|\\n)\\s+(-\\w,\\s*)?" + flag + "(\\s|$)");
+  // CLI11 lists an option as "  --flag TYPE ..." or "  --flag" alone, with its other names after commas
+  // ("  -h,--help", "  --threads,--islands INT").
+  const std::regex listed("(^|\\n)\\s+(-\\w,\\s*)?(--[\\w-]+,)*" + flag + "(\\s|,|$)");
   return std::regex_search(help_of(sub), listed);
 }
 
@@ -138,6 +139,7 @@ std::string shell(const std::string& command) {
 TEST_CASE("deployment files: the check finds a flag that cgpip does not have") {
   // Without this, a has_flag that matched anything would pass every test below.
   CHECK(has_flag("island", "--threads"));
+  CHECK(has_flag("island", "--islands"));  // its other name, as in `cgpip train`
   CHECK_FALSE(has_flag("island", "--thread"));
   CHECK_FALSE(has_flag("island", "--no-such-flag"));
   CHECK_FALSE(has_flag("server", "--threads"));

@@ -180,6 +180,8 @@ TEST_CASE("name_prefix keeps only matching stems") {
   CHECK(ds.warnings.empty());
   o.name_prefix = "none_";
   CHECK_THAT(error_of(d, o), Catch::Contains("no images") && Catch::Contains("none_"));
+  // and says what the folder has instead, first and last by name.
+  CHECK_THAT(error_of(d, o), Catch::Contains("it has 7 images, from fluo_00.png to stain_02.png"));
 }
 
 TEST_CASE("loading errors name the offending file") {

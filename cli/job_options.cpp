@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <regex>
 
 #include "cgpip/datasets/image_size.hpp"
 #include "commands.hpp"
@@ -10,15 +9,6 @@
 namespace cgpip {
 
 namespace {
-
-std::size_t count_images(const std::filesystem::path& dir) {
-  static const std::regex image(R"(.*\.(png|jpe?g|bmp|tiff?)$)", std::regex::icase);
-  std::size_t n = 0;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), image)) ++n;
-  return n;
-}
 
 std::optional<cv::Size> parse_resize(const std::string& text) {
   if (text.empty()) return std::nullopt;
@@ -137,9 +127,10 @@ Dataset load_dataset_args(const DatasetArgs& a) {
   const std::filesystem::path root(a.folder);
   if (a.validation_count) {
     load.validation_count = *a.validation_count;
-  } else if (!std::filesystem::is_directory(root / "validation")) {
-    // Keep a validation set apart by default: half of the images, when there is no validation/ folder.
-    load.validation_count = count_images(root / "images") / 2;
+  } else if (!std::filesystem::is_directory(root / "validation") && std::filesystem::is_directory(root / "images")) {
+    // Keep a validation set apart by default: half of the images --prefix takes, when there is no validation/
+    // folder. (Without images/, load_dataset says so.)
+    load.validation_count = image_files_by_stem(root / "images", a.prefix).size() / 2;
   }
   Dataset dataset = load_dataset(root, load);
   for (const std::string& w : dataset.warnings) std::cerr << "cgpip: warning: " << w << "\n";

@@ -216,6 +216,24 @@ TEST_CASE("cgpip train --objectives quality,time writes a front, and cgpip expor
   CHECK_FALSE(fs::exists(tmp.path() / "speed" / "best.json"));
 }
 
+TEST_CASE("without a validation folder, cgpip train holds out half of the images that --prefix takes") {
+  TempDir tmp("prefix");
+  write_scenes(tmp.path(), 12, 0, {96, 72});  // scene_00 .. scene_11, no validation/
+  REQUIRE_FALSE(fs::exists(tmp.path() / "scenes" / "validation"));
+  const auto split_of = [&](const std::string& extra, const char* out) {
+    const CommandResult r = run_cgpip("train " + q(tmp.path() / "scenes") + " --islands 1 --max-evals 50 --vote 1 " +
+                                      "--no-progress --no-export" + extra + " --out " + q(tmp.path() / out));
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const auto d = nlohmann::json::parse(read_file(tmp.path() / out / "summary.json"))["dataset"];
+    return std::pair{d["training_images"].get<int>(), d["validation_images"].get<int>()};
+  };
+  CHECK(split_of("", "all") == std::pair{6, 6});
+  // scene_00 .. scene_09: half of those ten, not of the folder's twelve.
+  CHECK(split_of(" --prefix scene_0", "prefixed") == std::pair{5, 5});
+  CHECK(split_of(" --prefix scene_0 --validation-count 2", "counted") == std::pair{8, 2});
+}
+
 TEST_CASE("cgpip train --parsimony-price reaches the islands' search, and needs parsimony") {
   TempDir tmp("price");
   write_scenes(tmp.path(), 2, 1, {96, 72});

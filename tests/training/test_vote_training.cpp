@@ -81,12 +81,15 @@ TEST_CASE("each member of a vote is the run its own seed and share of the budget
   std::uint64_t left = 1500, seeds_differ = 0, programs_run = 0;
   for (int k = 0; k < 3; ++k) {
     const std::uint64_t share = vote_member_budget(left, 3 - k, 0);
+    CHECK(share == 500);  // no member stops early: each has a third, whatever the ones before it overshot
     const TrainResult alone = run_training(d, one_island(share, vote_member_seed(7, k), 1), kNoStop);
     INFO("member " << k << ", budget " << share);
     CHECK(alone.vote.empty());
     CHECK(alone.best.best == vote.vote[static_cast<std::size_t>(k)].best.best);
     CHECK(alone.best.evaluations == vote.vote[static_cast<std::size_t>(k)].best.evaluations);
-    left -= std::min(left, alone.best.evaluations);
+    // What a member overshot its share by is not taken from the members after it.
+    CHECK(alone.best.evaluations >= share);
+    left -= std::min(left, std::min(alone.best.evaluations, share));
     programs_run += alone.islands.stats.evaluations;
     seeds_differ += vote_member_seed(7, k) != vote_member_seed(8, k);
   }

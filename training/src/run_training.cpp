@@ -129,7 +129,8 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
   if (result.quorum > settings.vote)
     throw std::invalid_argument("quorum " + std::to_string(settings.quorum) + " of a vote of " +
                                 std::to_string(settings.vote));
-  // What a member that reached the target leaves unspent goes to the members after it. A budget of 0 is no limit.
+  // What a member that reached the target leaves unspent goes to the members after it; what it overshot is not
+  // taken from them. A budget of 0 is no limit.
   std::uint64_t evaluations_left = settings.stop.max_evaluations;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < settings.vote && !stop.load(); ++k) {
@@ -147,7 +148,10 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
                 << member.stop.max_evaluations << " evaluations\n";
     result.vote.push_back(run_job(local.cluster, local.store, vote_member_name(dataset.name, settings.vote, k), dataset,
                                   member, stop, local.observer));
-    if (evaluations_left > 0) evaluations_left -= std::min(evaluations_left, result.vote.back().best.evaluations);
+    // Charged at most its share: islands overshoot a budget by up to a sync each (with 8 islands, 320 evaluations
+    // of a member's 1,000), and charging that would leave each member after it less than the one before.
+    const std::uint64_t charged = std::min(result.vote.back().best.evaluations, member.stop.max_evaluations);
+    if (evaluations_left > 0) evaluations_left -= std::min(evaluations_left, charged);
     if (settings.stop.max_evaluations > 0 && evaluations_left == 0 && k + 1 < settings.vote) {
       // Islands overshoot a budget by up to a sync's evaluations, and a budget of 0 would be no limit: the
       // members still to come get one evaluation each, which ends them at their first sync.

@@ -53,14 +53,16 @@ std::vector<Pair> pair_files(const Layout& layout, const std::string& prefix, st
   const char* what = layout.kind == TargetKind::mask ? "mask" : "target image";
   if (images.empty()) {
     std::string others;
-    if (!prefix.empty()) {
-      // What the folder has instead, first and last by name, so that a wrong --prefix is put right at once.
-      const auto all = image_files_by_stem(layout.images, "");
-      if (all.size() == 1) others = "; it has one image, " + all.begin()->second.filename().string();
-      if (all.size() > 1)
-        others = "; it has " + std::to_string(all.size()) + " images, from " + all.begin()->second.filename().string() +
-                 " to " + all.rbegin()->second.filename().string();
-    }
+    if (!prefix.empty()) try {
+        // What the folder has instead, first and last by name, so that a wrong --prefix is put right at once.
+        const auto all = image_files_by_stem(layout.images, "");
+        if (all.size() == 1) others = "; it has one image, " + all.begin()->second.filename().string();
+        if (all.size() > 1)
+          others = "; it has " + std::to_string(all.size()) + " images, from " +
+                   all.begin()->second.filename().string() + " to " + all.rbegin()->second.filename().string();
+      } catch (const DatasetError&) {
+        // Too many to list: the error stays the one about the prefix.
+      }
     throw DatasetError(layout.images.string() + ": no images" +
                        (prefix.empty() ? std::string() : " whose name starts with \"" + prefix + "\"") +
                        " (.png .jpg .jpeg .bmp .tif .tiff)" + others);

@@ -45,12 +45,7 @@ void run(const TrainArgs& args) {
   settings.search = search_of(args.job);
   settings.vote = vote_of(args, settings, dataset);
   std::cerr << "cgpip: " << settings.islands << (settings.islands == 1 ? " island, " : " islands, ");
-  // A budget of 0 is no limit: say what stops the run instead.
-  if (settings.stop.max_evaluations > 0)
-    std::cerr << "budget " << settings.stop.max_evaluations << " evaluations";
-  else
-    std::cerr << "no evaluation budget";
-  if (settings.stop.time_limit_seconds > 0) std::cerr << ", at most " << settings.stop.time_limit_seconds << " s";
+  std::cerr << describe_limits(settings.stop);
   if (settings.vote > 1)
     std::cerr << ", shared by a vote of " << settings.vote << " searches (at least "
               << (settings.quorum > 0 ? settings.quorum : half_quorum(settings.vote)) << " must mark a pixel)";

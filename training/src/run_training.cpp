@@ -145,7 +145,7 @@ TrainResult run_vote(const Dataset& dataset, const TrainSettings& settings, cons
     }
     if (settings.progress)
       std::cerr << "cgpip: vote member " << k + 1 << " of " << settings.vote << ": seed " << member.seed << ", "
-                << member.stop.max_evaluations << " evaluations\n";
+                << describe_limits(member.stop) << "\n";
     result.vote.push_back(run_job(local.cluster, local.store, vote_member_name(dataset.name, settings.vote, k), dataset,
                                   member, stop, local.observer));
     // Charged at most its share: islands overshoot a budget by up to a sync each (with 8 islands, 320 evaluations

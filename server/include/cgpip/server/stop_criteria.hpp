@@ -2,6 +2,9 @@
 // When a job ends: a target fitness, a budget of evaluations, a wall-clock limit.
 
 #include <cstdint>
+#include <iomanip>
+#include <sstream>
+#include <string>
 
 namespace cgpip {
 
@@ -11,5 +14,19 @@ struct StopCriteria {
   std::uint64_t max_evaluations = 20000;  // the thesis' cap for object detectors
   double time_limit_seconds = 0.0;
 };
+
+// The limits that stop a run, for the line that starts it: "budget 4000 evaluations" or "no evaluation budget" (0
+// is no limit, which "budget 0 evaluations" would hide), then ", at most 240 s" with a time limit.
+inline std::string describe_limits(const StopCriteria& s) {
+  std::ostringstream o;
+  if (s.max_evaluations > 0)
+    o << "budget " << s.max_evaluations << " evaluations";
+  else
+    o << "no evaluation budget";
+  if (s.time_limit_seconds > 0)
+    o << ", at most " << std::fixed << std::setprecision(s.time_limit_seconds < 10 ? 1 : 0) << s.time_limit_seconds
+      << " s";
+  return o.str();
+}
 
 }  // namespace cgpip

@@ -155,13 +155,6 @@ Measure measure(std::span<const Sample> train, const Config& c, std::uint64_t se
   return bench::in_child<Measure>(c.keep_memory, c.name, [&] { return run_islands(train, c, seed, budget, profile); });
 }
 
-std::size_t count_images(const std::string& folder) {
-  std::size_t n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(folder) / "images"))
-    n += e.is_regular_file();
-  return n;
-}
-
 double rate(const Measure& m) { return static_cast<double>(m.evaluations) / m.seconds; }
 // Evaluations per CPU second of one thread: for one island the figure per core, less sensitive than the wall
 // time to what else runs on a shared machine.
@@ -314,7 +307,7 @@ int main(int argc, char** argv) {
   // validation images as `cgpip train` does by default: half of the folder (20 of weizmann_horse's 40, twice the
   // training images), which the coordinator scores at its rate.
   LoadOptions with_validation = load;
-  with_validation.validation_count = count_images(dataset) / 2;
+  with_validation.validation_half = true;
   const Dataset v = load_dataset(dataset, with_validation);
   Measure bare_best, trained_best;
   for (int r = 0; r < repeats; ++r) {

@@ -125,13 +125,11 @@ Dataset load_dataset_args(const DatasetArgs& a) {
   load.name_prefix = a.prefix;
   load.train_count = a.train_count;
   const std::filesystem::path root(a.folder);
-  if (a.validation_count) {
+  // Keep a validation set apart by default: half of the images --prefix takes, when there is no validation/ folder.
+  if (a.validation_count)
     load.validation_count = *a.validation_count;
-  } else if (!std::filesystem::is_directory(root / "validation") && std::filesystem::is_directory(root / "images")) {
-    // Keep a validation set apart by default: half of the images --prefix takes, when there is no validation/
-    // folder. (Without images/, load_dataset says so.)
-    load.validation_count = image_files_by_stem(root / "images", a.prefix).size() / 2;
-  }
+  else
+    load.validation_half = true;
   Dataset dataset = load_dataset(root, load);
   for (const std::string& w : dataset.warnings) std::cerr << "cgpip: warning: " << w << "\n";
   std::cerr << "cgpip: " << dataset.name << ": " << dataset.train.size() << " training and "

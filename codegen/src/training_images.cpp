@@ -52,14 +52,6 @@ std::vector<Sample> load_list(const json& list, const fs::path& root, TargetKind
   return samples;
 }
 
-std::size_t count_images(const fs::path& dir) {
-  std::size_t n = 0;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && is_image_file(e.path())) ++n;
-  return n;
-}
-
 }  // namespace
 
 json training_images_meta(const Dataset& d) {
@@ -91,7 +83,7 @@ std::optional<Dataset> load_training_images(const json& meta, const std::optiona
   const auto images = meta.find("images");
   if (images == meta.end() || !images->is_object()) {
     LoadOptions load;
-    if (!fs::is_directory(root / "validation")) load.validation_count = count_images(root / "images") / 2;
+    load.validation_half = true;  // as `cgpip train` split it
     return load_dataset(root, load);
   }
   Dataset d;

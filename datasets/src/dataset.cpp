@@ -185,6 +185,7 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
   const std::vector<Pair> pairs = pair_files(layout, options.name_prefix, dataset.warnings);
 
   const fs::path validation_dir = part_root(dir, DatasetPart::validation);
+  const std::size_t validation_count = options.validation_half ? pairs.size() / 2 : options.validation_count;
   LoadedSoFar loaded;
   if (is_folder(validation_dir)) {
     const Layout validation = find_layout(validation_dir, dataset.warnings);
@@ -199,11 +200,11 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
     dataset.train = load_pairs(pairs, train.train, layout.kind, options, dataset.warnings, loaded);
     dataset.validation = load_pairs(validation_pairs, all, layout.kind, options, dataset.warnings, loaded);
   } else {
-    const SplitIndices split = split_indices(pairs.size(), options.train_count, options.validation_count);
+    const SplitIndices split = split_indices(pairs.size(), options.train_count, validation_count);
     dataset.train = load_pairs(pairs, split.train, layout.kind, options, dataset.warnings, loaded);
     dataset.validation = load_pairs(pairs, split.validation, layout.kind, options, dataset.warnings, loaded);
   }
-  const std::size_t asked = options.train_count + (is_folder(validation_dir) ? 0 : options.validation_count);
+  const std::size_t asked = options.train_count + (is_folder(validation_dir) ? 0 : validation_count);
   if (options.train_count > 0 && asked > pairs.size()) {
     dataset.warnings.push_back(layout.images.string() + ": asked for " + std::to_string(asked) +
                                " images but it holds " + std::to_string(pairs.size()) + "; using " +
@@ -212,7 +213,7 @@ Dataset load_dataset(const fs::path& dir, const LoadOptions& options) {
   }
   if (dataset.train.empty()) {
     throw DatasetError(layout.images.string() + ": no image left for training (" + std::to_string(pairs.size()) +
-                       " images, validation_count " + std::to_string(options.validation_count) + ")");
+                       " images, validation_count " + std::to_string(validation_count) + ")");
   }
   check_plane_counts(dataset);
   return dataset;

@@ -184,6 +184,27 @@ TEST_CASE("name_prefix keeps only matching stems") {
   CHECK_THAT(error_of(d, o), Catch::Contains("it has 7 images, from fluo_00.png to stain_02.png"));
 }
 
+TEST_CASE("validation_half holds out half of the images name_prefix selects, and a validation folder wins over it") {
+  TempDir tmp;
+  const fs::path d = tmp.path() / "mixed";
+  write_pairs(d, 6, "stain_");
+  write_pairs(d, 4, "fluo_");
+  cgpip::LoadOptions o;
+  o.validation_half = true;
+  o.validation_count = 9;  // ignored
+  auto ds = cgpip::load_dataset(d, o);
+  CHECK(ds.train.size() == 5);
+  CHECK(ds.validation.size() == 5);
+  o.name_prefix = "stain_";
+  ds = cgpip::load_dataset(d, o);
+  CHECK(ds.train.size() == 3);
+  CHECK(ds.validation.size() == 3);
+  write_pairs(d / "validation", 2, "stain_v");
+  ds = cgpip::load_dataset(d, o);
+  CHECK(ds.train.size() == 6);
+  CHECK(ds.validation.size() == 2);
+}
+
 TEST_CASE("loading errors name the offending file") {
   TempDir tmp;
   const fs::path d = tmp.path() / "bad";

@@ -65,6 +65,9 @@ struct LoadOptions {
   std::string name_prefix;           // keep only files whose stem starts with this (e.g. "stain_")
   std::size_t train_count = 0;       // 0 = all
   std::size_t validation_count = 0;  // used only when the folder has no validation/ subfolder
+  // With no validation/ subfolder: hold out half of the images name_prefix selects, instead of validation_count
+  // (`cgpip train`'s default, and an export's when best.json does not list its images).
+  bool validation_half = false;
   // The bounds on what is loaded, training and validation together (above); lower ones only tighten them.
   std::size_t max_images = kMaxDatasetImages;
   std::uint64_t max_pixels = kMaxDatasetPixels;

@@ -168,11 +168,17 @@ TEST_CASE("the fixed split: evenly spaced, even j train, odd j validation") {
   }
 }
 
+// A folder of two kinds of images told apart by prefix, as dsb2018_nuclei's stain_ and fluo_.
+static fs::path write_mixed(const TempDir& tmp, int stained, int fluorescent) {
+  const fs::path d = tmp.path() / "mixed";
+  write_pairs(d, stained, "stain_");
+  write_pairs(d, fluorescent, "fluo_");
+  return d;
+}
+
 TEST_CASE("name_prefix keeps only matching stems") {
   TempDir tmp;
-  const fs::path d = tmp.path() / "mixed";
-  write_pairs(d, 3, "stain_");
-  write_pairs(d, 4, "fluo_");
+  const fs::path d = write_mixed(tmp, 3, 4);
   cgpip::LoadOptions o;
   o.name_prefix = "stain_";
   const auto ds = cgpip::load_dataset(d, o);
@@ -186,9 +192,7 @@ TEST_CASE("name_prefix keeps only matching stems") {
 
 TEST_CASE("validation_half holds out half of the images name_prefix selects, and a validation folder wins over it") {
   TempDir tmp;
-  const fs::path d = tmp.path() / "mixed";
-  write_pairs(d, 6, "stain_");
-  write_pairs(d, 4, "fluo_");
+  const fs::path d = write_mixed(tmp, 6, 4);
   cgpip::LoadOptions o;
   o.validation_half = true;
   o.validation_count = 9;  // ignored
